@@ -1,0 +1,297 @@
+//! Validating a scenario once and building what runs it.
+
+use fractrack_control::trajectory::{AnyTrajectory, Trajectory};
+use fractrack_control::{Pose2, Preset, TwoLoopController, WheelTorques};
+
+use super::*;
+use crate::error::{SimError, finite, positive};
+use crate::observer::Observer;
+use crate::plant::{NoSlipPlant, RobotParams, SlipPlant};
+use crate::run::{ClosedLoop, Controller, OpenLoop, RunSummary, Simulation};
+
+/// The plant of a built scenario.
+#[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)] // built once per run
+pub enum SimulationKind {
+    /// slip model
+    Slip(Simulation<SlipPlant>),
+    /// no-slip model
+    NoSlip(Simulation<NoSlipPlant>),
+}
+
+/// What a built scenario makes a fresh controller from, for every run. The closed loop keeps
+/// the validated ingredients and the parsed fuzzy system rather than a built controller, and
+/// builds the controller anew each time, so that every run starts from zero history whatever
+/// an earlier run left in the controller's state.
+#[derive(Debug, Clone)]
+enum Prototype {
+    OpenLoop(OpenLoop),
+    ClosedLoop(Box<ClosedLoopRecipe>),
+}
+
+#[derive(Debug, Clone)]
+struct ClosedLoopRecipe {
+    preset: Preset,
+    spec: TwoLoopSpec,
+    robot: RobotParams,
+    dt: f64,
+    duration: f64,
+    engine: Option<fractrack_fuzzy::Engine>,
+    trajectory: AnyTrajectory,
+}
+
+impl ClosedLoopRecipe {
+    fn build(&self) -> Result<ClosedLoop<TwoLoopController, AnyTrajectory>, SimError> {
+        let scheduler = match &self.engine {
+            Some(engine) => Some(scheduler_from_engine(
+                engine.clone(),
+                self.spec.fis.as_deref().unwrap_or(BUILTIN_FIS),
+            )?),
+            None => None,
+        };
+        let c = build_two_loop_with(
+            self.preset,
+            &self.spec,
+            &self.robot,
+            self.dt,
+            self.duration,
+            scheduler,
+        )?;
+        Ok(ClosedLoop::two_loop(c, self.trajectory.clone()))
+    }
+}
+
+/// A validated scenario, ready to run (any number of times, from any thread: it is `Send +
+/// Sync`, and every run starts from a fresh copy of the controller).
+#[derive(Debug, Clone)]
+pub struct BuiltScenario {
+    /// the plant, initial state and timing
+    pub simulation: SimulationKind,
+    /// the controller's specification
+    pub controller: ControllerSpec,
+    scenario: Scenario,
+    prototype: Prototype,
+    trajectory: Option<&'static str>,
+}
+
+impl BuiltScenario {
+    /// Number of control steps `n = round(duration / dt)`.
+    pub fn steps(&self) -> usize {
+        match &self.simulation {
+            SimulationKind::Slip(s) => s.steps(),
+            SimulationKind::NoSlip(s) => s.steps(),
+        }
+    }
+
+    /// The control period, s.
+    pub fn dt(&self) -> f64 {
+        match &self.simulation {
+            SimulationKind::Slip(s) => s.dt(),
+            SimulationKind::NoSlip(s) => s.dt(),
+        }
+    }
+
+    /// The scenario with every default filled in (the duration too): its TOML
+    /// ([`BuiltScenario::filled_toml`]) re-runs to identical output.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The filled-in scenario as TOML.
+    pub fn filled_toml(&self) -> Result<String, SimError> {
+        self.scenario.to_toml_string()
+    }
+
+    /// The trajectory's name (`circle`, …), if the scenario has one.
+    pub fn trajectory_name(&self) -> Option<&'static str> {
+        self.trajectory
+    }
+
+    /// The controller's kind (`fuzzy-fopidf`, `open-loop`, …).
+    pub fn controller_name(&self) -> &'static str {
+        self.controller.name()
+    }
+
+    /// Whether the run is closed-loop (a two-loop controller on a trajectory).
+    pub fn is_closed_loop(&self) -> bool {
+        matches!(self.prototype, Prototype::ClosedLoop(_))
+    }
+
+    /// Whether the run tracks a reference (closed loop, or open loop with a trajectory), so
+    /// that it has metrics.
+    pub fn has_reference(&self) -> bool {
+        self.trajectory.is_some()
+    }
+
+    /// A fresh controller for one run (built anew from the validated scenario; it cannot fail
+    /// for a scenario that built, the `Result` only guards that).
+    pub fn controller(&self) -> Result<Box<dyn Controller + Send>, SimError> {
+        Ok(match &self.prototype {
+            Prototype::OpenLoop(o) => Box::new(o.clone()),
+            Prototype::ClosedLoop(c) => Box::new(c.build()?),
+        })
+    }
+
+    /// A fresh closed-loop controller (`None` for open loop), for callers that step it
+    /// themselves (benchmarks, custom executors).
+    pub fn closed_loop(
+        &self,
+    ) -> Option<Result<ClosedLoop<TwoLoopController, AnyTrajectory>, SimError>> {
+        match &self.prototype {
+            Prototype::OpenLoop(_) => None,
+            Prototype::ClosedLoop(c) => Some(c.build()),
+        }
+    }
+
+    /// Runs the scenario through the executor with the given observers (see
+    /// [`Simulation::run`] for what happens on divergence).
+    pub fn run(&self, observers: &mut [&mut dyn Observer]) -> Result<RunSummary, SimError> {
+        let mut ctl = self.controller()?;
+        match &self.simulation {
+            SimulationKind::Slip(s) => s.run(ctl.as_mut(), observers),
+            SimulationKind::NoSlip(s) => s.run(ctl.as_mut(), observers),
+        }
+    }
+}
+
+impl Scenario {
+    /// Validates everything once and builds the plant, initial state, timing, trajectory and
+    /// controller. Errors name the key and value (`robot.mass = -1: must be positive and
+    /// finite`).
+    pub fn build(&self) -> Result<BuiltScenario, SimError> {
+        let params = self.robot.params();
+        params.validate().map_err(|e| e.with_prefix("robot"))?;
+        let plant_params = match &self.disturbances.mismatch {
+            Some(m) => {
+                let p = m.apply(&params)?;
+                p.validate()
+                    .map_err(|e| e.with_prefix("disturbances.mismatch (plant)"))?;
+                p
+            }
+            None => params,
+        };
+        let init = self.robot.initial;
+        finite("robot.initial.x", init.x)?;
+        finite("robot.initial.y", init.y)?;
+        finite("robot.initial.phi", init.phi)?;
+        let trajectory = self.trajectory.as_ref().map(|t| t.build()).transpose()?;
+        if let ControllerSpec::OpenLoop(OpenLoopSpec { torques }) = self.controller {
+            finite("controller.torques[0]", torques[0])?;
+            finite("controller.torques[1]", torques[1])?;
+        } else if trajectory.is_none() {
+            return Err(SimError::MissingKey {
+                name: "trajectory".to_owned(),
+                reason: "a closed-loop controller needs a [trajectory] to track",
+            });
+        }
+        let sim = &self.simulation;
+        positive("simulation.dt", sim.dt)?;
+        let duration = match (sim.duration, &trajectory) {
+            (Some(d), _) => d,
+            (None, Some(t)) => t.default_duration(),
+            (None, None) => {
+                return Err(SimError::MissingKey {
+                    name: "simulation.duration".to_owned(),
+                    reason: "an open-loop run without a trajectory needs its length in seconds",
+                });
+            }
+        };
+        positive("simulation.duration", duration)?;
+        if duration < sim.dt {
+            return Err(SimError::InvalidParameter {
+                name: "simulation.duration".to_owned(),
+                value: duration,
+                requirement: "must be at least simulation.dt",
+            });
+        }
+        let n = (duration / sim.dt).round();
+        if n.is_nan() || n > MAX_STEPS as f64 {
+            return Err(SimError::InvalidParameter {
+                name: "simulation.duration".to_owned(),
+                value: duration,
+                requirement: "gives more than 1e9 steps of simulation.dt",
+            });
+        }
+        if sim.divergence_bound.is_nan() || sim.divergence_bound <= 0.0 {
+            return Err(SimError::InvalidParameter {
+                name: "simulation.divergence_bound".to_owned(),
+                value: sim.divergence_bound,
+                requirement: "must be positive",
+            });
+        }
+        if sim.output_every == 0 {
+            return Err(SimError::InvalidParameter {
+                name: "simulation.output_every".to_owned(),
+                value: 0.0,
+                requirement: "must be at least 1",
+            });
+        }
+        let steps = n as usize;
+        let pose = Pose2::new(init.x, init.y, init.phi);
+        let choice = self.simulation.integrator.choice();
+        let disturbances = self.disturbances.disturbances();
+        let wrap = |e: SimError| e.with_prefix("simulation.integrator");
+        let simulation = match self.robot.model {
+            PlantModel::Slip => SimulationKind::Slip(
+                Simulation::new(SlipPlant::new(plant_params)?, pose, sim.dt, steps, choice)
+                    .map_err(wrap)?
+                    .with_disturbances(disturbances)?
+                    .with_divergence_bound(sim.divergence_bound)?,
+            ),
+            PlantModel::NoSlip => SimulationKind::NoSlip(
+                Simulation::new(NoSlipPlant::new(plant_params)?, pose, sim.dt, steps, choice)
+                    .map_err(wrap)?
+                    .with_disturbances(disturbances)?
+                    .with_divergence_bound(sim.divergence_bound)?,
+            ),
+        };
+        let trajectory_name = trajectory.as_ref().map(|t| t.name());
+        let prototype = match (&self.controller, trajectory) {
+            (ControllerSpec::OpenLoop(OpenLoopSpec { torques }), tr) => {
+                let o = OpenLoop::new(WheelTorques::new(torques[0], torques[1]));
+                Prototype::OpenLoop(match tr {
+                    Some(tr) => o.with_reference(tr),
+                    None => o,
+                })
+            }
+            (spec, Some(tr)) => {
+                let (preset, two) = spec.two_loop().ok_or(SimError::MissingKey {
+                    name: "controller.kind".to_owned(),
+                    reason: "unreachable: not open-loop",
+                })?;
+                let engine = if preset.is_fuzzy() {
+                    Some(load_fis(two.fis.as_deref().unwrap_or(BUILTIN_FIS))?)
+                } else {
+                    None
+                };
+                let recipe = ClosedLoopRecipe {
+                    preset,
+                    spec: two.clone(),
+                    robot: params,
+                    dt: sim.dt,
+                    duration: steps as f64 * sim.dt,
+                    engine,
+                    trajectory: tr,
+                };
+                // validate once: every later build of the same recipe succeeds alike
+                recipe.build()?;
+                Prototype::ClosedLoop(Box::new(recipe))
+            }
+            (_, None) => {
+                return Err(SimError::MissingKey {
+                    name: "trajectory".to_owned(),
+                    reason: "a closed-loop controller needs a [trajectory] to track",
+                });
+            }
+        };
+        let mut filled = self.clone();
+        filled.simulation.duration = Some(duration);
+        Ok(BuiltScenario {
+            simulation,
+            controller: self.controller.clone(),
+            scenario: filled,
+            prototype,
+            trajectory: trajectory_name,
+        })
+    }
+}

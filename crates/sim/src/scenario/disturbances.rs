@@ -1,0 +1,276 @@
+//! `[disturbances]`: external wrench, noise and parameter mismatch.
+
+use serde::{Deserialize, Serialize};
+
+use super::kind::{split_kind, variant};
+use crate::disturbance::{Disturbances, ExternalForce, ForceProfile, Noise};
+use crate::error::{SimError, positive};
+use crate::plant::{RobotParams, Wrench};
+
+/// `[disturbances]` (scenarios.md §3): every part optional and off by default. See
+/// [`crate::disturbance`] for what each does.
+///
+/// ```toml
+/// [disturbances]
+/// seed = 7                       # seed of the noise generators (default 0)
+/// [disturbances.force]           # wrench on the platform at G, world frame
+/// kind = "step"                  # constant | step (start, s) | sinusoid (frequency Hz, phase rad)
+/// fx = 2.0                       # N
+/// fy = 0.0                       # N
+/// mz = 0.0                       # N·m
+/// start = 3.0                    # s
+/// [disturbances.torque_noise]
+/// std = 0.05                     # N·m per wheel per control step
+/// [disturbances.measurement_noise]
+/// x = 0.01                       # m (also y, phi rad, v m/s, omega rad/s; default 0)
+/// [disturbances.mismatch]        # the plant's parameters = robot's × these factors
+/// mass = 1.2                     # also wheel_mass, yaw_inertia, wheel_spin_inertia,
+///                                # wheel_yaw_inertia, friction (f_long_*, f_lat_*), c_long,
+///                                # c_lat, axle_offset; default 1
+/// ```
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DisturbancesSection {
+    /// seed of the noise generators (ChaCha8, stream 0 measurement, stream 1 torque)
+    pub seed: u32,
+    /// external wrench on the platform
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub force: Option<ForceSpec>,
+    /// additive Gaussian torque noise
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub torque_noise: Option<TorqueNoiseSpec>,
+    /// additive Gaussian measurement noise
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub measurement_noise: Option<MeasurementNoiseSpec>,
+    /// the plant's parameters relative to the robot's (the controller's beliefs)
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mismatch: Option<MismatchSpec>,
+}
+
+impl DisturbancesSection {
+    /// Whether nothing is disturbed and the seed is the default (the section can be omitted).
+    pub fn is_off(&self) -> bool {
+        self.seed == 0
+            && self.force.is_none()
+            && self.torque_noise.is_none()
+            && self.measurement_noise.is_none()
+            && self.mismatch.is_none()
+    }
+
+    /// The executor's disturbances.
+    pub fn disturbances(&self) -> Disturbances {
+        let m = self.measurement_noise.unwrap_or_default();
+        Disturbances {
+            force: self.force.map(|f| f.force()),
+            noise: Noise {
+                seed: u64::from(self.seed),
+                torque_std: self.torque_noise.map_or(0.0, |t| t.std),
+                measurement_std: [m.x, m.y, m.phi, m.v, m.omega],
+            },
+        }
+    }
+}
+
+/// `[disturbances.force]`, tagged by `kind`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum ForceSpec {
+    /// the wrench at all times
+    Constant(WrenchSpec),
+    /// zero before `start`, the wrench from then on
+    Step(StepForceSpec),
+    /// `wrench · sin(2π frequency t + phase)`
+    Sinusoid(SinusoidForceSpec),
+}
+
+/// Components of a wrench: world-frame force through G and yaw moment.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct WrenchSpec {
+    /// N
+    pub fx: f64,
+    /// N
+    pub fy: f64,
+    /// N·m
+    pub mz: f64,
+}
+
+/// `kind = "step"`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StepForceSpec {
+    /// N
+    #[serde(default)]
+    pub fx: f64,
+    /// N
+    #[serde(default)]
+    pub fy: f64,
+    /// N·m
+    #[serde(default)]
+    pub mz: f64,
+    /// switch-on time, s (required)
+    pub start: f64,
+}
+
+/// `kind = "sinusoid"`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SinusoidForceSpec {
+    /// amplitude, N
+    #[serde(default)]
+    pub fx: f64,
+    /// amplitude, N
+    #[serde(default)]
+    pub fy: f64,
+    /// amplitude, N·m
+    #[serde(default)]
+    pub mz: f64,
+    /// frequency, Hz (required)
+    pub frequency: f64,
+    /// phase at t = 0, rad (default 0)
+    #[serde(default)]
+    pub phase: f64,
+}
+
+impl<'de> Deserialize<'de> for ForceSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let (kind, rest) = split_kind(d)?;
+        let sec = "disturbances.force";
+        match kind.as_str() {
+            "constant" => Ok(ForceSpec::Constant(variant(rest, sec)?)),
+            "step" => Ok(ForceSpec::Step(variant(rest, sec)?)),
+            "sinusoid" => Ok(ForceSpec::Sinusoid(variant(rest, sec)?)),
+            other => Err(serde::de::Error::unknown_variant(
+                other,
+                &["constant", "step", "sinusoid"],
+            )),
+        }
+    }
+}
+
+impl ForceSpec {
+    /// The executor's force.
+    pub fn force(&self) -> ExternalForce {
+        match *self {
+            ForceSpec::Constant(WrenchSpec { fx, fy, mz }) => ExternalForce {
+                wrench: Wrench::new(fx, fy, mz),
+                profile: ForceProfile::Constant,
+            },
+            ForceSpec::Step(StepForceSpec { fx, fy, mz, start }) => ExternalForce {
+                wrench: Wrench::new(fx, fy, mz),
+                profile: ForceProfile::Step { start },
+            },
+            ForceSpec::Sinusoid(SinusoidForceSpec {
+                fx,
+                fy,
+                mz,
+                frequency,
+                phase,
+            }) => ExternalForce {
+                wrench: Wrench::new(fx, fy, mz),
+                profile: ForceProfile::Sinusoid { frequency, phase },
+            },
+        }
+    }
+}
+
+/// `[disturbances.torque_noise]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TorqueNoiseSpec {
+    /// standard deviation per wheel, N·m (required)
+    pub std: f64,
+}
+
+/// `[disturbances.measurement_noise]`: standard deviations, default 0.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MeasurementNoiseSpec {
+    /// on x of P0, m
+    pub x: f64,
+    /// on y of P0, m
+    pub y: f64,
+    /// on the heading, rad
+    pub phi: f64,
+    /// on the forward speed, m/s
+    pub v: f64,
+    /// on the yaw rate, rad/s
+    pub omega: f64,
+}
+
+/// `[disturbances.mismatch]`: factors on the robot's parameters that give the plant's (the
+/// controller keeps believing the `[robot]` values; it uses only `axle_offset`, for
+/// centre-of-mass tracking). Default 1 each; each must be positive and finite.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MismatchSpec {
+    /// on `mass`
+    pub mass: f64,
+    /// on `wheel_mass`
+    pub wheel_mass: f64,
+    /// on `yaw_inertia`
+    pub yaw_inertia: f64,
+    /// on `wheel_spin_inertia`
+    pub wheel_spin_inertia: f64,
+    /// on `wheel_yaw_inertia`
+    pub wheel_yaw_inertia: f64,
+    /// on the friction levels `f_long_r, f_long_l, f_lat_r, f_lat_l`
+    pub friction: f64,
+    /// on `c_long`
+    pub c_long: f64,
+    /// on `c_lat`
+    pub c_lat: f64,
+    /// on `axle_offset`
+    pub axle_offset: f64,
+}
+
+impl Default for MismatchSpec {
+    fn default() -> Self {
+        Self {
+            mass: 1.0,
+            wheel_mass: 1.0,
+            yaw_inertia: 1.0,
+            wheel_spin_inertia: 1.0,
+            wheel_yaw_inertia: 1.0,
+            friction: 1.0,
+            c_long: 1.0,
+            c_lat: 1.0,
+            axle_offset: 1.0,
+        }
+    }
+}
+
+impl MismatchSpec {
+    /// Validates the factors and applies them to `p`.
+    pub fn apply(&self, p: &RobotParams) -> Result<RobotParams, SimError> {
+        let m = *self;
+        for (name, v) in [
+            ("mass", m.mass),
+            ("wheel_mass", m.wheel_mass),
+            ("yaw_inertia", m.yaw_inertia),
+            ("wheel_spin_inertia", m.wheel_spin_inertia),
+            ("wheel_yaw_inertia", m.wheel_yaw_inertia),
+            ("friction", m.friction),
+            ("c_long", m.c_long),
+            ("c_lat", m.c_lat),
+            ("axle_offset", m.axle_offset),
+        ] {
+            positive(&format!("disturbances.mismatch.{name}"), v)?;
+        }
+        Ok(RobotParams {
+            mass: p.mass * m.mass,
+            wheel_mass: p.wheel_mass * m.wheel_mass,
+            yaw_inertia: p.yaw_inertia * m.yaw_inertia,
+            wheel_spin_inertia: p.wheel_spin_inertia * m.wheel_spin_inertia,
+            wheel_yaw_inertia: p.wheel_yaw_inertia * m.wheel_yaw_inertia,
+            f_long_r: p.f_long_r * m.friction,
+            f_long_l: p.f_long_l * m.friction,
+            f_lat_r: p.f_lat_r * m.friction,
+            f_lat_l: p.f_lat_l * m.friction,
+            c_long: p.c_long * m.c_long,
+            c_lat: p.c_lat * m.c_lat,
+            axle_offset: p.axle_offset * m.axle_offset,
+            ..*p
+        })
+    }
+}

@@ -1,0 +1,312 @@
+//! Scenario files (TOML, scenarios.md): the robot, the trajectory, the controller, the timing
+//! and the disturbances; parsed with serde (`deny_unknown_fields` everywhere: an unknown key or
+//! a wrong type is an error naming the key), validated once by [`Scenario::build`], written
+//! back with every default filled in by [`BuiltScenario::filled_toml`] so that a run can be
+//! repeated exactly.
+//!
+//! ```toml
+//! [robot]                      # the robot as the controller believes it (and the plant)
+//! contact = "linear-rolling"   # linear-rolling | linear | saturating | paper-coulomb | none
+//! # model = "slip"             # slip | no-slip
+//! # any RobotParams field: wheel_radius, half_track, axle_offset, mass, ...
+//! # [robot.initial]            # initial pose of P0, default x = y = phi = 0
+//!
+//! [trajectory]                 # required for the closed-loop kinds, optional for open loop
+//! kind = "circle"              # line | l-shape | sinusoid | circle | lemniscate | waypoints
+//! # circle: v0 = 0.5 (m/s), omega0 = 0.5 (rad/s); lemniscate: A = 1 (m), P = 50 (s), upper
+//! # case as scenarios.md names them; waypoints: file = "path.csv" (rows t,x,y; relative to
+//! # this file)
+//!
+//! [controller]
+//! kind = "fuzzy-fopidf"        # pid | fopid | fuzzy-pid | fuzzy-fopidf | open-loop
+//! # two-loop kinds (control.md; defaults = the paper's): kx = 1.5, ky = 20, kphi = 50,
+//! # tracking_point = "p0" | "com", lambda, mu, lambda_f (the preset's orders), n = 100,
+//! # method = "soe" | "oustaloup" (oustaloup_order = 5, oustaloup_low = 1e-3,
+//! # oustaloup_high = 1e3) | "gl" | "gl-short" (gl_memory, samples), torque_limit (N·m;
+//! # absent: none), anti_windup = true;
+//! # pid, fopid only: kp = 10, ki = 1.5, kd = 0.35 (both channels);
+//! # fuzzy-pid, fuzzy-fopidf only: fis = "builtin:fuzzy-fopidf" (the shipped scheduler,
+//! # embedded) or a path to an .fll/.fis/.fcl file (relative to this file). Giving kp to a
+//! # fuzzy kind, or fis to a fixed-gain kind, is an error naming the key.
+//! # open-loop: torques = [0.1, 0.08] (constant tau_r, tau_l, N·m)
+//!
+//! [simulation]
+//! duration = 12.566            # s; default: the trajectory's default T (n = round(T/dt))
+//! dt = 0.001                   # s, control period (default 1 ms)
+//! # divergence_bound = 100.0   # m: a larger position error stops the run as diverged
+//! # output_every = 1           # time-series row every k-th control step (and the last)
+//! # [simulation.integrator]    # kind = "rk4" (substeps = 1) | "dopri5" (rtol, atol, h_min, h_max, max_steps)
+//!
+//! # [disturbances]             # optional, all off by default: see DisturbancesSection
+//! ```
+//!
+//! Paths (`trajectory.file`, `controller.fis`) are relative to the scenario file's directory
+//! and become absolute in the filled-in scenario, so that it re-runs from anywhere. The
+//! fractional operators' memory horizon is the run's length `n · dt`.
+//!
+//! # Example
+//! ```
+//! use fractrack_sim::scenario::Scenario;
+//! let s = Scenario::from_toml_str(
+//!     "[controller]\nkind = \"open-loop\"\ntorques = [0.1, 0.08]\n[simulation]\nduration = 0.5\n",
+//!     "example",
+//! ).unwrap();
+//! let built = s.build().unwrap();
+//! assert_eq!(built.steps(), 500);
+//! let err = Scenario::from_toml_str(
+//!     "[robot]\nmass = -1\n[controller]\nkind = \"open-loop\"\ntorques = [0, 0]\n[simulation]\nduration = 1\n",
+//!     "bad",
+//! ).unwrap().build().unwrap_err();
+//! assert_eq!(err.to_string(), "robot.mass = -1: must be positive and finite");
+//! ```
+
+mod build;
+mod controller;
+mod disturbances;
+mod kind;
+mod robot;
+mod simulation;
+mod trajectory;
+
+pub use build::*;
+pub use controller::*;
+pub use disturbances::*;
+pub use robot::*;
+pub use simulation::*;
+pub use trajectory::*;
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::SimError;
+
+/// Largest number of control steps a scenario may ask for.
+pub const MAX_STEPS: usize = 1_000_000_000;
+
+/// A whole scenario file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// `[robot]`: the robot as the controller believes it to be, and (without a
+    /// `[disturbances.mismatch]`) the plant (all keys optional)
+    #[serde(default)]
+    pub robot: RobotSection,
+    /// `[trajectory]`: the reference (required for the closed-loop kinds)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trajectory: Option<TrajectorySpec>,
+    /// `[controller]`: what computes the torques (required)
+    pub controller: ControllerSpec,
+    /// `[simulation]`: timing and integrator
+    #[serde(default)]
+    pub simulation: SimulationSection,
+    /// `[disturbances]`: optional external wrench, noise and parameter mismatch (all off by
+    /// default)
+    #[serde(default, skip_serializing_if = "DisturbancesSection::is_off")]
+    pub disturbances: DisturbancesSection,
+}
+
+impl Scenario {
+    /// Parses TOML text; `origin` (a file name) goes into the error message. Relative paths
+    /// (`trajectory.file`, `controller.fis`) are taken relative to the current directory.
+    pub fn from_toml_str(text: &str, origin: &str) -> Result<Self, SimError> {
+        toml::from_str(text).map_err(|e| SimError::ParseScenario {
+            origin: origin.to_owned(),
+            message: e.to_string().trim_end().to_owned(),
+        })
+    }
+
+    /// Reads and parses a scenario file; relative paths in it are resolved against the file's
+    /// directory and made absolute.
+    pub fn from_file(path: &Path) -> Result<Self, SimError> {
+        let text = std::fs::read_to_string(path).map_err(|source| SimError::ReadScenario {
+            path: path.to_owned(),
+            source,
+        })?;
+        let mut s = Self::from_toml_str(&text, &path.display().to_string())?;
+        let dir = path.parent().unwrap_or(Path::new(""));
+        let dir = std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf());
+        s.resolve_paths(&dir);
+        Ok(s)
+    }
+
+    /// Makes the relative file paths of the scenario (`trajectory.file`, `controller.fis`)
+    /// relative to `dir` (absolute if `dir` is).
+    pub fn resolve_paths(&mut self, dir: &Path) {
+        let fix = |p: &mut String| {
+            if !Path::new(p.as_str()).is_absolute() {
+                *p = dir.join(p.as_str()).display().to_string();
+            }
+        };
+        if let Some(TrajectorySpec::Waypoints(w)) = &mut self.trajectory {
+            fix(&mut w.file);
+        }
+        let spec = match &mut self.controller {
+            ControllerSpec::FuzzyPid(s) | ControllerSpec::FuzzyFopidf(s) => Some(s),
+            _ => None,
+        };
+        if let Some(TwoLoopSpec { fis: Some(f), .. }) = spec {
+            if f != BUILTIN_FIS {
+                fix(f);
+            }
+        }
+    }
+
+    /// The scenario as TOML with every default written out.
+    pub fn to_toml_string(&self) -> Result<String, SimError> {
+        toml::to_string(self).map_err(|e| SimError::SerializeScenario(e.to_string()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = "[controller]\nkind = \"open-loop\"\ntorques = [0.1, 0.08]\n\
+                           [simulation]\nduration = 1.0\n";
+
+    fn parse(text: &str) -> Result<Scenario, SimError> {
+        Scenario::from_toml_str(text, "test.toml")
+    }
+
+    #[test]
+    fn filled_scenario_round_trips() {
+        let s = parse(MINIMAL).unwrap();
+        let text = s.to_toml_string().unwrap();
+        assert!(text.contains("contact = \"linear-rolling\""), "{text}");
+        assert!(text.contains("kind = \"rk4\""), "{text}");
+        let again = parse(&text).unwrap();
+        assert_eq!(s, again);
+        assert_eq!(again.to_toml_string().unwrap(), text);
+    }
+
+    #[test]
+    fn dopri5_options_round_trip() {
+        let text = format!("{MINIMAL}[simulation.integrator]\nkind = \"dopri5\"\nrtol = 1e-7\n");
+        let s = parse(&text).unwrap();
+        assert_eq!(
+            s.simulation.integrator,
+            IntegratorSpec::Dopri5(Dopri5Spec {
+                rtol: 1e-7,
+                atol: 1e-12,
+                h_min: 1e-12,
+                h_max: 0.1,
+                max_steps: 1_000_000
+            })
+        );
+        assert_eq!(parse(&s.to_toml_string().unwrap()).unwrap(), s);
+        s.build().unwrap();
+    }
+
+    #[test]
+    fn unknown_keys_are_named() {
+        for (text, key) in [
+            (format!("[robot]\nmas = 1\n{MINIMAL}"), "mas"),
+            (format!("{MINIMAL}step = 2\n"), "step"),
+            (MINIMAL.replace("torques", "torque"), "torque"),
+            (format!("[extra]\n{MINIMAL}"), "extra"),
+            (
+                format!("{MINIMAL}[simulation.integrator]\nkind = \"rk4\"\nrtol = 1\n"),
+                "rtol",
+            ),
+        ] {
+            let e = parse(&text).unwrap_err().to_string();
+            assert!(e.contains(key) && e.contains("test.toml"), "{key}: {e}");
+        }
+    }
+
+    #[test]
+    fn wrong_types_are_named() {
+        for (text, key) in [
+            (format!("[robot]\nmass = \"heavy\"\n{MINIMAL}"), "mass"),
+            (
+                MINIMAL.replace("duration = 1.0", "duration = \"1\""),
+                "duration",
+            ),
+            (format!("[robot]\ncontact = \"ice\"\n{MINIMAL}"), "contact"),
+            (MINIMAL.replace("open-loop", "pdi"), "pdi"),
+            (MINIMAL.replace("[0.1, 0.08]", "\"a\""), "torques"),
+            (MINIMAL.replace("[0.1, 0.08]", "[0.1]"), "torques"),
+            (MINIMAL.replace("kind = \"open-loop\"\n", ""), "kind"),
+            (
+                format!("{MINIMAL}[simulation.integrator]\nkind = \"dopri5\"\nrtol = \"x\"\n"),
+                "rtol",
+            ),
+            (
+                format!("{MINIMAL}[simulation.integrator]\nkind = \"rk4\"\nsubsteps = 1.5\n"),
+                "substeps",
+            ),
+        ] {
+            let e = parse(&text).unwrap_err().to_string();
+            assert!(e.contains(key), "{key}: {e}");
+        }
+    }
+
+    #[test]
+    fn invalid_values_are_named() {
+        let cases = [
+            (
+                "[robot]\nmass = -1\n",
+                MINIMAL.to_owned(),
+                "robot.mass = -1",
+            ),
+            (
+                "[robot]\nwheel_radius = 0\n",
+                MINIMAL.to_owned(),
+                "robot.wheel_radius = 0",
+            ),
+            (
+                "[robot]\nyaw_inertia = -0.5\n",
+                MINIMAL.to_owned(),
+                "robot.yaw_inertia = -0.5",
+            ),
+            (
+                "",
+                MINIMAL.replace("duration = 1.0", "duration = 1.0\ndt = -0.001"),
+                "simulation.dt = -0.001",
+            ),
+            (
+                "",
+                MINIMAL.replace("duration = 1.0", "duration = 0.0005"),
+                "simulation.duration = 0.0005",
+            ),
+            (
+                "",
+                format!("{MINIMAL}[simulation.integrator]\nkind = \"rk4\"\nsubsteps = 0\n"),
+                "simulation.integrator.substeps = 0",
+            ),
+            (
+                "",
+                format!("{MINIMAL}[simulation.integrator]\nkind = \"dopri5\"\natol = 0\n"),
+                "simulation.integrator.atol = 0",
+            ),
+            (
+                "",
+                MINIMAL.replace("0.08", "nan"),
+                "controller.torques[1] = NaN",
+            ),
+        ];
+        for (pre, body, msg) in cases {
+            let s = parse(&format!("{pre}{body}")).unwrap();
+            let e = s.build().unwrap_err().to_string();
+            assert!(e.starts_with(msg), "{msg}: {e}");
+        }
+        let s = parse("[controller]\nkind = \"open-loop\"\ntorques = [0, 0]\n").unwrap();
+        let e = s.build().unwrap_err().to_string();
+        assert!(e.contains("simulation.duration"), "{e}");
+    }
+
+    #[test]
+    fn steps_are_rounded() {
+        let s = parse(&MINIMAL.replace("duration = 1.0", "duration = 0.0104")).unwrap();
+        assert_eq!(s.build().unwrap().steps(), 10);
+    }
+
+    #[test]
+    fn no_slip_model_runs() {
+        let s = parse(&format!("[robot]\nmodel = \"no-slip\"\n{MINIMAL}")).unwrap();
+        let b = s.build().unwrap();
+        let sum = b.run(&mut []).unwrap();
+        assert_eq!(sum.steps, 1000);
+    }
+}
