@@ -517,3 +517,62 @@ fn a_missing_scenario_file_is_named_once() {
     // the OS's reason appears once, not once per level of the error chain
     assert_eq!(err.matches("os error 2").count(), 1, "{err}");
 }
+
+/// A scenario given by a bare file name (`fractrack run wp.toml`, from its directory) has
+/// its waypoint and scheduler files written back as absolute paths, so that the written
+/// `scenario.toml` re-runs from any other directory.
+#[test]
+fn a_scenario_named_by_a_bare_file_name_re_runs_from_another_directory() {
+    let dir = tempfile::tempdir().unwrap();
+    let here = dir.path().join("here");
+    let elsewhere = dir.path().join("elsewhere");
+    std::fs::create_dir_all(&here).unwrap();
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    std::fs::write(
+        here.join("square.csv"),
+        "t,x,y\n0,0,0\n1,0.5,0\n2,0.5,0.5\n3,0,0.5\n4,0,0\n",
+    )
+    .unwrap();
+    let fll = concat!(env!("CARGO_MANIFEST_DIR"), "/fis/fuzzy-fopidf.fll");
+    std::fs::copy(fll, here.join("mine.fll")).unwrap();
+    std::fs::write(
+        here.join("wp.toml"),
+        "[trajectory]\nkind = \"waypoints\"\nfile = \"square.csv\"\n\
+         [controller]\nkind = \"fuzzy-pid\"\nfis = \"mine.fll\"\n\
+         [simulation]\nduration = 0.05\n",
+    )
+    .unwrap();
+    let first = Command::new(env!("CARGO_BIN_EXE_fractrack"))
+        .args(["run", "wp.toml", "--out", "out-wp"])
+        .current_dir(&here)
+        .output()
+        .unwrap();
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let written = here.join("out-wp").join("scenario.toml");
+    let text = read(&written);
+    for file in ["square.csv", "mine.fll"] {
+        let abs = std::path::absolute(here.join(file)).unwrap();
+        assert!(
+            text.contains(&format!("\"{}\"", abs.display())),
+            "{file} not absolute in {text}"
+        );
+    }
+    let again = Command::new(env!("CARGO_BIN_EXE_fractrack"))
+        .args(["run", written.to_str().unwrap(), "--out", "out-again"])
+        .current_dir(&elsewhere)
+        .output()
+        .unwrap();
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
+    assert_eq!(
+        read(&here.join("out-wp").join("timeseries.csv")),
+        read(&elsewhere.join("out-again").join("timeseries.csv"))
+    );
+}

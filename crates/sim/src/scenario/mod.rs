@@ -124,7 +124,12 @@ impl Scenario {
             source,
         })?;
         let mut s = Self::from_toml_str(&text, &path.display().to_string())?;
-        let dir = path.parent().unwrap_or(Path::new(""));
+        // a bare file name (`wp.toml`) has the empty parent, which `absolute` refuses: it is
+        // the current directory
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
         let dir = std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf());
         s.resolve_paths(&dir);
         Ok(s)
