@@ -174,7 +174,8 @@ fn comparison(jobs: &[Job], outputs: &[RunOutput]) -> anyhow::Result<report::Com
 /// The setup as the report states it, read off the scenarios that actually ran.
 fn setup(jobs: &[Job]) -> anyhow::Result<report::Setup> {
     let first = jobs.first().context("no paper runs")?.built.scenario();
-    let robot = &first.robot;
+    let model = &first.robot.model;
+    let robot = &first.robot.params;
     let sim = &first.simulation;
     let mut setup = report::Setup::new(
         "Fuzzy-FOPIDF vs PID, FOPID and Fuzzy-PID: trajectory tracking of a differential-drive robot with wheel slip",
@@ -183,7 +184,7 @@ fn setup(jobs: &[Job]) -> anyhow::Result<report::Setup> {
         "robot",
         format!(
             "{} model, contact law `{}`; Table II: m_r = {} kg, m_w = {} kg, I_rz = {} kg·m², I_wy = {} kg·m², I_wz = {} kg·m², r = {} m, b = {} m, a = {} m; C_long = {} N·s/m, C_lat = {} N·s/m",
-            name_of(&robot.model),
+            name_of(model),
             name_of(&robot.contact),
             robot.mass,
             robot.wheel_mass,
@@ -213,25 +214,28 @@ fn setup(jobs: &[Job]) -> anyhow::Result<report::Setup> {
         seen.push(job.preset);
         let scenario = job.built.scenario();
         if let Some((preset, spec)) = scenario.controller.two_loop() {
-            let gains = match (spec.kp, spec.ki, spec.kd, &spec.fis) {
-                (Some(kp), Some(ki), Some(kd), _) => {
-                    format!("K_P = {kp}, K_I = {ki}, K_D = {kd} in both channels")
+            let gains = match (spec.gains, &spec.fis) {
+                (Some(g), _) => {
+                    format!(
+                        "K_P = {}, K_I = {}, K_D = {} in both channels",
+                        g.kp, g.ki, g.kd
+                    )
                 }
-                (_, _, _, Some(fis)) => format!("gains scheduled by the fuzzy system `{fis}`"),
+                (_, Some(fis)) => format!("gains scheduled by the fuzzy system `{fis}`"),
                 _ => "gains: see the scenario file".to_owned(),
             };
             setup = setup.with(
                 format!("controller {}", preset.name()),
                 format!(
                     "kinematic k_x = {}, k_y = {}, k_φ = {}; {gains}; orders λ = {}, μ = {}, λf = {}, N = {}; operators `{}`; torque limit {}",
-                    spec.kx,
-                    spec.ky,
-                    spec.kphi,
-                    spec.lambda,
-                    spec.mu,
-                    spec.lambda_f,
-                    spec.n,
-                    name_of(&spec.method),
+                    spec.kinematic.kx,
+                    spec.kinematic.ky,
+                    spec.kinematic.kphi,
+                    spec.orders.lambda,
+                    spec.orders.mu,
+                    spec.orders.lambda_f,
+                    spec.orders.n,
+                    spec.method.name(),
                     spec.torque_limit
                         .map_or("none (as in the paper)".to_owned(), |l| format!("{l} N·m")),
                 ),
@@ -258,8 +262,8 @@ fn name_of<T: serde::Serialize>(value: &T) -> String {
     }
 }
 
-fn integrator_text(spec: &fractrack_sim::scenario::IntegratorSpec) -> String {
-    match spec.choice() {
+fn integrator_text(spec: &fractrack_sim::run::IntegratorChoice) -> String {
+    match *spec {
         fractrack_sim::run::IntegratorChoice::Rk4 { substeps } => {
             format!("classical RK4 with {substeps} step(s) per control period")
         }

@@ -55,6 +55,11 @@ pub trait Controller {
 
 /// Which point of the robot the kinematic loop tracks (control.md §1).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case", deny_unknown_fields)
+)]
 pub enum TrackingPoint {
     /// the axle midpoint P0, the point the unicycle law is exact for (default)
     #[default]

@@ -5,6 +5,11 @@
 
 /// A planar pose: position of a point of the robot in the world frame and the heading.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Pose2 {
     /// world-frame X coordinate, m
     pub x: f64,
@@ -30,6 +35,11 @@ impl Pose2 {
 
 /// A unicycle twist: body-frame forward speed and yaw rate.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Twist {
     /// forward speed along the body's x axis, m/s
     pub v: f64,
@@ -47,6 +57,11 @@ impl Twist {
 /// The two drive torques, acting between the platform and each wheel about the axle; positive
 /// drives the wheel forward.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct WheelTorques {
     /// right wheel torque `tau_r`, N·m
     pub right: f64,

@@ -47,12 +47,18 @@ use crate::error::ControlError;
 use crate::geometry::{Twist, WheelTorques};
 use crate::scheduler::{FuzzyScheduler, validate_gains};
 use fractrack_fractional::{
-    BackwardEulerDerivative, FracError, FracOperator, FractionalOperator, Gains, Method,
-    OperatorSpec, Sampling, Start, TrapezoidalIntegral,
+    BackwardEulerDerivative, FopidfOrders, FracError, FracOperator, FractionalOperator, Gains,
+    Method, OperatorSpec, Sampling, Start, TrapezoidalIntegral,
 };
 
-/// The four controllers of the comparison (control.md §2.1 table).
+/// The four controllers of the comparison (control.md §2.1 table). With the `serde` feature
+/// it reads and writes itself as [`Preset::name`] spells it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
 pub enum Preset {
     /// Table III gains, `λ = μ = λf = 1`, N = 100
     Pid,
@@ -93,11 +99,12 @@ impl Preset {
         matches!(self, Preset::FuzzyPid | Preset::FuzzyFopidf)
     }
 
-    /// The orders `(λ, μ, λf)`.
-    pub fn orders(self) -> (f64, f64, f64) {
+    /// The orders `(λ, μ, λf)` and N = [`DEFAULT_N`]: [`FopidfOrders::INTEGER`] or
+    /// [`FopidfOrders::PAPER`].
+    pub fn orders(self) -> FopidfOrders {
         match self {
-            Preset::Pid | Preset::FuzzyPid => (1.0, 1.0, 1.0),
-            Preset::Fopid | Preset::FuzzyFopidf => (0.85, 0.5, 0.75),
+            Preset::Pid | Preset::FuzzyPid => FopidfOrders::INTEGER,
+            Preset::Fopid | Preset::FuzzyFopidf => FopidfOrders::PAPER,
         }
     }
 }
@@ -109,7 +116,7 @@ impl core::fmt::Display for Preset {
 }
 
 /// The default filter coefficient N (the paper gives none), s^−λf.
-pub const DEFAULT_N: f64 = 100.0;
+pub const DEFAULT_N: f64 = FopidfOrders::PAPER.n;
 /// The default control period, s.
 pub const DEFAULT_DT: f64 = 0.001;
 
@@ -121,10 +128,7 @@ pub struct InnerLoopBuilder {
     horizon: Option<f64>,
     gains_v: Gains,
     gains_omega: Gains,
-    lambda: f64,
-    mu: f64,
-    lambda_f: f64,
-    n: f64,
+    orders: FopidfOrders,
     method: Method,
     torque_limit: Option<f64>,
     anti_windup: bool,
@@ -159,27 +163,33 @@ impl InnerLoopBuilder {
         self
     }
 
+    /// The orders (λ, μ, λf in (0, 1]) and the filter coefficient N (s^−λf, > 0) at once.
+    pub fn orders(mut self, orders: FopidfOrders) -> Self {
+        self.orders = orders;
+        self
+    }
+
     /// Integral order λ, in (0, 1].
     pub fn lambda(mut self, lambda: f64) -> Self {
-        self.lambda = lambda;
+        self.orders.lambda = lambda;
         self
     }
 
     /// Derivative order μ, in (0, 1].
     pub fn mu(mut self, mu: f64) -> Self {
-        self.mu = mu;
+        self.orders.mu = mu;
         self
     }
 
     /// Filter order λf, in (0, 1].
     pub fn lambda_f(mut self, lambda_f: f64) -> Self {
-        self.lambda_f = lambda_f;
+        self.orders.lambda_f = lambda_f;
         self
     }
 
     /// Filter coefficient N, s^−λf (> 0; default 100).
     pub fn filter_n(mut self, n: f64) -> Self {
-        self.n = n;
+        self.orders.n = n;
         self
     }
 
@@ -223,19 +233,16 @@ impl InnerLoopBuilder {
                 });
             }
         }
-        for (name, value) in [
-            ("lambda", self.lambda),
-            ("mu", self.mu),
-            ("lambda_f", self.lambda_f),
-        ] {
+        let o = self.orders;
+        for (name, value) in [("lambda", o.lambda), ("mu", o.mu), ("lambda_f", o.lambda_f)] {
             if !(value > 0.0 && value <= 1.0) {
                 return Err(ControlError::InvalidOrder { name, value });
             }
         }
-        if !(self.n > 0.0 && self.n.is_finite()) {
+        if !(o.n > 0.0 && o.n.is_finite()) {
             return Err(ControlError::NonPositiveParameter {
                 name: "n",
-                value: self.n,
+                value: o.n,
             });
         }
         validate_gains(&self.gains_v)?;
@@ -257,12 +264,7 @@ impl InnerLoopBuilder {
         if let Some(h) = self.horizon {
             sampling = sampling.with_horizon(h.max(self.dt))?;
         }
-        let params = Orders {
-            lambda: self.lambda,
-            mu: self.mu,
-            lambda_f: self.lambda_f,
-            n: self.n,
-        };
+        let params = self.orders;
         let channel = || Channel::new(&params, sampling, self.method);
         Ok(InnerLoop {
             preset: self.preset,
@@ -282,19 +284,6 @@ impl From<FracError> for ControlError {
     fn from(e: FracError) -> Self {
         ControlError::Fractional(e)
     }
-}
-
-/// The orders and filter coefficient of the law.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Orders {
-    /// integral order λ
-    pub lambda: f64,
-    /// derivative order μ
-    pub mu: f64,
-    /// filter order λf
-    pub lambda_f: f64,
-    /// filter coefficient N, s^−λf
-    pub n: f64,
 }
 
 /// One branch operator: the integer-order discretisation of control.md §2.1 where the orders
@@ -343,7 +332,11 @@ struct Channel {
 }
 
 impl Channel {
-    fn new(orders: &Orders, sampling: Sampling, method: Method) -> Result<Self, ControlError> {
+    fn new(
+        orders: &FopidfOrders,
+        sampling: Sampling,
+        method: Method,
+    ) -> Result<Self, ControlError> {
         let integral = if orders.lambda == 1.0 {
             Op::Trapezoid(TrapezoidalIntegral::new(sampling.dt())?)
         } else {
@@ -420,7 +413,7 @@ pub struct InnerOutput {
 pub struct InnerLoop {
     preset: Preset,
     dt: f64,
-    params: Orders,
+    params: FopidfOrders,
     method: Method,
     channels: [Channel; 2],
     gains: [Gains; 2],
@@ -456,17 +449,13 @@ impl InnerLoop {
     /// N = 100, dt = 1 ms, sum-of-exponentials operators, no torque limit, anti-windup on
     /// (effective only with a limit). The fuzzy presets need [`InnerLoopBuilder::scheduler`].
     pub fn builder(preset: Preset) -> InnerLoopBuilder {
-        let (lambda, mu, lambda_f) = preset.orders();
         InnerLoopBuilder {
             preset,
             dt: DEFAULT_DT,
             horizon: None,
             gains_v: Gains::TABLE_III,
             gains_omega: Gains::TABLE_III,
-            lambda,
-            mu,
-            lambda_f,
-            n: DEFAULT_N,
+            orders: preset.orders(),
             method: Method::default(),
             torque_limit: None,
             anti_windup: true,
@@ -485,7 +474,7 @@ impl InnerLoop {
     }
 
     /// The orders and N.
-    pub fn orders(&self) -> Orders {
+    pub fn orders(&self) -> FopidfOrders {
         self.params
     }
 

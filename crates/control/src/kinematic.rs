@@ -37,8 +37,14 @@ use crate::error::ControlError;
 use crate::geometry::{Pose2, Twist};
 use crate::trajectory::Reference;
 
-/// The three gains of the kinematic law.
+/// The three gains of the kinematic law (with the `serde` feature: the keys `kx`, `ky`,
+/// `kphi`).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct KinematicGains {
     /// `k_x`, gain of the along-track error, 1/s
     pub kx: f64,

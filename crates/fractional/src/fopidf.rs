@@ -8,8 +8,14 @@ use crate::integer::IntegerPidf;
 use crate::operator::{FracOperator, FractionalOperator, Method, OperatorSpec, Start};
 use crate::sampling::Sampling;
 
-/// Orders and filter coefficient of the FOPIDF law.
+/// Orders and filter coefficient of the FOPIDF law. With the `serde` feature it reads and
+/// writes itself as the keys `lambda`, `mu`, `lambda_f`, `n`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct FopidfOrders {
     /// integral order λ, (0, 1]
     pub lambda: f64,
@@ -52,8 +58,13 @@ impl FopidfOrders {
     }
 }
 
-/// The three gains of the law.
+/// The three gains of the law (with the `serde` feature: the keys `kp`, `ki`, `kd`).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Gains {
     /// proportional gain K_P, output unit per error unit
     pub kp: f64,

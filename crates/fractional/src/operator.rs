@@ -24,6 +24,11 @@ pub trait FractionalOperator {
 
 /// How a derivative-type operator treats the input's value at t = 0.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
 pub enum Start {
     /// Zero initial history (Riemann–Liouville, transfer-function semantics): a first sample
     /// u(0) ≠ 0 is a step at t = 0, which a derivative answers with `u(0) t^{−μ}/Γ(1−μ)`.
@@ -107,8 +112,14 @@ impl OperatorSpec {
     }
 }
 
-/// How an operator is realised.
+/// How an operator is realised. With the `serde` feature it writes itself as the flat keys of
+/// a scenario's `[controller]`: `method = "oustaloup"` ([`Method::name`]) beside the band's
+/// `oustaloup_order`, `oustaloup_low`, `oustaloup_high`, or `method = "gl-short"` beside
+/// `gl_memory` (reading that form needs `alloc` too).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(all(feature = "serde", feature = "alloc"), derive(serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(tag = "method", rename_all = "kebab-case"))]
 pub enum Method {
     /// Sum-of-exponentials history with a quadratic rule on the newest interval (default;
     /// fixed-size state, relative error ≲ 1e-8 on smooth inputs).
@@ -124,6 +135,7 @@ pub enum Method {
     /// Grünwald–Letnikov with a short memory of `memory` samples (as [`Method::Gl`]).
     GlShort {
         /// memory length L, samples (≥ 1)
+        #[cfg_attr(feature = "serde", serde(rename = "gl_memory"))]
         memory: usize,
     },
 }

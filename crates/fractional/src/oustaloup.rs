@@ -27,14 +27,24 @@ use crate::sampling::Sampling;
 pub const OUSTALOUP_MAX_ORDER: usize = 20;
 const OM: usize = 2 * OUSTALOUP_MAX_ORDER + 2;
 
-/// Order and band of the Oustaloup approximation.
+/// Order and band of the Oustaloup approximation. With the `serde` feature its keys are
+/// `oustaloup_order`, `oustaloup_low`, `oustaloup_high` (as they stand beside `method` in a
+/// flat table), each defaulting to [`OustaloupBand::default`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(default, deny_unknown_fields)
+)]
 pub struct OustaloupBand {
     /// approximation order N (2N + 1 zero/pole pairs), 1..=20
+    #[cfg_attr(feature = "serde", serde(rename = "oustaloup_order"))]
     pub order: usize,
     /// lower band edge ω_b, rad/s
+    #[cfg_attr(feature = "serde", serde(rename = "oustaloup_low"))]
     pub low: f64,
     /// upper band edge ω_h, rad/s
+    #[cfg_attr(feature = "serde", serde(rename = "oustaloup_high"))]
     pub high: f64,
 }
 

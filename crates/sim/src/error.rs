@@ -32,6 +32,7 @@ pub enum SimError {
         /// the file
         path: PathBuf,
         /// the I/O error
+        #[source]
         source: std::io::Error,
     },
     /// The scenario text is not valid TOML or does not match the schema (unknown key, wrong
@@ -64,13 +65,52 @@ pub enum SimError {
         /// the scenario's divergence bound, m
         bound: f64,
     },
-    /// The trajectory or controller of a scenario could not be built.
+    /// A scenario key names something that does not exist (e.g. a trajectory by name).
     #[error("{section}: {message}")]
     Build {
-        /// the scenario section or key, e.g. `controller` or `trajectory.file`
+        /// the scenario section or key, e.g. `trajectory`
         section: String,
         /// what is wrong
         message: String,
+    },
+    /// The trajectory, controller or gain scheduler of a scenario could not be built from its
+    /// keys: the control crate's error (it names the parameter and value).
+    #[error("{section}: {source}")]
+    Control {
+        /// the scenario section or key, e.g. `controller`, `trajectory` or
+        /// `trajectory.file: path.csv`
+        section: String,
+        /// what the control crate found wrong
+        #[source]
+        source: fractrack_control::ControlError,
+    },
+    /// The fuzzy system of `controller.fis` could not be read (the error names the file and
+    /// line).
+    #[error("controller.fis: {source}")]
+    ReadFis {
+        /// what the reader found wrong (boxed: it is large, and rare)
+        #[source]
+        source: Box<fractrack_formats::FormatError>,
+    },
+    /// The fuzzy system of `controller.fis` was read but is not a valid system.
+    #[error("controller.fis: {fis}: {source}")]
+    Fuzzy {
+        /// the `controller.fis` value
+        fis: String,
+        /// what the fuzzy engine found wrong
+        #[source]
+        source: fractrack_fuzzy::FuzzyError,
+    },
+    /// A file a scenario names (`trajectory.file`) could not be read.
+    #[error("{key}: cannot read {}: {source}", path.display())]
+    ReadFile {
+        /// the scenario key, e.g. `trajectory.file`
+        key: &'static str,
+        /// the file
+        path: PathBuf,
+        /// the I/O error
+        #[source]
+        source: std::io::Error,
     },
     /// The adaptive integrator needed a step smaller than its minimum step.
     #[error("step size collapsed below the minimum at t = {time} s (step {step} s)")]

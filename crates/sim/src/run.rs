@@ -249,16 +249,23 @@ impl Sample {
     }
 }
 
-/// How the plant is integrated over one control period.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// How the plant is integrated over one control period (a scenario's
+/// `[simulation.integrator]`, read through `scenario::kind`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
 pub enum IntegratorChoice {
     /// classical RK4 with `substeps` equal steps per control period (default 1)
     Rk4 {
         /// steps per control period, >= 1
+        #[serde(default = "one")]
         substeps: usize,
     },
     /// adaptive Dormand–Prince 5(4), restarted on each control period (the torques jump there)
     Dopri5(Dopri5Options),
+}
+
+fn one() -> usize {
+    1
 }
 
 impl Default for IntegratorChoice {

@@ -536,7 +536,7 @@ fn files_are_relative_to_the_scenario() {
     let mine = study::run(&short_s.build().unwrap(), 1).unwrap();
     let builtin = short_s.clone();
     let mut builtin = builtin;
-    if let fractrack_sim::scenario::ControllerSpec::FuzzyPid(spec) = &mut builtin.controller {
+    if let fractrack_sim::scenario::ControllerSpec::TwoLoop { spec, .. } = &mut builtin.controller {
         spec.fis = Some(fractrack_sim::scenario::BUILTIN_FIS.to_owned());
     }
     assert_eq!(study::run(&builtin.build().unwrap(), 1).unwrap(), mine);

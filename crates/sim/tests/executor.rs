@@ -183,7 +183,7 @@ proptest! {
             tau[0], tau[1]
         );
         let s = Scenario::from_toml_str(&text, "p").unwrap();
-        prop_assert_eq!(s.robot.mass, mass);
+        prop_assert_eq!(s.robot.params.mass, mass);
         prop_assert_eq!(s.robot.initial.phi, phi);
         let back = Scenario::from_toml_str(&s.to_toml_string().unwrap(), "p").unwrap();
         prop_assert_eq!(&back, &s);

@@ -3,8 +3,10 @@
 use super::{OdeState, check_finite, combine};
 use crate::error::{SimError, positive};
 
-/// Options of [`Dopri5`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Options of [`Dopri5`] (they read and write themselves under the field names, each
+/// defaulting to [`Dopri5Options::default`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Dopri5Options {
     /// relative tolerance, dimensionless
     pub rtol: f64,

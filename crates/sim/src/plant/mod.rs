@@ -50,8 +50,10 @@ pub struct SlipVelocities {
 }
 
 /// An external force on the platform, applied at its centre of mass G, and a yaw moment
-/// (scenarios.md §3 disturbances).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// (scenarios.md §3 disturbances). It reads and writes itself as `fx`, `fy`, `mz` (each
+/// default 0).
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Wrench {
     /// world-frame force along X, N
     pub fx: f64,

@@ -42,7 +42,9 @@ impl ContactLaw {
 }
 
 /// Physical parameters of the differential-drive robot. Defaults: Table II of the paper
-/// (a Pioneer 3DX-like robot) and the contact defaults of model.md §7/§9.
+/// (a Pioneer 3DX-like robot) and the contact defaults of model.md §7/§9. They read and write
+/// themselves under the field names (every key optional, defaults as here): the `[robot]`
+/// keys of a scenario file.
 ///
 /// # Example
 /// ```
@@ -56,6 +58,10 @@ impl ContactLaw {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RobotParams {
+    /// the contact law (model.md §7), default `linear-rolling`
+    pub contact: ContactLaw,
+    /// adds the constant Table II lateral forces `+f_lat,i` to `F_lat,i` (a bounded disturbance)
+    pub lateral_disturbance: bool,
     /// drive-wheel radius `r`, m
     pub wheel_radius: f64,
     /// half track `b`: distance from the axle midpoint P0 to each wheel centre, m
@@ -91,10 +97,6 @@ pub struct RobotParams {
     pub g: f64,
     /// regularisation speed `epsilon` of the `tanh` friction laws, m/s
     pub epsilon: f64,
-    /// the contact law
-    pub contact: ContactLaw,
-    /// adds the constant Table II lateral forces `+f_lat,i` to `F_lat,i` (a bounded disturbance)
-    pub lateral_disturbance: bool,
 }
 
 impl Default for RobotParams {

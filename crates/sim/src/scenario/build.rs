@@ -1,7 +1,7 @@
 //! Validating a scenario once and building what runs it.
 
 use fractrack_control::trajectory::{AnyTrajectory, Trajectory};
-use fractrack_control::{Pose2, Preset, TwoLoopController, WheelTorques};
+use fractrack_control::{Preset, TwoLoopController, WheelTorques};
 
 use super::*;
 use crate::error::{SimError, finite, positive};
@@ -159,7 +159,7 @@ impl Scenario {
     /// controller. Errors name the key and value (`robot.mass = -1: must be positive and
     /// finite`).
     pub fn build(&self) -> Result<BuiltScenario, SimError> {
-        let params = self.robot.params();
+        let params = self.robot.params;
         params.validate().map_err(|e| e.with_prefix("robot"))?;
         let plant_params = match &self.disturbances.mismatch {
             Some(m) => {
@@ -227,8 +227,8 @@ impl Scenario {
             });
         }
         let steps = n as usize;
-        let pose = Pose2::new(init.x, init.y, init.phi);
-        let choice = self.simulation.integrator.choice();
+        let pose = init;
+        let choice = self.simulation.integrator;
         let disturbances = self.disturbances.disturbances();
         let wrap = |e: SimError| e.with_prefix("simulation.integrator");
         let simulation = match self.robot.model {
@@ -254,19 +254,16 @@ impl Scenario {
                     None => o,
                 })
             }
-            (spec, Some(tr)) => {
-                let (preset, two) = spec.two_loop().ok_or(SimError::MissingKey {
-                    name: "controller.kind".to_owned(),
-                    reason: "unreachable: not open-loop",
-                })?;
+            (ControllerSpec::TwoLoop { preset, spec }, Some(tr)) => {
+                let preset = *preset;
                 let engine = if preset.is_fuzzy() {
-                    Some(load_fis(two.fis.as_deref().unwrap_or(BUILTIN_FIS))?)
+                    Some(load_fis(spec.fis.as_deref().unwrap_or(BUILTIN_FIS))?)
                 } else {
                     None
                 };
                 let recipe = ClosedLoopRecipe {
                     preset,
-                    spec: two.clone(),
+                    spec: spec.clone(),
                     robot: params,
                     dt: sim.dt,
                     duration: steps as f64 * sim.dt,
@@ -277,7 +274,7 @@ impl Scenario {
                 recipe.build()?;
                 Prototype::ClosedLoop(Box::new(recipe))
             }
-            (_, None) => {
+            (ControllerSpec::TwoLoop { .. }, None) => {
                 return Err(SimError::MissingKey {
                     name: "trajectory".to_owned(),
                     reason: "a closed-loop controller needs a [trajectory] to track",

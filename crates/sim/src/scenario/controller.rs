@@ -2,48 +2,43 @@
 
 use std::path::Path;
 
-use fractrack_control::inner::DEFAULT_N;
 use fractrack_control::{
-    FuzzyScheduler, Gains, InnerLoop, KinematicController, KinematicGains, Method, Preset,
-    TrackingPoint, TwoLoopController,
+    FopidfOrders, FuzzyScheduler, Gains, InnerLoop, KinematicController, KinematicGains, Method,
+    Preset, TrackingPoint, TwoLoopController,
 };
 use fractrack_formats::Format;
 use fractrack_fractional::OustaloupBand;
 use serde::{Deserialize, Serialize};
 
-use super::kind::{split_kind, variant};
+use super::kind::{Keys, Tagged, message, split};
 use crate::error::SimError;
 use crate::plant::RobotParams;
 
-/// `[controller]`, tagged by `kind`. Each kind's keys are a struct of their own
-/// (`deny_unknown_fields`), so that a wrong type names its key. The four closed-loop kinds are
-/// the presets of control.md §2.1 and share [`TwoLoopSpec`], filled with the preset's defaults
-/// when parsed.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "kebab-case")]
+/// `[controller]`, tagged by `kind`: `open-loop`, or one of the presets of control.md §2.1
+/// (`pid`, `fopid`, `fuzzy-pid`, `fuzzy-fopidf`) with its keys, filled with the preset's
+/// defaults when read. A wrong type, unknown key or kind is an error naming it.
+#[derive(Debug, Clone, PartialEq)]
 pub enum ControllerSpec {
     /// constant torques, no feedback
     OpenLoop(OpenLoopSpec),
-    /// two-loop controller, PID inner loop (Table III gains)
-    Pid(TwoLoopSpec),
-    /// two-loop controller, FOPID inner loop (Table III gains)
-    Fopid(TwoLoopSpec),
-    /// two-loop controller, PID inner loop with fuzzy-scheduled gains
-    FuzzyPid(TwoLoopSpec),
-    /// two-loop controller, FOPIDF inner loop with fuzzy-scheduled gains (the paper's)
-    FuzzyFopidf(TwoLoopSpec),
+    /// the two-loop controller of a preset
+    TwoLoop {
+        /// which of the four controllers
+        preset: Preset,
+        /// its keys, every one filled in
+        spec: TwoLoopSpec,
+    },
 }
+
+const OPEN_LOOP: &str = "open-loop";
 
 impl ControllerSpec {
     /// The kind as scenario files spell it (`open-loop`, `pid`, `fopid`, `fuzzy-pid`,
     /// `fuzzy-fopidf`).
     pub fn name(&self) -> &'static str {
         match self {
-            ControllerSpec::OpenLoop(_) => "open-loop",
-            ControllerSpec::Pid(_) => Preset::Pid.name(),
-            ControllerSpec::Fopid(_) => Preset::Fopid.name(),
-            ControllerSpec::FuzzyPid(_) => Preset::FuzzyPid.name(),
-            ControllerSpec::FuzzyFopidf(_) => Preset::FuzzyFopidf.name(),
+            ControllerSpec::OpenLoop(_) => OPEN_LOOP,
+            ControllerSpec::TwoLoop { preset, .. } => preset.name(),
         }
     }
 
@@ -51,22 +46,55 @@ impl ControllerSpec {
     pub fn two_loop(&self) -> Option<(Preset, &TwoLoopSpec)> {
         match self {
             ControllerSpec::OpenLoop(_) => None,
-            ControllerSpec::Pid(s) => Some((Preset::Pid, s)),
-            ControllerSpec::Fopid(s) => Some((Preset::Fopid, s)),
-            ControllerSpec::FuzzyPid(s) => Some((Preset::FuzzyPid, s)),
-            ControllerSpec::FuzzyFopidf(s) => Some((Preset::FuzzyFopidf, s)),
+            ControllerSpec::TwoLoop { preset, spec } => Some((*preset, spec)),
         }
     }
 
     /// The closed-loop kind for `preset` with its defaults.
     pub fn preset(preset: Preset) -> Self {
-        let spec = TwoLoopSpec::defaults(preset);
-        match preset {
-            Preset::Pid => ControllerSpec::Pid(spec),
-            Preset::Fopid => ControllerSpec::Fopid(spec),
-            Preset::FuzzyPid => ControllerSpec::FuzzyPid(spec),
-            Preset::FuzzyFopidf => ControllerSpec::FuzzyFopidf(spec),
+        ControllerSpec::TwoLoop {
+            preset,
+            spec: TwoLoopSpec::defaults(preset),
         }
+    }
+}
+
+impl Serialize for ControllerSpec {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            ControllerSpec::OpenLoop(keys) => Tagged {
+                kind: OPEN_LOOP,
+                keys,
+            }
+            .serialize(s),
+            ControllerSpec::TwoLoop { preset, spec } => Tagged {
+                kind: preset.name(),
+                keys: spec,
+            }
+            .serialize(s),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for ControllerSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let err = |e| D::Error::custom(format!("[controller]: {}", message(e)));
+        let (kind, keys) = split(d)?;
+        if kind == OPEN_LOOP {
+            return toml::Value::Table(keys)
+                .try_into()
+                .map(ControllerSpec::OpenLoop)
+                .map_err(err);
+        }
+        let Some(preset) = Preset::from_name(&kind) else {
+            return Err(D::Error::unknown_variant(
+                &kind,
+                &[OPEN_LOOP, "pid", "fopid", "fuzzy-pid", "fuzzy-fopidf"],
+            ));
+        };
+        let spec = TwoLoopSpec::read(preset, Keys::new(keys)).map_err(err)?;
+        Ok(ControllerSpec::TwoLoop { preset, spec })
     }
 }
 
@@ -85,7 +113,8 @@ pub const BUILTIN_FIS: &str = "builtin:fuzzy-fopidf";
 /// The text of the shipped scheduler `fis/fuzzy-fopidf.fll`.
 pub const BUILTIN_FIS_TEXT: &str = include_str!("../../../../fis/fuzzy-fopidf.fll");
 
-/// Which point the kinematic loop tracks (control.md §1).
+/// Which point the kinematic loop tracks (control.md §1): the file's name for
+/// [`TrackingPoint`], whose centre-of-mass offset comes from `robot.axle_offset`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum TrackingPointName {
@@ -96,72 +125,35 @@ pub enum TrackingPointName {
     Com,
 }
 
-/// How the fractional operators are realised (control.md §2.1; `fractrack_fractional::Method`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum MethodName {
-    /// sum of exponentials (default)
-    #[default]
-    Soe,
-    /// Oustaloup's recursive approximation (`oustaloup_order`, `oustaloup_low`,
-    /// `oustaloup_high`)
-    Oustaloup,
-    /// Grünwald–Letnikov with the run's whole memory
-    Gl,
-    /// Grünwald–Letnikov with a short memory of `gl_memory` samples
-    GlShort,
-}
-
 /// The keys of the closed-loop kinds, every one filled in (the preset's defaults where the file
-/// does not give them). Fixed-gain presets (`pid`, `fopid`) have `kp, ki, kd` and no `fis`; the
-/// fuzzy presets have `fis` and no gains (giving `kp` to a fuzzy preset is an error: its
-/// scheduler gives the gains).
+/// does not give them), in the order they are written. Fixed-gain presets (`pid`, `fopid`) have
+/// `kp, ki, kd` and no `fis`; the fuzzy presets have `fis` and no gains (giving `kp` to a fuzzy
+/// preset is an error: its scheduler gives the gains).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TwoLoopSpec {
-    /// kinematic gain k_x, 1/s (> 0; default 1.5)
-    pub kx: f64,
-    /// kinematic gain k_y, 1/m² (> 0; default 20)
-    pub ky: f64,
-    /// kinematic gain k_φ, 1/s (> 0; default 50)
-    pub kphi: f64,
+    /// kinematic gains `kx` (1/s), `ky` (1/m²), `kphi` (1/s), each > 0 (default 1.5, 20, 50)
+    #[serde(flatten)]
+    pub kinematic: KinematicGains,
     /// which point is tracked: `p0` (default) or `com`
     pub tracking_point: TrackingPointName,
-    /// fixed proportional gain K_P of both channels (fixed presets; default 10)
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub kp: Option<f64>,
-    /// fixed integral gain K_I (fixed presets; default 1.5)
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub ki: Option<f64>,
-    /// fixed derivative gain K_D (fixed presets; default 0.35)
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub kd: Option<f64>,
+    /// fixed gains `kp`, `ki`, `kd` of both channels (fixed presets; default Table III's
+    /// 10, 1.5, 0.35)
+    #[serde(flatten)]
+    pub gains: Option<Gains>,
     /// the gain scheduler (fuzzy presets): [`BUILTIN_FIS`] (default) or a path to an FLL, FIS
     /// or FCL file (by extension; relative to the scenario file's directory, made absolute
     /// when the file is read)
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fis: Option<String>,
-    /// integral order λ in (0, 1]
-    pub lambda: f64,
-    /// derivative order μ in (0, 1]
-    pub mu: f64,
-    /// filter order λf in (0, 1]
-    pub lambda_f: f64,
-    /// filter coefficient N, s^−λf (> 0; default 100)
-    pub n: f64,
-    /// operator realisation (default `soe`)
-    pub method: MethodName,
-    /// Oustaloup order (method `oustaloup` only; default 5)
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub oustaloup_order: Option<usize>,
-    /// Oustaloup band's lower edge, rad/s (method `oustaloup` only; default 1e-3)
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub oustaloup_low: Option<f64>,
-    /// Oustaloup band's upper edge, rad/s (method `oustaloup` only; default 1e3)
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub oustaloup_high: Option<f64>,
-    /// Grünwald–Letnikov memory, samples (method `gl-short` only; required there)
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub gl_memory: Option<usize>,
+    /// the orders `lambda`, `mu`, `lambda_f` in (0, 1] and the filter coefficient `n`
+    /// (s^−λf, > 0): the preset's, N = 100 by default
+    #[serde(flatten)]
+    pub orders: FopidfOrders,
+    /// operator realisation `method` (default `soe`) with its keys: `oustaloup_order`,
+    /// `oustaloup_low`, `oustaloup_high` (rad/s) for `oustaloup` (default 5, 1e-3, 1e3),
+    /// `gl_memory` (samples, required) for `gl-short`
+    #[serde(flatten)]
+    pub method: Method,
     /// per-wheel torque limit τ_max, N·m (> 0); absent: no limit (the paper's setting)
     #[serde(skip_serializing_if = "Option::is_none")]
     pub torque_limit: Option<f64>,
@@ -169,167 +161,119 @@ pub struct TwoLoopSpec {
     pub anti_windup: bool,
 }
 
-/// What a file may give for a closed-loop kind (everything optional).
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct TwoLoopRaw {
-    kx: Option<f64>,
-    ky: Option<f64>,
-    kphi: Option<f64>,
-    tracking_point: Option<TrackingPointName>,
-    kp: Option<f64>,
-    ki: Option<f64>,
-    kd: Option<f64>,
-    fis: Option<String>,
-    lambda: Option<f64>,
-    mu: Option<f64>,
-    lambda_f: Option<f64>,
-    n: Option<f64>,
-    method: Option<MethodName>,
-    oustaloup_order: Option<usize>,
-    oustaloup_low: Option<f64>,
-    oustaloup_high: Option<f64>,
-    gl_memory: Option<usize>,
-    torque_limit: Option<f64>,
-    anti_windup: Option<bool>,
-}
-
 impl TwoLoopSpec {
     /// The defaults of `preset`: the paper's kinematic gains (1.5, 20, 50), P0 tracked,
     /// Table III gains or the built-in scheduler, the preset's orders, N = 100, `soe`, no torque
     /// limit, anti-windup on.
     pub fn defaults(preset: Preset) -> Self {
-        Self::fill(preset, TwoLoopRaw::default()).expect("the defaults are consistent")
+        let fuzzy = preset.is_fuzzy();
+        Self {
+            kinematic: KinematicGains::PAPER,
+            tracking_point: TrackingPointName::default(),
+            gains: (!fuzzy).then_some(Gains::TABLE_III),
+            fis: fuzzy.then(|| BUILTIN_FIS.to_owned()),
+            orders: preset.orders(),
+            method: Method::default(),
+            torque_limit: None,
+            anti_windup: true,
+        }
     }
 
-    fn fill(preset: Preset, raw: TwoLoopRaw) -> Result<Self, String> {
-        let k = KinematicGains::PAPER;
-        let g = Gains::TABLE_III;
-        let (lambda, mu, lambda_f) = preset.orders();
-        let fuzzy = preset.is_fuzzy();
+    /// Reads the keys of `preset`'s kind over its [`defaults`](Self::defaults). Errors name the
+    /// key.
+    fn read(preset: Preset, mut keys: Keys) -> Result<Self, toml::de::Error> {
+        use serde::de::Error;
+        let d = Self::defaults(preset);
         let name = preset.name();
-        if fuzzy {
-            for (key, v) in [("kp", raw.kp), ("ki", raw.ki), ("kd", raw.kd)] {
-                if let Some(v) = v {
-                    return Err(format!(
+        let kinematic = keys.part(&d.kinematic)?;
+        let tracking_point = keys.get_or("tracking_point", d.tracking_point)?;
+        let gains = match d.gains {
+            Some(g) => Some(keys.part(&g)?),
+            None => match keys.gives(&Gains::TABLE_III) {
+                Some(key) => {
+                    let v = keys.peek(&key).map(ToString::to_string).unwrap_or_default();
+                    return Err(Error::custom(format!(
                         "`{key} = {v}` is not a parameter of kind = \"{name}\": its fuzzy \
                          scheduler gives the gains (remove it, or use a fixed-gain kind)"
-                    ));
+                    )));
                 }
-            }
-        } else if let Some(f) = &raw.fis {
-            return Err(format!(
-                "`fis = \"{f}\"` is not a parameter of kind = \"{name}\": it has fixed gains \
-                 (use kind = \"fuzzy-pid\" or \"fuzzy-fopidf\")"
-            ));
-        }
-        let method = raw.method.unwrap_or_default();
-        if method != MethodName::Oustaloup {
-            for (key, given) in [
-                ("oustaloup_order", raw.oustaloup_order.is_some()),
-                ("oustaloup_low", raw.oustaloup_low.is_some()),
-                ("oustaloup_high", raw.oustaloup_high.is_some()),
-            ] {
-                if given {
-                    return Err(format!("`{key}` needs method = \"oustaloup\""));
+                None => None,
+            },
+        };
+        let fis = match d.fis {
+            Some(builtin) => Some(keys.get_or("fis", builtin)?),
+            None => match keys.get::<String>("fis")? {
+                Some(f) => {
+                    return Err(Error::custom(format!(
+                        "`fis = \"{f}\"` is not a parameter of kind = \"{name}\": it has fixed \
+                         gains (use kind = \"fuzzy-pid\" or \"fuzzy-fopidf\")"
+                    )));
                 }
-            }
-        }
-        if method != MethodName::GlShort && raw.gl_memory.is_some() {
-            return Err("`gl_memory` needs method = \"gl-short\"".to_owned());
-        }
-        if method == MethodName::GlShort && raw.gl_memory.is_none() {
-            return Err("method = \"gl-short\" needs `gl_memory` (samples)".to_owned());
-        }
-        let band = OustaloupBand::default();
-        let oust = method == MethodName::Oustaloup;
+                None => None,
+            },
+        };
+        let orders = keys.part(&d.orders)?;
+        let method = read_method(&mut keys)?;
+        let torque_limit = keys.get("torque_limit")?;
+        let anti_windup = keys.get_or("anti_windup", d.anti_windup)?;
+        keys.finish()?;
         Ok(Self {
-            kx: raw.kx.unwrap_or(k.kx),
-            ky: raw.ky.unwrap_or(k.ky),
-            kphi: raw.kphi.unwrap_or(k.kphi),
-            tracking_point: raw.tracking_point.unwrap_or_default(),
-            kp: (!fuzzy).then(|| raw.kp.unwrap_or(g.kp)),
-            ki: (!fuzzy).then(|| raw.ki.unwrap_or(g.ki)),
-            kd: (!fuzzy).then(|| raw.kd.unwrap_or(g.kd)),
-            fis: fuzzy.then(|| raw.fis.unwrap_or_else(|| BUILTIN_FIS.to_owned())),
-            lambda: raw.lambda.unwrap_or(lambda),
-            mu: raw.mu.unwrap_or(mu),
-            lambda_f: raw.lambda_f.unwrap_or(lambda_f),
-            n: raw.n.unwrap_or(DEFAULT_N),
+            kinematic,
+            tracking_point,
+            gains,
+            fis,
+            orders,
             method,
-            oustaloup_order: oust.then(|| raw.oustaloup_order.unwrap_or(band.order)),
-            oustaloup_low: oust.then(|| raw.oustaloup_low.unwrap_or(band.low)),
-            oustaloup_high: oust.then(|| raw.oustaloup_high.unwrap_or(band.high)),
-            gl_memory: raw.gl_memory,
-            torque_limit: raw.torque_limit,
-            anti_windup: raw.anti_windup.unwrap_or(true),
+            torque_limit,
+            anti_windup,
         })
     }
 
-    /// The operator method.
-    pub fn method(&self) -> Method {
-        match self.method {
-            MethodName::Soe => Method::Soe,
-            MethodName::Oustaloup => {
-                let d = OustaloupBand::default();
-                Method::Oustaloup(OustaloupBand {
-                    order: self.oustaloup_order.unwrap_or(d.order),
-                    low: self.oustaloup_low.unwrap_or(d.low),
-                    high: self.oustaloup_high.unwrap_or(d.high),
-                })
-            }
-            MethodName::Gl => Method::Gl,
-            MethodName::GlShort => Method::GlShort {
-                memory: self.gl_memory.unwrap_or(1),
+    /// The tracked point, with the centre of mass `robot.axle_offset` behind P0.
+    pub fn tracking_point(&self, robot: &RobotParams) -> TrackingPoint {
+        match self.tracking_point {
+            TrackingPointName::P0 => TrackingPoint::AxleMidpoint,
+            TrackingPointName::Com => TrackingPoint::CenterOfMass {
+                a: robot.axle_offset,
             },
         }
     }
 }
 
-impl<'de> Deserialize<'de> for ControllerSpec {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        use serde::de::Error;
-        let (kind, rest) = split_kind(d)?;
-        if kind == "open-loop" {
-            return Ok(ControllerSpec::OpenLoop(variant(rest, "controller")?));
+/// `method` and the keys of that method (see [`Method`]'s serde form).
+fn read_method(keys: &mut Keys) -> Result<Method, toml::de::Error> {
+    use serde::de::Error;
+    let band = OustaloupBand::default();
+    let methods = [
+        Method::Soe,
+        Method::Oustaloup(band),
+        Method::Gl,
+        Method::GlShort { memory: 1 },
+    ];
+    let name: String = keys.get_or("method", Method::Soe.name().to_owned())?;
+    let method = methods
+        .into_iter()
+        .find(|m| m.name() == name)
+        .ok_or_else(|| Error::unknown_variant(&name, &["soe", "oustaloup", "gl", "gl-short"]))?;
+    if !matches!(method, Method::Oustaloup(_)) {
+        if let Some(key) = keys.gives(&band) {
+            return Err(Error::custom(format!(
+                "`{key}` needs method = \"oustaloup\""
+            )));
         }
-        let Some(preset) = Preset::from_name(&kind) else {
-            return Err(D::Error::unknown_variant(
-                &kind,
-                &["open-loop", "pid", "fopid", "fuzzy-pid", "fuzzy-fopidf"],
+    }
+    let memory = keys.get::<usize>("gl_memory")?;
+    Ok(match (method, memory) {
+        (Method::Oustaloup(band), None) => Method::Oustaloup(keys.part(&band)?),
+        (Method::GlShort { .. }, Some(memory)) => Method::GlShort { memory },
+        (Method::GlShort { .. }, None) => {
+            return Err(Error::custom(
+                "method = \"gl-short\" needs `gl_memory` (samples)",
             ));
-        };
-        let raw: TwoLoopRaw = variant(rest, "controller")?;
-        let spec = TwoLoopSpec::fill(preset, raw)
-            .map_err(|m| D::Error::custom(format!("[controller]: {m}")))?;
-        Ok(ControllerSpec::preset(preset).with_spec(spec))
-    }
-}
-
-impl ControllerSpec {
-    fn with_spec(self, spec: TwoLoopSpec) -> Self {
-        match self {
-            ControllerSpec::OpenLoop(o) => ControllerSpec::OpenLoop(o),
-            ControllerSpec::Pid(_) => ControllerSpec::Pid(spec),
-            ControllerSpec::Fopid(_) => ControllerSpec::Fopid(spec),
-            ControllerSpec::FuzzyPid(_) => ControllerSpec::FuzzyPid(spec),
-            ControllerSpec::FuzzyFopidf(_) => ControllerSpec::FuzzyFopidf(spec),
         }
-    }
-}
-
-fn control_err(e: fractrack_control::ControlError) -> SimError {
-    SimError::Build {
-        section: "controller".to_owned(),
-        message: e.to_string(),
-    }
-}
-
-fn fis_err(message: String) -> SimError {
-    SimError::Build {
-        section: "controller.fis".to_owned(),
-        message,
-    }
+        (_, Some(_)) => return Err(Error::custom("`gl_memory` needs method = \"gl-short\"")),
+        (m, None) => m,
+    })
 }
 
 /// Reads the fuzzy system named by `fis`: [`BUILTIN_FIS`] (the embedded
@@ -340,15 +284,23 @@ pub fn load_fis(fis: &str) -> Result<fractrack_fuzzy::Engine, SimError> {
     } else {
         fractrack_formats::read_path(Path::new(fis))
     }
-    .map_err(|e| fis_err(e.to_string()))
+    .map_err(|e| SimError::ReadFis {
+        source: Box::new(e),
+    })
 }
 
 pub(super) fn scheduler_from_engine(
     engine: fractrack_fuzzy::Engine,
     fis: &str,
 ) -> Result<FuzzyScheduler, SimError> {
-    let system = engine.build().map_err(|e| fis_err(format!("{fis}: {e}")))?;
-    FuzzyScheduler::new(system).map_err(|e| fis_err(format!("{fis}: {e}")))
+    let system = engine.build().map_err(|source| SimError::Fuzzy {
+        fis: fis.to_owned(),
+        source,
+    })?;
+    FuzzyScheduler::new(system).map_err(|source| SimError::Control {
+        section: format!("controller.fis: {fis}"),
+        source,
+    })
 }
 
 /// The gain scheduler named by `fis` (see [`load_fis`]), freshly built.
@@ -382,34 +334,28 @@ pub(super) fn build_two_loop_with(
     duration: f64,
     scheduler: Option<FuzzyScheduler>,
 ) -> Result<TwoLoopController, SimError> {
-    let outer = KinematicController::new(KinematicGains {
-        kx: spec.kx,
-        ky: spec.ky,
-        kphi: spec.kphi,
-    })
-    .map_err(control_err)?;
+    let outer = KinematicController::new(spec.kinematic).map_err(control_err)?;
     let mut b = InnerLoop::builder(preset)
         .dt(dt)
         .horizon(duration.max(dt))
-        .lambda(spec.lambda)
-        .mu(spec.mu)
-        .lambda_f(spec.lambda_f)
-        .filter_n(spec.n)
-        .method(spec.method())
+        .orders(spec.orders)
+        .method(spec.method)
         .torque_limit(spec.torque_limit)
         .anti_windup(spec.anti_windup);
-    if let (Some(kp), Some(ki), Some(kd)) = (spec.kp, spec.ki, spec.kd) {
-        b = b.gains(Gains { kp, ki, kd });
+    if let Some(g) = spec.gains {
+        b = b.gains(g);
     }
     if let Some(s) = scheduler {
         b = b.scheduler(s);
     }
     let inner = b.build().map_err(control_err)?;
-    let point = match spec.tracking_point {
-        TrackingPointName::P0 => TrackingPoint::AxleMidpoint,
-        TrackingPointName::Com => TrackingPoint::CenterOfMass {
-            a: robot.axle_offset,
-        },
-    };
+    let point = spec.tracking_point(robot);
     TwoLoopController::new(outer, inner, point).map_err(control_err)
+}
+
+fn control_err(source: fractrack_control::ControlError) -> SimError {
+    SimError::Control {
+        section: "controller".to_owned(),
+        source,
+    }
 }

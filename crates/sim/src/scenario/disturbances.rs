@@ -2,7 +2,6 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::kind::{split_kind, variant};
 use crate::disturbance::{Disturbances, ExternalForce, ForceProfile, Noise};
 use crate::error::{SimError, positive};
 use crate::plant::{RobotParams, Wrench};
@@ -34,7 +33,7 @@ pub struct DisturbancesSection {
     /// seed of the noise generators (ChaCha8, stream 0 measurement, stream 1 torque)
     pub seed: u32,
     /// external wrench on the platform
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(with = "super::kind::option", skip_serializing_if = "Option::is_none")]
     pub force: Option<ForceSpec>,
     /// additive Gaussian torque noise
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -71,106 +70,67 @@ impl DisturbancesSection {
     }
 }
 
-/// `[disturbances.force]`, tagged by `kind`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "kebab-case")]
+/// `[disturbances.force]`, tagged by `kind` (read and written through
+/// [`kind`](super::kind)): the wrench `fx`, `fy` (N, world frame, through G) and `mz` (N·m),
+/// each default 0, and the kind's time keys.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
 pub enum ForceSpec {
     /// the wrench at all times
-    Constant(WrenchSpec),
+    Constant(Wrench),
     /// zero before `start`, the wrench from then on
-    Step(StepForceSpec),
+    Step {
+        /// N
+        #[serde(default)]
+        fx: f64,
+        /// N
+        #[serde(default)]
+        fy: f64,
+        /// N·m
+        #[serde(default)]
+        mz: f64,
+        /// switch-on time, s (required)
+        start: f64,
+    },
     /// `wrench · sin(2π frequency t + phase)`
-    Sinusoid(SinusoidForceSpec),
-}
-
-/// Components of a wrench: world-frame force through G and yaw moment.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct WrenchSpec {
-    /// N
-    pub fx: f64,
-    /// N
-    pub fy: f64,
-    /// N·m
-    pub mz: f64,
-}
-
-/// `kind = "step"`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct StepForceSpec {
-    /// N
-    #[serde(default)]
-    pub fx: f64,
-    /// N
-    #[serde(default)]
-    pub fy: f64,
-    /// N·m
-    #[serde(default)]
-    pub mz: f64,
-    /// switch-on time, s (required)
-    pub start: f64,
-}
-
-/// `kind = "sinusoid"`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SinusoidForceSpec {
-    /// amplitude, N
-    #[serde(default)]
-    pub fx: f64,
-    /// amplitude, N
-    #[serde(default)]
-    pub fy: f64,
-    /// amplitude, N·m
-    #[serde(default)]
-    pub mz: f64,
-    /// frequency, Hz (required)
-    pub frequency: f64,
-    /// phase at t = 0, rad (default 0)
-    #[serde(default)]
-    pub phase: f64,
-}
-
-impl<'de> Deserialize<'de> for ForceSpec {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let (kind, rest) = split_kind(d)?;
-        let sec = "disturbances.force";
-        match kind.as_str() {
-            "constant" => Ok(ForceSpec::Constant(variant(rest, sec)?)),
-            "step" => Ok(ForceSpec::Step(variant(rest, sec)?)),
-            "sinusoid" => Ok(ForceSpec::Sinusoid(variant(rest, sec)?)),
-            other => Err(serde::de::Error::unknown_variant(
-                other,
-                &["constant", "step", "sinusoid"],
-            )),
-        }
-    }
+    Sinusoid {
+        /// amplitude, N
+        #[serde(default)]
+        fx: f64,
+        /// amplitude, N
+        #[serde(default)]
+        fy: f64,
+        /// amplitude, N·m
+        #[serde(default)]
+        mz: f64,
+        /// frequency, Hz (required)
+        frequency: f64,
+        /// phase at t = 0, rad (default 0)
+        #[serde(default)]
+        phase: f64,
+    },
 }
 
 impl ForceSpec {
     /// The executor's force.
     pub fn force(&self) -> ExternalForce {
-        match *self {
-            ForceSpec::Constant(WrenchSpec { fx, fy, mz }) => ExternalForce {
-                wrench: Wrench::new(fx, fy, mz),
-                profile: ForceProfile::Constant,
-            },
-            ForceSpec::Step(StepForceSpec { fx, fy, mz, start }) => ExternalForce {
-                wrench: Wrench::new(fx, fy, mz),
-                profile: ForceProfile::Step { start },
-            },
-            ForceSpec::Sinusoid(SinusoidForceSpec {
+        let (wrench, profile) = match *self {
+            ForceSpec::Constant(w) => (w, ForceProfile::Constant),
+            ForceSpec::Step { fx, fy, mz, start } => {
+                (Wrench::new(fx, fy, mz), ForceProfile::Step { start })
+            }
+            ForceSpec::Sinusoid {
                 fx,
                 fy,
                 mz,
                 frequency,
                 phase,
-            }) => ExternalForce {
-                wrench: Wrench::new(fx, fy, mz),
-                profile: ForceProfile::Sinusoid { frequency, phase },
-            },
-        }
+            } => (
+                Wrench::new(fx, fy, mz),
+                ForceProfile::Sinusoid { frequency, phase },
+            ),
+        };
+        ExternalForce { wrench, profile }
     }
 }
 

@@ -1,15 +1,37 @@
-//! Kind-tagged tables (`kind = "circle"` and that kind's keys).
+//! Tables tagged by `kind` (`kind = "circle"` and that kind's keys), and tables that hold the
+//! keys of several types side by side (`[robot]`: the model, every [`RobotParams`] key and the
+//! initial pose).
+//!
+//! An enum whose variants are the kinds derives serde's default (externally tagged) form,
+//! `{ circle = { v0 = 0.5 } }`; the field holding it says `#[serde(with = "kind")]` (or
+//! `kind::option`), and this module turns the file's `{ kind = "circle", v0 = 0.5 }` into that
+//! form and back. The keys are read through `toml::Value`, so a wrong type names its key (`…
+//! in `torques``) and an unknown key or kind is named with the ones allowed.
+//!
+//! [`Keys`] reads a table part by part: each part is a type with defaults (serialised to learn
+//! its keys), overridden by the keys the table gives; a key no part takes is an error naming it.
+//!
+//! [`RobotParams`]: crate::plant::RobotParams
 
-use serde::Deserialize;
+use serde::de::{DeserializeOwned, Error as _};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use toml::{Table, Value};
+
+/// The written form: `kind` first, then the kind's keys.
+#[derive(Serialize)]
+pub(crate) struct Tagged<'a, T: Serialize> {
+    /// the kind, as files spell it
+    pub kind: &'a str,
+    /// its keys
+    #[serde(flatten)]
+    pub keys: &'a T,
+}
 
 /// Reads a `kind`-tagged table: the kind and the other keys.
-pub(super) fn split_kind<'de, D: serde::Deserializer<'de>>(
-    d: D,
-) -> Result<(String, toml::Table), D::Error> {
-    use serde::de::Error;
-    let mut table = toml::Table::deserialize(d)?;
+pub(crate) fn split<'de, D: Deserializer<'de>>(d: D) -> Result<(String, Table), D::Error> {
+    let mut table = Table::deserialize(d)?;
     match table.remove("kind") {
-        Some(toml::Value::String(kind)) => Ok((kind, table)),
+        Some(Value::String(kind)) => Ok((kind, table)),
         Some(other) => Err(D::Error::custom(format!(
             "invalid type for `kind`: {}, expected a string",
             other.type_str()
@@ -18,18 +40,209 @@ pub(super) fn split_kind<'de, D: serde::Deserializer<'de>>(
     }
 }
 
-/// Deserializes the keys of one kind; the error names the key and the section.
-pub(super) fn variant<T: serde::de::DeserializeOwned, E: serde::de::Error>(
-    rest: toml::Table,
-    section: &str,
-) -> Result<T, E> {
-    toml::Value::Table(rest)
+/// One line: the parser's message without its trailing newline, inner newlines as spaces.
+pub(crate) fn message(e: impl std::fmt::Display) -> String {
+    e.to_string().trim_end().replace('\n', " ")
+}
+
+/// Deserializes the externally tagged enum `T` from a `kind`-tagged table.
+pub(crate) fn deserialize<'de, D: Deserializer<'de>, T: DeserializeOwned>(
+    d: D,
+) -> Result<T, D::Error> {
+    let (kind, keys) = split(d)?;
+    let mut outer = Table::new();
+    outer.insert(kind, Value::Table(keys));
+    Value::Table(outer)
         .try_into()
-        .map_err(|e: toml::de::Error| {
-            let msg = e.to_string();
-            E::custom(format!(
-                "[{section}]: {}",
-                msg.trim_end().replace('\n', " ")
-            ))
-        })
+        .map_err(|e| D::Error::custom(message(e)))
+}
+
+/// Serializes the externally tagged enum `T` as a `kind`-tagged table.
+pub(crate) fn serialize<S: Serializer, T: Serialize>(value: &T, s: S) -> Result<S::Ok, S::Error> {
+    use serde::ser::Error;
+    let (kind, keys) = match Value::try_from(value).map_err(S::Error::custom)? {
+        Value::String(kind) => (kind, Table::new()),
+        Value::Table(t) if t.len() == 1 => match t.into_iter().next() {
+            Some((kind, Value::Table(keys))) => (kind, keys),
+            _ => return Err(S::Error::custom("a kind's keys must be a table")),
+        },
+        _ => return Err(S::Error::custom("not a kind-tagged enum")),
+    };
+    Tagged {
+        kind: &kind,
+        keys: &keys,
+    }
+    .serialize(s)
+}
+
+/// [`deserialize`] and [`serialize`] for an optional table.
+pub(crate) mod option {
+    use super::*;
+
+    /// An absent table is `None` (with `#[serde(default)]`).
+    pub(crate) fn deserialize<'de, D: Deserializer<'de>, T: DeserializeOwned>(
+        d: D,
+    ) -> Result<Option<T>, D::Error> {
+        super::deserialize(d).map(Some)
+    }
+
+    /// `None` is skipped (with `skip_serializing_if = "Option::is_none"`).
+    pub(crate) fn serialize<S: Serializer, T: Serialize>(
+        value: &Option<T>,
+        s: S,
+    ) -> Result<S::Ok, S::Error> {
+        match value {
+            Some(v) => super::serialize(v, s),
+            None => s.serialize_none(),
+        }
+    }
+}
+
+/// The keys of one table, taken part by part (see the module docs).
+pub(crate) struct Keys {
+    table: Table,
+    taken: Vec<String>,
+}
+
+impl Keys {
+    /// Reads the table.
+    pub(crate) fn read<'de, D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        Ok(Self::new(Table::deserialize(d)?))
+    }
+
+    /// The keys of `table`.
+    pub(crate) fn new(table: Table) -> Self {
+        Self {
+            table,
+            taken: Vec::new(),
+        }
+    }
+
+    /// `T` with the keys the table gives and `defaults` for the others.
+    pub(crate) fn part<T: Serialize + DeserializeOwned>(
+        &mut self,
+        defaults: &T,
+    ) -> Result<T, toml::de::Error> {
+        let mut part = Table::try_from(defaults).map_err(toml::de::Error::custom)?;
+        for (key, value) in part.iter_mut() {
+            if let Some(given) = self.table.remove(key) {
+                *value = given;
+            }
+            self.taken.push(key.clone());
+        }
+        part.try_into()
+    }
+
+    /// Whether the table gives any of `T`'s keys (those of `defaults`).
+    pub(crate) fn gives<T: Serialize>(&self, defaults: &T) -> Option<String> {
+        let part = Table::try_from(defaults).ok()?;
+        part.keys().find(|k| self.table.contains_key(*k)).cloned()
+    }
+
+    /// The value of `key`, if the table gives it.
+    pub(crate) fn get<T: DeserializeOwned>(
+        &mut self,
+        key: &str,
+    ) -> Result<Option<T>, toml::de::Error> {
+        self.taken.push(key.to_owned());
+        match self.table.remove(key) {
+            None => Ok(None),
+            Some(v) => v
+                .try_into()
+                .map(Some)
+                .map_err(|e| toml::de::Error::custom(format!("{} in `{key}`", message(e)))),
+        }
+    }
+
+    /// The value of `key`, or `default`.
+    pub(crate) fn get_or<T: DeserializeOwned>(
+        &mut self,
+        key: &str,
+        default: T,
+    ) -> Result<T, toml::de::Error> {
+        Ok(self.get(key)?.unwrap_or(default))
+    }
+
+    /// The given value of `key` as text (for messages), if any.
+    pub(crate) fn peek(&self, key: &str) -> Option<&Value> {
+        self.table.get(key)
+    }
+
+    /// Every key has been taken; a key left over is an error naming it and those allowed.
+    pub(crate) fn finish(self) -> Result<(), toml::de::Error> {
+        match self.table.keys().next() {
+            None => Ok(()),
+            Some(key) => Err(toml::de::Error::custom(format!(
+                "unknown field `{key}`, expected one of {}",
+                self.taken
+                    .iter()
+                    .map(|k| format!("`{k}`"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Debug, PartialEq, Serialize, Deserialize)]
+    #[serde(rename_all = "kebab-case", deny_unknown_fields)]
+    enum Shape {
+        Dot {},
+        Disc { radius: f64 },
+    }
+
+    #[derive(Debug, PartialEq, Serialize, Deserialize)]
+    struct Holder {
+        #[serde(with = "super")]
+        shape: Shape,
+    }
+
+    #[test]
+    fn kinds_round_trip_with_kind_first() {
+        let h: Holder = toml::from_str("[shape]\nkind = \"disc\"\nradius = 2.0\n").unwrap();
+        assert_eq!(h.shape, Shape::Disc { radius: 2.0 });
+        let text = toml::to_string(&h).unwrap();
+        assert_eq!(text, "[shape]\nkind = \"disc\"\nradius = 2.0\n");
+        let dot: Holder = toml::from_str("[shape]\nkind = \"dot\"\n").unwrap();
+        assert_eq!(dot.shape, Shape::Dot {});
+    }
+
+    #[test]
+    fn errors_name_the_key_or_kind() {
+        for (text, needle) in [
+            ("[shape]\nkind = \"disc\"\nradius = \"big\"\n", "`radius`"),
+            ("[shape]\nkind = \"disc\"\nradius = 1\nrim = 2\n", "rim"),
+            ("[shape]\nkind = \"dot\"\nradius = 1\n", "radius"),
+            ("[shape]\nkind = \"square\"\n", "square"),
+            ("[shape]\nradius = 1\n", "kind"),
+        ] {
+            let e = toml::from_str::<Holder>(text).unwrap_err().to_string();
+            assert!(e.contains(needle), "{needle}: {e}");
+        }
+    }
+
+    #[test]
+    fn keys_take_parts_with_defaults_and_name_leftovers() {
+        let table: Table = toml::from_str("kx = 3.0\nmu = 0.5\n").unwrap();
+        let mut keys = Keys::new(table);
+        let k = keys
+            .part(&fractrack_control::KinematicGains::PAPER)
+            .unwrap();
+        assert_eq!((k.kx, k.ky), (3.0, 20.0));
+        let e = keys.finish().unwrap_err().to_string();
+        assert!(
+            e.contains("unknown field `mu`") && e.contains("`kphi`"),
+            "{e}"
+        );
+        let table: Table = toml::from_str("kx = \"fast\"\n").unwrap();
+        let e = Keys::new(table)
+            .part(&fractrack_control::KinematicGains::PAPER)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`kx`"), "{e}");
+    }
 }

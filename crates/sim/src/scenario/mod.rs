@@ -93,7 +93,11 @@ pub struct Scenario {
     #[serde(default)]
     pub robot: RobotSection,
     /// `[trajectory]`: the reference (required for the closed-loop kinds)
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        with = "kind::option",
+        skip_serializing_if = "Option::is_none"
+    )]
     pub trajectory: Option<TrajectorySpec>,
     /// `[controller]`: what computes the torques (required)
     pub controller: ControllerSpec,
@@ -143,14 +147,14 @@ impl Scenario {
                 *p = dir.join(p.as_str()).display().to_string();
             }
         };
-        if let Some(TrajectorySpec::Waypoints(w)) = &mut self.trajectory {
-            fix(&mut w.file);
+        if let Some(TrajectorySpec::Waypoints { file }) = &mut self.trajectory {
+            fix(file);
         }
-        let spec = match &mut self.controller {
-            ControllerSpec::FuzzyPid(s) | ControllerSpec::FuzzyFopidf(s) => Some(s),
-            _ => None,
-        };
-        if let Some(TwoLoopSpec { fis: Some(f), .. }) = spec {
+        if let ControllerSpec::TwoLoop {
+            spec: TwoLoopSpec { fis: Some(f), .. },
+            ..
+        } = &mut self.controller
+        {
             if f != BUILTIN_FIS {
                 fix(f);
             }
@@ -191,7 +195,7 @@ mod tests {
         let s = parse(&text).unwrap();
         assert_eq!(
             s.simulation.integrator,
-            IntegratorSpec::Dopri5(Dopri5Spec {
+            crate::run::IntegratorChoice::Dopri5(crate::integrate::Dopri5Options {
                 rtol: 1e-7,
                 atol: 1e-12,
                 h_min: 1e-12,
