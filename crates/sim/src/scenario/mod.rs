@@ -306,6 +306,27 @@ mod tests {
     }
 
     #[test]
+    fn build_errors_keep_their_cause() {
+        use std::error::Error;
+        let base = "[trajectory]\nkind = \"circle\"\n[controller]\nkind = \"fuzzy-pid\"\n";
+        for (text, key) in [
+            (base.replace("circle\"", "circle\"\nv0 = 0"), "trajectory: "),
+            (
+                format!("{base}fis = \"/nonexistent/s.fll\"\n"),
+                "controller.fis: ",
+            ),
+            (format!("{base}n = 0\n"), "controller: "),
+        ] {
+            let e = parse(&text).unwrap().build().unwrap_err();
+            let cause = e
+                .source()
+                .unwrap_or_else(|| panic!("{key}: no source in {e}"));
+            // the message names the key and quotes the cause once
+            assert_eq!(e.to_string(), format!("{key}{cause}"));
+        }
+    }
+
+    #[test]
     fn steps_are_rounded() {
         let s = parse(&MINIMAL.replace("duration = 1.0", "duration = 0.0104")).unwrap();
         assert_eq!(s.build().unwrap().steps(), 10);
