@@ -337,13 +337,13 @@ fn repository_stands_on_its_own() {
 }
 
 #[test]
-fn the_sections_the_code_cites_exist() {
+fn every_section_of_the_reference_exists() {
     let docs = root().join("docs");
     let have = |page: &str| sections(&fs::read_to_string(docs.join(page)).unwrap());
     for (page, wanted) in [
         (
             "model.md",
-            &["2", "3", "4", "5", "6", "7", "8", "9", "10", "11"][..],
+            &["1", "2", "3", "4", "5", "6", "7", "8", "9", "10", "11"][..],
         ),
         ("control.md", &["1", "2", "2.1", "2.2", "3"]),
         ("scenarios.md", &["1", "2", "3", "4", "5"]),
