@@ -12,14 +12,8 @@
 //!   heading whose text starts with that number (`## 2. Frames …` is §2, `### 2.1 The FOPIDF
 //!   law` is §2.1).
 //!
-//! `docs/` itself is checked by `docs_stand_on_their_own`, which always runs. The whole
-//! repository is checked by `repository_stands_on_its_own`, ignored until the references in
-//! the code are swept to `docs/`:
-//!
-//! ```sh
-//! cargo test --locked --test self_contained                        # docs/ and the checker itself
-//! cargo test --locked --test self_contained -- --include-ignored   # the whole repository
-//! ```
+//! `docs/` itself is checked by `docs_stand_on_their_own`, the whole repository by
+//! `repository_stands_on_its_own` (`cargo test --locked --test self_contained`).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fs;
@@ -331,7 +325,6 @@ fn docs_stand_on_their_own() {
 }
 
 #[test]
-#[ignore = "enabled after the reference sweep"]
 fn repository_stands_on_its_own() {
     assert_clean(&product_files(&root(), ""));
 }
