@@ -1,8 +1,10 @@
 //! The crate's error type.
 
-use std::path::PathBuf;
+use crate::prelude::*;
 
 use fractrack_fuzzy::FuzzyError;
+#[cfg(feature = "std")]
+use std::path::PathBuf;
 
 use crate::Format;
 
@@ -21,7 +23,8 @@ fn at(file: &str, line: usize) -> String {
 /// come from a file), the 1-based line and, where it helps, the 1-based column.
 #[derive(Debug, thiserror::Error)]
 pub enum FormatError {
-    /// The file could not be read or written.
+    /// The file could not be read or written (feature `std`).
+    #[cfg(feature = "std")]
     #[error("{}: {error}", file.display())]
     Io {
         /// the file
@@ -30,7 +33,8 @@ pub enum FormatError {
         /// error chains printed with `{:#}` would repeat it)
         error: std::io::Error,
     },
-    /// The file name's extension names no known format.
+    /// The file name's extension names no known format (feature `std`).
+    #[cfg(feature = "std")]
     #[error("{}: unknown extension {extension:?}: expected .fll, .fis or .fcl", file.display())]
     UnknownExtension {
         /// the file

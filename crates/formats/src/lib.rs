@@ -17,6 +17,15 @@
 //! Errors name the file, the line, the column where it helps, and what was expected. No input
 //! text makes a reader panic.
 //!
+//! # `no_std`
+//!
+//! The crate is `#![no_std]` with `alloc`: every reader and writer works on text in memory
+//! ([`parse`], [`parse_named`], [`write()`]), so a microcontroller can read an FLL, FIS or FCL
+//! system that its firmware embeds (`include_str!`). The default feature `std` adds what needs
+//! an operating system: [`read_path`], [`write_path`], [`Format::from_path`] and the errors
+//! that name a path ([`FormatError::Io`], [`FormatError::UnknownExtension`]). Build without it
+//! with `default-features = false`.
+//!
 //! # Example
 //! ```
 //! use fractrack_formats::{parse, write, Format};
@@ -45,9 +54,15 @@
 //! let again = parse(&fis, Format::Fis).unwrap();
 //! assert_eq!(again.inputs, engine.inputs);
 //! ```
+#![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+extern crate alloc;
+#[cfg(any(feature = "std", test))]
+extern crate std;
+
+mod context;
 mod error;
 mod fcl;
 mod fis;
@@ -55,7 +70,17 @@ mod fll;
 mod terms;
 mod text;
 
-use std::fmt;
+/// What every module of the crate uses from `alloc`.
+mod prelude {
+    pub(crate) use alloc::boxed::Box;
+    pub(crate) use alloc::format;
+    pub(crate) use alloc::string::{String, ToString};
+    pub(crate) use alloc::vec;
+    pub(crate) use alloc::vec::Vec;
+}
+
+use core::fmt;
+#[cfg(feature = "std")]
 use std::path::Path;
 
 pub use error::FormatError;
@@ -92,7 +117,7 @@ impl Format {
             .find(|f| f.extension().eq_ignore_ascii_case(extension))
     }
 
-    /// The format named by a path's extension.
+    /// The format named by a path's extension (feature `std`).
     ///
     /// # Example
     /// ```
@@ -101,6 +126,7 @@ impl Format {
     /// assert_eq!(Format::from_path(Path::new("fis/fuzzy-fopidf.fll")).unwrap(), Format::Fll);
     /// assert!(Format::from_path(Path::new("system.txt")).is_err());
     /// ```
+    #[cfg(feature = "std")]
     pub fn from_path(path: &Path) -> Result<Format, FormatError> {
         let ext = path
             .extension()
@@ -139,7 +165,7 @@ pub fn parse_named(text: &str, format: Format, file: &str) -> Result<Engine, For
     }
 }
 
-/// Reads a system from a file, in the format its extension names.
+/// Reads a system from a file, in the format its extension names (feature `std`).
 ///
 /// # Example
 /// ```
@@ -152,19 +178,24 @@ pub fn parse_named(text: &str, format: Format, file: &str) -> Result<Engine, For
 /// // at zero error only the rule Z/Z → Z/Z/Z fires: Table III's PID gains
 /// assert!((gains[0] - 10.0).abs() < 1e-12 && (gains[2] - 0.35).abs() < 1e-12);
 /// ```
+#[cfg(feature = "std")]
 pub fn read_path(path: &Path) -> Result<Engine, FormatError> {
     let format = Format::from_path(path)?;
     let text = std::fs::read_to_string(path).map_err(|error| FormatError::Io {
         file: path.to_path_buf(),
         error,
     })?;
-    parse_named(&text, format, &path.display().to_string())
+    parse_named(
+        &text,
+        format,
+        &alloc::string::ToString::to_string(&path.display()),
+    )
 }
 
 /// Writes a system as text in `format`. Fails only when the format cannot express the system
 /// (see [`FormatError::Unrepresentable`]; FLL and FCL only for a variable with two terms of
 /// the same name, which rules could not tell apart).
-pub fn write(engine: &Engine, format: Format) -> Result<String, FormatError> {
+pub fn write(engine: &Engine, format: Format) -> Result<alloc::string::String, FormatError> {
     match format {
         Format::Fll => fll::write(engine),
         Format::Fis => fis::write(engine),
@@ -172,7 +203,8 @@ pub fn write(engine: &Engine, format: Format) -> Result<String, FormatError> {
     }
 }
 
-/// Writes a system to a file, in the format its extension names.
+/// Writes a system to a file, in the format its extension names (feature `std`).
+#[cfg(feature = "std")]
 pub fn write_path(engine: &Engine, path: &Path) -> Result<(), FormatError> {
     let text = write(engine, Format::from_path(path)?)?;
     std::fs::write(path, text).map_err(|error| FormatError::Io {

@@ -1,5 +1,7 @@
 //! Term construction shared by the readers.
 
+use crate::prelude::*;
+
 use fractrack_fuzzy::{Formula, FuzzyError, Term, TermKind};
 
 /// A `Function` term with formula `text` (parentheses nested at most

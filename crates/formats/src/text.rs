@@ -1,5 +1,7 @@
 //! Small text helpers shared by the readers and writers: numbers, words with their columns.
 
+use crate::prelude::*;
+
 /// Formats a number so that reading it back gives the same `f64` (shortest round-trip form),
 /// without a trailing `.0` on integers; `nan`, `inf`, `-inf` for the special values.
 pub(crate) fn num(x: f64) -> String {
@@ -7,7 +9,7 @@ pub(crate) fn num(x: f64) -> String {
         "nan".to_string()
     } else if x.is_infinite() {
         if x > 0.0 { "inf" } else { "-inf" }.to_string()
-    } else if x == x.trunc() && x.abs() < 1e15 {
+    } else if x == libm::trunc(x) && x.abs() < 1e15 {
         // integral: no exponent, no ".0"; keep the sign of -0
         if x == 0.0 && x.is_sign_negative() {
             "-0".to_string()
