@@ -149,6 +149,11 @@ pub enum ControlError {
         /// the preset's name (`fuzzy-pid`, `fuzzy-fopidf`)
         preset: &'static str,
     },
+    /// The built-in scheduler's text did not read or build (feature `builtin-scheduler`; the
+    /// crate's tests rule this out for the shipped text).
+    #[cfg(feature = "builtin-scheduler")]
+    #[error("the built-in gain scheduler: {0}")]
+    BuiltinScheduler(alloc::boxed::Box<fractrack_formats::FormatError>),
     /// A fractional operator rejected its parameters.
     #[error("fractional operator: {0}")]
     Fractional(fractrack_fractional::FracError),

@@ -70,6 +70,8 @@ extern crate alloc;
 extern crate std;
 
 pub mod angle;
+#[cfg(feature = "builtin-scheduler")]
+pub mod builtin;
 pub mod controller;
 pub mod error;
 pub mod geometry;

@@ -21,17 +21,21 @@ fn at(file: &str, line: usize) -> String {
 ///
 /// Every variant that comes from a file's text names the file (`"<text>"` when the text did not
 /// come from a file), the 1-based line and, where it helps, the 1-based column.
-#[derive(Debug, thiserror::Error)]
+///
+/// `Clone` and `PartialEq` (as the errors of the crates that nest it): an I/O error is kept as
+/// its kind and message.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FormatError {
     /// The file could not be read or written (feature `std`).
     #[cfg(feature = "std")]
-    #[error("{}: {error}", file.display())]
+    #[error("{}: {message}", file.display())]
     Io {
         /// the file
         file: PathBuf,
-        /// the operating system's error (part of the message, so not also a `source()`:
-        /// error chains printed with `{:#}` would repeat it)
-        error: std::io::Error,
+        /// the kind of the operating system's error
+        kind: std::io::ErrorKind,
+        /// the operating system's message
+        message: String,
     },
     /// The file name's extension names no known format (feature `std`).
     #[cfg(feature = "std")]
@@ -92,4 +96,16 @@ pub enum FormatError {
         /// what cannot be written
         reason: String,
     },
+}
+
+impl FormatError {
+    /// [`FormatError::Io`] of `error` on `file`.
+    #[cfg(feature = "std")]
+    pub(crate) fn io(file: &std::path::Path, error: &std::io::Error) -> Self {
+        FormatError::Io {
+            file: file.to_path_buf(),
+            kind: error.kind(),
+            message: error.to_string(),
+        }
+    }
 }

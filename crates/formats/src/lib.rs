@@ -181,10 +181,7 @@ pub fn parse_named(text: &str, format: Format, file: &str) -> Result<Engine, For
 #[cfg(feature = "std")]
 pub fn read_path(path: &Path) -> Result<Engine, FormatError> {
     let format = Format::from_path(path)?;
-    let text = std::fs::read_to_string(path).map_err(|error| FormatError::Io {
-        file: path.to_path_buf(),
-        error,
-    })?;
+    let text = std::fs::read_to_string(path).map_err(|error| FormatError::io(path, &error))?;
     parse_named(
         &text,
         format,
@@ -207,8 +204,5 @@ pub fn write(engine: &Engine, format: Format) -> Result<alloc::string::String, F
 #[cfg(feature = "std")]
 pub fn write_path(engine: &Engine, path: &Path) -> Result<(), FormatError> {
     let text = write(engine, Format::from_path(path)?)?;
-    std::fs::write(path, text).map_err(|error| FormatError::Io {
-        file: path.to_path_buf(),
-        error,
-    })
+    std::fs::write(path, text).map_err(|error| FormatError::io(path, &error))
 }

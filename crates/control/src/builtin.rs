@@ -1,0 +1,117 @@
+//! The paper's gain scheduler, built in (feature `builtin-scheduler`, on by default): the
+//! Mamdani system of Table I, shipped as `fis/fuzzy-fopidf.fll` and embedded here, read with
+//! `fractrack-formats`' `no_std` FLL reader. So a robot's microcontroller builds the same
+//! scheduler as the simulator, from the same text, without a file system.
+//!
+//! Five terms per variable, `min`/`max`, exact centroid: inputs `e_v` (m/s) and `e_omega`
+//! (rad/s), outputs `k_p`, `k_i`, `k_d` (the names of [`SchedulerNames::default`]). Reading
+//! the text allocates (once, when the scheduler is built); scheduling does not.
+//!
+//! # Example
+//! ```
+//! let mut scheduler = fractrack_control::builtin::scheduler()?;
+//! // at zero error only the rule Z/Z → Z/Z/Z fires: Table III's PID gains
+//! let gains = scheduler.schedule(0.0, 0.0).gains;
+//! assert!((gains.kp - 10.0).abs() < 1e-12 && (gains.kd - 0.35).abs() < 1e-12);
+//! # Ok::<(), fractrack_control::ControlError>(())
+//! ```
+//!
+//! [`SchedulerNames::default`]: crate::SchedulerNames
+
+use alloc::boxed::Box;
+
+use fractrack_formats::{Format, FormatError};
+use fractrack_fuzzy::{Engine, System};
+
+use crate::error::ControlError;
+use crate::scheduler::FuzzyScheduler;
+
+/// The name that errors (and scenario files) give the built-in scheduler.
+pub const NAME: &str = "builtin:fuzzy-fopidf";
+
+/// The FLL text of the built-in scheduler: the repository's `fis/fuzzy-fopidf.fll`.
+pub const FLL: &str = include_str!("../../../fis/fuzzy-fopidf.fll");
+
+/// The built-in scheduler's fuzzy system, as read from [`FLL`] (errors name the file as
+/// [`NAME`]).
+pub fn engine() -> Result<Engine, ControlError> {
+    fractrack_formats::parse_named(FLL, Format::Fll, NAME)
+        .map_err(|e| ControlError::BuiltinScheduler(Box::new(e)))
+}
+
+/// The built-in scheduler's fuzzy system, validated and ready to evaluate.
+pub fn system() -> Result<System, ControlError> {
+    engine()?.build().map_err(|error| {
+        ControlError::BuiltinScheduler(Box::new(FormatError::Engine {
+            file: NAME.into(),
+            format: Format::Fll,
+            line: 0,
+            error,
+        }))
+    })
+}
+
+/// The built-in gain scheduler: [`FuzzyScheduler::new`] on [`system`] (default variable
+/// names, Table III as the fallback gains).
+pub fn scheduler() -> Result<FuzzyScheduler, ControlError> {
+    FuzzyScheduler::new(system()?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::trajectory::{Lemniscate, Trajectory};
+    use crate::{
+        Controller, InnerLoop, KinematicController, Pose2, Preset, TrackingPoint, Twist,
+        TwoLoopController,
+    };
+
+    #[test]
+    fn the_built_in_text_is_the_shipped_file() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fis/fuzzy-fopidf.fll");
+        let shipped = std::fs::read_to_string(path).unwrap();
+        assert_eq!(FLL, shipped);
+        let e = engine().unwrap();
+        assert_eq!(e.inputs.len(), 2);
+        assert_eq!(e.outputs.len(), 3);
+        assert_eq!(e.rule_blocks[0].rules.len(), 25);
+    }
+
+    #[test]
+    fn the_built_in_scheduler_gives_table_i_gains() {
+        let mut s = scheduler().unwrap();
+        let at_zero = s.schedule(0.0, 0.0);
+        assert!(!at_zero.held);
+        assert!((at_zero.gains.kp - 10.0).abs() < 1e-12);
+        // a large positive error in both: the PG/PG rule only (k_p PG, k_i PG, k_d NG)
+        let far = s.schedule(5.0, 5.0).gains;
+        assert!(
+            far.kp > at_zero.gains.kp && far.ki > at_zero.gains.ki,
+            "{far:?}"
+        );
+        assert!(far.kd < at_zero.gains.kd, "{far:?}");
+    }
+
+    #[test]
+    fn a_fuzzy_fopidf_controller_steps_with_the_built_in_scheduler() {
+        let inner = InnerLoop::builder(Preset::FuzzyFopidf)
+            .dt(0.001)
+            .scheduler(scheduler().unwrap())
+            .build()
+            .unwrap();
+        let mut c = TwoLoopController::new(
+            KinematicController::default(),
+            inner,
+            TrackingPoint::default(),
+        )
+        .unwrap();
+        let path = Lemniscate::default();
+        let mut pose = Pose2::default();
+        for k in 0..100 {
+            let t = f64::from(k) * 0.001;
+            let out = c.step(t, &pose, &Twist::default(), &path.sample(t));
+            assert!(out.torques.right.is_finite() && out.torques.left.is_finite());
+            pose.x += 1e-5;
+        }
+    }
+}
