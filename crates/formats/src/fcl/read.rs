@@ -44,9 +44,9 @@ struct Reader<'a> {
     engine: Engine,
     /// per output
     extra: Vec<OutputExtra>,
-    /// per input and per output: whether `RANGE` was given
-    input_range: Vec<bool>,
-    output_range: Vec<bool>,
+    /// per input and per output: `RANGE`, or the hull of the terms
+    input_extent: Vec<Extent>,
+    output_extent: Vec<Extent>,
     /// per rule block: its `ACCU`, if given
     block_accu: Vec<Option<Option<SNorm>>>,
     /// rules to parse once every variable is known: (block, line number, text)
@@ -64,8 +64,8 @@ pub(crate) fn read(text: &str, file: &str) -> Result<Engine, FormatError> {
         cx,
         engine: Engine::new(""),
         extra: Vec::new(),
-        input_range: Vec::new(),
-        output_range: Vec::new(),
+        input_extent: Vec::new(),
+        output_extent: Vec::new(),
         block_accu: Vec::new(),
         rules: Vec::new(),
         block: Block::None,
@@ -192,12 +192,12 @@ impl Reader<'_> {
             self.engine
                 .inputs
                 .push(InputVariable::new(name, f64::NEG_INFINITY, f64::INFINITY));
-            self.input_range.push(false);
+            self.input_extent.push(Extent::default());
         } else {
             let mut o = OutputVariable::new(name, f64::NEG_INFINITY, f64::INFINITY);
             o.aggregation = None;
             self.engine.outputs.push(o);
-            self.output_range.push(false);
+            self.output_extent.push(Extent::default());
             self.extra.push(OutputExtra::default());
         }
         Ok(())
@@ -210,16 +210,19 @@ impl Reader<'_> {
             self.block = Block::None;
             return Ok(());
         }
-        let Some(v) = self.engine.inputs.get_mut(i) else {
+        let (Some(v), Some(extent)) = (self.engine.inputs.get_mut(i), self.input_extent.get_mut(i))
+        else {
             return Ok(());
         };
         match k.upper.as_str() {
-            "TERM" => v.terms.push(parse_term(&cx, st, rest)?),
+            "TERM" => {
+                let (t, support) = parse_term(&cx, st, rest)?;
+                v.terms.push(t);
+                extent.include(support);
+            }
             "RANGE" => {
                 (v.min, v.max) = parse_range(&cx, st, rest)?;
-                if let Some(r) = self.input_range.get_mut(i) {
-                    *r = true;
-                }
+                extent.range_set = true;
             }
             "ENABLED" => v.enabled = parse_bool(&cx, st, rest)?,
             "LOCK" => v.lock_range = parse_lock(&cx, st, rest)?.1,
@@ -242,16 +245,22 @@ impl Reader<'_> {
             self.block = Block::None;
             return Ok(());
         }
-        let (Some(v), Some(x)) = (self.engine.outputs.get_mut(j), self.extra.get_mut(j)) else {
+        let (Some(v), Some(x), Some(extent)) = (
+            self.engine.outputs.get_mut(j),
+            self.extra.get_mut(j),
+            self.output_extent.get_mut(j),
+        ) else {
             return Ok(());
         };
         match k.upper.as_str() {
-            "TERM" => v.terms.push(parse_term(&cx, st, rest)?),
+            "TERM" => {
+                let (t, support) = parse_term(&cx, st, rest)?;
+                v.terms.push(t);
+                extent.include(support);
+            }
             "RANGE" => {
                 (v.min, v.max) = parse_range(&cx, st, rest)?;
-                if let Some(r) = self.output_range.get_mut(j) {
-                    *r = true;
-                }
+                extent.range_set = true;
             }
             "ENABLED" => v.enabled = parse_bool(&cx, st, rest)?,
             "METHOD" => {
@@ -356,15 +365,11 @@ impl Reader<'_> {
                 block_accu,
             );
         }
-        for (v, has) in self.engine.inputs.iter_mut().zip(&self.input_range) {
-            if !has {
-                hull(&v.terms, &mut v.min, &mut v.max);
-            }
+        for (v, extent) in self.engine.inputs.iter_mut().zip(&self.input_extent) {
+            extent.apply(&mut v.min, &mut v.max);
         }
-        for (v, has) in self.engine.outputs.iter_mut().zip(&self.output_range) {
-            if !has {
-                hull(&v.terms, &mut v.min, &mut v.max);
-            }
+        for (v, extent) in self.engine.outputs.iter_mut().zip(&self.output_extent) {
+            extent.apply(&mut v.min, &mut v.max);
         }
         // before rules resolve names: a duplicated variable is reported as such
         let mut engine = self.engine;
@@ -463,25 +468,55 @@ fn first_word(s: &str) -> (&str, &str) {
     }
 }
 
-/// The smallest interval holding every term's support (left unchanged if unbounded).
-fn hull(terms: &[Term], min: &mut f64, max: &mut f64) {
-    let mut lo = f64::INFINITY;
-    let mut hi = f64::NEG_INFINITY;
-    for t in terms {
-        let (a, b) = match &t.kind {
-            TermKind::Discrete { points } => (
-                points.iter().map(|p| p.0).fold(f64::INFINITY, f64::min),
-                points.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max),
-            ),
-            TermKind::Constant { value } => (*value, *value),
-            k => k.support(),
-        };
-        lo = lo.min(a);
-        hi = hi.max(b);
+/// A variable's `RANGE`, or the hull of its terms' supports while it has none.
+struct Extent {
+    range_set: bool,
+    lo: f64,
+    hi: f64,
+}
+
+impl Default for Extent {
+    fn default() -> Self {
+        Self {
+            range_set: false,
+            lo: f64::INFINITY,
+            hi: f64::NEG_INFINITY,
+        }
     }
-    if lo.is_finite() && hi.is_finite() && lo < hi {
-        *min = lo;
-        *max = hi;
+}
+
+impl Extent {
+    /// Widens the hull to `[a, b]`.
+    fn include(&mut self, (a, b): (f64, f64)) {
+        self.lo = self.lo.min(a);
+        self.hi = self.hi.max(b);
+    }
+
+    /// Without `RANGE`, the range is the hull of the terms' supports (left unchanged if
+    /// unbounded).
+    fn apply(&self, min: &mut f64, max: &mut f64) {
+        if !self.range_set && self.lo.is_finite() && self.hi.is_finite() && self.lo < self.hi {
+            *min = self.lo;
+            *max = self.hi;
+        }
+    }
+}
+
+/// The support of a term for the hull: the abscissae of a point list or `Discrete` term
+/// (from the first point to the last), the value of a singleton, else the support.
+fn support(t: &Term, points: Option<&[f64]>) -> (f64, f64) {
+    let xs = |xy: &mut dyn Iterator<Item = f64>| {
+        xy.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(x), hi.max(x))
+        })
+    };
+    if let Some(xy) = points {
+        return xs(&mut xy.iter().step_by(2).copied());
+    }
+    match &t.kind {
+        TermKind::Discrete { points } => xs(&mut points.iter().map(|p| p.0)),
+        TermKind::Constant { value } => (*value, *value),
+        k => k.support(),
     }
 }
 
@@ -651,8 +686,32 @@ const CLASSES: [&str; 20] = [
     "Linear",
 ];
 
-/// `name := spec` after `TERM`.
-fn parse_term(cx: &Context<'_>, st: &Stmt, rest: &str) -> Result<Term, FormatError> {
+/// A point list `(x, μ) (x, μ) …` as `x, μ, x, μ, …`.
+fn parse_points(cx: &Context<'_>, st: &Stmt, spec: &str) -> Result<Vec<f64>, FormatError> {
+    let mut points = Vec::new();
+    let mut s = spec;
+    while !s.is_empty() {
+        let Some(body) = s.strip_prefix('(') else {
+            return Err(cx.syntax(st.n, st.col, "`(x, μ)`", s));
+        };
+        let Some(close) = body.find(')') else {
+            return Err(cx.syntax(st.n, st.col, "`)` closing a point", s));
+        };
+        let inner = &body[..close];
+        let Some((x, y)) = inner.split_once(',') else {
+            return Err(cx.syntax(st.n, st.col, "`(x, μ)` with a comma", inner));
+        };
+        let x = parse_num(x).ok_or_else(|| cx.syntax(st.n, st.col, "a number x", x.trim()))?;
+        let y = parse_num(y).ok_or_else(|| cx.syntax(st.n, st.col, "a number μ", y.trim()))?;
+        points.push(x);
+        points.push(y);
+        s = body[close + 1..].trim_start();
+    }
+    Ok(points)
+}
+
+/// `name := spec` after `TERM`, and the term's support for the variable's hull.
+fn parse_term(cx: &Context<'_>, st: &Stmt, rest: &str) -> Result<(Term, (f64, f64)), FormatError> {
     let Some(assign) = rest.find(":=") else {
         return Err(cx.syntax(st.n, st.col, "`TERM name := definition`", &st.text));
     };
@@ -665,28 +724,24 @@ fn parse_term(cx: &Context<'_>, st: &Stmt, rest: &str) -> Result<Term, FormatErr
         return Err(cx.syntax(st.n, st.col, "a term definition after `:=`", ""));
     }
     if spec.starts_with('(') {
-        // point list (x, y) (x, y) …
-        let mut points = Vec::new();
-        let mut s = spec;
-        while !s.is_empty() {
-            let Some(body) = s.strip_prefix('(') else {
-                return Err(cx.syntax(st.n, st.col, "`(x, μ)`", s));
-            };
-            let Some(close) = body.find(')') else {
-                return Err(cx.syntax(st.n, st.col, "`)` closing a point", s));
-            };
-            let inner = &body[..close];
-            let Some((x, y)) = inner.split_once(',') else {
-                return Err(cx.syntax(st.n, st.col, "`(x, μ)` with a comma", inner));
-            };
-            let x = parse_num(x).ok_or_else(|| cx.syntax(st.n, st.col, "a number x", x.trim()))?;
-            let y = parse_num(y).ok_or_else(|| cx.syntax(st.n, st.col, "a number μ", y.trim()))?;
-            points.push(x);
-            points.push(y);
-            s = body[close + 1..].trim_start();
-        }
-        return points::term(name, &points).map_err(|e| cx.engine(st.n, e));
+        let points = parse_points(cx, st, spec)?;
+        let t = points::term(name, &points).map_err(|e| cx.engine(st.n, e))?;
+        let extent = support(&t, Some(&points));
+        return Ok((t, extent));
     }
+    let t = parse_notation(cx, st, name, spec)?;
+    let extent = support(&t, None);
+    Ok((t, extent))
+}
+
+/// A term `spec` that is not a point list: a number (a singleton), or a fuzzylite class
+/// name and its parameters.
+fn parse_notation(
+    cx: &Context<'_>,
+    st: &Stmt,
+    name: &str,
+    spec: &str,
+) -> Result<Term, FormatError> {
     if let Some(value) = parse_num(spec) {
         return terms::from_fuzzylite(name, "Constant", &[value]).map_err(|e| cx.engine(st.n, e));
     }
