@@ -40,6 +40,7 @@
 mod codes;
 mod defuzzifier;
 mod read;
+mod types;
 mod write;
 
 pub(crate) use read::read;
@@ -76,13 +77,6 @@ fn snorm_name(s: SNorm) -> &'static str {
         SNorm::NormalizedSum => "normalized_sum",
         SNorm::NilpotentMaximum => "nilpotent_maximum",
         SNorm::UnboundedSum => "sum",
-    }
-}
-
-/// Swaps parameters `i` and `j` if both exist (MATLAB's and fuzzylite's orders differ).
-fn swap(p: &mut [f64], i: usize, j: usize) {
-    if i < p.len() && j < p.len() {
-        p.swap(i, j);
     }
 }
 

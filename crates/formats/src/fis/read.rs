@@ -8,7 +8,7 @@ use fractrack_fuzzy::{
     RuleBlock, SNorm, TNorm, Term, VariableRef,
 };
 
-use super::{FORMAT, codes, defuzzifier, snorm_name, swap, tnorm_name};
+use super::{FORMAT, codes, defuzzifier, snorm_name, tnorm_name, types};
 use crate::context::Context;
 use crate::error::FormatError;
 use crate::terms;
@@ -446,24 +446,7 @@ fn variable(cx: &Context<'_>, s: &Section<'_>, input: bool) -> Result<Var, Forma
         let (key, value, vcol) = key_value(cx, l)?;
         match key {
             "Name" => v.name = unquote(value).to_string(),
-            "Range" => {
-                let inner = value
-                    .trim()
-                    .strip_prefix('[')
-                    .and_then(|x| x.strip_suffix(']'))
-                    .ok_or_else(|| cx.syntax(l.n, vcol, "`[min max]`", value))?;
-                let nums: Vec<&str> = inner
-                    .split(|c: char| c.is_whitespace() || c == ',')
-                    .filter(|x| !x.is_empty())
-                    .collect();
-                if nums.len() != 2 {
-                    return Err(cx.syntax(l.n, vcol, "two numbers `[min max]`", value));
-                }
-                v.min =
-                    matlab_num(nums[0]).ok_or_else(|| cx.syntax(l.n, vcol, "a number", nums[0]))?;
-                v.max =
-                    matlab_num(nums[1]).ok_or_else(|| cx.syntax(l.n, vcol, "a number", nums[1]))?;
-            }
+            "Range" => (v.min, v.max) = range(cx, l, vcol, value)?,
             "NumMFs" => num_mfs = Some((l.n, count(cx, l, key, vcol, value)?)),
             "Enabled" => v.enabled = flag(cx, l, vcol, value)?,
             "LockRange" => v.lock_range = flag(cx, l, vcol, value)?,
@@ -520,6 +503,29 @@ fn variable(cx: &Context<'_>, s: &Section<'_>, input: bool) -> Result<Var, Forma
     Ok(v)
 }
 
+/// `Range=[min max]`, `value` after the `=` at column `vcol`.
+fn range(
+    cx: &Context<'_>,
+    l: &Line<'_>,
+    vcol: usize,
+    value: &str,
+) -> Result<(f64, f64), FormatError> {
+    let inner = value
+        .trim()
+        .strip_prefix('[')
+        .and_then(|x| x.strip_suffix(']'))
+        .ok_or_else(|| cx.syntax(l.n, vcol, "`[min max]`", value))?;
+    let nums: Vec<&str> = inner
+        .split(|c: char| c.is_whitespace() || c == ',')
+        .filter(|x| !x.is_empty())
+        .collect();
+    if nums.len() != 2 {
+        return Err(cx.syntax(l.n, vcol, "two numbers `[min max]`", value));
+    }
+    let number = |x: &str| matlab_num(x).ok_or_else(|| cx.syntax(l.n, vcol, "a number", x));
+    Ok((number(nums[0])?, number(nums[1])?))
+}
+
 /// `'name':'type',[p1 p2 …]`
 fn mf(cx: &Context<'_>, l: &Line<'_>, value: &str, vcol: usize) -> Result<Term, FormatError> {
     let Some(colon) = value.find(':') else {
@@ -547,69 +553,18 @@ fn mf(cx: &Context<'_>, l: &Line<'_>, value: &str, vcol: usize) -> Result<Term, 
     {
         p.push(matlab_num(tok).ok_or_else(|| cx.syntax(l.n, pcol, "numeric parameters", tok))?);
     }
+    let Some(ty) = types::by_matlab(kind) else {
+        return Err(cx.syntax(l.n, vcol + colon + 1, types::EXPECTED, kind));
+    };
     // Old MATLAB files pad the parameters with zeros to a common length: drop the padding
     // of MATLAB's own types (one extra non-zero parameter is fuzzylite's height).
-    if let Some(count) = matlab_count(kind) {
+    if let Some(count) = ty.count {
         while p.len() > count && p.last() == Some(&0.0) {
             p.pop();
         }
     }
-    // MATLAB order → fuzzylite order
-    let class = match kind {
-        "trimf" => "Triangle",
-        "trapmf" => "Trapezoid",
-        "gaussmf" => {
-            swap(&mut p, 0, 1);
-            "Gaussian"
-        }
-        "gauss2mf" => {
-            swap(&mut p, 0, 1);
-            swap(&mut p, 2, 3);
-            "GaussianProduct"
-        }
-        "gbellmf" => {
-            // [a b c] → [c a b]
-            if p.len() >= 3 {
-                p[..3].rotate_right(1);
-            }
-            "Bell"
-        }
-        "sigmf" => {
-            swap(&mut p, 0, 1);
-            "Sigmoid"
-        }
-        "dsigmf" => {
-            swap(&mut p, 0, 1);
-            "SigmoidDifference"
-        }
-        "psigmf" => {
-            swap(&mut p, 0, 1);
-            "SigmoidProduct"
-        }
-        "smf" => "SShape",
-        "zmf" => "ZShape",
-        "pimf" => "PiShape",
-        "constant" => "Constant",
-        "linear" => "Linear",
-        "rampmf" => "Ramp",
-        "rectmf" => "Rectangle",
-        "spikemf" => "Spike",
-        "cosinemf" => "Cosine",
-        "concavemf" => "Concave",
-        "binarymf" => "Binary",
-        "discretemf" => "Discrete",
-        other => {
-            return Err(cx.syntax(
-                l.n,
-                vcol + colon + 1,
-                "a membership function type (trimf, trapmf, gaussmf, gauss2mf, gbellmf, sigmf, \
-                 dsigmf, psigmf, smf, zmf, pimf, constant, linear, rampmf, rectmf, spikemf, \
-                 cosinemf, concavemf, binarymf, discretemf, function)",
-                other,
-            ));
-        }
-    };
-    terms::from_fuzzylite(&name, class, &p).map_err(|e| cx.engine(l.n, e))
+    ty.to_fuzzylite(&mut p);
+    terms::from_fuzzylite(&name, ty.class, &p).map_err(|e| cx.engine(l.n, e))
 }
 
 /// A number, or a constant MATLAB expression such as `-pi/4` (MATLAB evaluates the brackets).
@@ -628,17 +583,8 @@ fn matlab_num(tok: &str) -> Option<f64> {
     x.is_finite().then_some(x)
 }
 
-/// Number of parameters of MATLAB's own membership functions.
-fn matlab_count(kind: &str) -> Option<usize> {
-    Some(match kind {
-        "trimf" | "gbellmf" => 3,
-        "trapmf" | "gauss2mf" | "dsigmf" | "psigmf" | "pimf" => 4,
-        "gaussmf" | "sigmf" | "smf" | "zmf" => 2,
-        "constant" => 1,
-        _ => return None,
-    })
-}
-
+/// A rule block named `name` with the methods of `[System]` (no implication when no output
+/// integrates).
 fn block(name: &str, m: &Methods) -> RuleBlock {
     RuleBlock::new(
         name,

@@ -7,7 +7,7 @@ use fractrack_fuzzy::{
     VariableRef,
 };
 
-use super::{FORMAT, codes, defuzzifier, is_sugeno_output, snorm_name, swap, tnorm_name};
+use super::{FORMAT, codes, defuzzifier, is_sugeno_output, snorm_name, tnorm_name, types};
 use crate::context;
 use crate::error::FormatError;
 use crate::terms;
@@ -30,50 +30,17 @@ fn fis_num(x: f64) -> String {
 }
 
 fn mf_text(t: &Term) -> String {
+    if let TermKind::Function { formula } = &t.kind {
+        return format!("'{}':'function',[{}]", t.name, formula.text());
+    }
     let mut p = t.kind.parameters();
-    let kind = match &t.kind {
-        TermKind::Triangle { .. } => "trimf",
-        TermKind::Trapezoid { .. } => "trapmf",
-        TermKind::Gaussian { .. } => {
-            swap(&mut p, 0, 1);
-            "gaussmf"
+    // every class but Function is in the table
+    let kind = match types::by_class(t.kind.fuzzylite_name()) {
+        Some(ty) => {
+            ty.to_matlab(&mut p);
+            ty.matlab
         }
-        TermKind::GaussianProduct { .. } => {
-            swap(&mut p, 0, 1);
-            swap(&mut p, 2, 3);
-            "gauss2mf"
-        }
-        TermKind::Bell { .. } => {
-            p[..3].rotate_left(1);
-            "gbellmf"
-        }
-        TermKind::Sigmoid { .. } => {
-            swap(&mut p, 0, 1);
-            "sigmf"
-        }
-        TermKind::SigmoidDifference { .. } => {
-            swap(&mut p, 0, 1);
-            "dsigmf"
-        }
-        TermKind::SigmoidProduct { .. } => {
-            swap(&mut p, 0, 1);
-            "psigmf"
-        }
-        TermKind::SShape { .. } => "smf",
-        TermKind::ZShape { .. } => "zmf",
-        TermKind::PiShape { .. } => "pimf",
-        TermKind::Constant { .. } => "constant",
-        TermKind::Linear { .. } => "linear",
-        TermKind::Ramp { .. } => "rampmf",
-        TermKind::Rectangle { .. } => "rectmf",
-        TermKind::Spike { .. } => "spikemf",
-        TermKind::Cosine { .. } => "cosinemf",
-        TermKind::Concave { .. } => "concavemf",
-        TermKind::Binary { .. } => "binarymf",
-        TermKind::Discrete { .. } => "discretemf",
-        TermKind::Function { formula } => {
-            return format!("'{}':'function',[{}]", t.name, formula.text());
-        }
+        None => t.kind.fuzzylite_name(),
     };
     if t.height != 1.0 && terms::has_height(&t.kind) {
         p.push(t.height);
