@@ -3,7 +3,7 @@
 
 use crate::prelude::*;
 
-use fractrack_fuzzy::FuzzyError;
+use fractrack_fuzzy::{Engine, FuzzyError, Rule};
 
 use crate::Format;
 use crate::error::FormatError;
@@ -68,6 +68,38 @@ impl<'a> Context<'a> {
             ),
             "(",
         )
+    }
+}
+
+/// A rule read before every variable was known: (rule block, line, text).
+pub(crate) type PendingRule = (usize, usize, String);
+
+impl Context<'_> {
+    /// The end of FLL's and FCL's readers: checks the names (a duplicated variable is
+    /// reported as such, before rules resolve names), parses the pending rules (their text
+    /// passed through `normalise` first) into their blocks, validates the engine.
+    pub fn finish(
+        &self,
+        mut engine: Engine,
+        rules: Vec<PendingRule>,
+        normalise: impl Fn(&str, &Engine) -> String,
+    ) -> Result<Engine, FormatError> {
+        engine.validate_names().map_err(|e| self.engine(0, e))?;
+        for (block, n, text) in rules {
+            let text = normalise(&text, &engine);
+            let rule = Rule::parse(&text, &engine.inputs, &engine.outputs).map_err(|e| {
+                let name = engine
+                    .rule_blocks
+                    .get(block)
+                    .map_or("", |b| b.name.as_str());
+                self.engine(n, e.in_block(name))
+            })?;
+            if let Some(b) = engine.rule_blocks.get_mut(block) {
+                b.rules.push(rule);
+            }
+        }
+        engine.validate().map_err(|e| self.engine(0, e))?;
+        Ok(engine)
     }
 }
 

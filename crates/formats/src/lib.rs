@@ -69,6 +69,7 @@ mod fis;
 mod fll;
 mod terms;
 mod text;
+mod variable;
 
 /// What every module of the crate uses from `alloc`.
 mod prelude {

@@ -4,7 +4,7 @@
 use crate::prelude::*;
 
 use fractrack_fuzzy::{
-    Engine, InputVariable, OutputVariable, Rule, RuleBlock, SNorm, TNorm, Term, TermKind,
+    Engine, InputVariable, OutputVariable, RuleBlock, SNorm, TNorm, Term, TermKind,
 };
 
 use super::{FORMAT, defuzzifier, points, snorm_code, tnorm_code};
@@ -12,6 +12,7 @@ use crate::context::Context;
 use crate::error::FormatError;
 use crate::terms;
 use crate::text::{parse_num, too_deep, words};
+use crate::variable::SharedMut;
 
 #[derive(PartialEq, Clone, Copy)]
 enum Block {
@@ -214,17 +215,10 @@ impl Reader<'_> {
         else {
             return Ok(());
         };
+        if shared_statement(&cx, k, (&mut *v).into(), extent)? {
+            return Ok(());
+        }
         match k.upper.as_str() {
-            "TERM" => {
-                let (t, support) = parse_term(&cx, st, rest)?;
-                v.terms.push(t);
-                extent.include(support);
-            }
-            "RANGE" => {
-                (v.min, v.max) = parse_range(&cx, st, rest)?;
-                extent.range_set = true;
-            }
-            "ENABLED" => v.enabled = parse_bool(&cx, st, rest)?,
             "LOCK" => v.lock_range = parse_lock(&cx, st, rest)?.1,
             _ => {
                 return Err(cx.syntax(
@@ -252,17 +246,10 @@ impl Reader<'_> {
         ) else {
             return Ok(());
         };
+        if shared_statement(&cx, k, (&mut *v).into(), extent)? {
+            return Ok(());
+        }
         match k.upper.as_str() {
-            "TERM" => {
-                let (t, support) = parse_term(&cx, st, rest)?;
-                v.terms.push(t);
-                extent.include(support);
-            }
-            "RANGE" => {
-                (v.min, v.max) = parse_range(&cx, st, rest)?;
-                extent.range_set = true;
-            }
-            "ENABLED" => v.enabled = parse_bool(&cx, st, rest)?,
             "METHOD" => {
                 let value = value_after_colon(&cx, st, rest)?;
                 v.defuzzifier = defuzzifier::parse(&cx, st.n, st.col, value)?;
@@ -371,21 +358,7 @@ impl Reader<'_> {
         for (v, extent) in self.engine.outputs.iter_mut().zip(&self.output_extent) {
             extent.apply(&mut v.min, &mut v.max);
         }
-        // before rules resolve names: a duplicated variable is reported as such
-        let mut engine = self.engine;
-        engine.validate_names().map_err(|e| cx.engine(0, e))?;
-        for (b, n, text) in self.rules {
-            let normalised = normalise_rule(&text, &engine);
-            let rule = Rule::parse(&normalised, &engine.inputs, &engine.outputs).map_err(|e| {
-                let name = engine.rule_blocks.get(b).map_or("", |rb| rb.name.as_str());
-                cx.engine(n, e.in_block(name))
-            })?;
-            if let Some(rb) = engine.rule_blocks.get_mut(b) {
-                rb.rules.push(rule);
-            }
-        }
-        engine.validate().map_err(|e| cx.engine(0, e))?;
-        Ok(engine)
+        cx.finish(self.engine, self.rules, normalise_rule)
     }
 }
 
@@ -500,6 +473,31 @@ impl Extent {
             *max = self.hi;
         }
     }
+}
+
+/// `TERM`, `RANGE` and `ENABLED`, which `FUZZIFY` and `DEFUZZIFY` share: `false` for
+/// another keyword.
+fn shared_statement(
+    cx: &Context<'_>,
+    k: &Keyword<'_>,
+    v: SharedMut<'_>,
+    extent: &mut Extent,
+) -> Result<bool, FormatError> {
+    let (st, rest) = (k.st, k.rest);
+    match k.upper.as_str() {
+        "TERM" => {
+            let (t, support) = parse_term(cx, st, rest)?;
+            v.terms.push(t);
+            extent.include(support);
+        }
+        "RANGE" => {
+            (*v.min, *v.max) = parse_range(cx, st, rest)?;
+            extent.range_set = true;
+        }
+        "ENABLED" => *v.enabled = parse_bool(cx, st, rest)?,
+        _ => return Ok(false),
+    }
+    Ok(true)
 }
 
 /// The support of a term for the hull: the abscissae of a point list or `Discrete` term

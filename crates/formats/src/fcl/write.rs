@@ -10,6 +10,7 @@ use super::{FORMAT, defuzzifier, points, snorm_code, tnorm_code};
 use crate::context::unrepresentable;
 use crate::error::FormatError;
 use crate::text::num;
+use crate::variable::Shared;
 
 /// The definition after `TERM name := `: the point list where the term has one (see
 /// [`points`]), a bare number for a singleton, else fuzzylite's notation.
@@ -64,20 +65,21 @@ pub(crate) fn write(e: &Engine) -> Result<String, FormatError> {
     Ok(s)
 }
 
-/// The statements inputs and outputs share: `ENABLED`, `RANGE`, the terms.
-fn variable(s: &mut String, enabled: bool, (min, max): (f64, f64), terms: &[Term]) {
-    if !enabled {
+/// The block's first line and the statements inputs and outputs share: `ENABLED`, `RANGE`,
+/// the terms.
+fn variable(s: &mut String, block: &str, v: Shared<'_>) {
+    s.push_str(&format!("{block} {}\n", v.name));
+    if !v.enabled {
         s.push_str("  ENABLED : FALSE;\n");
     }
-    s.push_str(&format!("  RANGE := ({} .. {});\n", num(min), num(max)));
-    for t in terms {
+    s.push_str(&format!("  RANGE := ({} .. {});\n", num(v.min), num(v.max)));
+    for t in v.terms {
         s.push_str(&format!("  TERM {} := {};\n", t.name, term_text(t)));
     }
 }
 
 fn fuzzify(s: &mut String, v: &InputVariable) {
-    s.push_str(&format!("FUZZIFY {}\n", v.name));
-    variable(s, v.enabled, (v.min, v.max), &v.terms);
+    variable(s, "FUZZIFY", v.into());
     if v.lock_range {
         s.push_str("  LOCK : RANGE;\n");
     }
@@ -85,8 +87,7 @@ fn fuzzify(s: &mut String, v: &InputVariable) {
 }
 
 fn defuzzify(s: &mut String, v: &OutputVariable) {
-    s.push_str(&format!("DEFUZZIFY {}\n", v.name));
-    variable(s, v.enabled, (v.min, v.max), &v.terms);
+    variable(s, "DEFUZZIFY", v.into());
     s.push_str(&format!(
         "  METHOD : {};\n",
         defuzzifier::text(&v.defuzzifier)

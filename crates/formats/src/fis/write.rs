@@ -12,6 +12,7 @@ use crate::context;
 use crate::error::FormatError;
 use crate::terms;
 use crate::text::num;
+use crate::variable::Shared;
 
 fn unrepresentable(reason: String) -> FormatError {
     context::unrepresentable(FORMAT, reason)
@@ -191,70 +192,45 @@ fn system(s: &mut String, e: &Engine) -> Result<(), FormatError> {
     Ok(())
 }
 
-/// The lines inputs and outputs share, up to `LockRange`.
-fn head(
+/// The section `[{section}{k+1}]`: the lines inputs and outputs share, up to `LockRange`,
+/// then `between`, then the membership functions.
+fn variable(
     s: &mut String,
-    section: &str,
-    k: usize,
-    name: &str,
-    range: (f64, f64),
-    enabled: bool,
-    lock_range: bool,
+    (section, k): (&str, usize),
+    v: Shared<'_>,
+    between: impl FnOnce(&mut String),
 ) {
     s.push_str(&format!("\n[{section}{}]\n", k + 1));
-    s.push_str(&format!("Name='{name}'\n"));
-    s.push_str(&format!(
-        "Range=[{} {}]\n",
-        fis_num(range.0),
-        fis_num(range.1)
-    ));
-    if !enabled {
+    s.push_str(&format!("Name='{}'\n", v.name));
+    s.push_str(&format!("Range=[{} {}]\n", fis_num(v.min), fis_num(v.max)));
+    if !v.enabled {
         s.push_str("Enabled=0\n");
     }
-    if lock_range {
+    if v.lock_range {
         s.push_str("LockRange=1\n");
     }
-}
-
-fn membership_functions(s: &mut String, terms: &[Term]) {
-    s.push_str(&format!("NumMFs={}\n", terms.len()));
-    for (j, t) in terms.iter().enumerate() {
+    between(s);
+    s.push_str(&format!("NumMFs={}\n", v.terms.len()));
+    for (j, t) in v.terms.iter().enumerate() {
         s.push_str(&format!("MF{}={}\n", j + 1, mf_text(t)));
     }
 }
 
 /// `[InputK]`
 fn input(s: &mut String, k: usize, v: &InputVariable) {
-    head(
-        s,
-        "Input",
-        k,
-        &v.name,
-        (v.min, v.max),
-        v.enabled,
-        v.lock_range,
-    );
-    membership_functions(s, &v.terms);
+    variable(s, ("Input", k), v.into(), |_| {});
 }
 
 /// `[OutputK]`
 fn output(s: &mut String, k: usize, v: &OutputVariable) {
-    head(
-        s,
-        "Output",
-        k,
-        &v.name,
-        (v.min, v.max),
-        v.enabled,
-        v.lock_range,
-    );
-    if v.lock_previous {
-        s.push_str("LockPrevious=1\n");
-    }
-    if !v.default_value.is_nan() {
-        s.push_str(&format!("Default={}\n", fis_num(v.default_value)));
-    }
-    membership_functions(s, &v.terms);
+    variable(s, ("Output", k), v.into(), |s| {
+        if v.lock_previous {
+            s.push_str("LockPrevious=1\n");
+        }
+        if !v.default_value.is_nan() {
+            s.push_str(&format!("Default={}\n", fis_num(v.default_value)));
+        }
+    });
 }
 
 /// A line of `[Rules]`: `inputs, outputs (weight) : connective`.

@@ -3,8 +3,7 @@
 use crate::prelude::*;
 
 use fractrack_fuzzy::{
-    Activation, Engine, FuzzyError, InputVariable, OutputVariable, Rule, RuleBlock, SNorm, TNorm,
-    Term,
+    Activation, Engine, FuzzyError, InputVariable, OutputVariable, RuleBlock, SNorm, TNorm, Term,
 };
 
 use super::{FORMAT, defuzzifier};
@@ -12,6 +11,7 @@ use crate::context::Context;
 use crate::error::FormatError;
 use crate::terms;
 use crate::text::{Word, parse_num, too_deep, words};
+use crate::variable::SharedMut;
 
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Section {
@@ -37,16 +37,6 @@ struct Property<'t> {
     raw: &'t str,
     /// the value's words with their columns
     words: Vec<Word<'t>>,
-}
-
-/// The fields that inputs and outputs share.
-struct Variable<'v> {
-    description: &'v mut String,
-    enabled: &'v mut bool,
-    min: &'v mut f64,
-    max: &'v mut f64,
-    lock_range: &'v mut bool,
-    terms: &'v mut Vec<Term>,
 }
 
 struct Reader<'a> {
@@ -177,24 +167,10 @@ impl<'a> Reader<'a> {
     }
 
     /// The variable of the current section (the last input or output).
-    fn variable(&mut self) -> Option<Variable<'_>> {
+    fn variable(&mut self) -> Option<SharedMut<'_>> {
         match self.section {
-            Section::Input => self.engine.inputs.last_mut().map(|v| Variable {
-                description: &mut v.description,
-                enabled: &mut v.enabled,
-                min: &mut v.min,
-                max: &mut v.max,
-                lock_range: &mut v.lock_range,
-                terms: &mut v.terms,
-            }),
-            Section::Output => self.engine.outputs.last_mut().map(|v| Variable {
-                description: &mut v.description,
-                enabled: &mut v.enabled,
-                min: &mut v.min,
-                max: &mut v.max,
-                lock_range: &mut v.lock_range,
-                terms: &mut v.terms,
-            }),
+            Section::Input => self.engine.inputs.last_mut().map(SharedMut::from),
+            Section::Output => self.engine.outputs.last_mut().map(SharedMut::from),
             _ => None,
         }
     }
@@ -328,22 +304,9 @@ impl<'a> Reader<'a> {
     }
 
     /// Parses the rules (now that every variable is known) and validates the engine.
-    fn finish(mut self) -> Result<Engine, FormatError> {
-        let cx = self.cx;
-        // before rules resolve names: a duplicated variable is reported as such
-        self.engine.validate_names().map_err(|e| cx.engine(0, e))?;
-        for (block, n, text) in core::mem::take(&mut self.rules) {
-            let e = &mut self.engine;
-            let rule = Rule::parse(&text, &e.inputs, &e.outputs).map_err(|err| {
-                let name = e.rule_blocks.get(block).map_or("", |b| b.name.as_str());
-                cx.engine(n, err.in_block(name))
-            })?;
-            if let Some(b) = e.rule_blocks.get_mut(block) {
-                b.rules.push(rule);
-            }
-        }
-        self.engine.validate().map_err(|e| cx.engine(0, e))?;
-        Ok(self.engine)
+    fn finish(self) -> Result<Engine, FormatError> {
+        self.cx
+            .finish(self.engine, self.rules, |text, _| text.to_string())
     }
 }
 

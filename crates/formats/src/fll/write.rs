@@ -13,6 +13,7 @@ use crate::context::unrepresentable;
 use crate::error::FormatError;
 use crate::terms;
 use crate::text::num;
+use crate::variable::Shared;
 
 /// The text of a term after `term: ` (name, class, parameters, height when not 1).
 pub(crate) fn term_text(t: &Term) -> String {
@@ -70,64 +71,33 @@ fn description(s: &mut String, d: &str) {
     }
 }
 
-/// What inputs and outputs share.
-struct Head<'v> {
-    name: &'v str,
-    description: &'v str,
-    enabled: bool,
-    min: f64,
-    max: f64,
-    lock_range: bool,
-}
-
-impl Head<'_> {
-    /// The section's lines up to `lock-range`.
-    fn write(&self, s: &mut String, section: &str) {
-        s.push_str(&format!("{section}: {}\n", self.name));
-        description(s, self.description);
-        s.push_str(&format!("  enabled: {}\n", self.enabled));
-        s.push_str(&format!("  range: {} {}\n", num(self.min), num(self.max)));
-        s.push_str(&format!("  lock-range: {}\n", self.lock_range));
-    }
-}
-
-fn terms(s: &mut String, terms: &[Term]) {
-    for t in terms {
+/// The section's lines up to `lock-range`, then the terms (after `between`).
+fn variable(s: &mut String, section: &str, v: Shared<'_>, between: impl FnOnce(&mut String)) {
+    s.push_str(&format!("{section}: {}\n", v.name));
+    description(s, v.description);
+    s.push_str(&format!("  enabled: {}\n", v.enabled));
+    s.push_str(&format!("  range: {} {}\n", num(v.min), num(v.max)));
+    s.push_str(&format!("  lock-range: {}\n", v.lock_range));
+    between(s);
+    for t in v.terms {
         s.push_str(&format!("  term: {}\n", term_text(t)));
     }
 }
 
 fn input(s: &mut String, v: &InputVariable) {
-    Head {
-        name: &v.name,
-        description: &v.description,
-        enabled: v.enabled,
-        min: v.min,
-        max: v.max,
-        lock_range: v.lock_range,
-    }
-    .write(s, "InputVariable");
-    terms(s, &v.terms);
+    variable(s, "InputVariable", v.into(), |_| {});
 }
 
 fn output(s: &mut String, v: &OutputVariable) {
-    Head {
-        name: &v.name,
-        description: &v.description,
-        enabled: v.enabled,
-        min: v.min,
-        max: v.max,
-        lock_range: v.lock_range,
-    }
-    .write(s, "OutputVariable");
-    s.push_str(&format!("  aggregation: {}\n", snorm(v.aggregation)));
-    s.push_str(&format!(
-        "  defuzzifier: {}\n",
-        defuzzifier::text(&v.defuzzifier)
-    ));
-    s.push_str(&format!("  default: {}\n", num(v.default_value)));
-    s.push_str(&format!("  lock-previous: {}\n", v.lock_previous));
-    terms(s, &v.terms);
+    variable(s, "OutputVariable", v.into(), |s| {
+        s.push_str(&format!("  aggregation: {}\n", snorm(v.aggregation)));
+        s.push_str(&format!(
+            "  defuzzifier: {}\n",
+            defuzzifier::text(&v.defuzzifier)
+        ));
+        s.push_str(&format!("  default: {}\n", num(v.default_value)));
+        s.push_str(&format!("  lock-previous: {}\n", v.lock_previous));
+    });
 }
 
 fn rule_block(s: &mut String, b: &RuleBlock, e: &Engine) {
