@@ -10,9 +10,9 @@
 use divan::{Bencher, black_box};
 use fractrack_control::{Preset, WheelTorques};
 use fractrack_sim::integrate::Rk4;
-use fractrack_sim::plant::{Plant, SlipPlant, SlipState};
+use fractrack_sim::plant::{AnyPlant, Plant, SlipPlant, SlipState};
 use fractrack_sim::run::{Controller, Measurement};
-use fractrack_sim::scenario::{BuiltScenario, SimulationKind};
+use fractrack_sim::scenario::BuiltScenario;
 use fractrack_sim::study::{PAPER_TRAJECTORIES, paper_scenario, run};
 
 fn main() {
@@ -27,9 +27,9 @@ fn built(traj: &str, preset: Preset) -> BuiltScenario {
 }
 
 fn slip_plant(b: &BuiltScenario) -> SlipPlant {
-    match &b.simulation {
-        SimulationKind::Slip(s) => s.plant().clone(),
-        SimulationKind::NoSlip(_) => unreachable!("the paper runs use the slip model"),
+    match b.simulation.plant() {
+        AnyPlant::Slip(p) => p.clone(),
+        AnyPlant::NoSlip(_) => unreachable!("the paper runs use the slip model"),
     }
 }
 

@@ -9,7 +9,7 @@ use fractrack_sim::plant::{
     ContactLaw, NoSlipPlant, Plant, RobotParams, SlipPlant, SlipState, Wrench, matrix_form,
 };
 use fractrack_sim::run::{OpenLoop, Simulation};
-use fractrack_sim::scenario::{Scenario, SimulationKind};
+use fractrack_sim::scenario::Scenario;
 use fractrack_sim::study::{self, PAPER_TRAJECTORIES, paper_scenario};
 
 fn short(traj: &str, preset: Preset, duration: f64) -> Scenario {
@@ -359,10 +359,10 @@ fn mismatch_scales_the_plant_only() {
                 tracking_point = \"com\"\n[simulation]\nduration = 0.2\n\
                 [disturbances.mismatch]\nmass = 1.5\nfriction = 2\naxle_offset = 0.5\n";
     let b = Scenario::from_toml_str(text, "m").unwrap().build().unwrap();
-    let SimulationKind::Slip(sim) = &b.simulation else {
+    let fractrack_sim::plant::AnyPlant::Slip(plant) = b.simulation.plant() else {
         panic!("slip model")
     };
-    let p = sim.plant().params();
+    let p = plant.params();
     let nominal = RobotParams::default();
     assert_eq!(p.mass, 1.5 * nominal.mass);
     assert_eq!(p.f_long_l, 2.0 * nominal.f_long_l);

@@ -1,6 +1,6 @@
 //! Adaptive Dormand–Prince 5(4) with error control.
 
-use super::{OdeState, check_finite, combine};
+use super::{OdeState, check_finite, combine, zeros_like};
 use crate::error::{SimError, positive};
 
 /// Options of [`Dopri5`] (they read and write themselves under the field names, each
@@ -168,7 +168,7 @@ impl Dopri5 {
         S: OdeState,
         F: FnMut(f64, &S, &mut S),
     {
-        let zero = S::zeros();
+        let zero = zeros_like(y);
         let d0 = self.norm(y, &zero, y);
         let d1 = self.norm(f0, &zero, y);
         let mut h0 = if d0 < 1e-5 || d1 < 1e-5 {
@@ -177,12 +177,12 @@ impl Dopri5 {
             0.01 * d0 / d1
         };
         h0 = h0.min(self.opts.h_max).min(span);
-        let mut y1 = S::zeros();
+        let mut y1 = zeros_like(y);
         combine(&mut y1, y, h0, &[(1.0, f0)]);
-        let mut f1 = S::zeros();
+        let mut f1 = zeros_like(y);
         f(t + h0, &y1, &mut f1);
         self.stats.evaluations += 1;
-        let mut diff = S::zeros();
+        let mut diff = zeros_like(y);
         combine(&mut diff, &f1, -1.0, &[(1.0, f0)]);
         let d2 = self.norm(&diff, &zero, y) / h0;
         let dm = d1.max(d2);
@@ -219,7 +219,7 @@ impl Dopri5 {
         if span.is_nan() || span <= 0.0 {
             return Ok(());
         }
-        let mut k1 = S::zeros();
+        let mut k1 = zeros_like(y);
         f(t0, y, &mut k1);
         self.stats.evaluations += 1;
         check_finite(y, t0)?;
@@ -228,16 +228,16 @@ impl Dopri5 {
             self.h = self.initial_step(f, t0, y, &k1, span);
         }
         let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) = (
-            S::zeros(),
-            S::zeros(),
-            S::zeros(),
-            S::zeros(),
-            S::zeros(),
-            S::zeros(),
+            zeros_like(y),
+            zeros_like(y),
+            zeros_like(y),
+            zeros_like(y),
+            zeros_like(y),
+            zeros_like(y),
         );
-        let mut tmp = S::zeros();
-        let mut ynew = S::zeros();
-        let mut err = S::zeros();
+        let mut tmp = zeros_like(y);
+        let mut ynew = zeros_like(y);
+        let mut err = zeros_like(y);
         let mut t = t0;
         let mut steps = 0usize;
         loop {
@@ -286,7 +286,7 @@ impl Dopri5 {
             );
             f(t + h, &ynew, &mut k7);
             self.stats.evaluations += 6;
-            let zero = S::zeros();
+            let zero = zeros_like(y);
             combine(
                 &mut err,
                 &zero,

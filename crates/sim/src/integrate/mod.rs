@@ -38,6 +38,19 @@ pub trait OdeState: Copy {
         let _ = index;
         "state"
     }
+    /// The name of entry `index` of this state (for states whose layout is chosen at run
+    /// time, such as [`AnyState`](crate::plant::AnyState)); by default [`OdeState::name`].
+    fn entry_name(&self, index: usize) -> &'static str {
+        Self::name(index)
+    }
+}
+
+/// A state of the same shape as `y` with every entry zero: the integrators' stage buffers.
+#[inline(always)]
+pub fn zeros_like<S: OdeState>(y: &S) -> S {
+    let mut z = *y;
+    z.as_mut_slice().fill(0.0);
+    z
 }
 
 impl<const N: usize> OdeState for [f64; N] {
@@ -60,7 +73,7 @@ pub fn check_finite<S: OdeState>(y: &S, t: f64) -> Result<(), SimError> {
         None => Ok(()),
         Some(i) => Err(SimError::NonFiniteState {
             time: t,
-            quantity: S::name(i),
+            quantity: y.entry_name(i),
         }),
     }
 }
@@ -68,8 +81,8 @@ pub fn check_finite<S: OdeState>(y: &S, t: f64) -> Result<(), SimError> {
 /// `out = y + h * Σ coef_j k_j` over the given stages.
 #[inline(always)]
 pub(crate) fn combine<S: OdeState>(out: &mut S, y: &S, h: f64, terms: &[(f64, &S)]) {
+    *out = *y;
     let o = out.as_mut_slice();
-    o.copy_from_slice(y.as_slice());
     for (c, k) in terms {
         let hc = h * c;
         for (oi, ki) in o.iter_mut().zip(k.as_slice()) {

@@ -1,6 +1,6 @@
 //! The classical fourth-order Runge–Kutta method.
 
-use super::{OdeState, combine};
+use super::{OdeState, combine, zeros_like};
 
 /// Classical Runge–Kutta 4 with fixed step: `y ← y + h/6 (k1 + 2k2 + 2k3 + k4)`. Global error
 /// O(h⁴); stability on the negative real axis for `|λ h| ≤ 2.785`.
@@ -16,11 +16,11 @@ impl Rk4 {
         S: OdeState,
         F: FnMut(f64, &S, &mut S),
     {
-        let mut k1 = S::zeros();
-        let mut k2 = S::zeros();
-        let mut k3 = S::zeros();
-        let mut k4 = S::zeros();
-        let mut tmp = S::zeros();
+        let mut k1 = zeros_like(y);
+        let mut k2 = zeros_like(y);
+        let mut k3 = zeros_like(y);
+        let mut k4 = zeros_like(y);
+        let mut tmp = zeros_like(y);
         let half = 0.5 * h;
         f(t, y, &mut k1);
         combine(&mut tmp, y, half, &[(1.0, &k1)]);

@@ -23,12 +23,14 @@
 //! assert!(dx.theta_dot_r() > 0.0); // the torque spins the wheel up
 //! ```
 
+mod any;
 mod contact;
 pub mod matrix_form;
 mod noslip;
 mod params;
 mod slip;
 
+pub use any::{AnyPlant, AnyState};
 pub use contact::ContactForces;
 pub use noslip::{NoSlipPlant, NoSlipState};
 pub use params::{ContactLaw, RobotParams};

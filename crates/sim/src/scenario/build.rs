@@ -6,18 +6,8 @@ use fractrack_control::{Preset, TwoLoopController, WheelTorques};
 use super::*;
 use crate::error::{SimError, finite, positive};
 use crate::observer::Observer;
-use crate::plant::{NoSlipPlant, RobotParams, SlipPlant};
+use crate::plant::{AnyPlant, NoSlipPlant, RobotParams, SlipPlant};
 use crate::run::{ClosedLoop, Controller, OpenLoop, RunSummary, Simulation};
-
-/// The plant of a built scenario.
-#[derive(Debug, Clone)]
-#[allow(clippy::large_enum_variant)] // built once per run
-pub enum SimulationKind {
-    /// slip model
-    Slip(Simulation<SlipPlant>),
-    /// no-slip model
-    NoSlip(Simulation<NoSlipPlant>),
-}
 
 /// What a built scenario makes a fresh controller from, for every run. The closed loop keeps
 /// the validated ingredients and the parsed fuzzy system rather than a built controller, and
@@ -65,8 +55,8 @@ impl ClosedLoopRecipe {
 /// Sync`, and every run starts from a fresh copy of the controller).
 #[derive(Debug, Clone)]
 pub struct BuiltScenario {
-    /// the plant, initial state and timing
-    pub simulation: SimulationKind,
+    /// the plant (the model `robot.model` names), initial state and timing
+    pub simulation: Simulation<AnyPlant>,
     /// the controller's specification
     pub controller: ControllerSpec,
     scenario: Scenario,
@@ -77,18 +67,12 @@ pub struct BuiltScenario {
 impl BuiltScenario {
     /// Number of control steps `n = round(duration / dt)`.
     pub fn steps(&self) -> usize {
-        match &self.simulation {
-            SimulationKind::Slip(s) => s.steps(),
-            SimulationKind::NoSlip(s) => s.steps(),
-        }
+        self.simulation.steps()
     }
 
     /// The control period, s.
     pub fn dt(&self) -> f64 {
-        match &self.simulation {
-            SimulationKind::Slip(s) => s.dt(),
-            SimulationKind::NoSlip(s) => s.dt(),
-        }
+        self.simulation.dt()
     }
 
     /// The scenario with every default filled in (the duration too): its TOML
@@ -147,10 +131,7 @@ impl BuiltScenario {
     /// [`Simulation::run`] for what happens on divergence).
     pub fn run(&self, observers: &mut [&mut dyn Observer]) -> Result<RunSummary, SimError> {
         let mut ctl = self.controller()?;
-        match &self.simulation {
-            SimulationKind::Slip(s) => s.run(ctl.as_mut(), observers),
-            SimulationKind::NoSlip(s) => s.run(ctl.as_mut(), observers),
-        }
+        self.simulation.run(ctl.as_mut(), observers)
     }
 }
 
@@ -231,20 +212,14 @@ impl Scenario {
         let choice = self.simulation.integrator;
         let disturbances = self.disturbances.disturbances();
         let wrap = |e: SimError| e.with_prefix("simulation.integrator");
-        let simulation = match self.robot.model {
-            PlantModel::Slip => SimulationKind::Slip(
-                Simulation::new(SlipPlant::new(plant_params)?, pose, sim.dt, steps, choice)
-                    .map_err(wrap)?
-                    .with_disturbances(disturbances)?
-                    .with_divergence_bound(sim.divergence_bound)?,
-            ),
-            PlantModel::NoSlip => SimulationKind::NoSlip(
-                Simulation::new(NoSlipPlant::new(plant_params)?, pose, sim.dt, steps, choice)
-                    .map_err(wrap)?
-                    .with_disturbances(disturbances)?
-                    .with_divergence_bound(sim.divergence_bound)?,
-            ),
+        let plant = match self.robot.model {
+            PlantModel::Slip => AnyPlant::Slip(SlipPlant::new(plant_params)?),
+            PlantModel::NoSlip => AnyPlant::NoSlip(NoSlipPlant::new(plant_params)?),
         };
+        let simulation = Simulation::new(plant, pose, sim.dt, steps, choice)
+            .map_err(wrap)?
+            .with_disturbances(disturbances)?
+            .with_divergence_bound(sim.divergence_bound)?;
         let trajectory_name = trajectory.as_ref().map(|t| t.name());
         let prototype = match (&self.controller, trajectory) {
             (ControllerSpec::OpenLoop(OpenLoopSpec { torques }), tr) => {
