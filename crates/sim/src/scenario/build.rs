@@ -3,6 +3,7 @@
 use fractrack_control::trajectory::{AnyTrajectory, Trajectory};
 use fractrack_control::{Preset, TwoLoopController, WheelTorques};
 
+use super::controller::{build_two_loop_with, scheduler_from_engine};
 use super::*;
 use crate::error::{SimError, finite, positive};
 use crate::observer::Observer;

@@ -68,12 +68,17 @@ mod robot;
 mod simulation;
 mod trajectory;
 
-pub use build::*;
-pub use controller::*;
-pub use disturbances::*;
-pub use robot::*;
-pub use simulation::*;
-pub use trajectory::*;
+pub use build::BuiltScenario;
+pub use controller::{
+    BUILTIN_FIS, BUILTIN_FIS_TEXT, ControllerSpec, OpenLoopSpec, TrackingPointName, TwoLoopSpec,
+    build_two_loop, load_fis, load_scheduler,
+};
+pub use disturbances::{
+    DisturbancesSection, ForceSpec, MeasurementNoiseSpec, MismatchSpec, TorqueNoiseSpec,
+};
+pub use robot::{PlantModel, RobotSection};
+pub use simulation::SimulationSection;
+pub use trajectory::TrajectorySpec;
 
 use std::path::Path;
 
