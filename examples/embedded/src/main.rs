@@ -13,6 +13,21 @@
 //! rustup target add thumbv7em-none-eabihf
 //! cargo build --locked --release --target thumbv7em-none-eabihf
 //! ```
+//!
+//! `memory.x` describes ARM's MPS2 board with the AN386 image (a Cortex-M4F), which QEMU
+//! emulates; for another chip, put its flash and RAM there. With the feature `semihosting`
+//! the firmware prints the stack that start-up took, then the tracking error and the gains
+//! every 0.5 s, and exits after 2 s of control:
+//!
+//! ```text
+//! cargo build --locked --release --target thumbv7em-none-eabihf --features semihosting
+//! qemu-system-arm -machine mps2-an386 -nographic -semihosting-config enable=on,target=native \
+//!   -kernel target/thumbv7em-none-eabihf/release/fractrack-embedded-example
+//! ```
+//!
+//! Measured so (release build): building the scheduler and the controller takes 150 468 bytes
+//! of stack (the inner loop, about 30 KB, is built by value and moved several times) and
+//! under 25 KB of the heap; the control loop itself allocates nothing.
 #![no_std]
 #![no_main]
 
@@ -46,6 +61,8 @@ fn halt() -> ! {
 
 #[entry]
 fn main() -> ! {
+    #[cfg(feature = "semihosting")]
+    stack::paint();
     {
         static mut HEAP_MEMORY: [MaybeUninit<u8>; HEAP_SIZE] = [MaybeUninit::uninit(); HEAP_SIZE];
         // SAFETY: called once, before anything allocates; the buffer is used by the heap only
@@ -68,13 +85,35 @@ fn main() -> ! {
     ) else {
         halt()
     };
+    #[cfg(feature = "semihosting")]
+    cortex_m_semihosting::hprintln!(
+        "stack used to build the controller: {} bytes",
+        stack::used()
+    );
     let path = Lemniscate::default();
     let mut robot = Robot::default();
     let mut k: u32 = 0;
     loop {
         let t = f64::from(k) * DT;
         let (pose, twist) = robot.measure();
-        let out = controller.step(t, &pose, &twist, &path.sample(t));
+        let reference = path.sample(t);
+        let out = controller.step(t, &pose, &twist, &reference);
+        #[cfg(feature = "semihosting")]
+        if k % 500 == 0 || k == 2000 {
+            let e = libm::hypot(reference.x - pose.x, reference.y - pose.y);
+            let g = out.gains;
+            cortex_m_semihosting::hprintln!(
+                "t = {:.1} s: position error {:.4} m, gains kp {:.3} ki {:.3} kd {:.4}",
+                t,
+                e,
+                g.kp,
+                g.ki,
+                g.kd
+            );
+            if k == 2000 {
+                cortex_m_semihosting::debug::exit(cortex_m_semihosting::debug::EXIT_SUCCESS);
+            }
+        }
         // the motor driver's register, in effect: the compiler must compute the torques
         robot.apply(&core::hint::black_box(out.torques));
         k = k.wrapping_add(1);
@@ -106,5 +145,48 @@ impl Robot {
         self.pose.x += DT * tw.v * c;
         self.pose.y += DT * tw.v * s;
         self.pose.phi += DT * tw.omega;
+    }
+}
+
+/// How much stack the start-up takes (feature `semihosting`): the free RAM below the stack is
+/// painted with a pattern first, and the deepest overwritten word is found afterwards.
+#[cfg(feature = "semihosting")]
+mod stack {
+    const PATTERN: u32 = 0xA5A5_A5A5;
+
+    unsafe extern "C" {
+        static mut __ebss: u32;
+        static _stack_start: u32;
+    }
+
+    fn bounds() -> (*mut u32, *mut u32) {
+        // symbols of cortex-m-rt's linker script; only their addresses are taken
+        (&raw mut __ebss, (&raw const _stack_start).cast_mut())
+    }
+
+    /// Paints from the end of `.bss` up to 1 KiB below the current stack pointer.
+    #[inline(never)]
+    pub fn paint() {
+        let (bottom, _) = bounds();
+        let sp = cortex_m::register::msp::read() as usize - 1024;
+        let mut p = bottom;
+        while (p as usize) < sp {
+            // SAFETY: between the end of .bss and the live stack: unused RAM
+            unsafe {
+                p.write_volatile(PATTERN);
+                p = p.add(1);
+            }
+        }
+    }
+
+    /// Bytes of stack used since [`paint`] at the deepest.
+    pub fn used() -> usize {
+        let (bottom, top) = bounds();
+        let mut p = bottom;
+        // SAFETY: reads within the painted RAM
+        while (p as usize) < top as usize && unsafe { p.read_volatile() } == PATTERN {
+            p = unsafe { p.add(1) };
+        }
+        top as usize - p as usize
     }
 }
