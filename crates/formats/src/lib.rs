@@ -5,7 +5,7 @@
 //! |--------|-----------|------|-------|-------|
 //! | [fuzzylite Language](https://fuzzylite.com) | `.fll` | ✓ | ✓ | every field of the model but the firing threshold (fuzzylite's fixed 1e-6) |
 //! | MATLAB Fuzzy Logic Toolbox | `.fis` | ✓ | ✓ | one set of methods per system; fuzzylite's extensions for the terms MATLAB lacks |
-//! | IEC 61131-7 Fuzzy Control Language | `.fcl` | ✓ | ✓ | terms as the standard's point lists `(x, μ) …` or fuzzylite's `Triangle 0 0.25 0.5` |
+//! | IEC 61131-7 Fuzzy Control Language | `.fcl` | ✓ | ✓ | terms as the standard's point lists `(x, μ) …` (written for triangles, trapezoids and their shoulders, so that other FCL tools read them) or fuzzylite's `Triangle 0 0.25 0.5` (the other terms) |
 //!
 //! Writing then reading gives an equal engine for FLL (numbers are written in their shortest
 //! round-trip form); FIS and FCL keep the system's behaviour but not what they cannot express
@@ -16,6 +16,10 @@
 //!
 //! Errors name the file, the line, the column where it helps, and what was expected. No input
 //! text makes a reader panic.
+//!
+//! Each format is a module with a reader (`read.rs`: one function per section or block) and a
+//! writer (`write.rs`), the defuzzifier's notation in its own `defuzzifier.rs`; every reader
+//! error is made by one context type that names the file and the format.
 //!
 //! # `no_std`
 //!

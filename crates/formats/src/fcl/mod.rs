@@ -23,7 +23,7 @@
 //!
 //! A point list `(x1, μ1) (x2, μ2) …` is a piecewise-linear term (linear between the points,
 //! constant beyond the first and the last): read as the triangle or trapezoid it draws when it
-//! draws one exactly (see [`points`]), else as fuzzylite's `Discrete`; a bare number is a
+//! draws one exactly (see `fcl/points.rs`), else as fuzzylite's `Discrete`; a bare number is a
 //! singleton (`Constant`); otherwise a term is a fuzzylite class name and its parameters. The
 //! writer writes point lists for the terms that have one (triangles, trapezoids and their
 //! shoulders, `Discrete`), so that other FCL tools read them, and fuzzylite's notation for
