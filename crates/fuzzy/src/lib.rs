@@ -98,22 +98,22 @@
 #![warn(missing_docs)]
 extern crate alloc;
 
+pub mod compile;
 mod defuzz;
-pub mod engine;
 pub mod error;
 pub mod formula;
+pub mod model;
 pub mod norm;
-pub mod rule;
 pub mod system;
 pub mod term;
 
-pub use engine::{
-    Activation, Comparison, DEFAULT_RESOLUTION, Defuzzifier, Engine, InputVariable, Integration,
-    MAX_RESOLUTION, OutputVariable, RuleBlock, WeightedKind,
-};
 pub use error::FuzzyError;
 pub use formula::{Formula, Vars};
+pub use model::{
+    Activation, Comparison, Conclusion, DEFAULT_RESOLUTION, Defuzzifier, Engine, Expression,
+    InputVariable, Integration, MAX_ANTECEDENT_DEPTH, MAX_RESOLUTION, OutputVariable, Proposition,
+    Rule, RuleBlock, VariableRef, WeightedKind,
+};
 pub use norm::{FUZZYLITE_EPSILON, Hedge, SNorm, TNorm};
-pub use rule::{Conclusion, Expression, MAX_ANTECEDENT_DEPTH, Proposition, Rule, VariableRef};
 pub use system::{Evaluation, FuzzySystem, OutputStatus, System};
 pub use term::{Term, TermKind};

@@ -1,0 +1,120 @@
+//! From an [`Engine`] (plain data) to what a [`System`](crate::System) evaluates: the compile
+//! step, run once by [`Engine::build`](crate::Engine::build).
+//!
+//! 1. **Validation** ([`Engine::validate`]): every name, range, term parameter, operator and
+//!    rule reference is checked, so that evaluation needs no checks that could fail.
+//! 2. **Name resolution**: `Function` terms bind their variable names to input and output
+//!    indices.
+//! 3. **Antecedents** become programs over a table of input memberships
+//!    ([`antecedent`]).
+//! 4. **Term pieces**: the terms of a piecewise-linear output are cut at the union of their
+//!    breakpoints and tabulated as `(value, slope)` per piece, so that evaluation reads the
+//!    straight pieces instead of sampling terms.
+//! 5. **Buffer sizing** ([`sizing`]): how many activations each output can receive, and how
+//!    much the exact integrator can need at once, bounded from the rules; every buffer is
+//!    allocated here, with that capacity, and never grows.
+
+pub(crate) mod antecedent;
+pub(crate) mod sizing;
+mod validate;
+
+use alloc::string::String;
+use alloc::vec::Vec;
+
+use crate::defuzz::PlTable;
+use crate::error::FuzzyError;
+use crate::model::engine::Engine;
+use crate::term::TermKind;
+use antecedent::{Op, Program};
+
+/// A validated engine with everything evaluation reads but never changes.
+#[derive(Debug, Clone)]
+pub(crate) struct Compiled {
+    /// the engine, with its `Function` terms bound
+    pub engine: Engine,
+    /// slot of input `i`'s first term in the membership table
+    pub offsets: Vec<usize>,
+    /// size of the membership table (terms of all inputs)
+    pub memberships: usize,
+    /// per block and rule, how its antecedent is evaluated
+    pub programs: Vec<Vec<Program>>,
+    /// all postfix code, contiguous (`programs` hold ranges into it)
+    pub code: Vec<Op>,
+    /// per output, the most conclusions one evaluation can fire about it
+    pub activations: Vec<usize>,
+    /// most rules in one block
+    pub max_rules: usize,
+    /// per output, the straight pieces of its terms (exact integration of piecewise-linear
+    /// terms only)
+    pub tables: Vec<Option<PlTable>>,
+    /// sizes of the exact integrator's buffers: activations, points, cuts
+    pub scratch: (usize, usize, usize),
+}
+
+impl Compiled {
+    /// Validates `engine` and compiles it.
+    pub(crate) fn new(mut engine: Engine) -> Result<Compiled, FuzzyError> {
+        engine.validate()?;
+        let in_names: Vec<String> = engine.inputs.iter().map(|v| v.name.clone()).collect();
+        let out_names: Vec<String> = engine.outputs.iter().map(|v| v.name.clone()).collect();
+        let ins: Vec<&str> = in_names.iter().map(|s| s.as_str()).collect();
+        let outs: Vec<&str> = out_names.iter().map(|s| s.as_str()).collect();
+        for t in engine
+            .inputs
+            .iter_mut()
+            .flat_map(|v| v.terms.iter_mut())
+            .chain(engine.outputs.iter_mut().flat_map(|v| v.terms.iter_mut()))
+        {
+            if let TermKind::Function { formula } = &mut t.kind {
+                formula.bind(&ins, &outs)?;
+            }
+        }
+        let mut activations = alloc::vec![0usize; engine.outputs.len()];
+        let mut max_rules = 0;
+        for b in &engine.rule_blocks {
+            max_rules = max_rules.max(b.rules.len());
+            for c in b.rules.iter().flat_map(|r| &r.consequent) {
+                if let Some(n) = activations.get_mut(c.output) {
+                    *n += 1;
+                }
+            }
+        }
+        let mut offsets = Vec::with_capacity(engine.inputs.len());
+        let mut memberships = 0;
+        for v in &engine.inputs {
+            offsets.push(memberships);
+            memberships += v.terms.len();
+        }
+        let (programs, code) = antecedent::programs(&engine.rule_blocks, &offsets);
+        let (mut acts, mut points, mut cuts) = (0usize, 2usize, 2usize);
+        for j in 0..engine.outputs.len() {
+            if let Some(n) = sizing::exact_need(&engine, j) {
+                acts = acts.max(n.acts);
+                points = points.max(n.points);
+                cuts = cuts.max(n.cuts);
+            }
+        }
+        let tables = engine
+            .outputs
+            .iter()
+            .map(|v| {
+                if sizing::is_exact(v.defuzzifier) {
+                    PlTable::new(&v.terms, v.min, v.max)
+                } else {
+                    None
+                }
+            })
+            .collect();
+        Ok(Compiled {
+            engine,
+            offsets,
+            memberships,
+            programs,
+            code,
+            activations,
+            max_rules,
+            tables,
+            scratch: (acts, points, cuts),
+        })
+    }
+}
