@@ -1,12 +1,13 @@
 //! The exact centroid and bisector of an aggregated fuzzy set (see [`crate::defuzz`]).
 
 use crate::defuzz::buffer::{Buf, push};
+use crate::defuzz::envelope::{SMALL, envelope};
 use crate::defuzz::gauss_kronrod::gk15;
 use crate::defuzz::line::{Line, lines_mu};
 use crate::defuzz::mu;
 use crate::defuzz::quadrature::{Pending, REL_TOL, adaptive, roots};
 use crate::defuzz::scratch::Scratch;
-use crate::defuzz::sink::Sink;
+use crate::defuzz::sink::{Bisect, Moments, Sink};
 use crate::defuzz::{Activated, FuzzyOutput};
 use crate::norm::{SNorm, TNorm};
 
@@ -19,9 +20,6 @@ fn is_linear_combination(agg: SNorm, acts: &[Activated]) -> bool {
             )
         })
 }
-
-/// Up to this many lines per piece, the piece is integrated with buffers on the call stack.
-const SMALL: usize = 4;
 
 /// Integrates the aggregate of `lines` (activated terms, each linear on `(a, b)`) over
 /// `[a, b]`: cuts at every crossing of two candidate lines, then closed forms (`linear`) or
@@ -38,7 +36,7 @@ fn line_piece(
     span: f64,
     stack: &mut Buf<Pending>,
     pieces: &mut usize,
-    acc: &mut Sink,
+    acc: &mut impl Sink,
 ) {
     if linear {
         if let [l] = lines {
@@ -66,55 +64,7 @@ fn line_piece(
         }
     }
     if linear && lines.len() <= SMALL {
-        // a few activated terms: the same as below with the buffers on the call stack
-        let mut pts = [0.0f64; 2 + SMALL * (2 * SMALL - 1)];
-        pts[0] = a;
-        pts[1] = b;
-        let mut np = 2usize;
-        let mut add = |c1: f64, s1: f64, c2: f64, s2: f64| {
-            if s1 != s2 {
-                let x = a + (c2 - c1) / (s1 - s2);
-                if x > a && x < b {
-                    if let Some(slot) = pts.get_mut(np) {
-                        *slot = x;
-                        np += 1;
-                    }
-                }
-            }
-        };
-        // the activated line of a term (scaled for product) and whether it is clipped (min)
-        let eff = |l: &Line| match l.imp {
-            TNorm::AlgebraicProduct => (l.w * l.y0, l.w * l.slope, false),
-            _ => (l.y0, l.slope, true),
-        };
-        for (k, lk) in lines.iter().enumerate() {
-            let (ck, sk, clip_k) = eff(lk);
-            if clip_k {
-                add(ck, sk, lk.w, 0.0);
-            }
-            for ll in lines.iter().skip(k + 1) {
-                let (cl, sl, clip_l) = eff(ll);
-                add(ck, sk, cl, sl);
-                if clip_l {
-                    add(ck, sk, ll.w, 0.0);
-                }
-                if clip_k {
-                    add(cl, sl, lk.w, 0.0);
-                }
-            }
-        }
-        let pts = pts.get_mut(..np).unwrap_or(&mut []);
-        pts.sort_unstable_by(f64::total_cmp);
-        let mut c = a;
-        let mut fc = lines_mu(a, a, lines, agg);
-        for &d in pts.iter().skip(1) {
-            if d > c {
-                let fd = lines_mu(d, a, lines, agg);
-                acc.linear(c, d, fc, fd);
-                c = d;
-                fc = fd;
-            }
-        }
+        envelope(a, b, lines, agg, acc);
         return;
     }
     // cut at every crossing of two of the candidate lines {L_k, w_k (min), w_k·L_k (prod)}
@@ -174,7 +124,7 @@ fn line_piece(
 
 /// Walks the aggregated set exactly, piece by piece in increasing abscissa, into `sink`.
 /// Walks the aggregated set exactly, piece by piece in increasing abscissa, into `sink`.
-fn walk(sink: &mut Sink, out: &FuzzyOutput<'_>, sc: &mut Scratch) {
+fn walk(sink: &mut impl Sink, out: &FuzzyOutput<'_>, sc: &mut Scratch) {
     let FuzzyOutput {
         acts: acts_in,
         terms,
@@ -208,18 +158,30 @@ fn walk(sink: &mut Sink, out: &FuzzyOutput<'_>, sc: &mut Scratch) {
         push(merged, *a);
     }
     let acts: &[Activated] = merged;
-    let pl = acts.iter().all(|a| {
-        terms
-            .get(a.term)
-            .is_some_and(|t| t.kind.is_piecewise_linear())
-    });
+    // a table exists only when every term is piecewise linear
+    let pl = table.is_some()
+        || acts.iter().all(|a| {
+            terms
+                .get(a.term)
+                .is_some_and(|t| t.kind.is_piecewise_linear())
+        });
     let linear = pl && is_linear_combination(agg, acts);
     if let (true, Some(table)) = (linear, table) {
-        // fast path: the pieces of every term were found at build time
+        // fast path: the pieces of every term were found at build time; only the intervals
+        // where an activated term is nonzero are visited
         let n = table.xs.len().saturating_sub(1);
+        let (mut lo, mut hi) = (n, 0usize);
+        for act in acts {
+            if let Some(&(first, end)) = table.spans.get(act.term) {
+                lo = lo.min(first);
+                hi = hi.max(end);
+            }
+        }
         let mut pieces = 0usize;
-        for (i, w) in table.xs.windows(2).enumerate() {
-            let [a, b] = *w else { continue };
+        for i in lo..hi {
+            let (Some(&a), Some(&b)) = (table.xs.get(i), table.xs.get(i + 1)) else {
+                continue;
+            };
             lines.clear();
             for act in acts {
                 if let Some(Some((y0, slope))) = table.lines.get(act.term * n + i) {
@@ -376,37 +338,26 @@ fn walk(sink: &mut Sink, out: &FuzzyOutput<'_>, sc: &mut Scratch) {
 
 /// The exact centroid `∫x·μ / ∫μ` (NaN if the area is 0).
 pub(crate) fn centroid(out: &FuzzyOutput<'_>, sc: &mut Scratch) -> f64 {
-    let mut sink = Sink::Moments {
-        area: 0.0,
-        moment: 0.0,
-    };
+    let mut sink = Moments::default();
     walk(&mut sink, out, sc);
     if sc.lost() {
         return f64::NAN;
     }
-    match sink {
-        Sink::Moments { area, moment } => moment / area,
-        Sink::Bisect { .. } => f64::NAN,
-    }
+    sink.moment / sink.area
 }
 
 /// The exact bisector: the abscissa that splits the area in two halves (NaN if it is 0).
 pub(crate) fn bisector(out: &FuzzyOutput<'_>, sc: &mut Scratch) -> f64 {
-    let mut sink = Sink::Moments {
-        area: 0.0,
-        moment: 0.0,
-    };
-    walk(&mut sink, out, sc);
+    let mut moments = Moments::default();
+    walk(&mut moments, out, sc);
     if sc.lost() {
         return f64::NAN;
     }
-    let Sink::Moments { area, .. } = sink else {
-        return f64::NAN;
-    };
+    let area = moments.area;
     if area.is_nan() || area <= 0.0 {
         return f64::NAN;
     }
-    let mut sink = Sink::Bisect {
+    let mut sink = Bisect {
         target: 0.5 * area,
         sum: 0.0,
         at: f64::NAN,
@@ -415,10 +366,7 @@ pub(crate) fn bisector(out: &FuzzyOutput<'_>, sc: &mut Scratch) -> f64 {
     if sc.lost() {
         return f64::NAN;
     }
-    match sink {
-        Sink::Bisect { at, .. } => at,
-        Sink::Moments { .. } => f64::NAN,
-    }
+    sink.at
 }
 
 #[cfg(test)]

@@ -29,6 +29,7 @@
 //! (`x_i = min + (i+½)·dx`, `dx = (max−min)/R`) and MATLAB's `R` points including both ends.
 
 mod buffer;
+mod envelope;
 mod exact;
 mod gauss_kronrod;
 mod line;

@@ -15,6 +15,8 @@ pub(crate) struct PlTable {
     /// `(value at the interval's left end, slope)` of term `t` on interval `i` at
     /// `[t · (xs.len() − 1) + i]`; `None` where the term is 0
     pub(crate) lines: Vec<Option<(f64, f64)>>,
+    /// per term, the intervals `first..end` outside which it is 0
+    pub(crate) spans: Vec<(usize, usize)>,
 }
 
 impl PlTable {
@@ -51,6 +53,14 @@ impl PlTable {
                 });
             }
         }
-        Some(PlTable { xs, lines })
+        let spans = lines
+            .chunks(n.max(1))
+            .map(|row| {
+                let first = row.iter().position(Option::is_some).unwrap_or(0);
+                let end = row.iter().rposition(Option::is_some).map_or(0, |k| k + 1);
+                (first, end.max(first))
+            })
+            .collect();
+        Some(PlTable { xs, lines, spans })
     }
 }

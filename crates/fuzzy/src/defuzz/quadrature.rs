@@ -35,7 +35,7 @@ pub(crate) fn adaptive(
     span: f64,
     stack: &mut Buf<Pending>,
     pieces: &mut usize,
-    acc: &mut Sink,
+    acc: &mut impl Sink,
 ) {
     stack.clear();
     let (ka, _, km, _) = gk15(f, a, b);
