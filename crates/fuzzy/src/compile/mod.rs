@@ -6,7 +6,7 @@
 //! 2. **Name resolution**: `Function` terms bind their variable names to input and output
 //!    indices.
 //! 3. **Antecedents** become programs over a table of input memberships
-//!    ([`antecedent`]).
+//!    ([`antecedent`]); blocks of plain rules are flattened ([`flat`]).
 //! 4. **Term pieces**: the terms of a piecewise-linear output are cut at the union of their
 //!    breakpoints and tabulated as `(value, slope)` per piece, so that evaluation reads the
 //!    straight pieces instead of sampling terms.
@@ -15,6 +15,7 @@
 //!    allocated here, with that capacity, and never grows.
 
 pub(crate) mod antecedent;
+pub(crate) mod flat;
 pub(crate) mod sizing;
 mod validate;
 
@@ -40,6 +41,8 @@ pub(crate) struct Compiled {
     pub programs: Vec<Vec<Program>>,
     /// all postfix code, contiguous (`programs` hold ranges into it)
     pub code: Vec<Op>,
+    /// per block, its flat form if it has one ([`flat`])
+    pub flat: Vec<Option<flat::FlatBlock>>,
     /// per output, the most conclusions one evaluation can fire about it
     pub activations: Vec<usize>,
     /// most rules in one block
@@ -86,6 +89,12 @@ impl Compiled {
             memberships += v.terms.len();
         }
         let (programs, code) = antecedent::programs(&engine.rule_blocks, &offsets);
+        let flat = engine
+            .rule_blocks
+            .iter()
+            .zip(&programs)
+            .map(|(b, p)| flat::flatten(&engine, b, p))
+            .collect();
         let (mut acts, mut points, mut cuts) = (0usize, 2usize, 2usize);
         for j in 0..engine.outputs.len() {
             if let Some(n) = sizing::exact_need(&engine, j) {
@@ -111,6 +120,7 @@ impl Compiled {
             memberships,
             programs,
             code,
+            flat,
             activations,
             max_rules,
             tables,

@@ -343,7 +343,7 @@ pub(crate) fn centroid(out: &FuzzyOutput<'_>, sc: &mut Scratch) -> f64 {
     if sc.lost() {
         return f64::NAN;
     }
-    sink.moment / sink.area
+    sink.centroid()
 }
 
 /// The exact bisector: the abscissa that splits the area in two halves (NaN if it is 0).
@@ -353,7 +353,7 @@ pub(crate) fn bisector(out: &FuzzyOutput<'_>, sc: &mut Scratch) -> f64 {
     if sc.lost() {
         return f64::NAN;
     }
-    let area = moments.area;
+    let area = moments.area();
     if area.is_nan() || area <= 0.0 {
         return f64::NAN;
     }

@@ -2,6 +2,7 @@
 //! (which rules fire), and firing (each conclusion joins its output's activations).
 
 use crate::compile::antecedent::{Op, Program, nth_proposition};
+use crate::compile::flat::{FlatBlock, FlatOp};
 use crate::defuzz::{Activated, Buf};
 use crate::model::engine::Engine;
 use crate::model::rule::{Expression, Proposition, Rule, VariableRef};
@@ -19,6 +20,8 @@ pub(crate) struct Ctx<'a> {
     pub memberships: &'a [f64],
     pub offsets: &'a [usize],
     pub threshold: f64,
+    /// the block's flat form, if it has one
+    pub flat: Option<&'a FlatBlock>,
     /// per rule of the block: degrees, and an ordering of them (Highest, Lowest, Proportional)
     pub degrees: &'a mut [f64],
     pub order: &'a mut [usize],
@@ -28,6 +31,10 @@ impl Ctx<'_> {
     /// Evaluates block `b`: the degree of each rule, then fires the rules its activation
     /// method selects.
     pub(crate) fn block(&mut self, b: &RuleBlock) {
+        if let Some(flat) = self.flat {
+            self.flat(b, flat);
+            return;
+        }
         let n = b.rules.len();
         match b.activation {
             Activation::General => self.general(b),
@@ -138,6 +145,36 @@ impl Ctx<'_> {
             }
             let d = self.degree(k, r, b);
             self.trigger(r, d, b.implication);
+        }
+    }
+
+    /// `General` activation of a flat block: the same as [`Ctx::general`] on the flat lists.
+    fn flat(&mut self, b: &RuleBlock, flat: &FlatBlock) {
+        let m = |s: usize| self.memberships.get(s).copied().unwrap_or(f64::NAN);
+        let positive = |x: f64| x.partial_cmp(&0.0) == Some(core::cmp::Ordering::Greater);
+        for r in &flat.rules {
+            let x = m(r.a);
+            let d = match r.op {
+                FlatOp::One | FlatOp::And if !positive(x) => continue,
+                FlatOp::One => x,
+                FlatOp::And => b.conjunction.map_or(f64::NAN, |t| t.compute(x, m(r.b))),
+                FlatOp::Or => b.disjunction.map_or(f64::NAN, |s| s.compute(x, m(r.b))),
+            };
+            let d = r.weight * d;
+            // a rule fires when its degree exceeds the threshold (NaN never fires)
+            if d > self.threshold {
+                for &(output, term) in flat.conclusions.get(r.start..r.end).unwrap_or(&[]) {
+                    if let Some(list) = self.activations.get_mut(output) {
+                        if list.len() < list.capacity() {
+                            list.push(Activated {
+                                term,
+                                degree: d,
+                                implication: b.implication,
+                            });
+                        }
+                    }
+                }
+            }
         }
     }
 

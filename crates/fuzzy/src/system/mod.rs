@@ -159,12 +159,18 @@ impl System {
                 }
             }
         }
-        for (b, programs) in engine.rule_blocks.iter().zip(&self.plan.programs) {
+        for (k, (b, programs)) in engine
+            .rule_blocks
+            .iter()
+            .zip(&self.plan.programs)
+            .enumerate()
+        {
             if !b.enabled {
                 continue;
             }
             Ctx {
                 programs,
+                flat: self.plan.flat.get(k).and_then(|f| f.as_ref()),
                 code: &self.plan.code,
                 stack: &mut self.stack,
                 engine,
