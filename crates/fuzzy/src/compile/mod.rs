@@ -50,8 +50,9 @@ pub(crate) struct Compiled {
     /// per output, the straight pieces of its terms (exact integration of piecewise-linear
     /// terms only)
     pub tables: Vec<Option<PlTable>>,
-    /// sizes of the exact integrator's buffers: activations, points, cuts
-    pub scratch: (usize, usize, usize),
+    /// sizes of the exact integrator's buffers: activations, points, cuts, terms of the
+    /// largest tabulated output
+    pub scratch: (usize, usize, usize, usize),
 }
 
 impl Compiled {
@@ -103,7 +104,7 @@ impl Compiled {
                 cuts = cuts.max(n.cuts);
             }
         }
-        let tables = engine
+        let tables: Vec<Option<PlTable>> = engine
             .outputs
             .iter()
             .map(|v| {
@@ -114,6 +115,14 @@ impl Compiled {
                 }
             })
             .collect();
+        let terms = engine
+            .outputs
+            .iter()
+            .zip(&tables)
+            .filter(|(_, t)| t.is_some())
+            .map(|(v, _)| v.terms.len())
+            .max()
+            .unwrap_or(0);
         Ok(Compiled {
             engine,
             offsets,
@@ -124,7 +133,7 @@ impl Compiled {
             activations,
             max_rules,
             tables,
-            scratch: (acts, points, cuts),
+            scratch: (acts, points, cuts, terms),
         })
     }
 }

@@ -25,6 +25,28 @@ pub(crate) const SMALL: usize = 4;
 /// Integrates `max_k g_k` (`agg` Maximum) or `Σ g_k` (UnboundedSum) of `lines` over
 /// `[a, b]` into `acc`; `lines.len() ≤ SMALL`.
 pub(crate) fn envelope(a: f64, b: f64, lines: &[Line], agg: SNorm, acc: &mut impl Sink) {
+    if let [l] = lines {
+        // one activated term: a line, clipped at w (min) or scaled by w (product)
+        let at = |x: f64| l.y0 + l.slope * (x - a);
+        let (ya, yb) = (at(a), at(b));
+        match l.imp {
+            TNorm::AlgebraicProduct => acc.linear(a, b, l.w * ya, l.w * yb),
+            _ => {
+                let x = if l.slope != 0.0 {
+                    a + (l.w - l.y0) / l.slope
+                } else {
+                    f64::NAN
+                };
+                if x > a && x < b {
+                    acc.linear(a, x, crate::norm::min(ya, l.w), l.w);
+                    acc.linear(x, b, l.w, crate::norm::min(yb, l.w));
+                } else {
+                    acc.linear(a, b, crate::norm::min(ya, l.w), crate::norm::min(yb, l.w));
+                }
+            }
+        }
+        return;
+    }
     if let ([l0, l1], SNorm::Maximum) = (lines, agg) {
         // the common case, without branches on the data: the kinks clamped into [a, b]
         // (an absent kink is b) cut the piece in three, each with at most one corner

@@ -8,6 +8,7 @@ use crate::defuzz::mu;
 use crate::defuzz::quadrature::{Pending, REL_TOL, adaptive, roots};
 use crate::defuzz::scratch::Scratch;
 use crate::defuzz::sink::{Bisect, Moments, Sink};
+use crate::defuzz::tabulated;
 use crate::defuzz::{Activated, FuzzyOutput};
 use crate::norm::{SNorm, TNorm};
 
@@ -38,31 +39,6 @@ fn line_piece(
     pieces: &mut usize,
     acc: &mut impl Sink,
 ) {
-    if linear {
-        if let [l] = lines {
-            // one activated term: a line, clipped at w (min) or scaled by w (product)
-            let at = |x: f64| l.y0 + l.slope * (x - a);
-            let mut add = |c: f64, d: f64, fc: f64, fd: f64| acc.linear(c, d, fc, fd);
-            let (ya, yb) = (at(a), at(b));
-            match l.imp {
-                TNorm::AlgebraicProduct => add(a, b, l.w * ya, l.w * yb),
-                _ => {
-                    let x = if l.slope != 0.0 {
-                        a + (l.w - l.y0) / l.slope
-                    } else {
-                        f64::NAN
-                    };
-                    if x > a && x < b {
-                        add(a, x, crate::norm::min(ya, l.w), l.w);
-                        add(x, b, l.w, crate::norm::min(yb, l.w));
-                    } else {
-                        add(a, b, crate::norm::min(ya, l.w), crate::norm::min(yb, l.w));
-                    }
-                }
-            }
-            return;
-        }
-    }
     if linear && lines.len() <= SMALL {
         envelope(a, b, lines, agg, acc);
         return;
@@ -123,7 +99,6 @@ fn line_piece(
 }
 
 /// Walks the aggregated set exactly, piece by piece in increasing abscissa, into `sink`.
-/// Walks the aggregated set exactly, piece by piece in increasing abscissa, into `sink`.
 fn walk(sink: &mut impl Sink, out: &FuzzyOutput<'_>, sc: &mut Scratch) {
     let FuzzyOutput {
         acts: acts_in,
@@ -135,12 +110,18 @@ fn walk(sink: &mut impl Sink, out: &FuzzyOutput<'_>, sc: &mut Scratch) {
         table,
     } = *out;
     sc.reset_lost();
+    if let (Some(table), SNorm::Maximum) = (table, agg) {
+        if tabulated::maximum(sink, acts_in, table, &mut sc.degrees) {
+            return;
+        }
+    }
     let Scratch {
         merged,
         points,
         lines,
         cuts,
         stack,
+        ..
     } = sc;
     // With max aggregation and monotone implications, repeated activations of one term
     // reduce to the strongest: max(I(t, w1), I(t, w2)) = I(t, max(w1, w2)).
@@ -399,7 +380,7 @@ mod tests {
             degree: 1.0,
             implication: Some(TNorm::Minimum),
         }];
-        let mut sc = Scratch::new(1, 8, 4);
+        let mut sc = Scratch::new(1, 8, 4, 1);
         let out = FuzzyOutput {
             acts: &acts,
             terms: &terms,

@@ -38,6 +38,7 @@ pub(crate) mod quadrature;
 mod sampled;
 pub(crate) mod scratch;
 mod sink;
+mod tabulated;
 mod weighted;
 
 use crate::formula::Vars;

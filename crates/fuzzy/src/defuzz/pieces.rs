@@ -17,6 +17,12 @@ pub(crate) struct PlTable {
     pub(crate) lines: Vec<Option<(f64, f64)>>,
     /// per term, the intervals `first..end` outside which it is 0
     pub(crate) spans: Vec<(usize, usize)>,
+    /// the nonzero `(term, value at the left end, slope)` of interval `i`:
+    /// `cells[starts[i]..starts[i + 1]]`
+    pub(crate) cells: Vec<(usize, f64, f64)>,
+    pub(crate) starts: Vec<usize>,
+    /// most terms nonzero on one interval
+    pub(crate) max_cells: usize,
 }
 
 impl PlTable {
@@ -61,6 +67,37 @@ impl PlTable {
                 (first, end.max(first))
             })
             .collect();
-        Some(PlTable { xs, lines, spans })
+        let mut cells = Vec::new();
+        let mut starts = Vec::with_capacity(n + 1);
+        let mut max_cells = 0;
+        for i in 0..n {
+            starts.push(cells.len());
+            for t in 0..terms.len() {
+                if let Some(Some((y0, slope))) = lines.get(t * n + i) {
+                    cells.push((t, *y0, *slope));
+                }
+            }
+            max_cells = max_cells.max(cells.len() - starts.last().copied().unwrap_or(0));
+        }
+        starts.push(cells.len());
+        Some(PlTable {
+            xs,
+            lines,
+            spans,
+            cells,
+            starts,
+            max_cells,
+        })
+    }
+}
+
+impl PlTable {
+    /// The nonzero terms of interval `i` (see [`PlTable::cells`]).
+    #[inline]
+    pub(crate) fn cells(&self, i: usize) -> &[(usize, f64, f64)] {
+        match (self.starts.get(i), self.starts.get(i + 1)) {
+            (Some(&s), Some(&e)) => self.cells.get(s..e).unwrap_or(&[]),
+            _ => &[],
+        }
     }
 }

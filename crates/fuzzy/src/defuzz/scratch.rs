@@ -1,5 +1,7 @@
 //! [`Scratch`]: the exact integrator's preallocated buffers.
 
+use alloc::vec::Vec;
+
 use crate::defuzz::Activated;
 use crate::defuzz::buffer::Buf;
 use crate::defuzz::line::Line;
@@ -14,6 +16,9 @@ pub(crate) struct Scratch {
     pub(crate) lines: Buf<Line>,
     pub(crate) cuts: Buf<f64>,
     pub(crate) stack: Buf<Pending>,
+    /// one 0 per term of the largest tabulated output (the dense merge of
+    /// [`tabulated`](crate::defuzz::tabulated))
+    pub(crate) degrees: Vec<f64>,
 }
 
 /// Largest buffer (in values) the exact integrator of one output may need: 4 194 304 values,
@@ -38,14 +43,15 @@ impl Scratch {
     }
 
     /// Buffers for up to `acts` activations (after merging), `points` breakpoints and `cuts`
-    /// cuts of one piece (the bounds [`crate::compile`] computes from the rules).
-    pub(crate) fn new(acts: usize, points: usize, cuts: usize) -> Scratch {
+    /// cuts of one piece, and a dense array of `terms` degrees (the bounds [`crate::compile`] computes from the rules).
+    pub(crate) fn new(acts: usize, points: usize, cuts: usize, terms: usize) -> Scratch {
         Scratch {
             merged: Buf::with_capacity(acts),
             points: Buf::with_capacity(points),
             lines: Buf::with_capacity(acts),
             cuts: Buf::with_capacity(cuts),
             stack: Buf::with_capacity(MAX_DEPTH as usize + 4),
+            degrees: alloc::vec![0.0; terms],
         }
     }
 }

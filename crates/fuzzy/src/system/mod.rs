@@ -78,7 +78,7 @@ impl Engine {
 
 impl System {
     fn new(plan: Compiled) -> System {
-        let (acts, points, cuts) = plan.scratch;
+        let (acts, points, cuts, terms) = plan.scratch;
         let n_in = plan.engine.inputs.len();
         let n_out = plan.engine.outputs.len();
         System {
@@ -94,7 +94,7 @@ impl System {
             order: alloc::vec![0; plan.max_rules],
             memberships: alloc::vec![0.0; plan.memberships],
             stack: alloc::vec![0.0; crate::compile::antecedent::MAX_STACK],
-            scratch: Scratch::new(acts, points, cuts),
+            scratch: Scratch::new(acts, points, cuts, terms),
             plan,
         }
     }

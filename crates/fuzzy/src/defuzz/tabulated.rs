@@ -1,0 +1,87 @@
+//! The exact integral of the common Mamdani output, straight from its tabulated pieces:
+//! piecewise-linear terms, maximum aggregation, and activations that share one implication
+//! (`min` or product).
+//!
+//! Activations of one term merge into the strongest (`max(I(t, w₁), I(t, w₂)) = I(t, max(w₁,
+//! w₂))`), kept in a dense per-term array; only the intervals where an activated term is
+//! nonzero are visited, and on each the few activated lines go to the closed forms of
+//! [`envelope`](crate::defuzz::envelope) — no search, no sort, no buffer growing.
+
+use crate::defuzz::Activated;
+use crate::defuzz::envelope::{SMALL, envelope};
+use crate::defuzz::line::Line;
+use crate::defuzz::pieces::PlTable;
+use crate::defuzz::sink::Sink;
+use crate::norm::{SNorm, TNorm};
+
+/// Integrates the maximum of the activations `acts` over `table`'s pieces into `sink`, or
+/// returns `false` (and does nothing) when this path does not apply: activations with
+/// different implications, an implication other than `min` or product, or more than
+/// [`SMALL`] terms on one interval. `degrees` holds one 0 per term and is left so.
+pub(crate) fn maximum(
+    sink: &mut impl Sink,
+    acts: &[Activated],
+    table: &PlTable,
+    degrees: &mut [f64],
+) -> bool {
+    let Some(first) = acts.first() else {
+        return true;
+    };
+    let imp = first.implication;
+    let imp_t = match imp {
+        None | Some(TNorm::Minimum) => TNorm::Minimum,
+        Some(TNorm::AlgebraicProduct) => TNorm::AlgebraicProduct,
+        Some(_) => return false,
+    };
+    if table.max_cells > SMALL
+        || degrees.len() < table.spans.len()
+        || acts.iter().any(|a| a.implication != imp)
+    {
+        return false;
+    }
+    let n = table.xs.len().saturating_sub(1);
+    let (mut lo, mut hi) = (n, 0usize);
+    for a in acts {
+        if let (Some(d), Some(&(s, e))) = (degrees.get_mut(a.term), table.spans.get(a.term)) {
+            *d = d.max(a.degree);
+            lo = lo.min(s);
+            hi = hi.max(e);
+        }
+    }
+    let none = Line {
+        y0: 0.0,
+        slope: 0.0,
+        w: 0.0,
+        imp: imp_t,
+    };
+    for i in lo..hi {
+        let (Some(&a), Some(&b)) = (table.xs.get(i), table.xs.get(i + 1)) else {
+            continue;
+        };
+        let mut lines = [none; SMALL];
+        let mut k = 0usize;
+        for &(t, y0, slope) in table.cells(i) {
+            let w = degrees.get(t).copied().unwrap_or(0.0);
+            if w > 0.0 {
+                if let Some(slot) = lines.get_mut(k) {
+                    *slot = Line {
+                        y0,
+                        slope,
+                        w,
+                        imp: imp_t,
+                    };
+                    k += 1;
+                }
+            }
+        }
+        if let Some(lines @ [_, ..]) = lines.get(..k) {
+            envelope(a, b, lines, SNorm::Maximum, sink);
+        }
+    }
+    for a in acts {
+        if let Some(d) = degrees.get_mut(a.term) {
+            *d = 0.0;
+        }
+    }
+    true
+}
