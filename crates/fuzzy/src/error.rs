@@ -201,7 +201,7 @@ pub enum FuzzyError {
         resolution: usize,
         /// the smallest accepted (1; 2 for MATLAB's rule, which samples both ends)
         min: usize,
-        /// the largest accepted, [`MAX_RESOLUTION`](crate::engine::MAX_RESOLUTION)
+        /// the largest accepted, [`MAX_RESOLUTION`](crate::MAX_RESOLUTION)
         max: usize,
     },
     /// An activation method's parameter is invalid.

@@ -28,26 +28,39 @@
 //! # The exact centroid
 //!
 //! With piecewise-linear terms (triangles, trapezoids, …), `min` or product implication and
-//! `max` aggregation, `μ` is piecewise linear: its breakpoints are the terms' vertices, the
-//! points where a term crosses its clipping level, and the crossings of two activated terms.
-//! Between breakpoints `μ` is a line and `∫μ`, `∫y·μ` are trapezoid-like closed forms, so the
-//! centroid is computed exactly (to rounding) — no sampling. Other terms and norms are
-//! integrated adaptively (Gauss–Kronrod 7–15, each interval checked against its halves)
-//! between their characteristic points and the kinks where an activated term crosses its
-//! clipping level or another activated term, to about 1e-13 relative. The bisector uses the
-//! same pieces: the running area is summed piece by piece and the half-area point is solved
-//! on its piece (a quadratic on a linear piece). The sampled rules of fuzzylite (midpoint,
-//! resolution `R`) and MATLAB (101 points with both ends) are available as [`Integration`]
-//! options, to reproduce those tools; the maximum defuzzifiers (smallest, mean, largest of
-//! maximum) are sampled only.
+//! `max` aggregation, `μ` is piecewise linear. Cut the output range at the union of the
+//! terms' vertices: on each piece every activated term is one line `L_k`, its activation is
+//! `g_k = min(L_k, w_k)` (one kink, where `L_k = w_k`) or `w_k·L_k`, and `μ = max_k g_k` is
+//! the upper envelope of a few lines — convex between kinks, so it turns only towards
+//! steeper lines, at most once for two (the common case: one rising and one falling term).
+//! Between its corners `μ` is a line from `f_c` to `f_d` on `[c, d]` and
 //!
-//! # Real-time use
+//! ```text
+//! ∫_c^d μ = (d−c)(f_c+f_d)/2,     ∫_c^d y·μ = (d−c)(f_c(2c+d) + f_d(c+2d))/6,
+//! ```
 //!
-//! [`Engine::build`] validates the system once and sizes every buffer; afterwards
-//! [`FuzzySystem::evaluate`] neither allocates nor panics, and its time is bounded (the
-//! adaptive quadrature has a fixed budget of subintervals). Antecedents are compiled to
-//! postfix code over a table of input memberships computed once per evaluation, and the
-//! straight pieces of piecewise-linear output terms are tabulated at build time.
+//! so the centroid `∫y·μ / ∫μ` is computed exactly (to rounding) — no sampling. Other terms
+//! and norms are integrated adaptively (Gauss–Kronrod 7–15, each interval checked against its
+//! halves) between their characteristic points and the kinks where an activated term crosses
+//! its clipping level or another activated term, to about 1e-13 relative. The bisector uses
+//! the same pieces: the running area is summed piece by piece and the half-area point is
+//! solved on its piece (`f_c·t + k·t²/2 = r`, a quadratic). The sampled rules of fuzzylite
+//! (midpoint, resolution `R`) and MATLAB (101 points with both ends) are available as
+//! [`Integration`] options, to reproduce those tools; the maximum defuzzifiers (smallest,
+//! mean, largest of maximum) are sampled only.
+//!
+//! # Layers
+//!
+//! - [`model`]: the system as plain data ([`Engine`], variables, [`Term`]s, rule blocks,
+//!   [`Rule`]s, [`Defuzzifier`]), as the file formats read and write it.
+//! - [`compile`]: [`Engine::build`] validates the model once (errors name the culprit),
+//!   resolves names, compiles antecedents to programs over a table of input memberships
+//!   (flat lists for plain rule tables), tabulates the straight pieces of piecewise-linear
+//!   output terms, and sizes every buffer from the rules.
+//! - [`system`]: the compiled [`System`] evaluates ([`FuzzySystem::evaluate`]) without
+//!   allocating or panicking, in bounded time (the adaptive quadrature has a fixed budget of
+//!   subintervals); its defuzzification is the crate-private `defuzz` module (exact walk,
+//!   envelope closed forms, quadrature, sampled rules, weighted averages).
 //!
 //! # Semantics
 //!

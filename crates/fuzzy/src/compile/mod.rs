@@ -6,11 +6,11 @@
 //! 2. **Name resolution**: `Function` terms bind their variable names to input and output
 //!    indices.
 //! 3. **Antecedents** become programs over a table of input memberships
-//!    ([`antecedent`]); blocks of plain rules are flattened ([`flat`]).
+//!    (`antecedent`); blocks of plain rules are flattened (`flat`).
 //! 4. **Term pieces**: the terms of a piecewise-linear output are cut at the union of their
 //!    breakpoints and tabulated as `(value, slope)` per piece, so that evaluation reads the
 //!    straight pieces instead of sampling terms.
-//! 5. **Buffer sizing** ([`sizing`]): how many activations each output can receive, and how
+//! 5. **Buffer sizing** (`sizing`): how many activations each output can receive, and how
 //!    much the exact integrator can need at once, bounded from the rules; every buffer is
 //!    allocated here, with that capacity, and never grows.
 

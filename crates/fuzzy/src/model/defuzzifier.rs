@@ -1,6 +1,6 @@
 //! How a fuzzy output becomes a number: [`Defuzzifier`].
 //!
-//! The algorithms are in [`crate::defuzz`]; this is the description an engine carries.
+//! The algorithms are in the crate-private `defuzz` module; this is the description an engine carries.
 
 use alloc::string::ToString;
 
@@ -106,7 +106,7 @@ pub const DEFAULT_RESOLUTION: usize = 1000;
 
 /// Largest resolution (samples over the output range) of integral defuzzifiers: 10 000 000.
 /// Sampled defuzzification costs one evaluation of the fuzzy output per sample, so this
-/// bounds an evaluation's time (about a second per output); [`Engine::validate`] refuses
+/// bounds an evaluation's time (about a second per output); [`Engine::validate`](crate::Engine::validate) refuses
 /// more, whatever the integration (the exact one keeps the resolution for writers).
 pub const MAX_RESOLUTION: usize = 10_000_000;
 

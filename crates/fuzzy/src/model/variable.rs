@@ -26,7 +26,7 @@ pub struct InputVariable {
     /// The terms. Names should be unique; duplicates are accepted (as fuzzylite and MATLAB
     /// do; fuzzylite's own examples have some), and a rule naming one resolves to the first.
     /// A rule naming a term that is missing from a variable with duplicates is a
-    /// [`FuzzyError::DuplicateTerm`].
+    /// [`FuzzyError::DuplicateTerm`](crate::FuzzyError::DuplicateTerm).
     pub terms: Vec<Term>,
 }
 
@@ -57,7 +57,7 @@ pub struct OutputVariable {
     /// The terms. Names should be unique; duplicates are accepted (as fuzzylite and MATLAB
     /// do; fuzzylite's own examples have some), and a rule naming one resolves to the first.
     /// A rule naming a term that is missing from a variable with duplicates is a
-    /// [`FuzzyError::DuplicateTerm`].
+    /// [`FuzzyError::DuplicateTerm`](crate::FuzzyError::DuplicateTerm).
     pub terms: Vec<Term>,
 }
 

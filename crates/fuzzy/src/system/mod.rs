@@ -2,7 +2,7 @@
 //!
 //! One evaluation: clamp the inputs (`lock_range`), compute the membership table of every
 //! input term, evaluate every rule block (rule degrees, activation method, firing), then
-//! defuzzify each enabled output from its activations ([`crate::defuzz`]). Every buffer was
+//! defuzzify each enabled output from its activations (the crate-private `defuzz` module). Every buffer was
 //! sized by the compile step; nothing allocates, and the error path carries only numbers.
 
 mod evaluation;
