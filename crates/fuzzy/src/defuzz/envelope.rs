@@ -33,7 +33,7 @@ pub(crate) fn envelope(a: f64, b: f64, lines: &[Line], agg: SNorm, acc: &mut imp
             TNorm::AlgebraicProduct => acc.linear(a, b, l.w * ya, l.w * yb),
             _ => {
                 let x = if l.slope != 0.0 {
-                    a + (l.w - l.y0) / l.slope
+                    a + (l.w - l.y0) * l.inv
                 } else {
                     f64::NAN
                 };
@@ -65,7 +65,7 @@ pub(crate) fn envelope(a: f64, b: f64, lines: &[Line], agg: SNorm, acc: &mut imp
     let mut nk = 0usize;
     for l in lines {
         if l.imp != TNorm::AlgebraicProduct && l.slope != 0.0 {
-            let x = a + (l.w - l.y0) / l.slope;
+            let x = a + (l.w - l.y0) * l.inv;
             if x > a && x < b {
                 if let Some(slot) = kinks.get_mut(nk) {
                     *slot = x;
@@ -136,7 +136,7 @@ fn kink(l: &Line, a: f64, b: f64) -> f64 {
     if l.imp == TNorm::AlgebraicProduct || l.slope == 0.0 {
         return b;
     }
-    let x = a + (l.w - l.y0) / l.slope;
+    let x = a + (l.w - l.y0) * l.inv;
     if x > a && x < b { x } else { b }
 }
 

@@ -48,12 +48,10 @@ fn line_piece(
     push(cuts, a);
     push(cuts, b);
     let cand = |k: usize| -> (f64, f64) {
-        let l = lines.get(k / 2).copied().unwrap_or(Line {
-            y0: 0.0,
-            slope: 0.0,
-            w: 0.0,
-            imp: TNorm::Minimum,
-        });
+        let l = lines
+            .get(k / 2)
+            .copied()
+            .unwrap_or(Line::new(0.0, 0.0, 0.0, TNorm::Minimum));
         match (l.imp, k % 2) {
             (TNorm::AlgebraicProduct, _) => (l.w * l.y0, l.w * l.slope),
             (_, 0) => (l.y0, l.slope),
@@ -168,12 +166,12 @@ fn walk(sink: &mut impl Sink, out: &FuzzyOutput<'_>, sc: &mut Scratch) {
                 if let Some(Some((y0, slope))) = table.lines.get(act.term * n + i) {
                     push(
                         lines,
-                        Line {
-                            y0: *y0,
-                            slope: *slope,
-                            w: act.degree,
-                            imp: act.implication.unwrap_or(TNorm::Minimum),
-                        },
+                        Line::new(
+                            *y0,
+                            *slope,
+                            act.degree,
+                            act.implication.unwrap_or(TNorm::Minimum),
+                        ),
                     );
                 }
             }
@@ -290,12 +288,12 @@ fn walk(sink: &mut impl Sink, out: &FuzzyOutput<'_>, sc: &mut Scratch) {
             let slope = (y2 - y1) / (x2 - x1);
             push(
                 lines,
-                Line {
-                    y0: y1 - slope * (x1 - a),
+                Line::new(
+                    y1 - slope * (x1 - a),
                     slope,
-                    w: act.degree,
-                    imp: act.implication.unwrap_or(TNorm::Minimum),
-                },
+                    act.degree,
+                    act.implication.unwrap_or(TNorm::Minimum),
+                ),
             );
         }
         if lines.is_empty() {

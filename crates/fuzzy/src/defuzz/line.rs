@@ -14,6 +14,30 @@ pub(crate) struct Line {
     pub w: f64,
     /// the implication
     pub imp: TNorm,
+    /// `1/slope` (0 for a flat line): where the line meets its level without a division
+    pub inv: f64,
+}
+
+impl Line {
+    /// The line through `y0` at the piece's left end with `slope`, activated with degree `w`
+    /// by `imp`.
+    #[inline]
+    pub(crate) fn new(y0: f64, slope: f64, w: f64, imp: TNorm) -> Line {
+        let inv = if slope != 0.0 { 1.0 / slope } else { 0.0 };
+        Line::with_inverse(y0, slope, inv, w, imp)
+    }
+
+    /// As [`Line::new`] with `inv = 1/slope` known (tabulated at build time).
+    #[inline]
+    pub(crate) fn with_inverse(y0: f64, slope: f64, inv: f64, w: f64, imp: TNorm) -> Line {
+        Line {
+            y0,
+            slope,
+            w,
+            imp,
+            inv,
+        }
+    }
 }
 
 /// The aggregate of `lines` at `x` (the piece starting at `a`).

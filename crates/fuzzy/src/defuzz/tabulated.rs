@@ -48,28 +48,18 @@ pub(crate) fn maximum(
             hi = hi.max(e);
         }
     }
-    let none = Line {
-        y0: 0.0,
-        slope: 0.0,
-        w: 0.0,
-        imp: imp_t,
-    };
+    let none = Line::new(0.0, 0.0, 0.0, imp_t);
     for i in lo..hi {
         let (Some(&a), Some(&b)) = (table.xs.get(i), table.xs.get(i + 1)) else {
             continue;
         };
         let mut lines = [none; SMALL];
         let mut k = 0usize;
-        for &(t, y0, slope) in table.cells(i) {
+        for &(t, y0, slope, inv) in table.cells(i) {
             let w = degrees.get(t).copied().unwrap_or(0.0);
             if w > 0.0 {
                 if let Some(slot) = lines.get_mut(k) {
-                    *slot = Line {
-                        y0,
-                        slope,
-                        w,
-                        imp: imp_t,
-                    };
+                    *slot = Line::with_inverse(y0, slope, inv, w, imp_t);
                     k += 1;
                 }
             }
