@@ -8,7 +8,9 @@ use std::str::FromStr;
 
 use anyhow::{Context, bail};
 use fractrack_formats::{Engine, read_path, write_path};
-use fractrack_fuzzy::{Defuzzifier, FuzzySystem, Integration, MAX_RESOLUTION, TermKind};
+use fractrack_fuzzy::{
+    Defuzzifier, FuzzySystem, IntegralRule, Integration, MAX_RESOLUTION, TermKind,
+};
 
 /// `fractrack fis` subcommands.
 #[derive(Debug, clap::Subcommand)]
@@ -90,27 +92,12 @@ impl FromStr for CentroidMode {
 /// Sets how every integral defuzzifier of `engine` integrates.
 fn apply_mode(engine: &mut Engine, mode: CentroidMode) {
     for v in &mut engine.outputs {
-        let centroid = matches!(v.defuzzifier, Defuzzifier::Centroid { .. });
+        let centroid = v.defuzzifier.rule() == Some(IntegralRule::Centroid);
         let (res, integ) = match &mut v.defuzzifier {
-            Defuzzifier::Centroid {
+            Defuzzifier::Integral {
                 resolution,
                 integration,
-            }
-            | Defuzzifier::Bisector {
-                resolution,
-                integration,
-            }
-            | Defuzzifier::SmallestOfMaximum {
-                resolution,
-                integration,
-            }
-            | Defuzzifier::MeanOfMaximum {
-                resolution,
-                integration,
-            }
-            | Defuzzifier::LargestOfMaximum {
-                resolution,
-                integration,
+                ..
             } => (resolution, integration),
             Defuzzifier::WeightedAverage(_) | Defuzzifier::WeightedSum(_) => continue,
         };
@@ -326,25 +313,10 @@ fn defuzzifier_text(d: &Defuzzifier) -> String {
     match d {
         Defuzzifier::WeightedAverage(k) => format!("weighted average ({})", k.name()),
         Defuzzifier::WeightedSum(k) => format!("weighted sum ({})", k.name()),
-        Defuzzifier::Centroid {
+        Defuzzifier::Integral {
             resolution,
             integration,
-        }
-        | Defuzzifier::Bisector {
-            resolution,
-            integration,
-        }
-        | Defuzzifier::SmallestOfMaximum {
-            resolution,
-            integration,
-        }
-        | Defuzzifier::MeanOfMaximum {
-            resolution,
-            integration,
-        }
-        | Defuzzifier::LargestOfMaximum {
-            resolution,
-            integration,
+            ..
         } => {
             let how = match integration {
                 Integration::Exact => "exact".to_string(),

@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use fractrack_formats::{Engine, read_path};
-use fractrack_fuzzy::{Defuzzifier, FuzzySystem, Integration};
+use fractrack_fuzzy::{Defuzzifier, FuzzySystem, IntegralRule, Integration};
 
 fn load(name: &str) -> Engine {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -17,7 +17,8 @@ fn load(name: &str) -> Engine {
 
 fn with_integration(mut e: Engine, integration: Integration, resolution: usize) -> Engine {
     for v in &mut e.outputs {
-        v.defuzzifier = Defuzzifier::Centroid {
+        v.defuzzifier = Defuzzifier::Integral {
+            rule: IntegralRule::Centroid,
             resolution,
             integration,
         };

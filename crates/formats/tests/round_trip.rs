@@ -3,9 +3,9 @@
 
 use fractrack_formats::{Format, parse, write};
 use fractrack_fuzzy::{
-    Conclusion, Defuzzifier, Engine, Expression, FuzzySystem, Hedge, InputVariable, Integration,
-    OutputVariable, Proposition, Rule, RuleBlock, SNorm, TNorm, Term, TermKind, VariableRef,
-    WeightedKind,
+    Conclusion, Defuzzifier, Engine, Expression, FuzzySystem, Hedge, InputVariable, IntegralRule,
+    Integration, OutputVariable, Proposition, Rule, RuleBlock, SNorm, TNorm, Term, TermKind,
+    VariableRef, WeightedKind,
 };
 use proptest::prelude::*;
 
@@ -143,7 +143,8 @@ fn build(s: &Spec) -> Engine {
             v.defuzzifier = Defuzzifier::WeightedAverage(WeightedKind::Automatic);
             v.aggregation = None;
         } else {
-            v.defuzzifier = Defuzzifier::Centroid {
+            v.defuzzifier = Defuzzifier::Integral {
+                rule: IntegralRule::Centroid,
                 resolution: 1000,
                 integration: Integration::Exact,
             };

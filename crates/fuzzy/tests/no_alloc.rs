@@ -100,7 +100,8 @@ fn evaluation_is_allocation_free() {
         }
     }
     e.outputs[1].aggregation = Some(SNorm::AlgebraicSum);
-    e.outputs[2].defuzzifier = Defuzzifier::Bisector {
+    e.outputs[2].defuzzifier = Defuzzifier::Integral {
+        rule: IntegralRule::Bisector,
         resolution: 200,
         integration: Integration::Midpoint,
     };

@@ -92,7 +92,8 @@ fn engine(
         )));
     let mut y = OutputVariable::new("y", -2.0, 3.0)
         .with_aggregation(Some(aggregation))
-        .with_defuzzifier(Defuzzifier::Centroid {
+        .with_defuzzifier(Defuzzifier::Integral {
+            rule: IntegralRule::Centroid,
             resolution,
             integration,
         });
@@ -194,11 +195,11 @@ proptest! {
         prop_assume!(area(&e) > 1e-3);
         let exact = centroid(with_defuzzifier(
             e.clone(),
-            Defuzzifier::Bisector { resolution: 1000, integration: Integration::Exact },
+            Defuzzifier::Integral { rule: IntegralRule::Bisector, resolution: 1000, integration: Integration::Exact },
         ));
         let fine = centroid(with_defuzzifier(
             e,
-            Defuzzifier::Bisector { resolution: 200_000, integration: Integration::Midpoint },
+            Defuzzifier::Integral { rule: IntegralRule::Bisector, resolution: 200_000, integration: Integration::Midpoint },
         ));
         prop_assert!((exact - fine).abs() < 1e-4, "exact {exact} fine {fine}");
         prop_assert!((-2.0..=3.0).contains(&exact));

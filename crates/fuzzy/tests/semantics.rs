@@ -424,15 +424,18 @@ fn sampled_maximum_defuzzifiers_and_bisector() {
     };
     let i = Integration::Midpoint;
     // plateau of b at 0.8: [5.8, 8.2]
-    let som = run(Defuzzifier::SmallestOfMaximum {
+    let som = run(Defuzzifier::Integral {
+        rule: IntegralRule::SmallestOfMaximum,
         resolution: 10_000,
         integration: i,
     });
-    let lom = run(Defuzzifier::LargestOfMaximum {
+    let lom = run(Defuzzifier::Integral {
+        rule: IntegralRule::LargestOfMaximum,
         resolution: 10_000,
         integration: i,
     });
-    let mom = run(Defuzzifier::MeanOfMaximum {
+    let mom = run(Defuzzifier::Integral {
+        rule: IntegralRule::MeanOfMaximum,
         resolution: 10_000,
         integration: i,
     });
@@ -440,7 +443,8 @@ fn sampled_maximum_defuzzifiers_and_bisector() {
         (som - 5.8).abs() < 2e-3 && (lom - 8.2).abs() < 2e-3 && (mom - 7.0).abs() < 2e-3,
         "{som} {lom} {mom}"
     );
-    let bis = run(Defuzzifier::Bisector {
+    let bis = run(Defuzzifier::Integral {
+        rule: IntegralRule::Bisector,
         resolution: 100_000,
         integration: i,
     });
@@ -555,7 +559,8 @@ fn resolutions_beyond_the_maximum_are_refused_at_build() {
             .push(InputVariable::new("x", 0.0, 1.0).with_term(ramp("high", 0.0, 1.0)));
         e.outputs.push(
             OutputVariable::new("y", 0.0, 1.0)
-                .with_defuzzifier(Defuzzifier::Centroid {
+                .with_defuzzifier(Defuzzifier::Integral {
+                    rule: IntegralRule::Centroid,
                     resolution,
                     integration,
                 })

@@ -4,8 +4,8 @@
 use crate::prelude::*;
 
 use fractrack_fuzzy::{
-    DEFAULT_RESOLUTION, Defuzzifier, Integration, MAX_RESOLUTION, OutputVariable, SNorm,
-    WeightedKind,
+    DEFAULT_RESOLUTION, Defuzzifier, IntegralRule, Integration, MAX_RESOLUTION, OutputVariable,
+    SNorm, WeightedKind,
 };
 
 use crate::context::Context;
@@ -57,16 +57,22 @@ pub(super) fn parse(
 /// fuzzylite's default.
 pub(super) fn text(d: &Defuzzifier) -> String {
     let method = match d {
-        Defuzzifier::Centroid { .. } => "COG",
-        Defuzzifier::Bisector { .. } => "COA",
-        Defuzzifier::SmallestOfMaximum { .. } => "LM",
-        Defuzzifier::LargestOfMaximum { .. } => "RM",
-        Defuzzifier::MeanOfMaximum { .. } => "MM",
+        Defuzzifier::Integral { rule, .. } => match rule {
+            IntegralRule::Centroid => "COG",
+            IntegralRule::Bisector => "COA",
+            IntegralRule::SmallestOfMaximum => "LM",
+            IntegralRule::LargestOfMaximum => "RM",
+            IntegralRule::MeanOfMaximum => "MM",
+        },
         Defuzzifier::WeightedAverage(_) => "COGS",
         Defuzzifier::WeightedSum(_) => "COGSS",
     };
     let sampled = match *d {
-        Defuzzifier::Centroid { integration, .. } => integration != Integration::Exact,
+        Defuzzifier::Integral {
+            rule: IntegralRule::Centroid,
+            integration,
+            ..
+        } => integration != Integration::Exact,
         d => d.is_integral(),
     };
     match d.resolution() {

@@ -4,7 +4,7 @@
 
 use crate::prelude::*;
 
-use fractrack_fuzzy::{Defuzzifier, Engine, OutputVariable, SNorm, WeightedKind};
+use fractrack_fuzzy::{Defuzzifier, Engine, IntegralRule, OutputVariable, SNorm, WeightedKind};
 
 use super::{FORMAT, is_sugeno_output};
 use crate::context::{Context, unrepresentable};
@@ -90,11 +90,11 @@ pub(super) fn method(e: &Engine) -> Result<&'static str, FormatError> {
                 ),
             ));
         }
-        match first.defuzzifier {
-            Defuzzifier::Centroid { .. } => "centroid",
-            Defuzzifier::Bisector { .. } => "bisector",
-            Defuzzifier::MeanOfMaximum { .. } => "mom",
-            Defuzzifier::SmallestOfMaximum { .. } => "som",
+        match first.defuzzifier.rule() {
+            Some(IntegralRule::Centroid) => "centroid",
+            Some(IntegralRule::Bisector) => "bisector",
+            Some(IntegralRule::MeanOfMaximum) => "mom",
+            Some(IntegralRule::SmallestOfMaximum) => "som",
             _ => "lom",
         }
     } else {

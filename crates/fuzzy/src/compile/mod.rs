@@ -108,7 +108,7 @@ impl Compiled {
             .outputs
             .iter()
             .map(|v| {
-                if sizing::is_exact(v.defuzzifier) {
+                if v.defuzzifier.is_exact() {
                     PlTable::new(&v.terms, v.min, v.max)
                 } else {
                     None

@@ -2,7 +2,6 @@
 //! from the rules at build time so that evaluation never allocates.
 
 use crate::defuzz::quadrature::ROOT_SAMPLES;
-use crate::model::defuzzifier::{Defuzzifier, Integration};
 use crate::model::engine::Engine;
 use crate::norm::{SNorm, TNorm};
 
@@ -19,20 +18,6 @@ pub(crate) struct ExactNeed {
     pub cuts: usize,
 }
 
-/// Whether output `v` is integrated by the exact integrator.
-pub(crate) fn is_exact(d: Defuzzifier) -> bool {
-    matches!(
-        d,
-        Defuzzifier::Centroid {
-            integration: Integration::Exact,
-            ..
-        } | Defuzzifier::Bisector {
-            integration: Integration::Exact,
-            ..
-        }
-    )
-}
-
 /// The buffers the exact integrator needs for output `j` (`None` if it is not integrated
 /// exactly), computed from the rules with saturating arithmetic.
 ///
@@ -45,7 +30,7 @@ pub(crate) fn is_exact(d: Defuzzifier) -> bool {
 /// clip differences and (Maximum) `m(m − 1)/2` pair differences.
 pub(crate) fn exact_need(engine: &Engine, j: usize) -> Option<ExactNeed> {
     let v = engine.outputs.get(j)?;
-    if !is_exact(v.defuzzifier) {
+    if !v.defuzzifier.is_exact() {
         return None;
     }
     let agg = v.aggregation.unwrap_or(SNorm::Maximum);

@@ -7,11 +7,10 @@ use alloc::vec::Vec;
 
 use crate::compile::sizing::{MAX_SCRATCH, exact_need};
 use crate::error::FuzzyError;
-use crate::model::defuzzifier::{Defuzzifier, Integration, MAX_RESOLUTION};
+use crate::model::defuzzifier::{Integration, MAX_RESOLUTION};
 use crate::model::engine::Engine;
 use crate::model::rule::{MAX_ANTECEDENT_DEPTH, Rule, VariableRef};
 use crate::model::rule_block::{Activation, RuleBlock};
-use crate::model::variable::OutputVariable;
 use crate::norm::Hedge;
 use crate::term::{Term, TermKind};
 
@@ -126,7 +125,8 @@ impl Engine {
                 message,
             };
             if let Some(r) = v.defuzzifier.resolution() {
-                let min = if self.integration_of(v) == Integration::Endpoints {
+                let integration = v.defuzzifier.integration();
+                let min = if integration == Some(Integration::Endpoints) {
                     2
                 } else {
                     1
@@ -145,11 +145,8 @@ impl Engine {
                         v.min, v.max
                     )));
                 }
-                if !matches!(
-                    v.defuzzifier,
-                    Defuzzifier::Centroid { .. } | Defuzzifier::Bisector { .. }
-                ) && self.integration_of(v) == Integration::Exact
-                {
+                let exact_rule = v.defuzzifier.rule().is_some_and(|r| r.has_exact());
+                if !exact_rule && integration == Some(Integration::Exact) {
                     return Err(out_err(format!(
                         "exact search is implemented for the centroid and the bisector, not \
                          for {}; use Integration::Midpoint (fuzzylite) or Endpoints (MATLAB)",
@@ -222,17 +219,6 @@ impl Engine {
             }
         }
         Ok(())
-    }
-
-    fn integration_of(&self, v: &OutputVariable) -> Integration {
-        match v.defuzzifier {
-            Defuzzifier::Centroid { integration, .. }
-            | Defuzzifier::Bisector { integration, .. }
-            | Defuzzifier::SmallestOfMaximum { integration, .. }
-            | Defuzzifier::MeanOfMaximum { integration, .. }
-            | Defuzzifier::LargestOfMaximum { integration, .. } => integration,
-            _ => Integration::Exact,
-        }
     }
 
     fn validate_rule(&self, b: &RuleBlock, k: usize, r: &Rule) -> Result<(), FuzzyError> {

@@ -42,7 +42,7 @@ mod tabulated;
 mod weighted;
 
 use crate::formula::Vars;
-use crate::model::defuzzifier::{Defuzzifier, Integration};
+use crate::model::defuzzifier::{Defuzzifier, IntegralRule, Integration};
 use crate::norm::{SNorm, TNorm};
 use crate::term::Term;
 
@@ -96,15 +96,19 @@ pub(crate) struct FuzzyOutput<'a> {
 pub(crate) fn integral(def: Defuzzifier, out: &FuzzyOutput<'_>, sc: &mut Scratch) -> f64 {
     let (min, max) = (out.min, out.max);
     let f = |x: f64| mu(x, out.acts, out.terms, out.agg, out.vars);
-    match def {
-        Defuzzifier::Centroid {
-            integration: Integration::Exact,
-            ..
-        } => exact::centroid(out, sc),
-        Defuzzifier::Centroid {
-            resolution,
-            integration,
-        } => {
+    let Defuzzifier::Integral {
+        rule,
+        resolution,
+        integration,
+    } = def
+    else {
+        return f64::NAN;
+    };
+    let maximum = |which| sampled::maximum(integration, resolution, min, max, &f, which);
+    match (rule, integration) {
+        (IntegralRule::Centroid, Integration::Exact) => exact::centroid(out, sc),
+        (IntegralRule::Bisector, Integration::Exact) => exact::bisector(out, sc),
+        (IntegralRule::Centroid, _) => {
             let (mut area, mut moment) = (0.0, 0.0);
             sampled::sample(integration, resolution, min, max, |x| {
                 let y = f(x);
@@ -113,40 +117,9 @@ pub(crate) fn integral(def: Defuzzifier, out: &FuzzyOutput<'_>, sc: &mut Scratch
             });
             moment / area
         }
-        Defuzzifier::Bisector {
-            integration: Integration::Exact,
-            ..
-        } => exact::bisector(out, sc),
-        Defuzzifier::Bisector {
-            resolution,
-            integration,
-        } => sampled::bisector(integration, resolution, min, max, &f),
-        Defuzzifier::SmallestOfMaximum {
-            resolution,
-            integration,
-        } => sampled::maximum(
-            integration,
-            resolution,
-            min,
-            max,
-            &f,
-            sampled::Which::Smallest,
-        ),
-        Defuzzifier::MeanOfMaximum {
-            resolution,
-            integration,
-        } => sampled::maximum(integration, resolution, min, max, &f, sampled::Which::Mean),
-        Defuzzifier::LargestOfMaximum {
-            resolution,
-            integration,
-        } => sampled::maximum(
-            integration,
-            resolution,
-            min,
-            max,
-            &f,
-            sampled::Which::Largest,
-        ),
-        Defuzzifier::WeightedAverage(_) | Defuzzifier::WeightedSum(_) => f64::NAN,
+        (IntegralRule::Bisector, _) => sampled::bisector(integration, resolution, min, max, &f),
+        (IntegralRule::SmallestOfMaximum, _) => maximum(sampled::Which::Smallest),
+        (IntegralRule::MeanOfMaximum, _) => maximum(sampled::Which::Mean),
+        (IntegralRule::LargestOfMaximum, _) => maximum(sampled::Which::Largest),
     }
 }

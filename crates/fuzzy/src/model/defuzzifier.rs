@@ -53,44 +53,72 @@ impl WeightedKind {
     }
 }
 
+/// What an integral defuzzifier computes from the aggregated fuzzy set `μ` over the output
+/// range.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum IntegralRule {
+    /// `∫x·μ(x)dx / ∫μ(x)dx` over the output range.
+    Centroid,
+    /// The abscissa that splits the area in two halves: exact (the piecewise closed forms of
+    /// the centroid, then the quadratic on the piece that holds half the area), or sampled
+    /// like fuzzylite (the default of [`Defuzzifier::from_fuzzylite`]) or MATLAB.
+    Bisector,
+    /// Smallest abscissa of the maximum membership (sampled only).
+    SmallestOfMaximum,
+    /// Mean of the smallest and largest abscissae of the maximum, first plateau (sampled
+    /// only).
+    MeanOfMaximum,
+    /// Largest abscissa of the maximum membership (sampled only).
+    LargestOfMaximum,
+}
+
+impl IntegralRule {
+    /// All five, in fuzzylite's order.
+    pub const ALL: [IntegralRule; 5] = [
+        IntegralRule::Centroid,
+        IntegralRule::Bisector,
+        IntegralRule::SmallestOfMaximum,
+        IntegralRule::MeanOfMaximum,
+        IntegralRule::LargestOfMaximum,
+    ];
+
+    /// fuzzylite's class name (`Centroid`, `Bisector`, `SmallestOfMaximum`, …).
+    pub fn fuzzylite_name(self) -> &'static str {
+        match self {
+            IntegralRule::Centroid => "Centroid",
+            IntegralRule::Bisector => "Bisector",
+            IntegralRule::SmallestOfMaximum => "SmallestOfMaximum",
+            IntegralRule::MeanOfMaximum => "MeanOfMaximum",
+            IntegralRule::LargestOfMaximum => "LargestOfMaximum",
+        }
+    }
+
+    /// The rule called `name` by fuzzylite.
+    pub fn from_fuzzylite_name(name: &str) -> Option<IntegralRule> {
+        IntegralRule::ALL
+            .into_iter()
+            .find(|r| r.fuzzylite_name() == name)
+    }
+
+    /// Whether the rule can be computed exactly ([`Integration::Exact`]): the centroid and
+    /// the bisector.
+    pub fn has_exact(self) -> bool {
+        matches!(self, IntegralRule::Centroid | IntegralRule::Bisector)
+    }
+}
+
 /// A defuzzifier.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Defuzzifier {
-    /// `∫x·μ(x)dx / ∫μ(x)dx` over the output range.
-    Centroid {
-        /// samples for the sampled integrations (fuzzylite's resolution; kept for writers)
+    /// An integral defuzzifier (Mamdani): `rule` over the output range.
+    Integral {
+        /// what is computed
+        rule: IntegralRule,
+        /// samples for the sampled integrations (fuzzylite's resolution; kept for writers
+        /// with the exact one)
         resolution: usize,
-        /// how to integrate
-        integration: Integration,
-    },
-    /// The abscissa that splits the area in two halves.
-    Bisector {
-        /// samples
-        resolution: usize,
-        /// how to integrate: exact (the piecewise closed forms of the centroid, then the
-        /// quadratic on the piece that holds half the area), or sampled like fuzzylite
-        /// (the default of [`Defuzzifier::from_fuzzylite`]) or MATLAB
-        integration: Integration,
-    },
-    /// Smallest abscissa of the maximum membership.
-    SmallestOfMaximum {
-        /// samples
-        resolution: usize,
-        /// how to search (sampled only: [`Integration::Midpoint`] or `Endpoints`)
-        integration: Integration,
-    },
-    /// Mean of the smallest and largest abscissae of the maximum (first plateau).
-    MeanOfMaximum {
-        /// samples
-        resolution: usize,
-        /// how to search (sampled only)
-        integration: Integration,
-    },
-    /// Largest abscissa of the maximum membership.
-    LargestOfMaximum {
-        /// samples
-        resolution: usize,
-        /// how to search (sampled only)
+        /// how to integrate or search (the maxima: sampled only, [`Integration::Midpoint`]
+        /// or `Endpoints`)
         integration: Integration,
     },
     /// `Σ wᵢ·zᵢ / Σ wᵢ` over the activations (Takagi–Sugeno, Tsukamoto): each fired
@@ -113,9 +141,19 @@ pub const MAX_RESOLUTION: usize = 10_000_000;
 impl Defuzzifier {
     /// The exact centroid; `resolution` is kept for writing files.
     pub fn centroid(resolution: usize) -> Defuzzifier {
-        Defuzzifier::Centroid {
+        Defuzzifier::integral(IntegralRule::Centroid, resolution, Integration::Exact)
+    }
+
+    /// The integral defuzzifier `rule` with `resolution` and `integration`.
+    pub fn integral(
+        rule: IntegralRule,
+        resolution: usize,
+        integration: Integration,
+    ) -> Defuzzifier {
+        Defuzzifier::Integral {
+            rule,
             resolution,
-            integration: Integration::Exact,
+            integration,
         }
     }
 
@@ -138,60 +176,68 @@ impl Defuzzifier {
         };
         Ok(match class {
             "Centroid" => Defuzzifier::centroid(resolution),
-            "Bisector" => Defuzzifier::Bisector {
-                resolution,
-                integration,
-            },
-            "SmallestOfMaximum" => Defuzzifier::SmallestOfMaximum {
-                resolution,
-                integration,
-            },
-            "MeanOfMaximum" => Defuzzifier::MeanOfMaximum {
-                resolution,
-                integration,
-            },
-            "LargestOfMaximum" => Defuzzifier::LargestOfMaximum {
-                resolution,
-                integration,
-            },
             "WeightedAverage" => Defuzzifier::WeightedAverage(wk),
             "WeightedSum" => Defuzzifier::WeightedSum(wk),
-            _ => {
-                return Err(FuzzyError::UnknownName {
-                    what: "defuzzifier",
-                    name: class.to_string(),
-                });
-            }
+            _ => match IntegralRule::from_fuzzylite_name(class) {
+                Some(rule) => Defuzzifier::integral(rule, resolution, integration),
+                None => {
+                    return Err(FuzzyError::UnknownName {
+                        what: "defuzzifier",
+                        name: class.to_string(),
+                    });
+                }
+            },
         })
     }
 
     /// fuzzylite's class name.
     pub fn fuzzylite_name(&self) -> &'static str {
         match self {
-            Defuzzifier::Centroid { .. } => "Centroid",
-            Defuzzifier::Bisector { .. } => "Bisector",
-            Defuzzifier::SmallestOfMaximum { .. } => "SmallestOfMaximum",
-            Defuzzifier::MeanOfMaximum { .. } => "MeanOfMaximum",
-            Defuzzifier::LargestOfMaximum { .. } => "LargestOfMaximum",
+            Defuzzifier::Integral { rule, .. } => rule.fuzzylite_name(),
             Defuzzifier::WeightedAverage(_) => "WeightedAverage",
             Defuzzifier::WeightedSum(_) => "WeightedSum",
+        }
+    }
+
+    /// The rule of an integral defuzzifier, `None` for weighted ones.
+    pub fn rule(&self) -> Option<IntegralRule> {
+        match *self {
+            Defuzzifier::Integral { rule, .. } => Some(rule),
+            _ => None,
         }
     }
 
     /// The resolution of an integral defuzzifier, `None` for weighted ones.
     pub fn resolution(&self) -> Option<usize> {
         match *self {
-            Defuzzifier::Centroid { resolution, .. }
-            | Defuzzifier::Bisector { resolution, .. }
-            | Defuzzifier::SmallestOfMaximum { resolution, .. }
-            | Defuzzifier::MeanOfMaximum { resolution, .. }
-            | Defuzzifier::LargestOfMaximum { resolution, .. } => Some(resolution),
+            Defuzzifier::Integral { resolution, .. } => Some(resolution),
+            _ => None,
+        }
+    }
+
+    /// The integration of an integral defuzzifier, `None` for weighted ones.
+    pub fn integration(&self) -> Option<Integration> {
+        match *self {
+            Defuzzifier::Integral { integration, .. } => Some(integration),
             _ => None,
         }
     }
 
     /// Whether the defuzzifier integrates over the range (Mamdani) rather than weighting.
     pub fn is_integral(&self) -> bool {
-        self.resolution().is_some()
+        matches!(self, Defuzzifier::Integral { .. })
+    }
+
+    /// Whether the defuzzifier is computed by the exact integrator (the centroid or the
+    /// bisector with [`Integration::Exact`]).
+    pub fn is_exact(&self) -> bool {
+        matches!(
+            self,
+            Defuzzifier::Integral {
+                rule,
+                integration: Integration::Exact,
+                ..
+            } if rule.has_exact()
+        )
     }
 }

@@ -13,7 +13,9 @@ pub mod rule_block;
 mod rule_text;
 pub mod variable;
 
-pub use defuzzifier::{DEFAULT_RESOLUTION, Defuzzifier, Integration, MAX_RESOLUTION, WeightedKind};
+pub use defuzzifier::{
+    DEFAULT_RESOLUTION, Defuzzifier, IntegralRule, Integration, MAX_RESOLUTION, WeightedKind,
+};
 pub use engine::Engine;
 pub use rule::{Conclusion, Expression, MAX_ANTECEDENT_DEPTH, Proposition, Rule, VariableRef};
 pub use rule_block::{Activation, Comparison, RuleBlock};

@@ -280,7 +280,7 @@ impl FuzzySystem for System {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::defuzzifier::Integration;
+    use crate::model::defuzzifier::{IntegralRule, Integration};
     use crate::model::rule_block::RuleBlock;
     use crate::model::variable::{InputVariable, OutputVariable};
     use crate::norm::{SNorm, TNorm};
@@ -305,10 +305,11 @@ mod tests {
         );
         let mut y = OutputVariable::new("y", 0.0, 1.0)
             .with_aggregation(Some(agg))
-            .with_defuzzifier(Defuzzifier::Centroid {
-                resolution: 1000,
+            .with_defuzzifier(Defuzzifier::integral(
+                IntegralRule::Centroid,
+                1000,
                 integration,
-            });
+            ));
         for (k, name) in ["a", "b", "c"].into_iter().enumerate() {
             let m = 0.25 + 0.25 * k as f64;
             y = y.with_term(if curved && k == 1 {

@@ -56,7 +56,8 @@ pub fn paper_engine(integration: Integration, resolution: usize) -> Engine {
         e.inputs.push(v);
     }
     for (name, min, max) in [("k_p", 0.0, 20.0), ("k_i", 0.0, 3.0), ("k_d", 0.0, 0.7)] {
-        let mut v = OutputVariable::new(name, min, max).with_defuzzifier(Defuzzifier::Centroid {
+        let mut v = OutputVariable::new(name, min, max).with_defuzzifier(Defuzzifier::Integral {
+            rule: IntegralRule::Centroid,
             resolution,
             integration,
         });
