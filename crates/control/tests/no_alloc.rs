@@ -4,9 +4,6 @@
 //! the shipped scheduler (`fis/fuzzy-fopidf.fll`). The fuzzy evaluation itself is covered by
 //! `crates/fuzzy/tests/no_alloc.rs`.
 
-use std::alloc::{GlobalAlloc, Layout, System as SysAlloc};
-use std::cell::Cell;
-
 use fractrack_control::trajectory::{Circle, Trajectory};
 use fractrack_control::{
     Controller, FuzzyScheduler, InnerLoop, KinematicController, Method, Pose2, Preset,
@@ -17,51 +14,10 @@ use fractrack_fractional::{
     OustaloupBand, OustaloupOperator, Sampling, SoeOperator, Start,
 };
 
-struct Counting;
+#[path = "../../fuzzy/tests/counting/mod.rs"]
+mod counting;
 
-thread_local! {
-    /// Count only this thread's allocations while set: the tests run in parallel, and the
-    /// harness allocates on other threads.
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-    /// This thread's allocations while counting.
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count() {
-    if COUNTING.try_with(|c| c.get()).unwrap_or(false) {
-        let _ = ALLOCS.try_with(|n| n.set(n.get() + 1));
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { SysAlloc.alloc(layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { SysAlloc.alloc_zeroed(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { SysAlloc.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { SysAlloc.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-/// The allocations `f` makes on this thread.
-fn allocations(f: impl FnOnce()) -> usize {
-    let before = ALLOCS.with(|n| n.get());
-    COUNTING.with(|c| c.set(true));
-    f();
-    COUNTING.with(|c| c.set(false));
-    ALLOCS.with(|n| n.get()) - before
-}
+use counting::allocations;
 
 const DT: f64 = 1e-3;
 

@@ -2,60 +2,22 @@
 
 mod common;
 
-use std::alloc::{GlobalAlloc, Layout, System as SysAlloc};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
+mod counting;
 
+use counting::allocations;
 use fractrack_fuzzy::*;
-
-struct Counting;
-
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    /// Count only this thread's allocations while set (the test harness allocates elsewhere).
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-}
-
-fn count() {
-    if COUNTING.try_with(|c| c.get()).unwrap_or(false) {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { SysAlloc.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { SysAlloc.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { SysAlloc.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 fn assert_no_alloc(mut s: System, inputs: &[Vec<f64>]) {
     let mut out = vec![0.0; s.output_count()];
     // warm-up, then count
     let _ = s.evaluate(&inputs[0], &mut out);
-    let before = ALLOCS.load(Ordering::SeqCst);
-    COUNTING.with(|c| c.set(true));
-    for x in inputs {
-        let _ = s.evaluate(x, &mut out);
-    }
-    let _ = s.evaluate(&[f64::NAN; 8][..s.input_count()], &mut out);
-    COUNTING.with(|c| c.set(false));
-    assert_eq!(
-        ALLOCS.load(Ordering::SeqCst) - before,
-        0,
-        "evaluate allocated"
-    );
+    let n = allocations(|| {
+        for x in inputs {
+            let _ = s.evaluate(x, &mut out);
+        }
+        let _ = s.evaluate(&[f64::NAN; 8][..s.input_count()], &mut out);
+    });
+    assert_eq!(n, 0, "evaluate allocated");
 }
 
 fn grid2() -> Vec<Vec<f64>> {
@@ -74,12 +36,7 @@ fn grid2() -> Vec<Vec<f64>> {
 #[test]
 fn evaluation_is_allocation_free() {
     // the counter works: building allocates
-    let before = ALLOCS.load(Ordering::SeqCst);
-    COUNTING.with(|c| c.set(true));
-    let s = common::paper_system(Integration::Exact, 1000);
-    COUNTING.with(|c| c.set(false));
-    assert!(ALLOCS.load(Ordering::SeqCst) > before);
-    drop(s);
+    assert!(allocations(|| common::paper_system(Integration::Exact, 1000)) > 0);
     for integration in [
         Integration::Exact,
         Integration::Midpoint,

@@ -36,7 +36,6 @@ impl Engine {
     /// Checks every reference, parameter and operator; the error names the culprit.
     pub fn validate(&self) -> Result<(), FuzzyError> {
         self.validate_names()?;
-        let mut names: Vec<&str> = Vec::new();
         let check_name = |what: String, name: &str| -> Result<(), FuzzyError> {
             let invalid = |reason| FuzzyError::InvalidName {
                 what: what.clone(),
@@ -99,27 +98,17 @@ impl Engine {
             Ok(())
         };
         let n_in = self.inputs.len();
+        // (duplicate names were refused by `validate_names` above)
+        let check_variable = |what: &str, name: &str, (min, max), terms: &[Term]| {
+            check_name(what.to_string(), name)?;
+            check_range(name, min, max)?;
+            check_terms(name, terms, n_in)
+        };
         for v in &self.inputs {
-            check_name("input variable".to_string(), &v.name)?;
-            if names.contains(&v.name.as_str()) {
-                return Err(FuzzyError::DuplicateVariable {
-                    name: v.name.clone(),
-                });
-            }
-            names.push(&v.name);
-            check_range(&v.name, v.min, v.max)?;
-            check_terms(&v.name, &v.terms, n_in)?;
+            check_variable("input variable", &v.name, (v.min, v.max), &v.terms)?;
         }
         for v in &self.outputs {
-            check_name("output variable".to_string(), &v.name)?;
-            if names.contains(&v.name.as_str()) {
-                return Err(FuzzyError::DuplicateVariable {
-                    name: v.name.clone(),
-                });
-            }
-            names.push(&v.name);
-            check_range(&v.name, v.min, v.max)?;
-            check_terms(&v.name, &v.terms, n_in)?;
+            check_variable("output variable", &v.name, (v.min, v.max), &v.terms)?;
             let out_err = |message: String| FuzzyError::InvalidOutput {
                 variable: v.name.clone(),
                 message,
