@@ -57,12 +57,12 @@ pub(crate) fn maximum(
         let mut k = 0usize;
         for &(t, y0, slope, inv) in table.cells(i) {
             let w = degrees.get(t).copied().unwrap_or(0.0);
-            if w > 0.0 {
-                if let Some(slot) = lines.get_mut(k) {
-                    *slot = Line::with_inverse(y0, slope, inv, w, imp_t);
-                    k += 1;
-                }
+            // written always, kept when activated: no branch on the data (k stays below
+            // the number of cells, at most SMALL)
+            if let Some(slot) = lines.get_mut(k) {
+                *slot = Line::with_inverse(y0, slope, inv, w, imp_t);
             }
+            k += usize::from(w > 0.0);
         }
         if let Some(lines @ [_, ..]) = lines.get(..k) {
             envelope(a, b, lines, SNorm::Maximum, sink);
