@@ -156,3 +156,23 @@ fn paper_is_deterministic_and_complete() {
     let html = String::from_utf8(read(&first.join("report.html"))).unwrap();
     assert!(html.contains("<svg") && !html.contains("http://") && !html.contains("https://"));
 }
+
+/// `fractrack paper`'s `metrics.json` and `metrics.csv` are byte for byte the committed
+/// `tests/golden/paper-metrics.{json,csv}` (written by the release binary of 12fff28, before
+/// the results contract was redesigned; they change only with the numbers of a run).
+#[test]
+#[ignore = "runs the whole comparison; in CI with --release"]
+fn paper_metrics_files_are_byte_identical_to_the_golden_files() {
+    let dir = tempfile::tempdir().unwrap();
+    paper(dir.path(), None);
+    let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
+    for (written, fixture) in [
+        ("metrics.json", "paper-metrics.json"),
+        ("metrics.csv", "paper-metrics.csv"),
+    ] {
+        assert!(
+            read(&dir.path().join(written)) == read(&golden.join(fixture)),
+            "{written} differs from tests/golden/{fixture}"
+        );
+    }
+}
