@@ -140,10 +140,7 @@ fn comparison(jobs: &[Job], outputs: &[RunOutput]) -> anyhow::Result<report::Com
     let mut runs = Vec::with_capacity(outputs.len());
     for (job, out) in jobs.iter().zip(outputs) {
         let s = &out.series;
-        let metrics = match &out.metrics {
-            Some(m) => serde_json::from_value(serde_json::to_value(m)?)?,
-            None => report::Metrics::default(),
-        };
+        let metrics = out.metrics.unwrap_or(report::Metrics::UNAVAILABLE);
         runs.push(report::RunData {
             trajectory: job.trajectory.to_owned(),
             controller: job.preset.name().to_owned(),

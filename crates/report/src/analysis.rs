@@ -5,7 +5,8 @@
 //! way they go.
 
 use crate::model::{ActuatorReference, Comparison, PROPOSED_CONTROLLER, controller_label};
-use crate::table::{TABLE_COLUMNS, best_controllers, column_of, format_value, rank_value};
+use crate::table::{TABLE_COLUMNS, best_controllers, format_value, rank_value};
+use fractrack_sim::metrics::{self, Metric};
 
 /// The paper's threshold for the rise time of its controller, s (`Tr < 5 s`).
 pub const PAPER_RISE_TIME_LIMIT: f64 = 5.0;
@@ -50,8 +51,8 @@ pub struct ClaimCheck {
 pub struct BestEntry {
     /// trajectory name
     pub trajectory: String,
-    /// metric key
-    pub key: &'static str,
+    /// the metric
+    pub metric: Metric,
     /// the best controllers (several on a tie; none when no run has a value)
     pub controllers: Vec<String>,
     /// the best value, SI
@@ -115,10 +116,6 @@ pub(crate) fn join_and(items: &[&str]) -> String {
     }
 }
 
-fn unit_of(key: &'static str) -> &'static str {
-    column_of(key).unit
-}
-
 /// The best controllers per trajectory and table metric.
 pub fn best_table(c: &Comparison) -> Vec<BestEntry> {
     let mut out = Vec::new();
@@ -134,7 +131,7 @@ pub fn best_table(c: &Comparison) -> Vec<BestEntry> {
                 .and_then(|r| rank_value(r, col.key));
             out.push(BestEntry {
                 trajectory: traj.to_string(),
-                key: col.key,
+                metric: col,
                 controllers,
                 value,
             });
@@ -184,9 +181,9 @@ struct BestCheck {
     losses: Vec<String>,
 }
 
-fn best_everywhere(c: &Comparison, key: &'static str) -> BestCheck {
+fn best_everywhere(c: &Comparison, col: &Metric) -> BestCheck {
     let trajectories = c.trajectories();
-    let col = column_of(key);
+    let key = col.key;
     let with_unit = |v: f64| format!("{} {}", format_value(v), col.unit);
     let mut wins: Vec<&str> = Vec::new();
     let mut details = Vec::new();
@@ -239,7 +236,7 @@ fn best_everywhere(c: &Comparison, key: &'static str) -> BestCheck {
                 }
                 _ => format!("Fuzzy-FOPIDF {}", with_unit(v)),
             },
-            (Some(_), None) => format!("Fuzzy-FOPIDF {}", col.none_text),
+            (Some(_), None) => format!("Fuzzy-FOPIDF {}", col.none_text()),
         };
         details.push(format!("{traj}: {lowest}; {own_text}"));
         if proposed.is_some() {
@@ -260,7 +257,7 @@ fn best_everywhere(c: &Comparison, key: &'static str) -> BestCheck {
     };
     let summary = format!(
         "Fuzzy-FOPIDF has the lowest {} on {} of {} trajectories{}",
-        col.header,
+        col.label,
         wins.len(),
         n,
         if wins.is_empty() {
@@ -307,7 +304,7 @@ pub fn check_claims(c: &Comparison) -> Vec<ClaimCheck> {
     }
 
     // 1. Best on every trajectory by IAE.
-    let iae = best_everywhere(c, "iae");
+    let iae = best_everywhere(c, &metrics::IAE);
     claims.push(ClaimCheck {
         claim: "Fuzzy-FOPIDF tracks best on all five trajectories (lowest IAE)".to_string(),
         verdict: iae.verdict,
@@ -327,15 +324,15 @@ pub fn check_claims(c: &Comparison) -> Vec<ClaimCheck> {
     let mut verdicts = Vec::new();
     let mut details = Vec::new();
     let mut parts = Vec::new();
-    for key in [
-        "rmse",
-        "max_error_last_half",
-        "convergence_time_5cm",
-        "rise_time",
+    for col in [
+        metrics::RMSE,
+        metrics::MAX_ERROR_LAST_HALF,
+        metrics::CONVERGENCE_TIME_5CM,
+        metrics::RISE_TIME,
     ] {
-        let check = best_everywhere(c, key);
+        let check = best_everywhere(c, &col);
         verdicts.push(check.verdict);
-        let header = column_of(key).header;
+        let header = col.label;
         parts.push(
             check
                 .summary
@@ -453,7 +450,7 @@ pub fn torque_finding(c: &Comparison, actuator: &ActuatorReference) -> TorqueFin
         .runs
         .iter()
         .map(|r| {
-            let peak = r.metrics.peak_torque.filter(|v| v.is_finite());
+            let peak = Some(r.metrics.peak_torque).filter(|v| v.is_finite());
             TorqueRow {
                 trajectory: r.trajectory.clone(),
                 controller: r.controller.clone(),
@@ -532,9 +529,9 @@ pub fn analyse(c: &Comparison, actuator: Option<&ActuatorReference>) -> Findings
         let mut groups: Vec<(String, Vec<String>)> = Vec::new();
         for b in best
             .iter()
-            .filter(|b| b.trajectory == traj && b.key != "peak_torque")
+            .filter(|b| b.trajectory == traj && b.metric != metrics::PEAK_TORQUE)
         {
-            let col = column_of(b.key);
+            let col = b.metric;
             let who = match b.controllers.len() {
                 0 => "no controller has".to_string(),
                 1 => format!("{} has", label_list(&b.controllers)),
@@ -542,11 +539,11 @@ pub fn analyse(c: &Comparison, actuator: Option<&ActuatorReference>) -> Findings
             };
             let what = format!(
                 "{}{}",
-                col.header,
+                col.label,
                 b.value.map_or(String::new(), |v| format!(
                     " ({} {})",
                     format_value(v),
-                    unit_of(b.key)
+                    col.unit
                 ))
             );
             match groups.iter_mut().find(|(w, _)| *w == who) {
@@ -618,8 +615,8 @@ mod tests {
                     controller: c.to_string(),
                     series: Series::default(),
                     metrics: Metrics {
-                        iae: Some(s),
-                        rmse: Some(s / 10.0),
+                        iae: s,
+                        rmse: s / 10.0,
                         max_error_last_half: Some(s / 100.0),
                         convergence_time_5cm: Some(s),
                         rise_time: if *c == "fuzzy-fopidf" {
@@ -627,8 +624,8 @@ mod tests {
                         } else {
                             Some(s)
                         },
-                        peak_torque: Some(1.0 + ci as f64 + ti as f64),
-                        ..Default::default()
+                        peak_torque: 1.0 + ci as f64 + ti as f64,
+                        ..Metrics::UNAVAILABLE
                     },
                     incomplete: None,
                 });

@@ -73,14 +73,6 @@ pub enum ReportError {
         /// the length of `t`
         expected: usize,
     },
-    /// A metric key that is not one of [`crate::METRIC_KEYS`].
-    #[error(
-        "unknown metric key {key:?} (expected one of iae, ise, itae, rmse, max_error, max_error_last_half, final_error, convergence_time_5cm, convergence_time_1cm, rise_time, heading_iae, control_effort, peak_torque)"
-    )]
-    UnknownMetric {
-        /// the key given
-        key: String,
-    },
     /// A report option is out of range.
     #[error("invalid report option {option} = {value}: {reason}")]
     InvalidOption {

@@ -805,7 +805,7 @@ fn render_png(spec: &FigureSpec, opts: &FigureOptions, path: &Path) -> Result<()
 /// let c = Comparison {
 ///     setup: Setup::new("demo"),
 ///     runs: vec![RunData { trajectory: "line".into(), controller: "pid".into(), series,
-///                          metrics: Metrics::default(), incomplete: None }],
+///                          metrics: Metrics::UNAVAILABLE, incomplete: None }],
 /// };
 /// let figs = render_svg_figures(&c, &FigureOptions::default()).unwrap();
 /// assert_eq!(figs.len(), 4); // no gains figure without scheduled gains

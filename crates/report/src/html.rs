@@ -6,10 +6,10 @@ use std::fmt::Write as _;
 
 use crate::analysis::{Findings, Verdict};
 use crate::figures::RenderedFigure;
-use crate::model::{Comparison, METRIC_KEYS, controller_label};
-use crate::table::{
-    TABLE_COLUMNS, TableColumn, best_controllers, column_of, format_cell, format_value,
-};
+use fractrack_sim::metrics::{METRICS, Metric};
+
+use crate::model::{Comparison, controller_label};
+use crate::table::{TABLE_COLUMNS, best_controllers, format_cell, format_value};
 
 /// Escapes text for HTML element content and attribute values.
 ///
@@ -59,13 +59,13 @@ fn verdict_class(v: Verdict) -> &'static str {
     }
 }
 
-fn metrics_table(out: &mut String, c: &Comparison, columns: &[TableColumn]) {
+fn metrics_table(out: &mut String, c: &Comparison, columns: &[Metric]) {
     out.push_str("<table>\n<tr><th>trajectory</th><th>controller</th>");
     for col in columns {
         let _ = write!(
             out,
             "<th>{} [{}]</th>",
-            escape_html(col.header),
+            escape_html(col.label),
             escape_html(col.unit)
         );
     }
@@ -202,8 +202,7 @@ pub fn render_html(c: &Comparison, findings: &Findings, figures: &[RenderedFigur
     );
     metrics_table(&mut out, c, &TABLE_COLUMNS);
     out.push_str("<details><summary>All metrics</summary>\n");
-    let all: Vec<TableColumn> = METRIC_KEYS.iter().map(|k| column_of(k)).collect();
-    metrics_table(&mut out, c, &all);
+    metrics_table(&mut out, c, &METRICS);
     out.push_str("</details>\n");
 
     // Torques.

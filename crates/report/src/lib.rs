@@ -2,8 +2,8 @@
 //!
 //! The input is a [`Comparison`]: a [`Setup`] (key/value text) and one [`RunData`] per
 //! (trajectory, controller), each with its sampled [`Series`] and its [`Metrics`]
-//! (scenarios.md §4, SI units, `None` = "never"). This crate does not depend on the
-//! simulation: the caller copies its results into these plain types.
+//! (scenarios.md §4, SI units, `None` = "never"): the simulation's own metrics type and its
+//! table [`METRICS`] (key, label, unit, what "none" prints), so a metric is named in one place.
 //!
 //! The outputs:
 //!
@@ -53,8 +53,8 @@
 //!         gains: None,
 //!         t: t.clone(),
 //!     },
-//!     metrics: Metrics { iae: Some(iae), rise_time: Some(2.0), peak_torque: Some(0.5),
-//!                        ..Default::default() },
+//!     metrics: Metrics { iae, rise_time: Some(2.0), peak_torque: 0.5,
+//!                        ..Metrics::UNAVAILABLE },
 //!     incomplete: None,
 //! };
 //! let cmp = Comparison {
@@ -92,14 +92,15 @@ pub use figures::{
     controller_color, minmax_indices, paper_figures, render_svg_figures, stride_indices,
     write_figures,
 };
+pub use fractrack_sim::metrics::{METRICS, Metric, NoValue};
 pub use html::{escape_html, render_html};
 pub use model::{
-    ActuatorReference, Comparison, METRIC_KEYS, Metrics, PROPOSED_CONTROLLER, RunData,
-    ScheduledGains, Series, Setup, controller_label,
+    ActuatorReference, Comparison, Metrics, PROPOSED_CONTROLLER, RunData, ScheduledGains, Series,
+    Setup, controller_label,
 };
 pub use table::{
-    TABLE_COLUMNS, TableColumn, best_controllers, column_of, format_cell, format_table,
-    format_value, metrics_csv, rank_value, write_metrics_csv,
+    TABLE_COLUMNS, best_controllers, format_cell, format_table, format_value, metrics_csv,
+    rank_value, write_metrics_csv,
 };
 
 /// Options of [`write_report_with`].

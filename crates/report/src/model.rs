@@ -1,30 +1,15 @@
 //! The plain input types of a report: what a controller comparison produced.
 //!
-//! These types do not depend on the simulation crate: the caller copies its results into them.
-//! All quantities are SI.
+//! The metrics are the simulation's own [`Metrics`] (one definition, with its table
+//! [`fractrack_sim::metrics::METRICS`]); the rest are plain types the caller fills. All
+//! quantities are SI.
 
 use std::collections::BTreeSet;
 
+pub use fractrack_sim::metrics::Metrics;
 use serde::{Deserialize, Serialize};
 
 use crate::ReportError;
-
-/// The metric keys of one run, in the order of `metrics.json` / `metrics.csv` (scenarios.md §4).
-pub const METRIC_KEYS: [&str; 13] = [
-    "iae",
-    "ise",
-    "itae",
-    "rmse",
-    "max_error",
-    "max_error_last_half",
-    "final_error",
-    "convergence_time_5cm",
-    "convergence_time_1cm",
-    "rise_time",
-    "heading_iae",
-    "control_effort",
-    "peak_torque",
-];
 
 /// The name of the paper's proposed controller, whose claims the report checks.
 pub const PROPOSED_CONTROLLER: &str = "fuzzy-fopidf";
@@ -75,7 +60,7 @@ pub struct RunData {
     pub controller: String,
     /// the sampled signals, one entry per stored sample
     pub series: Series,
-    /// the run's metrics (scenarios.md §4)
+    /// the run's metrics (scenarios.md §4); [`Metrics::UNAVAILABLE`] for a run without any
     pub metrics: Metrics,
     /// `Some(reason)` when the run stopped early (diverged); its metrics then cover only the
     /// computed part and the run is never counted as best
@@ -114,114 +99,6 @@ pub struct ScheduledGains {
     pub k_i: Vec<f64>,
     /// derivative gain K_D
     pub k_d: Vec<f64>,
-}
-
-/// The metrics of one run (scenarios.md §4). `None` means "never" for the convergence and
-/// rise times; for the other keys it means "not available".
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct Metrics {
-    /// ∫ e dt, m·s
-    pub iae: Option<f64>,
-    /// ∫ e² dt, m²·s
-    pub ise: Option<f64>,
-    /// ∫ t·e dt, m·s²
-    pub itae: Option<f64>,
-    /// sqrt(ISE / t_n), m
-    pub rmse: Option<f64>,
-    /// max e over all samples, m
-    pub max_error: Option<f64>,
-    /// max e over the samples with k ≥ n/2, m
-    pub max_error_last_half: Option<f64>,
-    /// e(T), m
-    pub final_error: Option<f64>,
-    /// first time after which e ≤ 5 cm for good, s
-    pub convergence_time_5cm: Option<f64>,
-    /// first time after which e ≤ 1 cm for good, s
-    pub convergence_time_1cm: Option<f64>,
-    /// t10 − t90 of the error decay, s
-    pub rise_time: Option<f64>,
-    /// ∫ |e_φ| dt, rad·s
-    pub heading_iae: Option<f64>,
-    /// Σ (τ_r² + τ_l²)·dt, N²·m²·s
-    pub control_effort: Option<f64>,
-    /// max |τ| over both wheels, N·m
-    pub peak_torque: Option<f64>,
-}
-
-impl Metrics {
-    /// Sets a metric by its key (one of [`METRIC_KEYS`]).
-    ///
-    /// # Example
-    /// ```
-    /// let mut m = fractrack_report::Metrics::default();
-    /// m.set("rise_time", Some(2.5)).unwrap();
-    /// assert_eq!(m.rise_time, Some(2.5));
-    /// assert!(m.set("iea", Some(1.0)).is_err());
-    /// ```
-    pub fn set(&mut self, key: &str, value: Option<f64>) -> Result<(), ReportError> {
-        let slot = match key {
-            "iae" => &mut self.iae,
-            "ise" => &mut self.ise,
-            "itae" => &mut self.itae,
-            "rmse" => &mut self.rmse,
-            "max_error" => &mut self.max_error,
-            "max_error_last_half" => &mut self.max_error_last_half,
-            "final_error" => &mut self.final_error,
-            "convergence_time_5cm" => &mut self.convergence_time_5cm,
-            "convergence_time_1cm" => &mut self.convergence_time_1cm,
-            "rise_time" => &mut self.rise_time,
-            "heading_iae" => &mut self.heading_iae,
-            "control_effort" => &mut self.control_effort,
-            "peak_torque" => &mut self.peak_torque,
-            _ => {
-                return Err(ReportError::UnknownMetric {
-                    key: key.to_string(),
-                });
-            }
-        };
-        *slot = value;
-        Ok(())
-    }
-
-    /// Metrics from `(key, value)` pairs, e.g. a `BTreeMap<String, Option<f64>>`; keys not
-    /// given stay `None`, an unknown key is an error.
-    pub fn from_pairs<K: AsRef<str>>(
-        pairs: impl IntoIterator<Item = (K, Option<f64>)>,
-    ) -> Result<Self, ReportError> {
-        let mut m = Self::default();
-        for (k, v) in pairs {
-            m.set(k.as_ref(), v)?;
-        }
-        Ok(m)
-    }
-
-    /// The value of a metric by its key (one of [`METRIC_KEYS`]); `None` for an unknown key
-    /// or a missing value.
-    ///
-    /// # Example
-    /// ```
-    /// let m = fractrack_report::Metrics { iae: Some(0.5), ..Default::default() };
-    /// assert_eq!(m.get("iae"), Some(0.5));
-    /// assert_eq!(m.get("rise_time"), None);
-    /// ```
-    pub fn get(&self, key: &str) -> Option<f64> {
-        match key {
-            "iae" => self.iae,
-            "ise" => self.ise,
-            "itae" => self.itae,
-            "rmse" => self.rmse,
-            "max_error" => self.max_error,
-            "max_error_last_half" => self.max_error_last_half,
-            "final_error" => self.final_error,
-            "convergence_time_5cm" => self.convergence_time_5cm,
-            "convergence_time_1cm" => self.convergence_time_1cm,
-            "rise_time" => self.rise_time,
-            "heading_iae" => self.heading_iae,
-            "control_effort" => self.control_effort,
-            "peak_torque" => self.peak_torque,
-            _ => None,
-        }
-    }
 }
 
 /// The actuator capability the peak torques are compared with in the report.
@@ -434,44 +311,6 @@ mod tests {
     use super::*;
 
     #[test]
-    fn metric_keys_all_resolve() {
-        let m = Metrics {
-            iae: Some(1.0),
-            ise: Some(2.0),
-            itae: Some(3.0),
-            rmse: Some(4.0),
-            max_error: Some(5.0),
-            max_error_last_half: Some(6.0),
-            final_error: Some(7.0),
-            convergence_time_5cm: Some(8.0),
-            convergence_time_1cm: Some(9.0),
-            rise_time: Some(10.0),
-            heading_iae: Some(11.0),
-            control_effort: Some(12.0),
-            peak_torque: Some(13.0),
-        };
-        for (i, k) in METRIC_KEYS.iter().enumerate() {
-            assert_eq!(m.get(k), Some((i + 1) as f64), "{k}");
-        }
-        assert_eq!(m.get("nope"), None);
-    }
-
-    #[test]
-    fn from_pairs_round_trips_every_key() {
-        let pairs: Vec<(&str, Option<f64>)> = METRIC_KEYS
-            .iter()
-            .enumerate()
-            .map(|(i, k)| (*k, if i % 3 == 0 { None } else { Some(i as f64) }))
-            .collect();
-        let m = Metrics::from_pairs(pairs.clone()).unwrap();
-        for (k, v) in pairs {
-            assert_eq!(m.get(k), v, "{k}");
-        }
-        let err = Metrics::from_pairs([("settling", Some(1.0))]).unwrap_err();
-        assert!(matches!(err, ReportError::UnknownMetric { ref key } if key == "settling"));
-    }
-
-    #[test]
     fn names_are_checked() {
         assert!(check_name("trajectory", "l-shape").is_ok());
         assert!(check_name("trajectory", "fuzzy_pid.2").is_ok());
@@ -501,7 +340,7 @@ mod tests {
                 tau_l: vec![0.0, 1.0],
                 gains: None,
             },
-            metrics: Metrics::default(),
+            metrics: Metrics::UNAVAILABLE,
             incomplete: None,
         };
         let err = run.validate().unwrap_err();

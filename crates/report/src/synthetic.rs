@@ -100,15 +100,14 @@ fn trapezoid(t: &[f64], f: impl Fn(usize) -> f64) -> f64 {
         .sum()
 }
 
-/// The metrics of scenarios.md §4 computed from a series (heading IAE is not available and
-/// left `None`).
+/// The metrics of scenarios.md §4 computed from a series (heading IAE is not available: NaN).
 pub fn metrics_of(s: &Series) -> Metrics {
     let e: Vec<f64> = (0..s.t.len())
         .map(|k| ((s.x_d[k] - s.x[k]).powi(2) + (s.y_d[k] - s.y[k]).powi(2)).sqrt())
         .collect();
     let n = e.len().saturating_sub(1);
     if e.is_empty() {
-        return Metrics::default();
+        return Metrics::UNAVAILABLE;
     }
     let t = &s.t;
     let span = t[n] - t[0];
@@ -143,19 +142,19 @@ pub fn metrics_of(s: &Series) -> Metrics {
         .map(|k| s.tau_r[k].abs().max(s.tau_l[k].abs()))
         .fold(0.0, f64::max);
     Metrics {
-        iae: Some(trapezoid(t, |k| e[k])),
-        ise: Some(ise),
-        itae: Some(trapezoid(t, |k| t[k] * e[k])),
-        rmse: Some(if span > 0.0 { (ise / span).sqrt() } else { 0.0 }),
-        max_error: Some(max),
+        iae: trapezoid(t, |k| e[k]),
+        ise,
+        itae: trapezoid(t, |k| t[k] * e[k]),
+        rmse: if span > 0.0 { (ise / span).sqrt() } else { 0.0 },
+        max_error: max,
         max_error_last_half: Some(e[n.div_ceil(2)..].iter().copied().fold(0.0, f64::max)),
-        final_error: Some(e[n]),
+        final_error: e[n],
         convergence_time_5cm: converge(0.05),
         convergence_time_1cm: converge(0.01),
         rise_time: rise,
-        heading_iae: None,
-        control_effort: Some(effort),
-        peak_torque: Some(peak),
+        heading_iae: f64::NAN,
+        control_effort: effort,
+        peak_torque: peak,
     }
 }
 

@@ -7,86 +7,22 @@
 
 use std::path::Path;
 
+use fractrack_sim::metrics::{self, METRICS, Metric};
+
 use crate::ReportError;
 use crate::fsutil;
-use crate::model::{Comparison, METRIC_KEYS, RunData, controller_label};
-
-/// One column of the person-readable table.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct TableColumn {
-    /// metric key (one of [`METRIC_KEYS`])
-    pub key: &'static str,
-    /// column header
-    pub header: &'static str,
-    /// SI unit of the values
-    pub unit: &'static str,
-    /// what `None` means for this metric: `never` or `n/a`
-    pub none_text: &'static str,
-}
+use crate::model::{Comparison, RunData, controller_label};
 
 /// The table's columns: IAE, RMSE, max error in the last half, convergence time to 5 cm,
-/// rise time, peak torque.
-pub const TABLE_COLUMNS: [TableColumn; 6] = [
-    TableColumn {
-        key: "iae",
-        header: "IAE",
-        unit: "m·s",
-        none_text: "n/a",
-    },
-    TableColumn {
-        key: "rmse",
-        header: "RMSE",
-        unit: "m",
-        none_text: "n/a",
-    },
-    TableColumn {
-        key: "max_error_last_half",
-        header: "max e, last half",
-        unit: "m",
-        none_text: "n/a",
-    },
-    TableColumn {
-        key: "convergence_time_5cm",
-        header: "t conv. 5 cm",
-        unit: "s",
-        none_text: "never",
-    },
-    TableColumn {
-        key: "rise_time",
-        header: "rise time",
-        unit: "s",
-        none_text: "never",
-    },
-    TableColumn {
-        key: "peak_torque",
-        header: "peak |τ|",
-        unit: "N·m",
-        none_text: "n/a",
-    },
+/// rise time, peak torque (labels, units and what "none" prints come from the metric table).
+pub const TABLE_COLUMNS: [Metric; 6] = [
+    metrics::IAE,
+    metrics::RMSE,
+    metrics::MAX_ERROR_LAST_HALF,
+    metrics::CONVERGENCE_TIME_5CM,
+    metrics::RISE_TIME,
+    metrics::PEAK_TORQUE,
 ];
-
-/// The column description of a metric key (for the keys not in the table too).
-pub fn column_of(key: &'static str) -> TableColumn {
-    if let Some(c) = TABLE_COLUMNS.iter().find(|c| c.key == key) {
-        return *c;
-    }
-    let (header, unit, none_text) = match key {
-        "ise" => ("ISE", "m²·s", "n/a"),
-        "itae" => ("ITAE", "m·s²", "n/a"),
-        "max_error" => ("max e", "m", "n/a"),
-        "final_error" => ("final e", "m", "n/a"),
-        "convergence_time_1cm" => ("t conv. 1 cm", "s", "never"),
-        "heading_iae" => ("heading IAE", "rad·s", "n/a"),
-        "control_effort" => ("effort ∫τ²", "N²·m²·s", "n/a"),
-        _ => (key, "", "n/a"),
-    };
-    TableColumn {
-        key,
-        header,
-        unit,
-        none_text,
-    }
-}
 
 /// The value a run is ranked by: finite and from a complete run, else `None` (ranks last).
 pub fn rank_value(run: &RunData, key: &str) -> Option<f64> {
@@ -104,7 +40,7 @@ pub fn rank_value(run: &RunData, key: &str) -> Option<f64> {
 /// # use fractrack_report::*;
 /// let run = |c: &str, iae: f64| RunData {
 ///     trajectory: "line".into(), controller: c.into(), series: Series::default(),
-///     metrics: Metrics { iae: Some(iae), ..Default::default() }, incomplete: None };
+///     metrics: Metrics { iae, ..Metrics::UNAVAILABLE }, incomplete: None };
 /// let cmp = Comparison { setup: Setup::new("t"), runs: vec![run("pid", 2.0), run("fopid", 1.0)] };
 /// assert_eq!(best_controllers(&cmp, "line", "iae"), vec!["fopid"]);
 /// ```
@@ -154,10 +90,10 @@ pub fn format_value(v: f64) -> String {
 }
 
 /// A metric value as shown in a table cell: the number, or the column's `never` / `n/a`.
-pub fn format_cell(value: Option<f64>, column: &TableColumn) -> String {
+pub fn format_cell(value: Option<f64>, column: &Metric) -> String {
     match value {
         Some(v) => format_value(v),
-        None => column.none_text.to_string(),
+        None => column.none_text().to_string(),
     }
 }
 
@@ -170,7 +106,7 @@ pub fn format_cell(value: Option<f64>, column: &TableColumn) -> String {
 /// # use fractrack_report::*;
 /// let run = |c: &str, iae: f64| RunData {
 ///     trajectory: "circle".into(), controller: c.into(), series: Series::default(),
-///     metrics: Metrics { iae: Some(iae), ..Default::default() }, incomplete: None };
+///     metrics: Metrics { iae, ..Metrics::UNAVAILABLE }, incomplete: None };
 /// let cmp = Comparison { setup: Setup::new("t"),
 ///                        runs: vec![run("pid", 0.9), run("fuzzy-fopidf", 0.4)] };
 /// let table = format_table(&cmp);
@@ -182,7 +118,7 @@ pub fn format_table(c: &Comparison) -> String {
     header.extend(
         TABLE_COLUMNS
             .iter()
-            .map(|col| format!("{} [{}]", col.header, col.unit)),
+            .map(|col| format!("{} [{}]", col.label, col.unit)),
     );
     let mut groups: Vec<Vec<Vec<String>>> = Vec::new();
     for traj in c.trajectories() {
@@ -266,7 +202,7 @@ pub fn format_table(c: &Comparison) -> String {
     out
 }
 
-/// The CSV text of `metrics.csv`: header `trajectory,controller,<METRIC_KEYS…>`, one row per
+/// The CSV text of `metrics.csv`: header `trajectory,controller,<the keys of METRICS…>`, one row per
 /// run in input order. A value is written with Rust's shortest round-trip formatting
 /// (`0.1`, `12566`, `1e-7` as `0.0000001`); `None` ("never" / not available) is an **empty
 /// field**; non-finite values are `NaN`, `inf`, `-inf`. Names are quoted when needed (RFC 4180).
@@ -277,12 +213,12 @@ pub fn metrics_csv(c: &Comparison) -> Result<String, ReportError> {
         message: e.to_string(),
     };
     let mut header = vec!["trajectory", "controller"];
-    header.extend(METRIC_KEYS);
+    header.extend(METRICS.map(|m| m.key));
     w.write_record(&header).map_err(to_err)?;
     for run in &c.runs {
         let mut rec = vec![run.trajectory.clone(), run.controller.clone()];
-        for key in METRIC_KEYS {
-            rec.push(match run.metrics.get(key) {
+        for metric in &METRICS {
+            rec.push(match metric.of(&run.metrics) {
                 None => String::new(),
                 Some(v) if v.is_nan() => "NaN".to_string(),
                 Some(v) if v.is_infinite() => if v > 0.0 { "inf" } else { "-inf" }.to_string(),
@@ -324,10 +260,11 @@ mod tests {
             controller: ctrl.into(),
             series: Series::default(),
             metrics: Metrics {
-                iae: Some(iae),
-                rmse: Some(iae / 10.0),
+                iae,
+                rmse: iae / 10.0,
                 convergence_time_5cm: conv,
-                ..Default::default()
+                max_error_last_half: None,
+                ..Metrics::UNAVAILABLE
             },
             incomplete: None,
         }
@@ -430,8 +367,12 @@ mod tests {
             "trajectory,controller,iae,ise,itae,rmse,max_error,max_error_last_half,final_error,\
              convergence_time_5cm,convergence_time_1cm,rise_time,heading_iae,control_effort,peak_torque"
         );
-        assert_eq!(lines[1], "line,pid,0.25,,,0.025,,,,,,,,,");
-        assert!(lines[2].starts_with("l-shape,fopid,0.0000001,,,"));
+        // None ("never", not available) is an empty field, NaN is `NaN`
+        assert_eq!(
+            lines[1],
+            "line,pid,0.25,NaN,NaN,0.025,NaN,,NaN,,,,NaN,NaN,NaN"
+        );
+        assert!(lines[2].starts_with("l-shape,fopid,0.0000001,NaN,NaN,"));
         assert!(lines[2].contains(",2.5,"));
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("metrics.csv");

@@ -233,7 +233,7 @@ fn incomplete_and_non_finite_runs_are_reported_not_ranked() {
         .find(|r| r.trajectory == "circle" && r.controller == "pid")
         .unwrap();
     run.incomplete = Some("position error above 100 m at t = 3.2 s".into());
-    run.metrics.iae = Some(1e-9);
+    run.metrics.iae = 1e-9;
     run.series.x[50] = f64::NAN;
     let dir = tempfile::tempdir().unwrap();
     let mut opts = small_options();
@@ -261,13 +261,20 @@ fn metrics_deserialize_from_the_metrics_json_schema() {
         "control_effort": 12.0, "peak_torque": 4.5}}"#;
     let v: serde_json::Value = serde_json::from_str(json).unwrap();
     let m: fractrack_report::Metrics = serde_json::from_value(v["metrics"].clone()).unwrap();
-    assert_eq!(m.iae, Some(0.5));
+    assert_eq!(m.iae, 0.5);
     assert_eq!(m.convergence_time_1cm, None);
-    assert_eq!(m.peak_torque, Some(4.5));
-    // every key of the schema is a field
-    for key in fractrack_report::METRIC_KEYS {
-        assert!(v["metrics"].get(key).is_some(), "{key}");
+    assert_eq!(m.peak_torque, 4.5);
+    // every key of the schema is a metric of the table
+    for metric in fractrack_report::METRICS {
+        assert!(v["metrics"].get(metric.key).is_some(), "{}", metric.key);
     }
+    // and a key that is not is refused, by name
+    let bad = json.replace("\"rise_time\"", "\"rise_tmie\"");
+    let v: serde_json::Value = serde_json::from_str(&bad).unwrap();
+    let err = serde_json::from_value::<fractrack_report::Metrics>(v["metrics"].clone())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("\"rise_tmie\""), "{err}");
 }
 
 #[test]
@@ -277,7 +284,7 @@ fn degenerate_series_render_without_panicking() {
         trajectory: "line".into(),
         controller: "pid".into(),
         series: Series::default(),
-        metrics: Metrics::default(),
+        metrics: Metrics::UNAVAILABLE,
         incomplete: Some("diverged at t = 0 s".into()),
     };
     let single = RunData {
@@ -294,8 +301,8 @@ fn degenerate_series_render_without_panicking() {
             gains: None,
         },
         metrics: Metrics {
-            iae: Some(f64::NAN),
-            ..Default::default()
+            iae: f64::NAN,
+            ..Metrics::UNAVAILABLE
         },
         incomplete: None,
     };

@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use fractrack_sim::metrics::METRICS;
 use fractrack_sim::scenario::Scenario;
 use fractrack_sim::study::{METRICS_FILE, run_to_dir};
 
@@ -24,32 +25,16 @@ fn golden_metrics_json() {
         got, want,
         "metrics.json changed; if intended, regenerate with FRACTRACK_BLESS=1"
     );
-    // the schema: 13 metric keys in the fixed order
+    // the schema: the table's metric keys in its order
     let v: serde_json::Value = serde_json::from_str(&got).unwrap();
     let run = &v["runs"][0];
     assert_eq!(run["trajectory"], "circle");
     assert_eq!(run["controller"], "pid");
     assert!(run.get("incomplete").is_none());
-    let keys: Vec<&str> = [
-        "iae",
-        "ise",
-        "itae",
-        "rmse",
-        "max_error",
-        "max_error_last_half",
-        "final_error",
-        "convergence_time_5cm",
-        "convergence_time_1cm",
-        "rise_time",
-        "heading_iae",
-        "control_effort",
-        "peak_torque",
-    ]
-    .to_vec();
-    let order: Vec<usize> = keys
+    let order: Vec<usize> = METRICS
         .iter()
-        .map(|k| got.find(&format!("\"{k}\"")).unwrap())
+        .map(|m| got.find(&format!("\"{}\"", m.key)).unwrap())
         .collect();
     assert!(order.windows(2).all(|w| w[0] < w[1]), "key order");
-    assert_eq!(run["metrics"].as_object().unwrap().len(), 13);
+    assert_eq!(run["metrics"].as_object().unwrap().len(), METRICS.len());
 }

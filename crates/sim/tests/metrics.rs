@@ -1,7 +1,7 @@
 //! Metrics against hand-computed values on synthetic signals (closed-form trapezoid sums).
 
 use fractrack_control::WheelTorques;
-use fractrack_sim::metrics::{Metrics, MetricsAccumulator};
+use fractrack_sim::metrics::{METRICS, Metrics, MetricsAccumulator, NoValue};
 
 fn run(dt: f64, errors: &[f64]) -> Metrics {
     let mut m = MetricsAccumulator::new(dt, errors.len() - 1).unwrap();
@@ -190,13 +190,11 @@ fn bad_parameters_are_named() {
     assert!(MetricsAccumulator::new(f64::NAN, 1).is_err());
 }
 
+/// The one table of metrics is the spec's list (scenarios.md §4), in its order; every other
+/// place (metrics.json, metrics.csv, the report's table) reads the keys from the table.
 #[test]
-fn serialises_with_the_spec_keys_and_null_for_never() {
-    let m = run(1.0, &[0.1, 0.5, 0.5, 0.5]);
-    let json = serde_json::to_value(m).unwrap();
-    let obj = json.as_object().unwrap();
-    let keys: Vec<&str> = obj.keys().map(String::as_str).collect();
-    let mut expected = vec![
+fn the_metric_table_is_the_spec_list() {
+    let spec = [
         "iae",
         "ise",
         "itae",
@@ -211,13 +209,82 @@ fn serialises_with_the_spec_keys_and_null_for_never() {
         "control_effort",
         "peak_torque",
     ];
-    let mut got = keys.clone();
-    got.sort_unstable();
-    expected.sort_unstable();
-    assert_eq!(got, expected);
+    assert_eq!(METRICS.map(|m| m.key), spec);
+    // "never" is for the times of events only
+    for m in METRICS {
+        let never = m.key.starts_with("convergence_time") || m.key == "rise_time";
+        assert_eq!(m.none == NoValue::Never, never, "{}", m.key);
+        assert!(!m.unit.is_empty() && !m.label.is_empty(), "{}", m.key);
+    }
+}
+
+#[test]
+fn serialises_with_the_table_keys_in_order_and_null_for_never() {
+    let m = run(1.0, &[0.1, 0.5, 0.5, 0.5]);
+    let text = serde_json::to_string(&m).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let obj = json.as_object().unwrap();
+    assert_eq!(obj.len(), METRICS.len());
+    let positions: Vec<usize> = METRICS
+        .iter()
+        .map(|k| text.find(&format!("\"{}\"", k.key)).unwrap())
+        .collect();
+    assert!(positions.windows(2).all(|w| w[0] < w[1]), "{text}");
     assert!(obj["rise_time"].is_null());
     assert!(obj["convergence_time_5cm"].is_null());
     assert_eq!(obj["max_error"], 0.5);
     let back: Metrics = serde_json::from_value(json).unwrap();
     assert_eq!(back, m);
+    // every accessor reads its own field
+    for (i, metric) in METRICS.iter().enumerate() {
+        let mut x = Metrics::UNAVAILABLE;
+        x.set(metric.key, Some(i as f64 + 1.0)).unwrap();
+        assert_eq!(metric.of(&x), Some(i as f64 + 1.0), "{}", metric.key);
+        assert_eq!(x.get(metric.key), Some(i as f64 + 1.0), "{}", metric.key);
+        for other in METRICS.iter().filter(|o| o.key != metric.key) {
+            assert!(
+                other.of(&x).is_none_or(f64::is_nan),
+                "{} set {}",
+                metric.key,
+                other.key
+            );
+        }
+    }
+}
+
+/// A reader of metrics refuses an unknown key, naming it (a renamed metric cannot silently
+/// read as "not available"), and a missing or repeated one.
+#[test]
+fn reading_refuses_unknown_missing_and_repeated_keys() {
+    let m = run(1.0, &[0.1, 0.5, 0.5, 0.5]);
+    let mut json = serde_json::to_value(m).unwrap();
+    let obj = json.as_object_mut().unwrap();
+    let v = obj.remove("iae").unwrap();
+    obj.insert("iea".into(), v);
+    let err = serde_json::from_value::<Metrics>(json.clone())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("unknown metric key \"iea\""), "{err}");
+    assert!(err.contains("peak_torque"), "{err}");
+    json.as_object_mut().unwrap().remove("iea");
+    let err = serde_json::from_value::<Metrics>(json)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("missing metric key \"iae\""), "{err}");
+    let text = serde_json::to_string(&m)
+        .unwrap()
+        .replacen("{", "{\"ise\":1,", 1);
+    let err = serde_json::from_str::<Metrics>(&text)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("\"ise\" appears twice"), "{err}");
+    let err = Metrics::UNAVAILABLE
+        .clone()
+        .set("settling", None)
+        .unwrap_err();
+    assert_eq!(err.key, "settling");
+    // null reads back as NaN for a metric a run always has
+    let text = serde_json::to_string(&Metrics::UNAVAILABLE).unwrap();
+    let back: Metrics = serde_json::from_str(&text).unwrap();
+    assert!(back.iae.is_nan() && back.rise_time.is_none());
 }
