@@ -1,6 +1,11 @@
 //! `fractrack`: trajectory tracking of differential-drive robots with a Fuzzy-FOPIDF controller.
 //!
 //! Each subcommand lives in its own module under `src/cli/`; this file only dispatches.
+//!
+//! Exit status: 0 on success, and also when the reader of stdout went away (`fractrack paper
+//! | head -1`: the command's files are written before anything is printed, so it ends quietly,
+//! as `ripgrep` and `fd` do); 1 on any error, a full or closed stdout included, with the
+//! message on stderr. No command panics on a closed or full stream.
 
 mod cli;
 
@@ -39,8 +44,9 @@ fn main() -> std::process::ExitCode {
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(err) if cli::output::is_broken_pipe(&err) => std::process::ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("error: {}", message(&err));
+            cli::output::note(&format!("error: {}", message(&err)));
             std::process::ExitCode::FAILURE
         }
     }

@@ -2,12 +2,11 @@
 
 use std::collections::HashMap;
 use std::fmt::Write as _;
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
 use anyhow::{Context, bail};
-use fractrack_formats::{Engine, read_path, write_path};
+use fractrack_formats::{Engine, Format, read_path, write};
 use fractrack_fuzzy::{Defuzzifier, FuzzySystem, Integration, MAX_RESOLUTION, TermKind};
 
 /// `fractrack fis` subcommands.
@@ -140,14 +139,15 @@ pub fn execute(cmd: FisCommand) -> anyhow::Result<()> {
         FisCommand::Eval(args) => eval(&args),
         FisCommand::Show { system } => {
             let engine = read_path(&system)?;
-            print!("{}", show(&engine, &system));
-            Ok(())
+            super::output::stdout(&show(&engine, &system))
         }
         FisCommand::Convert { input, output } => {
             let engine = read_path(&input)?;
-            write_path(&engine, &output).with_context(|| {
-                format!("converting {} to {}", input.display(), output.display())
-            })?;
+            // through the one atomic writer: a full disk leaves the old destination whole
+            let context = || format!("converting {} to {}", input.display(), output.display());
+            let format = Format::from_path(&output).with_context(context)?;
+            let text = write(&engine, format).with_context(context)?;
+            fractrack_sim::writer::write_file(&output, text.as_bytes()).with_context(context)?;
             Ok(())
         }
     }
@@ -275,16 +275,13 @@ fn eval(args: &EvalArgs) -> anyhow::Result<()> {
         table.push_str(&line);
         table.push('\n');
     }
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
-    out.write_all(table.as_bytes())?;
-    out.flush()?;
+    super::output::stdout(&table)?;
     for (j, n) in fell_back.iter().enumerate() {
         if *n > 0 {
-            eprintln!(
+            super::output::note(&format!(
                 "note: output `{}`: no rule fired in {n} row(s); its default (or previous) value was used",
                 names_out[j]
-            );
+            ));
         }
     }
     Ok(())

@@ -1,6 +1,5 @@
 //! `fractrack frac`: fractional-order operators applied to a sampled signal.
 
-use std::io::{BufWriter, Write as _};
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
@@ -132,14 +131,13 @@ fn apply(args: &ApplyArgs) -> anyhow::Result<()> {
             ys[k]
         );
     }
-    let stdout = std::io::stdout();
-    let mut out = BufWriter::new(stdout.lock());
-    writeln!(out, "t,y")?;
-    for ((t, _), y) in signal.rows.iter().zip(&ys) {
-        writeln!(out, "{t},{y}")?;
-    }
-    out.flush()?;
-    Ok(())
+    super::output::stdout_with(|out| {
+        writeln!(out, "t,y")?;
+        for ((t, _), y) in signal.rows.iter().zip(&ys) {
+            writeln!(out, "{t},{y}")?;
+        }
+        Ok(())
+    })
 }
 
 /// The operator for the file's sampling. Grünwald–Letnikov keeps its memory in a buffer

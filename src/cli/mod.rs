@@ -2,5 +2,6 @@
 
 pub mod fis;
 pub mod frac;
+pub mod output;
 pub mod paper;
 pub mod run;

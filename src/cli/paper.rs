@@ -11,19 +11,22 @@
 //!   `DIR/metrics.csv`;
 //! - `DIR/figures/` (the paper's Figs. 6–20 per trajectory and the scheduled gains, SVG + PNG)
 //!   and `DIR/report.html`;
-//! - the table on stdout.
+//! - the table on stdout, once every file is written.
 //!
 //! A run that diverges does not stop the others: its outputs are written and marked
 //! incomplete, the table and report flag it, and the command exits with an error naming it.
 
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::Context;
 use fractrack_control::Preset;
 use fractrack_report as report;
+use fractrack_sim::observer::ObserverMode;
 use fractrack_sim::scenario::{BuiltScenario, Scenario};
-use fractrack_sim::study::{self, PAPER_TRAJECTORIES, RunOutput};
+use fractrack_sim::signal::{self, REPORT_SIGNALS};
+use fractrack_sim::study::{self, PAPER_TRAJECTORIES, Run, RunOutput};
+use fractrack_sim::writer;
 use rayon::prelude::*;
 
 /// Options of `fractrack paper`.
@@ -84,7 +87,10 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
     let results: Vec<anyhow::Result<RunOutput>> = jobs
         .par_iter()
         .map(|job| {
-            let out = study::run_to_dir(&job.built, &job.dir, FIGURE_EVERY)
+            let out = Run::of(&job.built)
+                .record(&REPORT_SIGNALS, ObserverMode::Every(FIGURE_EVERY))
+                .into_dir(&job.dir)
+                .execute()
                 .with_context(|| format!("run {} / {} failed", job.trajectory, job.preset.name()));
             bar.inc(1);
             out
@@ -98,22 +104,10 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
     }
 
     let entries: Vec<_> = outputs.iter().filter_map(RunOutput::entry).collect();
-    write_atomic(
+    writer::write_file(
         &args.out.join(study::METRICS_FILE),
-        &study::metrics_json(&entries),
+        study::metrics_json(&entries).as_bytes(),
     )?;
-
-    let comparison = comparison(&jobs, &outputs)?;
-    print!("{}", report::format_table(&comparison));
-    let files = report::write_report(&comparison, &args.out)
-        .with_context(|| format!("cannot write the report under {}", args.out.display()))?;
-    println!();
-    println!("report: {}", files.html.display());
-    println!(
-        "metrics: {} and {}",
-        args.out.join(study::METRICS_FILE).display(),
-        files.metrics_csv.display()
-    );
 
     let incomplete: Vec<String> = jobs
         .iter()
@@ -124,6 +118,18 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
                 .map(|why| format!("{} / {}: {why}", job.trajectory, job.preset.name()))
         })
         .collect();
+    let comparison = comparison(&jobs, outputs)?;
+    let files = report::write_report(&comparison, &args.out)
+        .with_context(|| format!("cannot write the report under {}", args.out.display()))?;
+    // every file is written: now the table
+    super::output::stdout(&format!(
+        "{}\nreport: {}\nmetrics: {} and {}\n",
+        report::format_table(&comparison),
+        files.html.display(),
+        args.out.join(study::METRICS_FILE).display(),
+        files.metrics_csv.display()
+    ))?;
+
     if !incomplete.is_empty() {
         anyhow::bail!(
             "{} of {} runs diverged (their outputs are written and marked incomplete):\n  {}",
@@ -136,30 +142,23 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
 }
 
 /// The report's input: the setup in words, and each run's series and metrics.
-fn comparison(jobs: &[Job], outputs: &[RunOutput]) -> anyhow::Result<report::Comparison> {
-    let mut runs = Vec::with_capacity(outputs.len());
-    for (job, out) in jobs.iter().zip(outputs) {
-        let s = &out.series;
+fn comparison(jobs: &[Job], outputs: Vec<RunOutput>) -> anyhow::Result<report::Comparison> {
+    let mut runs = Vec::with_capacity(jobs.len());
+    for (out, job) in outputs.into_iter().zip(jobs) {
         let metrics = out.metrics.unwrap_or(report::Metrics::UNAVAILABLE);
+        let mut series = out.series;
+        if !job.preset.is_fuzzy() {
+            // fixed gains: nothing scheduled to draw
+            for gain in [signal::K_P, signal::K_I, signal::K_D] {
+                series = series.without(gain);
+            }
+        }
         runs.push(report::RunData {
             trajectory: job.trajectory.to_owned(),
             controller: job.preset.name().to_owned(),
-            series: report::Series {
-                t: s.t.clone(),
-                x_d: s.x_d.clone(),
-                y_d: s.y_d.clone(),
-                x: s.x.clone(),
-                y: s.y.clone(),
-                tau_r: s.tau_r.clone(),
-                tau_l: s.tau_l.clone(),
-                gains: job.preset.is_fuzzy().then(|| report::ScheduledGains {
-                    k_p: s.k_p.clone(),
-                    k_i: s.k_i.clone(),
-                    k_d: s.k_d.clone(),
-                }),
-            },
+            series,
             metrics,
-            incomplete: out.incomplete.clone(),
+            incomplete: out.incomplete,
         });
     }
     Ok(report::Comparison {
@@ -265,17 +264,4 @@ fn integrator_text(spec: &fractrack_sim::scenario::IntegratorSpec) -> String {
             o.rtol, o.atol
         ),
     }
-}
-
-/// Writes `text` to `path` through a temporary file in the same directory and a rename.
-fn write_atomic(path: &Path, text: &str) -> anyhow::Result<()> {
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .and_then(|n| n.to_str())
-        .unwrap_or("output");
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    fs::write(&tmp, text).with_context(|| format!("cannot write {}", tmp.display()))?;
-    fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(())
 }

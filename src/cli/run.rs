@@ -1,5 +1,5 @@
 //! `fractrack run SCENARIO.toml --out DIR`: one scenario through the executor
-//! (`fractrack_sim::study::run_to_dir`), writing
+//! (`fractrack_sim::study::Run` into the directory), writing
 //!
 //! - `DIR/timeseries.csv`: one row per control step (or every `simulation.output_every`-th);
 //!   closed-loop runs have the columns `t,x_d,y_d,phi_d,v_d,omega_d,x,y,x_com,y_com,phi,v,
@@ -11,8 +11,9 @@
 //! - `DIR/scenario.toml`: the scenario with every default filled in, so that running it again
 //!   gives byte-identical output.
 //!
-//! Everything is validated before anything is written, and every file is written to a
-//! temporary name in `DIR` and renamed into place, so a bad scenario leaves no output. A run
+//! Everything is validated before anything is written, and every file is written through the
+//! one atomic writer (`fractrack_sim::writer`: an exclusive, unpredictably named temporary in
+//! `DIR`, renamed into place), so a bad scenario leaves no output. A run
 //! that diverges (non-finite state, or a position error beyond `simulation.divergence_bound`)
 //! still writes what it computed, marks it `"incomplete"` in `metrics.json`, and exits with an
 //! error naming the time and what blew up.
@@ -22,10 +23,10 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use fractrack_sim::SimError;
-use fractrack_sim::observer::Observer;
+use fractrack_sim::observer::{Observer, ObserverMode};
 use fractrack_sim::run::Sample;
 use fractrack_sim::scenario::Scenario;
-use fractrack_sim::study::{self, METRICS_FILE, SCENARIO_FILE, TIMESERIES_FILE};
+use fractrack_sim::study::{METRICS_FILE, Run, SCENARIO_FILE, TIMESERIES_FILE};
 
 /// Options of `fractrack run`.
 #[derive(Debug, clap::Args)]
@@ -37,16 +38,14 @@ pub struct RunArgs {
     pub out: PathBuf,
 }
 
-/// A progress bar on stderr (drawn only when stderr is a terminal).
+/// A progress bar on stderr (drawn only when stderr is a terminal), moved every 1000 samples.
 struct Progress {
     bar: indicatif::ProgressBar,
 }
 
 impl Observer for Progress {
     fn observe(&mut self, sample: &Sample) -> Result<(), SimError> {
-        if sample.k % 1000 == 0 || sample.last {
-            self.bar.set_position(sample.k as u64 + 1);
-        }
+        self.bar.set_position(sample.k as u64 + 1);
         Ok(())
     }
     fn finish(&mut self) -> Result<(), SimError> {
@@ -67,7 +66,10 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     let mut progress = Progress {
         bar: indicatif::ProgressBar::new(built.steps() as u64 + 1),
     };
-    let result = study::run_to_dir_observed(&built, &args.out, 0, &mut [&mut progress]);
+    let result = Run::of(&built)
+        .observe(&mut progress, ObserverMode::Every(1000))
+        .into_dir(&args.out)
+        .execute();
     let out = match result {
         Ok(out) => out,
         Err(e) => {
@@ -89,7 +91,11 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
         files.push(args.out.join(METRICS_FILE).display().to_string());
     }
     files.push(args.out.join(SCENARIO_FILE).display().to_string());
-    println!("wrote {} ({} samples)", files.join(", "), out.samples);
+    super::output::stdout(&format!(
+        "wrote {} ({} samples)\n",
+        files.join(", "),
+        out.samples
+    ))?;
     if let Some(why) = out.incomplete {
         let written = if out.trajectory.is_some() {
             "the outputs up to there are written, metrics.json marks the run incomplete"

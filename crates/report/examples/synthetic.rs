@@ -31,7 +31,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t2 = Instant::now();
     let files = write_report(&cmp, &out)?;
     let t3 = Instant::now();
-    let samples: usize = cmp.runs.iter().map(|r| r.series.t.len()).sum();
+    let samples: usize = cmp.runs.iter().map(|r| r.series.len()).sum();
     println!(
         "{} runs, {samples} samples in all; synthetic data {:.3} s, table {:.3} s, \
          report ({} figures as SVG + PNG, metrics.csv, report.html) {:.3} s → {}",

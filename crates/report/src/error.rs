@@ -85,6 +85,15 @@ pub enum ReportError {
     },
 }
 
+impl From<fractrack_sim::writer::WriteError> for ReportError {
+    fn from(e: fractrack_sim::writer::WriteError) -> Self {
+        Self::Io {
+            path: e.path,
+            source: e.source,
+        }
+    }
+}
+
 impl ReportError {
     pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Self::Io {

@@ -18,6 +18,7 @@
 //! equal index buckets (so peaks such as the L-shape's corner survive). Non-finite samples are
 //! left out. The same input gives the same bytes.
 
+use std::fs;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
@@ -26,8 +27,9 @@ use plotters::prelude::*;
 use plotters::style::FontStyle;
 
 use crate::ReportError;
-use crate::fsutil;
 use crate::model::{Comparison, RunData, controller_label};
+use fractrack_sim::signal as sig;
+use fractrack_sim::writer;
 
 /// The embedded font (DejaVu Sans 2.37, see `assets/fonts/LICENSE-DejaVu.txt`).
 static FONT_BYTES: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
@@ -351,7 +353,7 @@ fn figure_size(spec: &FigureSpec, opts: &FigureOptions) -> (u32, u32) {
 fn reference_run<'a>(runs: &[&'a RunData]) -> Option<&'a RunData> {
     let mut best: Option<&RunData> = None;
     for r in runs {
-        if best.is_none_or(|b| r.series.t.len() > b.series.t.len()) {
+        if best.is_none_or(|b| r.series.values(&sig::T).len() > b.series.values(&sig::T).len()) {
             best = Some(r);
         }
     }
@@ -402,13 +404,13 @@ fn figure_specs(c: &Comparison, trajectory: &str, opts: &FigureOptions) -> Vec<F
         .map(|r| Line {
             color: color_of(&r.controller),
             dashed: false,
-            points: path_points(&r.series.x, &r.series.y, max),
+            points: path_points(r.series.values(&sig::X), r.series.values(&sig::Y), max),
         })
         .collect();
     lines.push(Line {
         color: REFERENCE_COLOR,
         dashed: true,
-        points: path_points(&rs.x_d, &rs.y_d, max),
+        points: path_points(rs.values(&sig::X_D), rs.values(&sig::Y_D), max),
     });
     specs.push(FigureSpec {
         trajectory: trajectory.to_string(),
@@ -431,9 +433,9 @@ fn figure_specs(c: &Comparison, trajectory: &str, opts: &FigureOptions) -> Vec<F
         let pick = |r: &RunData| -> (Vec<f64>, Vec<f64>) {
             let s = &r.series;
             if axis == "x" {
-                (s.x.clone(), s.x_d.clone())
+                (s.values(&sig::X).to_vec(), s.values(&sig::X_D).to_vec())
             } else {
-                (s.y.clone(), s.y_d.clone())
+                (s.values(&sig::Y).to_vec(), s.values(&sig::Y_D).to_vec())
             }
         };
         let mut pos_lines: Vec<Line> = Vec::new();
@@ -444,19 +446,19 @@ fn figure_specs(c: &Comparison, trajectory: &str, opts: &FigureOptions) -> Vec<F
             pos_lines.push(Line {
                 color,
                 dashed: false,
-                points: time_points(&r.series.t, &pos, max),
+                points: time_points(r.series.values(&sig::T), &pos, max),
             });
             err_lines.push(Line {
                 color,
                 dashed: false,
-                points: time_points(&r.series.t, &difference(&des, &pos), max),
+                points: time_points(r.series.values(&sig::T), &difference(&des, &pos), max),
             });
         }
         let (_, des) = pick(reference);
         pos_lines.push(Line {
             color: REFERENCE_COLOR,
             dashed: true,
-            points: time_points(&rs.t, &des, max),
+            points: time_points(rs.values(&sig::T), &des, max),
         });
         let upper = axis.to_uppercase();
         specs.push(FigureSpec {
@@ -482,7 +484,10 @@ fn figure_specs(c: &Comparison, trajectory: &str, opts: &FigureOptions) -> Vec<F
     // Wheel torques.
     let t_span = runs
         .iter()
-        .flat_map(|r| r.series.t.first().into_iter().chain(r.series.t.last()))
+        .flat_map(|r| {
+            let t = r.series.values(&sig::T);
+            t.first().into_iter().chain(t.last())
+        })
         .filter(|t| t.is_finite())
         .fold(None, |acc: Option<(f64, f64)>, t| {
             Some(acc.map_or((*t, *t), |(lo, hi)| (lo.min(*t), hi.max(*t))))
@@ -496,12 +501,9 @@ fn figure_specs(c: &Comparison, trajectory: &str, opts: &FigureOptions) -> Vec<F
                 color: color_of(&r.controller),
                 dashed: false,
                 points: time_points(
-                    &r.series.t,
-                    if right {
-                        &r.series.tau_r
-                    } else {
-                        &r.series.tau_l
-                    },
+                    r.series.values(&sig::T),
+                    r.series
+                        .values(if right { &sig::TAU_R } else { &sig::TAU_L }),
                     max,
                 ),
             })
@@ -542,24 +544,19 @@ fn figure_specs(c: &Comparison, trajectory: &str, opts: &FigureOptions) -> Vec<F
     let fuzzy: Vec<&RunData> = runs
         .iter()
         .copied()
-        .filter(|r| r.series.gains.is_some())
+        .filter(|r| r.series.has(&sig::K_P))
         .collect();
     if !fuzzy.is_empty() {
         let mut panels = Vec::new();
-        for (name, get) in [("K_P", 0usize), ("K_I", 1usize), ("K_D", 2usize)] {
+        for (name, gain) in [("K_P", sig::K_P), ("K_I", sig::K_I), ("K_D", sig::K_D)] {
             let lines = fuzzy
                 .iter()
                 .filter_map(|r| {
-                    let g = r.series.gains.as_ref()?;
-                    let v = match get {
-                        0 => &g.k_p,
-                        1 => &g.k_i,
-                        _ => &g.k_d,
-                    };
+                    let v = r.series.get(&gain)?;
                     Some(Line {
                         color: color_of(&r.controller),
                         dashed: false,
-                        points: time_points(&r.series.t, v, max),
+                        points: time_points(r.series.values(&sig::T), v, max),
                     })
                 })
                 .collect();
@@ -780,14 +777,28 @@ fn render_svg(spec: &FigureSpec, opts: &FigureOptions) -> Result<String, ReportE
 }
 
 fn render_png(spec: &FigureSpec, opts: &FigureOptions, path: &Path) -> Result<(), ReportError> {
-    let size = figure_size(spec, opts);
-    fsutil::write_via_temp(path, ".png", |tmp| {
-        let root = BitMapBackend::new(tmp, size).into_drawing_area();
-        draw_figure(&root, spec).map_err(|message| ReportError::Plot {
-            figure: spec.stem(),
-            message,
-        })
-    })
+    let (w, h) = figure_size(spec, opts);
+    let plot_err = |message: String| ReportError::Plot {
+        figure: spec.stem(),
+        message,
+    };
+    let mut rgb = vec![0u8; w as usize * h as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        draw_figure(&root, spec).map_err(plot_err)?;
+        root.present().map_err(|e| plot_err(e.to_string()))?;
+    }
+    let mut png = Vec::new();
+    image::ImageEncoder::write_image(
+        image::codecs::png::PngEncoder::new(&mut png),
+        &rgb,
+        w,
+        h,
+        image::ColorType::Rgb8,
+    )
+    .map_err(|e| plot_err(e.to_string()))?;
+    writer::write_file(path, &png)?;
+    Ok(())
 }
 
 /// Draws every figure of every trajectory as SVG, in trajectory order (path, x, y, torque,
@@ -796,12 +807,16 @@ fn render_png(spec: &FigureSpec, opts: &FigureOptions, path: &Path) -> Result<()
 /// # Example
 /// ```
 /// # use fractrack_report::*;
+/// use fractrack_sim::signal::{T, TAU_L, TAU_R, X, X_D, Y, Y_D};
 /// let t: Vec<f64> = (0..50).map(|k| k as f64 * 0.1).collect();
-/// let series = Series {
-///     x_d: t.iter().map(|t| 0.3 * t).collect(), y_d: t.iter().map(|t| 0.3 * t).collect(),
-///     x: t.iter().map(|t| 0.29 * t).collect(), y: t.iter().map(|t| 0.31 * t).collect(),
-///     tau_r: vec![0.1; 50], tau_l: vec![0.1; 50], gains: None, t,
-/// };
+/// let series = Series::default()
+///     .with(X_D, t.iter().map(|t| 0.3 * t).collect())
+///     .with(Y_D, t.iter().map(|t| 0.3 * t).collect())
+///     .with(X, t.iter().map(|t| 0.29 * t).collect())
+///     .with(Y, t.iter().map(|t| 0.31 * t).collect())
+///     .with(TAU_R, vec![0.1; 50])
+///     .with(TAU_L, vec![0.1; 50])
+///     .with(T, t);
 /// let c = Comparison {
 ///     setup: Setup::new("demo"),
 ///     runs: vec![RunData { trajectory: "line".into(), controller: "pid".into(), series,
@@ -844,7 +859,7 @@ pub fn write_figures(
     c.validate()?;
     opts.validate()?;
     ensure_font()?;
-    fsutil::create_dir_all(dir)?;
+    fs::create_dir_all(dir).map_err(|e| ReportError::io(dir, e))?;
     let mut rendered = Vec::new();
     let mut files = Vec::new();
     for traj in c.trajectories() {
@@ -852,7 +867,7 @@ pub fn write_figures(
             let stem = spec.stem();
             let svg = render_svg(&spec, opts)?;
             let svg_path = dir.join(format!("{stem}.svg"));
-            fsutil::write_atomic(&svg_path, svg.as_bytes())?;
+            writer::write_file(&svg_path, svg.as_bytes())?;
             let png_path = if opts.png {
                 let p = dir.join(format!("{stem}.png"));
                 render_png(&spec, opts, &p)?;

@@ -34,25 +34,25 @@
 //! <out>/figures/<trajectory>-{path,x,y,torque,gains}.{svg,png}
 //! ```
 //!
-//! Every file is written atomically (temporary file in the same directory, then rename).
+//! Every file is written atomically through the one writer, [`fractrack_sim::writer`]
+//! (an exclusive, unpredictably named temporary in the same directory, then a rename).
 //!
 //! # Example
 //! ```
 //! use fractrack_report::*;
+//! use fractrack_sim::signal::{T, TAU_L, TAU_R, X, X_D, Y, Y_D};
 //! let t: Vec<f64> = (0..=100).map(|k| k as f64 * 0.1).collect();
 //! let run = |ctrl: &str, lag: f64, iae: f64| RunData {
 //!     trajectory: "line".into(),
 //!     controller: ctrl.into(),
-//!     series: Series {
-//!         x_d: t.iter().map(|t| 0.3 * t).collect(),
-//!         y_d: t.iter().map(|t| 0.3 * t).collect(),
-//!         x: t.iter().map(|t| 0.3 * (t - lag).max(0.0)).collect(),
-//!         y: t.iter().map(|t| 0.3 * (t - lag).max(0.0)).collect(),
-//!         tau_r: vec![0.5; t.len()],
-//!         tau_l: vec![0.5; t.len()],
-//!         gains: None,
-//!         t: t.clone(),
-//!     },
+//!     series: Series::default()
+//!         .with(T, t.clone())
+//!         .with(X_D, t.iter().map(|t| 0.3 * t).collect())
+//!         .with(Y_D, t.iter().map(|t| 0.3 * t).collect())
+//!         .with(X, t.iter().map(|t| 0.3 * (t - lag).max(0.0)).collect())
+//!         .with(Y, t.iter().map(|t| 0.3 * (t - lag).max(0.0)).collect())
+//!         .with(TAU_R, vec![0.5; t.len()])
+//!         .with(TAU_L, vec![0.5; t.len()]),
 //!     metrics: Metrics { iae, rise_time: Some(2.0), peak_torque: 0.5,
 //!                        ..Metrics::UNAVAILABLE },
 //!     incomplete: None,
@@ -74,7 +74,6 @@
 mod analysis;
 mod error;
 mod figures;
-mod fsutil;
 mod html;
 mod model;
 pub mod synthetic;
@@ -95,8 +94,8 @@ pub use figures::{
 pub use fractrack_sim::metrics::{METRICS, Metric, NoValue};
 pub use html::{escape_html, render_html};
 pub use model::{
-    ActuatorReference, Comparison, Metrics, PROPOSED_CONTROLLER, RunData, ScheduledGains, Series,
-    Setup, controller_label,
+    ActuatorReference, Comparison, Metrics, PROPOSED_CONTROLLER, RunData, Series, Setup,
+    controller_label,
 };
 pub use table::{
     TABLE_COLUMNS, best_controllers, format_cell, format_table, format_value, metrics_csv,
@@ -147,7 +146,7 @@ pub fn write_report_with(
 ) -> Result<ReportFiles, ReportError> {
     c.validate()?;
     opts.figures.validate()?;
-    fsutil::create_dir_all(out_dir)?;
+    std::fs::create_dir_all(out_dir).map_err(|e| ReportError::io(out_dir, e))?;
     let mut figure_opts = opts.figures.clone();
     if figure_opts.torque_reference.is_none() {
         figure_opts.torque_reference = opts.actuator.as_ref().map(|a| a.continuous_torque);
@@ -158,7 +157,7 @@ pub fn write_report_with(
     let findings = analyse(c, opts.actuator.as_ref());
     let page = render_html(c, &findings, &rendered);
     let html = out_dir.join("report.html");
-    fsutil::write_atomic(&html, page.as_bytes())?;
+    fractrack_sim::writer::write_file(&html, page.as_bytes())?;
     Ok(ReportFiles {
         html,
         metrics_csv,

@@ -7,6 +7,8 @@
 use std::collections::BTreeSet;
 
 pub use fractrack_sim::metrics::Metrics;
+pub use fractrack_sim::signal::Series;
+use fractrack_sim::signal::{self as sig};
 use serde::{Deserialize, Serialize};
 
 use crate::ReportError;
@@ -58,7 +60,9 @@ pub struct RunData {
     /// controller name, e.g. `fuzzy-fopidf` (`pid`, `fopid`, `fuzzy-pid`, `fuzzy-fopidf` get
     /// the paper's labels and fixed colours; other names are shown as given)
     pub controller: String,
-    /// the sampled signals, one entry per stored sample
+    /// the sampled signals, one entry per stored sample: `t`, `x_d`, `y_d`, `x`, `y`, `tau_r`,
+    /// `tau_l` drawn for every run, and `k_p`, `k_i`, `k_d` for a run whose gains are scheduled
+    /// (the fuzzy controllers; a run without them has no gains figure)
     pub series: Series,
     /// the run's metrics (scenarios.md §4); [`Metrics::UNAVAILABLE`] for a run without any
     pub metrics: Metrics,
@@ -66,39 +70,6 @@ pub struct RunData {
     /// computed part and the run is never counted as best
     #[serde(default)]
     pub incomplete: Option<String>,
-}
-
-/// The time series of one run. Every column has the length of `t`.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct Series {
-    /// sample times, s
-    pub t: Vec<f64>,
-    /// reference x position, m (world frame)
-    pub x_d: Vec<f64>,
-    /// reference y position, m (world frame)
-    pub y_d: Vec<f64>,
-    /// tracked point's x position, m (world frame)
-    pub x: Vec<f64>,
-    /// tracked point's y position, m (world frame)
-    pub y: Vec<f64>,
-    /// right-wheel torque, N·m
-    pub tau_r: Vec<f64>,
-    /// left-wheel torque, N·m
-    pub tau_l: Vec<f64>,
-    /// the gains scheduled by the fuzzy system (fuzzy controllers only)
-    #[serde(default)]
-    pub gains: Option<ScheduledGains>,
-}
-
-/// Gains scheduled over time by a fuzzy controller (one entry per sample of [`Series::t`]).
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct ScheduledGains {
-    /// proportional gain K_P, N·m per (m/s) in the v channel, N·m per (rad/s) in ω
-    pub k_p: Vec<f64>,
-    /// integral gain K_I
-    pub k_i: Vec<f64>,
-    /// derivative gain K_D
-    pub k_d: Vec<f64>,
 }
 
 /// The actuator capability the peak torques are compared with in the report.
@@ -205,29 +176,14 @@ impl RunData {
         check_name("trajectory", &self.trajectory)?;
         check_name("controller", &self.controller)?;
         let s = &self.series;
-        let expected = s.t.len();
-        let mut columns: Vec<(&'static str, usize)> = vec![
-            ("x_d", s.x_d.len()),
-            ("y_d", s.y_d.len()),
-            ("x", s.x.len()),
-            ("y", s.y.len()),
-            ("tau_r", s.tau_r.len()),
-            ("tau_l", s.tau_l.len()),
-        ];
-        if let Some(g) = &s.gains {
-            columns.extend([
-                ("k_p", g.k_p.len()),
-                ("k_i", g.k_i.len()),
-                ("k_d", g.k_d.len()),
-            ]);
-        }
-        for (field, len) in columns {
-            if len != expected {
+        let expected = s.values(&sig::T).len();
+        for (signal, values) in s.columns() {
+            if values.len() != expected {
                 return Err(ReportError::SeriesLength {
                     trajectory: self.trajectory.clone(),
                     controller: self.controller.clone(),
-                    field,
-                    len,
+                    field: signal.name,
+                    len: values.len(),
                     expected,
                 });
             }
@@ -330,16 +286,14 @@ mod tests {
         let run = RunData {
             trajectory: "line".into(),
             controller: "pid".into(),
-            series: Series {
-                t: vec![0.0, 1.0],
-                x_d: vec![0.0, 1.0],
-                y_d: vec![0.0, 1.0],
-                x: vec![0.0],
-                y: vec![0.0, 1.0],
-                tau_r: vec![0.0, 1.0],
-                tau_l: vec![0.0, 1.0],
-                gains: None,
-            },
+            series: Series::default()
+                .with(sig::T, vec![0.0, 1.0])
+                .with(sig::X_D, vec![0.0, 1.0])
+                .with(sig::Y_D, vec![0.0, 1.0])
+                .with(sig::X, vec![0.0])
+                .with(sig::Y, vec![0.0, 1.0])
+                .with(sig::TAU_R, vec![0.0, 1.0])
+                .with(sig::TAU_L, vec![0.0, 1.0]),
             metrics: Metrics::UNAVAILABLE,
             incomplete: None,
         };

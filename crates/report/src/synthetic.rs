@@ -8,7 +8,8 @@
 
 use std::f64::consts::PI;
 
-use crate::model::{Comparison, Metrics, RunData, ScheduledGains, Series, Setup};
+use crate::model::{Comparison, Metrics, RunData, Series, Setup};
+use fractrack_sim::signal::{self as sig, Signal};
 
 /// Trajectory names and default durations, s (scenarios.md §1).
 pub const TRAJECTORIES: [(&str, f64); 5] = [
@@ -50,8 +51,21 @@ pub fn run(trajectory: &str, controller: &str, time_constant: f64, samples: usiz
     let dt = duration / n as f64;
     let (x0, y0) = reference(trajectory, 0.0);
     let fuzzy = controller.starts_with("fuzzy");
-    let mut s = Series::default();
-    let mut gains = ScheduledGains::default();
+    let mut columns: Vec<(Signal, Vec<f64>)> = [
+        sig::T,
+        sig::X_D,
+        sig::Y_D,
+        sig::X,
+        sig::Y,
+        sig::TAU_R,
+        sig::TAU_L,
+        sig::K_P,
+        sig::K_I,
+        sig::K_D,
+    ]
+    .into_iter()
+    .map(|s| (s, Vec::with_capacity(n + 1)))
+    .collect();
     for k in 0..=n {
         let t = k as f64 * dt;
         let (xd, yd) = reference(trajectory, t);
@@ -67,23 +81,32 @@ pub fn run(trajectory: &str, controller: &str, time_constant: f64, samples: usiz
         // an error
         let ex = (x0 + 0.25) * decay * wobble + corner;
         let ey = (y0 - 0.2) * decay + 0.02 * decay * (3.0 * t).sin() - corner;
-        s.t.push(t);
-        s.x_d.push(xd);
-        s.y_d.push(yd);
-        s.x.push(xd - ex);
-        s.y.push(yd - ey);
         let e = (ex * ex + ey * ey).sqrt();
-        s.tau_r.push(2.0 * e / time_constant + 0.2 * (t).sin());
-        s.tau_l.push(-1.5 * e / time_constant + 0.2 * (t).cos());
-        if fuzzy {
-            gains.k_p.push(10.0 + 5.0 * decay);
-            gains.k_i.push(1.5 + 0.5 * (1.0 - decay));
-            gains.k_d.push(0.35 * (1.0 + decay * wobble));
+        let row = [
+            t,
+            xd,
+            yd,
+            xd - ex,
+            yd - ey,
+            2.0 * e / time_constant + 0.2 * (t).sin(),
+            -1.5 * e / time_constant + 0.2 * (t).cos(),
+            10.0 + 5.0 * decay,
+            1.5 + 0.5 * (1.0 - decay),
+            0.35 * (1.0 + decay * wobble),
+        ];
+        for ((_, col), v) in columns.iter_mut().zip(row) {
+            col.push(v);
         }
     }
-    if fuzzy {
-        s.gains = Some(gains);
+    if !fuzzy {
+        // the fixed-gain controllers have no scheduled gains to draw
+        columns.truncate(7);
     }
+    let s = columns
+        .into_iter()
+        .fold(Series::default(), |s, (signal, values)| {
+            s.with(signal, values)
+        });
     let metrics = metrics_of(&s);
     RunData {
         trajectory: trajectory.to_string(),
@@ -102,14 +125,32 @@ fn trapezoid(t: &[f64], f: impl Fn(usize) -> f64) -> f64 {
 
 /// The metrics of scenarios.md §4 computed from a series (heading IAE is not available: NaN).
 pub fn metrics_of(s: &Series) -> Metrics {
-    let e: Vec<f64> = (0..s.t.len())
-        .map(|k| ((s.x_d[k] - s.x[k]).powi(2) + (s.y_d[k] - s.y[k]).powi(2)).sqrt())
+    let (x_d, y_d, x, y) = (
+        s.values(&sig::X_D),
+        s.values(&sig::Y_D),
+        s.values(&sig::X),
+        s.values(&sig::Y),
+    );
+    let (tau_r, tau_l) = (s.values(&sig::TAU_R), s.values(&sig::TAU_L));
+    let t = s.values(&sig::T);
+    let n_rows = [
+        x_d.len(),
+        y_d.len(),
+        x.len(),
+        y.len(),
+        tau_r.len(),
+        tau_l.len(),
+    ]
+    .into_iter()
+    .fold(t.len(), usize::min);
+    let e: Vec<f64> = (0..n_rows)
+        .map(|k| ((x_d[k] - x[k]).powi(2) + (y_d[k] - y[k]).powi(2)).sqrt())
         .collect();
     let n = e.len().saturating_sub(1);
     if e.is_empty() {
         return Metrics::UNAVAILABLE;
     }
-    let t = &s.t;
+    let t = &t[..n_rows];
     let span = t[n] - t[0];
     let ise = trapezoid(t, |k| e[k] * e[k]);
     let converge = |eps: f64| -> Option<f64> {
@@ -136,10 +177,10 @@ pub fn metrics_of(s: &Series) -> Metrics {
         });
     let steps = n;
     let effort: f64 = (0..steps)
-        .map(|k| (s.tau_r[k].powi(2) + s.tau_l[k].powi(2)) * (t[k + 1] - t[k]))
+        .map(|k| (tau_r[k].powi(2) + tau_l[k].powi(2)) * (t[k + 1] - t[k]))
         .sum();
     let peak = (0..steps)
-        .map(|k| s.tau_r[k].abs().max(s.tau_l[k].abs()))
+        .map(|k| tau_r[k].abs().max(tau_l[k].abs()))
         .fold(0.0, f64::max);
     Metrics {
         iae: trapezoid(t, |k| e[k]),
@@ -209,9 +250,9 @@ fn build(samples_for: impl Fn(f64) -> usize) -> Comparison {
 }
 
 fn runs_min(runs: &[RunData]) -> usize {
-    runs.iter().map(|r| r.series.t.len()).min().unwrap_or(0)
+    runs.iter().map(|r| r.series.len()).min().unwrap_or(0)
 }
 
 fn runs_max(runs: &[RunData]) -> usize {
-    runs.iter().map(|r| r.series.t.len()).max().unwrap_or(0)
+    runs.iter().map(|r| r.series.len()).max().unwrap_or(0)
 }

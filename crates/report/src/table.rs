@@ -10,7 +10,6 @@ use std::path::Path;
 use fractrack_sim::metrics::{self, METRICS, Metric};
 
 use crate::ReportError;
-use crate::fsutil;
 use crate::model::{Comparison, RunData, controller_label};
 
 /// The table's columns: IAE, RMSE, max error in the last half, convergence time to 5 cm,
@@ -246,7 +245,8 @@ pub fn write_metrics_csv(c: &Comparison, path: &Path) -> Result<(), ReportError>
         },
         other => other,
     })?;
-    fsutil::write_atomic(path, text.as_bytes())
+    fractrack_sim::writer::write_file(path, text.as_bytes())?;
+    Ok(())
 }
 
 #[cfg(test)]

@@ -185,7 +185,11 @@ fn bad_input_is_rejected_before_writing() {
     assert!(matches!(err, ReportError::DuplicateRun { .. }), "{err}");
 
     let mut cmp = synthetic::comparison(11);
-    cmp.runs[5].series.tau_l.pop();
+    cmp.runs[5]
+        .series
+        .get_mut(&fractrack_sim::signal::TAU_L)
+        .unwrap()
+        .pop();
     let err = write_report_with(&cmp, &out, &small_options()).unwrap_err();
     assert!(
         matches!(
@@ -234,7 +238,7 @@ fn incomplete_and_non_finite_runs_are_reported_not_ranked() {
         .unwrap();
     run.incomplete = Some("position error above 100 m at t = 3.2 s".into());
     run.metrics.iae = 1e-9;
-    run.series.x[50] = f64::NAN;
+    run.series.get_mut(&fractrack_sim::signal::X).unwrap()[50] = f64::NAN;
     let dir = tempfile::tempdir().unwrap();
     let mut opts = small_options();
     opts.figures.png = false;
@@ -280,6 +284,7 @@ fn metrics_deserialize_from_the_metrics_json_schema() {
 #[test]
 fn degenerate_series_render_without_panicking() {
     use fractrack_report::{Comparison, Metrics, RunData, Series, Setup};
+    use fractrack_sim::signal as sig;
     let empty = RunData {
         trajectory: "line".into(),
         controller: "pid".into(),
@@ -290,16 +295,14 @@ fn degenerate_series_render_without_panicking() {
     let single = RunData {
         trajectory: "line".into(),
         controller: "fopid".into(),
-        series: Series {
-            t: vec![0.0],
-            x_d: vec![0.0],
-            y_d: vec![0.0],
-            x: vec![f64::NAN],
-            y: vec![0.0],
-            tau_r: vec![f64::INFINITY],
-            tau_l: vec![0.0],
-            gains: None,
-        },
+        series: Series::default()
+            .with(sig::T, vec![0.0])
+            .with(sig::X_D, vec![0.0])
+            .with(sig::Y_D, vec![0.0])
+            .with(sig::X, vec![f64::NAN])
+            .with(sig::Y, vec![0.0])
+            .with(sig::TAU_R, vec![f64::INFINITY])
+            .with(sig::TAU_L, vec![0.0]),
         metrics: Metrics {
             iae: f64::NAN,
             ..Metrics::UNAVAILABLE

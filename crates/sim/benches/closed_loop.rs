@@ -11,9 +11,9 @@ use divan::{Bencher, black_box};
 use fractrack_control::{Preset, WheelTorques};
 use fractrack_sim::integrate::Rk4;
 use fractrack_sim::plant::{Plant, SlipPlant, SlipState};
-use fractrack_sim::run::{Controller, Measurement};
+use fractrack_sim::run::{ControlPolicy, Measurement};
 use fractrack_sim::scenario::{BuiltScenario, SimulationKind};
-use fractrack_sim::study::{PAPER_TRAJECTORIES, paper_scenario, run};
+use fractrack_sim::study::{PAPER_TRAJECTORIES, Run, paper_scenario};
 
 fn main() {
     divan::main();
@@ -37,7 +37,7 @@ fn slip_plant(b: &BuiltScenario) -> SlipPlant {
 /// channels), one RK4 step of the slip plant over 1 ms.
 fn step(
     plant: &SlipPlant,
-    ctl: &mut dyn Controller,
+    ctl: &mut dyn ControlPolicy,
     y: &mut SlipState,
     k: usize,
     dt: f64,
@@ -93,5 +93,5 @@ fn control_step(bencher: Bencher, preset: Preset) {
 #[divan::bench(args = PAPER_TRAJECTORIES, sample_count = 5, sample_size = 1)]
 fn paper_run(bencher: Bencher, traj: &str) {
     let b = built(traj, Preset::FuzzyFopidf);
-    bencher.bench_local(|| black_box(run(&b, 0).expect("runs")));
+    bencher.bench_local(|| black_box(Run::of(&b).execute().expect("runs")));
 }

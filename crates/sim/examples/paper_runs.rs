@@ -6,7 +6,7 @@
 use std::time::Instant;
 
 use fractrack_control::Preset;
-use fractrack_sim::study::{PAPER_TRAJECTORIES, paper_scenario, run};
+use fractrack_sim::study::{PAPER_TRAJECTORIES, Run, paper_scenario};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!(
@@ -19,7 +19,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         for preset in Preset::ALL {
             let built = paper_scenario(traj, preset)?.build()?;
             let start = Instant::now();
-            let out = run(&built, 0)?;
+            let out = Run::of(&built).execute()?;
             let ms = start.elapsed().as_secs_f64() * 1e3;
             total += ms;
             let m = out.metrics.ok_or("no metrics")?;

@@ -18,7 +18,7 @@
 //!
 //! [`run::Simulation`] owns the step loop, the one executor of every run, open- or
 //! closed-loop: for `k = 0 … n` it measures the plant (plus any seeded measurement noise),
-//! asks a [`run::Controller`] for a [`run::Command`] (torques and, for a tracking run, the
+//! asks a [`run::ControlPolicy`] for a [`run::Command`] (torques and, for a tracking run, the
 //! [`run::Telemetry`]: reference, robot-frame errors, velocity references, gains), hands a
 //! [`run::Sample`] with the metrics' position error `e` to every [`observer::Observer`], checks
 //! the divergence bound, and integrates one control period with [`integrate::Rk4`] or
@@ -27,24 +27,35 @@
 //! The closed loop is [`run::ClosedLoop`], an adapter that owns a trajectory and any
 //! [`fractrack_control::Controller`] (by default the two-loop controller) and calls
 //! `step(t, pose, twist, &trajectory.sample(t))`; open loop is [`run::OpenLoop`].
-//! Observers are plugged in from outside: [`observer::CsvWriter`] (the time series),
-//! [`observer::MetricsObserver`] (scenarios.md §4 via [`metrics::MetricsAccumulator`]),
-//! [`study::SeriesRecorder`], a progress bar in the CLI.
+//! Observers are plugged in from outside, each with an [`observer::ObserverMode`] (the one
+//! decimation): [`observer::CsvWriter`] (the time series), [`observer::MetricsObserver`]
+//! (scenarios.md §4 via [`metrics::MetricsAccumulator`]), [`signal::SeriesRecorder`], a
+//! progress bar in the CLI.
+//!
+//! # One results contract
+//!
+//! [`metrics::METRICS`] is the one table of the 13 metrics (key, label, unit, what "none"
+//! prints, accessor) that `metrics.json`, `metrics.csv` and the report's tables use;
+//! [`signal::CLOSED_LOOP_SIGNALS`] is the one table of the time-series columns (name, unit,
+//! accessor) that writes `timeseries.csv` and records a [`signal::Series`] in memory; and
+//! [`writer`] is the one way a file is written (atomically, through an exclusive temporary).
 //!
 //! [`scenario::Scenario`] reads all of it from a TOML file (`[robot]`, `[trajectory]`,
-//! `[controller]`, `[simulation]`, `[disturbances]`), and [`study`] runs a built scenario to
-//! its output files (`timeseries.csv`, `metrics.json`, `scenario.toml`) — what `fractrack run`
-//! and `fractrack paper` call.
+//! `[controller]`, `[simulation]`, `[disturbances]`), and [`study::Run`] runs a built scenario,
+//! into its output files (`timeseries.csv`, `metrics.json`, `scenario.toml`) if asked — what
+//! `fractrack run` and `fractrack paper` call.
 //!
 //! # Example
 //! ```
+//! use fractrack_sim::observer::ObserverMode;
 //! use fractrack_sim::scenario::Scenario;
-//! use fractrack_sim::study;
+//! use fractrack_sim::signal::REPORT_SIGNALS;
+//! use fractrack_sim::study::Run;
 //! let text = "[trajectory]\nkind = \"lemniscate\"\n[controller]\nkind = \"fuzzy-fopidf\"\n\
 //!             [simulation]\nduration = 0.2\n";
 //! let built = Scenario::from_toml_str(text, "example").unwrap().build().unwrap();
-//! let out = study::run(&built, 1).unwrap();
-//! assert_eq!(out.series.t.len(), 201);
+//! let out = Run::of(&built).record(&REPORT_SIGNALS, ObserverMode::Always).execute().unwrap();
+//! assert_eq!(out.series.len(), 201);
 //! assert!(out.metrics.unwrap().iae > 0.0);
 //! ```
 #![forbid(unsafe_code)]
@@ -58,6 +69,8 @@ pub mod observer;
 pub mod plant;
 pub mod run;
 pub mod scenario;
+pub mod signal;
 pub mod study;
+pub mod writer;
 
 pub use error::SimError;

@@ -1,11 +1,13 @@
-//! Observers: what the executor hands every sample to (argmin's pattern). The CLI plugs in a
-//! [`CsvWriter`]; tests plug in a [`Recorder`] or nothing; metrics plug in their own.
+//! Observers: what the executor hands every sample to (argmin's pattern), each with an
+//! [`ObserverMode`] saying which samples it sees. The CLI plugs in a [`CsvWriter`]; tests plug
+//! in a [`Recorder`] or nothing; metrics plug in their own.
 
 use std::io::Write;
 
 use crate::error::SimError;
 use crate::metrics::{Metrics, MetricsAccumulator};
 use crate::run::Sample;
+use crate::signal::Signal;
 
 /// Something that watches a run sample by sample.
 pub trait Observer {
@@ -15,6 +17,16 @@ pub trait Observer {
     /// divergence (so that the observer can write what it has).
     fn finish(&mut self) -> Result<(), SimError> {
         Ok(())
+    }
+}
+
+impl<O: Observer + ?Sized> Observer for &mut O {
+    #[inline]
+    fn observe(&mut self, sample: &Sample) -> Result<(), SimError> {
+        (**self).observe(sample)
+    }
+    fn finish(&mut self) -> Result<(), SimError> {
+        (**self).finish()
     }
 }
 
@@ -32,127 +44,90 @@ impl Observer for Recorder {
     }
 }
 
-/// The open-loop time-series columns written by [`CsvWriter`] ([`CsvLayout::OpenLoop`]), in
-/// order (SI units: s, m, rad, m/s, rad/s, N·m). `x, y` are the reference point P0, `x_com,
-/// y_com` the centre of mass G, `phi` is unwrapped.
-pub const CSV_COLUMNS: [&str; 15] = [
-    "t",
-    "x",
-    "y",
-    "x_com",
-    "y_com",
-    "phi",
-    "v",
-    "omega",
-    "tau_r",
-    "tau_l",
-    "eta_dot",
-    "sigma_r",
-    "sigma_l",
-    "theta_dot_r",
-    "theta_dot_l",
-];
-
-/// The closed-loop time-series columns ([`CsvLayout::ClosedLoop`], scenarios.md §5), in order:
-/// the reference (`x_d, y_d, phi_d` unwrapped, `v_d, omega_d`), the tracked point's true
-/// position `x, y` (P0, or G for centre-of-mass tracking), the centre of mass, the true heading
-/// (unwrapped) and body twist of P0, the controller's robot-frame errors `e_x, e_y, e_phi`
-/// (from what it measured), its velocity references, the commanded torques, the gains used
-/// (`k_p, k_i, k_d`, scheduled for the fuzzy presets), the metrics' position error `e`, then
-/// the slip states and wheel speeds. SI units (s, m, rad, m/s, rad/s, N·m; the gains in N·m per
-/// error unit). Values a sample lacks (no controller report) are `NaN`.
-pub const CLOSED_LOOP_COLUMNS: [&str; 29] = [
-    "t",
-    "x_d",
-    "y_d",
-    "phi_d",
-    "v_d",
-    "omega_d",
-    "x",
-    "y",
-    "x_com",
-    "y_com",
-    "phi",
-    "v",
-    "omega",
-    "e_x",
-    "e_y",
-    "e_phi",
-    "v_ref",
-    "omega_ref",
-    "tau_r",
-    "tau_l",
-    "k_p",
-    "k_i",
-    "k_d",
-    "e",
-    "eta_dot",
-    "sigma_r",
-    "sigma_l",
-    "theta_dot_r",
-    "theta_dot_l",
-];
-
-/// Which columns a [`CsvWriter`] writes.
+/// Which samples an observer is handed (argmin's observer modes). The one decimation of the
+/// executor: an observer itself sees only the samples its mode lets through.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum CsvLayout {
-    /// [`CSV_COLUMNS`]: the plant's outputs and the torques
+pub enum ObserverMode {
+    /// every sample
     #[default]
-    OpenLoop,
-    /// [`CLOSED_LOOP_COLUMNS`]: reference, outputs, controller telemetry, error
-    ClosedLoop,
+    Always,
+    /// the samples with `k % n == 0`, and always the last (`Every(0)` and `Every(1)` are
+    /// every sample)
+    Every(usize),
+    /// none (the observer is only told that the run finished)
+    Never,
 }
 
-impl CsvLayout {
-    /// The column names.
-    pub fn columns(self) -> &'static [&'static str] {
+impl ObserverMode {
+    /// Whether the sample `k` (the last one if `last`) goes to the observer.
+    #[inline]
+    pub fn admits(self, k: usize, last: bool) -> bool {
         match self {
-            CsvLayout::OpenLoop => &CSV_COLUMNS,
-            CsvLayout::ClosedLoop => &CLOSED_LOOP_COLUMNS,
+            ObserverMode::Always => true,
+            ObserverMode::Every(n) => n <= 1 || k % n == 0 || last,
+            ObserverMode::Never => false,
         }
     }
 }
 
-/// Writes one CSV row per sample (every `every`-th sample if asked), numbers in Rust's
-/// shortest round-trip form, so a re-run is byte-identical.
+/// An observer with its [`ObserverMode`]: hands on the samples the mode admits, and every
+/// `finish`.
+#[derive(Debug)]
+pub struct Moded<O> {
+    /// the observer
+    pub inner: O,
+    /// which samples it sees
+    pub mode: ObserverMode,
+}
+
+impl<O: Observer> Observer for Moded<O> {
+    #[inline]
+    fn observe(&mut self, sample: &Sample) -> Result<(), SimError> {
+        if self.mode.admits(sample.k, sample.last) {
+            self.inner.observe(sample)
+        } else {
+            Ok(())
+        }
+    }
+    fn finish(&mut self) -> Result<(), SimError> {
+        self.inner.finish()
+    }
+}
+
+/// Writes the header, then one CSV row per sample it is handed — the values of its
+/// [`Signal`]s, in order ([`CLOSED_LOOP_SIGNALS`](crate::signal::CLOSED_LOOP_SIGNALS) or
+/// [`OPEN_LOOP_SIGNALS`](crate::signal::OPEN_LOOP_SIGNALS)) —
+/// numbers in Rust's shortest round-trip form, so a re-run is byte-identical. Decimate with
+/// [`ObserverMode::Every`].
 #[derive(Debug)]
 pub struct CsvWriter<W: Write> {
     out: W,
-    every: usize,
-    layout: CsvLayout,
+    signals: &'static [Signal],
     header_written: bool,
     rows: usize,
     line: Vec<u8>,
 }
 
 impl<W: Write> CsvWriter<W> {
-    /// A writer of every sample, open-loop columns.
-    pub fn new(out: W) -> Self {
+    /// A writer of the columns `signals`.
+    pub fn new(out: W, signals: &'static [Signal]) -> Self {
         Self {
             out,
-            every: 1,
-            layout: CsvLayout::OpenLoop,
+            signals,
             header_written: false,
             rows: 0,
             line: Vec::with_capacity(512),
         }
     }
 
-    /// Chooses the columns.
-    pub fn layout(mut self, layout: CsvLayout) -> Self {
-        self.layout = layout;
-        self
+    /// The columns.
+    pub fn signals(&self) -> &'static [Signal] {
+        self.signals
     }
 
     /// Number of data rows written so far.
     pub fn rows(&self) -> usize {
         self.rows
-    }
-
-    /// Writes only samples with `k % every == 0` (and always the last); `every = 0` counts as 1.
-    pub fn every(mut self, every: usize) -> Self {
-        self.every = every.max(1);
-        self
     }
 
     /// The underlying writer.
@@ -161,7 +136,16 @@ impl<W: Write> CsvWriter<W> {
     }
 
     fn header(&mut self) -> Result<(), SimError> {
-        writeln!(self.out, "{}", self.layout.columns().join(","))?;
+        let line = &mut self.line;
+        line.clear();
+        for (i, sig) in self.signals.iter().enumerate() {
+            if i > 0 {
+                line.push(b',');
+            }
+            line.extend_from_slice(sig.name.as_bytes());
+        }
+        line.push(b'\n');
+        self.out.write_all(line)?;
         self.header_written = true;
         Ok(())
     }
@@ -172,81 +156,15 @@ impl<W: Write> Observer for CsvWriter<W> {
         if !self.header_written {
             self.header()?;
         }
-        if s.k % self.every != 0 && !s.last {
-            return Ok(());
-        }
-        let o = &s.outputs;
-        let slip = [
-            o.slip.eta_dot,
-            o.slip.sigma_r,
-            o.slip.sigma_l,
-            o.wheel_speeds[0],
-            o.wheel_speeds[1],
-        ];
-        let mut row = [0.0; CLOSED_LOOP_COLUMNS.len()];
-        let values: &[f64] = match self.layout {
-            CsvLayout::OpenLoop => {
-                let head = [
-                    s.t,
-                    o.pose.x,
-                    o.pose.y,
-                    o.com.x,
-                    o.com.y,
-                    o.pose.phi,
-                    o.twist.v,
-                    o.twist.omega,
-                    s.torques.right,
-                    s.torques.left,
-                ];
-                row[..10].copy_from_slice(&head);
-                row[10..15].copy_from_slice(&slip);
-                &row[..15]
-            }
-            CsvLayout::ClosedLoop => {
-                let nan = f64::NAN;
-                let r = s.telemetry.map(|t| t.reference);
-                let c = s.telemetry.and_then(|t| t.control);
-                let p = s.tracked();
-                let head = [
-                    s.t,
-                    r.map_or(nan, |r| r.x),
-                    r.map_or(nan, |r| r.y),
-                    r.map_or(nan, |r| r.phi),
-                    r.map_or(nan, |r| r.v),
-                    r.map_or(nan, |r| r.omega),
-                    p.x,
-                    p.y,
-                    o.com.x,
-                    o.com.y,
-                    o.pose.phi,
-                    o.twist.v,
-                    o.twist.omega,
-                    c.map_or(nan, |c| c.error.e_x),
-                    c.map_or(nan, |c| c.error.e_y),
-                    c.map_or(nan, |c| c.error.e_phi),
-                    c.map_or(nan, |c| c.reference.v),
-                    c.map_or(nan, |c| c.reference.omega),
-                    s.torques.right,
-                    s.torques.left,
-                    c.map_or(nan, |c| c.gains.kp),
-                    c.map_or(nan, |c| c.gains.ki),
-                    c.map_or(nan, |c| c.gains.kd),
-                    s.e.unwrap_or(nan),
-                ];
-                row[..24].copy_from_slice(&head);
-                row[24..].copy_from_slice(&slip);
-                &row[..]
-            }
-        };
         // one row in a reused buffer, one write
         let line = &mut self.line;
         line.clear();
         let mut buf = ryu::Buffer::new();
-        for (i, v) in values.iter().enumerate() {
+        for (i, sig) in self.signals.iter().enumerate() {
             if i > 0 {
                 line.push(b',');
             }
-            line.extend_from_slice(format_number(&mut buf, *v).as_bytes());
+            line.extend_from_slice(format_number(&mut buf, sig.of(s)).as_bytes());
         }
         line.push(b'\n');
         self.out.write_all(line)?;

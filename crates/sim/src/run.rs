@@ -57,7 +57,7 @@ pub struct Telemetry {
     pub control: Option<ControlOutput>,
 }
 
-/// What a controller returns for one control period.
+/// What a control policy returns for one control period.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Command {
     /// wheel torques held over `[t_k, t_{k+1})`, N·m
@@ -75,13 +75,15 @@ impl From<WheelTorques> for Command {
     }
 }
 
-/// The executor's controller: called once per control period with the time `t_k` (s) and the
-/// measurement, returns the torques held over `[t_k, t_{k+1})` with its telemetry.
+/// The executor's control policy: called once per control period with the time `t_k` (s) and
+/// the measurement, returns the torques held over `[t_k, t_{k+1})` with its telemetry. (Not to
+/// be confused with [`fractrack_control::Controller`], the tracking law that [`ClosedLoop`]
+/// turns into a policy.)
 ///
 /// Closed loop is [`ClosedLoop`], an adapter around any [`fractrack_control::Controller`] and a
 /// [`Trajectory`]; open loop is [`OpenLoop`]; a closure `FnMut(f64, &Measurement) ->
 /// WheelTorques` is an open-loop controller without telemetry.
-pub trait Controller {
+pub trait ControlPolicy {
     /// The command for this control period.
     fn update(&mut self, t: f64, measured: &Measurement) -> Command;
     /// Back to the state after construction.
@@ -112,7 +114,7 @@ impl OpenLoop {
     }
 }
 
-impl Controller for OpenLoop {
+impl ControlPolicy for OpenLoop {
     fn update(&mut self, t: f64, _measured: &Measurement) -> Command {
         Command {
             torques: self.torques,
@@ -125,7 +127,7 @@ impl Controller for OpenLoop {
     }
 }
 
-impl<F: FnMut(f64, &Measurement) -> WheelTorques> Controller for F {
+impl<F: FnMut(f64, &Measurement) -> WheelTorques> ControlPolicy for F {
     fn update(&mut self, t: f64, measured: &Measurement) -> Command {
         self(t, measured).into()
     }
@@ -188,7 +190,7 @@ impl<T: Trajectory> ClosedLoop<TwoLoopController, T> {
     }
 }
 
-impl<C: fractrack_control::Controller, T: Trajectory> Controller for ClosedLoop<C, T> {
+impl<C: fractrack_control::Controller, T: Trajectory> ControlPolicy for ClosedLoop<C, T> {
     fn update(&mut self, t: f64, measured: &Measurement) -> Command {
         let reference = self.trajectory.sample(t);
         let out = self
@@ -398,7 +400,7 @@ impl<P: Plant> Simulation<P> {
     /// once, without `finish`.
     pub fn run_with_state(
         &self,
-        controller: &mut dyn Controller,
+        controller: &mut dyn ControlPolicy,
         observers: &mut [&mut dyn Observer],
     ) -> Result<(RunSummary, P::State), SimError> {
         let result = self.step_loop(controller, observers);
@@ -418,7 +420,7 @@ impl<P: Plant> Simulation<P> {
 
     fn step_loop(
         &self,
-        controller: &mut dyn Controller,
+        controller: &mut dyn ControlPolicy,
         observers: &mut [&mut dyn Observer],
     ) -> Result<(RunSummary, P::State), SimError> {
         let plant = &self.plant;
@@ -513,7 +515,7 @@ impl<P: Plant> Simulation<P> {
     /// [`Simulation::run_with_state`] without the final state.
     pub fn run(
         &self,
-        controller: &mut dyn Controller,
+        controller: &mut dyn ControlPolicy,
         observers: &mut [&mut dyn Observer],
     ) -> Result<RunSummary, SimError> {
         self.run_with_state(controller, observers).map(|(s, _)| s)

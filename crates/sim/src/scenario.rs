@@ -80,7 +80,7 @@ use crate::integrate::Dopri5Options;
 use crate::observer::Observer;
 use crate::plant::{ContactLaw, NoSlipPlant, RobotParams, SlipPlant, Wrench};
 use crate::run::{
-    ClosedLoop, Controller, DEFAULT_DIVERGENCE_BOUND, IntegratorChoice, OpenLoop, RunSummary,
+    ClosedLoop, ControlPolicy, DEFAULT_DIVERGENCE_BOUND, IntegratorChoice, OpenLoop, RunSummary,
     Simulation,
 };
 
@@ -1243,7 +1243,7 @@ impl BuiltScenario {
 
     /// A fresh controller for one run (built anew from the validated scenario; it cannot fail
     /// for a scenario that built, the `Result` only guards that).
-    pub fn controller(&self) -> Result<Box<dyn Controller + Send>, SimError> {
+    pub fn controller(&self) -> Result<Box<dyn ControlPolicy + Send>, SimError> {
         Ok(match &self.prototype {
             Prototype::OpenLoop(o) => Box::new(o.clone()),
             Prototype::ClosedLoop(c) => Box::new(c.build()?),

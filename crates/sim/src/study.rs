@@ -1,20 +1,21 @@
 //! Whole runs with their outputs: what `fractrack run` and `fractrack paper` call.
 //!
-//! A run of a [`BuiltScenario`] goes through the one executor with three observers plugged in
-//! from outside: the time-series writer ([`CsvWriter`]), the metrics ([`MetricsObserver`]) and
-//! an in-memory recorder of the series a report needs ([`SeriesRecorder`]). [`run_to_dir`]
-//! writes
+//! A [`Run`] of a [`BuiltScenario`] goes through the one executor with observers plugged in
+//! from outside, each with its [`ObserverMode`]: the metrics ([`MetricsObserver`]), an
+//! in-memory recorder of the signals asked for ([`SeriesRecorder`]), the time-series writer
+//! ([`CsvWriter`]) when the run goes into a directory, and the caller's own. Into a directory
+//! ([`Run::into_dir`]) it writes
 //!
-//! - `DIR/timeseries.csv`: [`CLOSED_LOOP_COLUMNS`](crate::observer::CLOSED_LOOP_COLUMNS) for a
-//!   closed-loop run, [`CSV_COLUMNS`](crate::observer::CSV_COLUMNS) for an open-loop one; one
-//!   row per `simulation.output_every` control steps and always the last;
+//! - `DIR/timeseries.csv`: [`CLOSED_LOOP_SIGNALS`] for a closed-loop run, [`OPEN_LOOP_SIGNALS`]
+//!   for an open-loop one; one row per `simulation.output_every` control steps and always the
+//!   last;
 //! - `DIR/metrics.json`: `{"runs": [{"trajectory", "controller", "metrics", "incomplete"?}]}`
 //!   ([`metrics_json`]) — only for a run with a reference (closed loop, or open loop with a
 //!   `[trajectory]`);
 //! - `DIR/scenario.toml`: the scenario with every default filled in, which re-runs to
 //!   byte-identical outputs.
 //!
-//! Each file is written under a temporary name in `DIR` and renamed into place. A run that
+//! Each file is written through the one atomic writer ([`crate::writer`]). A run that
 //! diverges still writes all three (series and metrics up to the divergence) and reports it in
 //! [`RunOutput::incomplete`] and in the run's `"incomplete"` entry of `metrics.json`.
 //!
@@ -24,29 +25,32 @@
 //! # Example
 //! ```
 //! use fractrack_control::Preset;
-//! use fractrack_sim::study::{paper_scenario, run};
+//! use fractrack_sim::observer::ObserverMode::Every;
+//! use fractrack_sim::signal::REPORT_SIGNALS;
+//! use fractrack_sim::study::{Run, paper_scenario};
 //! let mut s = paper_scenario("circle", Preset::FuzzyFopidf).unwrap();
 //! s.simulation.duration = Some(0.5);
-//! let out = run(&s.build().unwrap(), 10).unwrap();
+//! let out = Run::of(&s.build().unwrap()).record(&REPORT_SIGNALS, Every(10)).execute().unwrap();
 //! assert!(out.incomplete.is_none());
-//! assert_eq!(out.series.t.len(), 51); // every 10th of 500 steps, and the last
+//! assert_eq!(out.series.len(), 51); // every 10th of 500 steps, and the last
 //! let m = out.metrics.unwrap();
 //! assert!(m.max_error >= 1.0); // the circle starts 1 m from the robot
 //! ```
 
 use std::fs;
-use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::io::Write;
+use std::path::Path;
 
 use fractrack_control::Preset;
 use serde::Serialize;
 
 use crate::error::SimError;
 use crate::metrics::Metrics;
-use crate::observer::{CsvLayout, CsvWriter, MetricsObserver, Observer};
+use crate::observer::{CsvWriter, MetricsObserver, Moded, Observer, ObserverMode};
 use crate::run::Sample;
 use crate::scenario::{BuiltScenario, ControllerSpec, Scenario, TrajectorySpec};
+use crate::signal::{CLOSED_LOOP_SIGNALS, OPEN_LOOP_SIGNALS, Series, SeriesRecorder, Signal};
+use crate::writer::{AtomicFile, WriteError};
 
 /// The paper's five trajectories, in its order (scenarios.md §1).
 pub const PAPER_TRAJECTORIES: [&str; 5] = ["line", "l-shape", "sinusoid", "circle", "lemniscate"];
@@ -71,79 +75,6 @@ pub fn paper_scenario(trajectory: &str, preset: Preset) -> Result<Scenario, SimE
     })
 }
 
-/// The sampled signals of a run that a report needs (one entry per recorded sample; the
-/// recorded samples are every `every`-th and the last). `x, y` are the tracked point's true
-/// position; the gains are those the controller used (constant for the fixed-gain presets,
-/// NaN for open loop).
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
-pub struct Series {
-    /// sample times, s
-    pub t: Vec<f64>,
-    /// reference x, m
-    pub x_d: Vec<f64>,
-    /// reference y, m
-    pub y_d: Vec<f64>,
-    /// tracked point's x, m
-    pub x: Vec<f64>,
-    /// tracked point's y, m
-    pub y: Vec<f64>,
-    /// right-wheel torque, N·m
-    pub tau_r: Vec<f64>,
-    /// left-wheel torque, N·m
-    pub tau_l: Vec<f64>,
-    /// proportional gain K_P
-    pub k_p: Vec<f64>,
-    /// integral gain K_I
-    pub k_i: Vec<f64>,
-    /// derivative gain K_D
-    pub k_d: Vec<f64>,
-    /// metrics' position error e, m
-    pub e: Vec<f64>,
-}
-
-/// Records a [`Series`] in memory, every `every`-th sample and the last (`every = 0`: none).
-#[derive(Debug, Clone, Default)]
-pub struct SeriesRecorder {
-    every: usize,
-    /// what has been recorded
-    pub series: Series,
-}
-
-impl SeriesRecorder {
-    /// A recorder of every `every`-th sample (0: records nothing).
-    pub fn new(every: usize) -> Self {
-        Self {
-            every,
-            series: Series::default(),
-        }
-    }
-}
-
-impl Observer for SeriesRecorder {
-    fn observe(&mut self, s: &Sample) -> Result<(), SimError> {
-        if self.every == 0 || (s.k % self.every != 0 && !s.last) {
-            return Ok(());
-        }
-        let nan = f64::NAN;
-        let r = s.telemetry.map(|t| t.reference);
-        let g = s.telemetry.and_then(|t| t.control).map(|c| c.gains);
-        let p = s.tracked();
-        let z = &mut self.series;
-        z.t.push(s.t);
-        z.x_d.push(r.map_or(nan, |r| r.x));
-        z.y_d.push(r.map_or(nan, |r| r.y));
-        z.x.push(p.x);
-        z.y.push(p.y);
-        z.tau_r.push(s.torques.right);
-        z.tau_l.push(s.torques.left);
-        z.k_p.push(g.map_or(nan, |g| g.kp));
-        z.k_i.push(g.map_or(nan, |g| g.ki));
-        z.k_d.push(g.map_or(nan, |g| g.kd));
-        z.e.push(s.e.unwrap_or(nan));
-        Ok(())
-    }
-}
-
 /// What one run produced.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunOutput {
@@ -156,7 +87,7 @@ pub struct RunOutput {
     /// `Some(reason)` if the run diverged, e.g.
     /// `position error 1.235e2 m > 100 m at t = 3.456 s`
     pub incomplete: Option<String>,
-    /// the recorded series
+    /// the recorded series (empty unless [`Run::record`] asked for one)
     pub series: Series,
     /// number of samples the run computed (`n + 1` when complete)
     pub samples: usize,
@@ -204,43 +135,180 @@ pub fn metrics_json(runs: &[RunEntry]) -> String {
     s
 }
 
-/// Runs `built` in memory (no files), recording every `series_every`-th sample (0: none).
-/// A diverging run is not an error: see [`RunOutput::incomplete`].
-pub fn run(built: &BuiltScenario, series_every: usize) -> Result<RunOutput, SimError> {
-    run_observed(built, series_every, &mut [])
+/// One run of a [`BuiltScenario`] through the executor, in argmin's manner: observers plugged
+/// in from outside with their [`ObserverMode`], optionally a [`Series`] recorded in memory,
+/// optionally the output files written into a directory, then [`Run::execute`].
+///
+/// ```
+/// use fractrack_control::Preset;
+/// use fractrack_sim::observer::{ObserverMode::Every, Recorder};
+/// use fractrack_sim::signal::{self, REPORT_SIGNALS};
+/// use fractrack_sim::study::{Run, paper_scenario};
+/// let mut s = paper_scenario("line", Preset::Pid).unwrap();
+/// s.simulation.duration = Some(0.1);
+/// let built = s.build().unwrap();
+/// let dir = tempfile::tempdir().unwrap();
+/// let mut every = Recorder::default();
+/// let out = Run::of(&built)
+///     .observe(&mut every, Every(50))
+///     .record(&REPORT_SIGNALS, Every(10))
+///     .into_dir(dir.path())
+///     .execute()
+///     .unwrap();
+/// assert_eq!(every.samples.len(), 3); // k = 0, 50, 100
+/// assert_eq!(out.series.values(&signal::T).len(), 11);
+/// assert!(dir.path().join("timeseries.csv").is_file());
+/// ```
+pub struct Run<'a> {
+    built: &'a BuiltScenario,
+    observers: Vec<Moded<&'a mut dyn Observer>>,
+    record: Option<(&'a [Signal], ObserverMode)>,
+    dir: Option<&'a Path>,
 }
 
-/// [`run`] with extra observers (a progress bar, a CSV writer, …).
-pub fn run_observed(
-    built: &BuiltScenario,
-    series_every: usize,
-    extra: &mut [&mut dyn Observer],
-) -> Result<RunOutput, SimError> {
-    let mut metrics = MetricsObserver::new(built.dt(), built.steps())?;
-    let mut series = SeriesRecorder::new(series_every);
-    let mut count = Counter(0);
-    let result = {
-        let mut observers: Vec<&mut dyn Observer> = vec![&mut metrics, &mut series, &mut count];
-        observers.extend(extra.iter_mut().map(|o| &mut **o as &mut dyn Observer));
-        built.run(&mut observers)
-    };
-    let incomplete = match result {
-        Ok(_) => None,
-        Err(e) if e.is_divergence() => Some(e.to_string()),
-        Err(e) => return Err(e),
-    };
-    Ok(RunOutput {
-        trajectory: built.trajectory_name().map(str::to_owned),
-        controller: built.controller_name().to_owned(),
-        metrics: if built.has_reference() {
-            metrics.metrics()
-        } else {
-            None
-        },
-        incomplete,
-        series: series.series,
-        samples: count.0,
-    })
+impl<'a> Run<'a> {
+    /// A run of `built`: nothing observed, nothing recorded, no files (add them with the
+    /// methods below).
+    pub fn of(built: &'a BuiltScenario) -> Self {
+        Self {
+            built,
+            observers: Vec::new(),
+            record: None,
+            dir: None,
+        }
+    }
+
+    /// Hands the samples `mode` admits to `observer` (a progress bar, a CSV writer, …).
+    #[must_use]
+    pub fn observe(mut self, observer: &'a mut dyn Observer, mode: ObserverMode) -> Self {
+        self.observers.push(Moded {
+            inner: observer,
+            mode,
+        });
+        self
+    }
+
+    /// Records `signals` at the samples `mode` admits into [`RunOutput::series`].
+    #[must_use]
+    pub fn record(mut self, signals: &'a [Signal], mode: ObserverMode) -> Self {
+        self.record = Some((signals, mode));
+        self
+    }
+
+    /// Writes the run's files into `dir` (which must exist; see the module docs), every one
+    /// atomically through [`crate::writer`]: the time series of every
+    /// `simulation.output_every`-th sample and the last, the metrics, the filled-in scenario.
+    #[must_use]
+    pub fn into_dir(mut self, dir: &'a Path) -> Self {
+        self.dir = Some(dir);
+        self
+    }
+
+    /// Runs it. A diverging run is not an error: see [`RunOutput::incomplete`] (its files are
+    /// written too). An I/O error is an `Err` and leaves no file of this run behind.
+    pub fn execute(mut self) -> Result<RunOutput, SimError> {
+        let built = self.built;
+        // every file is opened (and a directory in the way found) before the run
+        let files = match self.dir {
+            Some(dir) => Some(OutputFiles::create(built, dir)?),
+            None => None,
+        };
+        let mut metrics = MetricsObserver::new(built.dt(), built.steps())?;
+        let (signals, mode) = self.record.unwrap_or((&[], ObserverMode::Never));
+        let mut series = Moded {
+            inner: SeriesRecorder::new(signals),
+            mode,
+        };
+        let mut count = Counter(0);
+        let mut csv = None;
+        let mut rest = None;
+        if let Some(files) = files {
+            let signals: &'static [Signal] = if built.is_closed_loop() {
+                &CLOSED_LOOP_SIGNALS
+            } else {
+                &OPEN_LOOP_SIGNALS
+            };
+            csv = Some(Moded {
+                inner: CsvWriter::new(files.timeseries, signals),
+                mode: ObserverMode::Every(built.scenario().simulation.output_every),
+            });
+            rest = Some((files.scenario, files.metrics, files.dir));
+        }
+        let result = {
+            let mut observers: Vec<&mut dyn Observer> = vec![&mut metrics, &mut series, &mut count];
+            if let Some(csv) = &mut csv {
+                observers.push(csv);
+            }
+            for o in self.observers.iter_mut() {
+                observers.push(o);
+            }
+            built.run(&mut observers)
+        };
+        let incomplete = match result {
+            Ok(_) => None,
+            Err(e) if e.is_divergence() => Some(e.to_string()),
+            Err(e) => return Err(e),
+        };
+        let out = RunOutput {
+            trajectory: built.trajectory_name().map(str::to_owned),
+            controller: built.controller_name().to_owned(),
+            metrics: if built.has_reference() {
+                metrics.metrics()
+            } else {
+                None
+            },
+            incomplete,
+            series: series.inner.series,
+            samples: count.0,
+        };
+        if let (Some(csv), Some((mut scenario, metrics_file, dir))) = (csv, rest) {
+            scenario.write_all(built.filled_toml()?.as_bytes())?;
+            let entry = out.entry();
+            let metrics_file = match (entry, metrics_file) {
+                (Some(entry), Some(mut f)) => {
+                    f.write_all(metrics_json(std::slice::from_ref(&entry)).as_bytes())?;
+                    Some(f)
+                }
+                _ => None,
+            };
+            csv.inner.into_inner().commit()?;
+            scenario.commit()?;
+            match metrics_file {
+                Some(f) => f.commit()?,
+                None => {
+                    let stale = dir.join(METRICS_FILE);
+                    if stale.is_file() {
+                        // an earlier run's metrics do not describe this (open-loop) run
+                        fs::remove_file(&stale)?;
+                    }
+                }
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// The files of a run into a directory, open under their temporaries.
+struct OutputFiles<'a> {
+    timeseries: AtomicFile,
+    scenario: AtomicFile,
+    metrics: Option<AtomicFile>,
+    dir: &'a Path,
+}
+
+impl<'a> OutputFiles<'a> {
+    fn create(built: &BuiltScenario, dir: &'a Path) -> Result<Self, WriteError> {
+        Ok(Self {
+            timeseries: AtomicFile::create(&dir.join(TIMESERIES_FILE))?,
+            scenario: AtomicFile::create(&dir.join(SCENARIO_FILE))?,
+            metrics: if built.has_reference() {
+                Some(AtomicFile::create(&dir.join(METRICS_FILE))?)
+            } else {
+                None
+            },
+            dir,
+        })
+    }
 }
 
 struct Counter(usize);
@@ -252,119 +320,12 @@ impl Observer for Counter {
     }
 }
 
-/// A file written under a temporary name beside its destination and renamed into place by
-/// [`Staged::commit`]; removed on drop if not committed.
-struct Staged {
-    tmp: PathBuf,
-    dest: PathBuf,
-    committed: bool,
-}
-
-static STAGE_COUNTER: AtomicUsize = AtomicUsize::new(0);
-
-impl Staged {
-    fn new(dir: &Path, name: &str) -> Self {
-        let k = STAGE_COUNTER.fetch_add(1, Ordering::Relaxed);
-        Self {
-            tmp: dir.join(format!(".{name}.tmp-{}-{k}", std::process::id())),
-            dest: dir.join(name),
-            committed: false,
-        }
-    }
-
-    fn write(&self, text: &str) -> Result<(), SimError> {
-        fs::write(&self.tmp, text)?;
-        Ok(())
-    }
-
-    fn commit(&mut self) -> Result<(), SimError> {
-        fs::rename(&self.tmp, &self.dest)?;
-        self.committed = true;
-        Ok(())
-    }
-}
-
-impl Drop for Staged {
-    fn drop(&mut self) {
-        if !self.committed {
-            let _ = fs::remove_file(&self.tmp);
-        }
-    }
-}
-
-/// The file names [`run_to_dir`] writes.
+/// The file names a run into a directory writes.
 pub const TIMESERIES_FILE: &str = "timeseries.csv";
 /// See [`TIMESERIES_FILE`].
 pub const METRICS_FILE: &str = "metrics.json";
 /// See [`TIMESERIES_FILE`].
 pub const SCENARIO_FILE: &str = "scenario.toml";
-
-/// Runs `built` and writes `dir/timeseries.csv`, `dir/metrics.json` (runs with a reference
-/// only) and `dir/scenario.toml` (see the module docs); `dir` must exist. Records every
-/// `series_every`-th sample in memory for the caller (0: none). A diverging run still writes
-/// everything and returns `Ok` with [`RunOutput::incomplete`] set; an I/O error is an `Err`
-/// and leaves no partial file behind.
-pub fn run_to_dir(
-    built: &BuiltScenario,
-    dir: &Path,
-    series_every: usize,
-) -> Result<RunOutput, SimError> {
-    run_to_dir_observed(built, dir, series_every, &mut [])
-}
-
-/// [`run_to_dir`] with extra observers (e.g. a progress bar).
-pub fn run_to_dir_observed(
-    built: &BuiltScenario,
-    dir: &Path,
-    series_every: usize,
-    extra: &mut [&mut dyn Observer],
-) -> Result<RunOutput, SimError> {
-    let filled = built.filled_toml()?;
-    let mut csv_file = Staged::new(dir, TIMESERIES_FILE);
-    let mut toml_file = Staged::new(dir, SCENARIO_FILE);
-    let mut json_file = Staged::new(dir, METRICS_FILE);
-    let file = fs::File::create(&csv_file.tmp)?;
-    let layout = if built.is_closed_loop() {
-        CsvLayout::ClosedLoop
-    } else {
-        CsvLayout::OpenLoop
-    };
-    let mut csv = CsvWriter::new(BufWriter::new(file))
-        .layout(layout)
-        .every(built.scenario().simulation.output_every);
-    let out = {
-        let mut observers: Vec<&mut dyn Observer> = vec![&mut csv];
-        observers.extend(extra.iter_mut().map(|o| &mut **o as &mut dyn Observer));
-        run_observed(built, series_every, &mut observers)?
-    };
-    let mut w = csv.into_inner();
-    w.flush()?;
-    w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
-    toml_file.write(&filled)?;
-    let entry = out.entry();
-    if let Some(entry) = &entry {
-        json_file.write(&metrics_json(std::slice::from_ref(entry)))?;
-    }
-    // nothing is renamed into place unless every rename can succeed (a directory standing
-    // where a file goes would fail one rename after another had replaced its file)
-    for staged in [&csv_file, &toml_file, &json_file] {
-        if staged.dest.is_dir() {
-            return Err(SimError::Output(std::io::Error::other(format!(
-                "{} is a directory",
-                staged.dest.display()
-            ))));
-        }
-    }
-    csv_file.commit()?;
-    toml_file.commit()?;
-    if entry.is_some() {
-        json_file.commit()?;
-    } else if json_file.dest.exists() {
-        // an earlier run's metrics do not describe this (open-loop) run
-        fs::remove_file(&json_file.dest)?;
-    }
-    Ok(out)
-}
 
 #[cfg(test)]
 mod tests {

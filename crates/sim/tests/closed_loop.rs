@@ -4,13 +4,14 @@ use fractrack_control::{Pose2, Preset, WheelTorques};
 use fractrack_sim::SimError;
 use fractrack_sim::disturbance::{Disturbances, ExternalForce, ForceProfile, Noise};
 use fractrack_sim::integrate::{OdeState, Rk4};
-use fractrack_sim::observer::Recorder;
+use fractrack_sim::observer::{ObserverMode::Every, Recorder};
 use fractrack_sim::plant::{
     ContactLaw, NoSlipPlant, Plant, RobotParams, SlipPlant, SlipState, Wrench, matrix_form,
 };
 use fractrack_sim::run::{OpenLoop, Simulation};
 use fractrack_sim::scenario::{Scenario, SimulationKind};
-use fractrack_sim::study::{self, PAPER_TRAJECTORIES, paper_scenario};
+use fractrack_sim::signal::{self, REPORT_SIGNALS};
+use fractrack_sim::study::{PAPER_TRAJECTORIES, Run, paper_scenario};
 
 fn short(traj: &str, preset: Preset, duration: f64) -> Scenario {
     let mut s = paper_scenario(traj, preset).unwrap();
@@ -28,7 +29,10 @@ fn every_paper_run_builds_and_runs_a_short_span() {
             assert_eq!(built.steps(), 400);
             assert_eq!(built.trajectory_name(), Some(traj));
             assert_eq!(built.controller_name(), preset.name());
-            let out = study::run(&built, 1).unwrap();
+            let out = Run::of(&built)
+                .record(&REPORT_SIGNALS, Every(1))
+                .execute()
+                .unwrap();
             assert_eq!(out.incomplete, None, "{traj} {preset}");
             assert_eq!(out.samples, 401);
             let m = out.metrics.unwrap();
@@ -42,7 +46,7 @@ fn every_paper_run_builds_and_runs_a_short_span() {
             ] {
                 assert!(v.is_finite() && v >= 0.0, "{traj} {preset}: {m:?}");
             }
-            let kp = &out.series.k_p;
+            let kp = out.series.values(&signal::K_P);
             let moving = kp.iter().any(|k| *k != kp[0]);
             assert_eq!(moving, preset.is_fuzzy(), "{traj} {preset}: K_P scheduled?");
             if !preset.is_fuzzy() {
@@ -64,8 +68,14 @@ fn filled_scenario_reruns_identically() {
         .build()
         .unwrap();
     assert_eq!(again.filled_toml().unwrap(), text);
-    let a = study::run(&built, 1).unwrap();
-    let b = study::run(&again, 1).unwrap();
+    let a = Run::of(&built)
+        .record(&REPORT_SIGNALS, Every(1))
+        .execute()
+        .unwrap();
+    let b = Run::of(&again)
+        .record(&REPORT_SIGNALS, Every(1))
+        .execute()
+        .unwrap();
     assert_eq!(a, b);
 }
 
@@ -80,17 +90,38 @@ fn parallel_runs_equal_sequential_runs() {
     .iter()
     .map(|(t, p)| short(t, *p, 0.3).build().unwrap())
     .collect();
-    let seq: Vec<_> = built.iter().map(|b| study::run(b, 7).unwrap()).collect();
+    let seq: Vec<_> = built
+        .iter()
+        .map(|b| {
+            Run::of(b)
+                .record(&REPORT_SIGNALS, Every(7))
+                .execute()
+                .unwrap()
+        })
+        .collect();
     let par: Vec<_> = std::thread::scope(|s| {
         let handles: Vec<_> = built
             .iter()
-            .map(|b| s.spawn(move || study::run(b, 7).unwrap()))
+            .map(|b| {
+                s.spawn(move || {
+                    Run::of(b)
+                        .record(&REPORT_SIGNALS, Every(7))
+                        .execute()
+                        .unwrap()
+                })
+            })
             .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
     assert_eq!(seq, par);
     // and the same built scenario twice in a row
-    assert_eq!(study::run(&built[0], 7).unwrap(), seq[0]);
+    assert_eq!(
+        Run::of(&built[0])
+            .record(&REPORT_SIGNALS, Every(7))
+            .execute()
+            .unwrap(),
+        seq[0]
+    );
 }
 
 /// A position error beyond the bound stops the run at that sample, with the time and the
@@ -99,7 +130,10 @@ fn parallel_runs_equal_sequential_runs() {
 fn divergence_bound_stops_the_run_and_keeps_the_metrics() {
     let mut s = short("circle", Preset::Pid, 2.0);
     s.simulation.divergence_bound = 0.5; // the circle starts 1 m away
-    let out = study::run(&s.build().unwrap(), 1).unwrap();
+    let out = Run::of(&s.build().unwrap())
+        .record(&REPORT_SIGNALS, Every(1))
+        .execute()
+        .unwrap();
     assert_eq!(
         out.incomplete.as_deref(),
         Some("position error 1.000e0 m > 0.5 m at t = 0 s")
@@ -115,18 +149,21 @@ fn absurd_gains_diverge_with_time_and_partial_outputs() {
     let text = "[trajectory]\nkind = \"circle\"\n[controller]\nkind = \"pid\"\nkp = 5000\n\
                 [simulation]\ndt = 0.01\nduration = 5\n";
     let built = Scenario::from_toml_str(text, "t").unwrap().build().unwrap();
-    let out = study::run(&built, 1).unwrap();
+    let out = Run::of(&built)
+        .record(&REPORT_SIGNALS, Every(1))
+        .execute()
+        .unwrap();
     let why = out.incomplete.expect("diverges");
     eprintln!("{why}");
     assert!(why.contains("at t = "), "{why}");
     assert!(out.samples > 1 && out.samples < 501, "{}", out.samples);
-    assert_eq!(out.series.t.len(), out.samples);
+    assert_eq!(out.series.values(&signal::T).len(), out.samples);
     // the metrics cover the computed samples: the error grew before the blow-up
     let m = out.metrics.unwrap();
     assert!(m.max_error >= 1.0, "{m:?}");
     assert_eq!(
         out.metrics.unwrap().final_error.to_bits(),
-        out.series.e[out.samples - 1].to_bits()
+        out.series.values(&signal::E)[out.samples - 1].to_bits()
     );
 }
 
@@ -336,11 +373,24 @@ fn noisy_closed_loop_scenario_is_deterministic() {
                 [disturbances.torque_noise]\nstd = 0.2\n[disturbances.measurement_noise]\n\
                 x = 0.005\nomega = 0.01\n";
     let b = Scenario::from_toml_str(text, "n").unwrap().build().unwrap();
-    let one = study::run(&b, 1).unwrap();
-    let two = study::run(&b, 1).unwrap();
+    let one = Run::of(&b)
+        .record(&REPORT_SIGNALS, Every(1))
+        .execute()
+        .unwrap();
+    let two = Run::of(&b)
+        .record(&REPORT_SIGNALS, Every(1))
+        .execute()
+        .unwrap();
     assert_eq!(one, two);
     let quiet = short("line", Preset::FuzzyPid, 0.3).build().unwrap();
-    assert_ne!(study::run(&quiet, 1).unwrap().series, one.series);
+    assert_ne!(
+        Run::of(&quiet)
+            .record(&REPORT_SIGNALS, Every(1))
+            .execute()
+            .unwrap()
+            .series,
+        one.series
+    );
     // the filled-in scenario keeps the disturbances
     let filled = b.filled_toml().unwrap();
     assert!(filled.contains("[disturbances.torque_noise]"), "{filled}");
@@ -348,7 +398,13 @@ fn noisy_closed_loop_scenario_is_deterministic() {
         .unwrap()
         .build()
         .unwrap();
-    assert_eq!(study::run(&again, 1).unwrap(), one);
+    assert_eq!(
+        Run::of(&again)
+            .record(&REPORT_SIGNALS, Every(1))
+            .execute()
+            .unwrap(),
+        one
+    );
 }
 
 /// A parameter mismatch scales the plant's parameters only: the controller keeps the robot's
@@ -377,13 +433,19 @@ fn mismatch_scales_the_plant_only() {
         }
     );
     // a heavier plant lags more behind the same controller
-    let out = study::run(&b, 1).unwrap();
+    let out = Run::of(&b)
+        .record(&REPORT_SIGNALS, Every(1))
+        .execute()
+        .unwrap();
     let base = text.replace("mass = 1.5\n", "");
     let b0 = Scenario::from_toml_str(&base, "m0")
         .unwrap()
         .build()
         .unwrap();
-    let out0 = study::run(&b0, 1).unwrap();
+    let out0 = Run::of(&b0)
+        .record(&REPORT_SIGNALS, Every(1))
+        .execute()
+        .unwrap();
     assert_ne!(out.series, out0.series);
     // bad factors are named
     let e = Scenario::from_toml_str(&text.replace("mass = 1.5", "mass = -1"), "m")
@@ -405,19 +467,34 @@ fn open_loop_metrics_need_a_trajectory() {
                 torques = [0.1, 0.1]\n[simulation]\nduration = 0.2\n";
     let b = Scenario::from_toml_str(with, "o").unwrap().build().unwrap();
     assert!(!b.is_closed_loop() && b.has_reference());
-    let out = study::run(&b, 1).unwrap();
+    let out = Run::of(&b)
+        .record(&REPORT_SIGNALS, Every(1))
+        .execute()
+        .unwrap();
     let m = out.metrics.unwrap();
-    assert_eq!(out.series.e[0], 0.0, "the line starts at P0");
-    let max = out.series.e.iter().cloned().fold(0.0, f64::max);
+    assert_eq!(
+        out.series.values(&signal::E)[0],
+        0.0,
+        "the line starts at P0"
+    );
+    let max = out
+        .series
+        .values(&signal::E)
+        .iter()
+        .cloned()
+        .fold(0.0, f64::max);
     assert_eq!(m.max_error, max);
     assert!(max > 0.0);
-    assert!(out.series.k_p.iter().all(|k| k.is_nan()));
+    assert!(out.series.values(&signal::K_P).iter().all(|k| k.is_nan()));
     let without = with.replace("[trajectory]\nkind = \"line\"\n", "");
     let b = Scenario::from_toml_str(&without, "o")
         .unwrap()
         .build()
         .unwrap();
-    let out = study::run(&b, 1).unwrap();
+    let out = Run::of(&b)
+        .record(&REPORT_SIGNALS, Every(1))
+        .execute()
+        .unwrap();
     assert!(out.metrics.is_none() && out.entry().is_none());
 }
 
@@ -533,13 +610,22 @@ fn files_are_relative_to_the_scenario() {
     // the user's copy of the shipped system schedules exactly as the built-in one
     let mut short_s = s.clone();
     short_s.simulation.duration = Some(0.2);
-    let mine = study::run(&short_s.build().unwrap(), 1).unwrap();
+    let mine = Run::of(&short_s.build().unwrap())
+        .record(&REPORT_SIGNALS, Every(1))
+        .execute()
+        .unwrap();
     let builtin = short_s.clone();
     let mut builtin = builtin;
     if let fractrack_sim::scenario::ControllerSpec::FuzzyPid(spec) = &mut builtin.controller {
         spec.fis = Some(fractrack_sim::scenario::BUILTIN_FIS.to_owned());
     }
-    assert_eq!(study::run(&builtin.build().unwrap(), 1).unwrap(), mine);
+    assert_eq!(
+        Run::of(&builtin.build().unwrap())
+            .record(&REPORT_SIGNALS, Every(1))
+            .execute()
+            .unwrap(),
+        mine
+    );
 }
 
 /// Divergence of the executor is an error kind the callers can tell apart.
@@ -572,8 +658,12 @@ fn run_to_dir_decimates_and_leaves_no_temporaries() {
     s.simulation.output_every = 10;
     let built = s.build().unwrap();
     let dir = tempfile::tempdir().unwrap();
-    let out = study::run_to_dir(&built, dir.path(), 50).unwrap();
-    assert_eq!(out.series.t, [0.0, 0.05, 0.1, 0.105]);
+    let out = Run::of(&built)
+        .record(&REPORT_SIGNALS, Every(50))
+        .into_dir(dir.path())
+        .execute()
+        .unwrap();
+    assert_eq!(out.series.values(&signal::T), [0.0, 0.05, 0.1, 0.105]);
     let csv = std::fs::read_to_string(dir.path().join("timeseries.csv")).unwrap();
     let times: Vec<&str> = csv
         .lines()
@@ -589,7 +679,10 @@ fn run_to_dir_decimates_and_leaves_no_temporaries() {
     names.sort();
     assert_eq!(names, ["metrics.json", "scenario.toml", "timeseries.csv"]);
     let json = std::fs::read_to_string(dir.path().join("metrics.json")).unwrap();
-    assert_eq!(json, study::metrics_json(&[out.entry().unwrap()]));
+    assert_eq!(
+        json,
+        fractrack_sim::study::metrics_json(&[out.entry().unwrap()])
+    );
 }
 
 mod round_trip {
@@ -651,17 +744,20 @@ fn com_tracking_measures_the_centre_of_mass() {
     let text = "[trajectory]\nkind = \"circle\"\n[controller]\nkind = \"pid\"\n\
                 tracking_point = \"com\"\n[simulation]\nduration = 0.01\n";
     let b = Scenario::from_toml_str(text, "c").unwrap().build().unwrap();
-    let out = study::run(&b, 1).unwrap();
-    assert_eq!(out.series.x[0], -0.05);
+    let out = Run::of(&b)
+        .record(&REPORT_SIGNALS, Every(1))
+        .execute()
+        .unwrap();
+    assert_eq!(out.series.values(&signal::X)[0], -0.05);
     let want = (0.05f64 + 6.123233995736766e-17).hypot(1.0);
     assert!(
-        (out.series.e[0] - want).abs() < 1e-15,
+        (out.series.values(&signal::E)[0] - want).abs() < 1e-15,
         "{}",
-        out.series.e[0]
+        out.series.values(&signal::E)[0]
     );
     assert_eq!(
         out.metrics.unwrap().max_error,
-        out.series.e[0].max(out.series.e[10])
+        out.series.values(&signal::E)[0].max(out.series.values(&signal::E)[10])
     );
 }
 
@@ -678,7 +774,10 @@ fn every_operator_method_runs_the_closed_loop() {
             .unwrap()
             .build()
             .unwrap();
-        let out = study::run(&b, 1).unwrap();
+        let out = Run::of(&b)
+            .record(&REPORT_SIGNALS, Every(1))
+            .execute()
+            .unwrap();
         assert!(out.incomplete.is_none(), "{method}");
         out.metrics.unwrap()
     };
@@ -709,12 +808,18 @@ fn closed_loop_on_the_no_slip_plant_tracks() {
     let text = "[robot]\nmodel = \"no-slip\"\n[trajectory]\nkind = \"circle\"\n\
                 [controller]\nkind = \"fopid\"\n[simulation]\nduration = 6\n";
     let b = Scenario::from_toml_str(text, "n").unwrap().build().unwrap();
-    let out = study::run(&b, 1).unwrap();
+    let out = Run::of(&b)
+        .record(&REPORT_SIGNALS, Every(1))
+        .execute()
+        .unwrap();
     assert!(out.incomplete.is_none());
     let m = out.metrics.unwrap();
     assert_eq!(m.max_error, 1.0);
     assert!(m.final_error < 0.5, "{m:?}");
-    let slip = study::run(&short("circle", Preset::Fopid, 6.0).build().unwrap(), 1).unwrap();
+    let slip = Run::of(&short("circle", Preset::Fopid, 6.0).build().unwrap())
+        .record(&REPORT_SIGNALS, Every(1))
+        .execute()
+        .unwrap();
     assert_ne!(slip.series, out.series);
 }
 
@@ -732,11 +837,17 @@ fn a_fis_file_schedules_like_the_builtin_fll() {
             .unwrap()
             .build()
             .unwrap();
-        study::run(&b, 1).unwrap()
+        Run::of(&b)
+            .record(&REPORT_SIGNALS, Every(1))
+            .execute()
+            .unwrap()
     };
     let from_fis = run(&fis.display().to_string());
     let builtin = run(fractrack_sim::scenario::BUILTIN_FIS);
-    let (a, b) = (&from_fis.series.k_p, &builtin.series.k_p);
+    let (a, b) = (
+        from_fis.series.values(&signal::K_P),
+        builtin.series.values(&signal::K_P),
+    );
     let worst = a
         .iter()
         .zip(b)

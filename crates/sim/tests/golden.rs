@@ -5,7 +5,7 @@ use std::path::Path;
 
 use fractrack_sim::metrics::METRICS;
 use fractrack_sim::scenario::Scenario;
-use fractrack_sim::study::{METRICS_FILE, run_to_dir};
+use fractrack_sim::study::{METRICS_FILE, Run};
 
 #[test]
 fn golden_metrics_json() {
@@ -13,7 +13,7 @@ fn golden_metrics_json() {
     let scenario = Scenario::from_file(&golden.join("circle-pid-1s.toml")).unwrap();
     let built = scenario.build().unwrap();
     let dir = tempfile::tempdir().unwrap();
-    let out = run_to_dir(&built, dir.path(), 0).unwrap();
+    let out = Run::of(&built).into_dir(dir.path()).execute().unwrap();
     assert!(out.incomplete.is_none());
     let got = std::fs::read_to_string(dir.path().join(METRICS_FILE)).unwrap();
     let path = golden.join("circle-pid-1s.metrics.json");

@@ -1,0 +1,244 @@
+//! The one way any fractrack command writes a file: atomically, through a temporary file in
+//! the destination's directory that is renamed over the destination once it is complete.
+//!
+//! - The temporary is created exclusively (`O_CREAT | O_EXCL`, never following a symlink) under
+//!   an unpredictable name, `.<name>.<random>.tmp` (the `tempfile` crate's
+//!   `NamedTempFile::new_in`); nobody who can write to the directory can redirect it by
+//!   planting a file or a symlink there.
+//! - A reader never sees a half-written file under the final name, and a failure (a full disk,
+//!   a directory in the way) leaves the old destination as it was.
+//! - A temporary that is not committed is removed when it is dropped: on an error, on a panic
+//!   that unwinds, and when the process ends through `main` returning.
+//! - Durability: [`DURABILITY`] is the one policy. The contents are handed to the kernel and
+//!   the rename is atomic; the data is not forced to the disk (`fsync`) before the rename,
+//!   which made `fractrack paper` wait about 1 s on the disk for its 240 MB — an interrupted
+//!   or failed command leaves the old file or the new one, and only a crash of the machine
+//!   itself in the seconds after a write can lose the new contents.
+//!
+//! # Example
+//! ```
+//! use std::io::Write;
+//! use fractrack_sim::writer::{AtomicFile, write_file};
+//! let dir = tempfile::tempdir().unwrap();
+//! let path = dir.path().join("out.txt");
+//! write_file(&path, b"one\n").unwrap();
+//! let mut f = AtomicFile::create(&path).unwrap();
+//! f.write_all(b"two\n").unwrap();
+//! assert_eq!(std::fs::read(&path).unwrap(), b"one\n"); // not yet
+//! f.commit().unwrap();
+//! assert_eq!(std::fs::read(&path).unwrap(), b"two\n");
+//! assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1); // no temporary left
+//! ```
+
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use tempfile::NamedTempFile;
+
+/// Whether a file's contents are forced to the disk before it is renamed into place.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Durability {
+    /// written to the kernel and renamed (atomic against a failing or interrupted command)
+    Atomic,
+    /// also `fsync`ed before the rename (atomic against a crash of the machine too)
+    Synced,
+}
+
+/// The one durability policy of every file fractrack writes (see the module docs).
+pub const DURABILITY: Durability = Durability::Atomic;
+
+/// A file operation that failed, with the file it concerned.
+#[derive(Debug, thiserror::Error)]
+#[error("{}", describe(path, source))]
+pub struct WriteError {
+    /// the destination (or its directory)
+    pub path: PathBuf,
+    /// the operating system's error
+    #[source]
+    pub source: io::Error,
+}
+
+fn describe(path: &Path, source: &io::Error) -> String {
+    if source.kind() == io::ErrorKind::IsADirectory {
+        format!("cannot write {0}: {0} is a directory", path.display())
+    } else {
+        format!("cannot write {}: {source}", path.display())
+    }
+}
+
+impl WriteError {
+    fn new(path: &Path, source: io::Error) -> Self {
+        Self {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+}
+
+impl From<WriteError> for io::Error {
+    fn from(e: WriteError) -> Self {
+        io::Error::new(e.source.kind(), e)
+    }
+}
+
+impl From<WriteError> for crate::SimError {
+    fn from(e: WriteError) -> Self {
+        crate::SimError::Output(e.into())
+    }
+}
+
+/// A file being written: a buffered writer on a hidden, exclusively created temporary beside
+/// the destination; [`AtomicFile::commit`] renames it into place, dropping it uncommitted
+/// removes it.
+#[derive(Debug)]
+pub struct AtomicFile {
+    out: BufWriter<NamedTempFile>,
+    dest: PathBuf,
+}
+
+impl AtomicFile {
+    /// Starts writing `dest` (its directory must exist).
+    pub fn create(dest: &Path) -> Result<Self, WriteError> {
+        let dir = match dest.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        let name = dest
+            .file_name()
+            .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
+        if dest.is_dir() {
+            return Err(WriteError::new(
+                dest,
+                io::Error::from(io::ErrorKind::IsADirectory),
+            ));
+        }
+        let tmp = tempfile::Builder::new()
+            .prefix(&format!(".{name}."))
+            .suffix(".tmp")
+            .tempfile_in(dir)
+            .map_err(|e| WriteError::new(dest, e))?;
+        Ok(Self {
+            out: BufWriter::with_capacity(1 << 16, tmp),
+            dest: dest.to_path_buf(),
+        })
+    }
+
+    /// The destination.
+    pub fn path(&self) -> &Path {
+        &self.dest
+    }
+
+    /// The temporary's path (hidden, in the destination's directory).
+    pub fn temp_path(&self) -> &Path {
+        self.out.get_ref().path()
+    }
+
+    /// Writes everything out and renames the temporary over the destination.
+    pub fn commit(self) -> Result<(), WriteError> {
+        let dest = self.dest;
+        let tmp = self
+            .out
+            .into_inner()
+            .map_err(|e| WriteError::new(&dest, e.into_error()))?;
+        if DURABILITY == Durability::Synced {
+            tmp.as_file()
+                .sync_data()
+                .map_err(|e| WriteError::new(&dest, e))?;
+        }
+        tmp.persist(&dest)
+            .map_err(|e| WriteError::new(&dest, e.error))?;
+        Ok(())
+    }
+}
+
+impl Write for AtomicFile {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        self.out.write(buf)
+    }
+    fn write_all(&mut self, buf: &[u8]) -> io::Result<()> {
+        self.out.write_all(buf)
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        self.out.flush()
+    }
+}
+
+/// Writes `bytes` to `dest` atomically.
+pub fn write_file(dest: &Path, bytes: &[u8]) -> Result<(), WriteError> {
+    let mut f = AtomicFile::create(dest)?;
+    f.write_all(bytes).map_err(|e| WriteError::new(dest, e))?;
+    f.commit()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn an_uncommitted_file_leaves_nothing_and_the_old_contents() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a.csv");
+        write_file(&p, b"old").unwrap();
+        {
+            let mut f = AtomicFile::create(&p).unwrap();
+            f.write_all(b"new, half").unwrap();
+            let tmp = f.temp_path().to_path_buf();
+            assert!(tmp.exists());
+            let name = tmp.file_name().unwrap().to_string_lossy().into_owned();
+            assert!(
+                name.starts_with(".a.csv.") && name.ends_with(".tmp"),
+                "{name}"
+            );
+        }
+        assert_eq!(std::fs::read(&p).unwrap(), b"old");
+        assert_eq!(names(dir.path()), ["a.csv"]);
+    }
+
+    #[test]
+    fn temporaries_are_unpredictable_and_never_follow_a_symlink() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("t.csv");
+        let a = AtomicFile::create(&p).unwrap();
+        let b = AtomicFile::create(&p).unwrap();
+        assert_ne!(a.temp_path(), b.temp_path());
+        drop((a, b));
+        #[cfg(unix)]
+        {
+            // a symlink planted at the destination is replaced, its target untouched
+            let outside = tempfile::tempdir().unwrap();
+            let victim = outside.path().join("victim");
+            std::fs::write(&victim, b"keep").unwrap();
+            std::os::unix::fs::symlink(&victim, &p).unwrap();
+            write_file(&p, b"series").unwrap();
+            assert_eq!(std::fs::read(&victim).unwrap(), b"keep");
+            assert!(
+                !std::fs::symlink_metadata(&p)
+                    .unwrap()
+                    .file_type()
+                    .is_symlink()
+            );
+            assert_eq!(std::fs::read(&p).unwrap(), b"series");
+        }
+    }
+
+    #[test]
+    fn failures_name_the_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("missing-dir").join("a.txt");
+        let err = write_file(&p, b"x").unwrap_err();
+        assert!(err.to_string().contains("missing-dir"), "{err}");
+        std::fs::create_dir(dir.path().join("d")).unwrap();
+        let err = write_file(&dir.path().join("d"), b"x").unwrap_err();
+        assert!(err.to_string().contains("directory"), "{err}");
+        assert_eq!(names(dir.path()), ["d"]);
+    }
+}
