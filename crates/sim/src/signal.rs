@@ -137,19 +137,23 @@ signal!(
     E_X,
     "e_x",
     "m",
-    "controller's error along the robot's axis (from what it measured)",
+    "along-track error in the robot frame (from the measured pose)",
     |s| control(s).map_or(NAN, |c| c.error.e_x)
 );
 signal!(
     E_Y,
     "e_y",
     "m",
-    "controller's lateral error in the robot frame",
+    "cross-track error in the robot frame (measured)",
     |s| control(s).map_or(NAN, |c| c.error.e_y)
 );
-signal!(E_PHI, "e_phi", "rad", "controller's heading error", |s| {
-    control(s).map_or(NAN, |c| c.error.e_phi)
-});
+signal!(
+    E_PHI,
+    "e_phi",
+    "rad",
+    "heading error wrap(φ_d − φ) (measured)",
+    |s| { control(s).map_or(NAN, |c| c.error.e_phi) }
+);
 signal!(
     V_REF,
     "v_ref",
@@ -184,14 +188,14 @@ signal!(
 signal!(
     K_I,
     "k_i",
-    "N·m per error unit",
+    "N·m·s^−λ per error unit",
     "integral gain used",
     |s| control(s).map_or(NAN, |c| c.gains.ki)
 );
 signal!(
     K_D,
     "k_d",
-    "N·m per error unit",
+    "N·m·s^μ per error unit",
     "derivative gain used",
     |s| control(s).map_or(NAN, |c| c.gains.kd)
 );
