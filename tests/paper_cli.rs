@@ -176,3 +176,51 @@ fn paper_metrics_files_are_byte_identical_to_the_golden_files() {
         );
     }
 }
+
+/// `fractrack paper >/dev/full` and `fractrack paper | head -0`: every file is written before
+/// the table is printed; a full stdout is an error naming it (exit status 1), a reader that
+/// went away ends the command quietly (exit status 0); neither panics.
+#[cfg(target_os = "linux")]
+#[test]
+#[ignore = "runs the whole comparison twice; in CI with --release"]
+fn paper_writes_everything_before_printing_and_survives_its_stdout() {
+    use std::process::Stdio;
+    let dir = tempfile::tempdir().unwrap();
+    let written = |out: &Path| {
+        for f in ["metrics.json", "metrics.csv", "report.html"] {
+            assert!(out.join(f).is_file(), "{} missing", out.join(f).display());
+        }
+    };
+    let full = dir.path().join("full");
+    let o = Command::new(env!("CARGO_BIN_EXE_fractrack"))
+        .args(["paper", "--out", full.to_str().unwrap()])
+        .stdout(
+            std::fs::OpenOptions::new()
+                .write(true)
+                .open("/dev/full")
+                .unwrap(),
+        )
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("standard output") && !err.contains("panicked"),
+        "{err}"
+    );
+    written(&full);
+
+    let closed = dir.path().join("closed");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_fractrack"))
+        .args(["paper", "--out", closed.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    written(&closed);
+}

@@ -32,6 +32,27 @@ duration = 0.5
 dt = 0.001
 "#;
 
+/// The names in `dir`, sorted.
+fn names(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+/// Runs the scenario `text` (written to `dir/diverge.toml`) into `dir/out`: the output
+/// directory, the command's output and its stderr.
+fn run_text(dir: &Path, text: &str) -> (std::path::PathBuf, Output, String) {
+    let scenario = dir.join("diverge.toml");
+    std::fs::write(&scenario, text).unwrap();
+    let out = dir.join("out");
+    let o = run(&scenario, &out);
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    (out, o, err)
+}
+
 fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let text = std::fs::read_to_string(path).unwrap();
     let mut lines = text.lines();
@@ -109,11 +130,7 @@ fn open_loop_run_writes_time_series_and_filled_scenario() {
         std::fs::read_to_string(out2.join("scenario.toml")).unwrap()
     );
     // no temporary files left behind
-    let names: Vec<_> = std::fs::read_dir(&out)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().into_string().unwrap())
-        .collect();
-    assert_eq!(names.len(), 2, "{names:?}");
+    assert_eq!(names(&out).len(), 2, "{:?}", names(&out));
 }
 
 #[test]
@@ -229,28 +246,16 @@ fn bad_scenarios_name_the_key_and_write_nothing() {
 #[test]
 fn diverging_open_loop_run_reports_time_and_quantity_and_keeps_its_series() {
     let dir = tempfile::tempdir().unwrap();
-    let scenario = dir.path().join("diverge.toml");
-    std::fs::write(
-        &scenario,
-        SHORT
-            .replace("duration = 0.5", "duration = 5")
-            .replace("dt = 0.001", "dt = 0.01"),
-    )
-    .unwrap();
-    let out = dir.path().join("out");
-    let o = run(&scenario, &out);
-    let err = String::from_utf8_lossy(&o.stderr);
+    let text = SHORT
+        .replace("duration = 0.5", "duration = 5")
+        .replace("dt = 0.001", "dt = 0.01");
+    let (out, o, err) = run_text(dir.path(), &text);
     assert!(!o.status.success());
     assert!(
         err.contains("diverged at t = ") && err.contains("is not finite"),
         "{err}"
     );
-    let mut names: Vec<String> = std::fs::read_dir(&out)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    assert_eq!(names, ["scenario.toml", "timeseries.csv"]);
+    assert_eq!(names(&out), ["scenario.toml", "timeseries.csv"]);
     let text = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
     let rows = text.lines().count() - 1;
     assert!(
@@ -364,17 +369,10 @@ fn golden_metrics_json_through_the_cli() {
 #[test]
 fn diverging_closed_loop_run_is_written_and_marked_incomplete() {
     let dir = tempfile::tempdir().unwrap();
-    let scenario = dir.path().join("diverge.toml");
-    std::fs::write(
-        &scenario,
-        CLOSED
-            .replace("kind = \"fuzzy-fopidf\"", "kind = \"pid\"\nkp = 5000")
-            .replace("dt = 0.001", "dt = 0.01"),
-    )
-    .unwrap();
-    let out = dir.path().join("out");
-    let o = run(&scenario, &out);
-    let err = String::from_utf8_lossy(&o.stderr);
+    let text = CLOSED
+        .replace("kind = \"fuzzy-fopidf\"", "kind = \"pid\"\nkp = 5000")
+        .replace("dt = 0.001", "dt = 0.01");
+    let (out, o, err) = run_text(dir.path(), &text);
     assert!(!o.status.success());
     assert!(
         err.contains("diverged: position error") && err.contains("> 100 m at t = "),
@@ -501,11 +499,8 @@ fn a_run_that_cannot_put_every_file_in_place_changes_none() {
     );
     assert!(before == after, "earlier outputs were changed");
     // and no temporary file is left
-    let names: Vec<String> = std::fs::read_dir(&out)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    assert!(names.iter().all(|n| !n.starts_with('.')), "{names:?}");
+    let left = names(&out);
+    assert!(left.iter().all(|n| !n.starts_with('.')), "{left:?}");
 }
 
 #[test]

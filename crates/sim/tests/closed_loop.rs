@@ -650,8 +650,8 @@ fn divergence_errors_are_classified() {
     );
 }
 
-/// `run_to_dir` writes every `output_every`-th row and the last, the three files and nothing
-/// else; the recorded series follows its own stride.
+/// A run into a directory writes every `output_every`-th row and the last, the three files
+/// and nothing else; the recorded series follows its own stride.
 #[test]
 fn run_to_dir_decimates_and_leaves_no_temporaries() {
     let mut s = short("sinusoid", Preset::Fopid, 0.105);
