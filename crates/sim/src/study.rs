@@ -50,7 +50,7 @@ use crate::observer::{CsvWriter, MetricsObserver, Moded, Observer, ObserverMode}
 use crate::run::Sample;
 use crate::scenario::{BuiltScenario, ControllerSpec, Scenario, TrajectorySpec};
 use crate::signal::{CLOSED_LOOP_SIGNALS, OPEN_LOOP_SIGNALS, Series, SeriesRecorder, Signal};
-use crate::writer::{AtomicFile, WriteError};
+use crate::writer::AtomicFile;
 
 /// The paper's five trajectories, in its order (scenarios.md §1).
 pub const PAPER_TRAJECTORIES: [&str; 5] = ["line", "l-shape", "sinusoid", "circle", "lemniscate"];
@@ -220,20 +220,21 @@ impl<'a> Run<'a> {
             mode,
         };
         let mut count = Counter(0);
-        let mut csv = None;
-        let mut rest = None;
-        if let Some(files) = files {
-            let signals: &'static [Signal] = if built.is_closed_loop() {
-                &CLOSED_LOOP_SIGNALS
-            } else {
-                &OPEN_LOOP_SIGNALS
-            };
-            csv = Some(Moded {
-                inner: CsvWriter::new(files.timeseries, signals),
-                mode: ObserverMode::Every(built.scenario().simulation.output_every),
-            });
-            rest = Some((files.scenario, files.metrics, files.dir));
-        }
+        let (mut csv, rest) = match files {
+            Some(OutputFiles { timeseries, rest }) => {
+                let signals: &'static [Signal] = if built.is_closed_loop() {
+                    &CLOSED_LOOP_SIGNALS
+                } else {
+                    &OPEN_LOOP_SIGNALS
+                };
+                let csv = Moded {
+                    inner: CsvWriter::new(timeseries, signals),
+                    mode: ObserverMode::Every(built.scenario().simulation.output_every),
+                };
+                (Some(csv), Some(rest))
+            }
+            None => (None, None),
+        };
         let result = {
             let mut observers: Vec<&mut dyn Observer> = vec![&mut metrics, &mut series, &mut count];
             if let Some(csv) = &mut csv {
@@ -261,8 +262,14 @@ impl<'a> Run<'a> {
             series: series.inner.series,
             samples: count.0,
         };
-        if let (Some(csv), Some((mut scenario, metrics_file, dir))) = (csv, rest) {
-            scenario.write_all(built.filled_toml()?.as_bytes())?;
+        if let (Some(csv), Some(rest)) = (csv, rest) {
+            let RestFiles {
+                mut scenario,
+                metrics: metrics_file,
+                dir,
+                filled,
+            } = rest;
+            scenario.write_all(filled.as_bytes())?;
             let entry = out.entry();
             let metrics_file = match (entry, metrics_file) {
                 (Some(entry), Some(mut f)) => {
@@ -288,25 +295,35 @@ impl<'a> Run<'a> {
     }
 }
 
-/// The files of a run into a directory, open under their temporaries.
+/// The files of a run into a directory, open under their temporaries (the time series, and
+/// the rest, written after the run).
 struct OutputFiles<'a> {
     timeseries: AtomicFile,
+    rest: RestFiles<'a>,
+}
+
+struct RestFiles<'a> {
     scenario: AtomicFile,
     metrics: Option<AtomicFile>,
     dir: &'a Path,
+    /// the filled-in scenario's TOML
+    filled: String,
 }
 
 impl<'a> OutputFiles<'a> {
-    fn create(built: &BuiltScenario, dir: &'a Path) -> Result<Self, WriteError> {
+    fn create(built: &BuiltScenario, dir: &'a Path) -> Result<Self, SimError> {
         Ok(Self {
             timeseries: AtomicFile::create(&dir.join(TIMESERIES_FILE))?,
-            scenario: AtomicFile::create(&dir.join(SCENARIO_FILE))?,
-            metrics: if built.has_reference() {
-                Some(AtomicFile::create(&dir.join(METRICS_FILE))?)
-            } else {
-                None
+            rest: RestFiles {
+                scenario: AtomicFile::create(&dir.join(SCENARIO_FILE))?,
+                metrics: if built.has_reference() {
+                    Some(AtomicFile::create(&dir.join(METRICS_FILE))?)
+                } else {
+                    None
+                },
+                dir,
+                filled: built.filled_toml()?,
             },
-            dir,
         })
     }
 }
