@@ -5,7 +5,8 @@
 //! Exit status: 0 on success, and also when the reader of stdout went away (`fractrack paper
 //! | head -1`: the command's files are written before anything is printed, so it ends quietly,
 //! as `ripgrep` and `fd` do); 1 on any error, a full or closed stdout included, with the
-//! message on stderr. No command panics on a closed or full stream.
+//! message on stderr; 130 when stopped by Ctrl-C or SIGTERM, which remove the temporaries of
+//! the files being written. No command panics on a closed or full stream.
 
 mod cli;
 
@@ -35,6 +36,12 @@ enum Command {
 }
 
 fn main() -> std::process::ExitCode {
+    // Ctrl-C, SIGTERM: the files being written are abandoned (their temporaries removed, the
+    // destinations as they were), exit status 130
+    let _ = ctrlc::set_handler(|| {
+        fractrack_sim::writer::remove_temporaries();
+        std::process::exit(130);
+    });
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Paper(args) => cli::paper::execute(args),

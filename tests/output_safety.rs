@@ -219,3 +219,48 @@ fn fis_convert_writes_atomically() {
     assert!(stderr(&o).contains("d.fcl"), "{}", stderr(&o));
     assert_eq!(names(dir.path()), ["d.fcl", "s.fis"]);
 }
+
+/// SIGTERM (as Ctrl-C) in the middle of a run removes the temporaries of the files being
+/// written and exits with status 130; a destination from an earlier run stays as it was.
+#[cfg(unix)]
+#[test]
+fn a_terminated_run_leaves_no_temporaries() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = dir.path().join("long.toml");
+    std::fs::write(&s, SHORT.replace("duration = 0.2", "duration = 600")).unwrap();
+    let out = dir.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    std::fs::write(out.join("timeseries.csv"), "earlier").unwrap();
+    let mut child = bin()
+        .args(["run", s.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // wait until the time series is being written
+    let start = std::time::Instant::now();
+    while !names(&out)
+        .iter()
+        .any(|n| n.starts_with(".timeseries.csv."))
+    {
+        assert!(
+            start.elapsed().as_secs() < 60,
+            "no temporary appeared: {:?}",
+            names(&out)
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(200));
+    let killed = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130), "{status:?}");
+    assert_eq!(names(&out), ["timeseries.csv"]);
+    assert_eq!(
+        std::fs::read_to_string(out.join("timeseries.csv")).unwrap(),
+        "earlier"
+    );
+}

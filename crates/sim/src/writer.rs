@@ -8,7 +8,9 @@
 //! - A reader never sees a half-written file under the final name, and a failure (a full disk,
 //!   a directory in the way) leaves the old destination as it was.
 //! - A temporary that is not committed is removed when it is dropped: on an error, on a panic
-//!   that unwinds, and when the process ends through `main` returning.
+//!   that unwinds, and when the process ends through `main` returning. A process stopped by a
+//!   signal runs no destructor: its signal handler calls [`remove_temporaries`] (the
+//!   `fractrack` binary does on Ctrl-C and SIGTERM).
 //! - Durability: [`DURABILITY`] is the one policy. The contents are handed to the kernel and
 //!   the rename is atomic; the data is not forced to the disk (`fsync`) before the rename,
 //!   which made `fractrack paper` wait about 1 s on the disk for its 240 MB — an interrupted
@@ -32,6 +34,7 @@
 
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use tempfile::NamedTempFile;
 
@@ -87,6 +90,40 @@ impl From<WriteError> for crate::SimError {
     }
 }
 
+/// The temporaries of this process that are neither committed nor dropped yet.
+static LIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Removes every temporary this process is writing (for a signal handler, before the process
+/// exits: the files being written are abandoned, their destinations stay as they were).
+pub fn remove_temporaries() {
+    let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
+    for path in live.drain(..) {
+        let _ = std::fs::remove_file(path);
+    }
+}
+
+/// A temporary's entry in [`LIVE`], removed when it is dropped (after the rename or the
+/// temporary's own removal).
+#[derive(Debug)]
+struct Live(PathBuf);
+
+impl Live {
+    fn new(path: &Path) -> Self {
+        let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
+        live.push(path.to_path_buf());
+        Self(path.to_path_buf())
+    }
+}
+
+impl Drop for Live {
+    fn drop(&mut self) {
+        let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(i) = live.iter().position(|p| *p == self.0) {
+            live.swap_remove(i);
+        }
+    }
+}
+
 /// A file being written: a buffered writer on a hidden, exclusively created temporary beside
 /// the destination; [`AtomicFile::commit`] renames it into place, dropping it uncommitted
 /// removes it.
@@ -94,6 +131,8 @@ impl From<WriteError> for crate::SimError {
 pub struct AtomicFile {
     out: BufWriter<NamedTempFile>,
     dest: PathBuf,
+    // dropped after `out` (field order): unregistered once the temporary is gone or renamed
+    _live: Live,
 }
 
 impl AtomicFile {
@@ -117,9 +156,11 @@ impl AtomicFile {
             .suffix(".tmp")
             .tempfile_in(dir)
             .map_err(|e| WriteError::new(dest, e))?;
+        let live = Live::new(tmp.path());
         Ok(Self {
             out: BufWriter::with_capacity(1 << 16, tmp),
             dest: dest.to_path_buf(),
+            _live: live,
         })
     }
 
@@ -135,9 +176,8 @@ impl AtomicFile {
 
     /// Writes everything out and renames the temporary over the destination.
     pub fn commit(self) -> Result<(), WriteError> {
-        let dest = self.dest;
-        let tmp = self
-            .out
+        let Self { out, dest, _live } = self;
+        let tmp = out
             .into_inner()
             .map_err(|e| WriteError::new(&dest, e.into_error()))?;
         if DURABILITY == Durability::Synced {
@@ -228,6 +268,28 @@ mod tests {
             );
             assert_eq!(std::fs::read(&p).unwrap(), b"series");
         }
+    }
+
+    #[test]
+    fn a_signal_handler_can_remove_the_live_temporaries() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("big.csv");
+        write_file(&p, b"old").unwrap();
+        let f = AtomicFile::create(&p).unwrap();
+        let tmp = f.temp_path().to_path_buf();
+        assert!(LIVE.lock().unwrap().contains(&tmp));
+        remove_temporaries();
+        assert!(!tmp.exists());
+        assert_eq!(std::fs::read(&p).unwrap(), b"old");
+        drop(f); // its own removal finds nothing to remove
+        assert_eq!(names(dir.path()), ["big.csv"]);
+        write_file(&p, b"new").unwrap();
+        assert!(
+            LIVE.lock()
+                .unwrap()
+                .iter()
+                .all(|t| !t.starts_with(dir.path()))
+        );
     }
 
     #[test]
