@@ -1,0 +1,361 @@
+//! `[controller]`: open loop or one of the two-loop presets, and the fuzzy schedulers.
+
+use std::path::Path;
+
+use fractrack_control::{
+    FopidfOrders, FuzzyScheduler, Gains, InnerLoop, KinematicController, KinematicGains, Method,
+    Preset, TrackingPoint, TwoLoopController,
+};
+use fractrack_formats::Format;
+use fractrack_fractional::OustaloupBand;
+use serde::{Deserialize, Serialize};
+
+use super::kind::{Keys, Tagged, message, split};
+use crate::error::SimError;
+use crate::plant::RobotParams;
+
+/// `[controller]`, tagged by `kind`: `open-loop`, or one of the presets of control.md §2.1
+/// (`pid`, `fopid`, `fuzzy-pid`, `fuzzy-fopidf`) with its keys, filled with the preset's
+/// defaults when read. A wrong type, unknown key or kind is an error naming it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ControllerSpec {
+    /// constant torques, no feedback
+    OpenLoop(OpenLoopSpec),
+    /// the two-loop controller of a preset
+    TwoLoop {
+        /// which of the four controllers
+        preset: Preset,
+        /// its keys, every one filled in
+        spec: TwoLoopSpec,
+    },
+}
+
+const OPEN_LOOP: &str = "open-loop";
+
+impl ControllerSpec {
+    /// The kind as scenario files spell it (`open-loop`, `pid`, `fopid`, `fuzzy-pid`,
+    /// `fuzzy-fopidf`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            ControllerSpec::OpenLoop(_) => OPEN_LOOP,
+            ControllerSpec::TwoLoop { preset, .. } => preset.name(),
+        }
+    }
+
+    /// The preset and its keys, for the closed-loop kinds.
+    pub fn two_loop(&self) -> Option<(Preset, &TwoLoopSpec)> {
+        match self {
+            ControllerSpec::OpenLoop(_) => None,
+            ControllerSpec::TwoLoop { preset, spec } => Some((*preset, spec)),
+        }
+    }
+
+    /// The closed-loop kind for `preset` with its defaults.
+    pub fn preset(preset: Preset) -> Self {
+        ControllerSpec::TwoLoop {
+            preset,
+            spec: TwoLoopSpec::defaults(preset),
+        }
+    }
+}
+
+impl Serialize for ControllerSpec {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            ControllerSpec::OpenLoop(keys) => Tagged {
+                kind: OPEN_LOOP,
+                keys,
+            }
+            .serialize(s),
+            ControllerSpec::TwoLoop { preset, spec } => Tagged {
+                kind: preset.name(),
+                keys: spec,
+            }
+            .serialize(s),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for ControllerSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let err = |e| D::Error::custom(format!("[controller]: {}", message(e)));
+        let (kind, keys) = split(d)?;
+        if kind == OPEN_LOOP {
+            return toml::Value::Table(keys)
+                .try_into()
+                .map(ControllerSpec::OpenLoop)
+                .map_err(err);
+        }
+        let Some(preset) = Preset::from_name(&kind) else {
+            return Err(D::Error::unknown_variant(
+                &kind,
+                &[OPEN_LOOP, "pid", "fopid", "fuzzy-pid", "fuzzy-fopidf"],
+            ));
+        };
+        let spec = TwoLoopSpec::read(preset, Keys::new(keys)).map_err(err)?;
+        Ok(ControllerSpec::TwoLoop { preset, spec })
+    }
+}
+
+/// `[controller] kind = "open-loop"`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OpenLoopSpec {
+    /// `[tau_r, tau_l]`, N·m
+    pub torques: [f64; 2],
+}
+
+/// The name of the shipped scheduler (`fis/fuzzy-fopidf.fll`, the paper's Table I), embedded
+/// in the library: `fis = "builtin:fuzzy-fopidf"`.
+pub const BUILTIN_FIS: &str = "builtin:fuzzy-fopidf";
+
+/// The text of the shipped scheduler `fis/fuzzy-fopidf.fll`.
+pub const BUILTIN_FIS_TEXT: &str = include_str!("../../../../fis/fuzzy-fopidf.fll");
+
+/// Which point the kinematic loop tracks (control.md §1): the file's name for
+/// [`TrackingPoint`], whose centre-of-mass offset comes from `robot.axle_offset`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TrackingPointName {
+    /// the axle midpoint P0 (default)
+    #[default]
+    P0,
+    /// the platform's centre of mass G, `robot.axle_offset` behind P0
+    Com,
+}
+
+/// The keys of the closed-loop kinds, every one filled in (the preset's defaults where the file
+/// does not give them), in the order they are written. Fixed-gain presets (`pid`, `fopid`) have
+/// `kp, ki, kd` and no `fis`; the fuzzy presets have `fis` and no gains (giving `kp` to a fuzzy
+/// preset is an error: its scheduler gives the gains).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TwoLoopSpec {
+    /// kinematic gains `kx` (1/s), `ky` (1/m²), `kphi` (1/s), each > 0 (default 1.5, 20, 50)
+    #[serde(flatten)]
+    pub kinematic: KinematicGains,
+    /// which point is tracked: `p0` (default) or `com`
+    pub tracking_point: TrackingPointName,
+    /// fixed gains `kp`, `ki`, `kd` of both channels (fixed presets; default Table III's
+    /// 10, 1.5, 0.35)
+    #[serde(flatten)]
+    pub gains: Option<Gains>,
+    /// the gain scheduler (fuzzy presets): [`BUILTIN_FIS`] (default) or a path to an FLL, FIS
+    /// or FCL file (by extension; relative to the scenario file's directory, made absolute
+    /// when the file is read)
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fis: Option<String>,
+    /// the orders `lambda`, `mu`, `lambda_f` in (0, 1] and the filter coefficient `n`
+    /// (s^−λf, > 0): the preset's, N = 100 by default
+    #[serde(flatten)]
+    pub orders: FopidfOrders,
+    /// operator realisation `method` (default `soe`) with its keys: `oustaloup_order`,
+    /// `oustaloup_low`, `oustaloup_high` (rad/s) for `oustaloup` (default 5, 1e-3, 1e3),
+    /// `gl_memory` (samples, required) for `gl-short`
+    #[serde(flatten)]
+    pub method: Method,
+    /// per-wheel torque limit τ_max, N·m (> 0); absent: no limit (the paper's setting)
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub torque_limit: Option<f64>,
+    /// conditional-integration anti-windup while the limit is active (default true)
+    pub anti_windup: bool,
+}
+
+impl TwoLoopSpec {
+    /// The defaults of `preset`: the paper's kinematic gains (1.5, 20, 50), P0 tracked,
+    /// Table III gains or the built-in scheduler, the preset's orders, N = 100, `soe`, no torque
+    /// limit, anti-windup on.
+    pub fn defaults(preset: Preset) -> Self {
+        let fuzzy = preset.is_fuzzy();
+        Self {
+            kinematic: KinematicGains::PAPER,
+            tracking_point: TrackingPointName::default(),
+            gains: (!fuzzy).then_some(Gains::TABLE_III),
+            fis: fuzzy.then(|| BUILTIN_FIS.to_owned()),
+            orders: preset.orders(),
+            method: Method::default(),
+            torque_limit: None,
+            anti_windup: true,
+        }
+    }
+
+    /// Reads the keys of `preset`'s kind over its [`defaults`](Self::defaults). Errors name the
+    /// key.
+    fn read(preset: Preset, mut keys: Keys) -> Result<Self, toml::de::Error> {
+        use serde::de::Error;
+        let d = Self::defaults(preset);
+        let name = preset.name();
+        let kinematic = keys.part(&d.kinematic)?;
+        let tracking_point = keys.get_or("tracking_point", d.tracking_point)?;
+        let gains = match d.gains {
+            Some(g) => Some(keys.part(&g)?),
+            None => match keys.gives(&Gains::TABLE_III) {
+                Some(key) => {
+                    let v = keys.peek(&key).map(ToString::to_string).unwrap_or_default();
+                    return Err(Error::custom(format!(
+                        "`{key} = {v}` is not a parameter of kind = \"{name}\": its fuzzy \
+                         scheduler gives the gains (remove it, or use a fixed-gain kind)"
+                    )));
+                }
+                None => None,
+            },
+        };
+        let fis = match d.fis {
+            Some(builtin) => Some(keys.get_or("fis", builtin)?),
+            None => match keys.get::<String>("fis")? {
+                Some(f) => {
+                    return Err(Error::custom(format!(
+                        "`fis = \"{f}\"` is not a parameter of kind = \"{name}\": it has fixed \
+                         gains (use kind = \"fuzzy-pid\" or \"fuzzy-fopidf\")"
+                    )));
+                }
+                None => None,
+            },
+        };
+        let orders = keys.part(&d.orders)?;
+        let method = read_method(&mut keys)?;
+        let torque_limit = keys.get("torque_limit")?;
+        let anti_windup = keys.get_or("anti_windup", d.anti_windup)?;
+        keys.finish()?;
+        Ok(Self {
+            kinematic,
+            tracking_point,
+            gains,
+            fis,
+            orders,
+            method,
+            torque_limit,
+            anti_windup,
+        })
+    }
+
+    /// The tracked point, with the centre of mass `robot.axle_offset` behind P0.
+    pub fn tracking_point(&self, robot: &RobotParams) -> TrackingPoint {
+        match self.tracking_point {
+            TrackingPointName::P0 => TrackingPoint::AxleMidpoint,
+            TrackingPointName::Com => TrackingPoint::CenterOfMass {
+                a: robot.axle_offset,
+            },
+        }
+    }
+}
+
+/// `method` and the keys of that method (see [`Method`]'s serde form).
+fn read_method(keys: &mut Keys) -> Result<Method, toml::de::Error> {
+    use serde::de::Error;
+    let band = OustaloupBand::default();
+    let methods = [
+        Method::Soe,
+        Method::Oustaloup(band),
+        Method::Gl,
+        Method::GlShort { memory: 1 },
+    ];
+    let name: String = keys.get_or("method", Method::Soe.name().to_owned())?;
+    let method = methods
+        .into_iter()
+        .find(|m| m.name() == name)
+        .ok_or_else(|| Error::unknown_variant(&name, &["soe", "oustaloup", "gl", "gl-short"]))?;
+    if !matches!(method, Method::Oustaloup(_)) {
+        if let Some(key) = keys.gives(&band) {
+            return Err(Error::custom(format!(
+                "`{key}` needs method = \"oustaloup\""
+            )));
+        }
+    }
+    let memory = keys.get::<usize>("gl_memory")?;
+    Ok(match (method, memory) {
+        (Method::Oustaloup(band), None) => Method::Oustaloup(keys.part(&band)?),
+        (Method::GlShort { .. }, Some(memory)) => Method::GlShort { memory },
+        (Method::GlShort { .. }, None) => {
+            return Err(Error::custom(
+                "method = \"gl-short\" needs `gl_memory` (samples)",
+            ));
+        }
+        (_, Some(_)) => return Err(Error::custom("`gl_memory` needs method = \"gl-short\"")),
+        (m, None) => m,
+    })
+}
+
+/// Reads the fuzzy system named by `fis`: [`BUILTIN_FIS`] (the embedded
+/// `fis/fuzzy-fopidf.fll`) or a path to an FLL, FIS or FCL file (format by extension).
+pub fn load_fis(fis: &str) -> Result<fractrack_fuzzy::Engine, SimError> {
+    if fis == BUILTIN_FIS {
+        fractrack_formats::parse_named(BUILTIN_FIS_TEXT, Format::Fll, BUILTIN_FIS)
+    } else {
+        fractrack_formats::read_path(Path::new(fis))
+    }
+    .map_err(|e| SimError::ReadFis {
+        source: Box::new(e),
+    })
+}
+
+pub(super) fn scheduler_from_engine(
+    engine: fractrack_fuzzy::Engine,
+    fis: &str,
+) -> Result<FuzzyScheduler, SimError> {
+    let system = engine.build().map_err(|source| SimError::Fuzzy {
+        fis: fis.to_owned(),
+        source,
+    })?;
+    FuzzyScheduler::new(system).map_err(|source| SimError::Control {
+        section: format!("controller.fis: {fis}"),
+        source,
+    })
+}
+
+/// The gain scheduler named by `fis` (see [`load_fis`]), freshly built.
+pub fn load_scheduler(fis: &str) -> Result<FuzzyScheduler, SimError> {
+    scheduler_from_engine(load_fis(fis)?, fis)
+}
+
+/// Builds the two-loop controller of `spec` for a run of `duration` seconds at `dt` (the
+/// fractional operators' memory horizon is the run's length); a fuzzy preset loads its
+/// scheduler from `spec.fis`.
+pub fn build_two_loop(
+    preset: Preset,
+    spec: &TwoLoopSpec,
+    robot: &RobotParams,
+    dt: f64,
+    duration: f64,
+) -> Result<TwoLoopController, SimError> {
+    let scheduler = if preset.is_fuzzy() {
+        Some(load_scheduler(spec.fis.as_deref().unwrap_or(BUILTIN_FIS))?)
+    } else {
+        None
+    };
+    build_two_loop_with(preset, spec, robot, dt, duration, scheduler)
+}
+
+pub(super) fn build_two_loop_with(
+    preset: Preset,
+    spec: &TwoLoopSpec,
+    robot: &RobotParams,
+    dt: f64,
+    duration: f64,
+    scheduler: Option<FuzzyScheduler>,
+) -> Result<TwoLoopController, SimError> {
+    let outer = KinematicController::new(spec.kinematic).map_err(control_err)?;
+    let mut b = InnerLoop::builder(preset)
+        .dt(dt)
+        .horizon(duration.max(dt))
+        .orders(spec.orders)
+        .method(spec.method)
+        .torque_limit(spec.torque_limit)
+        .anti_windup(spec.anti_windup);
+    if let Some(g) = spec.gains {
+        b = b.gains(g);
+    }
+    if let Some(s) = scheduler {
+        b = b.scheduler(s);
+    }
+    let inner = b.build().map_err(control_err)?;
+    let point = spec.tracking_point(robot);
+    TwoLoopController::new(outer, inner, point).map_err(control_err)
+}
+
+fn control_err(source: fractrack_control::ControlError) -> SimError {
+    SimError::Control {
+        section: "controller".to_owned(),
+        source,
+    }
+}
