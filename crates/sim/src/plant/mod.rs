@@ -23,12 +23,14 @@
 //! assert!(dx.theta_dot_r() > 0.0); // the torque spins the wheel up
 //! ```
 
+mod any;
 mod contact;
 pub mod matrix_form;
 mod noslip;
 mod params;
 mod slip;
 
+pub use any::{AnyPlant, AnyState};
 pub use contact::ContactForces;
 pub use noslip::{NoSlipPlant, NoSlipState};
 pub use params::{ContactLaw, RobotParams};
@@ -50,8 +52,10 @@ pub struct SlipVelocities {
 }
 
 /// An external force on the platform, applied at its centre of mass G, and a yaw moment
-/// (scenarios.md §3 disturbances).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// (scenarios.md §3 disturbances). It reads and writes itself as `fx`, `fy`, `mz` (each
+/// default 0).
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Wrench {
     /// world-frame force along X, N
     pub fx: f64,

@@ -1,0 +1,59 @@
+//! `[robot]`: the plant model, the robot's parameters and the initial pose.
+
+use fractrack_control::Pose2;
+use serde::{Deserialize, Serialize};
+
+use super::kind::{Keys, message};
+use crate::plant::RobotParams;
+
+/// Which plant model a scenario simulates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PlantModel {
+    /// the slip model of model.md (default)
+    #[default]
+    Slip,
+    /// its no-slip limit (model.md §8), the fast model for tuning
+    NoSlip,
+}
+
+/// `[robot]`: the plant model, every [`RobotParams`] key (same names, same defaults) and the
+/// initial pose of P0 (`[robot.initial]`, keys `x`, `y`, `phi`; default the origin heading +x).
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct RobotSection {
+    /// `slip` (default) or `no-slip`
+    pub model: PlantModel,
+    /// the robot's parameters (also the plant's, without a `[disturbances.mismatch]`)
+    #[serde(flatten)]
+    pub params: RobotParams,
+    /// initial pose of P0 (the robot starts at rest): world X, Y in m, heading in rad
+    pub initial: Pose2,
+}
+
+impl<'de> Deserialize<'de> for RobotSection {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let err = |e| D::Error::custom(message(e));
+        let mut keys = Keys::read(d)?;
+        let model = keys.get_or("model", PlantModel::default()).map_err(err)?;
+        let params = keys.part(&RobotParams::default()).map_err(err)?;
+        let initial = match keys.get::<toml::Table>("initial").map_err(err)? {
+            None => Pose2::default(),
+            Some(t) => {
+                let mut pose = Keys::new(t);
+                let p = pose.part(&Pose2::default());
+                pose.finish().and(p).map_err(|e| err(in_initial(e)))?
+            }
+        };
+        keys.finish().map_err(err)?;
+        Ok(Self {
+            model,
+            params,
+            initial,
+        })
+    }
+}
+
+fn in_initial(e: toml::de::Error) -> toml::de::Error {
+    serde::de::Error::custom(format!("[robot.initial]: {}", message(e)))
+}
