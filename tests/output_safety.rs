@@ -44,10 +44,12 @@ fn no_panic(o: &Output) {
     );
 }
 
+/// The files in `dir`, but for the manifest of fractrack's own files there.
 fn names(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n != fractrack_sim::manifest::MANIFEST_FILE)
         .collect();
     v.sort();
     v
@@ -162,8 +164,25 @@ fn a_planted_symlink_is_not_followed_and_no_temporary_is_left() {
     let victim = dir.path().join("victim.txt");
     std::fs::write(&victim, "keep me").unwrap();
     std::os::unix::fs::symlink(&victim, out.join("timeseries.csv")).unwrap();
+    // not fractrack's: refused, naming it, and nothing written
     let o = bin()
         .args(["run", s.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("timeseries.csv"), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "keep me");
+    assert_eq!(names(&out), ["timeseries.csv"]);
+    // --force replaces the link itself, never what it points to
+    let o = bin()
+        .args([
+            "run",
+            s.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--force",
+        ])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
@@ -232,7 +251,13 @@ fn a_terminated_run_leaves_no_temporaries() {
     std::fs::create_dir(&out).unwrap();
     std::fs::write(out.join("timeseries.csv"), "earlier").unwrap();
     let mut child = bin()
-        .args(["run", s.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args([
+            "run",
+            s.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--force",
+        ])
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()

@@ -35,6 +35,10 @@ pub struct PaperArgs {
     /// Output directory.
     #[arg(long, default_value = "paper-out")]
     pub out: PathBuf,
+    /// Replace files in DIR that fractrack did not write (by default such a file is an error
+    /// and nothing is written).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Every how many control steps a sample goes into the report's figures (1 ms × 10 = 10 ms).
@@ -74,9 +78,30 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
             dir,
         });
     }
+    fs::create_dir_all(&args.out)
+        .with_context(|| format!("cannot create output directory {}", args.out.display()))?;
+    fractrack_sim::manifest::guard(&args.out, args.force);
+    // a file in the way that fractrack did not write stops the command before any work
+    for name in [
+        study::METRICS_FILE,
+        fractrack_report::METRICS_CSV_FILE,
+        fractrack_report::REPORT_FILE,
+    ] {
+        fractrack_sim::manifest::ensure_replaceable(&args.out.join(name))?;
+    }
+    for job in &jobs {
+        for name in [
+            study::TIMESERIES_FILE,
+            study::SCENARIO_FILE,
+            study::METRICS_FILE,
+        ] {
+            fractrack_sim::manifest::ensure_replaceable(&job.dir.join(name))?;
+        }
+    }
     for job in &jobs {
         fs::create_dir_all(&job.dir)
             .with_context(|| format!("cannot create {}", job.dir.display()))?;
+        fractrack_sim::manifest::guard(&job.dir, args.force);
     }
 
     let bar = indicatif::ProgressBar::new(jobs.len() as u64);

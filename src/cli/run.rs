@@ -36,6 +36,10 @@ pub struct RunArgs {
     /// Output directory.
     #[arg(long)]
     pub out: PathBuf,
+    /// Replace (or remove) files in DIR that fractrack did not write (by default such a file
+    /// is an error and nothing is written).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// A progress bar on stderr (drawn only when stderr is a terminal), moved every 1000 samples.
@@ -63,6 +67,7 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     let created = !args.out.exists();
     fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create output directory {}", args.out.display()))?;
+    fractrack_sim::manifest::guard(&args.out, args.force);
     let mut progress = Progress {
         bar: indicatif::ProgressBar::new(built.steps() as u64 + 1),
     };

@@ -138,6 +138,11 @@ pub fn write_report(c: &Comparison, out_dir: &Path) -> Result<ReportFiles, Repor
     write_report_with(c, out_dir, &ReportOptions::default())
 }
 
+/// The metrics table's file name in a report directory.
+pub const METRICS_CSV_FILE: &str = "metrics.csv";
+/// The report page's file name in a report directory.
+pub const REPORT_FILE: &str = "report.html";
+
 /// Writes the whole report with the given options.
 pub fn write_report_with(
     c: &Comparison,
@@ -152,11 +157,11 @@ pub fn write_report_with(
         figure_opts.torque_reference = opts.actuator.as_ref().map(|a| a.continuous_torque);
     }
     let (rendered, figures) = write_figures(c, &out_dir.join("figures"), &figure_opts)?;
-    let metrics_csv = out_dir.join("metrics.csv");
+    let metrics_csv = out_dir.join(METRICS_CSV_FILE);
     write_metrics_csv(c, &metrics_csv)?;
     let findings = analyse(c, opts.actuator.as_ref());
     let page = render_html(c, &findings, &rendered);
-    let html = out_dir.join("report.html");
+    let html = out_dir.join(REPORT_FILE);
     fractrack_sim::writer::write_file(&html, page.as_bytes())?;
     Ok(ReportFiles {
         html,

@@ -64,6 +64,7 @@
 pub mod disturbance;
 pub mod error;
 pub mod integrate;
+pub mod manifest;
 pub mod metrics;
 pub mod observer;
 pub mod plant;

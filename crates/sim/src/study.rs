@@ -37,7 +37,6 @@
 //! assert!(m.max_error >= 1.0); // the circle starts 1 m from the robot
 //! ```
 
-use std::fs;
 use std::io::Write;
 use std::path::Path;
 
@@ -50,7 +49,7 @@ use crate::observer::{CsvWriter, MetricsObserver, Moded, Observer, ObserverMode}
 use crate::run::Sample;
 use crate::scenario::{BuiltScenario, ControllerSpec, Scenario, TrajectorySpec};
 use crate::signal::{CLOSED_LOOP_SIGNALS, OPEN_LOOP_SIGNALS, Series, SeriesRecorder, Signal};
-use crate::writer::AtomicFile;
+use crate::writer::{AtomicFile, WriteError};
 
 /// The paper's five trajectories, in its order (scenarios.md §1).
 pub const PAPER_TRAJECTORIES: [&str; 5] = ["line", "l-shape", "sinusoid", "circle", "lemniscate"];
@@ -283,11 +282,9 @@ impl<'a> Run<'a> {
             match metrics_file {
                 Some(f) => f.commit()?,
                 None => {
-                    let stale = dir.join(METRICS_FILE);
-                    if stale.is_file() {
-                        // an earlier run's metrics do not describe this (open-loop) run
-                        fs::remove_file(&stale)?;
-                    }
+                    // an earlier run's metrics do not describe this (open-loop) run; only a
+                    // file fractrack wrote is removed (crate::manifest)
+                    crate::manifest::remove_if_ours(&dir.join(METRICS_FILE))?;
                 }
             }
         }
@@ -319,6 +316,10 @@ impl<'a> OutputFiles<'a> {
                 metrics: if built.has_reference() {
                     Some(AtomicFile::create(&dir.join(METRICS_FILE))?)
                 } else {
+                    // an earlier run's metrics.json is removed after this run (it does not
+                    // describe it): refuse now, before any work, if it is not fractrack's
+                    crate::manifest::check_replace(&dir.join(METRICS_FILE))
+                        .map_err(|e| WriteError::new(&dir.join(METRICS_FILE), e))?;
                     None
                 },
                 dir,

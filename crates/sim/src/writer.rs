@@ -11,6 +11,9 @@
 //!   that unwinds, and when the process ends through `main` returning. A process stopped by a
 //!   signal runs no destructor: its signal handler calls [`remove_temporaries`] (the
 //!   `fractrack` binary does on Ctrl-C and SIGTERM).
+//! - In a directory a command guards ([`crate::manifest::guard`], its `--out`), a file that
+//!   exists and that fractrack did not write is never replaced (unless `--force`), and every
+//!   file written is recorded as fractrack's own (see [`crate::manifest`]).
 //! - Durability: [`DURABILITY`] is the one policy. The contents are handed to the kernel and
 //!   the rename is atomic; the data is not forced to the disk (`fsync`) before the rename,
 //!   which made `fractrack paper` wait about 1 s on the disk for its 240 MB — an interrupted
@@ -70,7 +73,7 @@ fn describe(path: &Path, source: &io::Error) -> String {
 }
 
 impl WriteError {
-    fn new(path: &Path, source: io::Error) -> Self {
+    pub(crate) fn new(path: &Path, source: io::Error) -> Self {
         Self {
             path: path.to_path_buf(),
             source,
@@ -117,11 +120,20 @@ impl Live {
 
 impl Drop for Live {
     fn drop(&mut self) {
-        let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(i) = live.iter().position(|p| *p == self.0) {
-            live.swap_remove(i);
+        {
+            let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
+            if let Some(i) = live.iter().position(|p| *p == self.0) {
+                live.swap_remove(i);
+            }
         }
+        // (LIVE is released first: the manifest's lock is never taken while holding it)
+        crate::manifest::forget_temporary(&self.0);
     }
+}
+
+/// The temporaries this process is writing now (so orphan clean-up never takes one of them).
+pub(crate) fn live_temporaries() -> Vec<PathBuf> {
+    LIVE.lock().unwrap_or_else(|e| e.into_inner()).clone()
 }
 
 /// A file being written: a buffered writer on a hidden, exclusively created temporary beside
@@ -151,12 +163,14 @@ impl AtomicFile {
                 io::Error::from(io::ErrorKind::IsADirectory),
             ));
         }
+        crate::manifest::check_replace(dest).map_err(|e| WriteError::new(dest, e))?;
         let tmp = tempfile::Builder::new()
             .prefix(&format!(".{name}."))
             .suffix(".tmp")
             .tempfile_in(dir)
             .map_err(|e| WriteError::new(dest, e))?;
         let live = Live::new(tmp.path());
+        crate::manifest::note_temporary(tmp.path());
         Ok(Self {
             out: BufWriter::with_capacity(1 << 16, tmp),
             dest: dest.to_path_buf(),
@@ -187,6 +201,7 @@ impl AtomicFile {
         }
         tmp.persist(&dest)
             .map_err(|e| WriteError::new(&dest, e.error))?;
+        crate::manifest::record(&dest);
         Ok(())
     }
 }

@@ -1,0 +1,312 @@
+//! Which files in an output directory are fractrack's own: a manifest per directory, so a
+//! command replaces or removes only what an earlier fractrack command wrote there.
+//!
+//! A command that writes into a directory the user names (`--out DIR`) calls [`guard`] once
+//! for it. From then on, in that directory and every directory below it:
+//!
+//! - a file written through [`crate::writer`] is recorded, once it is in place, in the
+//!   directory's manifest [`MANIFEST_FILE`] (a text file, one `file NAME` line per file);
+//! - an existing file that is *not* in the manifest is never replaced: the write fails with an
+//!   error naming the file ("… exists and fractrack did not write it"), unless the command was
+//!   given `--force` ([`guard`]'s `force`);
+//! - [`remove_if_ours`] removes a file only if the manifest lists it;
+//! - each temporary is recorded (`tmp NAME PID`) before it is created and forgotten once it is
+//!   renamed or removed. A process killed outright (SIGKILL, a power cut) leaves its
+//!   temporaries behind; the next command into the directory removes those whose recording
+//!   process no longer runs — files it can prove are fractrack's own, never anything else.
+//!
+//! Outside a guarded directory (the library used on its own, tests) nothing is recorded or
+//! refused. The manifest itself is replaced atomically (temporary + rename).
+
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// The manifest's file name in each directory fractrack writes into.
+pub const MANIFEST_FILE: &str = ".fractrack-manifest";
+
+const HEADER: &str =
+    "# fractrack manifest: the files fractrack wrote in this directory (do not edit)";
+
+/// The guarded roots and the manifests read so far (one lock: manifest updates are rare and
+/// small next to the files they describe).
+static STATE: Mutex<State> = Mutex::new(State {
+    roots: Vec::new(),
+    dirs: None,
+});
+
+struct State {
+    /// guarded directories and whether each was given `--force`
+    roots: Vec<(PathBuf, bool)>,
+    /// manifests by directory, read on first use
+    dirs: Option<HashMap<PathBuf, Manifest>>,
+}
+
+/// One directory's manifest: the files fractrack wrote, the temporaries being written.
+#[derive(Debug, Default, Clone, PartialEq, Eq)]
+struct Manifest {
+    files: BTreeSet<String>,
+    /// temporary name → the process that records it
+    pending: BTreeMap<String, u32>,
+}
+
+impl Manifest {
+    fn parse(text: &str) -> Manifest {
+        let mut m = Manifest::default();
+        for line in text.lines() {
+            if let Some(name) = line.strip_prefix("file ") {
+                if !name.is_empty() {
+                    m.files.insert(name.to_owned());
+                }
+            } else if let Some(rest) = line.strip_prefix("tmp ") {
+                if let Some((name, pid)) = rest.rsplit_once(' ') {
+                    if let Ok(pid) = pid.parse() {
+                        m.pending.insert(name.to_owned(), pid);
+                    }
+                }
+            }
+            // comments, and lines this version does not know: a manifest only ever grants
+            // ownership, so an unreadable line grants none
+        }
+        m
+    }
+
+    fn text(&self) -> String {
+        let mut s = String::from(HEADER);
+        s.push('\n');
+        for f in &self.files {
+            s.push_str("file ");
+            s.push_str(f);
+            s.push('\n');
+        }
+        for (t, pid) in &self.pending {
+            s.push_str(&format!("tmp {t} {pid}\n"));
+        }
+        s
+    }
+}
+
+/// A file name fits on a manifest line: no line break (a name with one is never recorded,
+/// so it is never treated as fractrack's).
+fn recordable(name: &str) -> bool {
+    !name.contains(['\n', '\r'])
+}
+
+fn absolute(path: &Path) -> PathBuf {
+    std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf())
+}
+
+fn split(path: &Path) -> Option<(PathBuf, String)> {
+    let path = absolute(path);
+    let name = path.file_name()?.to_str()?.to_owned();
+    let dir = path.parent()?.to_path_buf();
+    Some((dir, name))
+}
+
+impl State {
+    /// The guard covering `dir` (the innermost guarded root above or at it), if any.
+    fn guard_of(&self, dir: &Path) -> Option<bool> {
+        self.roots
+            .iter()
+            .filter(|(root, _)| dir.starts_with(root))
+            .max_by_key(|(root, _)| root.components().count())
+            .map(|&(_, force)| force)
+    }
+
+    fn manifest(&mut self, dir: &Path) -> &mut Manifest {
+        let dirs = self.dirs.get_or_insert_with(HashMap::new);
+        dirs.entry(dir.to_path_buf()).or_insert_with(|| {
+            let mut m = std::fs::read_to_string(dir.join(MANIFEST_FILE))
+                .map(|t| Manifest::parse(&t))
+                .unwrap_or_default();
+            let before = m.clone();
+            remove_orphans(dir, &mut m);
+            if m != before {
+                let _ = store(dir, &m);
+            }
+            m
+        })
+    }
+}
+
+/// Whether process `pid` may still be running. Where that cannot be known (no `/proc`), every
+/// process counts as running, so nothing is removed.
+fn may_be_running(pid: u32) -> bool {
+    if pid == std::process::id() {
+        // an earlier process of the same number: this one records its temporaries in LIVE
+        return false;
+    }
+    let proc = Path::new("/proc");
+    !proc.is_dir() || proc.join(pid.to_string()).exists()
+}
+
+/// Removes the temporaries of processes that have ended (see the module docs).
+fn remove_orphans(dir: &Path, m: &mut Manifest) {
+    let live = crate::writer::live_temporaries();
+    m.pending.retain(|name, pid| {
+        if may_be_running(*pid) || live.contains(&dir.join(name.as_str())) {
+            return true;
+        }
+        let path = dir.join(name.as_str());
+        match std::fs::symlink_metadata(&path) {
+            Ok(meta) if meta.is_file() => std::fs::remove_file(&path).is_err(),
+            // gone already, or not a plain file (never ours to remove)
+            _ => false,
+        }
+    });
+}
+
+/// Writes `m` as `dir`'s manifest, atomically.
+fn store(dir: &Path, m: &Manifest) -> io::Result<()> {
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".fractrack-manifest.")
+        .suffix(".tmp")
+        .tempfile_in(dir)?;
+    tmp.write_all(m.text().as_bytes())?;
+    tmp.persist(dir.join(MANIFEST_FILE)).map_err(|e| e.error)?;
+    Ok(())
+}
+
+fn lock() -> std::sync::MutexGuard<'static, State> {
+    STATE.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Guards `root` (which must exist) for the rest of the process: see the module docs. `force`
+/// lets writes replace files fractrack did not write there.
+pub fn guard(root: &Path, force: bool) {
+    let root = absolute(root);
+    let mut state = lock();
+    state.roots.retain(|(r, _)| *r != root);
+    state.roots.push((root.clone(), force));
+    // the root's orphans go now, not only when something is written into it
+    let _ = state.manifest(&root);
+}
+
+/// The error for a file that fractrack may not replace.
+fn not_ours() -> io::Error {
+    io::Error::new(
+        io::ErrorKind::AlreadyExists,
+        "it exists and fractrack did not write it (remove it, choose another directory, or pass --force)",
+    )
+}
+
+/// Refuses, naming it, a destination that exists and is not fractrack's (in a guarded
+/// directory without `--force`); every write calls it before its temporary is created, and a
+/// command can call it for all its destinations before any work.
+pub fn ensure_replaceable(dest: &Path) -> Result<(), crate::writer::WriteError> {
+    check_replace(dest).map_err(|source| crate::writer::WriteError {
+        path: dest.to_path_buf(),
+        source,
+    })
+}
+
+pub(crate) fn check_replace(dest: &Path) -> io::Result<()> {
+    let Some((dir, name)) = split(dest) else {
+        return Ok(());
+    };
+    let mut state = lock();
+    let Some(force) = state.guard_of(&dir) else {
+        return Ok(());
+    };
+    if force || std::fs::symlink_metadata(dest).is_err() {
+        return Ok(());
+    }
+    if recordable(&name) && state.manifest(&dir).files.contains(&name) {
+        return Ok(());
+    }
+    Err(not_ours())
+}
+
+/// Records a temporary about to be used (before anything is written into it).
+pub(crate) fn note_temporary(tmp: &Path) {
+    update(tmp, |m, name| {
+        m.pending.insert(name, std::process::id());
+    });
+}
+
+/// Forgets a temporary (renamed into place, or removed).
+pub(crate) fn forget_temporary(tmp: &Path) {
+    update(tmp, |m, name| {
+        m.pending.remove(&name);
+    });
+}
+
+/// Records `dest` as fractrack's own (it has just been put in place).
+pub(crate) fn record(dest: &Path) {
+    update(dest, |m, name| {
+        m.files.insert(name);
+    });
+}
+
+/// Applies `change` to the manifest of `path`'s directory if it is guarded, and stores it.
+fn update(path: &Path, change: impl FnOnce(&mut Manifest, String)) {
+    let Some((dir, name)) = split(path) else {
+        return;
+    };
+    if !recordable(&name) {
+        return;
+    }
+    let mut state = lock();
+    if state.guard_of(&dir).is_none() {
+        return;
+    }
+    let m = state.manifest(&dir);
+    let before = m.clone();
+    change(m, name);
+    if *m != before {
+        let m = m.clone();
+        // a manifest that cannot be written costs the ownership record, never the output
+        let _ = store(&dir, &m);
+    }
+}
+
+/// Removes `path` if it is a file fractrack wrote (listed in its directory's manifest, or
+/// anywhere when the directory is not guarded); returns whether it removed it. A file that is
+/// not fractrack's is left in place, with an error naming it, unless `--force` was given.
+pub fn remove_if_ours(path: &Path) -> Result<bool, crate::writer::WriteError> {
+    match std::fs::symlink_metadata(path) {
+        Ok(m) if m.is_file() => {}
+        _ => return Ok(false),
+    }
+    let Some((dir, name)) = split(path) else {
+        return Ok(false);
+    };
+    {
+        let mut state = lock();
+        if let Some(force) = state.guard_of(&dir) {
+            let ours = recordable(&name) && state.manifest(&dir).files.contains(&name);
+            if !ours && !force {
+                return Err(crate::writer::WriteError {
+                    path: path.to_path_buf(),
+                    source: not_ours(),
+                });
+            }
+        }
+    }
+    std::fs::remove_file(path).map_err(|source| crate::writer::WriteError {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    update(path, |m, name| {
+        m.files.remove(&name);
+    });
+    Ok(true)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_manifest_reads_back_what_it_wrote_and_ignores_what_it_does_not_know() {
+        let mut m = Manifest::default();
+        m.files.insert("timeseries.csv".into());
+        m.files.insert("a b.csv".into());
+        m.pending.insert(".x.abc.tmp".into(), 42);
+        assert_eq!(Manifest::parse(&m.text()), m);
+        let odd = Manifest::parse("file\nfile a b\ntmp x notapid\nsomething else\nfile ok\n");
+        assert_eq!(odd.files.iter().collect::<Vec<_>>(), ["a b", "ok"]);
+        assert!(odd.pending.is_empty());
+    }
+}
