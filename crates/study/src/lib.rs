@@ -1,0 +1,8 @@
+//! Studies: many runs of one base scenario, varied along named axes, with the statistics that
+//! say which controller is better and how sure that is (docs/studies.md).
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod distribution;
+pub mod seed;
+pub mod stats;
