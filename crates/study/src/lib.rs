@@ -4,5 +4,14 @@
 #![warn(missing_docs)]
 
 pub mod distribution;
+pub mod error;
+pub mod overrides;
 pub mod seed;
 pub mod stats;
+pub mod study_file;
+
+pub use error::StudyError;
+pub mod columns;
+pub mod plan;
+pub mod scenario_api;
+pub mod shard;

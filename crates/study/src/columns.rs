@@ -1,0 +1,241 @@
+//! The columns of the tables a study writes (docs/studies.md §2), one definition each: the
+//! header of every file is made here, and so is its documentation.
+
+use crate::study_file::{CONTROLLER_AXIS, StudyFile};
+
+/// One fixed column: its header and what it holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Column {
+    /// the header
+    pub name: &'static str,
+    /// what it holds, with its unit
+    pub doc: &'static str,
+}
+
+/// `runs.csv` before the grid and random keys.
+pub const RUNS_LEADING: [Column; 3] = [
+    Column {
+        name: "run",
+        doc: "the run's number 0 … N−1: cell × replicates + replicate",
+    },
+    Column {
+        name: "replicate",
+        doc: "the replicate r, 0 … replicates−1",
+    },
+    Column {
+        name: "seed",
+        doc: "the replicate's seed s_r = mix(seed + r) (unsigned 64-bit)",
+    },
+];
+
+/// `runs.csv` between the random keys and the metrics.
+pub const RUNS_STATUS: Column = Column {
+    name: "status",
+    doc: "ok | diverged (stopped early; its metrics are those of what was computed) | failed (could not be built; see failures.csv)",
+};
+
+/// `failures.csv`, every column.
+pub const FAILURES: [Column; 3] = [
+    Column {
+        name: "run",
+        doc: "the run's number",
+    },
+    Column {
+        name: "status",
+        doc: "diverged | failed",
+    },
+    Column {
+        name: "message",
+        doc: "why: the scenario's error or the divergence",
+    },
+];
+
+/// `summary.csv` after the grid keys.
+pub const SUMMARY_STATS: [Column; 10] = [
+    Column {
+        name: "metric",
+        doc: "the metric's key (metrics.json), in metrics.json's order",
+    },
+    Column {
+        name: "n",
+        doc: "the cell's ok runs with a finite value of the metric",
+    },
+    Column {
+        name: "n_failed",
+        doc: "the cell's runs whose status is not ok",
+    },
+    Column {
+        name: "mean",
+        doc: "Σx/n, in the metric's unit",
+    },
+    Column {
+        name: "sd",
+        doc: "sample standard deviation (divisor n − 1); empty if n < 2",
+    },
+    Column {
+        name: "median",
+        doc: "50 % percentile, linear interpolation (numpy's default)",
+    },
+    Column {
+        name: "p05",
+        doc: "5 % percentile",
+    },
+    Column {
+        name: "p95",
+        doc: "95 % percentile",
+    },
+    Column {
+        name: "ci95_low",
+        doc: "mean − t₀.₉₇₅,ₙ₋₁·sd/√n; empty if n < 2",
+    },
+    Column {
+        name: "ci95_high",
+        doc: "mean + t₀.₉₇₅,ₙ₋₁·sd/√n; empty if n < 2",
+    },
+];
+
+/// `ranking.csv` after the group's grid keys and the controller.
+pub const RANKING_STATS: [Column; 7] = [
+    Column {
+        name: "mean_rank",
+        doc: "mean over the replicates of the rank by rank_by (1 = best; ties averaged; failed runs last)",
+    },
+    Column {
+        name: "p_best",
+        doc: "share of replicates in which it was best (a shared best split evenly)",
+    },
+    Column {
+        name: "mean_diff_vs_best",
+        doc: "mean of the paired differences x − x_best over the replicates where both are ok and finite; 0 for the best",
+    },
+    Column {
+        name: "diff_ci95_low",
+        doc: "lower end of the difference's 95 % t-interval; empty for the best or fewer than 2 pairs",
+    },
+    Column {
+        name: "diff_ci95_high",
+        doc: "upper end of the difference's 95 % t-interval",
+    },
+    Column {
+        name: "wilcoxon_p",
+        doc: "two-sided Wilcoxon signed-rank p-value of the differences; empty for the best or without a non-zero difference",
+    },
+    Column {
+        name: "wilcoxon_p_holm",
+        doc: "wilcoxon_p adjusted by Holm's step-down method within the group",
+    },
+];
+
+/// The header of the `controller` column of `ranking.csv`.
+pub const RANKING_CONTROLLER: Column = Column {
+    name: "controller",
+    doc: "the controller (the grid's value, or the base scenario's kind without a controller axis)",
+};
+
+fn names(cols: &[Column]) -> impl Iterator<Item = String> + '_ {
+    cols.iter().map(|c| c.name.to_owned())
+}
+
+/// `runs.csv`: `run, replicate, seed, <grid keys>, <random keys>, status, <metrics>`.
+pub fn runs_header(study: &StudyFile, metric_keys: &[&str]) -> Vec<String> {
+    names(&RUNS_LEADING)
+        .chain(study.grid.iter().map(|g| g.key.clone()))
+        .chain(study.random.iter().map(|r| r.key.clone()))
+        .chain(std::iter::once(RUNS_STATUS.name.to_owned()))
+        .chain(metric_keys.iter().map(|m| m.to_string()))
+        .collect()
+}
+
+/// `failures.csv`: `run, status, message`.
+pub fn failures_header() -> Vec<String> {
+    names(&FAILURES).collect()
+}
+
+/// `summary.csv`: `<grid keys>, metric, n, n_failed, mean, sd, median, p05, p95, ci95_low,
+/// ci95_high`.
+pub fn summary_header(study: &StudyFile) -> Vec<String> {
+    study
+        .grid
+        .iter()
+        .map(|g| g.key.clone())
+        .chain(names(&SUMMARY_STATS))
+        .collect()
+}
+
+/// `ranking.csv`: `<grid keys except controller>, controller, mean_rank, p_best,
+/// mean_diff_vs_best, diff_ci95_low, diff_ci95_high, wilcoxon_p, wilcoxon_p_holm`.
+pub fn ranking_header(study: &StudyFile) -> Vec<String> {
+    study
+        .grid
+        .iter()
+        .filter(|g| g.key != CONTROLLER_AXIS)
+        .map(|g| g.key.clone())
+        .chain(std::iter::once(RANKING_CONTROLLER.name.to_owned()))
+        .chain(names(&RANKING_STATS))
+        .collect()
+}
+
+/// A run's status.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// ran to the end
+    Ok,
+    /// stopped early (its metrics are those of what was computed; counts as failed)
+    Diverged,
+    /// could not be built
+    Failed,
+}
+
+impl Status {
+    /// As written in `runs.csv`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Ok => "ok",
+            Self::Diverged => "diverged",
+            Self::Failed => "failed",
+        }
+    }
+
+    /// Reads it back.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "ok" => Some(Self::Ok),
+            "diverged" => Some(Self::Diverged),
+            "failed" => Some(Self::Failed),
+            _ => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    #[test]
+    fn headers() {
+        let s = StudyFile::parse(
+            "[grid]\ntrajectory = [\"line\"]\ncontroller = [\"pid\"]\n\"controller.torque_limit\" = [3.0]\n\
+             [random]\n\"robot.mass\" = { dist = \"uniform\", low = 1.0, high = 2.0 }\n",
+            Path::new("/tmp/s.toml"),
+            &["iae", "ise"],
+        )
+        .unwrap();
+        assert_eq!(
+            runs_header(&s, &["iae", "ise"]).join(","),
+            "run,replicate,seed,trajectory,controller,controller.torque_limit,robot.mass,status,iae,ise"
+        );
+        assert_eq!(
+            summary_header(&s).join(","),
+            "trajectory,controller,controller.torque_limit,metric,n,n_failed,mean,sd,median,p05,p95,ci95_low,ci95_high"
+        );
+        assert_eq!(
+            ranking_header(&s).join(","),
+            "trajectory,controller.torque_limit,controller,mean_rank,p_best,mean_diff_vs_best,diff_ci95_low,diff_ci95_high,wilcoxon_p,wilcoxon_p_holm"
+        );
+        assert_eq!(failures_header().join(","), "run,status,message");
+        for st in [Status::Ok, Status::Diverged, Status::Failed] {
+            assert_eq!(Status::parse(st.as_str()), Some(st));
+        }
+    }
+}

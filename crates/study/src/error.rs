@@ -1,0 +1,89 @@
+//! The crate's one error type.
+
+use std::path::PathBuf;
+
+use fractrack_sim::SimError;
+
+/// Everything that stops a study before (or instead of) running it: an unreadable or invalid
+/// study file, a grid cell whose scenario cannot be built, a bad `--shard`, shards that do not
+/// fit together. A run that fails is not an error of the study: it is recorded as `failed`.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum StudyError {
+    /// A file could not be read.
+    #[error("cannot read {}: {source}", path.display())]
+    Read {
+        /// the file
+        path: PathBuf,
+        /// the I/O error
+        source: std::io::Error,
+    },
+    /// A file is not valid TOML (the parser's message names line and column).
+    #[error("{origin}: invalid TOML: {message}")]
+    Toml {
+        /// the file
+        origin: String,
+        /// the parser's message
+        message: String,
+    },
+    /// A key of the study file has a value it cannot have.
+    #[error("{origin}: {key} = {value}: {message}")]
+    Key {
+        /// the study file
+        origin: String,
+        /// the key with its section, e.g. `[grid] controller.torque_limit`
+        key: String,
+        /// the offending value as TOML
+        value: String,
+        /// what is wrong
+        message: String,
+    },
+    /// A key the study needs is absent.
+    #[error("{origin}: missing {key}: {message}")]
+    Missing {
+        /// the study file
+        origin: String,
+        /// the missing key or axis
+        key: String,
+        /// why it is needed
+        message: String,
+    },
+    /// A grid or random key or value does not give a valid scenario (a key that is not a
+    /// scenario key, a value of the wrong type, a grid value that cannot be built).
+    #[error("{origin}: {what}: {source}")]
+    Scenario {
+        /// the study file
+        origin: String,
+        /// the key and value to blame, with the cell, e.g. `[grid] robot.mass = -1.0 (cell 2:
+        /// trajectory = "line", robot.mass = -1.0)`
+        what: String,
+        /// the scenario's own error
+        #[source]
+        source: SimError,
+    },
+    /// The base scenario could not be read or is invalid.
+    #[error("{origin}: [study] base = {value}: {source}")]
+    Base {
+        /// the study file
+        origin: String,
+        /// the `base` value
+        value: String,
+        /// the scenario's error
+        #[source]
+        source: SimError,
+    },
+    /// `--shard K/N` is malformed.
+    #[error("--shard {value}: {message}")]
+    Shard {
+        /// the argument as given
+        value: String,
+        /// what is wrong
+        message: &'static str,
+    },
+    /// Shards that do not cover every run exactly once.
+    #[error("{message}")]
+    Cover {
+        /// which run is missing or twice, naming the shards
+        message: String,
+    },
+}

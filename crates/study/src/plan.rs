@@ -1,0 +1,358 @@
+//! The runs of a study (docs/studies.md §1): every cell's scenario built and checked before
+//! any run starts, then each run's concrete scenario on demand.
+//!
+//! - **Cells.** The grid's keys vary in file order with the last key fastest; cell `c` has,
+//!   for key `j`, the value `⌊c / Π_{i>j} len_i⌋ mod len_j`. A cell's scenario is the base
+//!   scenario (its filled-in TOML; without a base, nothing) with, in this order: the
+//!   `trajectory` axis (the whole `[trajectory]` table becomes `{ kind = … }`, with that kind's
+//!   defaults, and `simulation.duration` and `robot.initial` go back to the trajectory's
+//!   defaults), the `controller` axis (the whole `[controller]` table becomes `{ kind = … }`
+//!   or the `[controller]` table of the named file), then every other grid key.
+//! - **Checks.** Each cell's scenario is parsed after each key is applied (so that a key that
+//!   is not a scenario key, or a value of the wrong type, is blamed on that key) and built once
+//!   complete (a value that cannot be built, like a negative mass, names the cell); each
+//!   `[random]` key is parsed into every cell with each value it can take in kind (`low` of a
+//!   uniform or loguniform, `mean` of a normal, every value of a choice). All of it before the
+//!   first run: a plan that exists has only runs whose failures come from their draws.
+//! - **Runs.** Run `k` is replicate `r = k mod R` of cell `⌊k / R⌋` (`R` replicates, the
+//!   replicate fastest). Its seed is `s_r = mix(seed + r)` ([`replicate_seed`]); its draws come
+//!   from [`SplitMix64`] started at `s_r`, one key after the other in file order, and are set
+//!   after the grid keys; its `disturbances.seed` is `s_r` unless the base file or a grid or
+//!   random key sets it. Nothing of a run depends on its cell except the cell's scenario, so
+//!   every cell meets the same draws in replicate `r` (common random numbers).
+
+use fractrack_sim::SimError;
+use fractrack_sim::scenario::Scenario;
+
+use crate::distribution::Distribution;
+use crate::error::StudyError;
+use crate::overrides::{remove_dotted, set_dotted};
+use crate::scenario_api;
+use crate::seed::{SplitMix64, replicate_seed};
+use crate::study_file::{
+    CONTROLLER_AXIS, StudyFile, TRAJECTORY_AXIS, distribution_toml, is_controller_file,
+};
+
+/// The scenario key a run's seed goes to.
+pub const SEED_KEY: &str = "disturbances.seed";
+
+/// One grid cell: its grid values (in the grid's key order) and its scenario table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cell {
+    /// the cell's index in run order
+    pub index: usize,
+    /// the value of each grid key, in file order
+    pub values: Vec<toml::Value>,
+    /// the cell's scenario (base + axes + grid keys), before any draw
+    pub scenario: toml::Table,
+}
+
+/// One run, ready to be parsed and run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSpec {
+    /// the run's number `0 … N−1`
+    pub run: u64,
+    /// its cell
+    pub cell: usize,
+    /// its replicate
+    pub replicate: u64,
+    /// its seed `s_r`
+    pub seed: u64,
+    /// the value drawn for each `[random]` key, in file order
+    pub draws: Vec<toml::Value>,
+    /// the run's scenario as TOML, or why the draws could not be applied
+    pub scenario: Result<String, String>,
+}
+
+impl RunSpec {
+    /// Parses the run's scenario (an error makes the run `failed`).
+    pub fn parse(&self) -> Result<Scenario, SimError> {
+        let origin = format!("run {}", self.run);
+        match &self.scenario {
+            Ok(text) => scenario_api::parse(text, &origin),
+            Err(message) => Err(SimError::ParseScenario {
+                origin,
+                message: message.clone(),
+            }),
+        }
+    }
+}
+
+/// A checked study: its file, its cells and the rule that makes each run.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    study: StudyFile,
+    cells: Vec<Cell>,
+    set_seed: bool,
+}
+
+/// `key = value, …` of a cell.
+fn describe(study: &StudyFile, values: &[toml::Value]) -> String {
+    if study.grid.is_empty() {
+        return "no grid".to_owned();
+    }
+    study
+        .grid
+        .iter()
+        .zip(values)
+        .map(|(g, v)| format!("{} = {v}", g.key))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// A value that a distribution can take, per kind, for checking the key's type.
+fn representatives(d: &Distribution) -> Vec<toml::Value> {
+    match d {
+        Distribution::Uniform { low, .. } | Distribution::LogUniform { low, .. } => {
+            vec![toml::Value::Float(*low)]
+        }
+        Distribution::Normal { mean, .. } => vec![toml::Value::Float(*mean)],
+        Distribution::Choice { values } => values.clone(),
+    }
+}
+
+impl Plan {
+    /// Checks every cell of `study` (see the module docs) and returns the plan, or the first
+    /// mistake, naming its key and value.
+    pub fn new(study: StudyFile) -> Result<Self, StudyError> {
+        let origin = study.path.display().to_string();
+        let (base, base_seed) = match &study.base {
+            Some(path) => scenario_api::load_base(path).map_err(|source| StudyError::Base {
+                origin: origin.clone(),
+                value: toml::Value::String(path.display().to_string()).to_string(),
+                source,
+            })?,
+            None => {
+                for axis in [TRAJECTORY_AXIS, CONTROLLER_AXIS] {
+                    if study.grid_index(axis).is_none() {
+                        return Err(StudyError::Missing {
+                            origin,
+                            key: format!("[grid] {axis}"),
+                            message: format!(
+                                "a study without a base scenario needs the `{axis}` axis"
+                            ),
+                        });
+                    }
+                }
+                (toml::Table::new(), false)
+            }
+        };
+        let sets_seed_key = study.grid.iter().any(|g| g.key == SEED_KEY)
+            || study.random.iter().any(|r| r.key == SEED_KEY);
+        let set_seed = !base_seed && !sets_seed_key;
+
+        // the controller axis's tables, read once
+        let controllers: Vec<toml::Value> = match study.grid_index(CONTROLLER_AXIS) {
+            None => Vec::new(),
+            Some(j) => study.grid[j]
+                .values
+                .iter()
+                .map(|v| {
+                    let s = v.as_str().unwrap_or_default();
+                    if is_controller_file(s) {
+                        scenario_api::controller_file(std::path::Path::new(s)).map_err(|source| {
+                            StudyError::Scenario {
+                                origin: origin.clone(),
+                                what: format!("[grid] controller = {v}"),
+                                source,
+                            }
+                        })
+                    } else {
+                        let mut t = toml::Table::new();
+                        t.insert("kind".to_owned(), v.clone());
+                        Ok(toml::Value::Table(t))
+                    }
+                })
+                .collect::<Result<_, _>>()?,
+        };
+
+        let n_cells = usize::try_from(study.cells()).unwrap_or(usize::MAX);
+        let mut cells = Vec::with_capacity(n_cells.min(1 << 16));
+        for c in 0..n_cells {
+            let values = cell_values(&study, c);
+            let here = describe(&study, &values);
+            let blame = |key: &str, value: &toml::Value, source: SimError| StudyError::Scenario {
+                origin: origin.clone(),
+                what: format!("[grid] {key} = {value} (cell {c}: {here})"),
+                source,
+            };
+            let cell_origin = format!("of cell {c}");
+            let mut table = base.clone();
+            // the axes first
+            for (g, v) in study.grid.iter().zip(&values) {
+                if g.key == TRAJECTORY_AXIS {
+                    let mut t = toml::Table::new();
+                    t.insert("kind".to_owned(), v.clone());
+                    table.insert(TRAJECTORY_AXIS.to_owned(), toml::Value::Table(t));
+                    remove_dotted(&mut table, "simulation.duration");
+                    remove_dotted(&mut table, "robot.initial");
+                } else if g.key == CONTROLLER_AXIS {
+                    let j = g.values.iter().position(|x| x == v).unwrap_or(0);
+                    table.insert(CONTROLLER_AXIS.to_owned(), controllers[j].clone());
+                }
+            }
+            let axes: Vec<String> = study
+                .grid
+                .iter()
+                .zip(&values)
+                .filter(|(g, _)| g.key == TRAJECTORY_AXIS || g.key == CONTROLLER_AXIS)
+                .map(|(g, v)| format!("{} = {v}", g.key))
+                .collect();
+            scenario_api::parse(&scenario_api::to_text(&table), &cell_origin).map_err(
+                |source| StudyError::Scenario {
+                    origin: origin.clone(),
+                    what: if axes.is_empty() {
+                        format!("[study] base (cell {c}: {here})")
+                    } else {
+                        format!("[grid] {} (cell {c}: {here})", axes.join(", "))
+                    },
+                    source,
+                },
+            )?;
+            // then the other grid keys, each parsed as it is applied
+            for (g, v) in study.grid.iter().zip(&values) {
+                if g.key == TRAJECTORY_AXIS || g.key == CONTROLLER_AXIS {
+                    continue;
+                }
+                set_dotted(&mut table, &g.key, v.clone()).map_err(|message| StudyError::Key {
+                    origin: origin.clone(),
+                    key: format!("[grid] {}", g.key),
+                    value: v.to_string(),
+                    message,
+                })?;
+                scenario_api::parse(&scenario_api::to_text(&table), &cell_origin)
+                    .map_err(|e| blame(&g.key, v, e))?;
+            }
+            let text = scenario_api::to_text(&table);
+            scenario_api::check_builds(&text, &cell_origin).map_err(|source| {
+                StudyError::Scenario {
+                    origin: origin.clone(),
+                    what: format!("[grid] cell {c} ({here})"),
+                    source,
+                }
+            })?;
+            // each random key, in kind, on top of the grid
+            let mut with_random = table.clone();
+            for r in &study.random {
+                for v in representatives(&r.dist) {
+                    let mut t = with_random.clone();
+                    let bad = |message: String| StudyError::Key {
+                        origin: origin.clone(),
+                        key: format!("[random] {}", r.key),
+                        value: distribution_toml(&r.dist),
+                        message: format!("a draw of {v} in cell {c} ({here}): {message}"),
+                    };
+                    set_dotted(&mut t, &r.key, v.clone()).map_err(bad)?;
+                    scenario_api::parse(&scenario_api::to_text(&t), &cell_origin)
+                        .map_err(|e| bad(e.to_string()))?;
+                    with_random = t;
+                }
+            }
+            cells.push(Cell {
+                index: c,
+                values,
+                scenario: table,
+            });
+        }
+        Ok(Self {
+            study,
+            cells,
+            set_seed,
+        })
+    }
+
+    /// The study file.
+    pub fn study(&self) -> &StudyFile {
+        &self.study
+    }
+
+    /// The cells in run order.
+    pub fn cells(&self) -> &[Cell] {
+        &self.cells
+    }
+
+    /// The number of runs `N`.
+    pub fn len(&self) -> u64 {
+        self.cells.len() as u64 * self.study.replicates
+    }
+
+    /// Whether the study has no run (never: a study has at least one cell and replicate).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Run `k` (`None` past the last run).
+    pub fn run(&self, k: u64) -> Option<RunSpec> {
+        let reps = self.study.replicates;
+        let cell = usize::try_from(k / reps).ok()?;
+        let c = self.cells.get(cell)?;
+        let replicate = k % reps;
+        let seed = replicate_seed(self.study.seed, replicate);
+        let mut rng = SplitMix64::new(seed);
+        let draws: Vec<toml::Value> = self
+            .study
+            .random
+            .iter()
+            .map(|r| r.dist.draw(&mut rng))
+            .collect();
+        let mut table = c.scenario.clone();
+        let mut applied = Ok(());
+        for (r, v) in self.study.random.iter().zip(&draws) {
+            applied = applied.and_then(|()| set_dotted(&mut table, &r.key, v.clone()));
+        }
+        if self.set_seed {
+            applied = applied
+                .and_then(|()| set_dotted(&mut table, SEED_KEY, scenario_api::seed_value(seed)));
+        }
+        Some(RunSpec {
+            run: k,
+            cell,
+            replicate,
+            seed,
+            draws,
+            scenario: applied.map(|()| scenario_api::to_text(&table)),
+        })
+    }
+
+    /// The group of a cell: its index among the combinations of the grid keys other than
+    /// `controller` (groups in run order), and the controller's index in its axis (0 without
+    /// a controller axis).
+    pub fn group_of(&self, cell: usize) -> (usize, usize) {
+        let ctrl = self.study.grid_index(CONTROLLER_AXIS);
+        let mut rest = cell;
+        let (mut group, mut scale, mut controller) = (0, 1, 0);
+        for (j, g) in self.study.grid.iter().enumerate().rev() {
+            let len = g.values.len();
+            let digit = rest % len;
+            rest /= len;
+            if Some(j) == ctrl {
+                controller = digit;
+            } else {
+                group += digit * scale;
+                scale *= len;
+            }
+        }
+        (group, controller)
+    }
+
+    /// The number of groups (cells without their controller).
+    pub fn groups(&self) -> usize {
+        let per = self
+            .study
+            .grid_index(CONTROLLER_AXIS)
+            .map_or(1, |j| self.study.grid[j].values.len());
+        self.cells.len() / per
+    }
+}
+
+/// The grid values of cell `c` (last key fastest).
+fn cell_values(study: &StudyFile, c: usize) -> Vec<toml::Value> {
+    let mut rest = c;
+    let mut values = vec![toml::Value::Boolean(false); study.grid.len()];
+    for (j, g) in study.grid.iter().enumerate().rev() {
+        let len = g.values.len();
+        values[j] = g.values[rest % len].clone();
+        rest /= len;
+    }
+    values
+}

@@ -1,0 +1,107 @@
+//! The study's only contact with the scenario: TOML text in, a parsed or built scenario (or
+//! the scenario's own error) out. The study never looks inside a scenario; it edits TOML
+//! tables ([`crate::overrides`]) and lets the scenario parser decide what is valid.
+
+use std::path::Path;
+
+use fractrack_sim::SimError;
+use fractrack_sim::scenario::Scenario;
+
+use crate::overrides::get_dotted;
+
+/// A scenario table as TOML text.
+pub fn to_text(table: &toml::Table) -> String {
+    // a table of plain values always serializes
+    toml::to_string(table).unwrap_or_default()
+}
+
+fn to_table(text: &str, origin: &str) -> Result<toml::Table, SimError> {
+    toml::from_str(text).map_err(|e| SimError::ParseScenario {
+        origin: origin.to_owned(),
+        message: e.to_string().trim_end().to_owned(),
+    })
+}
+
+/// Parses scenario text that the study made (the scenario's own checks of keys and types).
+/// The parser's excerpt of the offending line is dropped from a parse error: the text is the
+/// study's, not the user's, and the rest of the message names the key.
+pub fn parse(text: &str, origin: &str) -> Result<Scenario, SimError> {
+    Scenario::from_toml_str(text, origin).map_err(|e| match e {
+        SimError::ParseScenario { origin, message } => SimError::ParseScenario {
+            origin,
+            message: without_excerpt(&message),
+        },
+        other => other,
+    })
+}
+
+/// The lines of a TOML parser message after its source excerpt (`  |`, `1 | …`, `  | ^^^`).
+fn without_excerpt(message: &str) -> String {
+    let lines: Vec<&str> = message.lines().collect();
+    let excerpt = |l: &str| {
+        let t = l
+            .trim_start()
+            .trim_start_matches(|c: char| c.is_ascii_digit());
+        t.trim_start().starts_with('|')
+    };
+    match lines.iter().rposition(|l| excerpt(l)) {
+        Some(i) if i + 1 < lines.len() => lines[i + 1..].join("; "),
+        _ => message.to_owned(),
+    }
+}
+
+/// Parses and builds scenario text (every check the scenario makes before a run).
+pub fn check_builds(text: &str, origin: &str) -> Result<(), SimError> {
+    parse(text, origin)?.build().map(drop)
+}
+
+/// A base scenario file: its filled-in scenario (every path absolute) as a table, and whether
+/// the file itself fixes `disturbances.seed`.
+pub fn load_base(path: &Path) -> Result<(toml::Table, bool), SimError> {
+    let scenario = Scenario::from_file(path)?;
+    let origin = path.display().to_string();
+    let raw = std::fs::read_to_string(path).map_err(|source| SimError::ReadScenario {
+        path: path.to_owned(),
+        source,
+    })?;
+    let fixes_seed = get_dotted(&to_table(&raw, &origin)?, "disturbances.seed").is_some();
+    Ok((to_table(&scenario.to_toml_string()?, &origin)?, fixes_seed))
+}
+
+/// The `[controller]` table of a TOML file, its paths (`fis`) made absolute against the
+/// file's directory and every default filled in.
+pub fn controller_file(path: &Path) -> Result<toml::Value, SimError> {
+    let origin = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|source| SimError::ReadScenario {
+        path: path.to_owned(),
+        source,
+    })?;
+    let table = to_table(&text, &origin)?;
+    let Some(controller) = table.get("controller") else {
+        return Err(SimError::MissingKey {
+            name: "controller".to_owned(),
+            reason: "a controller file holds a [controller] table",
+        });
+    };
+    let mut only = toml::Table::new();
+    only.insert("controller".to_owned(), controller.clone());
+    let mut scenario = parse(&to_text(&only), &origin)?;
+    let dir = path.parent().unwrap_or(Path::new("/"));
+    scenario.resolve_paths(dir);
+    let filled = to_table(&scenario.to_toml_string()?, &origin)?;
+    filled
+        .get("controller")
+        .cloned()
+        .ok_or(SimError::MissingKey {
+            name: "controller".to_owned(),
+            reason: "a controller file holds a [controller] table",
+        })
+}
+
+/// The value a run's `disturbances.seed` gets for the replicate seed `s_r`.
+///
+/// TOML integers are signed 64-bit, so `s_r` is written as the signed integer with the same
+/// 64 bits (`s_r − 2⁶⁴` for `s_r ≥ 2⁶³`).
+pub fn seed_value(seed: u64) -> toml::Value {
+    toml::Value::Integer(seed as i64)
+}
