@@ -11,7 +11,9 @@ pub mod stats;
 pub mod study_file;
 
 pub use error::StudyError;
+pub mod aggregate;
 pub mod columns;
 pub mod plan;
+pub mod record;
 pub mod scenario_api;
 pub mod shard;

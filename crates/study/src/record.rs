@@ -1,0 +1,127 @@
+//! One run's outcome, and its rows of `runs.csv` and `failures.csv` (docs/studies.md §2).
+//!
+//! Numbers are written with Rust's shortest round-trip formatting (`0.1`, `12566`, `NaN`,
+//! `inf`), as in `metrics.csv`, so that reading a row back gives the same `f64` bit for bit;
+//! a "never" metric is an empty field. Grid and random values are written as their TOML
+//! value, strings without quotes.
+
+use crate::columns::Status;
+use crate::plan::{Plan, RunSpec};
+
+/// What a run gave: its status, its metrics (in the order of the metric keys; `None` =
+/// "never" or not computed) and, unless `ok`, why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunRecord {
+    /// the run's number
+    pub run: u64,
+    /// ok, diverged or failed
+    pub status: Status,
+    /// the metrics, one per metric key (all `None` for a failed run)
+    pub metrics: Vec<Option<f64>>,
+    /// the divergence or error message (empty for `ok`)
+    pub message: String,
+}
+
+/// A number as the tables write it.
+pub fn float_text(v: f64) -> String {
+    format!("{v}")
+}
+
+/// An optional number: empty when absent.
+pub fn opt_text(v: Option<f64>) -> String {
+    v.map(float_text).unwrap_or_default()
+}
+
+/// A grid or random value as the tables write it.
+pub fn value_text(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) => s.clone(),
+        toml::Value::Float(x) => float_text(*x),
+        toml::Value::Integer(i) => i.to_string(),
+        toml::Value::Boolean(b) => b.to_string(),
+        other => other.to_string(),
+    }
+}
+
+/// The `runs.csv` row of a run (see [`crate::columns::runs_header`]).
+pub fn runs_row(plan: &Plan, spec: &RunSpec, record: &RunRecord) -> Vec<String> {
+    let mut row = vec![
+        spec.run.to_string(),
+        spec.replicate.to_string(),
+        spec.seed.to_string(),
+    ];
+    row.extend(plan.cells()[spec.cell].values.iter().map(value_text));
+    row.extend(spec.draws.iter().map(value_text));
+    row.push(record.status.as_str().to_owned());
+    row.extend(record.metrics.iter().map(|m| opt_text(*m)));
+    row
+}
+
+/// The `failures.csv` row of a run that is not `ok`.
+pub fn failures_row(record: &RunRecord) -> Option<Vec<String>> {
+    (record.status != Status::Ok).then(|| {
+        vec![
+            record.run.to_string(),
+            record.status.as_str().to_owned(),
+            record.message.clone(),
+        ]
+    })
+}
+
+/// Reads a `runs.csv` row back, checking it against the plan (its replicate, seed, grid and
+/// random values must be the plan's: a row of another study is refused); the message (which
+/// `runs.csv` does not hold) is left empty. `metrics` is the number of metric columns.
+pub fn parse_runs_row(plan: &Plan, row: &[String], metrics: usize) -> Result<RunRecord, String> {
+    let run: u64 = row
+        .first()
+        .and_then(|r| r.parse().ok())
+        .ok_or_else(|| format!("run = {:?}: not a run number", row.first()))?;
+    let spec = plan
+        .run(run)
+        .ok_or_else(|| format!("run {run}: the study has {} runs", plan.len()))?;
+    let status_at = 3 + plan.study().grid.len() + plan.study().random.len();
+    if row.len() != status_at + 1 + metrics {
+        return Err(format!(
+            "run {run}: {} columns, expected {}",
+            row.len(),
+            status_at + 1 + metrics
+        ));
+    }
+    let status = Status::parse(&row[status_at])
+        .ok_or_else(|| format!("run {run}: status = {:?}", row[status_at]))?;
+    let expected = runs_row(
+        plan,
+        &spec,
+        &RunRecord {
+            run,
+            status,
+            metrics: vec![None; metrics],
+            message: String::new(),
+        },
+    );
+    if row[..status_at] != expected[..status_at] {
+        return Err(format!(
+            "run {run}: the row says {}, the study {}",
+            row[..status_at].join(","),
+            expected[..status_at].join(",")
+        ));
+    }
+    let metrics = row[status_at + 1..]
+        .iter()
+        .map(|m| {
+            if m.is_empty() {
+                Ok(None)
+            } else {
+                m.parse::<f64>()
+                    .map(Some)
+                    .map_err(|_| format!("run {run}: metric value {m:?} is not a number"))
+            }
+        })
+        .collect::<Result<_, _>>()?;
+    Ok(RunRecord {
+        run,
+        status,
+        metrics,
+        message: String::new(),
+    })
+}
