@@ -80,10 +80,12 @@ pub enum StudyError {
         /// what is wrong
         message: &'static str,
     },
-    /// Shards that do not cover every run exactly once.
+    /// Shard or study directories that do not fit together: shards of another study,
+    /// overlapping or missing shards, a directory resumed with another study or shard, a
+    /// `runs.csv` that is not the study's.
     #[error("{message}")]
-    Cover {
-        /// which run is missing or twice, naming the shards
+    Shards {
+        /// what does not fit, naming the directories, shards and runs
         message: String,
     },
 }

@@ -13,6 +13,8 @@ pub mod study_file;
 pub use error::StudyError;
 pub mod aggregate;
 pub mod columns;
+pub mod execute;
+pub mod output;
 pub mod plan;
 pub mod record;
 pub mod scenario_api;

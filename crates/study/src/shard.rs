@@ -81,7 +81,7 @@ pub fn check_cover(shards: &[(String, Shard)], total: u64) -> Result<(), StudyEr
         for s in shards {
             if s.1.contains(run) {
                 if let Some(o) = owner {
-                    return Err(StudyError::Cover {
+                    return Err(StudyError::Shards {
                         message: format!(
                             "shards overlap: run {run} is in both {} (shard {}) and {} (shard {})",
                             o.0, o.1, s.0, s.1
@@ -96,7 +96,7 @@ pub fn check_cover(shards: &[(String, Shard)], total: u64) -> Result<(), StudyEr
                 .iter()
                 .map(|s| format!("{} ({})", s.0, s.1))
                 .collect();
-            return Err(StudyError::Cover {
+            return Err(StudyError::Shards {
                 message: format!(
                     "a shard is missing: run {run} is in none of {}",
                     have.join(", ")

@@ -1,0 +1,160 @@
+//! The one executor of a study's runs: in parallel on rayon's thread pool, written in run
+//! order as they finish, memory bounded.
+//!
+//! Each run is a pure function of its [`RunSpec`] (its scenario and seed), so the records,
+//! and the files, do not depend on the number of threads. Workers take the next run number
+//! and send its record to the calling thread, which writes records in run order; a worker
+//! waits rather than run more than [`WINDOW_PER_THREAD`] × threads runs ahead of the last
+//! one written, so at most that many records are held, however many runs the study has. A
+//! run that panics is recorded as `failed` with the panic's message, and the study goes on.
+
+use std::collections::BTreeMap;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::{Condvar, Mutex, mpsc};
+
+use crate::columns::Status;
+use crate::error::StudyError;
+use crate::output::Writer;
+use crate::plan::{Plan, RunSpec};
+use crate::record::RunRecord;
+
+/// How many runs per thread may be ahead of the last one written.
+pub const WINDOW_PER_THREAD: usize = 8;
+
+/// How many runs ended how.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Counts {
+    /// `ok`
+    pub ok: u64,
+    /// `diverged`
+    pub diverged: u64,
+    /// `failed`
+    pub failed: u64,
+}
+
+impl Counts {
+    fn add(&mut self, s: Status) {
+        match s {
+            Status::Ok => self.ok += 1,
+            Status::Diverged => self.diverged += 1,
+            Status::Failed => self.failed += 1,
+        }
+    }
+}
+
+struct Progress {
+    taken: usize,
+    written: usize,
+    stop: bool,
+}
+
+/// Runs the writer's pending runs with `run_one` on the current rayon pool, writing each
+/// record in run order; `on_written` is called after each run is written (for a progress
+/// bar). Returns the counts of the runs written now.
+///
+/// The writing happens on a thread of its own (not one of the pool's), so that the pool's
+/// threads all run simulations and a pool of one thread cannot wait for itself.
+pub fn execute<F>(
+    plan: &Plan,
+    writer: &mut Writer<'_>,
+    run_one: F,
+    mut on_written: impl FnMut(&RunRecord) + Send,
+) -> Result<Counts, StudyError>
+where
+    F: Fn(&RunSpec) -> RunRecord + Sync,
+{
+    let runs: Vec<u64> = writer.pending().to_vec();
+    let total = runs.len();
+    let threads = rayon::current_num_threads().max(1);
+    let window = WINDOW_PER_THREAD * threads;
+    let state = Mutex::new(Progress {
+        taken: 0,
+        written: 0,
+        stop: false,
+    });
+    let turn = Condvar::new();
+    let (tx, rx) = mpsc::channel::<(usize, RunRecord)>();
+    std::thread::scope(|threads_scope| {
+        let (state, turn) = (&state, &turn);
+        let writing = threads_scope.spawn(move || {
+            let mut counts = Counts::default();
+            let mut result = Ok(());
+            let mut waiting: BTreeMap<usize, RunRecord> = BTreeMap::new();
+            let mut next = 0;
+            for (i, record) in rx.iter() {
+                waiting.insert(i, record);
+                while let Some(record) = waiting.remove(&next) {
+                    if result.is_ok() {
+                        result = writer.write(&record);
+                        counts.add(record.status);
+                        on_written(&record);
+                    }
+                    next += 1;
+                    let mut g = state.lock().unwrap_or_else(|e| e.into_inner());
+                    g.written = next;
+                    g.stop |= result.is_err();
+                    turn.notify_all();
+                }
+            }
+            result.map(|()| counts)
+        });
+        rayon::scope(|scope| {
+            for _ in 0..threads.min(total) {
+                let tx = tx.clone();
+                let (runs, run_one) = (&runs, &run_one);
+                scope.spawn(move |_| {
+                    loop {
+                        let i = {
+                            let mut g = state.lock().unwrap_or_else(|e| e.into_inner());
+                            while !g.stop && g.taken < total && g.taken >= g.written + window {
+                                g = turn.wait(g).unwrap_or_else(|e| e.into_inner());
+                            }
+                            if g.stop || g.taken >= total {
+                                break;
+                            }
+                            g.taken += 1;
+                            g.taken - 1
+                        };
+                        let record = one(plan, runs[i], run_one);
+                        if tx.send((i, record)).is_err() {
+                            break;
+                        }
+                    }
+                });
+            }
+        });
+        drop(tx);
+        writing.join().unwrap_or_else(|_| {
+            Err(StudyError::Shards {
+                message: "the thread writing the runs panicked".to_owned(),
+            })
+        })
+    })
+}
+
+/// One run, a panic turned into a `failed` record.
+fn one<F>(plan: &Plan, run: u64, run_one: &F) -> RunRecord
+where
+    F: Fn(&RunSpec) -> RunRecord + Sync,
+{
+    let failed = |message: String| RunRecord {
+        run,
+        status: Status::Failed,
+        metrics: Vec::new(),
+        message,
+    };
+    let Some(spec) = plan.run(run) else {
+        return failed(format!("run {run} is not in the study"));
+    };
+    match catch_unwind(AssertUnwindSafe(|| run_one(&spec))) {
+        Ok(r) => r,
+        Err(p) => {
+            let what = p
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_owned())
+                .or_else(|| p.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown".to_owned());
+            failed(format!("the run panicked: {what}"))
+        }
+    }
+}

@@ -1,0 +1,522 @@
+//! The files of a study directory (docs/studies.md §2, §4) and the three ways to fill one:
+//! a run (whole or one shard), a resumed run, a merge of shards.
+//!
+//! A directory holds `study.toml` (the filled-in study), `runs.csv` and `failures.csv`
+//! (appended run by run, in run order, each row flushed as it is written: `failures.csv`
+//! first, so that a row of `runs.csv` never lacks its failure), and, once every run of the
+//! study is in it, `summary.csv` and `ranking.csv`, computed by reading `runs.csv` back
+//! ([`finalize`]). A shard directory (`--shard K/N`) also holds `shard.txt` (`K/N`) and no
+//! statistics. Because the statistics are always computed from the text of `runs.csv`, a
+//! whole run, a resumed run and a merge of shards write the same bytes.
+//!
+//! Resuming ([`Writer::open`] with `resume`) keeps the complete rows of `runs.csv` that are
+//! the shard's runs in order (a row cut short by an interruption, and everything after it,
+//! is dropped), keeps the matching rows of `failures.csv`, and goes on from the first run
+//! missing.
+
+use std::fs::{self, File, OpenOptions};
+use std::io::{BufWriter, Read, Seek, SeekFrom, Write};
+use std::path::{Path, PathBuf};
+
+use crate::aggregate::StudyStats;
+use crate::columns::{self, Status};
+use crate::error::StudyError;
+use crate::plan::Plan;
+use crate::record::{RunRecord, failures_row, parse_runs_row, runs_row};
+use crate::shard::{Shard, check_cover};
+
+/// The filled-in study.
+pub const STUDY_TOML: &str = "study.toml";
+/// One row per run.
+pub const RUNS_CSV: &str = "runs.csv";
+/// One row per run that is not `ok`.
+pub const FAILURES_CSV: &str = "failures.csv";
+/// One row per cell and metric.
+pub const SUMMARY_CSV: &str = "summary.csv";
+/// One row per group and controller.
+pub const RANKING_CSV: &str = "ranking.csv";
+/// `K/N` in a shard directory.
+pub const SHARD_TXT: &str = "shard.txt";
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> StudyError + '_ {
+    move |source| StudyError::Read {
+        path: path.to_owned(),
+        source,
+    }
+}
+
+/// One CSV record as text (RFC 4180 quoting, `\n` line ends).
+pub fn csv_line(fields: &[String]) -> String {
+    let mut w = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::new());
+    // writing to a Vec cannot fail
+    let _ = w.write_record(fields);
+    String::from_utf8(w.into_inner().unwrap_or_default()).unwrap_or_default()
+}
+
+/// Writes `text` to `path` under a temporary name and renames it into place.
+fn write_atomic(path: &Path, text: &str) -> Result<(), StudyError> {
+    let tmp = path.with_extension("tmp~");
+    fs::write(&tmp, text).map_err(io(&tmp))?;
+    fs::rename(&tmp, path).map_err(io(path))
+}
+
+/// Appends runs to a study directory, in run order.
+pub struct Writer<'p> {
+    plan: &'p Plan,
+    metrics: usize,
+    runs: BufWriter<File>,
+    failures: BufWriter<File>,
+    runs_path: PathBuf,
+    failures_path: PathBuf,
+    /// the shard's runs not yet written, in order
+    pending: Vec<u64>,
+    next: usize,
+}
+
+impl<'p> Writer<'p> {
+    /// Prepares `dir` for the runs of `shard` (the whole study for [`Shard::WHOLE`] without
+    /// `shard.txt`): writes `study.toml`, `shard.txt` and the headers; with `resume`, checks
+    /// that the directory is this study's and keeps the runs already recorded.
+    pub fn open(
+        plan: &'p Plan,
+        metric_keys: &[&str],
+        dir: &Path,
+        shard: Option<Shard>,
+        resume: bool,
+    ) -> Result<Self, StudyError> {
+        fs::create_dir_all(dir).map_err(io(dir))?;
+        let study_toml = plan.study().filled_toml();
+        let study_path = dir.join(STUDY_TOML);
+        let runs_path = dir.join(RUNS_CSV);
+        let failures_path = dir.join(FAILURES_CSV);
+        let runs_header = csv_line(&columns::runs_header(plan.study(), metric_keys));
+        let failures_header = csv_line(&columns::failures_header());
+        let all: Vec<u64> = shard.unwrap_or(Shard::WHOLE).runs(plan.len()).collect();
+        let mut done = None;
+        let resuming = resume && runs_path.exists();
+        if resuming {
+            let existing = fs::read_to_string(&study_path).map_err(io(&study_path))?;
+            if existing != study_toml {
+                return Err(StudyError::Shards {
+                    message: format!(
+                        "--resume: {} holds another study (its study.toml differs)",
+                        dir.display()
+                    ),
+                });
+            }
+            let shard_path = dir.join(SHARD_TXT);
+            let recorded = fs::read_to_string(&shard_path).ok();
+            let want = shard.map(|s| format!("{s}\n"));
+            if recorded != want {
+                return Err(StudyError::Shards {
+                    message: format!(
+                        "--resume: {} was written for shard {}, not {}",
+                        dir.display(),
+                        recorded.as_deref().map_or("(whole study)", str::trim),
+                        shard.map_or("(whole study)".to_owned(), |s| s.to_string())
+                    ),
+                });
+            }
+            done = keep_recorded(plan, metric_keys, &all, &runs_path, &failures_path)?;
+        }
+        if !resuming || done.is_none() {
+            write_atomic(&study_path, &study_toml)?;
+            match shard {
+                Some(s) => write_atomic(&dir.join(SHARD_TXT), &format!("{s}\n"))?,
+                None => {
+                    let p = dir.join(SHARD_TXT);
+                    if p.exists() {
+                        fs::remove_file(&p).map_err(io(&p))?;
+                    }
+                }
+            }
+            for p in [SUMMARY_CSV, RANKING_CSV] {
+                let p = dir.join(p);
+                if p.exists() {
+                    fs::remove_file(&p).map_err(io(&p))?;
+                }
+            }
+            fs::write(&runs_path, &runs_header).map_err(io(&runs_path))?;
+            fs::write(&failures_path, &failures_header).map_err(io(&failures_path))?;
+        }
+        let append = |p: &Path| {
+            OpenOptions::new()
+                .append(true)
+                .open(p)
+                .map(BufWriter::new)
+                .map_err(io(p))
+        };
+        Ok(Self {
+            plan,
+            metrics: metric_keys.len(),
+            runs: append(&runs_path)?,
+            failures: append(&failures_path)?,
+            runs_path,
+            failures_path,
+            pending: all,
+            next: done.unwrap_or(0),
+        })
+    }
+
+    /// The runs still to be written, in order.
+    pub fn pending(&self) -> &[u64] {
+        &self.pending[self.next..]
+    }
+
+    /// Writes the next run's rows (it must be [`Self::pending`]'s first) and flushes them.
+    pub fn write(&mut self, record: &RunRecord) -> Result<(), StudyError> {
+        if self.pending.get(self.next) != Some(&record.run) {
+            return Err(StudyError::Shards {
+                message: format!(
+                    "run {} written out of order (expected {:?})",
+                    record.run,
+                    self.pending.get(self.next)
+                ),
+            });
+        }
+        let mut padded;
+        let mut record = record;
+        if record.metrics.len() != self.metrics {
+            padded = record.clone();
+            padded.metrics.resize(self.metrics, None);
+            record = &padded;
+        }
+        let spec = self
+            .plan
+            .run(record.run)
+            .ok_or_else(|| StudyError::Shards {
+                message: format!("run {} is not in the study", record.run),
+            })?;
+        if let Some(row) = failures_row(record) {
+            self.failures
+                .write_all(csv_line(&row).as_bytes())
+                .and_then(|()| self.failures.flush())
+                .map_err(io(&self.failures_path))?;
+        }
+        self.runs
+            .write_all(csv_line(&runs_row(self.plan, &spec, record)).as_bytes())
+            .and_then(|()| self.runs.flush())
+            .map_err(io(&self.runs_path))?;
+        self.next += 1;
+        Ok(())
+    }
+}
+
+/// The length of the text up to and including its last `\n`.
+fn complete_lines(path: &Path) -> Result<u64, StudyError> {
+    let mut f = File::open(path).map_err(io(path))?;
+    let len = f.metadata().map_err(io(path))?.len();
+    let mut end = len;
+    let mut buf = vec![0u8; 64 * 1024];
+    while end > 0 {
+        let start = end.saturating_sub(buf.len() as u64);
+        let chunk = &mut buf[..(end - start) as usize];
+        f.seek(SeekFrom::Start(start)).map_err(io(path))?;
+        f.read_exact(chunk).map_err(io(path))?;
+        if let Some(i) = chunk.iter().rposition(|&b| b == b'\n') {
+            return Ok(start + i as u64 + 1);
+        }
+        end = start;
+    }
+    Ok(0)
+}
+
+/// Keeps the recorded prefix of `runs` in `runs.csv` and `failures.csv`, truncating both
+/// after it; returns how many of `runs` are recorded, `None` when a file does not even have
+/// its header (the study was stopped as it started: start again).
+fn keep_recorded(
+    plan: &Plan,
+    metric_keys: &[&str],
+    runs: &[u64],
+    runs_path: &Path,
+    failures_path: &Path,
+) -> Result<Option<usize>, StudyError> {
+    if !failures_path.exists() {
+        return Ok(None);
+    }
+    // runs.csv: the complete rows that are the shard's runs in order
+    let limit = complete_lines(runs_path)?;
+    let file = File::open(runs_path).map_err(io(runs_path))?;
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(true)
+        .from_reader(file.take(limit));
+    let metrics = metric_keys.len();
+    let want = columns::runs_header(plan.study(), metric_keys);
+    if !reader
+        .headers()
+        .is_ok_and(|h| h.iter().eq(want.iter().map(String::as_str)))
+    {
+        return Ok(None);
+    }
+    let mut keep = reader.position().byte();
+    let mut statuses = Vec::new();
+    let mut record = csv::StringRecord::new();
+    while statuses.len() < runs.len() {
+        match reader.read_record(&mut record) {
+            Ok(true) => {}
+            _ => break,
+        }
+        let row: Vec<String> = record.iter().map(str::to_owned).collect();
+        match parse_runs_row(plan, &row, metrics) {
+            Ok(r) if r.run == runs[statuses.len()] => statuses.push((r.run, r.status)),
+            _ => break,
+        }
+        keep = reader.position().byte();
+    }
+    // failures.csv: one row per non-ok run among those, in order
+    let limit_f = complete_lines(failures_path)?;
+    let file = File::open(failures_path).map_err(io(failures_path))?;
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(true)
+        .from_reader(file.take(limit_f));
+    let want = columns::failures_header();
+    if !reader
+        .headers()
+        .is_ok_and(|h| h.iter().eq(want.iter().map(String::as_str)))
+    {
+        return Ok(None);
+    }
+    let mut keep_f = reader.position().byte();
+    let mut done = 0;
+    let mut failure = csv::StringRecord::new();
+    let mut have_failure = false;
+    for &(run, status) in &statuses {
+        if status != Status::Ok {
+            if !have_failure {
+                have_failure = matches!(reader.read_record(&mut failure), Ok(true));
+            }
+            let matches = have_failure
+                && failure.get(0) == Some(run.to_string().as_str())
+                && failure.get(1) == Some(status.as_str());
+            if !matches {
+                break;
+            }
+            keep_f = reader.position().byte();
+            have_failure = false;
+        }
+        done += 1;
+    }
+    // runs.csv up to the `done`-th row: re-read the positions
+    if done < statuses.len() {
+        let file = File::open(runs_path).map_err(io(runs_path))?;
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(true)
+            .flexible(true)
+            .from_reader(file.take(limit));
+        let _ = reader.headers();
+        keep = reader.position().byte();
+        for _ in 0..done {
+            let _ = reader.read_record(&mut record);
+            keep = reader.position().byte();
+        }
+    }
+    for (p, len) in [(runs_path, keep), (failures_path, keep_f)] {
+        OpenOptions::new()
+            .write(true)
+            .open(p)
+            .and_then(|f| f.set_len(len))
+            .map_err(io(p))?;
+    }
+    Ok(Some(done))
+}
+
+/// Reads a complete study's `runs.csv` back (streamed) and writes `summary.csv` and
+/// `ranking.csv`; returns the statistics (with each cell's representative run).
+pub fn finalize<'p>(
+    plan: &'p Plan,
+    metric_keys: &[&str],
+    dir: &Path,
+) -> Result<StudyStats<'p>, StudyError> {
+    let runs_path = dir.join(RUNS_CSV);
+    let file = File::open(&runs_path).map_err(io(&runs_path))?;
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .from_reader(std::io::BufReader::new(file));
+    let bad = |message: String| StudyError::Shards {
+        message: format!("{}: {message}", runs_path.display()),
+    };
+    let want = columns::runs_header(plan.study(), metric_keys);
+    let header: Vec<String> = reader
+        .headers()
+        .map_err(|e| bad(e.to_string()))?
+        .iter()
+        .map(str::to_owned)
+        .collect();
+    if header != want {
+        return Err(bad(format!(
+            "header {} is not the study's",
+            header.join(",")
+        )));
+    }
+    let mut stats = StudyStats::new(plan, metric_keys);
+    let mut record = csv::StringRecord::new();
+    while reader
+        .read_record(&mut record)
+        .map_err(|e| bad(e.to_string()))?
+    {
+        let row: Vec<String> = record.iter().map(str::to_owned).collect();
+        let r = parse_runs_row(plan, &row, metric_keys.len()).map_err(bad)?;
+        stats
+            .push(&r)
+            .map_err(|expected| bad(format!("run {} where run {expected} belongs", r.run)))?;
+    }
+    if !stats.is_complete() {
+        return Err(bad(format!(
+            "holds fewer than the study's {} runs",
+            plan.len()
+        )));
+    }
+    let mut summary = csv_line(&columns::summary_header(plan.study()));
+    for row in stats.summary() {
+        summary += &csv_line(&stats.summary_text(row, metric_keys));
+    }
+    write_atomic(&dir.join(SUMMARY_CSV), &summary)?;
+    let mut ranking = csv_line(&columns::ranking_header(plan.study()));
+    for row in stats.ranking() {
+        ranking += &csv_line(&stats.ranking_text(&row));
+    }
+    write_atomic(&dir.join(RANKING_CSV), &ranking)?;
+    Ok(stats)
+}
+
+/// One shard directory as `merge` reads it.
+struct ShardDir {
+    name: String,
+    shard: Shard,
+    runs: csv::Reader<std::io::BufReader<File>>,
+    failures: csv::Reader<std::io::BufReader<File>>,
+}
+
+/// Reads the filled-in study of a study or shard directory.
+pub fn read_study_toml(dir: &Path) -> Result<String, StudyError> {
+    let p = dir.join(STUDY_TOML);
+    fs::read_to_string(&p).map_err(io(&p))
+}
+
+/// Merges shard directories of `plan`'s study into `out` (docs/studies.md §4): every shard
+/// must hold the same filled-in `study.toml` (the plan's) and all of its runs, and together
+/// they must cover every run exactly once; then `runs.csv` and `failures.csv` are merged in
+/// run order (streamed) and the statistics written as by a whole run.
+pub fn merge<'p>(
+    plan: &'p Plan,
+    metric_keys: &[&str],
+    shard_dirs: &[PathBuf],
+    out: &Path,
+) -> Result<StudyStats<'p>, StudyError> {
+    let study_toml = plan.study().filled_toml();
+    let mut shards = Vec::new();
+    for dir in shard_dirs {
+        let name = dir.display().to_string();
+        if read_study_toml(dir)? != study_toml {
+            return Err(StudyError::Shards {
+                message: format!(
+                    "{name} belongs to another study (its study.toml differs from {})",
+                    shard_dirs[0].display()
+                ),
+            });
+        }
+        let p = dir.join(SHARD_TXT);
+        let shard = match fs::read_to_string(&p) {
+            Ok(text) => Shard::parse(text.trim())?,
+            Err(_) => Shard::WHOLE,
+        };
+        let reader = |f: &str| -> Result<csv::Reader<std::io::BufReader<File>>, StudyError> {
+            let p = dir.join(f);
+            let file = File::open(&p).map_err(io(&p))?;
+            Ok(csv::ReaderBuilder::new()
+                .has_headers(true)
+                .from_reader(std::io::BufReader::new(file)))
+        };
+        shards.push(ShardDir {
+            name,
+            shard,
+            runs: reader(RUNS_CSV)?,
+            failures: reader(FAILURES_CSV)?,
+        });
+    }
+    let named: Vec<(String, Shard)> = shards.iter().map(|s| (s.name.clone(), s.shard)).collect();
+    check_cover(&named, plan.len())?;
+    fs::create_dir_all(out).map_err(io(out))?;
+    if shard_dirs
+        .iter()
+        .any(|d| fs::canonicalize(d).ok() == fs::canonicalize(out).ok())
+    {
+        return Err(StudyError::Shards {
+            message: format!("--out {} is one of the shards", out.display()),
+        });
+    }
+    write_atomic(&out.join(STUDY_TOML), &study_toml)?;
+    let shard_txt = out.join(SHARD_TXT);
+    if shard_txt.exists() {
+        fs::remove_file(&shard_txt).map_err(io(&shard_txt))?;
+    }
+    let runs_tmp = out.join("runs.csv.tmp~");
+    let failures_tmp = out.join("failures.csv.tmp~");
+    let mut runs_out = BufWriter::new(File::create(&runs_tmp).map_err(io(&runs_tmp))?);
+    let mut failures_out = BufWriter::new(File::create(&failures_tmp).map_err(io(&failures_tmp))?);
+    let w = |f: &mut BufWriter<File>, p: &Path, line: String| {
+        f.write_all(line.as_bytes()).map_err(io(p))
+    };
+    w(
+        &mut runs_out,
+        &runs_tmp,
+        csv_line(&columns::runs_header(plan.study(), metric_keys)),
+    )?;
+    w(
+        &mut failures_out,
+        &failures_tmp,
+        csv_line(&columns::failures_header()),
+    )?;
+    let mut record = csv::StringRecord::new();
+    for run in 0..plan.len() {
+        let Some(s) = shards.iter_mut().find(|s| s.shard.contains(run)) else {
+            continue; // check_cover made sure there is one
+        };
+        let short = |what: &str| StudyError::Shards {
+            message: format!(
+                "{}: {what} lacks run {run} of its shard {}",
+                s.name, s.shard
+            ),
+        };
+        if !matches!(s.runs.read_record(&mut record), Ok(true)) {
+            return Err(short(RUNS_CSV));
+        }
+        let row: Vec<String> = record.iter().map(str::to_owned).collect();
+        let r = parse_runs_row(plan, &row, metric_keys.len()).map_err(|m| StudyError::Shards {
+            message: format!("{}/{RUNS_CSV}: {m}", s.name),
+        })?;
+        if r.run != run {
+            return Err(short(RUNS_CSV));
+        }
+        w(&mut runs_out, &runs_tmp, csv_line(&row))?;
+        if r.status != Status::Ok {
+            let ok = matches!(s.failures.read_record(&mut record), Ok(true))
+                && record.get(0) == Some(run.to_string().as_str());
+            if !ok {
+                return Err(short(FAILURES_CSV));
+            }
+            let row: Vec<String> = record.iter().map(str::to_owned).collect();
+            w(&mut failures_out, &failures_tmp, csv_line(&row))?;
+        }
+    }
+    for s in &mut shards {
+        if matches!(s.runs.read_record(&mut record), Ok(true)) {
+            return Err(StudyError::Shards {
+                message: format!(
+                    "{}: {RUNS_CSV} holds runs beyond its shard {}",
+                    s.name, s.shard
+                ),
+            });
+        }
+    }
+    runs_out.flush().map_err(io(&runs_tmp))?;
+    failures_out.flush().map_err(io(&failures_tmp))?;
+    drop((runs_out, failures_out));
+    fs::rename(&runs_tmp, out.join(RUNS_CSV)).map_err(io(out))?;
+    fs::rename(&failures_tmp, out.join(FAILURES_CSV)).map_err(io(out))?;
+    finalize(plan, metric_keys, out)
+}
