@@ -21,6 +21,8 @@ enum Command {
     Paper(cli::paper::PaperArgs),
     /// Run one scenario file and write its time series, metrics and filled-in scenario.
     Run(cli::run::RunArgs),
+    /// Run a study: a grid of scenarios × Monte Carlo replicates, with its statistics.
+    Study(cli::study::StudyArgs),
     /// Fuzzy inference systems: evaluate, show, convert (FLL, FIS, FCL).
     #[command(subcommand)]
     Fis(cli::fis::FisCommand),
@@ -34,6 +36,7 @@ fn main() -> std::process::ExitCode {
     let result = match cli.command {
         Command::Paper(args) => cli::paper::execute(args),
         Command::Run(args) => cli::run::execute(args),
+        Command::Study(args) => cli::study::execute_cmd(args),
         Command::Fis(cmd) => cli::fis::execute(cmd),
         Command::Frac(cmd) => cli::frac::execute(cmd),
     };

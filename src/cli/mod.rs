@@ -4,3 +4,4 @@ pub mod fis;
 pub mod frac;
 pub mod paper;
 pub mod run;
+pub mod study;

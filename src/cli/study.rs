@@ -1,0 +1,288 @@
+//! `fractrack study STUDY.toml [--out DIR] [--shard K/N] [--resume] [--run K]` and
+//! `fractrack study merge SHARD_DIR… --out DIR` (docs/studies.md).
+//!
+//! - A study plans every run first (every mistake of the file is an error naming the key and
+//!   value, and nothing runs), then runs them in parallel (rayon; `--threads N` or
+//!   `RAYON_NUM_THREADS`), writing `DIR/runs.csv` and `DIR/failures.csv` in run order as the
+//!   runs finish, then `DIR/summary.csv` and `DIR/ranking.csv`, and the time series that
+//!   `[study] timeseries` asks for under `DIR/runs/K/` (what `fractrack run` writes:
+//!   `timeseries.csv`, `metrics.json`, `scenario.toml`). It exits 0 when every run was
+//!   attempted, whatever their status, and says on stderr how many failed or diverged.
+//! - `--shard K/N` runs only the runs with `run mod N = K` into a shard directory (no
+//!   statistics); `fractrack study merge` checks that the shards are of one study and cover
+//!   every run once, and writes what the whole study would have, byte for byte.
+//! - `--resume` keeps the runs already recorded in `DIR` and runs the rest.
+//! - `--run K` re-runs run K alone into `DIR` as `fractrack run` would; its metrics are row K
+//!   of `runs.csv` exactly.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use fractrack_sim::scenario::BuiltScenario;
+use fractrack_sim::study;
+use fractrack_study::columns::Status;
+use fractrack_study::execute::{Counts, execute};
+use fractrack_study::output::{self, Writer};
+use fractrack_study::plan::{Plan, RunSpec};
+use fractrack_study::record::RunRecord;
+use fractrack_study::shard::Shard;
+use fractrack_study::study_file::{StudyFile, Timeseries};
+
+/// Options of `fractrack study`.
+#[derive(Debug, clap::Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct StudyArgs {
+    #[command(subcommand)]
+    pub command: Option<StudyCommand>,
+    /// The study file (TOML: [study], [grid], [random]).
+    #[arg(required = true)]
+    pub study: Option<PathBuf>,
+    /// Output directory (default: `study-<name>` in the current directory).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Run only the runs with `run mod N = K` into a shard directory (`K/N`, 0 ≤ K < N).
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Keep the runs already recorded in the output directory and run the rest.
+    #[arg(long)]
+    pub resume: bool,
+    /// Re-run run K alone, with the full outputs of `fractrack run`.
+    #[arg(long, value_name = "K", conflicts_with_all = ["shard", "resume"])]
+    pub run: Option<u64>,
+    /// Worker threads (default: RAYON_NUM_THREADS, else one per core).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+}
+
+/// `fractrack study merge`.
+#[derive(Debug, clap::Subcommand)]
+pub enum StudyCommand {
+    /// Merge shard directories of one study into the files of the whole study.
+    Merge {
+        /// The shard directories (written by `fractrack study … --shard K/N`).
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+/// The metric keys, in the order of `metrics.json`.
+fn metric_keys() -> &'static [&'static str] {
+    &fractrack_report::METRIC_KEYS
+}
+
+/// Builds a run's scenario; the error is the run's failure message.
+fn build(spec: &RunSpec) -> Result<BuiltScenario, String> {
+    let scenario = spec.parse().map_err(|e| e.to_string())?;
+    scenario.build().map_err(|e| e.to_string())
+}
+
+/// The record of a run from its outcome.
+fn record(spec: &RunSpec, out: Result<study::RunOutput, String>) -> RunRecord {
+    let keys = metric_keys();
+    match out {
+        Err(message) => RunRecord {
+            run: spec.run,
+            status: Status::Failed,
+            metrics: vec![None; keys.len()],
+            message,
+        },
+        Ok(out) => {
+            let values = out
+                .metrics
+                .and_then(|m| serde_json::to_value(m).ok())
+                .unwrap_or_default();
+            RunRecord {
+                run: spec.run,
+                status: if out.incomplete.is_some() {
+                    Status::Diverged
+                } else {
+                    Status::Ok
+                },
+                metrics: keys
+                    .iter()
+                    .map(|k| values.get(k).and_then(|v| v.as_f64()))
+                    .collect(),
+                message: out.incomplete.unwrap_or_default(),
+            }
+        }
+    }
+}
+
+/// One run in memory (metrics only).
+fn run_metrics(spec: &RunSpec) -> RunRecord {
+    let out = build(spec).and_then(|b| study::run(&b, 0).map_err(|e| e.to_string()));
+    record(spec, out)
+}
+
+/// One run with the full outputs of `fractrack run` in `dir`.
+fn run_full(spec: &RunSpec, dir: &Path) -> RunRecord {
+    let out = build(spec).and_then(|b| {
+        fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        study::run_to_dir(&b, dir, 0).map_err(|e| e.to_string())
+    });
+    record(spec, out)
+}
+
+fn run_dir(out: &Path, run: u64) -> PathBuf {
+    out.join("runs").join(run.to_string())
+}
+
+fn pool(threads: Option<usize>) -> anyhow::Result<rayon::ThreadPool> {
+    let mut b = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        anyhow::ensure!(n >= 1, "--threads {n}: must be at least 1");
+        b = b.num_threads(n);
+    }
+    b.build().context("cannot start the worker threads")
+}
+
+fn plan_of(path: &Path) -> anyhow::Result<Plan> {
+    let study = StudyFile::from_file(path, metric_keys())?;
+    Ok(Plan::new(study)?)
+}
+
+pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
+    if let Some(StudyCommand::Merge { shards, out }) = args.command {
+        return merge(&shards, &out, args.threads);
+    }
+    let Some(path) = args.study else {
+        anyhow::bail!("missing the study file");
+    };
+    let plan = plan_of(&path)?;
+    let out = args
+        .out
+        .unwrap_or_else(|| PathBuf::from(format!("study-{}", plan.study().name)));
+    if let Some(k) = args.run {
+        let spec = plan.run(k).with_context(|| {
+            format!(
+                "--run {k}: the study has runs 0 … {}",
+                plan.len().saturating_sub(1)
+            )
+        })?;
+        let r = run_full(&spec, &out);
+        println!(
+            "run {k} (cell {}, replicate {}, seed {}): {} → {}",
+            spec.cell,
+            spec.replicate,
+            spec.seed,
+            r.status.as_str(),
+            out.display()
+        );
+        if r.status == Status::Failed {
+            anyhow::bail!("run {k} failed: {}", r.message);
+        }
+        return Ok(());
+    }
+    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
+    let pool = pool(args.threads)?;
+    let counts = pool.install(|| run_study(&plan, &out, shard, args.resume))?;
+    if shard.is_none() {
+        pool.install(|| finish(&plan, &out))?;
+    }
+    report_counts(shard, counts, &out);
+    Ok(())
+}
+
+/// Runs the pending runs of `shard` into `out`.
+fn run_study(
+    plan: &Plan,
+    out: &Path,
+    shard: Option<Shard>,
+    resume: bool,
+) -> anyhow::Result<Counts> {
+    let mut writer = Writer::open(plan, metric_keys(), out, shard, resume)?;
+    let bar = indicatif::ProgressBar::new(writer.pending().len() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {elapsed}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let all = plan.study().timeseries == Timeseries::All;
+    let counts = execute(
+        plan,
+        &mut writer,
+        |spec| {
+            if all {
+                run_full(spec, &run_dir(out, spec.run))
+            } else {
+                run_metrics(spec)
+            }
+        },
+        |_| bar.inc(1),
+    )?;
+    bar.finish_and_clear();
+    Ok(counts)
+}
+
+/// The statistics and the representative runs' time series of a complete study directory.
+fn finish(plan: &Plan, out: &Path) -> anyhow::Result<()> {
+    let stats = output::finalize(plan, metric_keys(), out)?;
+    if plan.study().timeseries == Timeseries::Representative {
+        use rayon::prelude::*;
+        let reps: Vec<u64> = stats.representative().iter().flatten().copied().collect();
+        reps.par_iter().try_for_each(|&k| -> anyhow::Result<()> {
+            let spec = plan.run(k).context("representative run")?;
+            let r = run_full(&spec, &run_dir(out, k));
+            anyhow::ensure!(
+                r.status == Status::Ok,
+                "representative run {k}: {}",
+                r.message
+            );
+            Ok(())
+        })?;
+    }
+    Ok(())
+}
+
+fn report_counts(shard: Option<Shard>, c: Counts, out: &Path) {
+    let which = shard.map_or(String::new(), |s| format!(" of shard {s}"));
+    eprintln!(
+        "{} runs{which} run now: {} ok, {} diverged, {} failed (failures.csv) → {}",
+        c.ok + c.diverged + c.failed,
+        c.ok,
+        c.diverged,
+        c.failed,
+        out.display()
+    );
+}
+
+fn merge(shards: &[PathBuf], out: &Path, threads: Option<usize>) -> anyhow::Result<()> {
+    let first = shards
+        .first()
+        .context("merge needs at least one shard directory")?;
+    let text = output::read_study_toml(first)?;
+    let study = StudyFile::parse(&text, &first.join(output::STUDY_TOML), metric_keys())?;
+    let plan = Plan::new(study)?;
+    output::merge(&plan, metric_keys(), shards, out)?;
+    if plan.study().timeseries == Timeseries::All {
+        for k in 0..plan.len() {
+            let to = run_dir(out, k);
+            if let Some(from) = shards.iter().map(|s| run_dir(s, k)).find(|d| d.exists()) {
+                copy_dir(&from, &to)?;
+            }
+        }
+    }
+    pool(threads)?.install(|| finish(&plan, out))?;
+    eprintln!(
+        "merged {} shards: {} runs → {}",
+        shards.len(),
+        plan.len(),
+        out.display()
+    );
+    Ok(())
+}
+
+fn copy_dir(from: &Path, to: &Path) -> anyhow::Result<()> {
+    fs::create_dir_all(to).with_context(|| format!("cannot create {}", to.display()))?;
+    for entry in fs::read_dir(from).with_context(|| format!("cannot read {}", from.display()))? {
+        let p = entry?.path();
+        if p.is_file() {
+            let dest = to.join(p.file_name().unwrap_or_default());
+            fs::copy(&p, &dest).with_context(|| format!("cannot copy {}", p.display()))?;
+        }
+    }
+    Ok(())
+}
