@@ -152,6 +152,7 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
     let Some(path) = args.study else {
         anyhow::bail!("missing the study file");
     };
+    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     let plan = plan_of(&path)?;
     let out = args
         .out
@@ -177,7 +178,6 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
         }
         return Ok(());
     }
-    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     let pool = pool(args.threads)?;
     let counts = pool.install(|| run_study(&plan, &out, shard, args.resume))?;
     if shard.is_none() {

@@ -1,0 +1,257 @@
+//! End-to-end tests of `fractrack study`: shards and merge, an interrupted study resumed,
+//! `--run K` against row K, thread counts, and a bad study file.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn fractrack(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_fractrack"))
+        .args(args)
+        .output()
+        .expect("the fractrack binary runs")
+}
+
+#[track_caller]
+fn ok(args: &[&str]) -> Output {
+    let out = fractrack(args);
+    assert!(
+        out.status.success(),
+        "fractrack {}: {}",
+        args.join(" "),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+const BASE: &str = r#"
+[trajectory]
+kind = "circle"
+
+[controller]
+kind = "pid"
+
+[simulation]
+duration = 0.3
+
+[disturbances]
+seed = 9
+
+[disturbances.measurement_noise]
+x = 0.001
+"#;
+
+/// 2 trajectories × 2 controllers × `replicates`, with a random initial offset and mass.
+fn study(dir: &Path, replicates: u32, timeseries: &str) -> PathBuf {
+    fs::write(dir.join("base.toml"), BASE).unwrap();
+    let text = format!(
+        r#"[study]
+name = "cli"
+seed = 4
+replicates = {replicates}
+timeseries = "{timeseries}"
+base = "base.toml"
+
+[grid]
+trajectory = ["circle", "line"]
+controller = ["pid", "fuzzy-fopidf"]
+"simulation.duration" = [0.3]
+
+[random]
+"robot.initial.y" = {{ dist = "normal", mean = 0.0, sd = 0.02 }}
+"disturbances.mismatch.mass" = {{ dist = "uniform", low = 0.9, high = 1.1 }}
+"#
+    );
+    let path = dir.join("study.toml");
+    fs::write(&path, text).unwrap();
+    path
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// Every file under `dir`, relative path → bytes.
+fn tree(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    fn walk(root: &Path, dir: &Path, out: &mut Vec<(String, Vec<u8>)>) {
+        for e in fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                walk(root, &p, out);
+            } else {
+                let rel = p.strip_prefix(root).unwrap().display().to_string();
+                out.push((rel, fs::read(&p).unwrap()));
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(dir, dir, &mut out);
+    out.sort();
+    out
+}
+
+#[test]
+fn three_shards_merge_to_the_unsharded_study_and_threads_do_not_matter() {
+    let t = tempfile::tempdir().unwrap();
+    let file = study(t.path(), 3, "representative");
+    let whole = t.path().join("whole");
+    ok(&["study", s(&file), "--out", s(&whole), "--threads", "2"]);
+    let want = tree(&whole);
+    let names: Vec<&str> = want.iter().map(|(n, _)| n.as_str()).collect();
+    for f in [
+        "runs.csv",
+        "summary.csv",
+        "ranking.csv",
+        "failures.csv",
+        "study.toml",
+    ] {
+        assert!(names.contains(&f), "{names:?}");
+    }
+    // one representative run per cell, with what `fractrack run` writes
+    assert_eq!(
+        names.iter().filter(|n| n.ends_with("metrics.json")).count(),
+        4
+    );
+
+    let one = t.path().join("one");
+    ok(&["study", s(&file), "--out", s(&one), "--threads", "1"]);
+    assert_eq!(tree(&one), want, "1 thread vs 2");
+
+    let shards: Vec<PathBuf> = (0..3).map(|k| t.path().join(format!("shard{k}"))).collect();
+    for (k, d) in shards.iter().enumerate() {
+        ok(&[
+            "study",
+            s(&file),
+            "--shard",
+            &format!("{k}/3"),
+            "--out",
+            s(d),
+        ]);
+    }
+    let merged = t.path().join("merged");
+    let mut args = vec!["study", "merge"];
+    args.extend(shards.iter().map(|d| s(d)));
+    args.extend(["--out", s(&merged)]);
+    ok(&args);
+    assert_eq!(tree(&merged), want, "merge of three shards");
+
+    // a missing shard is refused, naming it
+    let out = fractrack(&[
+        "study",
+        "merge",
+        s(&shards[0]),
+        s(&shards[2]),
+        "--out",
+        s(&t.path().join("bad")),
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("a shard is missing: run 1 is in none of"),
+        "{err}"
+    );
+}
+
+#[test]
+fn run_k_reproduces_row_k() {
+    let t = tempfile::tempdir().unwrap();
+    let file = study(t.path(), 2, "none");
+    let out = t.path().join("out");
+    ok(&["study", s(&file), "--out", s(&out)]);
+    let runs = fs::read_to_string(out.join("runs.csv")).unwrap();
+    let header: Vec<&str> = runs.lines().next().unwrap().split(',').collect();
+    let at = header.iter().position(|h| *h == "iae").unwrap();
+    for k in [0, 5] {
+        let dir = t.path().join(format!("run{k}"));
+        ok(&["study", s(&file), "--run", &k.to_string(), "--out", s(&dir)]);
+        let row: Vec<&str> = runs.lines().nth(k + 1).unwrap().split(',').collect();
+        // the numbers as metrics.json writes them (parsed with Rust's exact parser)
+        let json = fs::read_to_string(dir.join("metrics.json")).unwrap();
+        for (i, key) in header[at..].iter().enumerate() {
+            let pat = format!("\"{key}\": ");
+            let from = json.find(&pat).unwrap_or_else(|| panic!("{key} in {json}")) + pat.len();
+            let token = json[from..].split([',', '\n']).next().unwrap().trim();
+            let csv = row[at + i];
+            if token == "null" {
+                assert_eq!(csv, "", "run {k} {key}");
+            } else {
+                let v: f64 = token.parse().unwrap();
+                assert_eq!(csv.parse::<f64>().unwrap(), v, "run {k} {key}");
+            }
+        }
+        assert!(dir.join("timeseries.csv").exists() && dir.join("scenario.toml").exists());
+    }
+}
+
+#[test]
+fn a_killed_study_resumes_to_the_same_files() {
+    let t = tempfile::tempdir().unwrap();
+    let file = study(t.path(), 15, "none");
+    let whole = t.path().join("whole");
+    ok(&["study", s(&file), "--out", s(&whole), "--threads", "2"]);
+    let want = tree(&whole);
+
+    let cut = t.path().join("cut");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_fractrack"))
+        .args(["study", s(&file), "--out", s(&cut), "--threads", "1"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // kill it once a few runs are recorded (or give up waiting after 60 s)
+    let start = Instant::now();
+    loop {
+        let rows = fs::read_to_string(cut.join("runs.csv")).map_or(0, |t| t.lines().count());
+        if rows >= 4 || start.elapsed() > Duration::from_secs(60) {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let _ = child.kill();
+    let _ = child.wait();
+    let recorded = fs::read_to_string(cut.join("runs.csv"))
+        .unwrap()
+        .lines()
+        .count();
+    assert!(
+        recorded < 61,
+        "the study ended before it was killed ({recorded} lines)"
+    );
+    assert!(!cut.join("summary.csv").exists());
+    ok(&[
+        "study",
+        s(&file),
+        "--out",
+        s(&cut),
+        "--resume",
+        "--threads",
+        "2",
+    ]);
+    assert_eq!(tree(&cut), want, "resumed");
+}
+
+#[test]
+fn a_bad_study_file_runs_nothing_and_names_the_key() {
+    let t = tempfile::tempdir().unwrap();
+    let file = study(t.path(), 2, "none");
+    let text = fs::read_to_string(&file)
+        .unwrap()
+        .replace("sd = 0.02", "sd = -0.02");
+    fs::write(&file, text).unwrap();
+    let out_dir = t.path().join("out");
+    let out = fractrack(&["study", s(&file), "--out", s(&out_dir)]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("[random] robot.initial.y = ") && err.contains("sd = -0.02: must be ≥ 0"),
+        "{err}"
+    );
+    assert!(!out_dir.exists());
+    let out = fractrack(&["study", s(&file), "--shard", "3/3"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("--shard 3/3: need 0 ≤ K < N"),
+        "{err}"
+    );
+}
