@@ -195,7 +195,7 @@ fn run_study(
     resume: bool,
 ) -> anyhow::Result<Counts> {
     let mut writer = Writer::open(plan, metric_keys(), out, shard, resume)?;
-    let bar = indicatif::ProgressBar::new(writer.pending().len() as u64);
+    let bar = indicatif::ProgressBar::new(writer.pending());
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {elapsed}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),

@@ -63,8 +63,13 @@ pub fn execute<F>(
 where
     F: Fn(&RunSpec) -> RunRecord + Sync,
 {
-    let runs: Vec<u64> = writer.pending().to_vec();
-    let total = runs.len();
+    let total = usize::try_from(writer.pending()).unwrap_or(usize::MAX);
+    let first = writer.pending_run(0);
+    let step = if total > 1 {
+        writer.pending_run(1) - first
+    } else {
+        1
+    };
     let threads = rayon::current_num_threads().max(1);
     let window = WINDOW_PER_THREAD * threads;
     let state = Mutex::new(Progress {
@@ -101,7 +106,7 @@ where
         rayon::scope(|scope| {
             for _ in 0..threads.min(total) {
                 let tx = tx.clone();
-                let (runs, run_one) = (&runs, &run_one);
+                let run_one = &run_one;
                 scope.spawn(move |_| {
                     loop {
                         let i = {
@@ -115,7 +120,7 @@ where
                             g.taken += 1;
                             g.taken - 1
                         };
-                        let record = one(plan, runs[i], run_one);
+                        let record = one(plan, first + i as u64 * step, run_one);
                         if tx.send((i, record)).is_err() {
                             break;
                         }

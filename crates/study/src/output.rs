@@ -70,9 +70,11 @@ pub struct Writer<'p> {
     failures: BufWriter<File>,
     runs_path: PathBuf,
     failures_path: PathBuf,
-    /// the shard's runs not yet written, in order
-    pending: Vec<u64>,
-    next: usize,
+    /// the runs of this directory: `shard.k + i·shard.n` for `i < count`
+    shard: Shard,
+    count: u64,
+    /// how many of them are written
+    next: u64,
 }
 
 impl<'p> Writer<'p> {
@@ -93,7 +95,8 @@ impl<'p> Writer<'p> {
         let failures_path = dir.join(FAILURES_CSV);
         let runs_header = csv_line(&columns::runs_header(plan.study(), metric_keys));
         let failures_header = csv_line(&columns::failures_header());
-        let all: Vec<u64> = shard.unwrap_or(Shard::WHOLE).runs(plan.len()).collect();
+        let runs_of = shard.unwrap_or(Shard::WHOLE);
+        let count = runs_of.count(plan.len());
         let mut done = None;
         let resuming = resume && runs_path.exists();
         if resuming {
@@ -119,7 +122,7 @@ impl<'p> Writer<'p> {
                     ),
                 });
             }
-            done = keep_recorded(plan, metric_keys, &all, &runs_path, &failures_path)?;
+            done = keep_recorded(plan, metric_keys, runs_of, &runs_path, &failures_path)?;
         }
         if !resuming || done.is_none() {
             write_atomic(&study_path, &study_toml)?;
@@ -155,24 +158,30 @@ impl<'p> Writer<'p> {
             failures: append(&failures_path)?,
             runs_path,
             failures_path,
-            pending: all,
+            shard: runs_of,
+            count,
             next: done.unwrap_or(0),
         })
     }
 
-    /// The runs still to be written, in order.
-    pub fn pending(&self) -> &[u64] {
-        &self.pending[self.next..]
+    /// How many runs are still to be written.
+    pub fn pending(&self) -> u64 {
+        self.count - self.next
     }
 
-    /// Writes the next run's rows (it must be [`Self::pending`]'s first) and flushes them.
+    /// The `i`-th run still to be written (`i < pending()`), in run order.
+    pub fn pending_run(&self, i: u64) -> u64 {
+        self.shard.k + (self.next + i) * self.shard.n
+    }
+
+    /// Writes the next run's rows (it must be `pending_run(0)`) and flushes them.
     pub fn write(&mut self, record: &RunRecord) -> Result<(), StudyError> {
-        if self.pending.get(self.next) != Some(&record.run) {
+        let expected = (self.next < self.count).then(|| self.pending_run(0));
+        if expected != Some(record.run) {
             return Err(StudyError::Shards {
                 message: format!(
-                    "run {} written out of order (expected {:?})",
-                    record.run,
-                    self.pending.get(self.next)
+                    "run {} written out of order (expected {expected:?})",
+                    record.run
                 ),
             });
         }
@@ -229,10 +238,10 @@ fn complete_lines(path: &Path) -> Result<u64, StudyError> {
 fn keep_recorded(
     plan: &Plan,
     metric_keys: &[&str],
-    runs: &[u64],
+    shard: Shard,
     runs_path: &Path,
     failures_path: &Path,
-) -> Result<Option<usize>, StudyError> {
+) -> Result<Option<u64>, StudyError> {
     if !failures_path.exists() {
         return Ok(None);
     }
@@ -254,14 +263,17 @@ fn keep_recorded(
     let mut keep = reader.position().byte();
     let mut statuses = Vec::new();
     let mut record = csv::StringRecord::new();
-    while statuses.len() < runs.len() {
+    let count = shard.count(plan.len());
+    while (statuses.len() as u64) < count {
         match reader.read_record(&mut record) {
             Ok(true) => {}
             _ => break,
         }
         let row: Vec<String> = record.iter().map(str::to_owned).collect();
         match parse_runs_row(plan, &row, metrics) {
-            Ok(r) if r.run == runs[statuses.len()] => statuses.push((r.run, r.status)),
+            Ok(r) if r.run == shard.k + statuses.len() as u64 * shard.n => {
+                statuses.push((r.run, r.status))
+            }
             _ => break,
         }
         keep = reader.position().byte();
@@ -321,7 +333,7 @@ fn keep_recorded(
             .and_then(|f| f.set_len(len))
             .map_err(io(p))?;
     }
-    Ok(Some(done))
+    Ok(Some(done as u64))
 }
 
 /// Reads a complete study's `runs.csv` back (streamed) and writes `summary.csv` and
