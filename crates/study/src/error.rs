@@ -59,7 +59,7 @@ pub enum StudyError {
         what: String,
         /// the scenario's own error
         #[source]
-        source: SimError,
+        source: Box<SimError>,
     },
     /// The base scenario could not be read or is invalid.
     #[error("{origin}: [study] base = {value}: {source}")]
@@ -70,7 +70,7 @@ pub enum StudyError {
         value: String,
         /// the scenario's error
         #[source]
-        source: SimError,
+        source: Box<SimError>,
     },
     /// `--shard K/N` is malformed.
     #[error("--shard {value}: {message}")]

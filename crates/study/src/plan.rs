@@ -120,7 +120,7 @@ impl Plan {
             Some(path) => scenario_api::load_base(path).map_err(|source| StudyError::Base {
                 origin: origin.clone(),
                 value: toml::Value::String(path.display().to_string()).to_string(),
-                source,
+                source: Box::new(source),
             })?,
             None => {
                 for axis in [TRAJECTORY_AXIS, CONTROLLER_AXIS] {
@@ -154,7 +154,7 @@ impl Plan {
                             StudyError::Scenario {
                                 origin: origin.clone(),
                                 what: format!("[grid] controller = {v}"),
-                                source,
+                                source: Box::new(source),
                             }
                         })
                     } else {
@@ -174,7 +174,7 @@ impl Plan {
             let blame = |key: &str, value: &toml::Value, source: SimError| StudyError::Scenario {
                 origin: origin.clone(),
                 what: format!("[grid] {key} = {value} (cell {c}: {here})"),
-                source,
+                source: Box::new(source),
             };
             let cell_origin = format!("of cell {c}");
             let mut table = base.clone();
@@ -206,7 +206,7 @@ impl Plan {
                     } else {
                         format!("[grid] {} (cell {c}: {here})", axes.join(", "))
                     },
-                    source,
+                    source: Box::new(source),
                 },
             )?;
             // then the other grid keys, each parsed as it is applied
@@ -228,7 +228,7 @@ impl Plan {
                 StudyError::Scenario {
                     origin: origin.clone(),
                     what: format!("[grid] cell {c} ({here})"),
-                    source,
+                    source: Box::new(source),
                 }
             })?;
             // each random key, in kind, on top of the grid

@@ -620,7 +620,7 @@ mod tests {
             ),
             (
                 "[random]\n\"robot.mass\" = { dist = \"uniform\", low = 2.0, high = 1.0 }\n",
-                "[random] robot.mass = { dist = \"uniform\", high = 1.0, low = 2.0 }: low = 2 ≥ high = 1",
+                "}: low = 2 ≥ high = 1: need low < high",
             ),
             (
                 "[random]\n\"robot.mass\" = { dist = \"normal\", mean = 1.0, sd = -1.0 }\n",

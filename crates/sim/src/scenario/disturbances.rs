@@ -30,8 +30,11 @@ use crate::plant::{RobotParams, Wrench};
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DisturbancesSection {
-    /// seed of the noise generators (ChaCha8, stream 0 measurement, stream 1 torque)
-    pub seed: u32,
+    /// seed of the noise generators (ChaCha8, stream 0 measurement, stream 1 torque): any
+    /// 64-bit value, written in TOML (whose integers are signed 64-bit) as the integer with
+    /// the same bits, so `-1` is `2⁶⁴ − 1`
+    #[serde(with = "seed_bits")]
+    pub seed: u64,
     /// external wrench on the platform
     #[serde(with = "super::kind::option", skip_serializing_if = "Option::is_none")]
     pub force: Option<ForceSpec>,
@@ -44,6 +47,20 @@ pub struct DisturbancesSection {
     /// the plant's parameters relative to the robot's (the controller's beliefs)
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mismatch: Option<MismatchSpec>,
+}
+
+/// A 64-bit seed as a TOML integer (signed 64-bit): read as the unsigned value with the same
+/// bits, written back the same way, so every seed round-trips.
+mod seed_bits {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(seed: &u64, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_i64(*seed as i64)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<u64, D::Error> {
+        i64::deserialize(d).map(|v| v as u64)
+    }
 }
 
 impl DisturbancesSection {
@@ -62,7 +79,7 @@ impl DisturbancesSection {
         Disturbances {
             force: self.force.map(|f| f.force()),
             noise: Noise {
-                seed: u64::from(self.seed),
+                seed: self.seed,
                 torque_std: self.torque_noise.map_or(0.0, |t| t.std),
                 measurement_std: [m.x, m.y, m.phi, m.v, m.omega],
             },
