@@ -232,6 +232,24 @@ fn complete_lines(path: &Path) -> Result<u64, StudyError> {
     Ok(0)
 }
 
+/// A reader of the complete lines of a CSV file (up to its last `\n`), past its header;
+/// `None` if the header is not `header`.
+fn complete_rows(
+    path: &Path,
+    header: &[String],
+) -> Result<Option<csv::Reader<std::io::Take<File>>>, StudyError> {
+    let limit = complete_lines(path)?;
+    let file = File::open(path).map_err(io(path))?;
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(true)
+        .from_reader(file.take(limit));
+    let same = reader
+        .headers()
+        .is_ok_and(|h| h.iter().eq(header.iter().map(String::as_str)));
+    Ok(same.then_some(reader))
+}
+
 /// Keeps the recorded prefix of `runs` in `runs.csv` and `failures.csv`, truncating both
 /// after it; returns how many of `runs` are recorded, `None` when a file does not even have
 /// its header (the study was stopped as it started: start again).
@@ -246,20 +264,11 @@ fn keep_recorded(
         return Ok(None);
     }
     // runs.csv: the complete rows that are the shard's runs in order
-    let limit = complete_lines(runs_path)?;
-    let file = File::open(runs_path).map_err(io(runs_path))?;
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .flexible(true)
-        .from_reader(file.take(limit));
     let metrics = metric_keys.len();
-    let want = columns::runs_header(plan.study(), metric_keys);
-    if !reader
-        .headers()
-        .is_ok_and(|h| h.iter().eq(want.iter().map(String::as_str)))
-    {
+    let runs_header = columns::runs_header(plan.study(), metric_keys);
+    let Some(mut reader) = complete_rows(runs_path, &runs_header)? else {
         return Ok(None);
-    }
+    };
     let mut keep = reader.position().byte();
     let mut statuses = Vec::new();
     let mut record = csv::StringRecord::new();
@@ -279,19 +288,9 @@ fn keep_recorded(
         keep = reader.position().byte();
     }
     // failures.csv: one row per non-ok run among those, in order
-    let limit_f = complete_lines(failures_path)?;
-    let file = File::open(failures_path).map_err(io(failures_path))?;
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .flexible(true)
-        .from_reader(file.take(limit_f));
-    let want = columns::failures_header();
-    if !reader
-        .headers()
-        .is_ok_and(|h| h.iter().eq(want.iter().map(String::as_str)))
-    {
+    let Some(mut reader) = complete_rows(failures_path, &columns::failures_header())? else {
         return Ok(None);
-    }
+    };
     let mut keep_f = reader.position().byte();
     let mut done = 0;
     let mut failure = csv::StringRecord::new();
@@ -314,16 +313,12 @@ fn keep_recorded(
     }
     // runs.csv up to the `done`-th row: re-read the positions
     if done < statuses.len() {
-        let file = File::open(runs_path).map_err(io(runs_path))?;
-        let mut reader = csv::ReaderBuilder::new()
-            .has_headers(true)
-            .flexible(true)
-            .from_reader(file.take(limit));
-        let _ = reader.headers();
-        keep = reader.position().byte();
-        for _ in 0..done {
-            let _ = reader.read_record(&mut record);
+        if let Some(mut reader) = complete_rows(runs_path, &runs_header)? {
             keep = reader.position().byte();
+            for _ in 0..done {
+                let _ = reader.read_record(&mut record);
+                keep = reader.position().byte();
+            }
         }
     }
     for (p, len) in [(runs_path, keep), (failures_path, keep_f)] {
