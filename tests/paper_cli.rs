@@ -156,3 +156,71 @@ fn paper_is_deterministic_and_complete() {
     let html = String::from_utf8(read(&first.join("report.html"))).unwrap();
     assert!(html.contains("<svg") && !html.contains("http://") && !html.contains("https://"));
 }
+
+/// `fractrack paper`'s `metrics.json` and `metrics.csv` are byte for byte the committed
+/// `tests/golden/paper-metrics.{json,csv}` (written by the release binary of 12fff28, before
+/// the results contract was redesigned; they change only with the numbers of a run).
+#[test]
+#[ignore = "runs the whole comparison; in CI with --release"]
+fn paper_metrics_files_are_byte_identical_to_the_golden_files() {
+    let dir = tempfile::tempdir().unwrap();
+    paper(dir.path(), None);
+    let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
+    for (written, fixture) in [
+        ("metrics.json", "paper-metrics.json"),
+        ("metrics.csv", "paper-metrics.csv"),
+    ] {
+        assert!(
+            read(&dir.path().join(written)) == read(&golden.join(fixture)),
+            "{written} differs from tests/golden/{fixture}"
+        );
+    }
+}
+
+/// `fractrack paper >/dev/full` and `fractrack paper | head -0`: every file is written before
+/// the table is printed; a full stdout is an error naming it (exit status 1), a reader that
+/// went away ends the command quietly (exit status 0); neither panics.
+#[cfg(target_os = "linux")]
+#[test]
+#[ignore = "runs the whole comparison twice; in CI with --release"]
+fn paper_writes_everything_before_printing_and_survives_its_stdout() {
+    use std::process::Stdio;
+    let dir = tempfile::tempdir().unwrap();
+    let written = |out: &Path| {
+        for f in ["metrics.json", "metrics.csv", "report.html"] {
+            assert!(out.join(f).is_file(), "{} missing", out.join(f).display());
+        }
+    };
+    let full = dir.path().join("full");
+    let o = Command::new(env!("CARGO_BIN_EXE_fractrack"))
+        .args(["paper", "--out", full.to_str().unwrap()])
+        .stdout(
+            std::fs::OpenOptions::new()
+                .write(true)
+                .open("/dev/full")
+                .unwrap(),
+        )
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("standard output") && !err.contains("panicked"),
+        "{err}"
+    );
+    written(&full);
+
+    let closed = dir.path().join("closed");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_fractrack"))
+        .args(["paper", "--out", closed.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    written(&closed);
+}

@@ -185,7 +185,11 @@ fn bad_input_is_rejected_before_writing() {
     assert!(matches!(err, ReportError::DuplicateRun { .. }), "{err}");
 
     let mut cmp = synthetic::comparison(11);
-    cmp.runs[5].series.tau_l.pop();
+    cmp.runs[5]
+        .series
+        .get_mut(&fractrack_sim::signal::TAU_L)
+        .unwrap()
+        .pop();
     let err = write_report_with(&cmp, &out, &small_options()).unwrap_err();
     assert!(
         matches!(
@@ -233,8 +237,8 @@ fn incomplete_and_non_finite_runs_are_reported_not_ranked() {
         .find(|r| r.trajectory == "circle" && r.controller == "pid")
         .unwrap();
     run.incomplete = Some("position error above 100 m at t = 3.2 s".into());
-    run.metrics.iae = Some(1e-9);
-    run.series.x[50] = f64::NAN;
+    run.metrics.iae = 1e-9;
+    run.series.get_mut(&fractrack_sim::signal::X).unwrap()[50] = f64::NAN;
     let dir = tempfile::tempdir().unwrap();
     let mut opts = small_options();
     opts.figures.png = false;
@@ -261,41 +265,47 @@ fn metrics_deserialize_from_the_metrics_json_schema() {
         "control_effort": 12.0, "peak_torque": 4.5}}"#;
     let v: serde_json::Value = serde_json::from_str(json).unwrap();
     let m: fractrack_report::Metrics = serde_json::from_value(v["metrics"].clone()).unwrap();
-    assert_eq!(m.iae, Some(0.5));
+    assert_eq!(m.iae, 0.5);
     assert_eq!(m.convergence_time_1cm, None);
-    assert_eq!(m.peak_torque, Some(4.5));
-    // every key of the schema is a field
-    for key in fractrack_report::METRIC_KEYS {
-        assert!(v["metrics"].get(key).is_some(), "{key}");
+    assert_eq!(m.peak_torque, 4.5);
+    // every key of the schema is a metric of the table
+    for metric in fractrack_report::METRICS {
+        assert!(v["metrics"].get(metric.key).is_some(), "{}", metric.key);
     }
+    // and a key that is not is refused, by name
+    let bad = json.replace("\"rise_time\"", "\"rise_tmie\"");
+    let v: serde_json::Value = serde_json::from_str(&bad).unwrap();
+    let err = serde_json::from_value::<fractrack_report::Metrics>(v["metrics"].clone())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("\"rise_tmie\""), "{err}");
 }
 
 #[test]
 fn degenerate_series_render_without_panicking() {
     use fractrack_report::{Comparison, Metrics, RunData, Series, Setup};
+    use fractrack_sim::signal as sig;
     let empty = RunData {
         trajectory: "line".into(),
         controller: "pid".into(),
         series: Series::default(),
-        metrics: Metrics::default(),
+        metrics: Metrics::UNAVAILABLE,
         incomplete: Some("diverged at t = 0 s".into()),
     };
     let single = RunData {
         trajectory: "line".into(),
         controller: "fopid".into(),
-        series: Series {
-            t: vec![0.0],
-            x_d: vec![0.0],
-            y_d: vec![0.0],
-            x: vec![f64::NAN],
-            y: vec![0.0],
-            tau_r: vec![f64::INFINITY],
-            tau_l: vec![0.0],
-            gains: None,
-        },
+        series: Series::default()
+            .with(sig::T, vec![0.0])
+            .with(sig::X_D, vec![0.0])
+            .with(sig::Y_D, vec![0.0])
+            .with(sig::X, vec![f64::NAN])
+            .with(sig::Y, vec![0.0])
+            .with(sig::TAU_R, vec![f64::INFINITY])
+            .with(sig::TAU_L, vec![0.0]),
         metrics: Metrics {
-            iae: Some(f64::NAN),
-            ..Default::default()
+            iae: f64::NAN,
+            ..Metrics::UNAVAILABLE
         },
         incomplete: None,
     };

@@ -8,7 +8,7 @@ use super::*;
 use crate::error::{SimError, finite, positive};
 use crate::observer::Observer;
 use crate::plant::{AnyPlant, NoSlipPlant, RobotParams, SlipPlant};
-use crate::run::{ClosedLoop, Controller, OpenLoop, RunSummary, Simulation};
+use crate::run::{ClosedLoop, ControlPolicy, OpenLoop, RunSummary, Simulation};
 
 /// What a built scenario makes a fresh controller from, for every run. The closed loop keeps
 /// the validated ingredients and the parsed fuzzy system rather than a built controller, and
@@ -110,7 +110,7 @@ impl BuiltScenario {
 
     /// A fresh controller for one run (built anew from the validated scenario; it cannot fail
     /// for a scenario that built, the `Result` only guards that).
-    pub fn controller(&self) -> Result<Box<dyn Controller + Send>, SimError> {
+    pub fn controller(&self) -> Result<Box<dyn ControlPolicy + Send>, SimError> {
         Ok(match &self.prototype {
             Prototype::OpenLoop(o) => Box::new(o.clone()),
             Prototype::ClosedLoop(c) => Box::new(c.build()?),
