@@ -19,8 +19,9 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
+use fractrack_sim::metrics::METRICS;
 use fractrack_sim::scenario::BuiltScenario;
-use fractrack_sim::study;
+use fractrack_sim::study::{self, Run};
 use fractrack_study::columns::Status;
 use fractrack_study::execute::{Counts, execute};
 use fractrack_study::output::{self, Writer};
@@ -71,7 +72,8 @@ pub enum StudyCommand {
 
 /// The metric keys, in the order of `metrics.json`.
 fn metric_keys() -> &'static [&'static str] {
-    &fractrack_report::METRIC_KEYS
+    static KEYS: std::sync::OnceLock<Vec<&'static str>> = std::sync::OnceLock::new();
+    KEYS.get_or_init(|| METRICS.iter().map(|m| m.key).collect())
 }
 
 /// Builds a run's scenario; the error is the run's failure message.
@@ -91,10 +93,8 @@ fn record(spec: &RunSpec, out: Result<study::RunOutput, String>) -> RunRecord {
             message,
         },
         Ok(out) => {
-            let values = out
-                .metrics
-                .and_then(|m| serde_json::to_value(m).ok())
-                .unwrap_or_default();
+            let values =
+                |m: &fractrack_sim::metrics::Metric| out.metrics.as_ref().and_then(|x| m.of(x));
             RunRecord {
                 run: spec.run,
                 status: if out.incomplete.is_some() {
@@ -102,10 +102,7 @@ fn record(spec: &RunSpec, out: Result<study::RunOutput, String>) -> RunRecord {
                 } else {
                     Status::Ok
                 },
-                metrics: keys
-                    .iter()
-                    .map(|k| values.get(k).and_then(|v| v.as_f64()))
-                    .collect(),
+                metrics: METRICS.iter().map(values).collect(),
                 message: out.incomplete.unwrap_or_default(),
             }
         }
@@ -114,7 +111,7 @@ fn record(spec: &RunSpec, out: Result<study::RunOutput, String>) -> RunRecord {
 
 /// One run in memory (metrics only).
 fn run_metrics(spec: &RunSpec) -> RunRecord {
-    let out = build(spec).and_then(|b| study::run(&b, 0).map_err(|e| e.to_string()));
+    let out = build(spec).and_then(|b| Run::of(&b).execute().map_err(|e| e.to_string()));
     record(spec, out)
 }
 
@@ -122,7 +119,10 @@ fn run_metrics(spec: &RunSpec) -> RunRecord {
 fn run_full(spec: &RunSpec, dir: &Path) -> RunRecord {
     let out = build(spec).and_then(|b| {
         fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-        study::run_to_dir(&b, dir, 0).map_err(|e| e.to_string())
+        Run::of(&b)
+            .into_dir(dir)
+            .execute()
+            .map_err(|e| e.to_string())
     });
     record(spec, out)
 }

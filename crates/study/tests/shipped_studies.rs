@@ -3,18 +3,13 @@
 
 use std::path::Path;
 
-use fractrack_sim::metrics::MetricsAccumulator;
+use fractrack_sim::metrics::METRICS;
 use fractrack_study::plan::Plan;
 use fractrack_study::study_file::StudyFile;
 
-/// The metric keys as the simulator serializes them.
+/// The metric keys, in the order of `metrics.json`.
 fn metric_keys() -> Vec<String> {
-    let mut m = MetricsAccumulator::new(0.5, 1).unwrap();
-    for e in [0.1, 0.0] {
-        m.push(e, 0.0, fractrack_control::WheelTorques::new(0.0, 0.0));
-    }
-    let v = serde_json::to_value(m.finish().unwrap()).unwrap();
-    v.as_object().unwrap().keys().cloned().collect()
+    METRICS.iter().map(|m| m.key.to_owned()).collect()
 }
 
 fn plan(name: &str) -> Plan {
