@@ -18,6 +18,9 @@ pub enum StudyError {
         /// the I/O error
         source: std::io::Error,
     },
+    /// A file could not be written (the one atomic writer's error, naming the file).
+    #[error(transparent)]
+    Write(#[from] fractrack_sim::writer::WriteError),
     /// A file is not valid TOML (the parser's message names line and column).
     #[error("{origin}: invalid TOML: {message}")]
     Toml {

@@ -18,6 +18,8 @@ use std::fs::{self, File, OpenOptions};
 use std::io::{BufWriter, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
+use fractrack_sim::writer::{AtomicFile, write_file};
+
 use crate::aggregate::StudyStats;
 use crate::columns::{self, Status};
 use crate::error::StudyError;
@@ -55,11 +57,9 @@ pub fn csv_line(fields: &[String]) -> String {
     String::from_utf8(w.into_inner().unwrap_or_default()).unwrap_or_default()
 }
 
-/// Writes `text` to `path` under a temporary name and renames it into place.
+/// Writes `text` to `path` through the one atomic writer.
 fn write_atomic(path: &Path, text: &str) -> Result<(), StudyError> {
-    let tmp = path.with_extension("tmp~");
-    fs::write(&tmp, text).map_err(io(&tmp))?;
-    fs::rename(&tmp, path).map_err(io(path))
+    Ok(write_file(path, text.as_bytes())?)
 }
 
 /// Appends runs to a study directory, in run order.
@@ -461,23 +461,19 @@ pub fn merge<'p>(
     if shard_txt.exists() {
         fs::remove_file(&shard_txt).map_err(io(&shard_txt))?;
     }
-    let runs_tmp = out.join("runs.csv.tmp~");
-    let failures_tmp = out.join("failures.csv.tmp~");
-    let mut runs_out = BufWriter::new(File::create(&runs_tmp).map_err(io(&runs_tmp))?);
-    let mut failures_out = BufWriter::new(File::create(&failures_tmp).map_err(io(&failures_tmp))?);
-    let w = |f: &mut BufWriter<File>, p: &Path, line: String| {
-        f.write_all(line.as_bytes()).map_err(io(p))
+    let runs_path = out.join(RUNS_CSV);
+    let failures_path = out.join(FAILURES_CSV);
+    let mut runs_out = AtomicFile::create(&runs_path)?;
+    let mut failures_out = AtomicFile::create(&failures_path)?;
+    let w = |f: &mut AtomicFile, line: String| {
+        let p = f.path().to_owned();
+        f.write_all(line.as_bytes()).map_err(io(&p))
     };
     w(
         &mut runs_out,
-        &runs_tmp,
         csv_line(&columns::runs_header(plan.study(), metric_keys)),
     )?;
-    w(
-        &mut failures_out,
-        &failures_tmp,
-        csv_line(&columns::failures_header()),
-    )?;
+    w(&mut failures_out, csv_line(&columns::failures_header()))?;
     let mut record = csv::StringRecord::new();
     for run in 0..plan.len() {
         let Some(s) = shards.iter_mut().find(|s| s.shard.contains(run)) else {
@@ -499,7 +495,7 @@ pub fn merge<'p>(
         if r.run != run {
             return Err(short(RUNS_CSV));
         }
-        w(&mut runs_out, &runs_tmp, csv_line(&row))?;
+        w(&mut runs_out, csv_line(&row))?;
         if r.status != Status::Ok {
             let ok = matches!(s.failures.read_record(&mut record), Ok(true))
                 && record.get(0) == Some(run.to_string().as_str());
@@ -507,7 +503,7 @@ pub fn merge<'p>(
                 return Err(short(FAILURES_CSV));
             }
             let row: Vec<String> = record.iter().map(str::to_owned).collect();
-            w(&mut failures_out, &failures_tmp, csv_line(&row))?;
+            w(&mut failures_out, csv_line(&row))?;
         }
     }
     for s in &mut shards {
@@ -520,10 +516,7 @@ pub fn merge<'p>(
             });
         }
     }
-    runs_out.flush().map_err(io(&runs_tmp))?;
-    failures_out.flush().map_err(io(&failures_tmp))?;
-    drop((runs_out, failures_out));
-    fs::rename(&runs_tmp, out.join(RUNS_CSV)).map_err(io(out))?;
-    fs::rename(&failures_tmp, out.join(FAILURES_CSV)).map_err(io(out))?;
+    runs_out.commit()?;
+    failures_out.commit()?;
     finalize(plan, metric_keys, out)
 }
