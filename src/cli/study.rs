@@ -54,6 +54,10 @@ pub struct StudyArgs {
     /// Worker threads (default: RAYON_NUM_THREADS, else one per core).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
+    /// Replace (or remove) files in the output directory that fractrack did not write (by
+    /// default such a file is an error).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// `fractrack study merge`.
@@ -67,6 +71,9 @@ pub enum StudyCommand {
         /// Output directory.
         #[arg(long)]
         out: PathBuf,
+        /// Replace (or remove) files in the output directory that fractrack did not write.
+        #[arg(long)]
+        force: bool,
     },
 }
 
@@ -146,7 +153,9 @@ fn plan_of(path: &Path) -> anyhow::Result<Plan> {
 }
 
 pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
-    if let Some(StudyCommand::Merge { shards, out }) = args.command {
+    if let Some(StudyCommand::Merge { shards, out, force }) = args.command {
+        fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+        fractrack_sim::manifest::guard(&out, force);
         return merge(&shards, &out, args.threads);
     }
     let Some(path) = args.study else {
@@ -157,6 +166,8 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
     let out = args
         .out
         .unwrap_or_else(|| PathBuf::from(format!("study-{}", plan.study().name)));
+    fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    fractrack_sim::manifest::guard(&out, args.force);
     if let Some(k) = args.run {
         let spec = plan.run(k).with_context(|| {
             format!(
@@ -165,14 +176,14 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
             )
         })?;
         let r = run_full(&spec, &out);
-        println!(
-            "run {k} (cell {}, replicate {}, seed {}): {} → {}",
+        super::output::stdout(&format!(
+            "run {k} (cell {}, replicate {}, seed {}): {} → {}\n",
             spec.cell,
             spec.replicate,
             spec.seed,
             r.status.as_str(),
             out.display()
-        );
+        ))?;
         if r.status == Status::Failed {
             anyhow::bail!("run {k} failed: {}", r.message);
         }
@@ -239,14 +250,14 @@ fn finish(plan: &Plan, out: &Path) -> anyhow::Result<()> {
 
 fn report_counts(shard: Option<Shard>, c: Counts, out: &Path) {
     let which = shard.map_or(String::new(), |s| format!(" of shard {s}"));
-    eprintln!(
+    super::output::note(&format!(
         "{} runs{which} run now: {} ok, {} diverged, {} failed (failures.csv) → {}",
         c.ok + c.diverged + c.failed,
         c.ok,
         c.diverged,
         c.failed,
         out.display()
-    );
+    ));
 }
 
 fn merge(shards: &[PathBuf], out: &Path, threads: Option<usize>) -> anyhow::Result<()> {
@@ -266,12 +277,12 @@ fn merge(shards: &[PathBuf], out: &Path, threads: Option<usize>) -> anyhow::Resu
         }
     }
     pool(threads)?.install(|| finish(&plan, out))?;
-    eprintln!(
+    super::output::note(&format!(
         "merged {} shards: {} runs → {}",
         shards.len(),
         plan.len(),
         out.display()
-    );
+    ));
     Ok(())
 }
 

@@ -129,20 +129,16 @@ impl<'p> Writer<'p> {
             match shard {
                 Some(s) => write_atomic(&dir.join(SHARD_TXT), &format!("{s}\n"))?,
                 None => {
-                    let p = dir.join(SHARD_TXT);
-                    if p.exists() {
-                        fs::remove_file(&p).map_err(io(&p))?;
-                    }
+                    // an earlier shard's marker (only fractrack's own: crate docs of
+                    // fractrack_sim::manifest)
+                    fractrack_sim::manifest::remove_if_ours(&dir.join(SHARD_TXT))?;
                 }
             }
             for p in [SUMMARY_CSV, RANKING_CSV] {
-                let p = dir.join(p);
-                if p.exists() {
-                    fs::remove_file(&p).map_err(io(&p))?;
-                }
+                fractrack_sim::manifest::remove_if_ours(&dir.join(p))?;
             }
-            fs::write(&runs_path, &runs_header).map_err(io(&runs_path))?;
-            fs::write(&failures_path, &failures_header).map_err(io(&failures_path))?;
+            write_atomic(&runs_path, &runs_header)?;
+            write_atomic(&failures_path, &failures_header)?;
         }
         let append = |p: &Path| {
             OpenOptions::new()
