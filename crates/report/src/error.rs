@@ -91,6 +91,25 @@ pub enum ReportError {
         /// what is allowed
         reason: &'static str,
     },
+    /// A fuzzy system could not be built or evaluated for its plots.
+    #[error("fuzzy system {system}: {source}")]
+    Fuzzy {
+        /// the system's name
+        system: String,
+        /// the engine's error
+        #[source]
+        source: fractrack_fuzzy::FuzzyError,
+    },
+    /// Data given to a plot or an animation is unusable (lengths, non-finite values, ranges).
+    #[error("{what} = {value}: {reason}")]
+    InvalidData {
+        /// what the value is, e.g. `animation circle/pid: phi`
+        what: String,
+        /// the offending value or length
+        value: String,
+        /// what is required
+        reason: &'static str,
+    },
 }
 
 impl ReportError {

@@ -658,7 +658,7 @@ fn tick_formatter((lo, hi): (f64, f64)) -> impl Fn(&f64) -> String {
 
 type Drawn = Result<(), String>;
 
-fn text_style(size: u32) -> TextStyle<'static> {
+pub(crate) fn text_style(size: u32) -> TextStyle<'static> {
     (FONT, size).into_font().color(&BLACK)
 }
 

@@ -75,8 +75,10 @@ mod analysis;
 mod error;
 mod figures;
 mod fsutil;
+mod fuzzy_plot;
 mod html;
 mod model;
+pub mod palette;
 pub mod synthetic;
 mod table;
 
@@ -91,6 +93,10 @@ pub use figures::{
     FigureFiles, FigureKind, FigureOptions, LIMIT_COLOR, REFERENCE_COLOR, RenderedFigure,
     controller_color, minmax_indices, paper_figures, render_svg_figures, stride_indices,
     write_figures,
+};
+pub use fuzzy_plot::{
+    FuzzyFigure, FuzzyFigureFiles, FuzzyFigureKind, FuzzyPlotOptions, OperatingPoints, Saturation,
+    Surface, contour_lines, fuzzy_figures, saturation, surfaces_over, write_fuzzy_figures,
 };
 pub use html::{escape_html, render_html};
 pub use model::{
