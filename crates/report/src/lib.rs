@@ -72,6 +72,7 @@
 #![warn(missing_docs)]
 
 mod analysis;
+mod animation;
 mod error;
 mod figures;
 mod fsutil;
@@ -87,6 +88,10 @@ use std::path::{Path, PathBuf};
 pub use analysis::{
     BestEntry, ClaimCheck, Findings, PAPER_RISE_TIME_LIMIT, TorqueFinding, TorqueRow, Verdict,
     analyse, best_table, check_claims, mean_ranking, torque_finding,
+};
+pub use animation::{
+    AnimatedRun, Animation, AnimationInput, AnimationOptions, RobotShape, animation,
+    size_bound as animation_size_bound, standalone_html as standalone_animation_html,
 };
 pub use error::ReportError;
 pub use figures::{
