@@ -82,8 +82,8 @@ fn report_has_every_run_and_is_self_contained() {
     assert!(html.contains("<span class=\"fails\">does not hold</span>"));
     assert!(html.contains("<span class=\"holds\">holds</span>"));
 
-    // 5 trajectories × (path, x, y, torque, gains)
-    assert_eq!(files.figures.len(), 25);
+    // 5 trajectories × (path, x, y, error, torque, gains)
+    assert_eq!(files.figures.len(), 30);
     for traj in ["line", "l-shape", "sinusoid", "circle", "lemniscate"] {
         let kinds: Vec<FigureKind> = files
             .figures
@@ -97,6 +97,7 @@ fn report_has_every_run_and_is_self_contained() {
                 FigureKind::Path,
                 FigureKind::X,
                 FigureKind::Y,
+                FigureKind::Error,
                 FigureKind::Torque,
                 FigureKind::Gains
             ]
@@ -117,7 +118,7 @@ fn report_has_every_run_and_is_self_contained() {
     // nothing but the outputs: no temporary files left behind
     let names: Vec<String> = all_files(dir.path()).into_iter().map(|(n, _)| n).collect();
     assert!(names.iter().all(|n| !n.contains(".tmp")), "{names:?}");
-    assert_eq!(names.len(), 2 + 2 * 25);
+    assert_eq!(names.len(), 2 + 2 * 30);
 }
 
 #[test]
@@ -305,7 +306,7 @@ fn degenerate_series_render_without_panicking() {
     };
     let dir = tempfile::tempdir().unwrap();
     let files = write_report_with(&cmp, dir.path(), &small_options()).unwrap();
-    assert_eq!(files.figures.len(), 4);
+    assert_eq!(files.figures.len(), 5);
     let html = fs::read_to_string(&files.html).unwrap();
     assert!(html.contains("No setup was recorded."));
     assert!(html.contains("diverged at t = 0 s"));
