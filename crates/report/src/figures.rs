@@ -142,6 +142,16 @@ pub enum FigureKind {
 }
 
 impl FigureKind {
+    /// Every kind, in the order the figures of a trajectory are drawn.
+    pub const ALL: [FigureKind; 6] = [
+        Self::Path,
+        Self::X,
+        Self::Y,
+        Self::Error,
+        Self::Torque,
+        Self::Gains,
+    ];
+
     /// The file-name suffix: `path`, `x`, `y`, `error`, `torque`, `gains`.
     pub fn suffix(self) -> &'static str {
         match self {
@@ -1609,12 +1619,24 @@ pub fn render_svg_figures(
     c: &Comparison,
     opts: &FigureOptions,
 ) -> Result<Vec<RenderedFigure>, ReportError> {
+    render_svg_figures_of(c, opts, &FigureKind::ALL)
+}
+
+/// Like [`render_svg_figures`], only the figures of the given kinds.
+pub fn render_svg_figures_of(
+    c: &Comparison,
+    opts: &FigureOptions,
+    kinds: &[FigureKind],
+) -> Result<Vec<RenderedFigure>, ReportError> {
     c.validate()?;
     opts.validate()?;
     ensure_font()?;
     let mut out = Vec::new();
     for traj in c.trajectories() {
         for spec in figure_specs(c, traj, opts) {
+            if !kinds.contains(&spec.kind) {
+                continue;
+            }
             out.push(RenderedFigure {
                 trajectory: spec.trajectory.clone(),
                 kind: spec.kind,

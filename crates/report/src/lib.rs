@@ -96,8 +96,8 @@ pub use animation::{
 pub use error::ReportError;
 pub use figures::{
     FigureFiles, FigureKind, FigureOptions, LIMIT_COLOR, REFERENCE_COLOR, RenderedFigure,
-    controller_color, minmax_indices, paper_figures, render_svg_figures, stride_indices,
-    write_figures,
+    controller_color, minmax_indices, paper_figures, render_svg_figures, render_svg_figures_of,
+    stride_indices, write_figures,
 };
 pub use fuzzy_plot::{
     FuzzyFigure, FuzzyFigureFiles, FuzzyFigureKind, FuzzyPlotOptions, OperatingPoints, Saturation,

@@ -216,3 +216,16 @@ fn runs_min(runs: &[RunData]) -> usize {
 fn runs_max(runs: &[RunData]) -> usize {
     runs.iter().map(|r| r.series.t.len()).max().unwrap_or(0)
 }
+
+/// Headings along a path, rad: the direction of motion between the neighbouring samples (the
+/// synthetic runs have no heading of their own; a differential-drive robot moving forward
+/// points where it goes).
+pub fn headings(x: &[f64], y: &[f64]) -> Vec<f64> {
+    let n = x.len().min(y.len());
+    (0..n)
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+            (y[b] - y[a]).atan2(x[b] - x[a])
+        })
+        .collect()
+}

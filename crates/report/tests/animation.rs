@@ -5,24 +5,13 @@ use fractrack_report::{
     animation_size_bound, standalone_animation_html, synthetic,
 };
 
-/// Headings along each path (the synthetic runs have none): the direction of motion.
-fn headings(x: &[f64], y: &[f64]) -> Vec<f64> {
-    let n = x.len();
-    (0..n)
-        .map(|i| {
-            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
-            (y[b] - y[a]).atan2(x[b] - x[a])
-        })
-        .collect()
-}
-
 /// Every trajectory of a synthetic paper-sized comparison sampled every 10 ms, as the report's
 /// series are.
 fn animate_all(c: &Comparison, opts: &AnimationOptions) -> Vec<Animation> {
     let phis: Vec<Vec<f64>> = c
         .runs
         .iter()
-        .map(|r| headings(&r.series.x, &r.series.y))
+        .map(|r| synthetic::headings(&r.series.x, &r.series.y))
         .collect();
     c.trajectories()
         .into_iter()
