@@ -1604,7 +1604,7 @@ fn render_png(spec: &FigureSpec, opts: &FigureOptions, path: &Path) -> Result<()
 /// let series = Series {
 ///     x_d: t.iter().map(|t| 0.3 * t).collect(), y_d: t.iter().map(|t| 0.3 * t).collect(),
 ///     x: t.iter().map(|t| 0.29 * t).collect(), y: t.iter().map(|t| 0.31 * t).collect(),
-///     tau_r: vec![0.1; 50], tau_l: vec![0.1; 50], gains: None, t,
+///     tau_r: vec![0.1; 50], tau_l: vec![0.1; 50], gains: None, t, ..Default::default()
 /// };
 /// let c = Comparison {
 ///     setup: Setup::new("demo"),
@@ -1853,6 +1853,7 @@ mod tests {
             tau_l: vec![0.2; t.len()],
             gains: None,
             t: t.clone(),
+            ..Default::default()
         };
         let run = |c: &str| RunData {
             trajectory: "l-shape".into(),

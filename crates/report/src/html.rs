@@ -1,6 +1,8 @@
 //! The self-contained `report.html`: the setup, the table, what it shows (computed), the
 //! paper's claims checked, the peak torques against an actuator, and the figures inline as
-//! SVG. The page loads nothing: no scripts, no style sheets, no images by URL.
+//! SVG, and any further sections (the scheduler's pictures, the animations with their small
+//! inline scripts). The page loads nothing: no external scripts, no style sheets, no images
+//! by URL.
 
 use std::fmt::Write as _;
 
@@ -34,7 +36,7 @@ pub fn escape_html(text: &str) -> String {
 
 /// An SVG document made fit for inlining in HTML: no XML declaration, no namespace URL
 /// (HTML5 parses inline `<svg>` without it).
-fn inline_svg(svg: &str) -> String {
+pub(crate) fn inline_svg(svg: &str) -> String {
     let body = match svg.find("<svg") {
         Some(i) => &svg[i..],
         None => svg,
@@ -109,6 +111,17 @@ fn metrics_table(out: &mut String, c: &Comparison, columns: &[TableColumn]) {
 
 /// The whole page.
 pub fn render_html(c: &Comparison, findings: &Findings, figures: &[RenderedFigure]) -> String {
+    render_html_with(c, findings, figures, "")
+}
+
+/// The whole page with further sections (HTML, e.g. the scheduler's pictures and the
+/// animations) after the figures.
+pub fn render_html_with(
+    c: &Comparison,
+    findings: &Findings,
+    figures: &[RenderedFigure],
+    sections: &str,
+) -> String {
     let mut out = String::new();
     let title = if c.setup.title.is_empty() {
         "Controller comparison".to_string()
@@ -273,6 +286,8 @@ pub fn render_html(c: &Comparison, findings: &Findings, figures: &[RenderedFigur
             );
         }
     }
+
+    out.push_str(sections);
 
     // Definitions.
     out.push_str(

@@ -31,8 +31,15 @@
 //! ```text
 //! <out>/report.html
 //! <out>/metrics.csv
-//! <out>/figures/<trajectory>-{path,x,y,torque,gains}.{svg,png}
+//! <out>/figures/<trajectory>-{path,x,y,error,torque,gains}.{svg,png}
+//! <out>/figures/<system>-mf-<variable>.{svg,png}             (with Pictures::scheduler)
+//! <out>/figures/<system>-surface-<output>-<x>-<y>.{svg,png}
+//! <out>/animations/<trajectory>.html                         (runs with headings)
 //! ```
+//!
+//! The page also shows the fuzzy scheduler's pictures ([`fuzzy_figures`], the runs' scheduler
+//! inputs marked on its surfaces) and one animation per trajectory ([`animation`]), as set by
+//! [`ReportOptions::pictures`].
 //!
 //! Every file is written atomically (temporary file in the same directory, then rename).
 //!
@@ -52,6 +59,7 @@
 //!         tau_l: vec![0.5; t.len()],
 //!         gains: None,
 //!         t: t.clone(),
+//!         ..Default::default()
 //!     },
 //!     metrics: Metrics { iae: Some(iae), rise_time: Some(2.0), peak_torque: Some(0.5),
 //!                        ..Default::default() },
@@ -80,6 +88,7 @@ mod fuzzy_plot;
 mod html;
 mod model;
 pub mod palette;
+mod pictures;
 pub mod synthetic;
 mod table;
 
@@ -103,11 +112,12 @@ pub use fuzzy_plot::{
     FuzzyFigure, FuzzyFigureFiles, FuzzyFigureKind, FuzzyPlotOptions, OperatingPoints, Saturation,
     Surface, contour_lines, fuzzy_figures, saturation, surfaces_over, write_fuzzy_figures,
 };
-pub use html::{escape_html, render_html};
+pub use html::{escape_html, render_html, render_html_with};
 pub use model::{
     ActuatorReference, Comparison, METRIC_KEYS, Metrics, PROPOSED_CONTROLLER, RunData,
     ScheduledGains, Series, Setup, controller_label,
 };
+pub use pictures::{Pictures, operating_points, scheduler_units};
 pub use table::{
     TABLE_COLUMNS, TableColumn, best_controllers, column_of, format_cell, format_table,
     format_value, metrics_csv, rank_value, write_metrics_csv,
@@ -121,6 +131,9 @@ pub struct ReportOptions {
     /// the actuator the peak torques are compared with (`None`: no comparison);
     /// default [`ActuatorReference::pioneer_3dx`]
     pub actuator: Option<ActuatorReference>,
+    /// the scheduler's pictures and the animations (`None`: neither); default: animations
+    /// only (set [`Pictures::scheduler`] to draw a fuzzy scheduler)
+    pub pictures: Option<Pictures>,
 }
 
 impl Default for ReportOptions {
@@ -128,6 +141,7 @@ impl Default for ReportOptions {
         Self {
             figures: FigureOptions::default(),
             actuator: Some(ActuatorReference::pioneer_3dx()),
+            pictures: Some(Pictures::default()),
         }
     }
 }
@@ -141,6 +155,10 @@ pub struct ReportFiles {
     pub metrics_csv: PathBuf,
     /// every figure's SVG (and PNG) under `<out>/figures/`
     pub figures: Vec<FigureFiles>,
+    /// the scheduler's figures under `<out>/figures/`
+    pub fuzzy_figures: Vec<FuzzyFigureFiles>,
+    /// the standalone animation pages `<out>/animations/<trajectory>.html`
+    pub animations: Vec<PathBuf>,
 }
 
 /// Writes the whole report with [`ReportOptions::default`]: `report.html`, `metrics.csv` and
@@ -166,12 +184,18 @@ pub fn write_report_with(
     let metrics_csv = out_dir.join("metrics.csv");
     write_metrics_csv(c, &metrics_csv)?;
     let findings = analyse(c, opts.actuator.as_ref());
-    let page = render_html(c, &findings, &rendered);
+    let pictures = match &opts.pictures {
+        Some(p) => pictures::write_pictures(c, p, out_dir, opts.figures.png)?,
+        None => pictures::PictureOutput::default(),
+    };
+    let page = render_html_with(c, &findings, &rendered, &pictures.html);
     let html = out_dir.join("report.html");
     fsutil::write_atomic(&html, page.as_bytes())?;
     Ok(ReportFiles {
         html,
         metrics_csv,
         figures,
+        fuzzy_figures: pictures.fuzzy,
+        animations: pictures.animations,
     })
 }

@@ -103,6 +103,9 @@ pub struct Series {
     /// the gains scheduled by the fuzzy system (fuzzy controllers only)
     #[serde(default)]
     pub gains: Option<ScheduledGains>,
+    /// heading φ of the robot, rad (empty: not recorded; the run is then not animated)
+    #[serde(default)]
+    pub phi: Vec<f64>,
 }
 
 /// Gains scheduled over time by a fuzzy controller (one entry per sample of [`Series::t`]).
@@ -114,6 +117,12 @@ pub struct ScheduledGains {
     pub k_i: Vec<f64>,
     /// derivative gain K_D
     pub k_d: Vec<f64>,
+    /// the scheduler's input e_v = v_ref − v, m/s (empty: not recorded)
+    #[serde(default)]
+    pub e_v: Vec<f64>,
+    /// the scheduler's input e_ω = ω_ref − ω, rad/s (empty: not recorded)
+    #[serde(default)]
+    pub e_omega: Vec<f64>,
 }
 
 /// The metrics of one run (scenarios.md §4). `None` means "never" for the convergence and
@@ -343,6 +352,15 @@ impl RunData {
                 ("k_i", g.k_i.len()),
                 ("k_d", g.k_d.len()),
             ]);
+            // optional columns: empty or complete
+            for (field, v) in [("e_v", &g.e_v), ("e_omega", &g.e_omega)] {
+                if !v.is_empty() {
+                    columns.push((field, v.len()));
+                }
+            }
+        }
+        if !s.phi.is_empty() {
+            columns.push(("phi", s.phi.len()));
         }
         for (field, len) in columns {
             if len != expected {
@@ -500,6 +518,7 @@ mod tests {
                 tau_r: vec![0.0, 1.0],
                 tau_l: vec![0.0, 1.0],
                 gains: None,
+                ..Default::default()
             },
             metrics: Metrics::default(),
             incomplete: None,

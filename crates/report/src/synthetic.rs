@@ -79,11 +79,19 @@ pub fn run(trajectory: &str, controller: &str, time_constant: f64, samples: usiz
             gains.k_p.push(10.0 + 5.0 * decay);
             gains.k_i.push(1.5 + 0.5 * (1.0 - decay));
             gains.k_d.push(0.35 * (1.0 + decay * wobble));
+            // scheduler inputs: a start beyond the e_v range, decaying oscillations
+            gains
+                .e_v
+                .push(1.4 * decay * wobble + 0.05 * (0.7 * t).sin());
+            gains
+                .e_omega
+                .push(2.4 * decay * (3.0 * t).cos() + 0.1 * (1.3 * t).sin());
         }
     }
     if fuzzy {
         s.gains = Some(gains);
     }
+    s.phi = headings(&s.x, &s.y);
     let metrics = metrics_of(&s);
     RunData {
         trajectory: trajectory.to_string(),

@@ -58,17 +58,25 @@ fn report_has_every_run_and_is_self_contained() {
         );
         assert!(html.contains(&row), "missing row {row}");
     }
-    // no external resources of any kind, no scripts
-    for needle in [
-        "http", "src=", "href=", "url(", "<script", "<link", "@import",
-    ] {
+    // no external resources of any kind; scripts only inline, one per animation
+    for needle in ["http", "src=", "href=", "url(", "<link", "@import"] {
         assert!(!html.contains(needle), "report.html contains {needle:?}");
     }
+    assert_eq!(html.matches("<script").count(), files.animations.len());
+    assert_eq!(html.matches("<script>").count(), files.animations.len());
+    assert_eq!(
+        files.animations.len(),
+        5,
+        "the synthetic runs have headings"
+    );
     // the user's text is escaped
     assert!(html.contains("a &amp; b &lt;script&gt;alert(1)&lt;/script&gt;"));
     assert!(html.contains("note &lt;script&gt;"));
     // figures are inline SVG with real text
-    assert_eq!(html.matches("<svg").count(), files.figures.len());
+    assert_eq!(
+        html.matches("<svg").count(),
+        files.figures.len() + files.animations.len()
+    );
     assert!(html.contains("<text"));
     // the claims section and the actuator comparison are there
     assert!(html.contains("The paper's claims in these results"));
@@ -118,7 +126,8 @@ fn report_has_every_run_and_is_self_contained() {
     // nothing but the outputs: no temporary files left behind
     let names: Vec<String> = all_files(dir.path()).into_iter().map(|(n, _)| n).collect();
     assert!(names.iter().all(|n| !n.contains(".tmp")), "{names:?}");
-    assert_eq!(names.len(), 2 + 2 * 30);
+    // report.html, metrics.csv, 30 figures as SVG and PNG, 5 animation pages
+    assert_eq!(names.len(), 2 + 2 * 30 + 5);
 }
 
 #[test]
@@ -293,6 +302,7 @@ fn degenerate_series_render_without_panicking() {
             tau_r: vec![f64::INFINITY],
             tau_l: vec![0.0],
             gains: None,
+            ..Default::default()
         },
         metrics: Metrics {
             iae: Some(f64::NAN),

@@ -1,0 +1,272 @@
+//! The report's pictures besides the paper's figures: the fuzzy scheduler's membership
+//! functions and control surfaces with the runs' operating points marked ([`crate::fuzzy_figures`]),
+//! and one animation per trajectory ([`crate::animation`]).
+//!
+//! Files written under the report's directory:
+//!
+//! ```text
+//! <out>/figures/<system>-mf-<variable>.{svg,png}
+//! <out>/figures/<system>-surface-<output>-<x>-<y>.{svg,png}
+//! <out>/animations/<trajectory>.html      (standalone, for slides)
+//! ```
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use fractrack_fuzzy::Engine;
+
+use crate::ReportError;
+use crate::animation::{
+    AnimatedRun, AnimationInput, AnimationOptions, RobotShape, animation, standalone_html,
+};
+use crate::fsutil;
+use crate::fuzzy_plot::{
+    FuzzyFigureFiles, FuzzyFigureKind, FuzzyPlotOptions, OperatingPoints, write_fuzzy_figures,
+};
+use crate::html::{escape_html, inline_svg};
+use crate::model::{Comparison, RunData, controller_label};
+
+/// What [`crate::write_report_with`] draws besides the paper's figures.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pictures {
+    /// the fuzzy gain scheduler to draw (membership functions, surfaces with the runs'
+    /// `(e_v, e_ω)` marked); `None`: no scheduler section
+    pub scheduler: Option<Engine>,
+    /// size and grid of the scheduler's pictures (PNGs follow [`crate::FigureOptions::png`])
+    pub fuzzy: FuzzyPlotOptions,
+    /// animate every trajectory whose runs all recorded their heading
+    pub animations: bool,
+    /// frame rate and size of the animations
+    pub animation: AnimationOptions,
+    /// the robot drawn in the animations
+    pub robot: RobotShape,
+}
+
+impl Default for Pictures {
+    fn default() -> Self {
+        Self {
+            scheduler: None,
+            fuzzy: FuzzyPlotOptions {
+                units: scheduler_units(),
+                ..Default::default()
+            },
+            animations: true,
+            animation: AnimationOptions::default(),
+            robot: RobotShape::default(),
+        }
+    }
+}
+
+/// The units of the scheduler's variables (docs/control.md §2.2; the gains per unit of the
+/// v-channel's error, m/s; the ω channel uses the same numbers per rad/s).
+pub fn scheduler_units() -> Vec<(String, String)> {
+    [
+        ("e_v", "m/s"),
+        ("e_omega", "rad/s"),
+        ("k_p", "N·m/(m/s)"),
+        ("k_i", "N·m·s^−λ/(m/s)"),
+        ("k_d", "N·m·s^μ/(m/s)"),
+    ]
+    .into_iter()
+    .map(|(a, b)| (a.to_string(), b.to_string()))
+    .collect()
+}
+
+/// The scheduler inputs `(e_v, e_ω)` of every run that recorded them, as operating points
+/// for the surfaces over `e_v` and `e_omega`; `None` if no run did.
+pub fn operating_points(c: &Comparison) -> Option<OperatingPoints> {
+    let mut points = Vec::new();
+    let mut controllers: Vec<&str> = Vec::new();
+    let mut trajectories: Vec<&str> = Vec::new();
+    for r in &c.runs {
+        let Some(g) = &r.series.gains else { continue };
+        if g.e_v.is_empty() || g.e_v.len() != g.e_omega.len() {
+            continue;
+        }
+        points.extend(g.e_v.iter().copied().zip(g.e_omega.iter().copied()));
+        let label = controller_label(&r.controller);
+        if !controllers.contains(&label) {
+            controllers.push(label);
+        }
+        if !trajectories.contains(&r.trajectory.as_str()) {
+            trajectories.push(&r.trajectory);
+        }
+    }
+    (!points.is_empty()).then(|| OperatingPoints {
+        label: format!(
+            "{} on {} trajectories, every stored sample",
+            controllers.join(" and "),
+            trajectories.len()
+        ),
+        x_input: "e_v".to_string(),
+        y_input: "e_omega".to_string(),
+        points,
+    })
+}
+
+/// What [`write_pictures`] produced.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct PictureOutput {
+    /// the HTML sections (scheduler, animations) for the report
+    pub html: String,
+    /// the scheduler's figure files
+    pub fuzzy: Vec<FuzzyFigureFiles>,
+    /// the standalone animation pages
+    pub animations: Vec<PathBuf>,
+}
+
+/// The animation input of one trajectory, if every run has a heading.
+fn animation_input<'a>(
+    runs: &[&'a RunData],
+    trajectory: &'a str,
+    robot: RobotShape,
+) -> Option<AnimationInput<'a>> {
+    if runs.is_empty() || runs.iter().any(|r| r.series.phi.is_empty()) {
+        return None;
+    }
+    let reference = runs.iter().max_by_key(|r| r.series.t.len())?;
+    Some(AnimationInput {
+        trajectory,
+        t_ref: &reference.series.t,
+        x_ref: &reference.series.x_d,
+        y_ref: &reference.series.y_d,
+        runs: runs
+            .iter()
+            .map(|r| AnimatedRun {
+                controller: &r.controller,
+                t: &r.series.t,
+                x: &r.series.x,
+                y: &r.series.y,
+                phi: &r.series.phi,
+            })
+            .collect(),
+        robot,
+    })
+}
+
+/// Draws the scheduler's pictures and the animations, writes their files under `out_dir`, and
+/// returns the report's HTML sections.
+pub(crate) fn write_pictures(
+    c: &Comparison,
+    p: &Pictures,
+    out_dir: &Path,
+    png: bool,
+) -> Result<PictureOutput, ReportError> {
+    let mut out = PictureOutput::default();
+    if let Some(engine) = &p.scheduler {
+        let overlay = operating_points(c).filter(|o| {
+            engine.input_index(&o.x_input).is_some() && engine.input_index(&o.y_input).is_some()
+        });
+        let opts = FuzzyPlotOptions {
+            png,
+            ..p.fuzzy.clone()
+        };
+        let (figures, files) =
+            write_fuzzy_figures(engine, overlay.as_ref(), &out_dir.join("figures"), &opts)?;
+        out.fuzzy = files;
+        let _ = writeln!(
+            out.html,
+            "<h2>The fuzzy gain scheduler</h2>\n<p class=\"note\">The scheduler `{}` of the \
+             fuzzy controllers (docs/control.md §2.2): its terms, then its gains over the two \
+             inputs, computed by the system itself{}.</p>",
+            escape_html(&engine.name),
+            match &overlay {
+                Some(o) => format!(
+                    ", with the {} operating points of the runs marked",
+                    o.points.len()
+                ),
+                None => String::new(),
+            }
+        );
+        let mut in_surfaces = false;
+        for f in &figures {
+            if matches!(f.kind, FuzzyFigureKind::Surface { .. }) && !in_surfaces {
+                in_surfaces = true;
+                out.html.push_str("<h3>Control surfaces</h3>\n");
+            } else if !in_surfaces && matches!(f.kind, FuzzyFigureKind::Input { index: 0 }) {
+                out.html.push_str("<h3>Membership functions</h3>\n");
+            }
+            let _ = writeln!(
+                out.html,
+                "<figure>\n{}\n<figcaption>{} ({}.svg)</figcaption>\n</figure>",
+                inline_svg(&f.svg),
+                escape_html(&f.caption),
+                escape_html(&f.stem)
+            );
+        }
+    }
+    if p.animations {
+        let mut section = String::new();
+        for traj in c.trajectories() {
+            let runs: Vec<&RunData> = c.runs_of(traj).collect();
+            let Some(input) = animation_input(&runs, traj, p.robot) else {
+                continue;
+            };
+            let anim = animation(&input, &p.animation)?;
+            let dir = out_dir.join("animations");
+            fsutil::create_dir_all(&dir)?;
+            let page = dir.join(format!("{traj}.html"));
+            let title = format!("{traj}: the robots of the comparison");
+            fsutil::write_atomic(&page, standalone_html(&anim, &title).as_bytes())?;
+            let _ = writeln!(
+                section,
+                "<h3>{t}</h3>\n{}<p class=\"note\">{} frames, one every {:.3} s of simulated \
+                 time; also as a page of its own: animations/{t}.html</p>",
+                anim.html,
+                anim.frames,
+                anim.frame_dt,
+                t = escape_html(traj)
+            );
+            out.animations.push(page);
+        }
+        if !section.is_empty() {
+            out.html.push_str(
+                "<h2>Animations</h2>\n<p class=\"note\">Each controller's robot (footprint \
+                 2b × 2b around the axle midpoint, wheels, heading wedge) on the reference \
+                 path, the ring the reference point; play, pause, drag the slider. Nothing is \
+                 loaded from elsewhere.</p>\n",
+            );
+            out.html.push_str(&section);
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn operating_points_come_from_the_fuzzy_runs() {
+        let c = crate::synthetic::comparison(50);
+        let o = operating_points(&c).unwrap();
+        // 2 fuzzy controllers × 5 trajectories × 50 samples
+        assert_eq!(o.points.len(), 500);
+        assert!(
+            o.label.starts_with("Fuzzy-PID and Fuzzy-FOPIDF on 5"),
+            "{}",
+            o.label
+        );
+        let mut none = c.clone();
+        for r in &mut none.runs {
+            r.series.gains = None;
+        }
+        assert!(operating_points(&none).is_none());
+    }
+
+    #[test]
+    fn a_trajectory_without_headings_is_not_animated() {
+        let mut c = crate::synthetic::comparison(50);
+        c.runs[0].series.phi.clear();
+        let runs: Vec<&RunData> = c.runs_of("line").collect();
+        assert!(animation_input(&runs, "line", RobotShape::default()).is_none());
+        let runs: Vec<&RunData> = c.runs_of("circle").collect();
+        assert_eq!(
+            animation_input(&runs, "circle", RobotShape::default())
+                .unwrap()
+                .runs
+                .len(),
+            4
+        );
+    }
+}

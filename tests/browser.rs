@@ -1,0 +1,261 @@
+//! The report in a real browser: headless Chromium loads `report.html`, no console message or
+//! uncaught error may appear, every animation must advance when played, and every figure must
+//! render to a non-blank screenshot.
+//!
+//! Ignored by default (it needs Chromium: `apt-get install chromium`, or `CHROMIUM=path`):
+//!
+//! ```text
+//! cargo test --test browser -- --ignored --nocapture
+//! FRACTRACK_BROWSER_REPORT=paper-out/report.html cargo test --test browser -- --ignored --nocapture
+//! ```
+//!
+//! Without `FRACTRACK_BROWSER_REPORT` it checks a report generated from the synthetic
+//! comparison with the paper's scheduler pictures and the animations. The screenshots are kept
+//! in `FRACTRACK_BROWSER_SHOTS` (default: a temporary directory, printed).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn chromium() -> PathBuf {
+    std::env::var_os("CHROMIUM").map_or_else(|| PathBuf::from("/usr/bin/chromium"), PathBuf::from)
+}
+
+/// Runs headless Chromium on `url` with `args`; returns (stdout, stderr).
+fn run_chromium(url: &str, args: &[&str]) -> (String, String) {
+    let profile = tempfile::tempdir().expect("profile dir");
+    let out = Command::new(chromium())
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--no-first-run",
+            "--hide-scrollbars",
+            "--enable-logging=stderr",
+            "--v=0",
+        ])
+        .arg(format!("--user-data-dir={}", profile.path().display()))
+        .args(args)
+        .arg(url)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {}: {e}", chromium().display()));
+    (
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Console messages and uncaught errors in Chromium's log.
+fn console_messages(stderr: &str) -> Vec<String> {
+    stderr
+        .lines()
+        .filter(|l| l.contains(":CONSOLE") || l.contains("Uncaught"))
+        .map(str::to_string)
+        .collect()
+}
+
+fn file_url(path: &Path) -> String {
+    format!(
+        "file://{}",
+        path.canonicalize().expect("path exists").display()
+    )
+}
+
+/// The fraction of pixels that are not white, and the number of distinct colours.
+fn ink(png_path: &Path) -> (f64, usize) {
+    let decoder = png::Decoder::new(std::fs::File::open(png_path).expect("screenshot written"));
+    let mut reader = decoder.read_info().expect("a PNG");
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).expect("PNG frame");
+    let channels = info.color_type.samples();
+    let px = &buf[..info.buffer_size()];
+    let mut colours = std::collections::HashSet::new();
+    let mut inked = 0usize;
+    let n = px.len() / channels;
+    for p in px.chunks(channels) {
+        if p[..3].iter().any(|c| *c < 245) {
+            inked += 1;
+        }
+        if colours.len() < 10_000 {
+            colours.insert([p[0], p[1], p[2]]);
+        }
+    }
+    (inked as f64 / n.max(1) as f64, colours.len())
+}
+
+/// Every top-level `<svg …>…</svg>` of a page with its width and height attributes.
+fn svgs(html: &str) -> Vec<(String, u32, u32)> {
+    let mut out = Vec::new();
+    let mut rest = html;
+    while let Some(i) = rest.find("<svg") {
+        rest = &rest[i..];
+        let Some(end) = rest.find("</svg>") else {
+            break;
+        };
+        let svg = &rest[..end + 6];
+        let attr = |name: &str| -> Option<u32> {
+            let head = &svg[..svg.find('>')?];
+            let k = head.find(&format!(" {name}=\""))? + name.len() + 3;
+            head[k..]
+                .split('"')
+                .next()?
+                .parse::<f64>()
+                .ok()
+                .map(|v| v.ceil() as u32)
+        };
+        out.push((
+            svg.to_string(),
+            attr("width").unwrap_or(900),
+            attr("height").unwrap_or(600),
+        ));
+        rest = &rest[end + 6..];
+    }
+    out
+}
+
+/// A synthetic report with the scheduler's pictures and the animations.
+fn sample_report(dir: &Path) -> PathBuf {
+    use fractrack_report::*;
+    let mut c = synthetic::comparison_sampled(0.01);
+    for r in &mut c.runs {
+        r.series.phi = synthetic::headings(&r.series.x, &r.series.y);
+    }
+    let engine = fractrack_formats::read_path(Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/fis/fuzzy-fopidf.fll"
+    )))
+    .expect("the shipped scheduler");
+    let opts = ReportOptions {
+        figures: FigureOptions {
+            png: false,
+            ..Default::default()
+        },
+        pictures: Some(Pictures {
+            scheduler: Some(engine),
+            ..Default::default()
+        }),
+        ..Default::default()
+    };
+    write_report_with(&c, dir, &opts)
+        .expect("report written")
+        .html
+}
+
+#[test]
+#[ignore = "needs Chromium (apt-get install chromium)"]
+fn report_renders_in_headless_chromium() {
+    let work = tempfile::tempdir().unwrap();
+    let report = match std::env::var_os("FRACTRACK_BROWSER_REPORT") {
+        Some(p) => PathBuf::from(p),
+        None => sample_report(work.path()),
+    };
+    let shots = std::env::var_os("FRACTRACK_BROWSER_SHOTS")
+        .map_or_else(|| work.path().join("shots"), PathBuf::from);
+    std::fs::create_dir_all(&shots).unwrap();
+    let html = std::fs::read_to_string(&report).unwrap();
+
+    // 1. load, play every animation for 4 s of virtual time, dump the DOM
+    let url = format!("{}?autoplay", file_url(&report));
+    let (dom, log) = run_chromium(&url, &["--virtual-time-budget=4000", "--dump-dom"]);
+    let console = console_messages(&log);
+    assert!(
+        console.is_empty(),
+        "console output:\n{}",
+        console.join("\n")
+    );
+    assert!(dom.contains("</html>"), "no DOM dumped; log:\n{log}");
+    let anims = html.matches("class=\"ftanim\"").count();
+    let mut frames = Vec::new();
+    for part in dom.split("class=\"ftanim\"").skip(1) {
+        let head = &part[..part.find('>').unwrap_or(part.len())];
+        let get = |k: &str| -> usize {
+            let i = head
+                .find(&format!("{k}=\""))
+                .unwrap_or_else(|| panic!("no {k}"))
+                + k.len()
+                + 2;
+            head[i..].split('"').next().unwrap().parse().unwrap()
+        };
+        frames.push((get("data-frame"), get("data-frames")));
+    }
+    assert_eq!(frames.len(), anims, "every animation is in the DOM");
+    for (k, (frame, total)) in frames.iter().enumerate() {
+        assert!(
+            *frame > 0 && frame < total,
+            "animation {k} did not advance: frame {frame} of {total}"
+        );
+    }
+    println!("animations after 4 s of virtual time: {frames:?} (frame, frames)");
+
+    // 2. the page's first screen
+    let top = shots.join("report-top.png");
+    let (_, log) = run_chromium(
+        &file_url(&report),
+        &[
+            &format!("--screenshot={}", top.display()),
+            "--window-size=1200,1600",
+        ],
+    );
+    assert!(console_messages(&log).is_empty(), "{log}");
+    let (share, colours) = ink(&top);
+    assert!(
+        share > 0.02 && colours > 8,
+        "report top blank: {share} {colours}"
+    );
+
+    // 3. every figure alone, a non-blank screenshot
+    let figures = svgs(&html);
+    assert!(!figures.is_empty());
+    for (k, (svg, w, h)) in figures.iter().enumerate() {
+        let page = work.path().join(format!("figure-{k:02}.html"));
+        std::fs::write(
+            &page,
+            format!("<!DOCTYPE html><html><head><meta charset=\"utf-8\"></head><body style=\"margin:0\">{svg}</body></html>"),
+        )
+        .unwrap();
+        let png = shots.join(format!("figure-{k:02}.png"));
+        let (_, log) = run_chromium(
+            &file_url(&page),
+            &[
+                &format!("--screenshot={}", png.display()),
+                &format!("--window-size={w},{h}"),
+            ],
+        );
+        assert!(console_messages(&log).is_empty(), "figure {k}: {log}");
+        let (share, colours) = ink(&png);
+        assert!(
+            share > 0.01 && colours > 4,
+            "figure {k} is blank: ink {share}, {colours} colours"
+        );
+    }
+
+    // 4. an animation part-way through, as a standalone page would show it
+    if anims > 0 {
+        let png = shots.join("animation-playing.png");
+        let (_, log) = run_chromium(
+            &url,
+            &[
+                "--virtual-time-budget=3000",
+                &format!("--screenshot={}", png.display()),
+                "--window-size=1200,1600",
+            ],
+        );
+        assert!(console_messages(&log).is_empty(), "{log}");
+    }
+    println!(
+        "{} figures rendered; screenshots in {}",
+        figures.len(),
+        shots.display()
+    );
+    if std::env::var_os("FRACTRACK_BROWSER_SHOTS").is_none() {
+        // keep them for a look when the directory was temporary
+        let keep = std::env::temp_dir().join("fractrack-browser-shots");
+        let _ = std::fs::create_dir_all(&keep);
+        for e in std::fs::read_dir(&shots).unwrap().flatten() {
+            let _ = std::fs::copy(e.path(), keep.join(e.file_name()));
+        }
+        println!("copied to {}", keep.display());
+    }
+}
