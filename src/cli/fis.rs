@@ -27,6 +27,16 @@ pub enum FisCommand {
         /// The file to write: .fll, .fis or .fcl
         output: PathBuf,
     },
+    /// Draw a system: one figure per variable (its named terms over its range) and, for every
+    /// pair of inputs, each output's control surface (heat map with contour lines, other
+    /// inputs held at mid-range), evaluated by the system itself; SVG and PNG.
+    Plot {
+        /// The system: .fll, .fis or .fcl
+        system: PathBuf,
+        /// Directory for the figures (created if missing)
+        #[arg(long, default_value = "fis-plot")]
+        out: PathBuf,
+    },
 }
 
 /// Arguments of `fractrack fis eval`.
@@ -141,6 +151,22 @@ pub fn execute(cmd: FisCommand) -> anyhow::Result<()> {
         FisCommand::Show { system } => {
             let engine = read_path(&system)?;
             print!("{}", show(&engine, &system));
+            Ok(())
+        }
+        FisCommand::Plot { system, out } => {
+            let engine = read_path(&system)?;
+            let opts = fractrack_report::FuzzyPlotOptions {
+                units: fractrack_report::scheduler_units(),
+                ..Default::default()
+            };
+            let (_, files) = fractrack_report::write_fuzzy_figures(&engine, None, &out, &opts)
+                .with_context(|| format!("plotting {}", system.display()))?;
+            for f in &files {
+                println!("{}", f.svg.display());
+                if let Some(png) = &f.png {
+                    println!("{}", png.display());
+                }
+            }
             Ok(())
         }
         FisCommand::Convert { input, output } => {

@@ -9,8 +9,9 @@
 //! - `DIR/<trajectory>/<controller>/{timeseries.csv, metrics.json, scenario.toml}` per run;
 //! - `DIR/metrics.json` (all 20 runs, in the order trajectory × controller) and
 //!   `DIR/metrics.csv`;
-//! - `DIR/figures/` (the paper's Figs. 6–20 per trajectory and the scheduled gains, SVG + PNG)
-//!   and `DIR/report.html`;
+//! - `DIR/figures/` (the paper's Figs. 6–20 per trajectory, e(t), torques and the scheduled
+//!   gains; the scheduler's membership functions and surfaces; SVG + PNG), `DIR/animations/`
+//!   (one standalone page per trajectory) and `DIR/report.html`;
 //! - the table on stdout.
 //!
 //! A run that diverges does not stop the others: its outputs are written and marked
@@ -105,7 +106,8 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
 
     let comparison = comparison(&jobs, &outputs)?;
     print!("{}", report::format_table(&comparison));
-    let files = report::write_report(&comparison, &args.out)
+    let options = report_options(&jobs)?;
+    let files = report::write_report_with(&comparison, &args.out, &options)
         .with_context(|| format!("cannot write the report under {}", args.out.display()))?;
     println!();
     println!("report: {}", files.html.display());
@@ -159,7 +161,10 @@ fn comparison(jobs: &[Job], outputs: &[RunOutput]) -> anyhow::Result<report::Com
                     k_p: s.k_p.clone(),
                     k_i: s.k_i.clone(),
                     k_d: s.k_d.clone(),
+                    e_v: s.e_v.clone(),
+                    e_omega: s.e_omega.clone(),
                 }),
+                phi: s.phi.clone(),
             },
             metrics,
             incomplete: out.incomplete.clone(),
@@ -168,6 +173,44 @@ fn comparison(jobs: &[Job], outputs: &[RunOutput]) -> anyhow::Result<report::Com
     Ok(report::Comparison {
         setup: setup(jobs)?,
         runs,
+    })
+}
+
+/// The report's pictures: the scheduler the fuzzy runs used (drawn with where they took it),
+/// the robot's size for the animations, and a torque limit of the scenarios, if any, as the
+/// torque figures' reference (else the actuator's).
+fn report_options(jobs: &[Job]) -> anyhow::Result<report::ReportOptions> {
+    let mut scheduler = None;
+    let mut torque_limit = None;
+    for job in jobs {
+        if let Some((_, spec)) = job.built.scenario().controller.two_loop() {
+            if let (None, Some(fis)) = (&scheduler, &spec.fis) {
+                scheduler = Some(fractrack_sim::scenario::load_fis(fis)?);
+            }
+            torque_limit = torque_limit.or(spec.torque_limit);
+        }
+    }
+    let robot = &jobs
+        .first()
+        .context("no paper runs")?
+        .built
+        .scenario()
+        .robot
+        .params;
+    Ok(report::ReportOptions {
+        figures: report::FigureOptions {
+            torque_reference: torque_limit,
+            ..Default::default()
+        },
+        pictures: Some(report::Pictures {
+            scheduler,
+            robot: report::RobotShape {
+                half_track: robot.half_track,
+                wheel_radius: robot.wheel_radius,
+            },
+            ..Default::default()
+        }),
+        ..Default::default()
     })
 }
 

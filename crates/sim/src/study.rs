@@ -99,6 +99,12 @@ pub struct Series {
     pub k_d: Vec<f64>,
     /// metrics' position error e, m
     pub e: Vec<f64>,
+    /// heading φ of P0 (true, unwrapped), rad
+    pub phi: Vec<f64>,
+    /// velocity error `e_v = v_ref − v` the controller saw, m/s (NaN for open loop)
+    pub e_v: Vec<f64>,
+    /// yaw-rate error `e_ω = ω_ref − ω` the controller saw, rad/s (NaN for open loop)
+    pub e_omega: Vec<f64>,
 }
 
 /// Records a [`Series`] in memory, every `every`-th sample and the last (`every = 0`: none).
@@ -140,6 +146,10 @@ impl Observer for SeriesRecorder {
         z.k_i.push(g.map_or(nan, |g| g.ki));
         z.k_d.push(g.map_or(nan, |g| g.kd));
         z.e.push(s.e.unwrap_or(nan));
+        z.phi.push(s.outputs.pose.phi);
+        let c = s.telemetry.and_then(|t| t.control);
+        z.e_v.push(c.map_or(nan, |c| c.e_v));
+        z.e_omega.push(c.map_or(nan, |c| c.e_omega));
         Ok(())
     }
 }
