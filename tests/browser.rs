@@ -231,18 +231,25 @@ fn report_renders_in_headless_chromium() {
         );
     }
 
-    // 4. an animation part-way through, as a standalone page would show it
-    if anims > 0 {
+    // 4. an animation part-way through, as its standalone page shows it (next to the report)
+    let standalone = report
+        .parent()
+        .map(|d| d.join("animations"))
+        .and_then(|d| std::fs::read_dir(d).ok())
+        .and_then(|mut it| it.find_map(|e| e.ok().map(|e| e.path())));
+    if let Some(page) = standalone {
         let png = shots.join("animation-playing.png");
         let (_, log) = run_chromium(
-            &url,
+            &format!("{}?autoplay", file_url(&page)),
             &[
-                "--virtual-time-budget=3000",
+                "--virtual-time-budget=4000",
                 &format!("--screenshot={}", png.display()),
-                "--window-size=1200,1600",
+                "--window-size=800,900",
             ],
         );
         assert!(console_messages(&log).is_empty(), "{log}");
+        let (share, colours) = ink(&png);
+        assert!(share > 0.01 && colours > 8, "{} blank", page.display());
     }
     println!(
         "{} figures rendered; screenshots in {}",
