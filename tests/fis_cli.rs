@@ -383,3 +383,34 @@ fn a_failing_eval_prints_nothing_on_stdout() {
         assert!(o.stdout.is_empty(), "case {k}: {}", text(&o.stdout));
     }
 }
+
+#[test]
+fn plot_draws_every_variable_and_surface_of_a_fis_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("plots");
+    let o = bin()
+        .args(["fis", "plot"])
+        .arg(shipped("fuzzy-fopidf.fis"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .expect("run fractrack");
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let printed: Vec<String> = text(&o.stdout).lines().map(str::to_string).collect();
+    // 2 inputs + 3 outputs, and 3 surfaces over (e_v, e_omega); SVG and PNG each
+    assert_eq!(printed.len(), 16, "{printed:?}");
+    for p in &printed {
+        assert!(std::fs::metadata(p).unwrap().len() > 1000, "{p}");
+    }
+    assert!(
+        out.join("fuzzy_fopidf-surface-k_p-e_v-e_omega.svg")
+            .exists()
+    );
+    let missing = run(&["fis", "plot", "no-such.fll"]);
+    assert!(!missing.status.success());
+    assert!(
+        text(&missing.stderr).contains("no-such.fll"),
+        "{}",
+        text(&missing.stderr)
+    );
+}
