@@ -118,10 +118,8 @@ fn svgs(html: &str) -> Vec<(String, u32, u32)> {
 /// A synthetic report with the scheduler's pictures and the animations.
 fn sample_report(dir: &Path) -> PathBuf {
     use fractrack_report::*;
-    let mut c = synthetic::comparison_sampled(0.01);
-    for r in &mut c.runs {
-        r.series.phi = synthetic::headings(&r.series.x, &r.series.y);
-    }
+    // the synthetic runs carry headings (the direction of motion) and scheduler inputs
+    let c = synthetic::comparison_sampled(0.01);
     let engine = fractrack_formats::read_path(Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/fis/fuzzy-fopidf.fll"

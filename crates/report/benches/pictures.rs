@@ -14,8 +14,8 @@ use std::sync::LazyLock;
 
 use fractrack_fuzzy::Engine;
 use fractrack_report::{
-    AnimatedRun, AnimationInput, AnimationOptions, Comparison, FigureKind, FigureOptions,
-    FuzzyPlotOptions, OperatingPoints, RobotShape, animation, fuzzy_figures, render_svg_figures,
+    AnimationOptions, Comparison, FigureKind, FigureOptions, FuzzyPlotOptions, OperatingPoints,
+    RobotShape, animation, animation_input, fuzzy_figures, render_svg_figures,
     render_svg_figures_of, surfaces_over, synthetic,
 };
 
@@ -36,14 +36,6 @@ static POINTS: LazyLock<OperatingPoints> = LazyLock::new(|| OperatingPoints {
         })
         .collect(),
 });
-static HEADINGS: LazyLock<Vec<Vec<f64>>> = LazyLock::new(|| {
-    REPORT
-        .runs
-        .iter()
-        .map(|r| synthetic::headings(&r.series.x, &r.series.y))
-        .collect()
-});
-
 fn main() {
     divan::main();
 }
@@ -82,33 +74,9 @@ fn scheduler_pictures_svg_with_points() -> usize {
 #[divan::bench(sample_count = 10)]
 fn animations_five_trajectories() -> usize {
     let c = &*REPORT;
-    let mut bytes = 0;
-    for traj in c.trajectories() {
-        let runs: Vec<(usize, &fractrack_report::RunData)> = c
-            .runs
-            .iter()
-            .enumerate()
-            .filter(|(_, r)| r.trajectory == traj)
-            .collect();
-        let s0 = &runs[0].1.series;
-        let input = AnimationInput {
-            trajectory: traj,
-            t_ref: &s0.t,
-            x_ref: &s0.x_d,
-            y_ref: &s0.y_d,
-            runs: runs
-                .iter()
-                .map(|(i, r)| AnimatedRun {
-                    controller: &r.controller,
-                    t: &r.series.t,
-                    x: &r.series.x,
-                    y: &r.series.y,
-                    phi: &HEADINGS[*i],
-                })
-                .collect(),
-            robot: RobotShape::default(),
-        };
-        bytes += animation(&input, &AnimationOptions::default()).map_or(0, |a| a.html.len());
-    }
-    bytes
+    c.trajectories()
+        .into_iter()
+        .filter_map(|traj| animation_input(c, traj, RobotShape::default()))
+        .map(|input| animation(&input, &AnimationOptions::default()).map_or(0, |a| a.html.len()))
+        .sum()
 }

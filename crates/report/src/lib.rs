@@ -117,7 +117,7 @@ pub use model::{
     ActuatorReference, Comparison, METRIC_KEYS, Metrics, PROPOSED_CONTROLLER, RunData,
     ScheduledGains, Series, Setup, controller_label,
 };
-pub use pictures::{Pictures, operating_points, scheduler_units};
+pub use pictures::{Pictures, animation_input, operating_points, scheduler_units};
 pub use table::{
     TABLE_COLUMNS, TableColumn, best_controllers, column_of, format_cell, format_table,
     format_value, metrics_csv, rank_value, write_metrics_csv,

@@ -115,12 +115,14 @@ pub(crate) struct PictureOutput {
     pub animations: Vec<PathBuf>,
 }
 
-/// The animation input of one trajectory, if every run has a heading.
-fn animation_input<'a>(
-    runs: &[&'a RunData],
+/// The animation input of one trajectory of a comparison (its reference from the run with
+/// the most samples), if it has runs and every one recorded its heading.
+pub fn animation_input<'a>(
+    c: &'a Comparison,
     trajectory: &'a str,
     robot: RobotShape,
 ) -> Option<AnimationInput<'a>> {
+    let runs: Vec<&RunData> = c.runs_of(trajectory).collect();
     if runs.is_empty() || runs.iter().any(|r| r.series.phi.is_empty()) {
         return None;
     }
@@ -198,8 +200,7 @@ pub(crate) fn write_pictures(
     if p.animations {
         let mut section = String::new();
         for traj in c.trajectories() {
-            let runs: Vec<&RunData> = c.runs_of(traj).collect();
-            let Some(input) = animation_input(&runs, traj, p.robot) else {
+            let Some(input) = animation_input(c, traj, p.robot) else {
                 continue;
             };
             let anim = animation(&input, &p.animation)?;
@@ -258,11 +259,10 @@ mod tests {
     fn a_trajectory_without_headings_is_not_animated() {
         let mut c = crate::synthetic::comparison(50);
         c.runs[0].series.phi.clear();
-        let runs: Vec<&RunData> = c.runs_of("line").collect();
-        assert!(animation_input(&runs, "line", RobotShape::default()).is_none());
-        let runs: Vec<&RunData> = c.runs_of("circle").collect();
+        assert!(animation_input(&c, "line", RobotShape::default()).is_none());
+        assert!(animation_input(&c, "nowhere", RobotShape::default()).is_none());
         assert_eq!(
-            animation_input(&runs, "circle", RobotShape::default())
+            animation_input(&c, "circle", RobotShape::default())
                 .unwrap()
                 .runs
                 .len(),

@@ -2,44 +2,15 @@
 
 use fractrack_report::{
     AnimatedRun, Animation, AnimationInput, AnimationOptions, Comparison, RobotShape, animation,
-    animation_size_bound, standalone_animation_html, synthetic,
+    animation_input, animation_size_bound, standalone_animation_html, synthetic,
 };
 
-/// Every trajectory of a synthetic paper-sized comparison sampled every 10 ms, as the report's
-/// series are.
+/// Every trajectory of a synthetic comparison (the synthetic runs head where they go).
 fn animate_all(c: &Comparison, opts: &AnimationOptions) -> Vec<Animation> {
-    let phis: Vec<Vec<f64>> = c
-        .runs
-        .iter()
-        .map(|r| synthetic::headings(&r.series.x, &r.series.y))
-        .collect();
     c.trajectories()
         .into_iter()
         .map(|traj| {
-            let runs: Vec<(usize, &fractrack_report::RunData)> = c
-                .runs
-                .iter()
-                .enumerate()
-                .filter(|(_, r)| r.trajectory == traj)
-                .collect();
-            let s0 = &runs[0].1.series;
-            let input = AnimationInput {
-                trajectory: traj,
-                t_ref: &s0.t,
-                x_ref: &s0.x_d,
-                y_ref: &s0.y_d,
-                runs: runs
-                    .iter()
-                    .map(|(i, r)| AnimatedRun {
-                        controller: &r.controller,
-                        t: &r.series.t,
-                        x: &r.series.x,
-                        y: &r.series.y,
-                        phi: &phis[*i],
-                    })
-                    .collect(),
-                robot: RobotShape::default(),
-            };
+            let input = animation_input(c, traj, RobotShape::default()).expect("headings");
             animation(&input, opts).unwrap()
         })
         .collect()
