@@ -1,6 +1,12 @@
 //! `fractrack`: trajectory tracking of differential-drive robots with a Fuzzy-FOPIDF controller.
 //!
 //! Each subcommand lives in its own module under `src/cli/`; this file only dispatches.
+//!
+//! Exit status: 0 on success, and also when the reader of stdout went away (`fractrack paper
+//! | head -1`: the command's files are written before anything is printed, so it ends quietly,
+//! as `ripgrep` and `fd` do); 1 on any error, a full or closed stdout included, with the
+//! message on stderr; 130 when stopped by Ctrl-C or SIGTERM, which remove the temporaries of
+//! the files being written. No command panics on a closed or full stream.
 
 mod cli;
 
@@ -21,6 +27,8 @@ enum Command {
     Paper(cli::paper::PaperArgs),
     /// Run one scenario file and write its time series, metrics and filled-in scenario.
     Run(cli::run::RunArgs),
+    /// Run a study: a grid of scenarios × Monte Carlo replicates, with its statistics.
+    Study(cli::study::StudyArgs),
     /// Fuzzy inference systems: evaluate, show, convert (FLL, FIS, FCL).
     #[command(subcommand)]
     Fis(cli::fis::FisCommand),
@@ -30,17 +38,25 @@ enum Command {
 }
 
 fn main() -> std::process::ExitCode {
+    // Ctrl-C, SIGTERM: the files being written are abandoned (their temporaries removed, the
+    // destinations as they were), exit status 130
+    let _ = ctrlc::set_handler(|| {
+        fractrack_sim::writer::remove_temporaries();
+        std::process::exit(130);
+    });
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Paper(args) => cli::paper::execute(args),
         Command::Run(args) => cli::run::execute(args),
+        Command::Study(args) => cli::study::execute_cmd(args),
         Command::Fis(cmd) => cli::fis::execute(cmd),
         Command::Frac(cmd) => cli::frac::execute(cmd),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(err) if cli::output::is_broken_pipe(&err) => std::process::ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("error: {}", message(&err));
+            cli::output::note(&format!("error: {}", message(&err)));
             std::process::ExitCode::FAILURE
         }
     }

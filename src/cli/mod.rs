@@ -2,5 +2,7 @@
 
 pub mod fis;
 pub mod frac;
+pub mod output;
 pub mod paper;
 pub mod run;
+pub mod study;

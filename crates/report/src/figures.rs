@@ -37,8 +37,8 @@ use plotters::prelude::*;
 use plotters::style::FontStyle;
 
 use crate::ReportError;
-use crate::fsutil;
 use crate::model::{Comparison, RunData, controller_label};
+use fractrack_sim::signal as sig;
 
 /// The embedded font (DejaVu Sans 2.37, see `assets/fonts/LICENSE-DejaVu.txt`).
 static FONT_BYTES: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
@@ -441,7 +441,7 @@ fn plot_height(opts: &FigureOptions) -> f64 {
 fn reference_run<'a>(runs: &[&'a RunData]) -> Option<&'a RunData> {
     let mut best: Option<&RunData> = None;
     for r in runs {
-        if best.is_none_or(|b| r.series.t.len() > b.series.t.len()) {
+        if best.is_none_or(|b| r.series.values(&sig::T).len() > b.series.values(&sig::T).len()) {
             best = Some(r);
         }
     }
@@ -691,20 +691,15 @@ fn decade_label(v: f64) -> String {
 
 fn wheel_torque(r: &RunData, right: bool) -> &[f64] {
     if right {
-        &r.series.tau_r
+        r.series.values(&sig::TAU_R)
     } else {
-        &r.series.tau_l
+        r.series.values(&sig::TAU_L)
     }
 }
 
 /// K_P (0), K_I (1) or K_D (2) of a run with scheduled gains.
 fn gain(r: &RunData, which: usize) -> Option<&[f64]> {
-    let g = r.series.gains.as_ref()?;
-    Some(match which {
-        0 => &g.k_p,
-        1 => &g.k_i,
-        _ => &g.k_d,
-    })
+    r.series.get(&[sig::K_P, sig::K_I, sig::K_D][which.min(2)])
 }
 
 #[allow(clippy::too_many_lines)]
@@ -766,16 +761,16 @@ fn figure_specs<'a>(
         .iter()
         .map(|r| Line {
             look: look_of(&r.controller),
-            points: path_points(&r.series.x, &r.series.y, max),
+            points: path_points(r.series.values(&sig::X), r.series.values(&sig::Y), max),
         })
         .collect();
     lines.push(Line {
         look: Look::reference(),
-        points: path_points(&rs.x_d, &rs.y_d, max),
+        points: path_points(rs.values(&sig::X_D), rs.values(&sig::Y_D), max),
     });
     let path_notes = {
-        let sx = span_of(runs.iter().map(|r| r.series.x.as_slice()));
-        let sy = span_of(runs.iter().map(|r| r.series.y.as_slice()));
+        let sx = span_of(runs.iter().map(|r| r.series.values(&sig::X)));
+        let sy = span_of(runs.iter().map(|r| r.series.values(&sig::Y)));
         let side = f64::from(opts.width - LEGEND_WIDTH - Y_LABEL_AREA);
         let tol = match (sx, sy) {
             (Some(a), Some(b)) => (a.1 - a.0).max(b.1 - b.0) / side,
@@ -786,8 +781,8 @@ fn figure_specs<'a>(
             .map(|r| {
                 (
                     controller_label(&r.controller),
-                    r.series.t.as_slice(),
-                    r.series.x.as_slice(),
+                    r.series.values(&sig::T),
+                    r.series.values(&sig::X),
                 )
             })
             .collect();
@@ -796,8 +791,8 @@ fn figure_specs<'a>(
             .map(|r| {
                 (
                     controller_label(&r.controller),
-                    r.series.t.as_slice(),
-                    r.series.y.as_slice(),
+                    r.series.values(&sig::T),
+                    r.series.values(&sig::Y),
                 )
             })
             .collect();
@@ -844,9 +839,9 @@ fn figure_specs<'a>(
         let pick = |r: &RunData| -> (Vec<f64>, Vec<f64>) {
             let s = &r.series;
             if axis == "x" {
-                (s.x.clone(), s.x_d.clone())
+                (s.values(&sig::X).to_vec(), s.values(&sig::X_D).to_vec())
             } else {
-                (s.y.clone(), s.y_d.clone())
+                (s.values(&sig::Y).to_vec(), s.values(&sig::Y_D).to_vec())
             }
         };
         let mut pos_lines: Vec<Line> = Vec::new();
@@ -859,11 +854,11 @@ fn figure_specs<'a>(
             let err = difference(&des, &pos);
             pos_lines.push(Line {
                 look,
-                points: time_points(&r.series.t, &pos, max),
+                points: time_points(r.series.values(&sig::T), &pos, max),
             });
             err_lines.push(Line {
                 look,
-                points: time_points(&r.series.t, &err, max),
+                points: time_points(r.series.values(&sig::T), &err, max),
             });
             positions.push(pos);
             errors.push(err);
@@ -871,7 +866,7 @@ fn figure_specs<'a>(
         let (_, des) = pick(reference);
         pos_lines.push(Line {
             look: Look::reference(),
-            points: time_points(&rs.t, &des, max),
+            points: time_points(rs.values(&sig::T), &des, max),
         });
         let upper = axis.to_uppercase();
         let mut notes = Vec::new();
@@ -887,7 +882,7 @@ fn figure_specs<'a>(
                 .map(|(r, v)| {
                     (
                         controller_label(&r.controller),
-                        r.series.t.as_slice(),
+                        r.series.values(&sig::T),
                         v.as_slice(),
                     )
                 })
@@ -915,10 +910,10 @@ fn figure_specs<'a>(
             .iter()
             .map(|r| {
                 let s = &r.series;
-                s.x_d
+                s.values(&sig::X_D)
                     .iter()
-                    .zip(&s.y_d)
-                    .zip(s.x.iter().zip(&s.y))
+                    .zip(s.values(&sig::Y_D))
+                    .zip(s.values(&sig::X).iter().zip(s.values(&sig::Y)))
                     .map(|((xd, yd), (x, y))| (xd - x).hypot(yd - y))
                     .collect()
             })
@@ -955,7 +950,7 @@ fn figure_specs<'a>(
             .zip(&logs)
             .map(|(r, v)| Line {
                 look: look_of(&r.controller),
-                points: time_points(&r.series.t, v, max),
+                points: time_points(r.series.values(&sig::T), v, max),
             })
             .collect();
         let tol = (hi - lo) / px;
@@ -965,7 +960,7 @@ fn figure_specs<'a>(
             .map(|(r, v)| {
                 (
                     controller_label(&r.controller),
-                    r.series.t.as_slice(),
+                    r.series.values(&sig::T),
                     v.as_slice(),
                 )
             })
@@ -998,7 +993,13 @@ fn figure_specs<'a>(
     // steady torques are visible.
     let t_span = runs
         .iter()
-        .flat_map(|r| r.series.t.first().into_iter().chain(r.series.t.last()))
+        .flat_map(|r| {
+            r.series
+                .values(&sig::T)
+                .first()
+                .into_iter()
+                .chain(r.series.values(&sig::T).last())
+        })
         .filter(|t| t.is_finite())
         .fold(None, |acc: Option<(f64, f64)>, t| {
             Some(acc.map_or((*t, *t), |(lo, hi)| (lo.min(*t), hi.max(*t))))
@@ -1024,14 +1025,14 @@ fn figure_specs<'a>(
             .iter()
             .map(|r| Line {
                 look: look_of(&r.controller),
-                points: time_points(&r.series.t, pick(r), max),
+                points: time_points(r.series.values(&sig::T), pick(r), max),
             })
             .collect();
         limit_lines(&mut lines);
         let mut full = Panel::new(format!("{wheel} [N·m]"), lines.clone());
         let mut any_spike = false;
         for r in &runs {
-            let peaks = spikes(&r.series.t, pick(r), zoom, 2);
+            let peaks = spikes(r.series.values(&sig::T), pick(r), zoom, 2);
             if peaks.is_empty() {
                 continue;
             }
@@ -1064,7 +1065,7 @@ fn figure_specs<'a>(
             .map(|r| {
                 (
                     controller_label(&r.controller),
-                    r.series.t.as_slice(),
+                    r.series.values(&sig::T),
                     pick(r),
                 )
             })
@@ -1102,7 +1103,7 @@ fn figure_specs<'a>(
     let fuzzy: Vec<&RunData> = runs
         .iter()
         .copied()
-        .filter(|r| r.series.gains.is_some())
+        .filter(|r| r.series.has(&sig::K_P))
         .collect();
     if !fuzzy.is_empty() {
         let mut panels = Vec::new();
@@ -1118,7 +1119,7 @@ fn figure_specs<'a>(
                 .filter_map(|r| {
                     Some(Line {
                         look: look_of(&r.controller),
-                        points: time_points(&r.series.t, pick(r)?, max),
+                        points: time_points(r.series.values(&sig::T), pick(r)?, max),
                     })
                 })
                 .collect();
@@ -1129,7 +1130,7 @@ fn figure_specs<'a>(
                 .filter_map(|r| {
                     Some((
                         controller_label(&r.controller),
-                        r.series.t.as_slice(),
+                        r.series.values(&sig::T),
                         pick(r)?,
                     ))
                 })
@@ -1640,14 +1641,40 @@ fn render_svg(spec: &FigureSpec, opts: &FigureOptions) -> Result<String, ReportE
     Ok(svg)
 }
 
+/// Draws into an RGB buffer of `(w, h)`, encodes it as PNG in memory and writes it through the
+/// one atomic writer.
+pub(crate) fn write_png(
+    path: &Path,
+    (w, h): (u32, u32),
+    figure: &str,
+    draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Drawn,
+) -> Result<(), ReportError> {
+    let plot_err = |message: String| ReportError::Plot {
+        figure: figure.to_string(),
+        message,
+    };
+    let mut rgb = vec![0u8; w as usize * h as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        draw(&root).map_err(plot_err)?;
+        root.present().map_err(|e| plot_err(e.to_string()))?;
+    }
+    let mut png = Vec::new();
+    image::ImageEncoder::write_image(
+        image::codecs::png::PngEncoder::new(&mut png),
+        &rgb,
+        w,
+        h,
+        image::ColorType::Rgb8,
+    )
+    .map_err(|e| plot_err(e.to_string()))?;
+    fractrack_sim::writer::write_file(path, &png)?;
+    Ok(())
+}
+
 fn render_png(spec: &FigureSpec, opts: &FigureOptions, path: &Path) -> Result<(), ReportError> {
-    let size = figure_size(spec, opts);
-    fsutil::write_via_temp(path, ".png", |tmp| {
-        let root = BitMapBackend::new(tmp, size).into_drawing_area();
-        draw_figure(&root, spec).map_err(|message| ReportError::Plot {
-            figure: spec.stem(),
-            message,
-        })
+    write_png(path, figure_size(spec, opts), &spec.stem(), |root| {
+        draw_figure(root, spec)
     })
 }
 
@@ -1657,16 +1684,20 @@ fn render_png(spec: &FigureSpec, opts: &FigureOptions, path: &Path) -> Result<()
 /// # Example
 /// ```
 /// # use fractrack_report::*;
+/// use fractrack_sim::signal::{T, TAU_L, TAU_R, X, X_D, Y, Y_D};
 /// let t: Vec<f64> = (0..50).map(|k| k as f64 * 0.1).collect();
-/// let series = Series {
-///     x_d: t.iter().map(|t| 0.3 * t).collect(), y_d: t.iter().map(|t| 0.3 * t).collect(),
-///     x: t.iter().map(|t| 0.29 * t).collect(), y: t.iter().map(|t| 0.31 * t).collect(),
-///     tau_r: vec![0.1; 50], tau_l: vec![0.1; 50], gains: None, t, ..Default::default()
-/// };
+/// let series = Series::default()
+///     .with(X_D, t.iter().map(|t| 0.3 * t).collect())
+///     .with(Y_D, t.iter().map(|t| 0.3 * t).collect())
+///     .with(X, t.iter().map(|t| 0.29 * t).collect())
+///     .with(Y, t.iter().map(|t| 0.31 * t).collect())
+///     .with(TAU_R, vec![0.1; 50])
+///     .with(TAU_L, vec![0.1; 50])
+///     .with(T, t);
 /// let c = Comparison {
 ///     setup: Setup::new("demo"),
 ///     runs: vec![RunData { trajectory: "line".into(), controller: "pid".into(), series,
-///                          metrics: Metrics::default(), incomplete: None }],
+///                          metrics: Metrics::UNAVAILABLE, incomplete: None }],
 /// };
 /// let figs = render_svg_figures(&c, &FigureOptions::default()).unwrap();
 /// assert_eq!(figs.len(), 5); // path, x, y, error, torque: no gains without scheduled gains
@@ -1717,7 +1748,7 @@ pub fn write_figures(
     c.validate()?;
     opts.validate()?;
     ensure_font()?;
-    fsutil::create_dir_all(dir)?;
+    std::fs::create_dir_all(dir).map_err(|e| ReportError::io(dir, e))?;
     let mut rendered = Vec::new();
     let mut files = Vec::new();
     for traj in c.trajectories() {
@@ -1725,7 +1756,7 @@ pub fn write_figures(
             let stem = spec.stem();
             let svg = render_svg(&spec, opts)?;
             let svg_path = dir.join(format!("{stem}.svg"));
-            fsutil::write_atomic(&svg_path, svg.as_bytes())?;
+            fractrack_sim::writer::write_file(&svg_path, svg.as_bytes())?;
             let png_path = if opts.png {
                 let p = dir.join(format!("{stem}.png"));
                 render_png(&spec, opts, &p)?;
@@ -1913,22 +1944,19 @@ mod tests {
         let mut tau: Vec<f64> = t.iter().map(|t| 0.5 * t.sin()).collect();
         tau[0] = 350.0;
         tau[60] = -2133.0;
-        let series = Series {
-            x_d: t.clone(),
-            y_d: t.clone(),
-            x: t.clone(),
-            y: t.clone(),
-            tau_r: tau.clone(),
-            tau_l: vec![0.2; t.len()],
-            gains: None,
-            t: t.clone(),
-            ..Default::default()
-        };
+        let series = Series::default()
+            .with(sig::X_D, t.clone())
+            .with(sig::Y_D, t.clone())
+            .with(sig::X, t.clone())
+            .with(sig::Y, t.clone())
+            .with(sig::TAU_R, tau.clone())
+            .with(sig::TAU_L, vec![0.2; t.len()])
+            .with(sig::T, t.clone());
         let run = |c: &str| RunData {
             trajectory: "l-shape".into(),
             controller: c.into(),
             series: series.clone(),
-            metrics: Default::default(),
+            metrics: crate::Metrics::UNAVAILABLE,
             incomplete: None,
         };
         let c = Comparison {

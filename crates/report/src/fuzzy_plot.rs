@@ -40,7 +40,6 @@ use plotters::prelude::*;
 
 use crate::ReportError;
 use crate::figures::{ensure_font, text_style};
-use crate::fsutil;
 use crate::palette::{self, REFERENCE_COLOR};
 
 /// Size and resolution of the fuzzy figures.
@@ -1192,12 +1191,8 @@ fn render_svg(f: &FigSpec, opts: &FuzzyPlotOptions) -> Result<String, ReportErro
 }
 
 fn render_png(f: &FigSpec, opts: &FuzzyPlotOptions, path: &Path) -> Result<(), ReportError> {
-    fsutil::write_via_temp(path, ".png", |tmp| {
-        let root = BitMapBackend::new(tmp, (opts.width, opts.height)).into_drawing_area();
-        draw(&root, f).map_err(|message| ReportError::Plot {
-            figure: f.stem.clone(),
-            message,
-        })
+    crate::figures::write_png(path, (opts.width, opts.height), &f.stem, |root| {
+        draw(root, f)
     })
 }
 
@@ -1256,13 +1251,13 @@ pub fn write_fuzzy_figures(
     opts: &FuzzyPlotOptions,
 ) -> Result<(Vec<FuzzyFigure>, Vec<FuzzyFigureFiles>), ReportError> {
     let all = specs(engine, overlay, opts)?;
-    fsutil::create_dir_all(dir)?;
+    std::fs::create_dir_all(dir).map_err(|e| ReportError::io(dir, e))?;
     let mut figures = Vec::new();
     let mut files = Vec::new();
     for f in all {
         let svg = render_svg(&f, opts)?;
         let svg_path = dir.join(format!("{}.svg", f.stem));
-        fsutil::write_atomic(&svg_path, svg.as_bytes())?;
+        fractrack_sim::writer::write_file(&svg_path, svg.as_bytes())?;
         let png = if opts.png {
             let p = dir.join(format!("{}.png", f.stem));
             render_png(&f, opts, &p)?;

@@ -2,8 +2,8 @@
 //!
 //! The input is a [`Comparison`]: a [`Setup`] (key/value text) and one [`RunData`] per
 //! (trajectory, controller), each with its sampled [`Series`] and its [`Metrics`]
-//! (scenarios.md §4, SI units, `None` = "never"). This crate does not depend on the
-//! simulation: the caller copies its results into these plain types.
+//! (scenarios.md §4, SI units, `None` = "never"): the simulation's own metrics type and its
+//! table [`METRICS`] (key, label, unit, what "none" prints), so a metric is named in one place.
 //!
 //! The outputs:
 //!
@@ -41,28 +41,27 @@
 //! inputs marked on its surfaces) and one animation per trajectory ([`animation`]), as set by
 //! [`ReportOptions::pictures`].
 //!
-//! Every file is written atomically (temporary file in the same directory, then rename).
+//! Every file is written atomically through the one writer, [`fractrack_sim::writer`]
+//! (an exclusive, unpredictably named temporary in the same directory, then a rename).
 //!
 //! # Example
 //! ```
 //! use fractrack_report::*;
+//! use fractrack_sim::signal::{T, TAU_L, TAU_R, X, X_D, Y, Y_D};
 //! let t: Vec<f64> = (0..=100).map(|k| k as f64 * 0.1).collect();
 //! let run = |ctrl: &str, lag: f64, iae: f64| RunData {
 //!     trajectory: "line".into(),
 //!     controller: ctrl.into(),
-//!     series: Series {
-//!         x_d: t.iter().map(|t| 0.3 * t).collect(),
-//!         y_d: t.iter().map(|t| 0.3 * t).collect(),
-//!         x: t.iter().map(|t| 0.3 * (t - lag).max(0.0)).collect(),
-//!         y: t.iter().map(|t| 0.3 * (t - lag).max(0.0)).collect(),
-//!         tau_r: vec![0.5; t.len()],
-//!         tau_l: vec![0.5; t.len()],
-//!         gains: None,
-//!         t: t.clone(),
-//!         ..Default::default()
-//!     },
-//!     metrics: Metrics { iae: Some(iae), rise_time: Some(2.0), peak_torque: Some(0.5),
-//!                        ..Default::default() },
+//!     series: Series::default()
+//!         .with(T, t.clone())
+//!         .with(X_D, t.iter().map(|t| 0.3 * t).collect())
+//!         .with(Y_D, t.iter().map(|t| 0.3 * t).collect())
+//!         .with(X, t.iter().map(|t| 0.3 * (t - lag).max(0.0)).collect())
+//!         .with(Y, t.iter().map(|t| 0.3 * (t - lag).max(0.0)).collect())
+//!         .with(TAU_R, vec![0.5; t.len()])
+//!         .with(TAU_L, vec![0.5; t.len()]),
+//!     metrics: Metrics { iae, rise_time: Some(2.0), peak_torque: 0.5,
+//!                        ..Metrics::UNAVAILABLE },
 //!     incomplete: None,
 //! };
 //! let cmp = Comparison {
@@ -83,7 +82,6 @@ mod analysis;
 mod animation;
 mod error;
 mod figures;
-mod fsutil;
 mod fuzzy_plot;
 mod html;
 mod model;
@@ -104,23 +102,24 @@ pub use animation::{
 };
 pub use error::ReportError;
 pub use figures::{
-    FigureFiles, FigureKind, FigureOptions, LIMIT_COLOR, REFERENCE_COLOR, RenderedFigure,
-    controller_color, minmax_indices, paper_figures, render_svg_figures, render_svg_figures_of,
-    stride_indices, write_figures,
+    DEFAULT_DRIVE_TORQUE, FigureFiles, FigureKind, FigureOptions, LIMIT_COLOR, REFERENCE_COLOR,
+    RenderedFigure, TORQUE_ZOOM_FACTOR, controller_color, minmax_indices, paper_figures,
+    render_svg_figures, render_svg_figures_of, stride_indices, write_figures,
 };
+pub use fractrack_sim::metrics::{METRICS, Metric, NoValue};
 pub use fuzzy_plot::{
     FuzzyFigure, FuzzyFigureFiles, FuzzyFigureKind, FuzzyPlotOptions, OperatingPoints, Saturation,
     Surface, contour_lines, fuzzy_figures, saturation, surfaces_over, write_fuzzy_figures,
 };
 pub use html::{escape_html, render_html, render_html_with};
 pub use model::{
-    ActuatorReference, Comparison, METRIC_KEYS, Metrics, PROPOSED_CONTROLLER, RunData,
-    ScheduledGains, Series, Setup, controller_label,
+    ActuatorReference, Comparison, Metrics, PROPOSED_CONTROLLER, RunData, Series, Setup,
+    controller_label,
 };
 pub use pictures::{Pictures, animation_input, operating_points, scheduler_units};
 pub use table::{
-    TABLE_COLUMNS, TableColumn, best_controllers, column_of, format_cell, format_table,
-    format_value, metrics_csv, rank_value, write_metrics_csv,
+    TABLE_COLUMNS, best_controllers, format_cell, format_table, format_value, metrics_csv,
+    rank_value, write_metrics_csv,
 };
 
 /// Options of [`write_report_with`].
@@ -175,7 +174,7 @@ pub fn write_report_with(
 ) -> Result<ReportFiles, ReportError> {
     c.validate()?;
     opts.figures.validate()?;
-    fsutil::create_dir_all(out_dir)?;
+    std::fs::create_dir_all(out_dir).map_err(|e| ReportError::io(out_dir, e))?;
     let mut figure_opts = opts.figures.clone();
     if figure_opts.torque_reference.is_none() {
         figure_opts.torque_reference = opts.actuator.as_ref().map(|a| a.continuous_torque);
@@ -190,7 +189,7 @@ pub fn write_report_with(
     };
     let page = render_html_with(c, &findings, &rendered, &pictures.html);
     let html = out_dir.join("report.html");
-    fsutil::write_atomic(&html, page.as_bytes())?;
+    fractrack_sim::writer::write_file(&html, page.as_bytes())?;
     Ok(ReportFiles {
         html,
         metrics_csv,

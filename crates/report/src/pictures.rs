@@ -14,12 +14,12 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use fractrack_fuzzy::Engine;
+use fractrack_sim::signal as sig;
 
 use crate::ReportError;
 use crate::animation::{
     AnimatedRun, AnimationInput, AnimationOptions, RobotShape, animation, standalone_html,
 };
-use crate::fsutil;
 use crate::fuzzy_plot::{
     FuzzyFigureFiles, FuzzyFigureKind, FuzzyPlotOptions, OperatingPoints, write_fuzzy_figures,
 };
@@ -72,18 +72,32 @@ pub fn scheduler_units() -> Vec<(String, String)> {
     .collect()
 }
 
-/// The scheduler inputs `(e_v, e_ω)` of every run that recorded them, as operating points
-/// for the surfaces over `e_v` and `e_omega`; `None` if no run did.
+/// The scheduler inputs `(e_v, e_ω) = (v_ref − v, ω_ref − ω)` of every run with scheduled
+/// gains that recorded the velocities and their references (the true velocities: the
+/// scheduler's own inputs when there is no measurement noise), as operating points for the
+/// surfaces over `e_v` and `e_omega`; `None` if no run did.
 pub fn operating_points(c: &Comparison) -> Option<OperatingPoints> {
     let mut points = Vec::new();
     let mut controllers: Vec<&str> = Vec::new();
     let mut trajectories: Vec<&str> = Vec::new();
     for r in &c.runs {
-        let Some(g) = &r.series.gains else { continue };
-        if g.e_v.is_empty() || g.e_v.len() != g.e_omega.len() {
+        let s = &r.series;
+        let (Some(_), Some(v), Some(v_ref), Some(w), Some(w_ref)) = (
+            s.get(&sig::K_P),
+            s.get(&sig::V),
+            s.get(&sig::V_REF),
+            s.get(&sig::OMEGA),
+            s.get(&sig::OMEGA_REF),
+        ) else {
             continue;
-        }
-        points.extend(g.e_v.iter().copied().zip(g.e_omega.iter().copied()));
+        };
+        points.extend(
+            v_ref
+                .iter()
+                .zip(v)
+                .zip(w_ref.iter().zip(w))
+                .map(|((vr, v), (wr, w))| (vr - v, wr - w)),
+        );
         let label = controller_label(&r.controller);
         if !controllers.contains(&label) {
             controllers.push(label);
@@ -123,23 +137,27 @@ pub fn animation_input<'a>(
     robot: RobotShape,
 ) -> Option<AnimationInput<'a>> {
     let runs: Vec<&RunData> = c.runs_of(trajectory).collect();
-    if runs.is_empty() || runs.iter().any(|r| r.series.phi.is_empty()) {
+    if runs.is_empty()
+        || runs
+            .iter()
+            .any(|r| r.series.get(&sig::PHI).is_none_or(<[f64]>::is_empty))
+    {
         return None;
     }
-    let reference = runs.iter().max_by_key(|r| r.series.t.len())?;
+    let reference = runs.iter().max_by_key(|r| r.series.values(&sig::T).len())?;
     Some(AnimationInput {
         trajectory,
-        t_ref: &reference.series.t,
-        x_ref: &reference.series.x_d,
-        y_ref: &reference.series.y_d,
+        t_ref: reference.series.values(&sig::T),
+        x_ref: reference.series.values(&sig::X_D),
+        y_ref: reference.series.values(&sig::Y_D),
         runs: runs
             .iter()
             .map(|r| AnimatedRun {
                 controller: &r.controller,
-                t: &r.series.t,
-                x: &r.series.x,
-                y: &r.series.y,
-                phi: &r.series.phi,
+                t: r.series.values(&sig::T),
+                x: r.series.values(&sig::X),
+                y: r.series.values(&sig::Y),
+                phi: r.series.values(&sig::PHI),
             })
             .collect(),
         robot,
@@ -205,10 +223,10 @@ pub(crate) fn write_pictures(
             };
             let anim = animation(&input, &p.animation)?;
             let dir = out_dir.join("animations");
-            fsutil::create_dir_all(&dir)?;
+            std::fs::create_dir_all(&dir).map_err(|e| ReportError::io(&dir, e))?;
             let page = dir.join(format!("{traj}.html"));
             let title = format!("{traj}: the robots of the comparison");
-            fsutil::write_atomic(&page, standalone_html(&anim, &title).as_bytes())?;
+            fractrack_sim::writer::write_file(&page, standalone_html(&anim, &title).as_bytes())?;
             let _ = writeln!(
                 section,
                 "<h3>{t}</h3>\n{}<p class=\"note\">{} frames, one every {:.3} s of simulated \
@@ -250,7 +268,7 @@ mod tests {
         );
         let mut none = c.clone();
         for r in &mut none.runs {
-            r.series.gains = None;
+            r.series = r.series.clone().without(sig::K_P);
         }
         assert!(operating_points(&none).is_none());
     }
@@ -258,7 +276,7 @@ mod tests {
     #[test]
     fn a_trajectory_without_headings_is_not_animated() {
         let mut c = crate::synthetic::comparison(50);
-        c.runs[0].series.phi.clear();
+        c.runs[0].series = c.runs[0].series.clone().without(sig::PHI);
         assert!(animation_input(&c, "line", RobotShape::default()).is_none());
         assert!(animation_input(&c, "nowhere", RobotShape::default()).is_none());
         assert_eq!(

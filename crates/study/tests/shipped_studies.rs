@@ -1,0 +1,34 @@
+//! The studies shipped under `studies/` plan without error (every cell's scenario parsed and
+//! built), with the run counts their comments promise.
+
+use std::path::Path;
+
+use fractrack_sim::metrics::METRICS;
+use fractrack_study::plan::Plan;
+use fractrack_study::study_file::StudyFile;
+
+/// The metric keys, in the order of `metrics.json`.
+fn metric_keys() -> Vec<String> {
+    METRICS.iter().map(|m| m.key.to_owned()).collect()
+}
+
+fn plan(name: &str) -> Plan {
+    let keys = metric_keys();
+    let keys: Vec<&str> = keys.iter().map(String::as_str).collect();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../studies")
+        .join(name);
+    let study = StudyFile::from_file(&path, &keys).unwrap_or_else(|e| panic!("{e}"));
+    Plan::new(study).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn shipped_studies_plan() {
+    let p = plan("paper.toml");
+    assert_eq!((p.cells().len(), p.len(), p.groups()), (20, 20, 5));
+    let p = plan("robustness.toml");
+    assert_eq!((p.cells().len(), p.len(), p.groups()), (4, 400, 1));
+    p.run(399).unwrap().parse().unwrap();
+    let p = plan("torque-limit.toml");
+    assert_eq!((p.cells().len(), p.len(), p.groups()), (16, 16, 4));
+}
