@@ -113,7 +113,7 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
         .par_iter()
         .map(|job| {
             let out = Run::of(&job.built)
-                .record(&REPORT_SIGNALS, ObserverMode::Every(FIGURE_EVERY))
+                .record(&PAPER_SIGNALS, ObserverMode::Every(FIGURE_EVERY))
                 .into_dir(&job.dir)
                 .execute()
                 .with_context(|| format!("run {} / {} failed", job.trajectory, job.preset.name()));
@@ -144,7 +144,8 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
         })
         .collect();
     let comparison = comparison(&jobs, outputs)?;
-    let files = report::write_report(&comparison, &args.out)
+    let options = report_options(&jobs)?;
+    let files = report::write_report_with(&comparison, &args.out, &options)
         .with_context(|| format!("cannot write the report under {}", args.out.display()))?;
     // every file is written: now the table
     super::output::stdout(&format!(
@@ -189,6 +190,65 @@ fn comparison(jobs: &[Job], outputs: Vec<RunOutput>) -> anyhow::Result<report::C
     Ok(report::Comparison {
         setup: setup(jobs)?,
         runs,
+    })
+}
+
+/// What the report draws: its figures' signals, and for the animations and the scheduler's
+/// operating points the heading and the velocities with their references.
+const PAPER_SIGNALS: [signal::Signal; 16] = [
+    REPORT_SIGNALS[0],
+    REPORT_SIGNALS[1],
+    REPORT_SIGNALS[2],
+    REPORT_SIGNALS[3],
+    REPORT_SIGNALS[4],
+    REPORT_SIGNALS[5],
+    REPORT_SIGNALS[6],
+    REPORT_SIGNALS[7],
+    REPORT_SIGNALS[8],
+    REPORT_SIGNALS[9],
+    REPORT_SIGNALS[10],
+    signal::PHI,
+    signal::V,
+    signal::V_REF,
+    signal::OMEGA,
+    signal::OMEGA_REF,
+];
+
+/// The report's pictures: the scheduler the fuzzy runs used (drawn with where they took it),
+/// the robot's size for the animations, and a torque limit of the scenarios, if any, as the
+/// torque figures' reference (else the actuator's).
+fn report_options(jobs: &[Job]) -> anyhow::Result<report::ReportOptions> {
+    let mut scheduler = None;
+    let mut torque_limit = None;
+    for job in jobs {
+        if let Some((_, spec)) = job.built.scenario().controller.two_loop() {
+            if let (None, Some(fis)) = (&scheduler, &spec.fis) {
+                scheduler = Some(fractrack_sim::scenario::load_fis(fis)?);
+            }
+            torque_limit = torque_limit.or(spec.torque_limit);
+        }
+    }
+    let robot = &jobs
+        .first()
+        .context("no paper runs")?
+        .built
+        .scenario()
+        .robot
+        .params;
+    Ok(report::ReportOptions {
+        figures: report::FigureOptions {
+            torque_reference: torque_limit,
+            ..Default::default()
+        },
+        pictures: Some(report::Pictures {
+            scheduler,
+            robot: report::RobotShape {
+                half_track: robot.half_track,
+                wheel_radius: robot.wheel_radius,
+            },
+            ..Default::default()
+        }),
+        ..Default::default()
     })
 }
 

@@ -31,8 +31,15 @@
 //! ```text
 //! <out>/report.html
 //! <out>/metrics.csv
-//! <out>/figures/<trajectory>-{path,x,y,torque,gains}.{svg,png}
+//! <out>/figures/<trajectory>-{path,x,y,error,torque,gains}.{svg,png}
+//! <out>/figures/<system>-mf-<variable>.{svg,png}             (with Pictures::scheduler)
+//! <out>/figures/<system>-surface-<output>-<x>-<y>.{svg,png}
+//! <out>/animations/<trajectory>.html                         (runs with headings)
 //! ```
+//!
+//! The page also shows the fuzzy scheduler's pictures ([`fuzzy_figures`], the runs' scheduler
+//! inputs marked on its surfaces) and one animation per trajectory ([`animation`]), as set by
+//! [`ReportOptions::pictures`].
 //!
 //! Every file is written atomically through the one writer, [`fractrack_sim::writer`]
 //! (an exclusive, unpredictably named temporary in the same directory, then a rename).
@@ -72,10 +79,14 @@
 #![warn(missing_docs)]
 
 mod analysis;
+mod animation;
 mod error;
 mod figures;
+mod fuzzy_plot;
 mod html;
 mod model;
+pub mod palette;
+mod pictures;
 pub mod synthetic;
 mod table;
 
@@ -85,18 +96,27 @@ pub use analysis::{
     BestEntry, ClaimCheck, Findings, PAPER_RISE_TIME_LIMIT, TorqueFinding, TorqueRow, Verdict,
     analyse, best_table, check_claims, mean_ranking, torque_finding,
 };
+pub use animation::{
+    AnimatedRun, Animation, AnimationInput, AnimationOptions, RobotShape, animation,
+    size_bound as animation_size_bound, standalone_html as standalone_animation_html,
+};
 pub use error::ReportError;
 pub use figures::{
-    FigureFiles, FigureKind, FigureOptions, LIMIT_COLOR, REFERENCE_COLOR, RenderedFigure,
-    controller_color, minmax_indices, paper_figures, render_svg_figures, stride_indices,
-    write_figures,
+    DEFAULT_DRIVE_TORQUE, FigureFiles, FigureKind, FigureOptions, LIMIT_COLOR, REFERENCE_COLOR,
+    RenderedFigure, TORQUE_ZOOM_FACTOR, controller_color, minmax_indices, paper_figures,
+    render_svg_figures, render_svg_figures_of, stride_indices, write_figures,
 };
 pub use fractrack_sim::metrics::{METRICS, Metric, NoValue};
-pub use html::{escape_html, render_html};
+pub use fuzzy_plot::{
+    FuzzyFigure, FuzzyFigureFiles, FuzzyFigureKind, FuzzyPlotOptions, OperatingPoints, Saturation,
+    Surface, contour_lines, fuzzy_figures, saturation, surfaces_over, write_fuzzy_figures,
+};
+pub use html::{escape_html, render_html, render_html_with};
 pub use model::{
     ActuatorReference, Comparison, Metrics, PROPOSED_CONTROLLER, RunData, Series, Setup,
     controller_label,
 };
+pub use pictures::{Pictures, animation_input, operating_points, scheduler_units};
 pub use table::{
     TABLE_COLUMNS, best_controllers, format_cell, format_table, format_value, metrics_csv,
     rank_value, write_metrics_csv,
@@ -110,6 +130,9 @@ pub struct ReportOptions {
     /// the actuator the peak torques are compared with (`None`: no comparison);
     /// default [`ActuatorReference::pioneer_3dx`]
     pub actuator: Option<ActuatorReference>,
+    /// the scheduler's pictures and the animations (`None`: neither); default: animations
+    /// only (set [`Pictures::scheduler`] to draw a fuzzy scheduler)
+    pub pictures: Option<Pictures>,
 }
 
 impl Default for ReportOptions {
@@ -117,6 +140,7 @@ impl Default for ReportOptions {
         Self {
             figures: FigureOptions::default(),
             actuator: Some(ActuatorReference::pioneer_3dx()),
+            pictures: Some(Pictures::default()),
         }
     }
 }
@@ -130,6 +154,10 @@ pub struct ReportFiles {
     pub metrics_csv: PathBuf,
     /// every figure's SVG (and PNG) under `<out>/figures/`
     pub figures: Vec<FigureFiles>,
+    /// the scheduler's figures under `<out>/figures/`
+    pub fuzzy_figures: Vec<FuzzyFigureFiles>,
+    /// the standalone animation pages `<out>/animations/<trajectory>.html`
+    pub animations: Vec<PathBuf>,
 }
 
 /// Writes the whole report with [`ReportOptions::default`]: `report.html`, `metrics.csv` and
@@ -160,12 +188,18 @@ pub fn write_report_with(
     let metrics_csv = out_dir.join(METRICS_CSV_FILE);
     write_metrics_csv(c, &metrics_csv)?;
     let findings = analyse(c, opts.actuator.as_ref());
-    let page = render_html(c, &findings, &rendered);
+    let pictures = match &opts.pictures {
+        Some(p) => pictures::write_pictures(c, p, out_dir, opts.figures.png)?,
+        None => pictures::PictureOutput::default(),
+    };
+    let page = render_html_with(c, &findings, &rendered, &pictures.html);
     let html = out_dir.join(REPORT_FILE);
     fractrack_sim::writer::write_file(&html, page.as_bytes())?;
     Ok(ReportFiles {
         html,
         metrics_csv,
         figures,
+        fuzzy_figures: pictures.fuzzy,
+        animations: pictures.animations,
     })
 }

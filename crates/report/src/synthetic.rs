@@ -102,11 +102,34 @@ pub fn run(trajectory: &str, controller: &str, time_constant: f64, samples: usiz
         // the fixed-gain controllers have no scheduled gains to draw
         columns.truncate(7);
     }
-    let s = columns
+    let mut s = columns
         .into_iter()
         .fold(Series::default(), |s, (signal, values)| {
             s.with(signal, values)
         });
+    // headings: where the robot goes; for the fuzzy runs, scheduler inputs e_v = v_ref − v and
+    // e_ω = ω_ref − ω starting beyond the e_v range and decaying (with v = ω = 0)
+    let phi = headings(s.values(&sig::X), s.values(&sig::Y));
+    s = s.with(sig::PHI, phi);
+    if fuzzy {
+        let t = s.values(&sig::T).to_vec();
+        let e_v = t
+            .iter()
+            .map(|t| {
+                let decay = (-t / time_constant).exp();
+                1.4 * decay * (2.0 * t / time_constant).cos() + 0.05 * (0.7 * t).sin()
+            })
+            .collect();
+        let e_w = t
+            .iter()
+            .map(|t| 2.4 * (-t / time_constant).exp() * (3.0 * t).cos() + 0.1 * (1.3 * t).sin())
+            .collect();
+        s = s
+            .with(sig::V, vec![0.0; t.len()])
+            .with(sig::V_REF, e_v)
+            .with(sig::OMEGA, vec![0.0; t.len()])
+            .with(sig::OMEGA_REF, e_w);
+    }
     let metrics = metrics_of(&s);
     RunData {
         trajectory: trajectory.to_string(),
@@ -255,4 +278,17 @@ fn runs_min(runs: &[RunData]) -> usize {
 
 fn runs_max(runs: &[RunData]) -> usize {
     runs.iter().map(|r| r.series.len()).max().unwrap_or(0)
+}
+
+/// Headings along a path, rad: the direction of motion between the neighbouring samples (the
+/// synthetic runs have no heading of their own; a differential-drive robot moving forward
+/// points where it goes).
+pub fn headings(x: &[f64], y: &[f64]) -> Vec<f64> {
+    let n = x.len().min(y.len());
+    (0..n)
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+            (y[b] - y[a]).atan2(x[b] - x[a])
+        })
+        .collect()
 }
