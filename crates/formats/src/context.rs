@@ -94,6 +94,12 @@ impl Context<'_> {
                     .map_or("", |b| b.name.as_str());
                 self.engine(n, e.in_block(name))
             })?;
+            // MATLAB's FIS and IEC 61131-7's FCL (`WITH w`) weigh a rule in [0, 1]
+            if self.format != Format::Fll && !(0.0..=1.0).contains(&rule.weight) {
+                return Err(
+                    self.invalid(n, format!("rule weight {} must lie in [0, 1]", rule.weight))
+                );
+            }
             if let Some(b) = engine.rule_blocks.get_mut(block) {
                 b.rules.push(rule);
             }

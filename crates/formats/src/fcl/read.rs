@@ -56,6 +56,8 @@ struct Reader<'a> {
     /// the line where the open block started
     block_line: usize,
     in_function_block: bool,
+    /// the line of the open `FUNCTION_BLOCK`
+    function_block_line: usize,
 }
 
 /// Reads an FCL text. `file` names it in errors.
@@ -72,6 +74,7 @@ pub(crate) fn read(text: &str, file: &str) -> Result<Engine, FormatError> {
         block: Block::None,
         block_line: 0,
         in_function_block: false,
+        function_block_line: 0,
     };
     for st in statements(&cx, text)? {
         let (word, rest) = first_word(&st.text);
@@ -122,6 +125,7 @@ impl Reader<'_> {
             "FUNCTION_BLOCK" => {
                 self.engine.name = rest.to_string();
                 self.in_function_block = true;
+                self.function_block_line = n;
             }
             "END_FUNCTION_BLOCK" => self.in_function_block = false,
             "VAR_INPUT" | "VAR_OUTPUT" => {
@@ -341,6 +345,13 @@ impl Reader<'_> {
                 _ => "END_OPTION",
             };
             return Err(cx.invalid(self.block_line, format!("block not closed: expected {end}")));
+        }
+        // a file cut short (e.g. before its RULEBLOCK) must not run as a system without rules
+        if self.in_function_block {
+            return Err(cx.invalid(
+                self.function_block_line,
+                "FUNCTION_BLOCK not closed: expected END_FUNCTION_BLOCK".to_string(),
+            ));
         }
         let block_accu = self.block_accu.iter().flatten().next().copied();
         for (j, v) in self.engine.outputs.iter_mut().enumerate() {
@@ -700,7 +711,9 @@ fn parse_points(cx: &Context<'_>, st: &Stmt, spec: &str) -> Result<Vec<f64>, For
             return Err(cx.syntax(st.n, st.col, "`(x, μ)` with a comma", inner));
         };
         let x = parse_num(x).ok_or_else(|| cx.syntax(st.n, st.col, "a number x", x.trim()))?;
-        let y = parse_num(y).ok_or_else(|| cx.syntax(st.n, st.col, "a number μ", y.trim()))?;
+        let y = parse_num(y)
+            .filter(|y| (0.0..=1.0).contains(y))
+            .ok_or_else(|| cx.syntax(st.n, st.col, "a membership μ in [0, 1]", y.trim()))?;
         points.push(x);
         points.push(y);
         s = body[close + 1..].trim_start();

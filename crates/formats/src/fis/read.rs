@@ -232,6 +232,23 @@ fn strip_comment(line: &str) -> &str {
     line.get(..end).unwrap_or("")
 }
 
+/// [`unquote`], refusing a quote that is opened and not closed (or closed and not opened):
+/// `Name='ev` is an error at `col`, not a variable named `'ev`.
+fn quoted<'s>(cx: &Context<'_>, n: usize, col: usize, s: &'s str) -> Result<&'s str, FormatError> {
+    let t = s.trim();
+    let opens = t.starts_with('\'');
+    let closes = t.len() > 1 && t.ends_with('\'') || !opens && t.ends_with('\'');
+    if opens != closes {
+        let what = if opens {
+            "a closing `'`"
+        } else {
+            "an opening `'`"
+        };
+        return Err(cx.syntax(n, col, what, t));
+    }
+    Ok(unquote(t))
+}
+
 fn unquote(s: &str) -> &str {
     let t = s.trim();
     t.strip_prefix('\'')
@@ -294,7 +311,7 @@ fn system(
 ) -> Result<(), FormatError> {
     for l in &s.lines {
         let (key, value, vcol) = key_value(cx, l)?;
-        let v = unquote(value).to_string();
+        let v = quoted(cx, l.n, vcol, value)?.to_string();
         match key {
             "Name" => engine.name = v,
             "NumInputs" => m.num_inputs = Some((l.n, count(cx, l, key, vcol, value)?)),
@@ -445,7 +462,7 @@ fn variable(cx: &Context<'_>, s: &Section<'_>, input: bool) -> Result<Var, Forma
         }
         let (key, value, vcol) = key_value(cx, l)?;
         match key {
-            "Name" => v.name = unquote(value).to_string(),
+            "Name" => v.name = quoted(cx, l.n, vcol, value)?.to_string(),
             "Range" => (v.min, v.max) = range(cx, l, vcol, value)?,
             "NumMFs" => num_mfs = Some((l.n, count(cx, l, key, vcol, value)?)),
             "Enabled" => v.enabled = flag(cx, l, vcol, value)?,
@@ -531,12 +548,12 @@ fn mf(cx: &Context<'_>, l: &Line<'_>, value: &str, vcol: usize) -> Result<Term, 
     let Some(colon) = value.find(':') else {
         return Err(cx.syntax(l.n, vcol, "`'name':'type',[parameters]`", value));
     };
-    let name = unquote(&value[..colon]).to_string();
+    let name = quoted(cx, l.n, vcol, &value[..colon])?.to_string();
     let rest = &value[colon + 1..];
     let Some(comma) = rest.find(',') else {
         return Err(cx.syntax(l.n, vcol + colon + 1, "`'type',[parameters]`", rest));
     };
-    let kind = unquote(&rest[..comma]);
+    let kind = quoted(cx, l.n, vcol + colon + 1, &rest[..comma])?;
     let pcol = vcol + colon + 1 + comma + 1;
     let ptext = rest[comma + 1..].trim();
     let inner = ptext
@@ -743,7 +760,10 @@ fn split_rule<'t>(
             .strip_prefix('(')
             .and_then(|x| x.strip_suffix(')'))
             .ok_or_else(|| cx.syntax(l.n, wcol, "`(weight)`", weight_text.trim()))?;
-        parse_num(w).ok_or_else(|| cx.syntax(l.n, wcol, "a numeric weight", w.trim()))?
+        // MATLAB requires a rule weight in [0, 1]
+        parse_num(w)
+            .filter(|w| (0.0..=1.0).contains(w))
+            .ok_or_else(|| cx.syntax(l.n, wcol, "a weight in [0, 1]", w.trim()))?
     };
     let and = match connective {
         "1" => true,

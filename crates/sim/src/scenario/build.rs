@@ -1,7 +1,7 @@
 //! Validating a scenario once and building what runs it.
 
 use fractrack_control::trajectory::{AnyTrajectory, Trajectory};
-use fractrack_control::{Preset, TwoLoopController, WheelTorques};
+use fractrack_control::{Method, Preset, TwoLoopController, WheelTorques};
 
 use super::controller::{build_two_loop_with, scheduler_from_engine};
 use super::*;
@@ -209,6 +209,9 @@ impl Scenario {
             });
         }
         let steps = n as usize;
+        if !sim.allow_expensive {
+            check_work_budget(steps, &self.simulation.integrator, &self.controller)?;
+        }
         let pose = init;
         let choice = self.simulation.integrator;
         let disturbances = self.disturbances.disturbances();
@@ -267,4 +270,50 @@ impl Scenario {
             trajectory: trajectory_name,
         })
     }
+}
+
+/// Refuses, before any work, a run whose integration or Grünwald–Letnikov memory would exceed
+/// [`WORK_BUDGET_SUBSTEPS`] or [`WORK_BUDGET_GL`], naming the key and the estimated cost.
+fn check_work_budget(
+    steps: usize,
+    integrator: &crate::run::IntegratorChoice,
+    controller: &ControllerSpec,
+) -> Result<(), SimError> {
+    const LIFT: &str = "set simulation.allow_expensive = true to run it anyway";
+    if let crate::run::IntegratorChoice::Rk4 { substeps } = *integrator {
+        let work = steps as f64 * substeps as f64;
+        if substeps > 1 && work > WORK_BUDGET_SUBSTEPS {
+            return Err(SimError::Build {
+                section: format!("simulation.integrator.substeps = {substeps}"),
+                message: format!(
+                    "{steps} control steps × {substeps} substeps = {work:.3e} RK4 steps exceed \
+                     the work budget of {WORK_BUDGET_SUBSTEPS:e} ({LIFT})"
+                ),
+            });
+        }
+    }
+    if let ControllerSpec::TwoLoop { spec, .. } = controller {
+        let samples = steps.saturating_add(1);
+        let (key, memory) = match spec.method {
+            Method::Gl => ("controller.method = \"gl\"".to_owned(), samples),
+            Method::GlShort { memory } => (
+                format!("controller.gl_memory = {memory}"),
+                memory.min(samples),
+            ),
+            _ => return Ok(()),
+        };
+        let work = steps as f64 * memory as f64;
+        if work > WORK_BUDGET_GL {
+            return Err(SimError::Build {
+                section: key,
+                message: format!(
+                    "{steps} control steps × a memory of {memory} samples = {work:.3e} \
+                     Grünwald–Letnikov terms per operator exceed the work budget of \
+                     {WORK_BUDGET_GL:e} ({LIFT}, or use method = \"gl-short\" with a shorter \
+                     gl_memory, or \"soe\")"
+                ),
+            });
+        }
+    }
+    Ok(())
 }

@@ -265,6 +265,9 @@ fn read_method(keys: &mut Keys) -> Result<Method, toml::de::Error> {
     let memory = keys.get::<usize>("gl_memory")?;
     Ok(match (method, memory) {
         (Method::Oustaloup(band), None) => Method::Oustaloup(keys.part(&band)?),
+        (Method::GlShort { .. }, Some(0)) => {
+            return Err(Error::custom("gl_memory = 0: must be at least 1 sample"));
+        }
         (Method::GlShort { .. }, Some(memory)) => Method::GlShort { memory },
         (Method::GlShort { .. }, None) => {
             return Err(Error::custom(
@@ -335,11 +338,26 @@ pub(super) fn build_two_loop_with(
     scheduler: Option<FuzzyScheduler>,
 ) -> Result<TwoLoopController, SimError> {
     let outer = KinematicController::new(spec.kinematic).map_err(control_err)?;
+    // a memory longer than the run remembers no more than the whole run: same output, and
+    // no buffer sized by the key rather than by the run
+    let method = match spec.method {
+        Method::GlShort { memory } if dt > 0.0 => {
+            let samples = (duration.max(dt) / dt).ceil() + 1.0;
+            Method::GlShort {
+                memory: if samples < memory as f64 {
+                    samples as usize
+                } else {
+                    memory
+                },
+            }
+        }
+        m => m,
+    };
     let mut b = InnerLoop::builder(preset)
         .dt(dt)
         .horizon(duration.max(dt))
         .orders(spec.orders)
-        .method(spec.method)
+        .method(method)
         .torque_limit(spec.torque_limit)
         .anti_windup(spec.anti_windup);
     if let Some(g) = spec.gains {

@@ -89,6 +89,16 @@ use crate::error::SimError;
 /// Largest number of control steps a scenario may ask for.
 pub const MAX_STEPS: usize = 1_000_000_000;
 
+/// Work budget of the plant integration: at most this many RK4 steps in a run (control steps ×
+/// `simulation.integrator.substeps`) when `substeps > 1`, unless `simulation.allow_expensive`.
+pub const WORK_BUDGET_SUBSTEPS: f64 = 1e8;
+
+/// Work budget of a Grünwald–Letnikov controller: at most this many memory terms in a run
+/// (control steps × the memory, which is the run's `n + 1` samples for `method = "gl"` and
+/// `gl_memory` clamped to that for `"gl-short"`), per operator, unless
+/// `simulation.allow_expensive`. A 60 s run at 1 ms with `method = "gl"` is 3.6e9 terms.
+pub const WORK_BUDGET_GL: f64 = 1e10;
+
 /// A whole scenario file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -23,6 +23,11 @@ pub struct SimulationSection {
     /// [`Dopri5Options`](crate::integrate::Dopri5Options) keys)
     #[serde(with = "super::kind")]
     pub integrator: IntegratorChoice,
+    /// lift the work budget ([`WORK_BUDGET_SUBSTEPS`](super::WORK_BUDGET_SUBSTEPS) integration
+    /// steps, [`WORK_BUDGET_GL`](super::WORK_BUDGET_GL) Grünwald–Letnikov memory terms) that a
+    /// scenario is otherwise refused beyond, before any work (default false)
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub allow_expensive: bool,
 }
 
 impl Default for SimulationSection {
@@ -33,6 +38,7 @@ impl Default for SimulationSection {
             divergence_bound: DEFAULT_DIVERGENCE_BOUND,
             output_every: 1,
             integrator: IntegratorChoice::default(),
+            allow_expensive: false,
         }
     }
 }
