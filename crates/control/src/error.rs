@@ -118,6 +118,34 @@ pub enum ControlError {
         /// what is wrong with it
         reason: &'static str,
     },
+    /// A waypoint of a CSV text that is wrong as a waypoint (not finite, not after the
+    /// previous one, …), at the text's line (1-based, counting every line) and column.
+    #[error("line {line}, column {column}: {source}")]
+    WaypointCsvAt {
+        /// one-based line number in the text
+        line: usize,
+        /// one-based column (characters) of the offending field
+        column: usize,
+        /// what is wrong with the waypoint
+        #[source]
+        source: alloc::boxed::Box<ControlError>,
+    },
+    /// Two waypoint times closer than [`MIN_WAYPOINT_SPACING`](crate::trajectory::MIN_WAYPOINT_SPACING)
+    /// of the table's time span: the spline through them is not meaningful in `f64`.
+    #[error(
+        "waypoint {index}: time {t} s is closer than {min_spacing:e} s to the previous \
+         waypoint's {previous} s (the minimum spacing is 1e-9 of the time span)"
+    )]
+    WaypointsTooClose {
+        /// zero-based index of the offending waypoint
+        index: usize,
+        /// the previous waypoint's time, s
+        previous: f64,
+        /// this waypoint's time, s
+        t: f64,
+        /// the smallest allowed spacing, s
+        min_spacing: f64,
+    },
     /// The scheduler's fuzzy system lacks a variable it needs.
     #[error("the gain scheduler's fuzzy system has no {kind} variable `{name}`")]
     SchedulerVariableMissing {

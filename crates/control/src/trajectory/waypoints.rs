@@ -110,9 +110,15 @@ fn nearest_branch(angle: f64, near: f64) -> f64 {
     angle + 2.0 * PI * libm::round((near - angle) / (2.0 * PI))
 }
 
+/// The smallest spacing of two waypoint times, as a fraction of the table's time span
+/// `t_last − t_0`: closer times (one ULP apart, say) make the spline's velocity and
+/// acceleration meaningless and are refused.
+pub const MIN_WAYPOINT_SPACING: f64 = 1e-9;
+
 impl Waypoints {
     /// A trajectory through the waypoints `(t[i], x[i], y[i])` (s, m, m): at least two, all
-    /// finite, times strictly increasing, the last one after 0 s.
+    /// finite, times strictly increasing at least [`MIN_WAYPOINT_SPACING`] of the time span
+    /// apart, the last one after 0 s.
     pub fn new(t: &[f64], x: &[f64], y: &[f64]) -> Result<Self, ControlError> {
         if t.len() != x.len() || t.len() != y.len() {
             return Err(ControlError::WaypointLengthMismatch {
@@ -145,6 +151,17 @@ impl Waypoints {
         let last = t[t.len() - 1];
         if last <= 0.0 {
             return Err(ControlError::WaypointsEndBeforeStart { t: last });
+        }
+        let min_spacing = MIN_WAYPOINT_SPACING * (last - t[0]);
+        for index in 1..t.len() {
+            if t[index] - t[index - 1] < min_spacing {
+                return Err(ControlError::WaypointsTooClose {
+                    index,
+                    previous: t[index - 1],
+                    t: t[index],
+                    min_spacing,
+                });
+            }
         }
         let mut w = Self {
             t: t.to_vec(),
@@ -181,12 +198,22 @@ impl Waypoints {
     /// fields may be padded with spaces.
     pub fn from_csv(text: &str) -> Result<Self, ControlError> {
         let mut rows = Vec::new();
+        // per row: its line and the columns of its three fields
+        let mut at: Vec<(usize, [usize; 3])> = Vec::new();
         let mut seen_data = false;
         for (i, raw) in text.lines().enumerate() {
             let line = i + 1;
             let trimmed = raw.trim();
             if trimmed.is_empty() || trimmed.starts_with('#') {
                 continue;
+            }
+            let lead = raw.len() - raw.trim_start().len();
+            let mut columns = [0usize; 3];
+            let mut start = lead;
+            for (k, part) in trimmed.split(',').take(3).enumerate() {
+                let pad = part.len() - part.trim_start().len();
+                columns[k] = raw[..start + pad].chars().count() + 1;
+                start += part.len() + 1;
             }
             let mut fields = trimmed.split(',').map(str::trim);
             let (Some(a), Some(b), Some(c)) = (fields.next(), fields.next(), fields.next()) else {
@@ -224,8 +251,31 @@ impl Waypoints {
                 parse(b, "x is not a number")?,
                 parse(c, "y is not a number")?,
             ));
+            at.push((line, columns));
         }
-        Self::from_rows(&rows)
+        // an error of a waypoint points at its line and field, not at its index
+        Self::from_rows(&rows).map_err(|e| {
+            let (index, field) = match e {
+                ControlError::WaypointNotFinite { index, column, .. } => {
+                    (index, ["t", "x", "y"].iter().position(|c| *c == column))
+                }
+                ControlError::WaypointTimeNotIncreasing { index, .. }
+                | ControlError::WaypointsTooClose { index, .. } => (index, Some(0)),
+                ControlError::WaypointSplineNotFinite { index, .. } => (index, None),
+                ControlError::WaypointsEndBeforeStart { .. } => {
+                    (rows.len().saturating_sub(1), Some(0))
+                }
+                _ => return e,
+            };
+            match at.get(index) {
+                Some(&(line, columns)) => ControlError::WaypointCsvAt {
+                    line,
+                    column: field.map_or(1, |f| columns[f]),
+                    source: alloc::boxed::Box::new(e),
+                },
+                None => e,
+            }
+        })
     }
 
     /// The waypoint times, s.
@@ -555,5 +605,40 @@ mod tests {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod csv_position_tests {
+    use super::*;
+    use alloc::string::ToString;
+
+    #[test]
+    fn waypoint_errors_name_the_files_line_and_column() {
+        // the bad time is data row 2 but line 8 of the text (header, comments, blank lines)
+        let text = "# a comment\n\n# another\nt,x,y\n\n0,0,0\n# mid\n  2, 1,0\n1,2,0\n";
+        let e = Waypoints::from_csv(text).unwrap_err();
+        let ControlError::WaypointCsvAt { line, column, .. } = &e else {
+            panic!("{e:?}");
+        };
+        assert_eq!((*line, *column), (9, 1), "{e}");
+        let e = Waypoints::from_csv("t,x,y\n0,0,0\n1,  inf,0\n").unwrap_err();
+        let ControlError::WaypointCsvAt { line, column, .. } = &e else {
+            panic!("{e:?}");
+        };
+        assert_eq!((*line, *column), (3, 5), "{e}");
+        assert!(e.to_string().starts_with("line 3, column 5: "), "{e}");
+    }
+
+    #[test]
+    fn waypoint_times_one_ulp_apart_are_refused() {
+        let t1 = f64::from_bits(1.0f64.to_bits() + 1);
+        let e =
+            Waypoints::from_rows(&[(0.0, 0.0, 0.0), (1.0, 1.0, 0.0), (t1, 2.0, 0.0)]).unwrap_err();
+        assert!(
+            matches!(e, ControlError::WaypointsTooClose { index: 2, .. }),
+            "{e:?}"
+        );
+        assert!(e.to_string().contains("minimum spacing"), "{e}");
     }
 }
