@@ -164,6 +164,16 @@ fn csv_num(x: f64) -> String {
     }
 }
 
+/// A CSV error of `file` naming its line (a read error, e.g. a line beyond the reader's bound,
+/// names its own line).
+fn csv_error(file: &str, e: csv::Error) -> anyhow::Error {
+    match (e.position(), e.kind()) {
+        (_, csv::ErrorKind::Io(io)) => anyhow::anyhow!("{file}: {io}"),
+        (Some(p), _) => anyhow::anyhow!("{file}: line {}: malformed CSV: {e}", p.line()),
+        (None, _) => anyhow::anyhow!("{file}: malformed CSV: {e}"),
+    }
+}
+
 fn eval(args: &EvalArgs) -> anyhow::Result<()> {
     let mut engine = read_path(&args.system)?;
     apply_mode(&mut engine, args.centroid);
@@ -174,14 +184,23 @@ fn eval(args: &EvalArgs) -> anyhow::Result<()> {
         .with_context(|| format!("{}: invalid system", args.system.display()))?;
 
     let file = args.inputs.display().to_string();
+    let input = std::fs::File::open(&args.inputs)
+        .with_context(|| format!("{file}: cannot open the inputs"))?;
+    // bounded: a file without line ends (`/dev/zero`) is refused, not read into memory
+    let lines = std::rc::Rc::new(std::cell::RefCell::new(
+        fractrack_sim::scenario::LineIndex::default(),
+    ));
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .flexible(false)
-        .from_path(&args.inputs)
-        .with_context(|| format!("{file}: cannot open the inputs"))?;
+        .from_reader(fractrack_sim::scenario::LimitedReader::with_index(
+            input,
+            lines.clone(),
+        ));
     let header: Vec<String> = reader
         .headers()
-        .with_context(|| format!("{file}: cannot read the header"))?
+        .map_err(|e| csv_error(&file, e))
+        .context("cannot read the header")?
         .iter()
         .map(str::to_string)
         .collect();
@@ -234,22 +253,23 @@ fn eval(args: &EvalArgs) -> anyhow::Result<()> {
     let mut x = vec![0.0; names_in.len()];
     let mut y = vec![0.0; names_out.len()];
     let mut fell_back = vec![0usize; names_out.len()];
-    for (k, record) in reader.records().enumerate() {
-        let row = k + 2; // 1-based line number, after the header
-        let record = record.with_context(|| format!("{file}: line {row}"))?;
+    for record in reader.records() {
+        let record = record.map_err(|e| csv_error(&file, e))?;
+        // the file's 1-based line, counting every line (blank ones too)
+        let row = record
+            .position()
+            .map_or(0, |p| lines.borrow_mut().line_at(p.byte()));
         for (i, &c) in columns.iter().enumerate() {
             let text = record.get(c).unwrap_or("");
-            let v: f64 = text.parse().map_err(|_| {
-                anyhow::anyhow!(
-                    "{file}: line {row}, column `{}`: `{text}` is not a number",
-                    names_in[i]
-                )
-            })?;
+            let at = format!("{file}: line {row}, column `{}`", names_in[i]);
+            let v: f64 = text
+                .parse()
+                .map_err(|_| anyhow::anyhow!("{at}: `{text}` is not a number"))?;
             if v.is_nan() {
-                bail!(
-                    "{file}: line {row}, column `{}`: NaN input (a value is required)",
-                    names_in[i]
-                );
+                bail!("{at}: NaN input (a value is required)");
+            }
+            if v.is_infinite() {
+                bail!("{at}: `{text}` is not a finite number");
             }
             x[i] = v;
         }

@@ -355,14 +355,23 @@ struct Signal {
 fn read_signal(path: &Path) -> anyhow::Result<Signal> {
     let file =
         std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+    let lines = std::rc::Rc::new(std::cell::RefCell::new(
+        fractrack_sim::scenario::LineIndex::default(),
+    ));
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
         .trim(csv::Trim::All)
-        .from_reader(file);
+        .from_reader(fractrack_sim::scenario::LimitedReader::with_index(
+            file,
+            lines.clone(),
+        ));
     let where_ = |line: u64| format!("{}:{line}", path.display());
     let headers = reader
         .headers()
-        .with_context(|| format!("{}: cannot read the header", where_(1)))?
+        .map_err(|e| match e.kind() {
+            csv::ErrorKind::Io(io) => anyhow::anyhow!("{}: {io}", path.display()),
+            _ => anyhow::anyhow!("{}: cannot read the header: {e}", where_(1)),
+        })?
         .clone();
     if headers.len() != 2 || &headers[0] != "t" || &headers[1] != "u" {
         bail!(
@@ -378,11 +387,17 @@ fn read_signal(path: &Path) -> anyhow::Result<Signal> {
         let record = match record {
             Ok(r) => r,
             Err(e) => {
+                if let csv::ErrorKind::Io(io) = e.kind() {
+                    bail!("{}: {io}", path.display());
+                }
                 let line = e.position().map_or(0, |p| p.line());
                 bail!("{}: malformed CSV: {e}", where_(line));
             }
         };
-        let line = record.position().map_or(0, |p| p.line());
+        // the file's line, counting blank lines (which `csv` does not)
+        let line = record
+            .position()
+            .map_or(0, |p| lines.borrow_mut().line_at(p.byte()));
         if record.len() != 2 {
             bail!(
                 "{}: expected 2 fields `t,u`, found {}",

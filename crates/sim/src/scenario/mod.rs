@@ -64,6 +64,7 @@ mod build;
 mod controller;
 mod disturbances;
 mod kind;
+mod limits;
 mod robot;
 mod simulation;
 mod trajectory;
@@ -76,6 +77,7 @@ pub use controller::{
 pub use disturbances::{
     DisturbancesSection, ForceSpec, MeasurementNoiseSpec, MismatchSpec, TorqueNoiseSpec,
 };
+pub use limits::{LimitedReader, LineIndex, MAX_INPUT_BYTES, MAX_LINE_BYTES, read_text};
 pub use robot::{PlantModel, RobotSection};
 pub use simulation::SimulationSection;
 pub use trajectory::TrajectorySpec;
@@ -138,7 +140,7 @@ impl Scenario {
     /// Reads and parses a scenario file; relative paths in it are resolved against the file's
     /// directory and made absolute.
     pub fn from_file(path: &Path) -> Result<Self, SimError> {
-        let text = std::fs::read_to_string(path).map_err(|source| SimError::ReadScenario {
+        let text = read_text(path).map_err(|source| SimError::ReadScenario {
             path: path.to_owned(),
             source,
         })?;

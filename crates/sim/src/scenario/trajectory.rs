@@ -94,10 +94,12 @@ impl TrajectorySpec {
                 Lemniscate::new(*a, *p).map_err(ctl("trajectory".to_owned()))?,
             ),
             TrajectorySpec::Waypoints { file } => {
-                let text = std::fs::read_to_string(file).map_err(|source| SimError::ReadFile {
-                    key: "trajectory.file",
-                    path: PathBuf::from(file),
-                    source,
+                let text = super::read_text(std::path::Path::new(file)).map_err(|source| {
+                    SimError::ReadFile {
+                        key: "trajectory.file",
+                        path: PathBuf::from(file),
+                        source,
+                    }
                 })?;
                 AnyTrajectory::Waypoints(
                     Waypoints::from_csv(&text).map_err(ctl(format!("trajectory.file: {file}")))?,

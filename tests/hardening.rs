@@ -1,0 +1,65 @@
+//! Hardening of the command-line readers: bounded input, errors at the file's line, no
+//! non-finite input evaluated silently.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_fractrack"))
+}
+
+fn fis() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("fis/fuzzy-fopidf.fll")
+}
+
+fn eval(inputs: &Path) -> Output {
+    bin()
+        .args(["fis", "eval"])
+        .arg(fis())
+        .arg("--inputs")
+        .arg(inputs)
+        .output()
+        .unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[cfg(unix)]
+#[test]
+fn endless_inputs_are_refused_naming_the_file_and_line() {
+    let o = eval(Path::new("/dev/zero"));
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(
+        e.contains("/dev/zero: line 1: longer than 65536 bytes"),
+        "{e}"
+    );
+    let o = bin()
+        .args(["frac", "apply", "--operator", "integral", "--order", "0.5"])
+        .args(["--input", "/dev/zero"])
+        .output()
+        .unwrap();
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(
+        e.contains("/dev/zero: line 1: longer than 65536 bytes"),
+        "{e}"
+    );
+}
+
+#[test]
+fn fis_eval_names_the_files_line_after_blank_lines_and_refuses_infinite_inputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("in.csv");
+    std::fs::write(&p, "e_v,e_omega\n0.1,0.2\n\n\n0.3,1e309\n").unwrap();
+    let o = eval(&p);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(o.stdout.is_empty());
+    assert!(
+        e.contains("in.csv: line 5, column `e_omega`: `1e309` is not a finite number"),
+        "{e}"
+    );
+}
