@@ -1,6 +1,12 @@
 //! `fractrack`: trajectory tracking of differential-drive robots with a Fuzzy-FOPIDF controller.
 //!
 //! Each subcommand lives in its own module under `src/cli/`; this file only dispatches.
+//!
+//! Exit status: 0 on success, and also when the reader of stdout went away (`fractrack paper
+//! | head -1`: the command's files are written before anything is printed, so it ends quietly,
+//! as `ripgrep` and `fd` do); 1 on any error, a full or closed stdout included, with the
+//! message on stderr; 130 when stopped by Ctrl-C or SIGTERM, which remove the temporaries of
+//! the files being written. No command panics on a closed or full stream.
 
 mod cli;
 
@@ -30,6 +36,12 @@ enum Command {
 }
 
 fn main() -> std::process::ExitCode {
+    // Ctrl-C, SIGTERM: the files being written are abandoned (their temporaries removed, the
+    // destinations as they were), exit status 130
+    let _ = ctrlc::set_handler(|| {
+        fractrack_sim::writer::remove_temporaries();
+        std::process::exit(130);
+    });
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Paper(args) => cli::paper::execute(args),
@@ -39,8 +51,9 @@ fn main() -> std::process::ExitCode {
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(err) if cli::output::is_broken_pipe(&err) => std::process::ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("error: {}", message(&err));
+            cli::output::note(&format!("error: {}", message(&err)));
             std::process::ExitCode::FAILURE
         }
     }

@@ -1,0 +1,104 @@
+//! The straight pieces of piecewise-linear output terms, tabulated once at build time.
+
+use alloc::vec::Vec;
+
+use crate::defuzz::scratch::MAX_SCRATCH;
+use crate::formula::Vars;
+use crate::term::Term;
+
+/// The straight pieces of every term of a piecewise-linear output, precomputed at build time
+/// on the intervals between consecutive breakpoints of all its terms.
+#[derive(Debug, Clone)]
+pub(crate) struct PlTable {
+    /// sorted breakpoints in `[min, max]`, both ends included
+    pub(crate) xs: Vec<f64>,
+    /// `(value at the interval's left end, slope)` of term `t` on interval `i` at
+    /// `[t · (xs.len() − 1) + i]`; `None` where the term is 0
+    pub(crate) lines: Vec<Option<(f64, f64)>>,
+    /// per term, the intervals `first..end` outside which it is 0
+    pub(crate) spans: Vec<(usize, usize)>,
+    /// the nonzero `(term, value at the left end, slope, 1/slope)` of interval `i`:
+    /// `cells[starts[i]..starts[i + 1]]`
+    pub(crate) cells: Vec<(usize, f64, f64, f64)>,
+    pub(crate) starts: Vec<usize>,
+    /// most terms nonzero on one interval
+    pub(crate) max_cells: usize,
+}
+
+impl PlTable {
+    pub(crate) fn new(terms: &[Term], min: f64, max: f64) -> Option<PlTable> {
+        if !terms.iter().all(|t| t.kind.is_piecewise_linear()) {
+            return None;
+        }
+        let mut xs = alloc::vec![min, max];
+        for t in terms {
+            t.kind.breakpoints(&mut |x| {
+                if x > min && x < max {
+                    xs.push(x)
+                }
+            });
+        }
+        xs.sort_unstable_by(f64::total_cmp);
+        xs.dedup();
+        let n = xs.len() - 1;
+        if terms.len().saturating_mul(n) > MAX_SCRATCH {
+            // too large to tabulate: the integrator finds the lines at evaluation instead
+            return None;
+        }
+        let mut lines = Vec::with_capacity(terms.len() * n);
+        for t in terms {
+            for w in xs.windows(2) {
+                let [a, b] = *w else { continue };
+                let (x1, x2) = (a + (b - a) / 3.0, a + 2.0 * (b - a) / 3.0);
+                let (y1, y2) = (t.membership(x1, Vars::EMPTY), t.membership(x2, Vars::EMPTY));
+                lines.push(if y1 == 0.0 && y2 == 0.0 {
+                    None
+                } else {
+                    let slope = (y2 - y1) / (x2 - x1);
+                    Some((y1 - slope * (x1 - a), slope))
+                });
+            }
+        }
+        let spans = lines
+            .chunks(n.max(1))
+            .map(|row| {
+                let first = row.iter().position(Option::is_some).unwrap_or(0);
+                let end = row.iter().rposition(Option::is_some).map_or(0, |k| k + 1);
+                (first, end.max(first))
+            })
+            .collect();
+        let mut cells = Vec::new();
+        let mut starts = Vec::with_capacity(n + 1);
+        let mut max_cells = 0;
+        for i in 0..n {
+            starts.push(cells.len());
+            for t in 0..terms.len() {
+                if let Some(Some((y0, slope))) = lines.get(t * n + i) {
+                    let inv = if *slope != 0.0 { 1.0 / *slope } else { 0.0 };
+                    cells.push((t, *y0, *slope, inv));
+                }
+            }
+            max_cells = max_cells.max(cells.len() - starts.last().copied().unwrap_or(0));
+        }
+        starts.push(cells.len());
+        Some(PlTable {
+            xs,
+            lines,
+            spans,
+            cells,
+            starts,
+            max_cells,
+        })
+    }
+}
+
+impl PlTable {
+    /// The nonzero terms of interval `i` (see [`PlTable::cells`]).
+    #[inline]
+    pub(crate) fn cells(&self, i: usize) -> &[(usize, f64, f64, f64)] {
+        match (self.starts.get(i), self.starts.get(i + 1)) {
+            (Some(&s), Some(&e)) => self.cells.get(s..e).unwrap_or(&[]),
+            _ => &[],
+        }
+    }
+}
