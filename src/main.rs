@@ -53,7 +53,9 @@ fn main() -> std::process::ExitCode {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(err) if cli::output::is_broken_pipe(&err) => std::process::ExitCode::SUCCESS,
         Err(err) => {
-            cli::output::note(&format!("error: {}", message(&err)));
+            // backstop: no control character of an input reaches the terminal raw
+            let text = fractrack_formats::escape_controls(&message(&err));
+            cli::output::note(&format!("error: {text}"));
             std::process::ExitCode::FAILURE
         }
     }

@@ -63,3 +63,15 @@ fn fis_eval_names_the_files_line_after_blank_lines_and_refuses_infinite_inputs()
         "{e}"
     );
 }
+
+#[test]
+fn control_characters_of_a_csv_header_reach_stderr_escaped() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("in.csv");
+    std::fs::write(&p, "e_v,e_omega,\u{1b}]0;title\u{7}\u{0}\n0,0,0\n").unwrap();
+    let o = eval(&p);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(e.contains("\\u{1b}]0;title\\u{7}\\u{0}"), "{e}");
+    assert!(!e.chars().any(|c| c.is_control() && c != '\n'), "{e:?}");
+}

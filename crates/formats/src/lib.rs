@@ -90,6 +90,7 @@ use std::path::Path;
 
 pub use error::FormatError;
 pub use fractrack_fuzzy::Engine;
+pub use text::{escape_controls, shorten_lines};
 
 /// A file format of fuzzy systems.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

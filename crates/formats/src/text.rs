@@ -1,6 +1,7 @@
 //! Small text helpers shared by the readers and writers: numbers, words with their columns.
 
 use crate::prelude::*;
+use core::fmt::Write as _;
 
 /// Formats a number so that reading it back gives the same `f64` (shortest round-trip form),
 /// without a trailing `.0` on integers; `nan`, `inf`, `-inf` for the special values.
@@ -95,13 +96,63 @@ pub(crate) fn too_deep(s: &str) -> Option<usize> {
     None
 }
 
-/// Quotes a found token for an error message.
+/// Quotes a found token for an error message (control characters escaped, see
+/// [`escape_controls`]).
 pub(crate) fn found(s: &str) -> String {
     if s.is_empty() {
         "the end of the line".to_string()
     } else {
-        format!("`{s}`")
+        format!("`{}`", escape_controls(s))
     }
+}
+
+/// Untrusted text made safe to print on a terminal: every control character (escape
+/// sequences, NUL, carriage return, the C1 controls) but the line feed and the tab is written
+/// as its Rust escape `\u{1b}`, so a file cannot clear the screen or set the title through an
+/// error message. Every command's final error message passes through it.
+pub fn escape_controls(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        if c.is_control() && c != '\n' && c != '\t' {
+            let _ = write!(out, "{}", c.escape_unicode());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// Lines of `message` longer than `max` characters cut to `max` characters around `column`
+/// (1-based, of the quoted source line; a gutter `N | ` before the text is kept), with `…`
+/// where text was cut, so that an error on a 40 kB line stays readable.
+pub fn shorten_lines(message: &str, column: usize, max: usize) -> String {
+    let mut out = String::with_capacity(message.len().min(4 * max));
+    for (k, line) in message.split('\n').enumerate() {
+        if k > 0 {
+            out.push('\n');
+        }
+        let n = line.chars().count();
+        if n <= max {
+            out.push_str(line);
+            continue;
+        }
+        let (gutter, text) = match line.find("| ") {
+            Some(g) if g < 12 => line.split_at(g + 2),
+            _ => ("", line),
+        };
+        let chars: Vec<char> = text.chars().collect();
+        let start = column.saturating_sub(1 + max / 2).min(chars.len());
+        let end = (start + max).min(chars.len());
+        out.push_str(gutter);
+        if start > 0 {
+            out.push('…');
+        }
+        out.extend(&chars[start..end]);
+        if end < chars.len() {
+            out.push('…');
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -155,5 +206,24 @@ mod tests {
             }
         );
         assert_eq!(column_of("aé b", 4), 4);
+    }
+
+    #[test]
+    fn control_characters_are_escaped_and_long_lines_cut_around_the_column() {
+        assert_eq!(
+            escape_controls("a\u{1b}[2J\0b\r\nc\t"),
+            "a\\u{1b}[2J\\u{0}b\\u{d}\nc\t"
+        );
+        assert_eq!(found("x\u{7}"), "`x\\u{7}`");
+        let long = format!("1 | {}X{}", "a".repeat(1000), "b".repeat(1000));
+        let caret = format!("  | {}^", " ".repeat(1000));
+        let cut = shorten_lines(&format!("head\n{long}\n{caret}"), 1001, 20);
+        let lines: Vec<&str> = cut.split('\n').collect();
+        assert_eq!(lines[0], "head");
+        assert_eq!(
+            lines[1],
+            format!("1 | …{}X{}…", "a".repeat(10), "b".repeat(9))
+        );
+        assert_eq!(lines[2], format!("  | …{}^", " ".repeat(10)));
     }
 }

@@ -60,3 +60,19 @@ fn full_gl_memory_beyond_the_work_budget_is_refused_before_any_work() {
     let short = format!("{CLOSED}method = \"gl\"\n\n[simulation]\nduration = 0.2\n");
     build(&short).unwrap();
 }
+
+#[test]
+fn toml_errors_escape_control_characters_and_cut_long_lines() {
+    let text = format!(
+        "[robot]\n\u{1b}]0;pwned\u{7}\u{0} = 1\nmass = {}x\n",
+        "1".repeat(40_000)
+    );
+    let e = build(&text).unwrap_err();
+    assert!(!e.chars().any(|c| c.is_control() && c != '\n'), "{e:?}");
+    let long = format!("[robot]\nmass = 1{}zz\n", " ".repeat(40_000));
+    let e = build(&long).unwrap_err();
+    assert!(e.len() < 2_000, "{} bytes", e.len());
+    assert!(e.contains("line 2"), "{e}");
+    assert!(e.contains("line 2, column 40009"), "{e}");
+    assert!(e.contains("zz"), "the cut keeps the error's column: {e}");
+}

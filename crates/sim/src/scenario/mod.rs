@@ -91,6 +91,10 @@ use crate::error::SimError;
 /// Largest number of control steps a scenario may ask for.
 pub const MAX_STEPS: usize = 1_000_000_000;
 
+/// Longest line of a file that an error message quotes, characters (longer ones are cut
+/// around the error's column).
+pub const MAX_ECHO: usize = 160;
+
 /// Work budget of the plant integration: at most this many RK4 steps in a run (control steps ×
 /// `simulation.integrator.substeps`) when `substeps > 1`, unless `simulation.allow_expensive`.
 pub const WORK_BUDGET_SUBSTEPS: f64 = 1e8;
@@ -131,9 +135,19 @@ impl Scenario {
     /// Parses TOML text; `origin` (a file name) goes into the error message. Relative paths
     /// (`trajectory.file`, `controller.fis`) are taken relative to the current directory.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self, SimError> {
-        toml::from_str(text).map_err(|e| SimError::ParseScenario {
-            origin: origin.to_owned(),
-            message: e.to_string().trim_end().to_owned(),
+        toml::from_str(text).map_err(|e| {
+            // the parser quotes the line: its control characters escaped, a long line cut
+            // around the error's column
+            let column = e.span().map_or(1, |span| {
+                let before = text.get(..span.start).unwrap_or("");
+                let start = before.rfind('\n').map_or(0, |i| i + 1);
+                before[start..].chars().count() + 1
+            });
+            let message = fractrack_formats::escape_controls(e.to_string().trim_end());
+            SimError::ParseScenario {
+                origin: fractrack_formats::escape_controls(origin),
+                message: fractrack_formats::shorten_lines(&message, column, MAX_ECHO),
+            }
         })
     }
 
