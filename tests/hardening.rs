@@ -75,3 +75,23 @@ fn control_characters_of_a_csv_header_reach_stderr_escaped() {
     assert!(e.contains("\\u{1b}]0;title\\u{7}\\u{0}"), "{e}");
     assert!(!e.chars().any(|c| c.is_control() && c != '\n'), "{e:?}");
 }
+
+#[test]
+fn frac_apply_with_an_overflowing_time_span_names_the_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("in.csv");
+    std::fs::write(&p, "t,u\n0,1\n1e308,1\n").unwrap();
+    let o = bin()
+        .args(["frac", "apply", "--operator", "integral", "--order", "0.5"])
+        .arg("--input")
+        .arg(&p)
+        .output()
+        .unwrap();
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(
+        e.contains("in.csv: the time span (2 rows × dt = 1e308 s) is not finite"),
+        "{e}"
+    );
+    assert!(!e.contains("horizon"), "{e}");
+}

@@ -104,6 +104,14 @@ fn apply(args: &ApplyArgs) -> anyhow::Result<()> {
     let method = method(args)?;
     let signal = read_signal(&args.input)?;
     let duration = signal.dt * signal.rows.len() as f64;
+    if !duration.is_finite() {
+        bail!(
+            "{}: the time span ({} rows × dt = {:e} s) is not finite",
+            args.input.display(),
+            signal.rows.len(),
+            signal.dt
+        );
+    }
     let sampling = Sampling::new(signal.dt)
         .and_then(|s| s.with_horizon(duration.max(signal.dt)))
         .map_err(|e| anyhow::anyhow!("{}: sampling from the file: {e}", args.input.display()))?;

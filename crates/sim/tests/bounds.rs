@@ -76,3 +76,11 @@ fn toml_errors_escape_control_characters_and_cut_long_lines() {
     assert!(e.contains("line 2, column 40009"), "{e}");
     assert!(e.contains("zz"), "the cut keeps the error's column: {e}");
 }
+
+#[test]
+fn an_unrepresentable_filter_names_its_key() {
+    let text = format!("{CLOSED}n = 1e308\n");
+    let e = build(&text).unwrap_err();
+    assert!(e.contains("controller.n = 100000000"), "{e}");
+    assert!(e.contains("cannot represent"), "{e}");
+}

@@ -366,7 +366,19 @@ pub(super) fn build_two_loop_with(
     if let Some(s) = scheduler {
         b = b.scheduler(s);
     }
-    let inner = b.build().map_err(control_err)?;
+    let inner = b.build().map_err(|source| match source {
+        // the method's coefficients overflow: name the keys they come from
+        fractrack_control::ControlError::Fractional(
+            fractrack_fractional::FracError::Unrepresentable { .. },
+        ) => SimError::Control {
+            section: format!(
+                "controller.n = {}, controller.lambda_f = {}, simulation.dt = {dt}",
+                spec.orders.n, spec.orders.lambda_f
+            ),
+            source,
+        },
+        source => control_err(source),
+    })?;
     let point = spec.tracking_point(robot);
     TwoLoopController::new(outer, inner, point).map_err(control_err)
 }
