@@ -5,3 +5,4 @@ pub mod frac;
 pub mod output;
 pub mod paper;
 pub mod run;
+pub mod study;
