@@ -265,6 +265,9 @@ fn read_method(keys: &mut Keys) -> Result<Method, toml::de::Error> {
     let memory = keys.get::<usize>("gl_memory")?;
     Ok(match (method, memory) {
         (Method::Oustaloup(band), None) => Method::Oustaloup(keys.part(&band)?),
+        (Method::GlShort { .. }, Some(0)) => {
+            return Err(Error::custom("gl_memory = 0: must be at least 1 sample"));
+        }
         (Method::GlShort { .. }, Some(memory)) => Method::GlShort { memory },
         (Method::GlShort { .. }, None) => {
             return Err(Error::custom(
@@ -335,11 +338,26 @@ pub(super) fn build_two_loop_with(
     scheduler: Option<FuzzyScheduler>,
 ) -> Result<TwoLoopController, SimError> {
     let outer = KinematicController::new(spec.kinematic).map_err(control_err)?;
+    // a memory longer than the run remembers no more than the whole run: same output, and
+    // no buffer sized by the key rather than by the run
+    let method = match spec.method {
+        Method::GlShort { memory } if dt > 0.0 => {
+            let samples = (duration.max(dt) / dt).ceil() + 1.0;
+            Method::GlShort {
+                memory: if samples < memory as f64 {
+                    samples as usize
+                } else {
+                    memory
+                },
+            }
+        }
+        m => m,
+    };
     let mut b = InnerLoop::builder(preset)
         .dt(dt)
         .horizon(duration.max(dt))
         .orders(spec.orders)
-        .method(spec.method)
+        .method(method)
         .torque_limit(spec.torque_limit)
         .anti_windup(spec.anti_windup);
     if let Some(g) = spec.gains {
@@ -348,7 +366,19 @@ pub(super) fn build_two_loop_with(
     if let Some(s) = scheduler {
         b = b.scheduler(s);
     }
-    let inner = b.build().map_err(control_err)?;
+    let inner = b.build().map_err(|source| match source {
+        // the method's coefficients overflow: name the keys they come from
+        fractrack_control::ControlError::Fractional(
+            fractrack_fractional::FracError::Unrepresentable { .. },
+        ) => SimError::Control {
+            section: format!(
+                "controller.n = {}, controller.lambda_f = {}, simulation.dt = {dt}",
+                spec.orders.n, spec.orders.lambda_f
+            ),
+            source,
+        },
+        source => control_err(source),
+    })?;
     let point = spec.tracking_point(robot);
     TwoLoopController::new(outer, inner, point).map_err(control_err)
 }

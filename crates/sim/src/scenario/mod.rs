@@ -64,6 +64,7 @@ mod build;
 mod controller;
 mod disturbances;
 mod kind;
+mod limits;
 mod robot;
 mod simulation;
 mod trajectory;
@@ -76,6 +77,7 @@ pub use controller::{
 pub use disturbances::{
     DisturbancesSection, ForceSpec, MeasurementNoiseSpec, MismatchSpec, TorqueNoiseSpec,
 };
+pub use limits::{LimitedReader, LineIndex, MAX_INPUT_BYTES, MAX_LINE_BYTES, read_text};
 pub use robot::{PlantModel, RobotSection};
 pub use simulation::SimulationSection;
 pub use trajectory::TrajectorySpec;
@@ -88,6 +90,20 @@ use crate::error::SimError;
 
 /// Largest number of control steps a scenario may ask for.
 pub const MAX_STEPS: usize = 1_000_000_000;
+
+/// Longest line of a file that an error message quotes, characters (longer ones are cut
+/// around the error's column).
+pub const MAX_ECHO: usize = 160;
+
+/// Work budget of the plant integration: at most this many RK4 steps in a run (control steps ×
+/// `simulation.integrator.substeps`) when `substeps > 1`, unless `simulation.allow_expensive`.
+pub const WORK_BUDGET_SUBSTEPS: f64 = 1e8;
+
+/// Work budget of a Grünwald–Letnikov controller: at most this many memory terms in a run
+/// (control steps × the memory, which is the run's `n + 1` samples for `method = "gl"` and
+/// `gl_memory` clamped to that for `"gl-short"`), per operator, unless
+/// `simulation.allow_expensive`. A 60 s run at 1 ms with `method = "gl"` is 3.6e9 terms.
+pub const WORK_BUDGET_GL: f64 = 1e10;
 
 /// A whole scenario file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -119,16 +135,26 @@ impl Scenario {
     /// Parses TOML text; `origin` (a file name) goes into the error message. Relative paths
     /// (`trajectory.file`, `controller.fis`) are taken relative to the current directory.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self, SimError> {
-        toml::from_str(text).map_err(|e| SimError::ParseScenario {
-            origin: origin.to_owned(),
-            message: e.to_string().trim_end().to_owned(),
+        toml::from_str(text).map_err(|e| {
+            // the parser quotes the line: its control characters escaped, a long line cut
+            // around the error's column
+            let column = e.span().map_or(1, |span| {
+                let before = text.get(..span.start).unwrap_or("");
+                let start = before.rfind('\n').map_or(0, |i| i + 1);
+                before[start..].chars().count() + 1
+            });
+            let message = fractrack_formats::escape_controls(e.to_string().trim_end());
+            SimError::ParseScenario {
+                origin: fractrack_formats::escape_controls(origin),
+                message: fractrack_formats::shorten_lines(&message, column, MAX_ECHO),
+            }
         })
     }
 
     /// Reads and parses a scenario file; relative paths in it are resolved against the file's
     /// directory and made absolute.
     pub fn from_file(path: &Path) -> Result<Self, SimError> {
-        let text = std::fs::read_to_string(path).map_err(|source| SimError::ReadScenario {
+        let text = read_text(path).map_err(|source| SimError::ReadScenario {
             path: path.to_owned(),
             source,
         })?;
