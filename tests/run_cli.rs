@@ -32,11 +32,12 @@ duration = 0.5
 dt = 0.001
 "#;
 
-/// The names in `dir`, sorted.
+/// The names in `dir`, sorted, but for the manifest of fractrack's own files there.
 fn names(dir: &Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n != fractrack_sim::manifest::MANIFEST_FILE)
         .collect();
     names.sort();
     names
@@ -285,7 +286,7 @@ fn read(path: &Path) -> String {
     std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-/// Closed loop end to end: the columns of scenarios.md §5 in order, n + 1 rows, metrics.json
+/// Closed loop end to end: the columns of docs/scenarios.md §5 in order, n + 1 rows, metrics.json
 /// with the 13 keys, and the filled-in scenario re-running to byte-identical files.
 #[test]
 fn closed_loop_run_writes_series_metrics_and_a_rerunnable_scenario() {
@@ -386,7 +387,7 @@ fn diverging_closed_loop_run_is_written_and_marked_incomplete() {
     assert!(rows > 1 && rows < 51, "{rows}");
     assert!(read(&out.join("scenario.toml")).contains("kp = 5000.0"));
     // no temporary files
-    assert_eq!(std::fs::read_dir(&out).unwrap().count(), 3);
+    assert_eq!(names(&out).len(), 3, "{:?}", names(&out));
 }
 
 /// Closed-loop configuration errors name the key and write nothing.

@@ -26,7 +26,7 @@ pub enum OperatorKind {
     /// fractional low-pass filter N/(s^λf + N), λf = --order, N = --n
     Filter,
     /// FOPIDF law K_P + K_I s^-λ + K_D s^μ N/(s^λf + N) (with λ = μ = λf = 1: the classical
-    /// discrete PID of control.md §2.1, whatever --method)
+    /// discrete PID of docs/control.md §2.1, whatever --method)
     Fopidf,
 }
 
@@ -181,7 +181,7 @@ fn build(
             )?,
             gains,
         }),
-        // (at λ = μ = λf = 1 the law is the classical PID of control.md §2.1, for every method)
+        // (at λ = μ = λf = 1 the law is the classical PID of docs/control.md §2.1, for every method)
         (Plan::Fopidf(orders, gains), _) => {
             Box::new(FopidfLaw::new(orders, gains, start, sampling, method)?)
         }

@@ -53,7 +53,7 @@ pub trait Controller {
     fn reset(&mut self);
 }
 
-/// Which point of the robot the kinematic loop tracks (control.md §1).
+/// Which point of the robot the kinematic loop tracks (docs/control.md §1).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(
     feature = "serde",
@@ -65,7 +65,7 @@ pub enum TrackingPoint {
     #[default]
     AxleMidpoint,
     /// the platform's centre of mass G, `a` metres behind P0 along the heading
-    /// (`G = P0 − a·(cos φ, sin φ)`, model.md §2; `a` is the controller's belief of it)
+    /// (`G = P0 − a·(cos φ, sin φ)`, docs/model.md §2; `a` is the controller's belief of it)
     CenterOfMass {
         /// axle midpoint ahead of the CoM along the body x axis (signed), m
         a: f64,
@@ -73,7 +73,7 @@ pub enum TrackingPoint {
 }
 
 impl TrackingPoint {
-    /// The default CoM offset of the robot (model.md §9), m.
+    /// The default CoM offset of the robot (docs/model.md §9), m.
     pub const DEFAULT_A: f64 = 0.05;
 
     /// The pose of the tracked point for the pose of P0.

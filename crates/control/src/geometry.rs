@@ -1,7 +1,7 @@
 //! The robot's planar quantities as types, in SI units.
 //!
 //! World frame `(X, Y)`; body frame `x_b` forward, `y_b` left, `z` up; heading `phi` from `X`
-//! to `x_b`, counter-clockwise positive (model.md §2).
+//! to `x_b`, counter-clockwise positive (docs/model.md §2).
 
 /// A planar pose: position of a point of the robot in the world frame and the heading.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -1,4 +1,4 @@
-//! The dynamic (inner) loop: two FOPIDF channels mixed into wheel torques (control.md §2).
+//! The dynamic (inner) loop: two FOPIDF channels mixed into wheel torques (docs/control.md §2).
 //!
 //! # The law
 //!
@@ -18,7 +18,7 @@
 //! on the error only, so a change of gain never disturbs their memory.
 //!
 //! With `λ = μ = λf = 1` the law is the classical PID with a first-order derivative filter,
-//! discretised as control.md §2.1 prescribes (trapezoidal integral, backward-Euler `N s/(s+N)`).
+//! discretised as docs/control.md §2.1 prescribes (trapezoidal integral, backward-Euler `N s/(s+N)`).
 //!
 //! # Mixing
 //!
@@ -51,7 +51,7 @@ use fractrack_fractional::{
     Method, OperatorSpec, Sampling, Start, TrapezoidalIntegral,
 };
 
-/// The four controllers of the comparison (control.md §2.1 table). With the `serde` feature
+/// The four controllers of the comparison (docs/control.md §2.1 table). With the `serde` feature
 /// it reads and writes itself as [`Preset::name`] spells it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[cfg_attr(
@@ -286,7 +286,7 @@ impl From<FracError> for ControlError {
     }
 }
 
-/// One branch operator: the integer-order discretisation of control.md §2.1 where the orders
+/// One branch operator: the integer-order discretisation of docs/control.md §2.1 where the orders
 /// are 1, a fractional operator otherwise (all from `fractrack-fractional`).
 #[derive(Debug, Clone, PartialEq)]
 #[allow(clippy::large_enum_variant)]
@@ -489,7 +489,7 @@ impl InnerLoop {
     }
 
     /// Whether the integral and the derivative branch use the integer-order discretisation
-    /// of control.md §2.1 (`λ = 1`; `μ = λf = 1`) rather than fractional operators.
+    /// of docs/control.md §2.1 (`λ = 1`; `μ = λf = 1`) rather than fractional operators.
     pub fn integer_order_branches(&self) -> (bool, bool) {
         let ch = &self.channels[0];
         (ch.integral.is_integer(), ch.derivative.is_integer())

@@ -1,4 +1,4 @@
-//! The kinematic (outer) controller: Kanayama's tracking law (control.md §1, paper eqs. 7, 8, 12).
+//! The kinematic (outer) controller: Kanayama's tracking law (docs/control.md §1, paper eqs. 7, 8, 12).
 //!
 //! # The law
 //!
@@ -102,7 +102,7 @@ impl TrackingError {
     }
 
     /// The position error `e = sqrt(e_x² + e_y²)`, the distance between the tracked point and
-    /// the reference (the metrics' `e`, scenarios.md §4), m.
+    /// the reference (the metrics' `e`, docs/scenarios.md §4), m.
     pub fn distance(&self) -> f64 {
         libm::hypot(self.e_x, self.e_y)
     }

@@ -1,4 +1,4 @@
-//! The fuzzy gain scheduler (control.md §2.2): a fuzzy system evaluated on `(e_v, e_ω)` every
+//! The fuzzy gain scheduler (docs/control.md §2.2): a fuzzy system evaluated on `(e_v, e_ω)` every
 //! step, giving the gains `K_P, K_I, K_D` of both channels.
 
 use crate::error::ControlError;
@@ -190,7 +190,7 @@ impl FuzzyScheduler {
     }
 }
 
-/// The paper's scheduler (control.md §2.2, Table I) built with the fuzzy crate's API, for
+/// The paper's scheduler (docs/control.md §2.2, Table I) built with the fuzzy crate's API, for
 /// tests here and in `tests/`.
 #[cfg(test)]
 pub(crate) mod paper {

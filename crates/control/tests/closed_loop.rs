@@ -1,5 +1,5 @@
 //! The two-loop controller closing the loop on an idealised robot: unicycle kinematics of P0
-//! with the no-slip model's acceleration gains (model.md §9), `v̇ = c_v (τ_r + τ_l)`,
+//! with the no-slip model's acceleration gains (docs/model.md §9), `v̇ = c_v (τ_r + τ_l)`,
 //! `ω̇ = c_ω (τ_r − τ_l)`, explicit Euler at 1 ms. Not the plant (that is `fractrack-sim`'s):
 //! a check that signs, mixing and composition make every preset track.
 

@@ -1,4 +1,4 @@
-//! The inner loop: the PID preset against an independent integer-order PID (control.md §2.1
+//! The inner loop: the PID preset against an independent integer-order PID (docs/control.md §2.1
 //! formulas), reset, the torque limit and the anti-windup.
 
 use fractrack_control::{ControlError, Gains, InnerLoop, Preset, Twist};
@@ -15,7 +15,7 @@ impl Rng {
     }
 }
 
-/// The integer-order PID of control.md §2.1, written out independently:
+/// The integer-order PID of docs/control.md §2.1, written out independently:
 /// `I_k = I_{k−1} + h (e_k + e_{k−1})/2`, `F_k = (F_{k−1} + N (w_k − w_{k−1}))/(1 + N h)` with
 /// `w_k = e_k − e_0`, `u_k = K_P e_k + K_I I_k + K_D F_k`.
 struct OraclePid {
@@ -150,7 +150,7 @@ fn torque_limit_is_respected() {
 }
 
 /// Closed loop on an idealised robot: `v̇ = c_v (τ_r + τ_l)`, `ω̇ = c_ω (τ_r − τ_l)` (the
-/// no-slip model's acceleration gains, model.md §9), a step of the speed reference, a torque
+/// no-slip model's acceleration gains, docs/model.md §9), a step of the speed reference, a torque
 /// limit that makes the start saturate. Returns the peak speed.
 fn step_response_peak(anti_windup: bool, preset: Preset) -> f64 {
     let dt = 1e-3;

@@ -1,4 +1,4 @@
-//! The kinematic law's Lyapunov function (control.md eq. 8) decreases along a no-slip,
+//! The kinematic law's Lyapunov function (docs/control.md eq. 8) decreases along a no-slip,
 //! perfect-inner-loop run: the tracked point moves as a unicycle driven directly by
 //! `(v_ref, ω_ref)`, integrated with RK4 at a step far below the loop's time constants.
 

@@ -92,7 +92,7 @@ fn matlab_101_point_rule_matches() {
 
 #[test]
 fn gains_stay_in_the_stated_intervals() {
-    // control.md: with the default ranges K_P ∈ [1.667, 18.333] (the centroid never reaches
+    // docs/control.md: with the default ranges K_P ∈ [1.667, 18.333] (the centroid never reaches
     // the range's ends), K_I ∈ [0.25, 2.75], K_D ∈ [0.0583, 0.6417]
     let doc = fixture();
     let mut system = load("fuzzy-fopidf.fll").build().unwrap();

@@ -138,7 +138,7 @@ fn fopidf_soe_step(b: Bencher, t: f64) {
     });
 }
 
-/// The integer-order PID of control.md §2.1, for comparison.
+/// The integer-order PID of docs/control.md §2.1, for comparison.
 #[divan::bench]
 fn integer_pid_step(b: Bencher) {
     let mut pid = IntegerPidf::new(100.0, DT).unwrap();

@@ -1,4 +1,4 @@
-//! The FOPIDF law `G(s) = K_P + K_I s^{−λ} + K_D s^μ N/(s^λf + N)` (control.md §2.1) as one
+//! The FOPIDF law `G(s) = K_P + K_I s^{−λ} + K_D s^μ N/(s^λf + N)` (docs/control.md §2.1) as one
 //! type whose step returns the three branch outputs separately, so that time-varying gains
 //! (the fuzzy scheduler's) can multiply them at each step without disturbing the operators'
 //! memory.
@@ -146,7 +146,7 @@ impl Fopidf {
     /// transfer-function response.
     ///
     /// With λ = μ = λf = 1 the law *is* the classical PID with filtered derivative, and it is
-    /// discretised exactly as control.md §2.1 prescribes for the PID presets ([`IntegerPidf`]:
+    /// discretised exactly as docs/control.md §2.1 prescribes for the PID presets ([`IntegerPidf`]:
     /// trapezoidal integral, backward Euler), whatever `method`; use
     /// [`Fopidf::with_fractional_operators`] to run the fractional machinery at order 1.
     pub fn new(
@@ -200,7 +200,7 @@ impl Fopidf {
     }
 
     /// As [`Fopidf::step`], but the integral branch integrates `integrand` instead of `e`: the
-    /// hook for conditional integration (control.md §2: while a channel saturates with the error
+    /// hook for conditional integration (docs/control.md §2: while a channel saturates with the error
     /// of the same sign, the controller passes `integrand = 0`, freezing the integrator's input).
     #[inline]
     pub fn step_with_integrand(&mut self, e: f64, integrand: f64) -> Branches {

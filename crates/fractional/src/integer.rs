@@ -1,4 +1,4 @@
-//! The integer-order discretisation of control.md §2.1 used by the PID and Fuzzy-PID presets
+//! The integer-order discretisation of docs/control.md §2.1 used by the PID and Fuzzy-PID presets
 //! (h = dt, w_k = e_k − e_0):
 //!
 //! ```text
@@ -125,7 +125,7 @@ impl IntegerPidf {
         })
     }
 
-    /// Bumpless (default, control.md) or zero-history start of the derivative branch.
+    /// Bumpless (default, docs/control.md) or zero-history start of the derivative branch.
     pub fn with_start(self, start: Start) -> Self {
         Self {
             derivative: self.derivative.with_start(start),

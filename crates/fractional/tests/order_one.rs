@@ -1,5 +1,5 @@
 //! With λ = μ = λf = 1 the fractional FOPIDF must agree with the classical discrete PID of
-//! control.md §2.1 (trapezoidal integral; N s/(s + N) by backward Euler on the backward
+//! docs/control.md §2.1 (trapezoidal integral; N s/(s + N) by backward Euler on the backward
 //! difference) within the methods' stated accuracy.
 //!
 //! Reading: both discretise the same continuous-time law, so the test compares each with the
@@ -200,7 +200,7 @@ fn zero_history_step_response_at_order_one() {
     }
 }
 
-/// `Fopidf::new` with λ = μ = λf = 1 is control.md's integer-order discretisation, bit for bit,
+/// `Fopidf::new` with λ = μ = λf = 1 is docs/control.md's integer-order discretisation, bit for bit,
 /// for every method and both starts.
 #[test]
 fn fopidf_at_order_one_is_the_integer_discretisation() {
@@ -220,7 +220,7 @@ fn fopidf_at_order_one_is_the_integer_discretisation() {
             }
         }
     }
-    // the formulas of control.md §2.1 by hand, bumpless
+    // the formulas of docs/control.md §2.1 by hand, bumpless
     let mut pid = IntegerPidf::new(N, h).unwrap();
     let (mut i, mut f, mut prev) = (0.0, 0.0, e(0.0));
     let b0 = pid.step(prev);

@@ -196,7 +196,7 @@ pub struct FigureFiles {
 pub use crate::palette::{LIMIT_COLOR, REFERENCE_COLOR, controller_color};
 use crate::palette::{LineStyle, Marker, SeriesStyle, series_style};
 
-/// The paper's figure numbers (path, x, y) for the five trajectories of scenarios.md.
+/// The paper's figure numbers (path, x, y) for the five trajectories of docs/scenarios.md.
 pub fn paper_figures(trajectory: &str) -> Option<(u32, u32, u32)> {
     match trajectory {
         "line" => Some((6, 7, 8)),

@@ -2,7 +2,7 @@
 //!
 //! The input is a [`Comparison`]: a [`Setup`] (key/value text) and one [`RunData`] per
 //! (trajectory, controller), each with its sampled [`Series`] and its [`Metrics`]
-//! (scenarios.md §4, SI units, `None` = "never"): the simulation's own metrics type and its
+//! (docs/scenarios.md §4, SI units, `None` = "never"): the simulation's own metrics type and its
 //! table [`METRICS`] (key, label, unit, what "none" prints), so a metric is named in one place.
 //!
 //! The outputs:

@@ -55,7 +55,7 @@ impl Setup {
 /// One run: a trajectory tracked by one controller.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunData {
-    /// trajectory name as in scenarios.md, e.g. `circle` (becomes part of file names)
+    /// trajectory name as in docs/scenarios.md, e.g. `circle` (becomes part of file names)
     pub trajectory: String,
     /// controller name, e.g. `fuzzy-fopidf` (`pid`, `fopid`, `fuzzy-pid`, `fuzzy-fopidf` get
     /// the paper's labels and fixed colours; other names are shown as given)
@@ -64,7 +64,7 @@ pub struct RunData {
     /// `tau_l` drawn for every run, and `k_p`, `k_i`, `k_d` for a run whose gains are scheduled
     /// (the fuzzy controllers; a run without them has no gains figure)
     pub series: Series,
-    /// the run's metrics (scenarios.md §4); [`Metrics::UNAVAILABLE`] for a run without any
+    /// the run's metrics (docs/scenarios.md §4); [`Metrics::UNAVAILABLE`] for a run without any
     pub metrics: Metrics,
     /// `Some(reason)` when the run stopped early (diverged); its metrics then cover only the
     /// computed part and the run is never counted as best

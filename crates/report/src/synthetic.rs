@@ -1,8 +1,8 @@
 //! A synthetic comparison for demos and tests (no simulation involved): the five trajectories
-//! of scenarios.md, four controllers whose position error decays exponentially with a
+//! of docs/scenarios.md, four controllers whose position error decays exponentially with a
 //! controller-specific time constant and a damped oscillation, the torques a smooth function
 //! of the error, scheduled gains for the fuzzy controllers, and metrics computed from these
-//! series with the definitions of scenarios.md §4.
+//! series with the definitions of docs/scenarios.md §4.
 //!
 //! The numbers mean nothing about the real controllers; they only exercise the report.
 
@@ -11,7 +11,7 @@ use std::f64::consts::PI;
 use crate::model::{Comparison, Metrics, RunData, Series, Setup};
 use fractrack_sim::signal::{self as sig, Signal};
 
-/// Trajectory names and default durations, s (scenarios.md §1).
+/// Trajectory names and default durations, s (docs/scenarios.md §1).
 pub const TRAJECTORIES: [(&str, f64); 5] = [
     ("line", 20.0),
     ("l-shape", 10.0),
@@ -146,7 +146,7 @@ fn trapezoid(t: &[f64], f: impl Fn(usize) -> f64) -> f64 {
         .sum()
 }
 
-/// The metrics of scenarios.md §4 computed from a series (heading IAE is not available: NaN).
+/// The metrics of docs/scenarios.md §4 computed from a series (heading IAE is not available: NaN).
 pub fn metrics_of(s: &Series) -> Metrics {
     let (x_d, y_d, x, y) = (
         s.values(&sig::X_D),

@@ -79,7 +79,7 @@ fn surface_is_the_system_evaluated() {
     }
     // Table I's centre: Z/Z/Z, the Table III gains
     assert!((s[0].z[10 * 21 + 10] - 10.0).abs() < 1e-9);
-    // the shoulders keep K_P within [1.667, 18.333] (control.md §2.2)
+    // the shoulders keep K_P within [1.667, 18.333] (docs/control.md §2.2)
     let (lo, hi) = s[0]
         .z
         .iter()

@@ -1,4 +1,4 @@
-//! Disturbances of a run (scenarios.md §3, beyond the paper), each off by default:
+//! Disturbances of a run (docs/scenarios.md §3, beyond the paper), each off by default:
 //!
 //! - an external **wrench** on the platform ([`ExternalForce`]): a world-frame force through
 //!   the centre of mass G and a yaw moment, constant, switched on at a time, or sinusoidal; it

@@ -1,5 +1,5 @@
 //! Simulation of a differential-drive robot with lateral and longitudinal wheel slip: the plant
-//! (model.md), fixed-step and adaptive integrators, scenario files, metrics and the one
+//! (docs/model.md), fixed-step and adaptive integrators, scenario files, metrics and the one
 //! executor that runs every simulation.
 //!
 //! # The model in brief
@@ -29,7 +29,7 @@
 //! `step(t, pose, twist, &trajectory.sample(t))`; open loop is [`run::OpenLoop`].
 //! Observers are plugged in from outside, each with an [`observer::ObserverMode`] (the one
 //! decimation): [`observer::CsvWriter`] (the time series), [`observer::MetricsObserver`]
-//! (scenarios.md §4 via [`metrics::MetricsAccumulator`]), [`signal::SeriesRecorder`], a
+//! (docs/scenarios.md §4 via [`metrics::MetricsAccumulator`]), [`signal::SeriesRecorder`], a
 //! progress bar in the CLI.
 //!
 //! # One results contract

@@ -1,4 +1,4 @@
-//! The metrics of one run (scenarios.md §4), accumulated online, one sample at a time.
+//! The metrics of one run (docs/scenarios.md §4), accumulated online, one sample at a time.
 //!
 //! A run of `n` control steps has the samples `k = 0 … n` at the times `t_k = k·dt` (a
 //! product, never an accumulated sum). For each sample the executor pushes the position error
@@ -49,7 +49,7 @@ pub const CONVERGENCE_5CM: f64 = 0.05;
 /// Tolerance of the 1 cm convergence time, m.
 pub const CONVERGENCE_1CM: f64 = 0.01;
 
-/// The metrics of one run (scenarios.md §4), SI units. Serialises with the keys of [`METRICS`]
+/// The metrics of one run (docs/scenarios.md §4), SI units. Serialises with the keys of [`METRICS`]
 /// in its order; `None` ("never") and a non-finite value serialise as `null`, and `null`
 /// reads back as `None`, or as NaN for a metric that is always defined. Reading refuses an
 /// unknown key (naming it), a repeated key and a missing one.
@@ -74,7 +74,7 @@ pub struct Metrics {
     pub convergence_time_5cm: Option<f64>,
     /// first `t_k` with `e_j ≤ 1 cm` for every `j ≥ k`; `None` if the last sample exceeds 1 cm, s
     pub convergence_time_1cm: Option<f64>,
-    /// `t10 − t90` (scenarios.md §4); `None` if `t90` or `t10` does not exist, s
+    /// `t10 − t90` (docs/scenarios.md §4); `None` if `t90` or `t10` does not exist, s
     pub rise_time: Option<f64>,
     /// integral of the absolute heading error `∫ |e_φ| dt`, rad·s
     pub heading_iae: f64,
@@ -156,7 +156,7 @@ impl NoValue {
     }
 }
 
-/// One of the 13 metrics (scenarios.md §4): its key in `metrics.json` and the header of its
+/// One of the 13 metrics (docs/scenarios.md §4): its key in `metrics.json` and the header of its
 /// `metrics.csv` column, its label in a table, its SI unit, what "no value" means, and the
 /// accessor on [`Metrics`]. [`METRICS`] is the one list of them.
 #[derive(Clone, Copy)]
@@ -272,7 +272,7 @@ metric!(
 );
 metric!(PEAK_TORQUE, peak_torque, "peak |τ|", "N·m", always);
 
-/// The 13 metrics in the order of `metrics.json` and `metrics.csv` (scenarios.md §4).
+/// The 13 metrics in the order of `metrics.json` and `metrics.csv` (docs/scenarios.md §4).
 pub const METRICS: [Metric; 13] = [
     IAE,
     ISE,

@@ -181,7 +181,7 @@ impl<W: Write> Observer for CsvWriter<W> {
     }
 }
 
-/// Accumulates the metrics of a run (scenarios.md §4) from its samples: the true position error
+/// Accumulates the metrics of a run (docs/scenarios.md §4) from its samples: the true position error
 /// `e` of the tracked point, the true heading error and the commanded torques. Samples without
 /// a reference are skipped (an open-loop run without a trajectory has no metrics).
 #[derive(Debug, Clone, PartialEq)]

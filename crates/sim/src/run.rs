@@ -36,7 +36,7 @@ use crate::plant::{Plant, PlantOutputs};
 pub const DEFAULT_DIVERGENCE_BOUND: f64 = 100.0;
 
 /// What the controller measures at a sample: by default the true pose and body twist of the
-/// reference point P0 (control.md §2); with measurement noise, that plus the noise.
+/// reference point P0 (docs/control.md §2); with measurement noise, that plus the noise.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Measurement {
     /// pose of P0 (heading unwrapped)

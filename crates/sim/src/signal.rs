@@ -242,7 +242,7 @@ signal!(
     |s| s.outputs.wheel_speeds[1]
 );
 
-/// The closed-loop time series (scenarios.md §5), in order: the reference, the tracked
+/// The closed-loop time series (docs/scenarios.md §5), in order: the reference, the tracked
 /// point's true position, the centre of mass, the true heading and body twist of P0, the
 /// controller's robot-frame errors, its velocity references, the commanded torques, the gains
 /// used, the metrics' position error, then the slip states and wheel speeds. Every signal

@@ -51,7 +51,7 @@ use crate::scenario::{BuiltScenario, ControllerSpec, Scenario, TrajectorySpec};
 use crate::signal::{CLOSED_LOOP_SIGNALS, OPEN_LOOP_SIGNALS, Series, SeriesRecorder, Signal};
 use crate::writer::{AtomicFile, WriteError};
 
-/// The paper's five trajectories, in its order (scenarios.md §1).
+/// The paper's five trajectories, in its order (docs/scenarios.md §1).
 pub const PAPER_TRAJECTORIES: [&str; 5] = ["line", "l-shape", "sinusoid", "circle", "lemniscate"];
 
 /// The paper's scenario for `trajectory` (one of [`PAPER_TRAJECTORIES`]) and `preset`: every
@@ -111,7 +111,7 @@ pub struct RunEntry {
     pub trajectory: String,
     /// controller kind
     pub controller: String,
-    /// the 13 metrics (scenarios.md §4; `null` for "never"); `null` if the run has no sample
+    /// the 13 metrics (docs/scenarios.md §4; `null` for "never"); `null` if the run has no sample
     pub metrics: Option<Metrics>,
     /// why the run stopped early
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -168,7 +168,7 @@ fn absurd_gains_diverge_with_time_and_partial_outputs() {
 }
 
 /// The external wrench's generalized force `Sᵀ[F_x, F_y, M_z, 0…]` matches the explicit null
-/// space of model.md (`matrix_form::null_space`), for the slip plant.
+/// space of docs/model.md (`matrix_form::null_space`), for the slip plant.
 #[test]
 fn slip_wrench_is_s_transpose_of_the_world_force() {
     let p = RobotParams::default();
@@ -800,7 +800,7 @@ fn every_operator_method_runs_the_closed_loop() {
     }
 }
 
-/// The closed loop on the no-slip plant (model.md §8) runs and tracks; with the paper's huge
+/// The closed loop on the no-slip plant (docs/model.md §8) runs and tracks; with the paper's huge
 /// start-up torques its run differs visibly from the slip model's (the wheels slip hard in the
 /// first instants), so only the tracking itself is checked here.
 #[test]

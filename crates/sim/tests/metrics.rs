@@ -190,7 +190,7 @@ fn bad_parameters_are_named() {
     assert!(MetricsAccumulator::new(f64::NAN, 1).is_err());
 }
 
-/// The one table of metrics is the spec's list (scenarios.md §4), in its order; every other
+/// The one table of metrics is the spec's list (docs/scenarios.md §4), in its order; every other
 /// place (metrics.json, metrics.csv, the report's table) reads the keys from the table.
 #[test]
 fn the_metric_table_is_the_spec_list() {

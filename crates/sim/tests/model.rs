@@ -1,4 +1,4 @@
-//! The verification checks of model.md §10 and the numbers of §9, on the Rust implementation.
+//! The verification checks of docs/model.md §10 and the numbers of §9, on the Rust implementation.
 //!
 //! Heavy checks are `#[ignore]`d; run them with
 //! `cargo test -p fractrack-sim --release --test model -- --ignored --nocapture`.
@@ -92,7 +92,7 @@ proptest! {
 }
 
 /// H is symmetric positive definite and equal to SᵀMS computed from the matrices, at every
-/// heading and for several geometries and wheel masses (model.md §10).
+/// heading and for several geometries and wheel masses (docs/model.md §10).
 #[test]
 fn reduced_inertia_is_constant_spd_and_equals_stms() {
     let mut min_eig = f64::INFINITY;
@@ -127,7 +127,7 @@ fn reduced_inertia_is_constant_spd_and_equals_stms() {
     assert!((min_eig - 0.0023).abs() < 1e-12, "min eig {min_eig}");
 }
 
-/// eig(H) with Table II values (model.md §6).
+/// eig(H) with Table II values (docs/model.md §6).
 #[test]
 fn table_ii_eigenvalues_of_h() {
     let h = plant(ContactLaw::LinearRolling).reduced_inertia();
@@ -140,7 +140,7 @@ fn table_ii_eigenvalues_of_h() {
 
 // ---------------------------------------------------------------- §9 numbers
 
-/// The holding torques of model.md §9 at 0.3 m/s are an exact equilibrium of `linear-rolling`
+/// The holding torques of docs/model.md §9 at 0.3 m/s are an exact equilibrium of `linear-rolling`
 /// (with the steady slip σ_i = −f_long,i / C_long that transmits them), and zero torque holds
 /// the speed with `linear`.
 #[test]
@@ -192,7 +192,7 @@ fn velocity_jacobian(plant: &SlipPlant, s: &SlipState, tau: WheelTorques) -> [[f
     j
 }
 
-/// Open-loop eigenvalues at rest (model.md §9 table): `linear` −2067.8, −2020.4, −62.8, 0, 0;
+/// Open-loop eigenvalues at rest (docs/model.md §9 table): `linear` −2067.8, −2020.4, −62.8, 0, 0;
 /// `linear-rolling` −2067.9, −2020.5, −62.9, −2.27, −0.29. At rest the Jacobian is `H⁻¹K` with
 /// `K = ∂Q/∂ν` symmetric, so its eigenvalues are those of `L⁻¹KL⁻ᵀ`.
 #[test]
@@ -227,7 +227,7 @@ fn eigenvalues_at_rest() {
     }
 }
 
-/// The yaw divergence of straight cruise at 0.3 m/s (model.md §9: +0.411 1/s, close to
+/// The yaw divergence of straight cruise at 0.3 m/s (docs/model.md §9: +0.411 1/s, close to
 /// `m_r a u / I_eq`): a tiny yaw-rate perturbation of the exact `linear-rolling` cruise
 /// equilibrium grows at that rate.
 #[test]
@@ -417,7 +417,7 @@ fn no_slip_limit_first_order_in_one_over_c() {
     println!("arc test: C = 1e2: {e2:.3e}, 1e3: {e3:.3e}");
     let ratio = e2 / e3;
     assert!((8.0..12.0).contains(&ratio), "ratio {ratio}");
-    // model.md §10's independent implementation: 1.16e-2 and 1.30e-3
+    // docs/model.md §10's independent implementation: 1.16e-2 and 1.30e-3
     assert!((e2 / 1.16e-2 - 1.0).abs() < 0.01, "{e2}");
     assert!((e3 / 1.30e-3 - 1.0).abs() < 0.01, "{e3}");
 }
@@ -435,9 +435,9 @@ fn no_slip_limit_table() {
         );
     }
     for (e, m) in errs.iter().zip([1.16e-2, 1.30e-3, 1.31e-4, 1.32e-5]) {
-        assert!((e / m - 1.0).abs() < 0.01, "{e} vs model.md {m}");
+        assert!((e / m - 1.0).abs() < 0.01, "{e} vs docs/model.md {m}");
     }
-    // first order in 1/C: the ratio tends to 10 (model.md's own table: 8.9, 9.9, 9.9)
+    // first order in 1/C: the ratio tends to 10 (docs/model.md's own table: 8.9, 9.9, 9.9)
     for w in errs.windows(2) {
         let ratio = w[0] / w[1];
         assert!((8.0..11.0).contains(&ratio), "ratio {ratio}");
@@ -581,7 +581,7 @@ fn rk4_converges_at_fourth_order_on_the_no_slip_model() {
 
 proptest! {
     /// The no-slip plant is the projection of the slip model on the no-slip manifold
-    /// `ν = Λ θ̇` (model.md §8): `ΛᵀHΛ θ̈ = Λᵀ(Q − n)(Λθ̇)`, with the rolling resistance kept and
+    /// `ν = Λ θ̇` (docs/model.md §8): `ΛᵀHΛ θ̈ = Λᵀ(Q − n)(Λθ̇)`, with the rolling resistance kept and
     /// the traction forces vanishing (σ = 0, η̇ = 0).
     #[test]
     fn no_slip_plant_is_the_projection_of_the_slip_model(

@@ -1,4 +1,4 @@
-//! Reference trajectories (scenarios.md §1, paper eqs. 14–18).
+//! Reference trajectories (docs/scenarios.md §1, paper eqs. 14–18).
 //!
 //! A trajectory gives, at every time `t`, the reference position `(x_d, y_d)` and its first and
 //! second time derivatives, all analytic. From them follow the feed-forward quantities of the

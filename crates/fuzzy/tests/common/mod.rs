@@ -1,4 +1,4 @@
-//! The paper's gain scheduler (control.md §2.2, Table I) built through the API.
+//! The paper's gain scheduler (docs/control.md §2.2, Table I) built through the API.
 #![allow(dead_code)]
 
 use fractrack_fuzzy::*;

@@ -11,9 +11,9 @@ use crate::integrate::OdeState;
 #[derive(Debug, Clone)]
 #[allow(clippy::large_enum_variant)] // one per run
 pub enum AnyPlant {
-    /// the slip model of model.md
+    /// the slip model of docs/model.md
     Slip(SlipPlant),
-    /// its no-slip limit (model.md §8)
+    /// its no-slip limit (docs/model.md §8)
     NoSlip(NoSlipPlant),
 }
 

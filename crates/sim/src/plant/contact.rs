@@ -1,4 +1,4 @@
-//! Traction and friction forces of the contact laws (model.md §7).
+//! Traction and friction forces of the contact laws (docs/model.md §7).
 
 use super::params::{ContactLaw, RobotParams};
 
@@ -39,7 +39,7 @@ impl ContactForces {
 impl RobotParams {
     /// The contact forces of the robot's contact law for the slip velocities `sigma_r`,
     /// `sigma_l` (longitudinal), `eta_dot_r`, `eta_dot_l` (lateral) and the wheel-centre speeds
-    /// `rho_dot_r`, `rho_dot_l`, all m/s (model.md §7).
+    /// `rho_dot_r`, `rho_dot_l`, all m/s (docs/model.md §7).
     #[inline]
     #[allow(clippy::too_many_arguments)]
     pub fn contact_forces(

@@ -1,4 +1,4 @@
-//! The slip model in its explicit matrix form (model.md §4, §6): `M`, `C`, `B`, `F`, `A`, `S`,
+//! The slip model in its explicit matrix form (docs/model.md §4, §6): `M`, `C`, `B`, `F`, `A`, `S`,
 //! `Ṡ` as plain arrays, and the reduced dynamics
 //! `SᵀMS ν̇ = Sᵀ(Bτ + F − C − MṠν)` solved by Gaussian elimination.
 //!
@@ -31,7 +31,7 @@ pub fn mass_matrix(p: &RobotParams) -> [[f64; 9]; 9] {
     m
 }
 
-/// The constraint matrix `A(q)`, 4×9 (model.md §4): `A(q) q̇ = 0`.
+/// The constraint matrix `A(q)`, 4×9 (docs/model.md §4): `A(q) q̇ = 0`.
 pub fn constraint_matrix(p: &RobotParams, phi: f64) -> [[f64; 9]; 4] {
     let (s, c) = phi.sin_cos();
     let (a, b) = (p.axle_offset, p.half_track);
@@ -43,7 +43,7 @@ pub fn constraint_matrix(p: &RobotParams, phi: f64) -> [[f64; 9]; 4] {
     ]
 }
 
-/// The null-space basis `S(q)`, 9×5 (model.md §4): `q̇ = S(q) ν`.
+/// The null-space basis `S(q)`, 9×5 (docs/model.md §4): `q̇ = S(q) ν`.
 pub fn null_space(p: &RobotParams, phi: f64) -> [[f64; 5]; 9] {
     let (s, c) = phi.sin_cos();
     let (a, b) = (p.axle_offset, p.half_track);
@@ -109,7 +109,7 @@ pub fn input_matrix() -> [[f64; 2]; 9] {
     b
 }
 
-/// The contact-force vector `F(q̇)` (model.md §6, §7):
+/// The contact-force vector `F(q̇)` (docs/model.md §6, §7):
 /// `[0, 0, 0, F_lat,r, F_lat,l, F_long,r − R_r, F_long,l − R_l, −r F_long,r, −r F_long,l]`,
 /// where the rolling resistance `R_i` acts on the wheel centres (the ρ rows) only.
 pub fn contact_vector(p: &RobotParams, qd: &[f64; 9]) -> [f64; 9] {

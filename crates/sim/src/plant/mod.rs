@@ -1,12 +1,12 @@
 //! Plant models of the differential-drive robot.
 //!
-//! * [`SlipPlant`]: the Lagrangian model with lateral and longitudinal wheel slip of model.md
+//! * [`SlipPlant`]: the Lagrangian model with lateral and longitudinal wheel slip of docs/model.md
 //!   (9 generalized coordinates, 4 Pfaffian constraints, a 5-entry quasi-velocity ν and a
 //!   14-entry state [`SlipState`]), in the closed form `H ν̇ = Q(ν, τ) − n(ν)`, `q̇ = S(φ) ν`
-//!   with the constant reduced inertia `H = SᵀMS` (model.md §6).
-//! * [`NoSlipPlant`]: its limit for infinitely stiff contact (model.md §8), the standard
+//!   with the constant reduced inertia `H = SᵀMS` (docs/model.md §6).
+//! * [`NoSlipPlant`]: its limit for infinitely stiff contact (docs/model.md §8), the standard
 //!   Dhaouadi & Abu Hatab model with `d = −a`, state [`NoSlipState`].
-//! * [`matrix_form`]: the explicit matrices `M, C, B, F, A, S, Ṡ` of model.md §4/§6, a slow
+//! * [`matrix_form`]: the explicit matrices `M, C, B, F, A, S, Ṡ` of docs/model.md §4/§6, a slow
 //!   reference implementation the tests check the closed form against.
 //!
 //! Both plants implement [`Plant`], the small interface the integrators and the executor use.
@@ -40,7 +40,7 @@ use fractrack_control::{Pose2, Twist, WheelTorques};
 
 use crate::integrate::OdeState;
 
-/// Slip velocities of the wheels (model.md §3), m/s.
+/// Slip velocities of the wheels (docs/model.md §3), m/s.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SlipVelocities {
     /// lateral slip velocity of the axle `eta_dot` (both wheels), m/s
@@ -52,7 +52,7 @@ pub struct SlipVelocities {
 }
 
 /// An external force on the platform, applied at its centre of mass G, and a yaw moment
-/// (scenarios.md §3 disturbances). It reads and writes itself as `fx`, `fy`, `mz` (each
+/// (docs/scenarios.md §3 disturbances). It reads and writes itself as `fx`, `fy`, `mz` (each
 /// default 0).
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]

@@ -1,4 +1,4 @@
-//! The no-slip limit of the slip model (model.md §8).
+//! The no-slip limit of the slip model (docs/model.md §8).
 
 use fractrack_control::{Pose2, Twist, WheelTorques};
 
@@ -69,7 +69,7 @@ impl OdeState for NoSlipState {
     }
 }
 
-/// The no-slip model (model.md §8; Dhaouadi & Abu Hatab 2013 with `d = −a`):
+/// The no-slip model (docs/model.md §8; Dhaouadi & Abu Hatab 2013 with `d = −a`):
 ///
 /// ```text
 /// m_eq u̇ + m_r a ω² = (τ_r' + τ_l') / r
@@ -198,7 +198,7 @@ mod tests {
         let p = RobotParams::default();
         assert!((p.m_eq() - 17.609695).abs() < 1e-6, "{}", p.m_eq());
         assert!((p.i_eq() - 0.616818).abs() < 1e-6, "{}", p.i_eq());
-        // sizing gains of model.md §9
+        // sizing gains of docs/model.md §9
         assert!((1.0 / (p.wheel_radius * p.m_eq()) - 0.597757).abs() < 1e-6);
         assert!((p.half_track / (p.wheel_radius * p.i_eq()) - 4.095720).abs() < 1e-6);
         assert!((p.f_max() - 50.3).abs() < 0.05);

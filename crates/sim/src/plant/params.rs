@@ -1,11 +1,11 @@
-//! Robot parameters (model.md §9, Table II of the paper) and the contact laws (model.md §7).
+//! Robot parameters (docs/model.md §9, Table II of the paper) and the contact laws (docs/model.md §7).
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::{SimError, finite, non_negative, positive};
 
 /// The ground–wheel contact law: how the traction forces `F_long,i`, `F_lat,i` depend on the
-/// slip velocities `sigma_i = rho_dot_i - r theta_dot_i` and `eta_dot` (model.md §7).
+/// slip velocities `sigma_i = rho_dot_i - r theta_dot_i` and `eta_dot` (docs/model.md §7).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ContactLaw {
@@ -26,7 +26,7 @@ pub enum ContactLaw {
 }
 
 impl ContactLaw {
-    /// Every law, in the order of model.md §7.
+    /// Every law, in the order of docs/model.md §7.
     pub const ALL: [ContactLaw; 5] = [
         ContactLaw::LinearRolling,
         ContactLaw::Linear,
@@ -42,7 +42,7 @@ impl ContactLaw {
 }
 
 /// Physical parameters of the differential-drive robot. Defaults: Table II of the paper
-/// (a Pioneer 3DX-like robot) and the contact defaults of model.md §7/§9. They read and write
+/// (a Pioneer 3DX-like robot) and the contact defaults of docs/model.md §7/§9. They read and write
 /// themselves under the field names (every key optional, defaults as here): the `[robot]`
 /// keys of a scenario file.
 ///
@@ -58,7 +58,7 @@ impl ContactLaw {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RobotParams {
-    /// the contact law (model.md §7), default `linear-rolling`
+    /// the contact law (docs/model.md §7), default `linear-rolling`
     pub contact: ContactLaw,
     /// adds the constant Table II lateral forces `+f_lat,i` to `F_lat,i` (a bounded disturbance)
     pub lateral_disturbance: bool,
@@ -156,14 +156,14 @@ impl RobotParams {
         self.yaw_inertia + 2.0 * self.wheel_yaw_inertia
     }
 
-    /// Equivalent translational mass of the no-slip model (model.md §8):
+    /// Equivalent translational mass of the no-slip model (docs/model.md §8):
     /// `m_eq = m_r + 2 m_w + 2 I_wy / r²`, kg.
     pub fn m_eq(&self) -> f64 {
         let r = self.wheel_radius;
         self.mass + 2.0 * self.wheel_mass + 2.0 * self.wheel_spin_inertia / (r * r)
     }
 
-    /// Equivalent yaw inertia of the no-slip model about P0 (model.md §8):
+    /// Equivalent yaw inertia of the no-slip model about P0 (docs/model.md §8):
     /// `I_eq = I_rz + 2 I_wz + m_r a² + 2 m_w b² + 2 b² I_wy / r²`, kg·m².
     pub fn i_eq(&self) -> f64 {
         let (r, b, a) = (self.wheel_radius, self.half_track, self.axle_offset);

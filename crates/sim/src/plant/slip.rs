@@ -1,4 +1,4 @@
-//! The slip model of model.md in closed form.
+//! The slip model of docs/model.md in closed form.
 
 use fractrack_control::{Pose2, Twist, WheelTorques};
 
@@ -6,7 +6,7 @@ use super::{Plant, RobotParams, SlipVelocities, Wrench};
 use crate::error::SimError;
 use crate::integrate::OdeState;
 
-/// The 14-entry state of the slip model (model.md §3):
+/// The 14-entry state of the slip model (docs/model.md §3):
 /// `[x, y, phi, eta_r, eta_l, rho_r, rho_l, theta_r, theta_l, eta_dot, rho_dot_r, rho_dot_l,
 /// theta_dot_r, theta_dot_l]`, i.e. the 9 generalized coordinates `q` (SI: m, m, rad, m, m, m,
 /// m, rad, rad) followed by the 5 quasi-velocities `ν` (m/s, m/s, m/s, rad/s, rad/s).
@@ -141,7 +141,7 @@ impl OdeState for SlipState {
     }
 }
 
-/// The slip model of model.md in closed form, with its parameters validated and the inverse
+/// The slip model of docs/model.md in closed form, with its parameters validated and the inverse
 /// of the constant reduced inertia `H` precomputed (a symmetric 3×3 block for
 /// `(eta_dot, rho_dot_r, rho_dot_l)` and the scalar `I_wy` for both spins).
 ///
@@ -156,7 +156,7 @@ impl OdeState for SlipState {
 ///      −m_r ω (w_G/2 − a u/(2b)) − m_w ω ν1, 0, 0]
 /// ```
 ///
-/// where `R_i` is the rolling resistance of the contact law (model.md §6–§7).
+/// where `R_i` is the rolling resistance of the contact law (docs/model.md §6–§7).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SlipPlant {
     params: RobotParams,
@@ -246,7 +246,7 @@ impl SlipPlant {
         &self.params
     }
 
-    /// The constant reduced inertia `H = SᵀMS` (model.md §6), 5×5, SI units (kg, kg·m, kg·m²).
+    /// The constant reduced inertia `H = SᵀMS` (docs/model.md §6), 5×5, SI units (kg, kg·m, kg·m²).
     pub fn reduced_inertia(&self) -> [[f64; 5]; 5] {
         self.h
     }
@@ -263,7 +263,7 @@ impl SlipPlant {
         0.5 * t
     }
 
-    /// The contact forces at a state (model.md §7).
+    /// The contact forces at a state (docs/model.md §7).
     pub fn contact_forces(&self, state: &SlipState) -> super::ContactForces {
         let r = self.params.wheel_radius;
         let s = &state.0;
@@ -278,7 +278,7 @@ impl SlipPlant {
     }
 
     /// The generalized-force and gyroscopic vectors `(Q, n)` of the reduced dynamics at a
-    /// state (model.md §6), SI units (N, N·m).
+    /// state (docs/model.md §6), SI units (N, N·m).
     pub fn q_and_n(&self, state: &SlipState, torques: WheelTorques) -> ([f64; 5], [f64; 5]) {
         let p = &self.params;
         let s = &state.0;

@@ -14,7 +14,7 @@ use super::kind::{Keys, Tagged, message, split};
 use crate::error::SimError;
 use crate::plant::RobotParams;
 
-/// `[controller]`, tagged by `kind`: `open-loop`, or one of the presets of control.md §2.1
+/// `[controller]`, tagged by `kind`: `open-loop`, or one of the presets of docs/control.md §2.1
 /// (`pid`, `fopid`, `fuzzy-pid`, `fuzzy-fopidf`) with its keys, filled with the preset's
 /// defaults when read. A wrong type, unknown key or kind is an error naming it.
 #[derive(Debug, Clone, PartialEq)]
@@ -113,7 +113,7 @@ pub const BUILTIN_FIS: &str = "builtin:fuzzy-fopidf";
 /// The text of the shipped scheduler `fis/fuzzy-fopidf.fll`.
 pub const BUILTIN_FIS_TEXT: &str = include_str!("../../../../fis/fuzzy-fopidf.fll");
 
-/// Which point the kinematic loop tracks (control.md §1): the file's name for
+/// Which point the kinematic loop tracks (docs/control.md §1): the file's name for
 /// [`TrackingPoint`], whose centre-of-mass offset comes from `robot.axle_offset`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]

@@ -6,7 +6,7 @@ use crate::disturbance::{Disturbances, ExternalForce, ForceProfile, Noise};
 use crate::error::{SimError, positive};
 use crate::plant::{RobotParams, Wrench};
 
-/// `[disturbances]` (scenarios.md §3): every part optional and off by default. See
+/// `[disturbances]` (docs/scenarios.md §3): every part optional and off by default. See
 /// [`crate::disturbance`] for what each does.
 ///
 /// ```toml

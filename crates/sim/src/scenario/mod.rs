@@ -1,4 +1,4 @@
-//! Scenario files (TOML, scenarios.md): the robot, the trajectory, the controller, the timing
+//! Scenario files (TOML, docs/scenarios.md): the robot, the trajectory, the controller, the timing
 //! and the disturbances; parsed with serde (`deny_unknown_fields` everywhere: an unknown key or
 //! a wrong type is an error naming the key), validated once by [`Scenario::build`], written
 //! back with every default filled in by [`BuiltScenario::filled_toml`] so that a run can be
@@ -14,12 +14,12 @@
 //! [trajectory]                 # required for the closed-loop kinds, optional for open loop
 //! kind = "circle"              # line | l-shape | sinusoid | circle | lemniscate | waypoints
 //! # circle: v0 = 0.5 (m/s), omega0 = 0.5 (rad/s); lemniscate: A = 1 (m), P = 50 (s), upper
-//! # case as scenarios.md names them; waypoints: file = "path.csv" (rows t,x,y; relative to
+//! # case as docs/scenarios.md names them; waypoints: file = "path.csv" (rows t,x,y; relative to
 //! # this file)
 //!
 //! [controller]
 //! kind = "fuzzy-fopidf"        # pid | fopid | fuzzy-pid | fuzzy-fopidf | open-loop
-//! # two-loop kinds (control.md; defaults = the paper's): kx = 1.5, ky = 20, kphi = 50,
+//! # two-loop kinds (docs/control.md; defaults = the paper's): kx = 1.5, ky = 20, kphi = 50,
 //! # tracking_point = "p0" | "com", lambda, mu, lambda_f (the preset's orders), n = 100,
 //! # method = "soe" | "oustaloup" (oustaloup_order = 5, oustaloup_low = 1e-3,
 //! # oustaloup_high = 1e3) | "gl" | "gl-short" (gl_memory, samples), torque_limit (N·m;

@@ -10,10 +10,10 @@ use crate::plant::RobotParams;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum PlantModel {
-    /// the slip model of model.md (default)
+    /// the slip model of docs/model.md (default)
     #[default]
     Slip,
-    /// its no-slip limit (model.md §8), the fast model for tuning
+    /// its no-slip limit (docs/model.md §8), the fast model for tuning
     NoSlip,
 }
 

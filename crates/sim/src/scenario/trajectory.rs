@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::SimError;
 
-/// `[trajectory]`, tagged by `kind` (scenarios.md §1; parameters as it names them); read and
+/// `[trajectory]`, tagged by `kind` (docs/scenarios.md §1; parameters as it names them); read and
 /// written through [`kind`](super::kind) (`kind = "circle"` beside the variant's keys).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
@@ -30,7 +30,7 @@ pub enum TrajectorySpec {
         omega0: f64,
     },
     /// figure eight `A sin(2πt/P)`, `A sin(4πt/P)`. The keys are upper case, `A` and `P`, as
-    /// scenarios.md names them (`a` or `p` is an unknown key).
+    /// docs/scenarios.md names them (`a` or `p` is an unknown key).
     Lemniscate {
         /// amplitude A, m (default 1)
         #[serde(rename = "A", default = "d_amp")]
