@@ -195,10 +195,7 @@ fn not_ours() -> io::Error {
 /// directory without `--force`); every write calls it before its temporary is created, and a
 /// command can call it for all its destinations before any work.
 pub fn ensure_replaceable(dest: &Path) -> Result<(), crate::writer::WriteError> {
-    check_replace(dest).map_err(|source| crate::writer::WriteError {
-        path: dest.to_path_buf(),
-        source,
-    })
+    check_replace(dest).map_err(|source| crate::writer::WriteError::new(dest, source))
 }
 
 pub(crate) fn check_replace(dest: &Path) -> io::Result<()> {
@@ -277,17 +274,11 @@ pub fn remove_if_ours(path: &Path) -> Result<bool, crate::writer::WriteError> {
         if let Some(force) = state.guard_of(&dir) {
             let ours = recordable(&name) && state.manifest(&dir).files.contains(&name);
             if !ours && !force {
-                return Err(crate::writer::WriteError {
-                    path: path.to_path_buf(),
-                    source: not_ours(),
-                });
+                return Err(crate::writer::WriteError::new(path, not_ours()));
             }
         }
     }
-    std::fs::remove_file(path).map_err(|source| crate::writer::WriteError {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    std::fs::remove_file(path).map_err(|source| crate::writer::WriteError::new(path, source))?;
     update(path, |m, name| {
         m.files.remove(&name);
     });
