@@ -32,13 +32,18 @@ mod coincidence;
 mod decimate;
 mod draw;
 mod font;
+mod gains;
 mod kind;
 mod legend;
 mod line;
 mod options;
+mod path;
+mod position;
 mod render;
 mod spec;
 mod specs;
+mod torque;
+mod tracking_error;
 
 pub use decimate::{minmax_indices, stride_indices};
 pub(crate) use draw::Drawn;
@@ -54,7 +59,7 @@ pub use render::{
     write_figures_of,
 };
 pub(crate) use spec::{LegendEntry, Look};
-pub use specs::{DEFAULT_DRIVE_TORQUE, TORQUE_ZOOM_FACTOR};
+pub use torque::{DEFAULT_DRIVE_TORQUE, TORQUE_ZOOM_FACTOR};
 
 pub use crate::palette::{LIMIT_COLOR, REFERENCE_COLOR, controller_color};
 
