@@ -1,50 +1,14 @@
 //! What the numbers show: the best controller per trajectory and metric, the paper's claims
-//! checked against the results, and the peak torques against an actuator's capability.
+//! checked against the results ([`crate::claims`], the same claims as the study report's),
+//! and the peak torques against an actuator's capability.
 //!
 //! Every statement here is computed from the runs; the wording follows the numbers whichever
 //! way they go.
 
-use crate::model::{ActuatorReference, Comparison, PROPOSED_CONTROLLER, controller_label};
+pub use crate::claims::{ClaimCheck, PAPER_RISE_TIME_LIMIT, Verdict, check_claims};
+use crate::model::{ActuatorReference, Comparison, controller_label};
 use crate::table::{TABLE_COLUMNS, best_controllers, format_value, rank_value};
 use fractrack_sim::metrics::{self, Metric};
-
-/// The paper's threshold for the rise time of its controller, s (`Tr < 5 s`).
-pub const PAPER_RISE_TIME_LIMIT: f64 = 5.0;
-
-/// Whether a claim holds in the results.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Verdict {
-    /// the results agree with the claim
-    Holds,
-    /// the results contradict the claim
-    Fails,
-    /// the results cannot decide (e.g. the proposed controller was not run)
-    Undecided,
-}
-
-impl Verdict {
-    /// `holds`, `does not hold`, `cannot be decided`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Self::Holds => "holds",
-            Self::Fails => "does not hold",
-            Self::Undecided => "cannot be decided",
-        }
-    }
-}
-
-/// One of the paper's claims, checked.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ClaimCheck {
-    /// the claim as the paper makes it
-    pub claim: String,
-    /// whether it holds here
-    pub verdict: Verdict,
-    /// one sentence stating what the simulation shows
-    pub finding: String,
-    /// the evidence, one line per trajectory or metric
-    pub details: Vec<String>,
-}
 
 /// The best controllers of one trajectory for one metric.
 #[derive(Debug, Clone, PartialEq)]
@@ -168,280 +132,6 @@ pub fn mean_ranking(c: &Comparison, key: &str) -> Vec<(String, f64)> {
         .collect();
     out.sort_by(|a, b| a.1.total_cmp(&b.1));
     out
-}
-
-/// The result of checking "the proposed controller is best on every trajectory" for one metric.
-struct BestCheck {
-    verdict: Verdict,
-    /// `Fuzzy-FOPIDF has the lowest X on k of n trajectories (…)`
-    summary: String,
-    /// one line per trajectory
-    details: Vec<String>,
-    /// `trajectory (lowest: controllers)` for each trajectory where it is not best
-    losses: Vec<String>,
-}
-
-fn best_everywhere(c: &Comparison, col: &Metric) -> BestCheck {
-    let trajectories = c.trajectories();
-    let key = col.key;
-    let with_unit = |v: f64| format!("{} {}", format_value(v), col.unit);
-    let mut wins: Vec<&str> = Vec::new();
-    let mut details = Vec::new();
-    let mut losses = Vec::new();
-    for traj in &trajectories {
-        let best = best_controllers(c, traj, key);
-        let proposed = c.run(traj, PROPOSED_CONTROLLER);
-        let best_value = best
-            .first()
-            .and_then(|b| c.run(traj, b))
-            .and_then(|r| rank_value(r, key));
-        let own = proposed.and_then(|r| r.metrics.get(key));
-        let others: Vec<&str> = best
-            .iter()
-            .filter(|b| **b != PROPOSED_CONTROLLER)
-            .map(|b| controller_label(b))
-            .collect();
-        let best_labels = join_and(&best.iter().map(|b| controller_label(b)).collect::<Vec<_>>());
-        if best.contains(&PROPOSED_CONTROLLER) {
-            wins.push(traj);
-            let tie = if others.is_empty() {
-                String::new()
-            } else {
-                format!(", tied with {}", join_and(&others))
-            };
-            let value = best_value.map_or(String::new(), |v| format!(" ({}{tie})", with_unit(v)));
-            details.push(format!("{traj}: Fuzzy-FOPIDF lowest{value}"));
-            continue;
-        }
-        let lowest = if best.is_empty() {
-            "no controller has a value".to_string()
-        } else {
-            format!(
-                "lowest {best_labels}{}",
-                best_value.map_or(String::new(), |v| format!(" ({})", with_unit(v)))
-            )
-        };
-        let own_text = match (proposed, own) {
-            (None, _) => "Fuzzy-FOPIDF was not run".to_string(),
-            (Some(r), _) if r.incomplete.is_some() => {
-                "Fuzzy-FOPIDF's run is incomplete".to_string()
-            }
-            (Some(_), Some(v)) => match best_value {
-                Some(b) if b > 0.0 && v.is_finite() => {
-                    format!(
-                        "Fuzzy-FOPIDF {} ({}× the lowest)",
-                        with_unit(v),
-                        format_value(v / b)
-                    )
-                }
-                _ => format!("Fuzzy-FOPIDF {}", with_unit(v)),
-            },
-            (Some(_), None) => format!("Fuzzy-FOPIDF {}", col.none_text()),
-        };
-        details.push(format!("{traj}: {lowest}; {own_text}"));
-        if proposed.is_some() {
-            losses.push(if best.is_empty() {
-                format!("{traj} (no value)")
-            } else {
-                format!("{traj} (lowest: {best_labels})")
-            });
-        }
-    }
-    let n = trajectories.len();
-    let verdict = if n > 0 && wins.len() == n {
-        Verdict::Holds
-    } else if !losses.is_empty() {
-        Verdict::Fails
-    } else {
-        Verdict::Undecided
-    };
-    let summary = format!(
-        "Fuzzy-FOPIDF has the lowest {} on {} of {} trajectories{}",
-        col.label,
-        wins.len(),
-        n,
-        if wins.is_empty() {
-            String::new()
-        } else {
-            format!(" ({})", join_and(&wins))
-        }
-    );
-    BestCheck {
-        verdict,
-        summary,
-        details,
-        losses,
-    }
-}
-
-fn proposed_present(c: &Comparison) -> bool {
-    c.runs.iter().any(|r| r.controller == PROPOSED_CONTROLLER)
-}
-
-/// The paper's claims checked against the results.
-pub fn check_claims(c: &Comparison) -> Vec<ClaimCheck> {
-    let n = c.trajectories().len();
-    let mut claims = Vec::new();
-    if !proposed_present(c) {
-        let finding = format!(
-            "The comparison has no run of {} ({PROPOSED_CONTROLLER}); the paper's claims about it \
-             cannot be checked.",
-            controller_label(PROPOSED_CONTROLLER)
-        );
-        for claim in [
-            "Fuzzy-FOPIDF tracks best on all five trajectories (lowest IAE)",
-            "Fuzzy-FOPIDF is also best by the other accuracy measures",
-            "Fuzzy-FOPIDF has a rise time Tr < 5 s",
-        ] {
-            claims.push(ClaimCheck {
-                claim: claim.to_string(),
-                verdict: Verdict::Undecided,
-                finding: finding.clone(),
-                details: Vec::new(),
-            });
-        }
-        return claims;
-    }
-
-    // 1. Best on every trajectory by IAE.
-    let iae = best_everywhere(c, &metrics::IAE);
-    claims.push(ClaimCheck {
-        claim: "Fuzzy-FOPIDF tracks best on all five trajectories (lowest IAE)".to_string(),
-        verdict: iae.verdict,
-        finding: format!(
-            "The simulation shows: {}{}.",
-            iae.summary,
-            if n == 5 {
-                String::new()
-            } else {
-                format!(" (this comparison has {n} trajectories, the paper five)")
-            }
-        ),
-        details: iae.details,
-    });
-
-    // 2. Best by the other accuracy metrics.
-    let mut verdicts = Vec::new();
-    let mut details = Vec::new();
-    let mut parts = Vec::new();
-    for col in [
-        metrics::RMSE,
-        metrics::MAX_ERROR_LAST_HALF,
-        metrics::CONVERGENCE_TIME_5CM,
-        metrics::RISE_TIME,
-    ] {
-        let check = best_everywhere(c, &col);
-        verdicts.push(check.verdict);
-        let header = col.label;
-        parts.push(
-            check
-                .summary
-                .replacen("Fuzzy-FOPIDF has the lowest ", "", 1),
-        );
-        details.push(if check.losses.is_empty() {
-            format!("{header}: lowest wherever it ran")
-        } else {
-            format!("{header}: not lowest on {}", check.losses.join(", "))
-        });
-    }
-    claims.push(ClaimCheck {
-        claim: "Fuzzy-FOPIDF is also best by the other accuracy measures (RMSE, error in the \
-                last half, convergence, rise time) on every trajectory"
-            .to_string(),
-        verdict: if verdicts.iter().all(|v| *v == Verdict::Holds) {
-            Verdict::Holds
-        } else if verdicts.contains(&Verdict::Fails) {
-            Verdict::Fails
-        } else {
-            Verdict::Undecided
-        },
-        finding: format!(
-            "The simulation shows Fuzzy-FOPIDF lowest by {}.",
-            parts.join("; by ")
-        ),
-        details,
-    });
-
-    // 3. Rise time under 5 s.
-    let mut details = Vec::new();
-    let mut under = 0usize;
-    let mut runs = 0usize;
-    for traj in c.trajectories() {
-        let Some(r) = c.run(traj, PROPOSED_CONTROLLER) else {
-            details.push(format!("{traj}: Fuzzy-FOPIDF was not run"));
-            continue;
-        };
-        runs += 1;
-        let tr = r.metrics.rise_time.filter(|v| v.is_finite());
-        let ok = r.incomplete.is_none() && tr.is_some_and(|v| v < PAPER_RISE_TIME_LIMIT);
-        if ok {
-            under += 1;
-        }
-        details.push(match (tr, &r.incomplete) {
-            (_, Some(why)) => format!("{traj}: run incomplete ({why})"),
-            (Some(v), None) => format!(
-                "{traj}: Tr = {} s ({} 5 s)",
-                format_value(v),
-                if v < PAPER_RISE_TIME_LIMIT {
-                    "<"
-                } else {
-                    "≥"
-                }
-            ),
-            (None, None) => {
-                format!("{traj}: Tr never (the error does not decay to 10 % of its peak)")
-            }
-        });
-    }
-    let verdict = if runs == 0 {
-        Verdict::Undecided
-    } else if under == runs && runs == n {
-        Verdict::Holds
-    } else if under < runs {
-        Verdict::Fails
-    } else {
-        Verdict::Undecided
-    };
-    claims.push(ClaimCheck {
-        claim: "Fuzzy-FOPIDF has a rise time Tr < 5 s".to_string(),
-        verdict,
-        finding: format!(
-            "The simulation shows Tr < 5 s for Fuzzy-FOPIDF on {under} of {runs} trajectories."
-        ),
-        details,
-    });
-
-    // 4. Ranking: Fuzzy-FOPIDF first.
-    let ranking = mean_ranking(c, "iae");
-    let first = ranking.first().map(|(c, _)| c.as_str());
-    let top_rank = ranking.first().map(|(_, r)| *r);
-    let proposed_rank = ranking
-        .iter()
-        .find(|(c, _)| c == PROPOSED_CONTROLLER)
-        .map(|(_, r)| *r);
-    let verdict = match (proposed_rank, top_rank) {
-        (Some(p), Some(t)) if p <= t => Verdict::Holds,
-        (Some(_), Some(_)) => Verdict::Fails,
-        _ => Verdict::Undecided,
-    };
-    let order: Vec<String> = ranking
-        .iter()
-        .map(|(c, r)| format!("{} {:.2}", controller_label(c), r))
-        .collect();
-    claims.push(ClaimCheck {
-        claim:
-            "Ranking: Fuzzy-FOPIDF first overall, ahead of Fuzzy-PID, FOPID and PID (by mean IAE \
-                rank over the trajectories)"
-                .to_string(),
-        verdict,
-        finding: format!(
-            "The simulation ranks {} first by mean IAE rank over the trajectories.",
-            first.map_or("no controller".to_string(), |f| controller_label(f)
-                .to_string())
-        ),
-        details: vec![format!("mean IAE rank (1 = best): {}", order.join(", "))],
-    });
-    claims
 }
 
 /// Peak torques against an actuator reference.
@@ -616,6 +306,8 @@ mod tests {
                     series: Series::default(),
                     metrics: Metrics {
                         iae: s,
+                        ise: s * s,
+                        itae: 2.0 * s,
                         rmse: s / 10.0,
                         max_error_last_half: Some(s / 100.0),
                         convergence_time_5cm: Some(s),
@@ -639,23 +331,33 @@ mod tests {
 
     #[test]
     fn claims_hold_when_the_proposed_controller_wins() {
-        // fuzzy-fopidf (ci = 3) lowest everywhere, rise time 2 s
+        // fuzzy-fopidf (ci = 3) lowest everywhere, rise time 2 s; fractional below integer
+        // order and fuzzy below fixed gains
         let c = comparison(|_, ci| 10.0 - ci as f64, |_| Some(2.0));
         let claims = check_claims(&c);
-        assert_eq!(claims.len(), 4);
-        assert_eq!(claims[0].verdict, Verdict::Holds, "{:?}", claims[0]);
-        assert!(
-            claims[0].finding.contains("5 of 5"),
-            "{}",
-            claims[0].finding
+        assert_eq!(claims.len(), crate::claims::PAPER_CLAIMS.len());
+        for k in &claims {
+            assert_eq!(k.verdict, Verdict::Holds, "{k:?}");
+        }
+        assert_eq!(
+            claims[0].finding,
+            "By trajectory: holds on 5 of 5 (line, l-shape, sinusoid, circle and lemniscate)."
         );
-        assert_eq!(claims[1].verdict, Verdict::Holds, "{:?}", claims[1]);
-        assert_eq!(claims[2].verdict, Verdict::Holds, "{:?}", claims[2]);
-        assert_eq!(claims[3].verdict, Verdict::Holds, "{:?}", claims[3]);
         assert!(
-            claims[3].finding.contains("Fuzzy-FOPIDF first"),
-            "{}",
-            claims[3].finding
+            claims[0]
+                .details
+                .iter()
+                .any(|d| d == "line: IAE: PID − Fuzzy-FOPIDF = 3.000 m·s — supports"),
+            "{:?}",
+            claims[0].details
+        );
+        assert!(
+            claims[0].details[0].starts_with(
+                "line: holds — 9 of 9 comparisons support the claim, 0 contradict it (one \
+                 replicate"
+            ),
+            "{:?}",
+            claims[0].details
         );
     }
 
@@ -677,48 +379,40 @@ mod tests {
         );
         let claims = check_claims(&c);
         assert_eq!(claims[0].verdict, Verdict::Fails);
-        assert!(
-            claims[0].finding.contains("3 of 5"),
-            "{}",
-            claims[0].finding
+        assert_eq!(
+            claims[0].finding,
+            "By trajectory: holds on 3 of 5 (l-shape, sinusoid and lemniscate); does not hold \
+             on 2 of 5 (line and circle)."
         );
         assert!(
             claims[0]
-                .finding
-                .contains("l-shape, sinusoid and lemniscate"),
-            "{}",
-            claims[0].finding
-        );
-        assert!(
-            claims[0].details[0].contains(
-                "line: lowest PID (1.000 m·s); Fuzzy-FOPIDF 2.000 m·s (2.000× the lowest)"
-            ),
-            "{:?}",
-            claims[0].details
-        );
-        assert!(
-            claims[0].details[1].starts_with("l-shape: Fuzzy-FOPIDF lowest (2.000 m·s)"),
-            "{:?}",
-            claims[0].details
-        );
-        assert!(
-            claims[1].details[0].contains("not lowest on line (lowest: PID), circle (lowest: PID)"),
-            "{:?}",
-            claims[1].details
-        );
-        assert_eq!(claims[1].verdict, Verdict::Fails);
-        assert_eq!(claims[2].verdict, Verdict::Fails);
-        assert!(
-            claims[2].finding.contains("3 of 5"),
-            "{}",
-            claims[2].finding
-        );
-        assert!(claims[2].details.iter().any(|d| d.contains("never")));
-        assert!(
-            claims[2]
                 .details
                 .iter()
-                .any(|d| d.contains("7.500 s (≥ 5 s)"))
+                .any(|d| d == "line: IAE: PID − Fuzzy-FOPIDF = −1.000 m·s — contradicts"),
+            "{:?}",
+            claims[0].details
+        );
+        let rise = &claims[4];
+        assert_eq!(rise.verdict, Verdict::Fails);
+        assert!(
+            rise.finding
+                .contains("does not hold on 2 of 5 (l-shape and sinusoid)"),
+            "{}",
+            rise.finding
+        );
+        assert!(
+            rise.details
+                .iter()
+                .any(|d| d.starts_with("l-shape: does not hold") && d.contains("no value")),
+            "{:?}",
+            rise.details
+        );
+        assert!(
+            rise.details
+                .iter()
+                .any(|d| d.contains("7.500 s in its one run (≥ 5.000 s)")),
+            "{:?}",
+            rise.details
         );
     }
 
@@ -727,7 +421,16 @@ mod tests {
         let mut c = comparison(|_, ci| 1.0 + ci as f64, |_| Some(1.0));
         c.runs.retain(|r| r.controller != "fuzzy-fopidf");
         let claims = check_claims(&c);
-        assert!(claims.iter().all(|k| k.verdict == Verdict::Undecided));
+        for k in [0, 1, 4] {
+            assert_eq!(claims[k].verdict, Verdict::Undecided, "{:?}", claims[k]);
+            assert!(
+                claims[k].details[0].ends_with("no Fuzzy-FOPIDF to compare"),
+                "{:?}",
+                claims[k].details
+            );
+        }
+        // FOPID (2) is worse than PID (1): the one fractional-order pair left contradicts
+        assert_eq!(claims[2].verdict, Verdict::Fails, "{:?}", claims[2]);
         let ranking = mean_ranking(&c, "iae");
         assert_eq!(ranking[0], ("pid".to_string(), 1.0));
         assert_eq!(ranking[2], ("fuzzy-pid".to_string(), 3.0));

@@ -80,6 +80,7 @@
 
 mod analysis;
 mod animation;
+mod claims;
 mod distribution_plot;
 mod error;
 mod figures;
@@ -88,7 +89,6 @@ mod html;
 mod model;
 pub mod palette;
 mod pictures;
-mod study_claims;
 mod study_data;
 pub mod study_report;
 mod study_text;

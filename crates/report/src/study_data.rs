@@ -3,7 +3,7 @@
 //! representative runs' time series (`runs/K/timeseries.csv`), and the rows of `runs.csv`
 //! and `failures.csv` the report lists (a second streamed pass, keeping only those rows).
 //!
-//! Memory: one status byte and `rank_by` and [`KEPT`] as `f64` per run (at most 57 bytes),
+//! Memory: one status byte and `rank_by` and [`KEPT`] as `f64` per run (at most 81 bytes),
 //! and the time series of one group's representative runs at a time; never every run's time
 //! series.
 
@@ -25,11 +25,15 @@ use crate::ReportError;
 use crate::model::controller_label;
 
 /// The metrics the report keeps per run, besides the study's `rank_by`: the paper's accuracy
-/// measures (its claims), the rise time, and the torques (peak, and the effort for the RMS).
-pub(crate) const KEPT: [&str; 6] = [
+/// measures (its claims, [`crate::claims::PAPER_CLAIMS`]), the rise time, and the torques
+/// (peak, and the effort for the RMS).
+pub(crate) const KEPT: [&str; 9] = [
     "iae",
     "ise",
     "itae",
+    "rmse",
+    "max_error_last_half",
+    "convergence_time_5cm",
     "rise_time",
     "peak_torque",
     "control_effort",

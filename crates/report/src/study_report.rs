@@ -37,7 +37,9 @@ use fractrack_study::stats::percentile;
 use fractrack_study::study_file::Timeseries;
 
 use crate::ReportError;
-use crate::analysis::{Verdict, join_and};
+use crate::analysis::join_and;
+pub use crate::claims::{ALPHA, PAPER_CLAIMS, PAPER_CONTROLLERS, PaperClaim, Rule};
+use crate::claims::{ClaimInCase, GroupCase, Paired, Verdict, check, has_paper_controllers, tally};
 use crate::distribution_plot::{
     DistributionFigure, DistributionKind, DistributionSample, write_distribution,
 };
@@ -45,8 +47,6 @@ use crate::figures::{FigureKind, FigureOptions, RenderedFigure, write_figures_of
 use crate::html::{STYLE, escape_html, inline_svg, verdict_class};
 use crate::model::{Comparison, Metrics, RunData, Setup};
 use crate::palette::series_style;
-pub use crate::study_claims::{ALPHA, PAPER_CLAIMS, PAPER_CONTROLLERS, PaperClaim, Rule};
-use crate::study_claims::{ClaimInGroup, Paired, check, has_paper_controllers};
 use crate::study_data::{
     Group, ListedRows, RunTable, groups, listed_rows, read_series, short_value,
 };
@@ -127,14 +127,6 @@ fn figure_html(out: &mut String, f: &Inline) {
         escape_html(&f.caption),
         escape_html(&f.file)
     );
-}
-
-fn verdict_text(v: Verdict) -> &'static str {
-    match v {
-        Verdict::Holds => "holds",
-        Verdict::Fails => "does not hold",
-        Verdict::Undecided => "not shown by this data",
-    }
 }
 
 /// Writes `DIR/report.html` and its figures for the complete study in `dir` with the
@@ -315,12 +307,17 @@ pub fn write_study_report(
     }
 
     // the paper's claims, overview
-    let claims: Vec<Vec<Option<ClaimInGroup>>> = PAPER_CLAIMS
+    let case = |g| GroupCase {
+        group: g,
+        runs: &runs,
+        replicates: reps,
+    };
+    let claims: Vec<Vec<Option<ClaimInCase>>> = PAPER_CLAIMS
         .iter()
         .map(|claim| {
             groups
                 .iter()
-                .map(|g| has_paper_controllers(g).then(|| check(claim, g, &runs, reps)))
+                .map(|g| has_paper_controllers(&case(g)).then(|| check(claim, &case(g))))
                 .collect()
         })
         .collect();
@@ -330,40 +327,19 @@ pub fn write_study_report(
              (paper)</th><th>in this study</th></tr>\n",
         );
         for (claim, per) in PAPER_CLAIMS.iter().zip(&claims) {
-            let checked: Vec<(&Group, &ClaimInGroup)> = groups
+            let checked: Vec<(String, Verdict)> = groups
                 .iter()
                 .zip(per)
-                .filter_map(|(g, c)| c.as_ref().map(|c| (g, c)))
+                .filter_map(|(g, c)| c.as_ref().map(|c| (g.title(), c.verdict)))
                 .collect();
-            let of = |v: Verdict| -> Vec<String> {
-                checked
-                    .iter()
-                    .filter(|(_, c)| c.verdict == v)
-                    .map(|(g, _)| g.title())
-                    .collect()
-            };
-            let mut parts = Vec::new();
-            for v in [Verdict::Holds, Verdict::Fails, Verdict::Undecided] {
-                let gs = of(v);
-                if !gs.is_empty() {
-                    parts.push(format!(
-                        "<span class=\"{}\">{}</span> on {} of {} ({})",
-                        verdict_class(v),
-                        verdict_text(v),
-                        gs.len(),
-                        checked.len(),
-                        escape_html(&join_and(
-                            &gs.iter().map(String::as_str).collect::<Vec<_>>()
-                        ))
-                    ));
-                }
-            }
+            let verdict =
+                |v: Verdict| format!("<span class=\"{}\">{}</span>", verdict_class(v), v.as_str());
             let _ = writeln!(
                 out,
                 "<tr><td>{}<br><span class=\"note\">{}</span></td><td>{}</td></tr>",
                 escape_html(claim.claim),
                 escape_html(claim.source),
-                parts.join("; ")
+                tally(&checked, verdict, escape_html)
             );
         }
         let _ = writeln!(
@@ -461,7 +437,11 @@ pub fn write_study_report(
         if reps >= WORST_MIN_REPLICATES {
             worst_section(&mut out, stats, plan, g, &worst[gi], &listed, rank_metric);
         }
-        if has_paper_controllers(g) {
+        if has_paper_controllers(&GroupCase {
+            group: g,
+            runs: &runs,
+            replicates: reps,
+        }) {
             out.push_str("<h3>The paper's claims here</h3>\n<table>\n<tr><th>claim</th><th>verdict</th><th>evidence</th></tr>\n");
             for (claim, per) in PAPER_CLAIMS.iter().zip(&claims) {
                 let Some(Some(c)) = per.get(gi) else { continue };
@@ -470,7 +450,7 @@ pub fn write_study_report(
                     "<tr><td>{}</td><td><span class=\"{}\">{}</span></td><td>{}",
                     escape_html(claim.claim),
                     verdict_class(c.verdict),
-                    verdict_text(c.verdict),
+                    c.verdict.as_str(),
                     escape_html(&c.finding)
                 );
                 if !c.details.is_empty() {
@@ -710,7 +690,12 @@ pub(crate) fn versus(
     g: &Group,
     m: &Metric,
 ) -> String {
-    let paired = Paired::of(runs, reps, best.cell, c.cell, m.key);
+    let case = GroupCase {
+        group: g,
+        runs,
+        replicates: reps,
+    };
+    let paired = Paired::of(&case, best.cell, c.cell, m.key);
     let rk = &r.rank;
     let on = g.title();
     let (b, o) = (&best.label, &c.label);

@@ -84,8 +84,8 @@ fn report_has_every_run_and_is_self_contained() {
     // the synthetic data make Fuzzy-PID best on the sinusoid: the claim must fail there,
     // while the rise-time claim holds
     assert!(html.contains(
-        "Fuzzy-FOPIDF has the lowest IAE on 4 of 5 trajectories (line, l-shape, circle and \
-         lemniscate)"
+        "By trajectory: holds on 4 of 5 (line, l-shape, circle and lemniscate); does not hold \
+         on 1 of 5 (sinusoid)."
     ));
     assert!(html.contains("<span class=\"fails\">does not hold</span>"));
     assert!(html.contains("<span class=\"holds\">holds</span>"));

@@ -219,16 +219,8 @@ mod tests {
         };
         let specs = figure_specs(&c, "l-shape", &opts);
         let kinds: Vec<FigureKind> = specs.iter().map(|s| s.kind).collect();
-        assert_eq!(
-            kinds,
-            [
-                FigureKind::Path,
-                FigureKind::X,
-                FigureKind::Y,
-                FigureKind::Error,
-                FigureKind::Torque
-            ]
-        );
+        // every kind but the gains: no run has scheduled gains
+        assert_eq!(kinds, FigureKind::ALL[..5]);
         let torque = &specs[4];
         // τ_r whole, τ_r at ±6 N·m, τ_l whole (no spike: no zoom)
         assert_eq!(torque.panels.len(), 3);

@@ -1,26 +1,66 @@
-//! The paper's claims, stated once as data ([`PAPER_CLAIMS`]), and checked per group of a
-//! study with the study's paired statistics (docs/studies.md §3): a claim that one controller
-//! is better than another by a metric is a set of paired comparisons over the replicates.
+//! The paper's claims, stated once as data ([`PAPER_CLAIMS`]), and checked by one function
+//! on a *case*: a trajectory of `fractrack paper` (one run per controller) or a group of a
+//! study (docs/studies.md §3, the replicates of each controller). Both reports use them:
+//! `fractrack paper`'s per trajectory ([`check_claims`]), the study's per group. A claim
+//! that one controller is better than another by a metric is a set of paired comparisons
+//! over the replicates.
 //!
 //! A comparison of `better` against `worse` by a metric takes the differences
 //! `d_r = x_worse,r − x_better,r` over the replicates where both runs are `ok` with a finite
 //! value. It **supports** the claim when their mean is positive, its 95 % t-interval lies
 //! above 0 and the Wilcoxon signed-rank p-value, Holm-adjusted over the claim's comparisons
-//! in the group, is below 0.05; it **contradicts** it in the mirror case; otherwise the data
+//! in the case, is below 0.05; it **contradicts** it in the mirror case; otherwise the data
 //! cannot tell them apart. With a single replicate there is no interval and no test: the sign
-//! of the one difference decides, and the report says so. A claim **holds** in a group when
+//! of the one difference decides, and the report says so. A claim **holds** in a case when
 //! every comparison supports it, **does not hold** when one contradicts it, and is **not
-//! shown** otherwise.
+//! shown by this data** otherwise.
 
 use fractrack_study::stats::holm::holm;
 use fractrack_study::stats::summary::MeanInterval;
 use fractrack_study::stats::wilcoxon::signed_rank;
 
-use crate::analysis::{PAPER_RISE_TIME_LIMIT, Verdict};
-use crate::model::{PROPOSED_CONTROLLER, controller_label};
-use crate::study_data::{Group, GroupController, RunTable};
+use crate::analysis::join_and;
+use crate::model::{Comparison, PROPOSED_CONTROLLER, controller_label};
+use crate::study_data::{Group, RunTable};
 use crate::study_text::{estimate, p_text, percent, quantity};
 use fractrack_sim::metrics::Metric;
+
+/// The paper's threshold for the rise time of its controller, s (`Tr < 5 s`).
+pub const PAPER_RISE_TIME_LIMIT: f64 = 5.0;
+
+/// Whether a claim holds in the results.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Verdict {
+    /// the results agree with the claim
+    Holds,
+    /// the results contradict the claim
+    Fails,
+    /// the results cannot decide (the comparisons cannot tell the controllers apart, or a
+    /// controller was not run)
+    Undecided,
+}
+
+impl Verdict {
+    /// `holds`, `does not hold`, `not shown by this data`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Holds => "holds",
+            Self::Fails => "does not hold",
+            Self::Undecided => "not shown by this data",
+        }
+    }
+
+    /// Holds when all of `n > 0` parts support the claim, fails when one contradicts it.
+    fn of(supports: usize, contradicts: usize, n: usize) -> Self {
+        if n > 0 && supports == n {
+            Self::Holds
+        } else if contradicts > 0 {
+            Self::Fails
+        } else {
+            Self::Undecided
+        }
+    }
+}
 
 /// The significance level of the report's statements.
 pub const ALPHA: f64 = 0.05;
@@ -69,7 +109,7 @@ pub struct PaperClaim {
 pub const PAPER_CONTROLLERS: [&str; 4] = ["pid", "fopid", "fuzzy-pid", "fuzzy-fopidf"];
 
 /// The paper's claims about its controllers.
-pub const PAPER_CLAIMS: [PaperClaim; 4] = [
+pub const PAPER_CLAIMS: [PaperClaim; 5] = [
     PaperClaim {
         claim: "Fuzzy-FOPIDF tracks best: the lowest IAE, ISE and ITAE of the four controllers",
         source: "abstract, §5 and conclusion: \"better trajectory tracking compared to the \
@@ -77,6 +117,22 @@ pub const PAPER_CLAIMS: [PaperClaim; 4] = [
         rule: Rule::Lowest {
             controller: PROPOSED_CONTROLLER,
             metrics: &["iae", "ise", "itae"],
+        },
+    },
+    PaperClaim {
+        claim: "Fuzzy-FOPIDF is also best by the other accuracy measures: the lowest RMSE, max \
+                error in the last half, convergence time (5 cm) and rise time of the four \
+                controllers",
+        source: "abstract: \"better performance in terms of convergence, stability, speed and \
+                 tracking accuracy are obtained with the proposed controller\"",
+        rule: Rule::Lowest {
+            controller: PROPOSED_CONTROLLER,
+            metrics: &[
+                "rmse",
+                "max_error_last_half",
+                "convergence_time_5cm",
+                "rise_time",
+            ],
         },
     },
     PaperClaim {
@@ -109,9 +165,88 @@ pub const PAPER_CLAIMS: [PaperClaim; 4] = [
     },
 ];
 
-/// A claim checked in one group.
+/// The runs a claim is checked on: a trajectory of a comparison or a group of a study, with
+/// one or more replicates of each controller.
+pub(crate) trait Case {
+    /// The case's controller of a paper kind, if exactly one has it: (label, index).
+    fn controller(&self, kind: &str) -> Option<(&str, usize)>;
+    /// The replicates of each controller.
+    fn replicates(&self) -> u64;
+    /// The value of `metric` in replicate `r` of controller `index`, if that run is `ok` (or
+    /// complete) and the value finite.
+    fn value(&self, index: usize, r: u64, metric: &str) -> Option<f64>;
+}
+
+/// A group of a study: its controllers are cells of the run table.
+pub(crate) struct GroupCase<'a> {
+    /// the group
+    pub group: &'a Group,
+    /// the study's runs
+    pub runs: &'a RunTable,
+    /// the study's replicates
+    pub replicates: u64,
+}
+
+impl Case for GroupCase<'_> {
+    fn controller(&self, kind: &str) -> Option<(&str, usize)> {
+        let mut it = self
+            .group
+            .controllers
+            .iter()
+            .filter(|c| c.kind.as_deref() == Some(kind));
+        let first = it.next()?;
+        it.next()
+            .is_none()
+            .then_some((first.label.as_str(), first.cell))
+    }
+
+    fn replicates(&self) -> u64 {
+        self.replicates
+    }
+
+    fn value(&self, cell: usize, r: u64, metric: &str) -> Option<f64> {
+        self.runs.present(cell as u64 * self.replicates + r, metric)
+    }
+}
+
+/// A trajectory of `fractrack paper`'s comparison: one run per controller, one replicate.
+pub(crate) struct TrajectoryCase<'a> {
+    /// the comparison
+    pub comparison: &'a Comparison,
+    /// the trajectory
+    pub trajectory: &'a str,
+}
+
+impl Case for TrajectoryCase<'_> {
+    fn controller(&self, kind: &str) -> Option<(&str, usize)> {
+        let c = self.comparison;
+        let mut it = c
+            .runs
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.trajectory == self.trajectory && r.controller == kind);
+        let (i, first) = it.next()?;
+        it.next()
+            .is_none()
+            .then_some((controller_label(&first.controller), i))
+    }
+
+    fn replicates(&self) -> u64 {
+        1
+    }
+
+    fn value(&self, index: usize, _: u64, metric: &str) -> Option<f64> {
+        let r = self.comparison.runs.get(index)?;
+        if r.incomplete.is_some() {
+            return None;
+        }
+        r.metrics.get(metric).filter(|v| v.is_finite())
+    }
+}
+
+/// A claim checked in one case.
 #[derive(Debug, Clone, PartialEq)]
-pub struct ClaimInGroup {
+pub struct ClaimInCase {
     /// holds, does not hold, or not shown
     pub verdict: Verdict,
     /// one sentence drawn from the numbers
@@ -120,21 +255,11 @@ pub struct ClaimInGroup {
     pub details: Vec<String>,
 }
 
-/// The group's controller of a paper kind, if exactly one has it.
-fn of_kind<'g>(group: &'g Group, kind: &str) -> Option<&'g GroupController> {
-    let mut it = group
-        .controllers
-        .iter()
-        .filter(|c| c.kind.as_deref() == Some(kind));
-    let first = it.next()?;
-    it.next().is_none().then_some(first)
-}
-
-/// Whether the group has each of the paper's four controllers exactly once.
-pub(crate) fn has_paper_controllers(group: &Group) -> bool {
+/// Whether the case has each of the paper's four controllers exactly once.
+pub(crate) fn has_paper_controllers(case: &impl Case) -> bool {
     PAPER_CONTROLLERS
         .iter()
-        .all(|k| of_kind(group, k).is_some())
+        .all(|k| case.controller(k).is_some())
 }
 
 /// The paired differences `x_worse − x_better` of a metric over the replicates.
@@ -148,19 +273,12 @@ pub(crate) struct Paired {
 }
 
 impl Paired {
-    /// `worse − better` of `metric` for the cells `better` and `worse` of a study with
-    /// `replicates` replicates.
-    pub(crate) fn of(
-        runs: &RunTable,
-        replicates: u64,
-        better: usize,
-        worse: usize,
-        metric: &str,
-    ) -> Self {
-        let d: Vec<f64> = (0..replicates)
+    /// `worse − better` of `metric` for the controllers `better` and `worse` of a case.
+    pub(crate) fn of(case: &impl Case, better: usize, worse: usize, metric: &str) -> Self {
+        let d: Vec<f64> = (0..case.replicates())
             .filter_map(|r| {
-                let b = runs.present(better as u64 * replicates + r, metric)?;
-                let w = runs.present(worse as u64 * replicates + r, metric)?;
+                let b = case.value(better, r, metric)?;
+                let w = case.value(worse, r, metric)?;
                 Some(w - b)
             })
             .collect();
@@ -195,30 +313,28 @@ fn direction(p: &Paired, p_adj: Option<f64>) -> i8 {
     }
 }
 
-/// Checks `claim` in `group` (which has the paper's four controllers).
-pub(crate) fn check(
-    claim: &PaperClaim,
-    group: &Group,
-    runs: &RunTable,
-    replicates: u64,
-) -> ClaimInGroup {
-    let undecided = |why: String| ClaimInGroup {
+/// Checks `claim` in one case.
+pub(crate) fn check(claim: &PaperClaim, case: &impl Case) -> ClaimInCase {
+    let undecided = |why: String| ClaimInCase {
         verdict: Verdict::Undecided,
         finding: why,
         details: Vec::new(),
     };
-    let comparisons: Vec<(&GroupController, &GroupController, &'static str)> = match claim.rule {
+    let missing = |kind: &str| undecided(format!("no {} to compare", controller_label(kind)));
+    let replicates = case.replicates();
+    type Entrant<'c> = (&'c str, usize);
+    let comparisons: Vec<(Entrant<'_>, Entrant<'_>, &'static str)> = match claim.rule {
         Rule::Lowest {
             controller,
             metrics,
         } => {
-            let Some(best) = of_kind(group, controller) else {
-                return undecided(format!("no {} in this group", controller_label(controller)));
+            let Some(best) = case.controller(controller) else {
+                return missing(controller);
             };
             let mut v = Vec::new();
             for m in metrics {
                 for other in PAPER_CONTROLLERS.iter().filter(|k| **k != controller) {
-                    if let Some(o) = of_kind(group, other) {
+                    if let Some(o) = case.controller(other) {
                         v.push((best, o, *m));
                     }
                 }
@@ -229,7 +345,7 @@ pub(crate) fn check(
             let mut v = Vec::new();
             for m in metrics {
                 for (b, w) in pairs {
-                    if let (Some(b), Some(w)) = (of_kind(group, b), of_kind(group, w)) {
+                    if let (Some(b), Some(w)) = (case.controller(b), case.controller(w)) {
                         v.push((b, w, *m));
                     }
                 }
@@ -241,21 +357,21 @@ pub(crate) fn check(
             metric,
             limit,
         } => {
-            let Some(c) = of_kind(group, controller) else {
-                return undecided(format!("no {} in this group", controller_label(controller)));
+            let Some(c) = case.controller(controller) else {
+                return missing(controller);
             };
-            return below(c, metric, limit, runs, replicates);
+            return below(case, c, metric, limit);
         }
     };
     let paired: Vec<Paired> = comparisons
         .iter()
-        .map(|(b, w, m)| Paired::of(runs, replicates, b.cell, w.cell, m))
+        .map(|(b, w, m)| Paired::of(case, b.1, w.1, m))
         .collect();
     let adjusted = holm(&paired.iter().map(|p| p.p).collect::<Vec<_>>());
     let mut supports = 0;
     let mut contradicts = 0;
     let mut details = Vec::new();
-    for ((b, w, m), (p, adj)) in comparisons.iter().zip(paired.iter().zip(&adjusted)) {
+    for (((b, _), (w, _), m), (p, adj)) in comparisons.iter().zip(paired.iter().zip(&adjusted)) {
         let dir = direction(p, *adj);
         match dir {
             1 => supports += 1,
@@ -271,14 +387,11 @@ pub(crate) fn check(
         };
         let numbers = match (p.d.len(), p.interval.mean) {
             (0, _) | (_, None) => "no replicate where both ran".to_owned(),
-            (1, Some(x)) => format!("{} − {} = {}", w.label, b.label, quantity(x, unit)),
+            (1, Some(x)) => format!("{w} − {b} = {}", quantity(x, unit)),
             (_, Some(x)) => format!(
-                "{} − {} = {}, {}; {} lower in {} of {} replicates",
-                w.label,
-                b.label,
+                "{w} − {b} = {}, {}; {b} lower in {} of {} replicates",
                 estimate(x, p.interval.low, p.interval.high, unit),
                 p_text(*adj),
-                b.label,
                 percent(p.better_share().unwrap_or(0.0)),
                 p.d.len()
             ),
@@ -286,13 +399,6 @@ pub(crate) fn check(
         details.push(format!("{label}: {numbers} — {word}"));
     }
     let n = comparisons.len();
-    let verdict = if n > 0 && supports == n {
-        Verdict::Holds
-    } else if contradicts > 0 {
-        Verdict::Fails
-    } else {
-        Verdict::Undecided
-    };
     let rest = n - supports - contradicts;
     let single = replicates == 1;
     let finding = format!(
@@ -311,25 +417,20 @@ pub(crate) fn check(
             " (95 % intervals; Wilcoxon p-values Holm-adjusted over the claim's comparisons)"
         }
     );
-    ClaimInGroup {
-        verdict,
+    ClaimInCase {
+        verdict: Verdict::of(supports, contradicts, n),
         finding,
         details,
     }
 }
 
 /// `metric < limit` in at least 95 % of the controller's runs (failed runs count against).
-fn below(
-    c: &GroupController,
-    metric: &str,
-    limit: f64,
-    runs: &RunTable,
-    replicates: u64,
-) -> ClaimInGroup {
+fn below(case: &impl Case, (name, index): (&str, usize), metric: &str, limit: f64) -> ClaimInCase {
+    let replicates = case.replicates();
     let unit = Metric::named(metric).map_or("", |m| m.unit);
     let label = Metric::named(metric).map_or(metric, |m| m.label);
     let values: Vec<Option<f64>> = (0..replicates)
-        .map(|r| runs.present(c.cell as u64 * replicates + r, metric))
+        .map(|r| case.value(index, r, metric))
         .collect();
     let under = values
         .iter()
@@ -347,18 +448,16 @@ fn below(
     let finding = if replicates == 1 {
         match values[0] {
             Some(x) => format!(
-                "{} {label} = {} in its one run ({} {})",
-                c.label,
+                "{name} {label} = {} in its one run ({} {})",
                 quantity(x, unit),
                 if x < limit { "<" } else { "≥" },
                 quantity(limit, unit)
             ),
-            None => format!("{} {label}: never in its one run", c.label),
+            None => format!("{name} {label}: no value in its one run (never, or the run not ok)"),
         }
     } else {
         format!(
-            "{} has {label} < {} in {} of its {replicates} runs ({}){}; the claim needs at least 95 %",
-            c.label,
+            "{name} has {label} < {} in {} of its {replicates} runs ({}){}; the claim needs at least 95 %",
             quantity(limit, unit),
             under,
             percent(share),
@@ -369,16 +468,95 @@ fn below(
             }
         )
     };
-    ClaimInGroup {
+    ClaimInCase {
         verdict,
         finding,
         details: Vec::new(),
     }
 }
 
+/// Where a claim holds, does not hold and is not shown, over the cases it was checked in:
+/// `holds on 3 of 5 (a, b and c); does not hold on 2 of 5 (d and e)`, each verdict and
+/// each list of names written by the caller (HTML or text).
+pub(crate) fn tally(
+    checked: &[(String, Verdict)],
+    verdict: impl Fn(Verdict) -> String,
+    names: impl Fn(&str) -> String,
+) -> String {
+    let mut parts = Vec::new();
+    for v in [Verdict::Holds, Verdict::Fails, Verdict::Undecided] {
+        let of: Vec<&str> = checked
+            .iter()
+            .filter(|(_, w)| *w == v)
+            .map(|(n, _)| n.as_str())
+            .collect();
+        if !of.is_empty() {
+            parts.push(format!(
+                "{} on {} of {} ({})",
+                verdict(v),
+                of.len(),
+                checked.len(),
+                names(&join_and(&of))
+            ));
+        }
+    }
+    parts.join("; ")
+}
+
+/// One of the paper's claims, checked on every trajectory of a comparison.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClaimCheck {
+    /// the claim as the paper makes it
+    pub claim: String,
+    /// whether it holds here: on every trajectory, or not on one
+    pub verdict: Verdict,
+    /// one sentence stating where it holds
+    pub finding: String,
+    /// the evidence, per trajectory its finding and its comparisons
+    pub details: Vec<String>,
+}
+
+/// The paper's claims ([`PAPER_CLAIMS`]) checked on each trajectory of the results, each
+/// trajectory a case of one replicate: a claim holds when it holds on every trajectory and
+/// does not hold when it does not on one.
+pub fn check_claims(c: &Comparison) -> Vec<ClaimCheck> {
+    let trajectories = c.trajectories();
+    PAPER_CLAIMS
+        .iter()
+        .map(|claim| {
+            let mut details = Vec::new();
+            let mut checked = Vec::new();
+            for traj in &trajectories {
+                let k = check(
+                    claim,
+                    &TrajectoryCase {
+                        comparison: c,
+                        trajectory: traj,
+                    },
+                );
+                details.push(format!("{traj}: {} — {}", k.verdict.as_str(), k.finding));
+                details.extend(k.details.iter().map(|d| format!("{traj}: {d}")));
+                checked.push((traj.to_string(), k.verdict));
+            }
+            let holds = checked.iter().filter(|(_, v)| *v == Verdict::Holds).count();
+            let fails = checked.iter().filter(|(_, v)| *v == Verdict::Fails).count();
+            ClaimCheck {
+                claim: claim.claim.to_string(),
+                verdict: Verdict::of(holds, fails, checked.len()),
+                finding: format!(
+                    "By trajectory: {}.",
+                    tally(&checked, |v| v.as_str().to_string(), str::to_string)
+                ),
+                details,
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::study_data::GroupController;
 
     fn ctrl(cell: usize, kind: &str) -> GroupController {
         GroupController {
@@ -390,6 +568,14 @@ mod tests {
             fuzzy: kind.starts_with("fuzzy"),
             torque_limit: None,
             duration: Some(1.0),
+        }
+    }
+
+    fn case<'a>(group: &'a Group, runs: &'a RunTable, replicates: u64) -> GroupCase<'a> {
+        GroupCase {
+            group,
+            runs,
+            replicates,
         }
     }
 
@@ -428,7 +614,7 @@ mod tests {
                 _ => 1.0 + wobble,
             })
         });
-        let fractional = check(&PAPER_CLAIMS[1], &g, &runs, 20);
+        let fractional = check(&PAPER_CLAIMS[2], &case(&g, &runs, 20));
         assert_eq!(fractional.verdict, Verdict::Undecided, "{fractional:?}");
         assert!(
             fractional.details[0].ends_with("— supports"),
@@ -448,20 +634,20 @@ mod tests {
             fractional.details
         );
         // fuzzy-pid (1.0) worse than... pid 1.1: fuzzy scheduling supported for fuzzy-pid vs pid
-        let fuzzy = check(&PAPER_CLAIMS[2], &g, &runs, 20);
+        let fuzzy = check(&PAPER_CLAIMS[3], &case(&g, &runs, 20));
         assert!(
             fuzzy.details[0].ends_with("— supports"),
             "{:?}",
             fuzzy.details
         );
         // the lowest-IAE claim: fuzzy-fopidf is not lower than fopid or fuzzy-pid
-        let lowest = check(&PAPER_CLAIMS[0], &g, &runs, 20);
+        let lowest = check(&PAPER_CLAIMS[0], &case(&g, &runs, 20));
         assert_ne!(lowest.verdict, Verdict::Holds);
         // pid better than fopid contradicts "fopid better than pid"
         let reversed = table(20, |c, r| {
             Some(if c == 1 { 1.2 } else { 1.0 } + 0.001 * r as f64)
         });
-        let f = check(&PAPER_CLAIMS[1], &g, &reversed, 20);
+        let f = check(&PAPER_CLAIMS[2], &case(&g, &reversed, 20));
         assert_eq!(f.verdict, Verdict::Fails);
         assert!(f.details[0].ends_with("— contradicts"), "{:?}", f.details);
     }
@@ -470,20 +656,20 @@ mod tests {
     fn one_replicate_is_decided_by_the_sign_and_failed_runs_are_left_out() {
         let g = group();
         let runs = table(1, |c, _| Some([2.0, 1.5, 1.2, 1.0][c]));
-        let c = check(&PAPER_CLAIMS[1], &g, &runs, 1);
+        let c = check(&PAPER_CLAIMS[2], &case(&g, &runs, 1));
         assert_eq!(c.verdict, Verdict::Holds);
         assert!(c.finding.contains("one replicate"), "{}", c.finding);
         assert_eq!(c.details[0], "IAE: PID − FOPID = 0.5000 m·s — supports");
         // fopid failed in its one run: nothing to compare
         let failed = table(1, |c, _| (c != 1).then_some(1.0));
-        let f = check(&PAPER_CLAIMS[1], &g, &failed, 1);
+        let f = check(&PAPER_CLAIMS[2], &case(&g, &failed, 1));
         assert_eq!(f.verdict, Verdict::Undecided);
         assert!(
             f.details[0].contains("no replicate where both ran"),
             "{:?}",
             f.details
         );
-        let p = Paired::of(&failed, 1, 0, 1, "iae");
+        let p = Paired::of(&case(&g, &failed, 1), 0, 1, "iae");
         assert!(p.d.is_empty() && p.better_share().is_none());
     }
 }
