@@ -343,14 +343,8 @@ mod tests {
             claims[0].finding,
             "By trajectory: holds on 5 of 5 (line, l-shape, sinusoid, circle and lemniscate)."
         );
-        assert!(
-            claims[0]
-                .details
-                .iter()
-                .any(|d| d == "line: IAE: PID − Fuzzy-FOPIDF = 3.000 m·s — supports"),
-            "{:?}",
-            claims[0].details
-        );
+        // where a claim holds, its trajectories' findings are the evidence
+        assert_eq!(claims[0].details.len(), 5, "{:?}", claims[0].details);
         assert!(
             claims[0].details[0].starts_with(
                 "line: holds — 9 of 9 comparisons support the claim, 0 contradict it (one \

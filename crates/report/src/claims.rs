@@ -512,7 +512,8 @@ pub struct ClaimCheck {
     pub verdict: Verdict,
     /// one sentence stating where it holds
     pub finding: String,
-    /// the evidence, per trajectory its finding and its comparisons
+    /// the evidence: per trajectory its finding and the comparisons that do not support the
+    /// claim
     pub details: Vec<String>,
 }
 
@@ -535,7 +536,13 @@ pub fn check_claims(c: &Comparison) -> Vec<ClaimCheck> {
                     },
                 );
                 details.push(format!("{traj}: {} — {}", k.verdict.as_str(), k.finding));
-                details.extend(k.details.iter().map(|d| format!("{traj}: {d}")));
+                // the comparisons that do not support the claim (all do where it holds)
+                details.extend(
+                    k.details
+                        .iter()
+                        .filter(|d| !d.ends_with("— supports"))
+                        .map(|d| format!("{traj}: {d}")),
+                );
                 checked.push((traj.to_string(), k.verdict));
             }
             let holds = checked.iter().filter(|(_, v)| *v == Verdict::Holds).count();
