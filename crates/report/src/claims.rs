@@ -402,7 +402,12 @@ pub(crate) fn check(claim: &PaperClaim, case: &impl Case) -> ClaimInCase {
     let rest = n - supports - contradicts;
     let single = replicates == 1;
     let finding = format!(
-        "{supports} of {n} comparisons support the claim, {contradicts} contradict it{}{}",
+        "{supports} of {n} comparisons support the claim, {contradicts} {} it{}{}",
+        if contradicts == 1 {
+            "contradicts"
+        } else {
+            "contradict"
+        },
         if rest > 0 {
             format!(
                 ", {rest} cannot tell the controllers apart{}",
