@@ -437,11 +437,7 @@ pub fn write_study_report(
         if reps >= WORST_MIN_REPLICATES {
             worst_section(&mut out, stats, plan, g, &worst[gi], &listed, rank_metric);
         }
-        if has_paper_controllers(&GroupCase {
-            group: g,
-            runs: &runs,
-            replicates: reps,
-        }) {
+        if has_paper_controllers(&case(g)) {
             out.push_str("<h3>The paper's claims here</h3>\n<table>\n<tr><th>claim</th><th>verdict</th><th>evidence</th></tr>\n");
             for (claim, per) in PAPER_CLAIMS.iter().zip(&claims) {
                 let Some(Some(c)) = per.get(gi) else { continue };
