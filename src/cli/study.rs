@@ -28,6 +28,7 @@ use fractrack_study::plan::Plan;
 use fractrack_study::runner::{self, metric_keys, run_dir, run_full, run_metrics};
 use fractrack_study::shard::Shard;
 use fractrack_study::study_file::{StudyFile, Timeseries};
+use fractrack_study::warnings;
 
 use super::run::TimeseriesArgs;
 
@@ -139,6 +140,9 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
             r.status.as_str(),
             out.display()
         ))?;
+        if r.scheduler_idle {
+            super::output::note(&super::run::idle_scheduler_warning(&format!("run {k}")));
+        }
         if r.status == Status::Failed {
             anyhow::bail!("run {k} failed: {}", r.message);
         }
@@ -152,6 +156,60 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
         pool.install(|| finish(&plan, &out, !args.no_report, ts))?;
     }
     report_counts(shard, counts, &out);
+    warn_idle_schedulers(&plan, &out)?;
+    Ok(())
+}
+
+/// The runs of `dir`'s `warnings.csv` whose gain scheduler never fired, on stderr, by cell
+/// (at most [`CELLS_LISTED`] cells, a few run numbers each; `warnings.csv` lists them all).
+fn warn_idle_schedulers(plan: &Plan, dir: &Path) -> anyhow::Result<()> {
+    const CELLS_LISTED: usize = 5;
+    const RUNS_LISTED: usize = 4;
+    let (rows, _) = warnings::read(&dir.join(warnings::WARNINGS_CSV))?;
+    let mut by_cell: Vec<(usize, Vec<u64>)> = Vec::new();
+    for (run, w) in rows {
+        if w != warnings::SCHEDULER_IDLE {
+            continue;
+        }
+        let Some(spec) = plan.run(run) else { continue };
+        match by_cell.last_mut() {
+            Some((c, runs)) if *c == spec.cell => runs.push(run),
+            _ => by_cell.push((spec.cell, vec![run])),
+        }
+    }
+    if by_cell.is_empty() {
+        return Ok(());
+    }
+    let total: usize = by_cell.iter().map(|(_, r)| r.len()).sum();
+    let mut cells: Vec<String> = by_cell
+        .iter()
+        .take(CELLS_LISTED)
+        .map(|(c, runs)| {
+            let mut listed: Vec<String> =
+                runs.iter().take(RUNS_LISTED).map(u64::to_string).collect();
+            if runs.len() > RUNS_LISTED {
+                listed.push("…".to_owned());
+            }
+            format!(
+                "cell {c} ({}): {} of {} runs (run {})",
+                plan.describe_cell(*c),
+                runs.len(),
+                plan.study().replicates,
+                listed.join(", ")
+            )
+        })
+        .collect();
+    if by_cell.len() > CELLS_LISTED {
+        cells.push(format!("and {} more cells", by_cell.len() - CELLS_LISTED));
+    }
+    super::output::note(&format!(
+        "warning: in {total} runs the gain scheduler never fired a rule, so every gain stayed at \
+         its output's default (or the fallback gains): they were fixed-gain runs — {}; {} lists \
+         them, and their metrics.json (where a run directory is written) says \
+         \"scheduler_idle\": true",
+        cells.join("; "),
+        dir.join(warnings::WARNINGS_CSV).display()
+    ));
     Ok(())
 }
 
@@ -257,5 +315,6 @@ fn merge(
         plan.len(),
         out.display()
     ));
+    warn_idle_schedulers(&plan, out)?;
     Ok(())
 }

@@ -102,3 +102,28 @@ pub fn names_but_manifest(dir: &Path) -> Vec<String> {
     v.retain(|n| n != fractrack_sim::manifest::MANIFEST_FILE);
     v
 }
+
+const SHIPPED_FLL: &str = include_str!("../../fis/fuzzy-fopidf.fll");
+
+/// The shipped scheduler with every `e_v` term moved to 50…70 m/s, far beyond any velocity
+/// error of a run, and each gain's default set to `default`: no rule ever fires.
+pub fn idle_fll(default: &str) -> String {
+    let mut out = String::new();
+    let mut in_e_v = false;
+    for line in SHIPPED_FLL.lines() {
+        let t = line.trim_start();
+        if t.starts_with("InputVariable:") || t.starts_with("OutputVariable:") {
+            in_e_v = t == "InputVariable: e_v";
+        }
+        if in_e_v && t.starts_with("term:") {
+            let name = t.split_whitespace().nth(1).unwrap();
+            out.push_str(&format!("  term: {name} Triangle 50 60 70\n"));
+        } else if t.starts_with("default:") {
+            out.push_str(&format!("  default: {default}\n"));
+        } else {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    out
+}

@@ -1,6 +1,7 @@
 //! The crate's one error type: every configuration problem names the parameter and its value.
 
 use alloc::string::String;
+use fractrack_fractional::number;
 use thiserror::Error;
 
 /// A configuration error found when a controller or a trajectory is built.
@@ -9,7 +10,7 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ControlError {
     /// A gain that must be strictly positive (and finite) is not.
-    #[error("gain `{name}` must be > 0 and finite, got {value}")]
+    #[error("gain `{name}` must be > 0 and finite, got {}", number(*.value))]
     NonPositiveGain {
         /// the gain's name as the spec and the scenario files spell it (`kx`, `ky`, `kphi`, …)
         name: &'static str,
@@ -17,7 +18,7 @@ pub enum ControlError {
         value: f64,
     },
     /// A gain that must be non-negative (and finite) is not.
-    #[error("gain `{name}` must be >= 0 and finite, got {value}")]
+    #[error("gain `{name}` must be >= 0 and finite, got {}", number(*.value))]
     NegativeGain {
         /// the gain's name (`kp`, `ki`, `kd`)
         name: &'static str,
@@ -25,7 +26,7 @@ pub enum ControlError {
         value: f64,
     },
     /// A fractional order outside (0, 1].
-    #[error("order `{name}` must lie in (0, 1], got {value}")]
+    #[error("order `{name}` must lie in (0, 1], got {}", number(*.value))]
     InvalidOrder {
         /// the order's name (`lambda`, `mu`, `lambda_f`)
         name: &'static str,
@@ -33,7 +34,7 @@ pub enum ControlError {
         value: f64,
     },
     /// A parameter that must be strictly positive and finite is not.
-    #[error("parameter `{name}` must be > 0 and finite, got {value}")]
+    #[error("parameter `{name}` must be > 0 and finite, got {}", number(*.value))]
     NonPositiveParameter {
         /// the parameter's name (`n`, `dt`, `torque_limit`, `v0`, `A`, `P`, …)
         name: &'static str,
@@ -41,7 +42,7 @@ pub enum ControlError {
         value: f64,
     },
     /// A parameter that must be finite and non-zero is not.
-    #[error("parameter `{name}` must be finite and non-zero, got {value}")]
+    #[error("parameter `{name}` must be finite and non-zero, got {}", number(*.value))]
     ZeroOrNonFiniteParameter {
         /// the parameter's name (`omega0`)
         name: &'static str,
@@ -49,7 +50,7 @@ pub enum ControlError {
         value: f64,
     },
     /// A parameter that must be finite is not.
-    #[error("parameter `{name}` must be finite, got {value}")]
+    #[error("parameter `{name}` must be finite, got {}", number(*.value))]
     NonFiniteParameter {
         /// the parameter's name
         name: &'static str,
@@ -73,7 +74,7 @@ pub enum ControlError {
         y: usize,
     },
     /// A waypoint time that does not strictly increase.
-    #[error("waypoint {index}: time {t} s is not after the previous waypoint's {previous} s")]
+    #[error("waypoint {index}: time {} s is not after the previous waypoint's {} s", number(*.t), number(*.previous))]
     WaypointTimeNotIncreasing {
         /// zero-based index of the offending waypoint
         index: usize,
@@ -83,7 +84,7 @@ pub enum ControlError {
         t: f64,
     },
     /// A non-finite waypoint coordinate.
-    #[error("waypoint {index}: `{column}` is not finite ({value})")]
+    #[error("waypoint {index}: `{column}` is not finite ({})", number(*.value))]
     WaypointNotFinite {
         /// zero-based index of the offending waypoint
         index: usize,
@@ -93,7 +94,7 @@ pub enum ControlError {
         value: f64,
     },
     /// The last waypoint is not after t = 0, so the trajectory has no positive default duration.
-    #[error("the last waypoint's time must be > 0 s (runs start at t = 0), got {t}")]
+    #[error("the last waypoint's time must be > 0 s (runs start at t = 0), got {}", number(*.t))]
     WaypointsEndBeforeStart {
         /// the last waypoint's time, s
         t: f64,
@@ -101,9 +102,8 @@ pub enum ControlError {
     /// The waypoints' spline overflows: its velocity or acceleration is not finite at a
     /// waypoint (coordinates or time steps too extreme for `f64`).
     #[error(
-        "waypoint {index} (t = {t} s): the spline through the waypoints is not finite there \
-         (coordinates too large or times too close for f64)"
-    )]
+        "waypoint {index} (t = {} s): the spline through the waypoints is not finite there \
+         (coordinates too large or times too close for f64)", number(*.t))]
     WaypointSplineNotFinite {
         /// zero-based index of the waypoint
         index: usize,
@@ -133,9 +133,8 @@ pub enum ControlError {
     /// Two waypoint times closer than [`MIN_WAYPOINT_SPACING`](crate::trajectory::MIN_WAYPOINT_SPACING)
     /// of the table's time span: the spline through them is not meaningful in `f64`.
     #[error(
-        "waypoint {index}: time {t} s is closer than {min_spacing:e} s to the previous \
-         waypoint's {previous} s (the minimum spacing is 1e-9 of the time span)"
-    )]
+        "waypoint {index}: time {} s is closer than {min_spacing:e} s to the previous \
+         waypoint's {} s (the minimum spacing is 1e-9 of the time span)", number(*.t), number(*.previous))]
     WaypointsTooClose {
         /// zero-based index of the offending waypoint
         index: usize,

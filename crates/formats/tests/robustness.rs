@@ -393,7 +393,7 @@ fn engine_errors_print_once_without_line_0_and_name_the_rule_block() {
     assert!(err.source().is_none(), "the engine error would print twice");
     assert_eq!(
         err.to_string(),
-        "tri_nan.fll: FLL: variable `e_v`, term `Z`: invalid parameter `c` = NaN: must not be NaN"
+        "tri_nan.fll: FLL: variable `e_v`, term `Z`: invalid parameter `c` = nan: must not be NaN"
     );
     let bad = text.replacen("rule: if e_v is NG and", "rule: if e_v is NG andd", 1);
     let err = parse_named(&bad, Format::Fll, "bad.fll").unwrap_err();

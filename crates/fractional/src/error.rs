@@ -1,11 +1,13 @@
 //! The crate's error type: every parameter is checked when an operator is built, and a bad
 //! one is reported with its name and value, so that the step loop itself cannot fail.
 
+use crate::number::number;
+
 /// A configuration error of a fractional operator, the FOPIDF law or the integer-order PID.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum FracError {
     /// A fractional order outside (0, 1] or not finite.
-    #[error("order `{name}` = {value} must lie in (0, 1]")]
+    #[error("order `{name}` = {} must lie in (0, 1]", number(*.value))]
     InvalidOrder {
         /// name of the order (`lambda`, `mu`, `lambda_f`, `order`)
         name: &'static str,
@@ -13,7 +15,7 @@ pub enum FracError {
         value: f64,
     },
     /// A real parameter that must be finite and strictly positive (N, dt, horizon, band edge).
-    #[error("parameter `{name}` = {value} must be finite and > 0")]
+    #[error("parameter `{name}` = {} must be finite and > 0", number(*.value))]
     NotPositive {
         /// name of the parameter
         name: &'static str,
@@ -21,7 +23,7 @@ pub enum FracError {
         value: f64,
     },
     /// A real parameter that must be finite (gains, input-independent constants).
-    #[error("parameter `{name}` = {value} must be finite")]
+    #[error("parameter `{name}` = {} must be finite", number(*.value))]
     NotFinite {
         /// name of the parameter
         name: &'static str,
@@ -29,7 +31,11 @@ pub enum FracError {
         value: f64,
     },
     /// Two parameters in the wrong order (e.g. Oustaloup band `low` ≥ `high`, horizon < dt).
-    #[error("parameter `{name}` = {value} must be greater than `{other}` = {other_value}")]
+    #[error(
+        "parameter `{name}` = {} must be greater than `{other}` = {}",
+        number(*.value),
+        number(*.other_value)
+    )]
     NotGreater {
         /// name of the parameter that must be the larger
         name: &'static str,
@@ -55,7 +61,8 @@ pub enum FracError {
     /// The parameters are valid but the method's coefficients overflow double precision
     /// (e.g. an extreme sampling period or filter coefficient).
     #[error(
-        "method `{method}` cannot represent this operator at dt = {dt} s (coefficients overflow)"
+        "method `{method}` cannot represent this operator at dt = {} s (coefficients overflow)",
+        number(*.dt)
     )]
     Unrepresentable {
         /// the method
@@ -66,9 +73,11 @@ pub enum FracError {
     /// The discretised operator is unstable at this sampling period: its step response grows
     /// without bound (an Oustaloup filter loop whose band's upper edge is too fast for dt).
     #[error(
-        "method `{method}` is unstable for this operator at dt = {dt} s (its step response \
-         grows past {bound} within {steps} steps): lower the band's upper edge \
-         `oustaloup_high` well below 1/dt, sample faster, or use the default method `soe`"
+        "method `{method}` is unstable for this operator at dt = {} s (its step response \
+         grows past {} within {steps} steps): lower the band's upper edge \
+         `oustaloup_high` well below 1/dt, sample faster, or use the default method `soe`",
+        number(*.dt),
+        number(*.bound)
     )]
     Unstable {
         /// the method

@@ -2,6 +2,7 @@
 
 use alloc::format;
 use alloc::string::{String, ToString};
+use fractrack_fractional::number;
 
 /// `text`, cut after its first `keep` characters with `…` appended when longer: error
 /// messages quote rules and formulas, which may be megabytes long.
@@ -53,7 +54,7 @@ pub enum FuzzyError {
         term: String,
     },
     /// A variable's range is not `min ≤ max` (or is NaN).
-    #[error("variable `{variable}`: invalid range [{min}, {max}] (need min ≤ max, not NaN)")]
+    #[error("variable `{variable}`: invalid range [{}, {}] (need min ≤ max, not NaN)", number(*.min), number(*.max))]
     InvalidRange {
         /// the variable
         variable: String,
@@ -64,8 +65,7 @@ pub enum FuzzyError {
     },
     /// A term parameter is invalid (NaN, wrong sign, unsorted…).
     #[error(
-        "variable `{variable}`, term `{term}`: invalid parameter `{parameter}` = {value}: {reason}"
-    )]
+        "variable `{variable}`, term `{term}`: invalid parameter `{parameter}` = {}: {reason}", number(*.value))]
     InvalidParameter {
         /// the variable
         variable: String,
@@ -172,7 +172,7 @@ pub enum FuzzyError {
         operator: &'static str,
     },
     /// A rule's weight is not a finite number in `[0, ∞)`.
-    #[error("rule block `{block}`, rule `{rule}`: invalid weight {weight}")]
+    #[error("rule block `{block}`, rule `{rule}`: invalid weight {}", number(*.weight))]
     InvalidWeight {
         /// the rule block
         block: String,
@@ -205,7 +205,7 @@ pub enum FuzzyError {
         max: usize,
     },
     /// An activation method's parameter is invalid.
-    #[error("rule block `{block}`: invalid activation parameter `{parameter}` = {value}")]
+    #[error("rule block `{block}`: invalid activation parameter `{parameter}` = {}", number(*.value))]
     InvalidActivation {
         /// the rule block
         block: String,

@@ -221,6 +221,35 @@ pub fn write_study_report(
         escape_html(rank_metric.label),
         escape_html(rank_metric.unit)
     );
+    // the runs whose gain scheduler never fired (warnings.csv, docs/studies.md §2)
+    let warnings_path = dir.join(fractrack_study::warnings::WARNINGS_CSV);
+    let (warned, _) =
+        fractrack_study::warnings::read(&warnings_path).map_err(|e| ReportError::Csv {
+            path: warnings_path.clone(),
+            message: e.to_string(),
+        })?;
+    let idle: Vec<String> = warned
+        .iter()
+        .filter(|(_, w)| w == fractrack_study::warnings::SCHEDULER_IDLE)
+        .map(|(k, _)| k.to_string())
+        .collect();
+    if !idle.is_empty() {
+        let more = if idle.len() > FAILURES_LISTED {
+            ", …"
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            out,
+            "<p class=\"note\"><b>{} run{} had a gain scheduler that never fired a rule</b> \
+             (run {}{more}; all in warnings.csv): every gain stayed at its output's default, \
+             so these were fixed-gain runs, and their metrics are those of that fixed-gain \
+             controller.</p>",
+            idle.len(),
+            if idle.len() == 1 { "" } else { "s" },
+            idle[..idle.len().min(FAILURES_LISTED)].join(", ")
+        );
+    }
     if reps == 1 {
         out.push_str(
             "<p class=\"note\"><b>One replicate per cell:</b> there are no intervals and no \

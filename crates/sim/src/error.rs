@@ -1,5 +1,6 @@
 //! The crate's one error type.
 
+use fractrack_fractional::number;
 use std::path::PathBuf;
 
 /// Everything that can go wrong in `fractrack-sim`: invalid parameters and scenarios (found once,
@@ -9,7 +10,7 @@ use std::path::PathBuf;
 #[non_exhaustive]
 pub enum SimError {
     /// A numeric parameter or scenario key has a value outside its domain.
-    #[error("{name} = {value}: {requirement}")]
+    #[error("{name} = {}: {requirement}", number(*.value))]
     InvalidParameter {
         /// the parameter's name (scenario key path where known, e.g. `robot.mass`)
         name: String,
@@ -48,7 +49,7 @@ pub enum SimError {
     #[error("cannot serialise the scenario: {0}")]
     SerializeScenario(String),
     /// The state became NaN or infinite.
-    #[error("simulation diverged at t = {time} s: {quantity} is not finite")]
+    #[error("simulation diverged at t = {} s: {quantity} is not finite", number(*.time))]
     NonFiniteState {
         /// simulated time at which the non-finite value was found, s
         time: f64,
@@ -56,7 +57,7 @@ pub enum SimError {
         quantity: &'static str,
     },
     /// The position error of the tracked point exceeded the divergence bound (or is not finite).
-    #[error("position error {error:.3e} m > {bound} m at t = {time} s")]
+    #[error("position error {error:.3e} m > {} m at t = {} s", number(*.bound), number(*.time))]
     Diverged {
         /// simulated time of the sample, s
         time: f64,
@@ -127,7 +128,7 @@ pub enum SimError {
         problem: String,
     },
     /// The adaptive integrator needed a step smaller than its minimum step.
-    #[error("step size collapsed below the minimum at t = {time} s (step {step} s)")]
+    #[error("step size collapsed below the minimum at t = {} s (step {} s)", number(*.time), number(*.step))]
     StepSizeTooSmall {
         /// simulated time at which the step collapsed, s
         time: f64,
@@ -135,7 +136,7 @@ pub enum SimError {
         step: f64,
     },
     /// The adaptive integrator exceeded its step budget for one interval.
-    #[error("more than {max_steps} integrator steps in one interval, at t = {time} s")]
+    #[error("more than {max_steps} integrator steps in one interval, at t = {} s", number(*.time))]
     TooManySteps {
         /// simulated time reached, s
         time: f64,

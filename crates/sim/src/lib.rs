@@ -79,3 +79,5 @@ pub mod study;
 pub mod writer;
 
 pub use error::SimError;
+/// How error messages write a number (re-exported: one definition, in fractrack-fractional).
+pub use fractrack_fractional::{Number, number};

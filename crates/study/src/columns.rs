@@ -50,6 +50,18 @@ pub const FAILURES: [Column; 3] = [
     },
 ];
 
+/// `warnings.csv`, every column ([`crate::warnings`]).
+pub const WARNINGS: [Column; 2] = [
+    Column {
+        name: "run",
+        doc: "the run's number",
+    },
+    Column {
+        name: "warning",
+        doc: "scheduler_idle: the gain scheduler never fired a rule during the run (its gains stayed constant)",
+    },
+];
+
 /// `summary.csv` after the grid keys.
 pub const SUMMARY_STATS: [Column; 10] = [
     Column {
@@ -149,6 +161,11 @@ pub fn runs_header(study: &StudyFile, metric_keys: &[&str]) -> Vec<String> {
 /// `failures.csv`: `run, status, message`.
 pub fn failures_header() -> Vec<String> {
     names(&FAILURES).collect()
+}
+
+/// `warnings.csv`: `run, warning`.
+pub fn warnings_header() -> Vec<String> {
+    names(&WARNINGS).collect()
 }
 
 /// `summary.csv`: `<grid keys>, metric, n, n_failed, mean, sd, median, p05, p95, ci95_low,

@@ -147,6 +147,7 @@ where
         status: Status::Failed,
         metrics: Vec::new(),
         message,
+        scheduler_idle: false,
     };
     let Some(spec) = plan.run(run) else {
         return failed(format!("run {run} is not in the study"));

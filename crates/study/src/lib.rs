@@ -39,5 +39,6 @@ pub mod seed;
 pub mod shard;
 pub mod stats;
 pub mod study_file;
+pub mod warnings;
 
 pub use error::StudyError;

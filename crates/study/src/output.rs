@@ -26,6 +26,7 @@ use crate::error::StudyError;
 use crate::plan::Plan;
 use crate::record::{RunRecord, failures_row, parse_runs_row, runs_row};
 use crate::shard::{Shard, check_cover};
+use crate::warnings;
 
 /// The filled-in study.
 pub const STUDY_TOML: &str = "study.toml";
@@ -70,6 +71,9 @@ pub struct Writer<'p> {
     failures: BufWriter<File>,
     runs_path: PathBuf,
     failures_path: PathBuf,
+    /// `warnings.csv` ([`crate::warnings`])
+    warnings: BufWriter<File>,
+    warnings_path: PathBuf,
     /// the runs of this directory: `shard.k + i·shard.n` for `i < count`
     shard: Shard,
     count: u64,
@@ -93,6 +97,8 @@ impl<'p> Writer<'p> {
         let study_path = dir.join(STUDY_TOML);
         let runs_path = dir.join(RUNS_CSV);
         let failures_path = dir.join(FAILURES_CSV);
+        let warnings_path = dir.join(warnings::WARNINGS_CSV);
+        let warnings_header = csv_line(&columns::warnings_header());
         let runs_header = csv_line(&columns::runs_header(plan.study(), metric_keys));
         let failures_header = csv_line(&columns::failures_header());
         let runs_of = shard.unwrap_or(Shard::WHOLE);
@@ -101,13 +107,17 @@ impl<'p> Writer<'p> {
         let resuming = resume && runs_path.exists();
         if resuming {
             let existing = fs::read_to_string(&study_path).map_err(io(&study_path))?;
-            if existing != study_toml {
+            // the same study, wherever its files were (StudyFile::same_study)
+            if !plan.study().same_study(&existing, &study_path, metric_keys) {
                 return Err(StudyError::Shards {
                     message: format!(
                         "--resume: {} holds another study (its study.toml differs)",
                         dir.display()
                     ),
                 });
+            }
+            if existing != study_toml {
+                write_atomic(&study_path, &study_toml)?;
             }
             let shard_path = dir.join(SHARD_TXT);
             let recorded = fs::read_to_string(&shard_path).ok();
@@ -123,6 +133,15 @@ impl<'p> Writer<'p> {
                 });
             }
             done = keep_recorded(plan, metric_keys, runs_of, &runs_path, &failures_path)?;
+            if let Some(done) = done {
+                // the warnings of the runs kept (the shard's first `done`)
+                let recorded = |run: u64| {
+                    run >= runs_of.k
+                        && (run - runs_of.k) % runs_of.n == 0
+                        && (run - runs_of.k) / runs_of.n < done
+                };
+                warnings::keep(&warnings_path, &warnings_header, recorded)?;
+            }
         }
         if !resuming || done.is_none() {
             write_atomic(&study_path, &study_toml)?;
@@ -139,6 +158,7 @@ impl<'p> Writer<'p> {
             }
             write_atomic(&runs_path, &runs_header)?;
             write_atomic(&failures_path, &failures_header)?;
+            write_atomic(&warnings_path, &warnings_header)?;
         }
         let append = |p: &Path| {
             OpenOptions::new()
@@ -152,8 +172,10 @@ impl<'p> Writer<'p> {
             metrics: metric_keys.len(),
             runs: append(&runs_path)?,
             failures: append(&failures_path)?,
+            warnings: append(&warnings_path)?,
             runs_path,
             failures_path,
+            warnings_path,
             shard: runs_of,
             count,
             next: done.unwrap_or(0),
@@ -194,6 +216,12 @@ impl<'p> Writer<'p> {
             .ok_or_else(|| StudyError::Shards {
                 message: format!("run {} is not in the study", record.run),
             })?;
+        for row in warnings::rows(record) {
+            self.warnings
+                .write_all(csv_line(&row).as_bytes())
+                .and_then(|()| self.warnings.flush())
+                .map_err(io(&self.warnings_path))?;
+        }
         if let Some(row) = failures_row(record) {
             self.failures
                 .write_all(csv_line(&row).as_bytes())
@@ -414,7 +442,11 @@ pub fn merge<'p>(
     let mut shards = Vec::new();
     for dir in shard_dirs {
         let name = dir.display().to_string();
-        if read_study_toml(dir)? != study_toml {
+        // the same study, wherever each shard's files were (StudyFile::same_study)
+        if !plan
+            .study()
+            .same_study(&read_study_toml(dir)?, &dir.join(STUDY_TOML), metric_keys)
+        {
             return Err(StudyError::Shards {
                 message: format!(
                     "{name} belongs to another study (its study.toml differs from {})",
@@ -511,8 +543,22 @@ pub fn merge<'p>(
             });
         }
     }
+    // warnings.csv: every shard's rows of its own runs, in run order (one entry per warning
+    // held in memory: 8 bytes and a word)
+    let mut all_warnings = Vec::new();
+    for (dir, s) in shard_dirs.iter().zip(&shards) {
+        let (rows, _) = warnings::read(&dir.join(warnings::WARNINGS_CSV))?;
+        all_warnings.extend(rows.into_iter().filter(|(run, _)| s.shard.contains(*run)));
+    }
+    all_warnings.sort();
+    let mut warnings_out = AtomicFile::create(&out.join(warnings::WARNINGS_CSV))?;
+    w(&mut warnings_out, csv_line(&columns::warnings_header()))?;
+    for (run, warning) in all_warnings {
+        w(&mut warnings_out, csv_line(&[run.to_string(), warning]))?;
+    }
     runs_out.commit()?;
     failures_out.commit()?;
+    warnings_out.commit()?;
     finalize(plan, metric_keys, out)
 }
 

@@ -21,11 +21,15 @@
 //!   after the grid keys; its `disturbances.seed` is `s_r` unless the base file or a grid or
 //!   random key sets it. Nothing of a run depends on its cell except the cell's scenario, so
 //!   every cell meets the same draws in replicate `r` (common random numbers).
+//! - **Integer keys.** A `uniform`, `normal` or `loguniform` key whose float the scenario
+//!   refuses but whose rounding it takes (`sensing.counts_per_rev`, `simulation.output_every`,
+//!   …) is an integer key: its draws are rounded to the nearest integer, halves away from zero
+//!   ([`to_integer`]), and the rounded value is the run's (and `runs.csv`'s).
 
 use fractrack_sim::SimError;
-use fractrack_sim::scenario::Scenario;
+use fractrack_sim::scenario::{Scenario, toml_text};
 
-use crate::distribution::Distribution;
+use crate::distribution::{Distribution, to_integer};
 use crate::error::StudyError;
 use crate::overrides::{remove_dotted, set_dotted};
 use crate::scenario_api;
@@ -86,6 +90,9 @@ pub struct Plan {
     study: StudyFile,
     cells: Vec<Cell>,
     set_seed: bool,
+    /// per `[random]` key: whether the scenario key is an integer (its draws are rounded,
+    /// [`to_integer`])
+    integer: Vec<bool>,
 }
 
 /// `key = value, …` of a cell.
@@ -97,7 +104,7 @@ fn describe(study: &StudyFile, values: &[toml::Value]) -> String {
         .grid
         .iter()
         .zip(values)
-        .map(|(g, v)| format!("{} = {v}", g.key))
+        .map(|(g, v)| format!("{} = {}", g.key, toml_text(v)))
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -152,12 +159,12 @@ impl Plan {
                 .map(|v| {
                     let s = v.as_str().unwrap_or_default();
                     if is_controller_file(s) {
-                        scenario_api::controller_file(std::path::Path::new(s)).map_err(|source| {
-                            StudyError::Scenario {
-                                origin: origin.clone(),
-                                what: format!("[grid] controller = {v}"),
-                                source: Box::new(source),
-                            }
+                        let file = study.resolve(CONTROLLER_AXIS, v);
+                        let file = std::path::Path::new(file.as_str().unwrap_or_default());
+                        scenario_api::controller_file(file).map_err(|source| StudyError::Scenario {
+                            origin: origin.clone(),
+                            what: format!("[grid] controller = {}", toml_text(v)),
+                            source: Box::new(source),
                         })
                     } else {
                         let mut t = toml::Table::new();
@@ -170,12 +177,13 @@ impl Plan {
 
         let n_cells = usize::try_from(study.cells()).unwrap_or(usize::MAX);
         let mut cells = Vec::with_capacity(n_cells.min(1 << 16));
+        let mut integer: Vec<Option<bool>> = vec![None; study.random.len()];
         for c in 0..n_cells {
             let values = cell_values(&study, c);
             let here = describe(&study, &values);
             let blame = |key: &str, value: &toml::Value, source: SimError| StudyError::Scenario {
                 origin: origin.clone(),
-                what: format!("[grid] {key} = {value} (cell {c}: {here})"),
+                what: format!("[grid] {key} = {} (cell {c}: {here})", toml_text(value)),
                 source: Box::new(source),
             };
             let cell_origin = format!("of cell {c}");
@@ -187,7 +195,7 @@ impl Plan {
                     match v.as_str() {
                         Some(file) if is_waypoint_file(file) => {
                             t.insert("kind".to_owned(), "waypoints".into());
-                            t.insert("file".to_owned(), v.clone());
+                            t.insert("file".to_owned(), study.resolve(TRAJECTORY_AXIS, v));
                         }
                         _ => {
                             t.insert("kind".to_owned(), v.clone());
@@ -206,7 +214,7 @@ impl Plan {
                 .iter()
                 .zip(&values)
                 .filter(|(g, _)| g.key == TRAJECTORY_AXIS || g.key == CONTROLLER_AXIS)
-                .map(|(g, v)| format!("{} = {v}", g.key))
+                .map(|(g, v)| format!("{} = {}", g.key, toml_text(v)))
                 .collect();
             scenario_api::parse(&scenario_api::to_text(&table), &cell_origin).map_err(
                 |source| StudyError::Scenario {
@@ -224,11 +232,13 @@ impl Plan {
                 if g.key == TRAJECTORY_AXIS || g.key == CONTROLLER_AXIS {
                     continue;
                 }
-                set_dotted(&mut table, &g.key, v.clone()).map_err(|message| StudyError::Key {
-                    origin: origin.clone(),
-                    key: format!("[grid] {}", g.key),
-                    value: v.to_string(),
-                    message,
+                set_dotted(&mut table, &g.key, study.resolve(&g.key, v)).map_err(|message| {
+                    StudyError::Key {
+                        origin: origin.clone(),
+                        key: format!("[grid] {}", g.key),
+                        value: toml_text(v),
+                        message,
+                    }
                 })?;
                 scenario_api::parse(&scenario_api::to_text(&table), &cell_origin)
                     .map_err(|e| blame(&g.key, v, e))?;
@@ -241,21 +251,56 @@ impl Plan {
                     source: Box::new(source),
                 }
             })?;
-            // each random key, in kind, on top of the grid
+            // each random key, in kind, on top of the grid; a float draw that the key refuses
+            // but whose rounding it takes makes the key an integer key (decided in cell 0)
             let mut with_random = table.clone();
-            for r in &study.random {
+            for (i, r) in study.random.iter().enumerate() {
                 for v in representatives(&r.dist) {
-                    let mut t = with_random.clone();
+                    let v = if integer[i] == Some(true) {
+                        to_integer(v)
+                    } else {
+                        v
+                    };
                     let bad = |message: String| StudyError::Key {
                         origin: origin.clone(),
                         key: format!("[random] {}", r.key),
                         value: distribution_toml(&r.dist),
-                        message: format!("a draw of {v} in cell {c} ({here}): {message}"),
+                        message: format!(
+                            "a draw of {} in cell {c} ({here}): {message}",
+                            toml_text(&v)
+                        ),
                     };
-                    set_dotted(&mut t, &r.key, v.clone()).map_err(bad)?;
-                    scenario_api::parse(&scenario_api::to_text(&t), &cell_origin)
-                        .map_err(|e| bad(e.to_string()))?;
-                    with_random = t;
+                    let with = |v: &toml::Value| -> Result<toml::Table, StudyError> {
+                        let mut t = with_random.clone();
+                        set_dotted(&mut t, &r.key, study.resolve(&r.key, v)).map_err(&bad)?;
+                        Ok(t)
+                    };
+                    let t = with(&v)?;
+                    let parsed = scenario_api::parse(&scenario_api::to_text(&t), &cell_origin);
+                    with_random = match parsed {
+                        Ok(_) => {
+                            integer[i].get_or_insert(false);
+                            t
+                        }
+                        Err(e) => {
+                            let rounded = to_integer(v.clone());
+                            let continuous = !matches!(r.dist, Distribution::Choice { .. });
+                            let as_integer = (continuous && integer[i].is_none() && rounded != v)
+                                .then(|| with(&rounded))
+                                .transpose()?
+                                .filter(|t| {
+                                    scenario_api::parse(&scenario_api::to_text(t), &cell_origin)
+                                        .is_ok()
+                                });
+                            match as_integer {
+                                Some(t) => {
+                                    integer[i] = Some(true);
+                                    t
+                                }
+                                None => return Err(bad(e.to_string())),
+                            }
+                        }
+                    };
                 }
             }
             cells.push(Cell {
@@ -268,12 +313,21 @@ impl Plan {
             study,
             cells,
             set_seed,
+            integer: integer.into_iter().map(|b| b == Some(true)).collect(),
         })
     }
 
     /// The study file.
     pub fn study(&self) -> &StudyFile {
         &self.study
+    }
+
+    /// `key = value, …` of a cell's grid values ("no grid" without a grid), as error
+    /// messages and warnings name a cell.
+    pub fn describe_cell(&self, cell: usize) -> String {
+        self.cells
+            .get(cell)
+            .map_or_else(String::new, |c| describe(&self.study, &c.values))
     }
 
     /// The cells in run order.
@@ -303,12 +357,17 @@ impl Plan {
             .study
             .random
             .iter()
-            .map(|r| r.dist.draw(&mut rng))
+            .zip(&self.integer)
+            .map(|(r, &integer)| {
+                let v = r.dist.draw(&mut rng);
+                if integer { to_integer(v) } else { v }
+            })
             .collect();
         let mut table = c.scenario.clone();
         let mut applied = Ok(());
         for (r, v) in self.study.random.iter().zip(&draws) {
-            applied = applied.and_then(|()| set_dotted(&mut table, &r.key, v.clone()));
+            applied = applied
+                .and_then(|()| set_dotted(&mut table, &r.key, self.study.resolve(&r.key, v)));
         }
         if self.set_seed {
             applied = applied

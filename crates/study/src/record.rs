@@ -20,6 +20,9 @@ pub struct RunRecord {
     pub metrics: Vec<Option<f64>>,
     /// the divergence or error message (empty for `ok`)
     pub message: String,
+    /// the controller's gain scheduler never fired a rule during the run (its row of
+    /// `warnings.csv`, [`crate::warnings`]; `runs.csv` does not hold it)
+    pub scheduler_idle: bool,
 }
 
 /// A number as the tables write it.
@@ -97,6 +100,7 @@ pub fn parse_runs_row(plan: &Plan, row: &[String], metrics: usize) -> Result<Run
             status,
             metrics: vec![None; metrics],
             message: String::new(),
+            scheduler_idle: false,
         },
     );
     if row[..status_at] != expected[..status_at] {
@@ -123,5 +127,6 @@ pub fn parse_runs_row(plan: &Plan, row: &[String], metrics: usize) -> Result<Run
         status,
         metrics,
         message: String::new(),
+        scheduler_idle: false,
     })
 }

@@ -65,6 +65,7 @@ pub fn record(spec: &RunSpec, out: Result<RunOutput, String>) -> RunRecord {
             status: Status::Failed,
             metrics: vec![None; keys.len()],
             message,
+            scheduler_idle: false,
         },
         Ok(out) => {
             let values = |m: &Metric| out.metrics.as_ref().and_then(|x| m.of(x));
@@ -77,6 +78,7 @@ pub fn record(spec: &RunSpec, out: Result<RunOutput, String>) -> RunRecord {
                 },
                 metrics: METRICS.iter().map(values).collect(),
                 message: out.incomplete.unwrap_or_default(),
+                scheduler_idle: out.scheduler_idle,
             }
         }
     }

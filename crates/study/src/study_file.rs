@@ -8,6 +8,7 @@
 //! rank_by = "iae"                # a metric key; default "iae"
 //! timeseries = "none"            # none | representative | all; default representative
 //! base = "base.toml"             # a scenario file, relative to the study file; optional
+//! dir = "data"                  # what relative paths start from; default: the file's directory
 //!
 //! [grid]                         # every combination is a cell; the last key varies fastest
 //! trajectory = ["line", "lemniscate"]
@@ -29,6 +30,9 @@
 //! study's runs are planned ([`crate::plan::Plan`]).
 
 use std::path::{Path, PathBuf};
+
+use fractrack_sim::number;
+use fractrack_sim::scenario::toml_text;
 
 use crate::distribution::Distribution;
 use crate::error::StudyError;
@@ -65,7 +69,8 @@ impl Timeseries {
 pub struct GridKey {
     /// the dotted scenario key, or an axis (`trajectory`, `controller`)
     pub key: String,
-    /// its values (non-empty, distinct); `controller` paths are absolute
+    /// its values (non-empty, distinct), as the study file wrote them (a file path relative
+    /// to [`StudyFile::dir`] as written; [`StudyFile::resolve`] gives the path the runs use)
     pub values: Vec<toml::Value>,
 }
 
@@ -81,8 +86,13 @@ pub struct RandomKey {
 /// A parsed and checked study file, every default filled in.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StudyFile {
-    /// the file (absolute), which relative paths are resolved against
+    /// the file (absolute)
     pub path: PathBuf,
+    /// the directory (absolute) that relative paths are resolved against: `[study] dir`
+    /// (itself relative to the file), else the file's directory. A path under it is kept, and
+    /// shown in the tables, relative to it — as the study file wrote it; `study.toml` writes
+    /// `dir` and every path absolute.
+    pub dir: PathBuf,
     /// `[study] name`
     pub name: String,
     /// `[study] seed`
@@ -132,9 +142,12 @@ impl StudyFile {
                 value: value.to_string(),
                 message,
             };
+        let key_err = |key: String, value: &toml::Value, message: String| {
+            key_err(key, &toml_text(value), message)
+        };
         for (k, item) in doc.iter() {
             if !matches!(k, "study" | "grid" | "random") {
-                let v = item_value(item).map_or_else(String::new, |v| v.to_string());
+                let v = item_value(item).unwrap_or(toml::Value::String(String::new()));
                 return Err(key_err(
                     k.to_owned(),
                     &v,
@@ -147,7 +160,7 @@ impl StudyFile {
                 None => Ok(None),
                 Some(toml_edit::Item::Table(t)) => Ok(Some(t)),
                 Some(other) => {
-                    let v = item_value(other).map_or_else(String::new, |v| v.to_string());
+                    let v = item_value(other).unwrap_or(toml::Value::String(String::new()));
                     Err(key_err(name.to_owned(), &v, "must be a table".to_owned()))
                 }
             }
@@ -159,6 +172,7 @@ impl StudyFile {
                 .file_stem()
                 .map_or_else(|| "study".to_owned(), |s| s.to_string_lossy().into_owned()),
             path: path.clone(),
+            dir: dir.clone(),
             seed: 0,
             replicates: 1,
             rank_by: "iae".to_owned(),
@@ -167,6 +181,7 @@ impl StudyFile {
             grid: Vec::new(),
             random: Vec::new(),
         };
+        let mut base = None;
         if let Some(t) = section("study")? {
             for (k, item) in t.iter() {
                 let key = format!("[study] {k}");
@@ -205,17 +220,24 @@ impl StudyFile {
                         }
                     }
                     "base" => match v.as_str() {
-                        Some(s) if !s.is_empty() => study.base = Some(absolute(&dir, s)),
+                        Some(s) if !s.is_empty() => base = Some(s.to_owned()),
                         _ => return Err(bad("must be a path to a scenario file")),
+                    },
+                    "dir" => match v.as_str() {
+                        Some(s) if !s.is_empty() => study.dir = absolute(&dir, s),
+                        _ => return Err(bad("must be a path to a directory")),
                     },
                     _ => {
                         return Err(bad(
-                            "unknown key (expected name, seed, replicates, rank_by, timeseries, base)",
+                            "unknown key (expected name, seed, replicates, rank_by, timeseries, \
+                             base, dir)",
                         ));
                     }
                 }
             }
         }
+        let dir = study.dir.clone();
+        study.base = base.map(|b| absolute(&dir, &b));
         if !metric_keys.contains(&study.rank_by.as_str()) {
             return Err(StudyError::Missing {
                 origin: origin.clone(),
@@ -241,31 +263,28 @@ impl StudyFile {
                 if values.is_empty() {
                     return Err(bad("is an empty list: give at least one value"));
                 }
-                let mut values = values.clone();
+                let values = values.clone();
                 for (i, x) in values.iter().enumerate() {
                     if values[..i].contains(x) {
-                        return Err(bad(&format!("lists {x} twice")));
+                        return Err(bad(&format!("lists {} twice", toml_text(x))));
                     }
                 }
                 if key == TRAJECTORY_AXIS || key == CONTROLLER_AXIS {
-                    for x in &mut values {
-                        let Some(s) = x.as_str() else {
+                    for x in &values {
+                        if x.as_str().is_none() {
                             return Err(bad(&format!(
-                                "{x}: a {key} value is a string (a kind{})",
+                                "{}: a {key} value is a string (a kind{})",
+                                toml_text(x),
                                 if key == CONTROLLER_AXIS {
                                     " or a path to a TOML file"
                                 } else {
                                     " or a path to a waypoint CSV file"
                                 }
                             )));
-                        };
-                        if (key == CONTROLLER_AXIS && is_controller_file(s))
-                            || (key == TRAJECTORY_AXIS && is_waypoint_file(s))
-                        {
-                            *x = toml::Value::String(absolute(&dir, s).display().to_string());
                         }
                     }
                 }
+                let values = values.iter().map(|x| written(&dir, &key, x)).collect();
                 study.grid.push(GridKey { key, values });
             }
         }
@@ -287,7 +306,12 @@ impl StudyFile {
                 if study.grid.iter().any(|g| g.key == key) {
                     return Err(key_err(k, &v, "is also a [grid] key".to_owned()));
                 }
-                let dist = parse_distribution(&v).map_err(|m| key_err(k.clone(), &v, m))?;
+                let dist = match parse_distribution(&v).map_err(|m| key_err(k.clone(), &v, m))? {
+                    Distribution::Choice { values } => Distribution::Choice {
+                        values: values.iter().map(|x| written(&dir, &key, x)).collect(),
+                    },
+                    other => other,
+                };
                 study.random.push(RandomKey { key, dist });
             }
         }
@@ -296,7 +320,7 @@ impl StudyFile {
         if total.is_none_or(|n| n > u64::MAX / 2) {
             return Err(key_err(
                 "[study] replicates".to_owned(),
-                &study.replicates,
+                &toml::Value::Integer(study.replicates as i64),
                 "cells × replicates is too many runs".to_owned(),
             ));
         }
@@ -321,10 +345,47 @@ impl StudyFile {
         self.grid.iter().position(|g| g.key == key)
     }
 
-    /// The study with every default filled in and every path absolute, as TOML (the
+    /// The study with every default filled in, `dir` and every path absolute, as TOML (the
     /// `study.toml` a study writes; it parses back to an equal [`StudyFile`]).
     pub fn filled_toml(&self) -> String {
+        self.toml(true)
+    }
+
+    /// The study with every default filled in and every path as the study file wrote it
+    /// (relative to [`StudyFile::dir`]), without `dir`: what makes two studies the same study
+    /// wherever they were written ([`StudyFile::same_study`]).
+    pub fn portable_toml(&self) -> String {
+        self.toml(false)
+    }
+
+    /// Whether `text` (a `study.toml`, read from `path`) is this study, written in this
+    /// directory or another: the same [`StudyFile::portable_toml`]. `--resume` and `study
+    /// merge` accept only the same study.
+    pub fn same_study(&self, text: &str, path: &Path, metric_keys: &[&str]) -> bool {
+        StudyFile::parse(text, path, metric_keys)
+            .is_ok_and(|other| other.portable_toml() == self.portable_toml())
+    }
+
+    /// A grid or random value of `key` as the runs use it: a file path absolute (against
+    /// [`StudyFile::dir`]), any other value as it is.
+    pub fn resolve(&self, key: &str, value: &toml::Value) -> toml::Value {
+        match value.as_str() {
+            Some(s) if is_path_value(key, s) => {
+                toml::Value::String(absolute(&self.dir, s).display().to_string())
+            }
+            _ => value.clone(),
+        }
+    }
+
+    fn toml(&self, absolute_paths: bool) -> String {
         let q = |s: &str| toml::Value::String(s.to_owned()).to_string();
+        let value = |key: &str, v: &toml::Value| {
+            if absolute_paths {
+                self.resolve(key, v)
+            } else {
+                v.clone()
+            }
+        };
         let mut out = String::from("[study]\n");
         out += &format!("name = {}\n", q(&self.name));
         out += &format!("seed = {}\n", self.seed);
@@ -332,21 +393,72 @@ impl StudyFile {
         out += &format!("rank_by = {}\n", q(&self.rank_by));
         out += &format!("timeseries = {}\n", q(self.timeseries.as_str()));
         if let Some(b) = &self.base {
-            out += &format!("base = {}\n", q(&b.display().to_string()));
+            let b = b.display().to_string();
+            let b = if absolute_paths {
+                b
+            } else {
+                written_path(&self.dir, &b)
+            };
+            out += &format!("base = {}\n", q(&b));
+        }
+        if absolute_paths {
+            out += &format!("dir = {}\n", q(&self.dir.display().to_string()));
         }
         if !self.grid.is_empty() {
             out += "\n[grid]\n";
             for g in &self.grid {
-                out += &format!("{} = {}\n", q(&g.key), toml::Value::Array(g.values.clone()));
+                let values = g.values.iter().map(|v| value(&g.key, v)).collect();
+                out += &format!(
+                    "{} = {}\n",
+                    q(&g.key),
+                    toml_text(&toml::Value::Array(values))
+                );
             }
         }
         if !self.random.is_empty() {
             out += "\n[random]\n";
             for r in &self.random {
-                out += &format!("{} = {}\n", q(&r.key), distribution_toml(&r.dist));
+                let dist = match &r.dist {
+                    Distribution::Choice { values } => Distribution::Choice {
+                        values: values.iter().map(|v| value(&r.key, v)).collect(),
+                    },
+                    other => other.clone(),
+                };
+                out += &format!("{} = {}\n", q(&r.key), distribution_toml(&dist));
             }
         }
         out
+    }
+}
+
+/// Whether `value` of the grid or random key `key` is a file path: a `controller` axis value
+/// ending in `.toml`, a `trajectory` axis value ending in `.csv`, or a value of a scenario
+/// key that holds a path ([`fractrack_sim::scenario::is_path`]: `trajectory.file`,
+/// `controller.fis`).
+pub fn is_path_value(key: &str, value: &str) -> bool {
+    match key {
+        CONTROLLER_AXIS => is_controller_file(value),
+        TRAJECTORY_AXIS => is_waypoint_file(value),
+        _ => fractrack_sim::scenario::is_path(key, value),
+    }
+}
+
+/// A path value as the study keeps and shows it: relative to `dir` when it lies under `dir`
+/// (`study.toml`'s absolute paths read back as the study file wrote them), else as it is.
+fn written_path(dir: &Path, p: &str) -> String {
+    match Path::new(p).strip_prefix(dir) {
+        Ok(rest) if Path::new(p).is_absolute() && !rest.as_os_str().is_empty() => {
+            rest.display().to_string()
+        }
+        _ => p.to_owned(),
+    }
+}
+
+/// A grid or random value of `key` as the study keeps it ([`written_path`] for a path).
+fn written(dir: &Path, key: &str, value: &toml::Value) -> toml::Value {
+    match value.as_str() {
+        Some(s) if is_path_value(key, s) => toml::Value::String(written_path(dir, s)),
+        _ => value.clone(),
     }
 }
 
@@ -449,7 +561,7 @@ fn parse_distribution(v: &toml::Value) -> Result<Distribution, String> {
     };
     let dist = match t.get("dist") {
         Some(toml::Value::String(s)) => s.as_str(),
-        Some(other) => return Err(format!("dist = {other}: must be a string")),
+        Some(other) => return Err(format!("dist = {}: must be a string", toml_text(other))),
         None => return Err("missing `dist`".to_owned()),
     };
     let allowed: &[&str] = match dist {
@@ -468,28 +580,32 @@ fn parse_distribution(v: &toml::Value) -> Result<Distribution, String> {
             allowed[1..].join(", ")
         ));
     }
-    let number = |k: &str| -> Result<f64, String> {
+    let parameter = |k: &str| -> Result<f64, String> {
         let x = match t.get(k) {
             Some(toml::Value::Float(x)) => *x,
             Some(toml::Value::Integer(i)) => *i as f64,
-            Some(other) => return Err(format!("{k} = {other}: must be a number")),
+            Some(other) => return Err(format!("{k} = {}: must be a number", toml_text(other))),
             None => return Err(format!("missing `{k}` for dist \"{dist}\"")),
         };
         if x.is_finite() {
             Ok(x)
         } else {
-            Err(format!("{k} = {x}: must be finite"))
+            Err(format!("{k} = {}: must be finite", number(x)))
         }
     };
     match dist {
         "uniform" | "loguniform" => {
-            let (low, high) = (number("low")?, number("high")?);
+            let (low, high) = (parameter("low")?, parameter("high")?);
             if low >= high {
-                return Err(format!("low = {low} ≥ high = {high}: need low < high"));
+                return Err(format!(
+                    "low = {} ≥ high = {}: need low < high",
+                    number(low),
+                    number(high)
+                ));
             }
             if dist == "loguniform" {
                 if low <= 0.0 {
-                    return Err(format!("low = {low}: a loguniform needs 0 < low"));
+                    return Err(format!("low = {}: a loguniform needs 0 < low", number(low)));
                 }
                 Ok(Distribution::LogUniform { low, high })
             } else {
@@ -497,9 +613,9 @@ fn parse_distribution(v: &toml::Value) -> Result<Distribution, String> {
             }
         }
         "normal" => {
-            let (mean, sd) = (number("mean")?, number("sd")?);
+            let (mean, sd) = (parameter("mean")?, parameter("sd")?);
             if sd < 0.0 {
-                return Err(format!("sd = {sd}: must be ≥ 0"));
+                return Err(format!("sd = {}: must be ≥ 0", number(sd)));
             }
             Ok(Distribution::Normal { mean, sd })
         }
@@ -507,7 +623,10 @@ fn parse_distribution(v: &toml::Value) -> Result<Distribution, String> {
             Some(toml::Value::Array(values)) if !values.is_empty() => Ok(Distribution::Choice {
                 values: values.clone(),
             }),
-            Some(other) => Err(format!("values = {other}: must be a non-empty list")),
+            Some(other) => Err(format!(
+                "values = {}: must be a non-empty list",
+                toml_text(other)
+            )),
             None => Err("missing `values` for dist \"choice\"".to_owned()),
         },
     }
@@ -515,7 +634,7 @@ fn parse_distribution(v: &toml::Value) -> Result<Distribution, String> {
 
 /// A distribution as the inline TOML table of the study file.
 pub(crate) fn distribution_toml(d: &Distribution) -> String {
-    let f = |x: f64| toml::Value::Float(x).to_string();
+    let f = |x: f64| toml_text(&toml::Value::Float(x));
     match d {
         Distribution::Uniform { low, high } => {
             format!(
@@ -540,7 +659,7 @@ pub(crate) fn distribution_toml(d: &Distribution) -> String {
         }
         Distribution::Choice { values } => format!(
             "{{ dist = \"choice\", values = {} }}",
-            toml::Value::Array(values.clone())
+            toml_text(&toml::Value::Array(values.clone()))
         ),
     }
 }
@@ -576,16 +695,69 @@ mod tests {
             keys,
             ["trajectory", "controller.torque_limit", "controller"]
         );
+        // kept as written; resolved against the study file's directory for the runs
         assert_eq!(
             s.grid[2].values[1],
+            toml::Value::String("c/mine.toml".to_owned())
+        );
+        assert_eq!(
+            s.resolve("controller", &s.grid[2].values[1]),
             toml::Value::String("/tmp/studies/c/mine.toml".to_owned())
         );
+        assert!(s.filled_toml().contains("\"/tmp/studies/c/mine.toml\""));
+        assert!(s.filled_toml().contains("dir = \"/tmp/studies\""));
         let keys: Vec<&str> = s.random.iter().map(|g| g.key.as_str()).collect();
         assert_eq!(keys, ["robot.mass", "robot.initial.y"]);
         assert_eq!(s.cells(), 4);
         // the filled-in study parses back to the same study
         let again = parse(&s.filled_toml()).unwrap();
         assert_eq!(again, s);
+    }
+
+    #[test]
+    fn file_values_are_kept_as_written_and_resolved_for_the_runs() {
+        let s = parse(
+            "[study]\ndir = \"data\"\n[grid]\ntrajectory = [\"wp/a.csv\", \"line\"]\n\
+             controller = [\"fuzzy-pid\"]\n\
+             [random]\n\"controller.fis\" = { dist = \"choice\", values = [\"a.fll\", \
+             \"builtin:fuzzy-fopidf\", \"/elsewhere/b.fll\"] }\n",
+        )
+        .unwrap();
+        assert_eq!(s.dir, Path::new("/tmp/studies/data"));
+        assert_eq!(s.grid[0].values[0], toml::Value::String("wp/a.csv".into()));
+        let Distribution::Choice { values } = &s.random[0].dist else {
+            panic!("{:?}", s.random[0].dist)
+        };
+        let resolved: Vec<toml::Value> = values
+            .iter()
+            .map(|v| s.resolve("controller.fis", v))
+            .collect();
+        assert_eq!(
+            resolved,
+            [
+                "/tmp/studies/data/a.fll",
+                "builtin:fuzzy-fopidf",
+                "/elsewhere/b.fll"
+            ]
+            .map(|p| toml::Value::String(p.into()))
+        );
+        assert_eq!(
+            s.resolve("trajectory", &s.grid[0].values[0]),
+            toml::Value::String("/tmp/studies/data/wp/a.csv".into())
+        );
+        // study.toml: absolute, and back as written, wherever it is read from
+        let filled = s.filled_toml();
+        assert!(filled.contains("\"/tmp/studies/data/a.fll\""), "{filled}");
+        let elsewhere =
+            StudyFile::parse(&filled, Path::new("/mnt/out/study.toml"), METRICS).unwrap();
+        assert_eq!(elsewhere.grid, s.grid);
+        assert_eq!(elsewhere.random, s.random);
+        assert!(s.same_study(&filled, Path::new("/mnt/out/study.toml"), METRICS));
+        // the same study written under another directory is the same study; another is not
+        let moved = filled.replace("/tmp/studies", "/home/someone/work");
+        assert!(s.same_study(&moved, Path::new("/x/study.toml"), METRICS));
+        let other = filled.replace("a.fll", "c.fll");
+        assert!(!s.same_study(&other, Path::new("/x/study.toml"), METRICS));
     }
 
     #[test]

@@ -37,6 +37,7 @@ fn record(k: u64) -> RunRecord {
         status,
         metrics,
         message: String::new(),
+        scheduler_idle: false,
     }
 }
 

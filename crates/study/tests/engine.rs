@@ -28,7 +28,8 @@ fn plan() -> Plan {
     plan_with_seed(11)
 }
 
-/// A pure function of the run: failed every 9th, diverged every 10th, "never" rise time.
+/// A pure function of the run: failed every 9th, diverged every 10th, "never" rise time, an
+/// idle scheduler every 6th.
 fn fake(spec: &RunSpec) -> RunRecord {
     let mass = spec.draws[0].as_float().unwrap();
     let x = mass * (1.0 + spec.cell as f64 * 0.1) + (spec.seed % 1000) as f64 * 1e-6;
@@ -54,6 +55,8 @@ fn fake(spec: &RunSpec) -> RunRecord {
         status,
         metrics,
         message,
+        // a warning (warnings.csv) every 6th run, failed runs aside
+        scheduler_idle: spec.run % 6 == 1 && status != Status::Failed,
     }
 }
 
@@ -105,10 +108,17 @@ fn thread_count_shards_and_merge_give_the_same_bytes() {
             "ranking.csv",
             "runs.csv",
             "study.toml",
-            "summary.csv"
+            "summary.csv",
+            "warnings.csv"
         ]
     );
     assert_eq!(want[2].1.lines().count(), 1 + 42);
+    // runs 1, 7, 19, 25, 37 (13 and 31 failed): the warnings merges and resumes must keep
+    assert_eq!(
+        want[5].1,
+        "run,warning\n1,scheduler_idle\n7,scheduler_idle\n19,scheduler_idle\n\
+         25,scheduler_idle\n37,scheduler_idle\n"
+    );
     assert!(
         want[0]
             .1

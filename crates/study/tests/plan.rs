@@ -103,11 +103,14 @@ fn controller_file_and_grid_keys() {
         p.cells()[3].scenario["controller"]["torque_limit"].as_float(),
         Some(10.0)
     );
-    // the controller file's path is absolute in the study
-    let v = p.study().grid[0].values[0].as_str().unwrap().to_owned();
+    // the controller file is kept as written, and resolved against the study file for the runs
+    let v = &p.study().grid[0].values[0];
+    assert_eq!(v.as_str(), Some("tuned_pid.toml"));
+    let resolved = p.study().resolve("controller", v);
+    let resolved = resolved.as_str().unwrap();
     assert!(
-        Path::new(&v).is_absolute() && v.ends_with("tuned_pid.toml"),
-        "{v}"
+        Path::new(resolved).is_absolute() && resolved.ends_with("fixtures/tuned_pid.toml"),
+        "{resolved}"
     );
     // the base's duration stays without a trajectory axis
     assert_eq!(c0["simulation"]["duration"].as_float(), Some(0.2));
@@ -145,8 +148,8 @@ fn mistakes_are_named_before_any_run() {
             "missing.toml",
         ),
         (
-            "[study]\nbase = \"base.toml\"\n[random]\n\"simulation.output_every\" = { dist = \"uniform\", low = 1.0, high = 5.0 }\n",
-            "[random] simulation.output_every = { dist = \"uniform\", low = 1.0, high = 5.0 }: a draw of 1.0 in cell 0",
+            "[study]\nbase = \"base.toml\"\n[random]\n\"sensing.measurement\" = { dist = \"uniform\", low = 1.0, high = 5.0 }\n",
+            "[random] sensing.measurement = { dist = \"uniform\", low = 1.0, high = 5.0 }: a draw of 1.0 in cell 0",
         ),
         (
             "[study]\nbase = \"base.toml\"\n[random]\n\"robot.mass.x\" = { dist = \"uniform\", low = 1.0, high = 5.0 }\n",

@@ -467,7 +467,7 @@ mod tests {
             ..RobotParams::default()
         };
         let e = SlipPlant::new(bad).unwrap_err().to_string();
-        assert_eq!(e, "axle_offset = NaN: must be finite");
+        assert_eq!(e, "axle_offset = nan: must be finite");
     }
 
     #[test]

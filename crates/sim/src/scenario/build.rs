@@ -2,6 +2,7 @@
 
 use fractrack_control::trajectory::{AnyTrajectory, Trajectory};
 use fractrack_control::{Method, Preset, TwoLoopController, WheelTorques};
+use fractrack_fractional::number;
 
 use super::controller::{Limits, build_two_loop_with, scheduler_from_engine};
 use super::*;
@@ -222,8 +223,9 @@ impl Scenario {
         ) {
             return Err(SimError::Build {
                 section: format!(
-                    "controller.torque_limit = {}, limits.torque_max = {t}",
-                    spec.torque_limit.unwrap_or(f64::NAN)
+                    "controller.torque_limit = {}, limits.torque_max = {}",
+                    number(spec.torque_limit.unwrap_or(f64::NAN)),
+                    number(t)
                 ),
                 message: "two drive limits: give one (limits.torque_max, with its profile, also \
                           limits the controller)"

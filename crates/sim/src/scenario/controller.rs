@@ -7,7 +7,7 @@ use fractrack_control::{
     KinematicGains, Method, Preset, TrackingPoint, TwoLoopController,
 };
 use fractrack_formats::Format;
-use fractrack_fractional::OustaloupBand;
+use fractrack_fractional::{OustaloupBand, number};
 use serde::{Deserialize, Serialize};
 
 use super::kind::{Keys, Tagged, message, split};
@@ -228,7 +228,10 @@ impl TwoLoopSpec {
             Some(g) => Some(keys.part(&g)?),
             None => match keys.gives(&Gains::TABLE_III) {
                 Some(key) => {
-                    let v = keys.peek(&key).map(ToString::to_string).unwrap_or_default();
+                    let v = keys
+                        .peek(&key)
+                        .map(super::kind::toml_text)
+                        .unwrap_or_default();
                     return Err(Error::custom(format!(
                         "`{key} = {v}` is not a parameter of kind = \"{name}\": its fuzzy \
                          scheduler gives the gains (remove it, or use a fixed-gain kind)"
@@ -258,13 +261,15 @@ impl TwoLoopSpec {
             if let Some(v) = keys.get::<f64>(key)? {
                 if !preset.is_fuzzy() {
                     return Err(Error::custom(format!(
-                        "`{key} = {v}` is not a parameter of kind = \"{name}\": it has fixed \
-                         gains (`kp`, `ki`, `kd`); `{key}` scales a fuzzy scheduler's output"
+                        "`{key} = {}` is not a parameter of kind = \"{name}\": it has fixed \
+                         gains (`kp`, `ki`, `kd`); `{key}` scales a fuzzy scheduler's output",
+                        number(v)
                     )));
                 }
                 if !(v > 0.0 && v.is_finite()) {
                     return Err(Error::custom(format!(
-                        "`{key} = {v}`: must be positive and finite"
+                        "`{key} = {}`: must be positive and finite",
+                        number(v)
                     )));
                 }
                 *slot = Some(v);
@@ -455,8 +460,10 @@ pub(super) fn build_two_loop_with(
             fractrack_fractional::FracError::Unrepresentable { .. },
         ) => SimError::Control {
             section: format!(
-                "controller.n = {}, controller.lambda_f = {}, simulation.dt = {dt}",
-                spec.orders.n, spec.orders.lambda_f
+                "controller.n = {}, controller.lambda_f = {}, simulation.dt = {}",
+                number(spec.orders.n),
+                number(spec.orders.lambda_f),
+                number(dt)
             ),
             source,
         },

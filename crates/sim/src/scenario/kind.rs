@@ -246,3 +246,63 @@ mod tests {
         assert!(e.contains("`kx`"), "{e}");
     }
 }
+
+/// A TOML value as error messages echo it: TOML's own text, except that a float outside
+/// `1e-4 ≤ |x| < 1e15` (or not finite) is written as [`fractrack_fractional::number`] writes
+/// it (`1e308`, not a 1 and 308 zeros; `nan`, `inf`), which is valid TOML too.
+pub fn toml_text(v: &toml::Value) -> String {
+    match v {
+        toml::Value::Float(x) => {
+            let short = fractrack_fractional::number(*x).to_string();
+            if short.contains(['e', 'n']) {
+                short
+            } else {
+                v.to_string()
+            }
+        }
+        toml::Value::Array(items) => {
+            let items: Vec<String> = items.iter().map(toml_text).collect();
+            format!("[{}]", items.join(", "))
+        }
+        toml::Value::Table(t) => {
+            let entries: Vec<String> = t
+                .iter()
+                .map(|(k, v)| {
+                    let bare = !k.is_empty()
+                        && k.chars()
+                            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+                    let key = if bare {
+                        k.clone()
+                    } else {
+                        toml::Value::String(k.clone()).to_string()
+                    };
+                    format!("{key} = {}", toml_text(v))
+                })
+                .collect();
+            format!("{{ {} }}", entries.join(", "))
+        }
+        other => other.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod toml_text_tests {
+    use super::toml_text;
+
+    #[test]
+    fn floats_are_short_at_every_magnitude() {
+        let f = toml::Value::Float;
+        assert_eq!(toml_text(&f(1e308)), "1e308");
+        assert_eq!(toml_text(&f(5e-324)), "5e-324");
+        assert_eq!(toml_text(&f(f64::NAN)), "nan");
+        assert_eq!(toml_text(&f(f64::NEG_INFINITY)), "-inf");
+        assert_eq!(toml_text(&f(0.1)), "0.1");
+        assert_eq!(toml_text(&f(2.0)), "2.0");
+        assert_eq!(
+            toml_text(&toml::Value::Array(vec![f(1e308), f(3.0), "a".into()])),
+            "[1e308, 3.0, \"a\"]"
+        );
+        let t: toml::Table = toml::from_str("x = { low = 1e-300, \"a.b\" = 2 }").unwrap();
+        assert_eq!(toml_text(&t["x"]), "{ low = 1e-300, \"a.b\" = 2 }");
+    }
+}

@@ -87,6 +87,7 @@ pub use controller::{
 pub use disturbances::{
     DisturbancesSection, ForceSpec, MeasurementNoiseSpec, MismatchSpec, TorqueNoiseSpec,
 };
+pub use kind::toml_text;
 pub use limits::{LimitedReader, LineIndex, Lines, MAX_INPUT_BYTES, MAX_LINE_BYTES, read_text};
 pub use robot::{PlantModel, RobotSection};
 pub use sensing::{MeasurementKind, SensingSection};
@@ -149,6 +150,17 @@ pub struct Scenario {
     pub sensing: SensingSection,
 }
 
+/// Whether `value` of the dotted scenario key `key` is a file path (resolved against the
+/// scenario file's directory): `trajectory.file`, and `controller.fis` unless it names the
+/// embedded scheduler ([`BUILTIN_FIS`]).
+pub fn is_path(key: &str, value: &str) -> bool {
+    match key {
+        "trajectory.file" => true,
+        "controller.fis" => value != BUILTIN_FIS,
+        _ => false,
+    }
+}
+
 impl Scenario {
     /// Parses TOML text; `origin` (a file name) goes into the error message. Relative paths
     /// (`trajectory.file`, `controller.fis`) are taken relative to the current directory.
@@ -188,8 +200,8 @@ impl Scenario {
         Ok(s)
     }
 
-    /// Makes the relative file paths of the scenario (`trajectory.file`, `controller.fis`)
-    /// relative to `dir` (absolute if `dir` is).
+    /// Makes the relative file paths of the scenario (the keys [`is_path`] names) relative
+    /// to `dir` (absolute if `dir` is).
     pub fn resolve_paths(&mut self, dir: &Path) {
         let fix = |p: &mut String| {
             if !Path::new(p.as_str()).is_absolute() {
@@ -197,14 +209,16 @@ impl Scenario {
             }
         };
         if let Some(TrajectorySpec::Waypoints { file }) = &mut self.trajectory {
-            fix(file);
+            if is_path("trajectory.file", file) {
+                fix(file);
+            }
         }
         if let ControllerSpec::TwoLoop {
             spec: TwoLoopSpec { fis: Some(f), .. },
             ..
         } = &mut self.controller
         {
-            if f != BUILTIN_FIS {
+            if is_path("controller.fis", f) {
                 fix(f);
             }
         }
@@ -341,7 +355,7 @@ mod tests {
             (
                 "",
                 MINIMAL.replace("0.08", "nan"),
-                "controller.torques[1] = NaN",
+                "controller.torques[1] = nan",
             ),
         ];
         for (pre, body, msg) in cases {
