@@ -1,5 +1,6 @@
 //! `fractrack frac`: fractional-order operators applied to a sampled signal.
 
+use fractrack_sim::number;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
@@ -322,15 +323,24 @@ fn option_error(args: &ApplyArgs, err: FracError) -> anyhow::Error {
     match err {
         FracError::InvalidOrder { name, value } => {
             anyhow::anyhow!(
-                "option {} = {value}: an order must lie in (0, 1]",
-                option(name)
+                "option {} = {}: an order must lie in (0, 1]",
+                option(name),
+                number(value)
             )
         }
         FracError::NotPositive { name, value } => {
-            anyhow::anyhow!("option {} = {value}: must be finite and > 0", option(name))
+            anyhow::anyhow!(
+                "option {} = {}: must be finite and > 0",
+                option(name),
+                number(value)
+            )
         }
         FracError::NotFinite { name, value } => {
-            anyhow::anyhow!("option {} = {value}: must be finite", option(name))
+            anyhow::anyhow!(
+                "option {} = {}: must be finite",
+                option(name),
+                number(value)
+            )
         }
         FracError::InvalidCount {
             name,
@@ -380,9 +390,10 @@ fn read_signal(path: &Path) -> anyhow::Result<Signal> {
                 dt = t - times[0];
                 if dt <= 0.0 {
                     bail!(
-                        "{}: time must increase (t = {t} after {})",
+                        "{}: time must increase (t = {} after {})",
                         where_(line),
-                        times[0]
+                        number(t),
+                        number(times[0])
                     );
                 }
             }
@@ -390,8 +401,12 @@ fn read_signal(path: &Path) -> anyhow::Result<Signal> {
                 let expected = times[0] + k as f64 * dt;
                 if (t - expected).abs() > 1e-6 * dt {
                     bail!(
-                        "{}: non-uniform sampling: t = {t}, expected {expected} (dt = {dt} from the first two rows)",
-                        where_(line)
+                        "{}: non-uniform sampling: t = {}, expected {} (dt = {} from the first two \
+                         rows)",
+                        where_(line),
+                        number(t),
+                        number(expected),
+                        number(dt)
                     );
                 }
             }

@@ -102,7 +102,11 @@ impl Space {
             let bad = |message: &str| TuneError::Key {
                 origin: origin.to_owned(),
                 key: format!("[bounds] {key}"),
-                value: format!("[{low}, {high}]"),
+                value: format!(
+                    "[{}, {}]",
+                    fractrack_sim::number(*low),
+                    fractrack_sim::number(*high)
+                ),
                 message: message.to_owned(),
             };
             let Some(&name) = BOUNDABLE.iter().find(|k| *k == key) else {

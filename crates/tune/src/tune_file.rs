@@ -91,7 +91,7 @@ impl TuneFile {
         let key_err = |key: String, value: &toml::Value, message: String| TuneError::Key {
             origin: origin.clone(),
             key,
-            value: value.to_string(),
+            value: fractrack_sim::scenario::toml_text(value),
             message,
         };
         let mut tune = toml::Table::new();
