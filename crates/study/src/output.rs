@@ -1,9 +1,10 @@
 //! The files of a study directory (docs/studies.md §2, §4) and the three ways to fill one:
 //! a run (whole or one shard), a resumed run, a merge of shards.
 //!
-//! A directory holds `study.toml` (the filled-in study), `runs.csv` and `failures.csv`
-//! (appended run by run, in run order, each row flushed as it is written: `failures.csv`
-//! first, so that a row of `runs.csv` never lacks its failure), and, once every run of the
+//! A directory holds `study.toml` (the filled-in study), `runs.csv`, `failures.csv` and
+//! `warnings.csv` ([`crate::warnings`]) (appended run by run, in run order, each row flushed
+//! as it is written: `failures.csv` and `warnings.csv` first, so that a row of `runs.csv`
+//! never lacks its failure or warning), and, once every run of the
 //! study is in it, `summary.csv` and `ranking.csv`, computed by reading `runs.csv` back
 //! ([`finalize`]). A shard directory (`--shard K/N`) also holds `shard.txt` (`K/N`) and no
 //! statistics. Because the statistics are always computed from the text of `runs.csv`, a
