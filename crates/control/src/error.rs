@@ -63,6 +63,14 @@ pub enum ControlError {
         /// number of waypoints given
         count: usize,
     },
+    /// A waypoint table longer than [`MAX_WAYPOINTS`](crate::trajectory::MAX_WAYPOINTS).
+    #[error("a waypoint trajectory takes at most {max} waypoints; found waypoint #{count}")]
+    TooManyWaypoints {
+        /// the number (from 1) of the first waypoint beyond the limit, or the table's length
+        count: usize,
+        /// the limit
+        max: usize,
+    },
     /// Waypoint columns of different lengths.
     #[error("waypoint columns differ in length: t has {t}, x has {x}, y has {y}")]
     WaypointLengthMismatch {
@@ -74,7 +82,7 @@ pub enum ControlError {
         y: usize,
     },
     /// A waypoint time that does not strictly increase.
-    #[error("waypoint {index}: time {} s is not after the previous waypoint's {} s", number(*.t), number(*.previous))]
+    #[error("waypoint #{} (counting from 1): time {} s is not after the previous waypoint's {} s", .index + 1, number(*.t), number(*.previous))]
     WaypointTimeNotIncreasing {
         /// zero-based index of the offending waypoint
         index: usize,
@@ -84,7 +92,7 @@ pub enum ControlError {
         t: f64,
     },
     /// A non-finite waypoint coordinate.
-    #[error("waypoint {index}: `{column}` is not finite ({})", number(*.value))]
+    #[error("waypoint #{} (counting from 1): `{column}` is not finite ({})", .index + 1, number(*.value))]
     WaypointNotFinite {
         /// zero-based index of the offending waypoint
         index: usize,
@@ -102,8 +110,8 @@ pub enum ControlError {
     /// The waypoints' spline overflows: its velocity or acceleration is not finite at a
     /// waypoint (coordinates or time steps too extreme for `f64`).
     #[error(
-        "waypoint {index} (t = {} s): the spline through the waypoints is not finite there \
-         (coordinates too large or times too close for f64)", number(*.t))]
+        "waypoint #{} (counting from 1; t = {} s): the spline through the waypoints is not finite there \
+         (coordinates too large or times too close for f64)", .index + 1, number(*.t))]
     WaypointSplineNotFinite {
         /// zero-based index of the waypoint
         index: usize,
@@ -133,8 +141,8 @@ pub enum ControlError {
     /// Two waypoint times closer than [`MIN_WAYPOINT_SPACING`](crate::trajectory::MIN_WAYPOINT_SPACING)
     /// of the table's time span: the spline through them is not meaningful in `f64`.
     #[error(
-        "waypoint {index}: time {} s is closer than {min_spacing:e} s to the previous \
-         waypoint's {} s (the minimum spacing is 1e-9 of the time span)", number(*.t), number(*.previous))]
+        "waypoint #{} (counting from 1): time {} s is closer than {min_spacing:e} s to the previous \
+         waypoint's {} s (the minimum spacing is 1e-9 of the time span)", .index + 1, number(*.t), number(*.previous))]
     WaypointsTooClose {
         /// zero-based index of the offending waypoint
         index: usize,

@@ -44,7 +44,7 @@ pub use lemniscate::Lemniscate;
 pub use line::Line;
 pub use lshape::LShape;
 pub use sinusoid::Sinusoid;
-pub use waypoints::{MIN_WAYPOINT_SPACING, WaypointReader, Waypoints};
+pub use waypoints::{MAX_WAYPOINTS, MIN_WAYPOINT_SPACING, WaypointReader, Waypoints};
 
 use crate::geometry::{Pose2, Twist};
 

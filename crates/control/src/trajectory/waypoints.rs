@@ -115,6 +115,13 @@ fn nearest_branch(angle: f64, near: f64) -> f64 {
 /// acceleration meaningless and are refused.
 pub const MIN_WAYPOINT_SPACING: f64 = 1e-9;
 
+/// The most waypoints a trajectory takes: 250 000, e.g. a 100 Hz recording of about 42 minutes.
+/// Reading and building cost about 600 bytes per waypoint (the rows as read, the spline, the
+/// heading table's 16 sub-samples per segment): `fractrack run` on a 250 000-row file peaks at
+/// 151 MB. A longer table is refused ([`ControlError::TooManyWaypoints`], or at the line where a
+/// [`WaypointReader`] passes the limit) rather than allowed to take gigabytes.
+pub const MAX_WAYPOINTS: usize = 250_000;
+
 impl Waypoints {
     /// A trajectory through the waypoints `(t[i], x[i], y[i])` (s, m, m): at least two, all
     /// finite, times strictly increasing at least [`MIN_WAYPOINT_SPACING`] of the time span
@@ -129,6 +136,12 @@ impl Waypoints {
         }
         if t.len() < 2 {
             return Err(ControlError::TooFewWaypoints { count: t.len() });
+        }
+        if t.len() > MAX_WAYPOINTS {
+            return Err(ControlError::TooManyWaypoints {
+                count: t.len(),
+                max: MAX_WAYPOINTS,
+            });
         }
         for (index, ((&ti, &xi), &yi)) in t.iter().zip(x).zip(y).enumerate() {
             for (column, value) in [("t", ti), ("x", xi), ("y", yi)] {
@@ -242,30 +255,37 @@ impl Waypoints {
 
     fn build_heading_table(&mut self) {
         let segments = self.t.len() - 1;
-        let mut raw: Vec<(f64, Option<f64>)> =
-            Vec::with_capacity(segments * HEADING_SUBSAMPLES + 1);
+        // The table is built in place: first `(t, principal heading)` with NaN where there is
+        // none (a stand-in for `None`; a NaN heading, which only a non-finite spline could give,
+        // counts as none too), then each entry is replaced by its unwrapped heading. One vector
+        // of 16-byte entries and no second copy: 16 × 16 bytes per waypoint at most, plus the
+        // bisection's points (at most `HEADING_MAX_POINTS`).
+        let mut table: Vec<(f64, f64)> = Vec::with_capacity(segments * HEADING_SUBSAMPLES + 1);
+        let none = |p: Option<f64>| p.unwrap_or(f64::NAN);
         for i in 0..segments {
             let (t0, t1) = (self.t[i], self.t[i + 1]);
             for j in 0..HEADING_SUBSAMPLES {
                 let a = t0 + (t1 - t0) * (j as f64) / (HEADING_SUBSAMPLES as f64);
                 let b = t0 + (t1 - t0) * ((j + 1) as f64) / (HEADING_SUBSAMPLES as f64);
                 let pa = self.principal_heading(a);
-                raw.push((a, pa));
-                self.refine(a, pa, b, self.principal_heading(b), 0, &mut raw);
+                table.push((a, none(pa)));
+                self.refine(a, pa, b, self.principal_heading(b), 0, &mut table);
             }
         }
         let end = self.t[segments];
-        raw.push((end, self.principal_heading(end)));
-        let mut prev = raw.iter().find_map(|r| r.1).unwrap_or(0.0);
-        self.heading = raw
+        table.push((end, none(self.principal_heading(end))));
+        let mut prev = table
             .iter()
-            .map(|&(t, a)| {
-                if let Some(a) = a {
-                    prev = nearest_branch(a, prev);
-                }
-                (t, prev)
-            })
-            .collect();
+            .map(|r| r.1)
+            .find(|a| !a.is_nan())
+            .unwrap_or(0.0);
+        for entry in &mut table {
+            if !entry.1.is_nan() {
+                prev = nearest_branch(entry.1, prev);
+            }
+            entry.1 = prev;
+        }
+        self.heading = table;
     }
 
     /// Pushes the interior points of `(a, b)` needed for the heading to turn by at most
@@ -280,7 +300,7 @@ impl Waypoints {
         b: f64,
         pb: Option<f64>,
         depth: u32,
-        out: &mut Vec<(f64, Option<f64>)>,
+        out: &mut Vec<(f64, f64)>,
     ) {
         let turn = match (pa, pb) {
             (Some(x), Some(y)) => libm::fabs(crate::angle::wrap_angle(y - x)),
@@ -296,7 +316,7 @@ impl Waypoints {
         }
         let pm = self.principal_heading(m);
         self.refine(a, pa, m, pm, depth + 1, out);
-        out.push((m, pm));
+        out.push((m, pm.unwrap_or(f64::NAN)));
         self.refine(m, pm, b, pb, depth + 1, out);
     }
 
@@ -389,6 +409,16 @@ impl WaypointReader {
             });
         }
         self.seen_data = true;
+        if self.rows.len() == MAX_WAYPOINTS {
+            return Err(ControlError::WaypointCsvAt {
+                line,
+                column: lead + 1,
+                source: alloc::boxed::Box::new(ControlError::TooManyWaypoints {
+                    count: MAX_WAYPOINTS + 1,
+                    max: MAX_WAYPOINTS,
+                }),
+            });
+        }
         let parse = |s: &str, reason| {
             s.parse::<f64>()
                 .map_err(|_| ControlError::WaypointCsv { line, reason })
@@ -686,5 +716,41 @@ mod csv_position_tests {
             "{e:?}"
         );
         assert!(e.to_string().contains("minimum spacing"), "{e}");
+    }
+
+    #[test]
+    fn a_waypoint_file_beyond_the_limit_is_refused_at_the_line_that_passes_it() {
+        let mut r = WaypointReader::new();
+        r.line("# a long recording").unwrap();
+        r.line("t,x,y").unwrap();
+        for k in 0..MAX_WAYPOINTS {
+            r.line(&alloc::format!("{k},0,0")).unwrap();
+        }
+        let e = r.line("  1e9,0,0").unwrap_err();
+        let line = MAX_WAYPOINTS + 3;
+        assert_eq!(
+            e.to_string(),
+            alloc::format!(
+                "line {line}, column 3: a waypoint trajectory takes at most {MAX_WAYPOINTS} \
+                 waypoints; found waypoint #{}",
+                MAX_WAYPOINTS + 1
+            )
+        );
+        let t: Vec<f64> = (0..=MAX_WAYPOINTS).map(|k| k as f64).collect();
+        let e = Waypoints::new(&t, &t, &t).unwrap_err();
+        assert!(
+            matches!(e, ControlError::TooManyWaypoints { count, .. } if count == MAX_WAYPOINTS + 1),
+            "{e:?}"
+        );
+    }
+
+    #[test]
+    fn waypoint_errors_count_waypoints_from_one() {
+        let e = Waypoints::from_csv("t,x,y\n0,0,0\n1,0,0\n1,1,0\n").unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("line 4, column 1: waypoint #3 (counting from 1): time 1 s"),
+            "{e}"
+        );
     }
 }
