@@ -165,6 +165,7 @@ fn paper_is_deterministic_and_complete() {
     for f in [
         "study.toml",
         "runs.csv",
+        "runs.parquet",
         "failures.csv",
         "summary.csv",
         "ranking.csv",

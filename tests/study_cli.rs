@@ -52,6 +52,85 @@ controller = ["pid", "fuzzy-fopidf"]
     path
 }
 
+/// [`study`] with a base scenario whose time series are Parquet
+/// (`simulation.timeseries_format = "parquet"`), so that the study writes `runs.parquet`.
+fn parquet_study(dir: &Path, replicates: u32, timeseries: &str) -> PathBuf {
+    let path = study(dir, replicates, timeseries);
+    let base = BASE.replace(
+        "duration = 0.3\n",
+        "duration = 0.3\ntimeseries_format = \"parquet\"\n",
+    );
+    assert_ne!(base, BASE);
+    fs::write(dir.join("base.toml"), base).unwrap();
+    path
+}
+
+/// `dir/runs.parquet` read back with the `parquet` crate holds `dir/runs.csv`, cell for cell:
+/// the same column names in order; `run`, `replicate`, `seed` unsigned 64-bit integers; a
+/// number as the CSV writes it (shortest round trip), an empty CSV field as null; text as is.
+fn assert_runs_parquet_is_runs_csv(dir: &Path) {
+    use parquet::basic::LogicalType;
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use parquet::record::Field;
+    let text = fs::read_to_string(dir.join("runs.csv")).unwrap();
+    let mut csv = csv::Reader::from_reader(text.as_bytes());
+    let header: Vec<String> = csv.headers().unwrap().iter().map(str::to_owned).collect();
+    let rows: Vec<Vec<String>> = csv
+        .records()
+        .map(|r| r.unwrap().iter().map(str::to_owned).collect())
+        .collect();
+    let reader =
+        SerializedFileReader::new(fs::File::open(dir.join("runs.parquet")).unwrap()).unwrap();
+    let meta = reader.metadata().file_metadata();
+    let names: Vec<&str> = meta
+        .schema_descr()
+        .columns()
+        .iter()
+        .map(|c| c.name())
+        .collect();
+    assert_eq!(names, header);
+    for c in &meta.schema_descr().columns()[..3] {
+        assert_eq!(
+            c.logical_type_ref(),
+            Some(&LogicalType::integer(64, false)),
+            "{}",
+            c.name()
+        );
+    }
+    let kv = meta.key_value_metadata().unwrap();
+    assert!(
+        kv.iter()
+            .any(|k| k.key == "unit.iae" && k.value.as_deref() == Some("m·s"))
+    );
+    assert_eq!(meta.num_rows() as usize, rows.len());
+    let mut n = 0;
+    for (row, want) in reader.get_row_iter(None).unwrap().zip(&rows) {
+        let row = row.unwrap();
+        let cells: Vec<&Field> = row.get_column_iter().map(|(_, f)| f).collect();
+        assert_eq!(cells.len(), want.len());
+        for ((field, text), name) in cells.iter().zip(want).zip(&header) {
+            let got = match field {
+                Field::ULong(u) => u.to_string(),
+                Field::Long(i) => i.to_string(),
+                Field::Double(x) => format!("{x}"),
+                Field::Bool(b) => b.to_string(),
+                Field::Str(s) => s.clone(),
+                Field::Null => String::new(),
+                other => panic!("{name}: unexpected {other:?}"),
+            };
+            assert_eq!(&got, text, "run {} column {name}", want[0]);
+            let kind_ok = match name.as_str() {
+                "run" | "replicate" | "seed" => matches!(field, Field::ULong(_)),
+                "trajectory" | "controller" | "status" => matches!(field, Field::Str(_)),
+                _ => matches!(field, Field::Double(_) | Field::Null),
+            };
+            assert!(kind_ok, "{name}: {field:?}");
+        }
+        n += 1;
+    }
+    assert_eq!(n, rows.len());
+}
+
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
@@ -78,13 +157,15 @@ fn tree(dir: &Path) -> Vec<(String, Vec<u8>)> {
 #[test]
 fn three_shards_merge_to_the_unsharded_study_and_threads_do_not_matter() {
     let t = tempfile::tempdir().unwrap();
-    let file = study(t.path(), 3, "representative");
+    // Parquet time series (from the base scenario): runs.parquet too
+    let file = parquet_study(t.path(), 3, "representative");
     let whole = t.path().join("whole");
     ok(&["study", s(&file), "--out", s(&whole), "--threads", "2"]);
     let want = tree(&whole);
     let names: Vec<&str> = want.iter().map(|(n, _)| n.as_str()).collect();
     for f in [
         "runs.csv",
+        "runs.parquet",
         "summary.csv",
         "ranking.csv",
         "failures.csv",
@@ -97,6 +178,14 @@ fn three_shards_merge_to_the_unsharded_study_and_threads_do_not_matter() {
         names.iter().filter(|n| n.ends_with("metrics.json")).count(),
         4
     );
+    assert_eq!(
+        names
+            .iter()
+            .filter(|n| n.ends_with("timeseries.parquet"))
+            .count(),
+        4
+    );
+    assert_runs_parquet_is_runs_csv(&whole);
 
     let one = t.path().join("one");
     ok(&["study", s(&file), "--out", s(&one), "--threads", "1"]);
@@ -119,6 +208,10 @@ fn three_shards_merge_to_the_unsharded_study_and_threads_do_not_matter() {
     args.extend(["--out", s(&merged)]);
     ok(&args);
     assert_eq!(tree(&merged), want, "merge of three shards");
+    for d in &shards {
+        assert!(d.join("runs.parquet").exists(), "{}", d.display());
+        assert_runs_parquet_is_runs_csv(d);
+    }
 
     // a missing shard is refused, naming it
     let out = fractrack(&[
@@ -173,12 +266,20 @@ fn a_killed_study_resumes_to_the_same_files() {
     let t = tempfile::tempdir().unwrap();
     let file = study(t.path(), 15, "none");
     let whole = t.path().join("whole");
-    ok(&["study", s(&file), "--out", s(&whole), "--threads", "2"]);
+    // Parquet from the command line: runs.parquet too
+    let parquet = ["--format", "parquet"];
+    ok(&[
+        &["study", s(&file), "--out", s(&whole), "--threads", "2"][..],
+        &parquet,
+    ]
+    .concat());
     let want = tree(&whole);
+    assert_runs_parquet_is_runs_csv(&whole);
 
     let cut = t.path().join("cut");
     let mut child = Command::new(env!("CARGO_BIN_EXE_fractrack"))
         .args(["study", s(&file), "--out", s(&cut), "--threads", "1"])
+        .args(parquet)
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -202,7 +303,7 @@ fn a_killed_study_resumes_to_the_same_files() {
         recorded < 61,
         "the study ended before it was killed ({recorded} lines)"
     );
-    assert!(!cut.join("summary.csv").exists());
+    assert!(!cut.join("summary.csv").exists() && !cut.join("runs.parquet").exists());
     ok(&[
         "study",
         s(&file),
@@ -211,8 +312,17 @@ fn a_killed_study_resumes_to_the_same_files() {
         "--resume",
         "--threads",
         "2",
+        "--format",
+        "parquet",
     ]);
     assert_eq!(tree(&cut), want, "resumed");
+    // resumed once more as CSV: runs.parquet goes, the rest stays
+    ok(&["study", s(&file), "--out", s(&cut), "--resume"]);
+    assert!(!cut.join("runs.parquet").exists());
+    assert_eq!(
+        fs::read(cut.join("runs.csv")).unwrap(),
+        fs::read(whole.join("runs.csv")).unwrap()
+    );
 }
 
 #[test]

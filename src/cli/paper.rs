@@ -12,8 +12,8 @@
 //!   `DIR/metrics.csv`;
 //! - `DIR/figures/` (the paper's Figs. 6–20 per trajectory and the scheduled gains, SVG + PNG)
 //!   and `DIR/report.html`;
-//! - `DIR/study/`: the study's `study.toml`, `runs.csv`, `failures.csv`, `summary.csv`,
-//!   `ranking.csv` (docs/studies.md §2);
+//! - `DIR/study/`: the study's `study.toml`, `runs.csv` (and `runs.parquet` unless
+//!   `--format csv`), `failures.csv`, `summary.csv`, `ranking.csv` (docs/studies.md §2);
 //! - the table on stdout, once every file is written.
 //!
 //! A run that diverges does not stop the others: its outputs are written and marked
@@ -35,6 +35,7 @@ use fractrack_study::plan::Plan;
 use fractrack_study::study_file::StudyFile;
 
 use super::run::TimeseriesArgs;
+use fractrack_study::output_parquet::runs_format;
 use fractrack_study::runner::{metric_keys, record};
 
 /// Options of `fractrack paper`.
@@ -115,6 +116,7 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
     for name in [
         study_output::STUDY_TOML,
         study_output::RUNS_CSV,
+        fractrack_study::output_parquet::RUNS_PARQUET,
         study_output::FAILURES_CSV,
         study_output::SUMMARY_CSV,
         study_output::RANKING_CSV,
@@ -145,7 +147,8 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
     );
     let results: Vec<Mutex<Option<anyhow::Result<RunOutput>>>> =
         jobs.iter().map(|_| Mutex::new(None)).collect();
-    let mut writer = Writer::open(&plan, metric_keys(), &study_dir, None, false)?;
+    let format = runs_format(&plan, &args.timeseries.options(Some(PAPER_FORMAT)));
+    let mut writer = Writer::open_as(&plan, metric_keys(), &study_dir, None, false, format)?;
     fractrack_study::execute::execute(
         &plan,
         &mut writer,

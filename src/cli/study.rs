@@ -4,7 +4,8 @@
 //! - A study plans every run first (every mistake of the file is an error naming the key and
 //!   value, and nothing runs), then runs them in parallel (rayon; `--threads N` or
 //!   `RAYON_NUM_THREADS`), writing `DIR/runs.csv` and `DIR/failures.csv` in run order as the
-//!   runs finish, then `DIR/summary.csv` and `DIR/ranking.csv`, and the time series that
+//!   runs finish (and `DIR/runs.parquet` once they are all in, when the time series are
+//!   Parquet), then `DIR/summary.csv` and `DIR/ranking.csv`, and the time series that
 //!   `[study] timeseries` asks for under `DIR/runs/K/` (what `fractrack run` writes:
 //!   `timeseries.csv`, `metrics.json`, `scenario.toml`), then the report (`DIR/report.html`
 //!   and `DIR/figures/`, docs/studies.md §2; `--no-report` leaves it out). It exits 0 when
@@ -24,6 +25,7 @@ use anyhow::Context;
 use fractrack_study::columns::Status;
 use fractrack_study::execute::{Counts, execute};
 use fractrack_study::output::{self, Writer};
+use fractrack_study::output_parquet::runs_format;
 use fractrack_study::plan::Plan;
 use fractrack_study::runner::{self, metric_keys, run_dir, run_full, run_metrics};
 use fractrack_study::shard::Shard;
@@ -176,7 +178,8 @@ fn run_study(
     resume: bool,
     ts: &TimeseriesArgs,
 ) -> anyhow::Result<Counts> {
-    let mut writer = Writer::open(plan, metric_keys(), out, shard, resume)?;
+    let format = runs_format(plan, &ts.options(None));
+    let mut writer = Writer::open_as(plan, metric_keys(), out, shard, resume, format)?;
     let bar = indicatif::ProgressBar::new(writer.pending());
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {elapsed}")

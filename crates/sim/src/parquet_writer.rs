@@ -1,14 +1,17 @@
-//! The time series as Apache Parquet (`timeseries.parquet`): the same columns, values and
-//! rows as `timeseries.csv` ([`CsvWriter`](crate::observer::CsvWriter)), each column a
-//! required `DOUBLE` holding the exact `f64` (no rounding, `NaN` where the CSV says `NaN`).
+//! Apache Parquet files, written by one table writer ([`TableWriter`]): the time series
+//! (`timeseries.parquet`, [`ParquetWriter`]: the same columns, values and rows as
+//! `timeseries.csv` ([`CsvWriter`](crate::observer::CsvWriter)), each column a required
+//! `DOUBLE` holding the exact `f64`, `NaN` where the CSV says `NaN`) and a study's runs table
+//! (`runs.parquet`, whose columns the study crate defines: unsigned and signed 64-bit integers,
+//! `DOUBLE`s with nulls, booleans and UTF-8 text, [`ColumnType`]).
 //!
 //! pandas (`pd.read_parquet`), polars (`pl.read_parquet`), R (`arrow::read_parquet`) and MATLAB
-//! (`parquetread`) read it in one line. The file is written with the `parquet` crate's
+//! (`parquetread`) read them in one line. The files are written with the `parquet` crate's
 //! low-level writer (no Arrow: it builds in a fraction of the time): format version 1 data
 //! pages, `PLAIN` encoding, no dictionary, no compression (the values are smooth `f64`s that
 //! general-purpose compression barely shrinks, and writing them costs next to nothing), min/max
 //! statistics per column chunk, one row group per [`ROW_GROUP_ROWS`] rows, so that memory
-//! stays bounded however long the run.
+//! stays bounded however many rows.
 //!
 //! Parquet's schema has no place for a unit, and the crate's writer cannot attach key–value
 //! metadata to one column chunk, so the units and meanings go in the file's key–value
@@ -30,8 +33,8 @@
 use std::io::Write;
 use std::sync::Arc;
 
-use parquet::basic::{Compression, Encoding, Repetition, Type as PhysicalType};
-use parquet::data_type::DoubleType;
+use parquet::basic::{Compression, Encoding, LogicalType, Repetition, Type as PhysicalType};
+use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DoubleType, Int64Type};
 use parquet::errors::ParquetError;
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::{EnabledStatistics, WriterProperties, WriterVersion};
@@ -47,17 +50,27 @@ use crate::signal::Signal;
 /// 29 columns × 8 bytes ≈ 1.9 MB for a closed-loop run, in buffers allocated once and reused.
 pub const ROW_GROUP_ROWS: usize = 1 << 13;
 
-/// The schema's (the message's) name.
+/// The time series' schema (message) name.
 pub const SCHEMA_NAME: &str = "fractrack_timeseries";
+
+/// The key–value metadata key of a column's unit: `unit.<name>`.
+pub fn unit_key_of(column: &str) -> String {
+    format!("unit.{column}")
+}
+
+/// The key–value metadata key of a column's meaning: `meaning.<name>`.
+pub fn meaning_key_of(column: &str) -> String {
+    format!("meaning.{column}")
+}
 
 /// The key–value metadata key of `signal`'s unit: `unit.<name>`.
 pub fn unit_key(signal: &Signal) -> String {
-    format!("unit.{}", signal.name)
+    unit_key_of(signal.name)
 }
 
 /// The key–value metadata key of `signal`'s meaning: `meaning.<name>`.
 pub fn meaning_key(signal: &Signal) -> String {
-    format!("meaning.{}", signal.name)
+    meaning_key_of(signal.name)
 }
 
 fn error(e: ParquetError) -> SimError {
@@ -70,51 +83,165 @@ fn error(e: ParquetError) -> SimError {
     })
 }
 
-/// Writes one Parquet row per sample it is handed: the values of its [`Signal`]s, one
-/// `DOUBLE` column each, in order. Decimate with
-/// [`ObserverMode::Every`](crate::observer::ObserverMode::Every). [`Observer::finish`]
-/// writes the last row group; [`ParquetWriter::into_inner`] the footer, handing the writer
-/// back.
-pub struct ParquetWriter<W: Write + Send> {
-    out: Option<SerializedFileWriter<W>>,
-    signals: &'static [Signal],
-    /// the rows of the row group being filled, column by column
-    columns: Vec<Vec<f64>>,
-    rows: usize,
-    finished: bool,
+fn invalid(message: String) -> SimError {
+    SimError::Output(std::io::Error::new(
+        std::io::ErrorKind::InvalidInput,
+        message,
+    ))
 }
 
-impl<W: Write + Send> std::fmt::Debug for ParquetWriter<W> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("ParquetWriter")
-            .field("signals", &self.signals)
-            .field("rows", &self.rows)
-            .finish_non_exhaustive()
+/// What one column of a table holds, and how Parquet stores it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColumnType {
+    /// a required `DOUBLE` (any `f64`, `NaN` and infinities included)
+    Double,
+    /// an optional `DOUBLE`: an `f64` or null ([`Value::Null`])
+    NullableDouble,
+    /// a required `INT64` (an `i64`)
+    Int64,
+    /// a required `INT64` with the logical type "unsigned 64-bit integer" (a `u64`; pandas and
+    /// polars read it as `uint64`)
+    UInt64,
+    /// a required `BOOLEAN`
+    Boolean,
+    /// a required `BYTE_ARRAY` with the logical type String (UTF-8 text)
+    Text,
+}
+
+/// One column of a table: its name, what it holds, and its unit and meaning (written to the
+/// file's key–value metadata as `unit.<name>` and `meaning.<name>`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Column {
+    /// the column's name
+    pub name: String,
+    /// its type
+    pub kind: ColumnType,
+    /// its unit (SI, `1` for a count or a number without unit)
+    pub unit: String,
+    /// what it holds
+    pub meaning: String,
+}
+
+/// One cell of a row handed to [`TableWriter::push_row`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value<'a> {
+    /// for a [`ColumnType::Double`] or [`ColumnType::NullableDouble`] column
+    Double(f64),
+    /// null, for a [`ColumnType::NullableDouble`] column
+    Null,
+    /// for a [`ColumnType::Int64`] column
+    Int64(i64),
+    /// for a [`ColumnType::UInt64`] column
+    UInt64(u64),
+    /// for a [`ColumnType::Boolean`] column
+    Boolean(bool),
+    /// for a [`ColumnType::Text`] column
+    Text(&'a str),
+}
+
+impl Value<'_> {
+    fn fits(&self, kind: ColumnType) -> bool {
+        matches!(
+            (self, kind),
+            (
+                Value::Double(_),
+                ColumnType::Double | ColumnType::NullableDouble
+            ) | (Value::Null, ColumnType::NullableDouble)
+                | (Value::Int64(_), ColumnType::Int64)
+                | (Value::UInt64(_), ColumnType::UInt64)
+                | (Value::Boolean(_), ColumnType::Boolean)
+                | (Value::Text(_), ColumnType::Text)
+        )
     }
 }
 
-/// The schema: one required `DOUBLE` per signal.
-fn schema(signals: &[Signal]) -> Result<Type, ParquetError> {
-    let fields = signals
+/// The rows of the row group being filled, of one column.
+#[derive(Debug)]
+enum Buffer {
+    Double(Vec<f64>),
+    /// the non-null values and every row's definition level (1 = a value, 0 = null)
+    NullableDouble {
+        values: Vec<f64>,
+        levels: Vec<i16>,
+    },
+    /// `Int64` and `UInt64` (a `u64`'s bits, as Parquet stores it)
+    Int64(Vec<i64>),
+    Boolean(Vec<bool>),
+    Text(Vec<ByteArray>),
+}
+
+impl Buffer {
+    fn new(kind: ColumnType) -> Self {
+        let n = ROW_GROUP_ROWS;
+        match kind {
+            ColumnType::Double => Buffer::Double(Vec::with_capacity(n)),
+            ColumnType::NullableDouble => Buffer::NullableDouble {
+                values: Vec::with_capacity(n),
+                levels: Vec::with_capacity(n),
+            },
+            ColumnType::Int64 | ColumnType::UInt64 => Buffer::Int64(Vec::with_capacity(n)),
+            ColumnType::Boolean => Buffer::Boolean(Vec::with_capacity(n)),
+            ColumnType::Text => Buffer::Text(Vec::with_capacity(n)),
+        }
+    }
+
+    /// Appends `v`, which [`Value::fits`] the column.
+    fn push(&mut self, v: Value<'_>) {
+        match (self, v) {
+            (Buffer::Double(b), Value::Double(x)) => b.push(x),
+            (Buffer::NullableDouble { values, levels }, Value::Double(x)) => {
+                values.push(x);
+                levels.push(1);
+            }
+            (Buffer::NullableDouble { levels, .. }, Value::Null) => levels.push(0),
+            (Buffer::Int64(b), Value::Int64(x)) => b.push(x),
+            (Buffer::Int64(b), Value::UInt64(x)) => b.push(i64::from_ne_bytes(x.to_ne_bytes())),
+            (Buffer::Boolean(b), Value::Boolean(x)) => b.push(x),
+            (Buffer::Text(b), Value::Text(s)) => b.push(ByteArray::from(s)),
+            _ => {}
+        }
+    }
+}
+
+/// The schema: one column per [`Column`], named `schema_name`.
+fn schema(schema_name: &str, columns: &[Column]) -> Result<Type, ParquetError> {
+    let fields = columns
         .iter()
-        .map(|s| {
-            Type::primitive_type_builder(s.name, PhysicalType::DOUBLE)
-                .with_repetition(Repetition::REQUIRED)
+        .map(|c| {
+            let (physical, logical, repetition) = match c.kind {
+                ColumnType::Double => (PhysicalType::DOUBLE, None, Repetition::REQUIRED),
+                ColumnType::NullableDouble => (PhysicalType::DOUBLE, None, Repetition::OPTIONAL),
+                ColumnType::Int64 => (PhysicalType::INT64, None, Repetition::REQUIRED),
+                ColumnType::UInt64 => (
+                    PhysicalType::INT64,
+                    Some(LogicalType::integer(64, false)),
+                    Repetition::REQUIRED,
+                ),
+                ColumnType::Boolean => (PhysicalType::BOOLEAN, None, Repetition::REQUIRED),
+                ColumnType::Text => (
+                    PhysicalType::BYTE_ARRAY,
+                    Some(LogicalType::String),
+                    Repetition::REQUIRED,
+                ),
+            };
+            Type::primitive_type_builder(&c.name, physical)
+                .with_repetition(repetition)
+                .with_logical_type(logical)
                 .build()
                 .map(Arc::new)
         })
         .collect::<Result<Vec<_>, _>>()?;
-    Type::group_type_builder(SCHEMA_NAME)
+    Type::group_type_builder(schema_name)
         .with_fields(fields)
         .build()
 }
 
-/// The writer's settings (see the module docs) and the units and meanings of `signals`.
-fn properties(signals: &[Signal]) -> WriterProperties {
-    let mut metadata = Vec::with_capacity(2 * signals.len());
-    for s in signals {
-        metadata.push(KeyValue::new(unit_key(s), s.unit.to_owned()));
-        metadata.push(KeyValue::new(meaning_key(s), s.meaning.to_owned()));
+/// The writer's settings (see the module docs) and the units and meanings of `columns`.
+fn properties(columns: &[Column]) -> WriterProperties {
+    let mut metadata = Vec::with_capacity(2 * columns.len());
+    for c in columns {
+        metadata.push(KeyValue::new(unit_key_of(&c.name), c.unit.clone()));
+        metadata.push(KeyValue::new(meaning_key_of(&c.name), c.meaning.clone()));
     }
     WriterProperties::builder()
         .set_writer_version(WriterVersion::PARQUET_1_0)
@@ -128,27 +255,56 @@ fn properties(signals: &[Signal]) -> WriterProperties {
         .build()
 }
 
-impl<W: Write + Send> ParquetWriter<W> {
-    /// A writer of the columns `signals` into `out` (the file's magic bytes are written now).
-    pub fn new(out: W, signals: &'static [Signal]) -> Result<Self, SimError> {
-        let schema = schema(signals).map_err(error)?;
-        let out = SerializedFileWriter::new(out, Arc::new(schema), Arc::new(properties(signals)))
+/// Writes a table row by row as Parquet (see the module docs): every [`ROW_GROUP_ROWS`] rows
+/// one row group, so that at most that many rows are held. [`TableWriter::finish`] writes the
+/// last row group; [`TableWriter::into_inner`] the footer, handing the writer back.
+pub struct TableWriter<W: Write + Send> {
+    out: Option<SerializedFileWriter<W>>,
+    columns: Vec<Column>,
+    buffers: Vec<Buffer>,
+    /// every column is a [`ColumnType::Double`] (rows can come as [`TableWriter::push_doubles`])
+    all_double: bool,
+    /// rows in the buffers
+    buffered: usize,
+    rows: usize,
+    finished: bool,
+}
+
+impl<W: Write + Send> std::fmt::Debug for TableWriter<W> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("TableWriter")
+            .field("columns", &self.columns)
+            .field("rows", &self.rows)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<W: Write + Send> TableWriter<W> {
+    /// A writer of a table of `columns` into `out`, its schema named `schema_name` (the file's
+    /// magic bytes are written now). Two columns of one name are an error naming it.
+    pub fn new(out: W, schema_name: &str, columns: Vec<Column>) -> Result<Self, SimError> {
+        for (i, c) in columns.iter().enumerate() {
+            if columns[..i].iter().any(|d| d.name == c.name) {
+                return Err(invalid(format!("two columns named `{}`", c.name)));
+            }
+        }
+        let schema = schema(schema_name, &columns).map_err(error)?;
+        let out = SerializedFileWriter::new(out, Arc::new(schema), Arc::new(properties(&columns)))
             .map_err(error)?;
         Ok(Self {
             out: Some(out),
-            signals,
-            columns: signals
-                .iter()
-                .map(|_| Vec::with_capacity(ROW_GROUP_ROWS))
-                .collect(),
+            buffers: columns.iter().map(|c| Buffer::new(c.kind)).collect(),
+            all_double: columns.iter().all(|c| c.kind == ColumnType::Double),
+            columns,
+            buffered: 0,
             rows: 0,
             finished: false,
         })
     }
 
     /// The columns.
-    pub fn signals(&self) -> &'static [Signal] {
-        self.signals
+    pub fn columns(&self) -> &[Column] {
+        &self.columns
     }
 
     /// Number of rows handed to the writer so far.
@@ -156,26 +312,127 @@ impl<W: Write + Send> ParquetWriter<W> {
         self.rows
     }
 
+    /// Appends one row, a value per column in order; a row of the wrong length, or a value
+    /// that does not fit its column, is an error naming the column (and nothing is appended).
+    pub fn push_row(&mut self, row: &[Value<'_>]) -> Result<(), SimError> {
+        if row.len() != self.columns.len() {
+            return Err(invalid(format!(
+                "a row of {} values for {} columns",
+                row.len(),
+                self.columns.len()
+            )));
+        }
+        if let Some((c, v)) = self.columns.iter().zip(row).find(|(c, v)| !v.fits(c.kind)) {
+            return Err(invalid(format!(
+                "column `{}` ({:?}) cannot hold {v:?}",
+                c.name, c.kind
+            )));
+        }
+        for (buffer, v) in self.buffers.iter_mut().zip(row) {
+            buffer.push(*v);
+        }
+        self.row_added()
+    }
+
+    /// Appends one row of a table whose every column is a [`ColumnType::Double`] (the time
+    /// series): `values` in column order.
+    pub fn push_doubles(
+        &mut self,
+        values: impl ExactSizeIterator<Item = f64>,
+    ) -> Result<(), SimError> {
+        if !self.all_double || values.len() != self.columns.len() {
+            return Err(invalid(format!(
+                "{} numbers for {} columns{}",
+                values.len(),
+                self.columns.len(),
+                if self.all_double {
+                    ""
+                } else {
+                    " that are not all DOUBLE"
+                }
+            )));
+        }
+        for (buffer, v) in self.buffers.iter_mut().zip(values) {
+            if let Buffer::Double(b) = buffer {
+                b.push(v);
+            }
+        }
+        self.row_added()
+    }
+
+    fn row_added(&mut self) -> Result<(), SimError> {
+        self.rows += 1;
+        self.buffered += 1;
+        if self.buffered >= ROW_GROUP_ROWS {
+            self.flush_row_group()?;
+        }
+        Ok(())
+    }
+
     /// Writes the buffered rows as one row group.
     fn flush_row_group(&mut self) -> Result<(), SimError> {
-        if self.columns.first().is_none_or(Vec::is_empty) {
+        if self.buffered == 0 {
             return Ok(());
         }
         let out = self.out.as_mut().ok_or_else(closed)?;
         let mut group = out.next_row_group().map_err(error)?;
-        for values in &mut self.columns {
+        for buffer in &mut self.buffers {
             let mut column = group
                 .next_column()
                 .map_err(error)?
                 .ok_or_else(|| error(ParquetError::General("missing column".to_owned())))?;
-            column
-                .typed::<DoubleType>()
-                .write_batch(values, None, None)
-                .map_err(error)?;
+            match buffer {
+                Buffer::Double(v) => {
+                    column
+                        .typed::<DoubleType>()
+                        .write_batch(v, None, None)
+                        .map_err(error)?;
+                    v.clear();
+                }
+                Buffer::NullableDouble { values, levels } => {
+                    column
+                        .typed::<DoubleType>()
+                        .write_batch(values, Some(levels), None)
+                        .map_err(error)?;
+                    values.clear();
+                    levels.clear();
+                }
+                Buffer::Int64(v) => {
+                    column
+                        .typed::<Int64Type>()
+                        .write_batch(v, None, None)
+                        .map_err(error)?;
+                    v.clear();
+                }
+                Buffer::Boolean(v) => {
+                    column
+                        .typed::<BoolType>()
+                        .write_batch(v, None, None)
+                        .map_err(error)?;
+                    v.clear();
+                }
+                Buffer::Text(v) => {
+                    column
+                        .typed::<ByteArrayType>()
+                        .write_batch(v, None, None)
+                        .map_err(error)?;
+                    v.clear();
+                }
+            }
             column.close().map_err(error)?;
-            values.clear();
         }
         group.close().map_err(error)?;
+        self.buffered = 0;
+        Ok(())
+    }
+
+    /// Writes the last rows as a row group (once; later calls do nothing).
+    pub fn finish(&mut self) -> Result<(), SimError> {
+        if self.finished {
+            return Ok(());
+        }
+        self.flush_row_group()?;
+        self.finished = true;
         Ok(())
     }
 
@@ -193,25 +450,72 @@ fn closed() -> SimError {
     ))
 }
 
+/// Writes one Parquet row per sample it is handed: the values of its [`Signal`]s, one
+/// `DOUBLE` column each, in order. Decimate with
+/// [`ObserverMode::Every`](crate::observer::ObserverMode::Every). [`Observer::finish`]
+/// writes the last row group; [`ParquetWriter::into_inner`] the footer, handing the writer
+/// back.
+pub struct ParquetWriter<W: Write + Send> {
+    /// boxed: the writer is large, and a run's outputs hold a CSV or a Parquet writer
+    table: Box<TableWriter<W>>,
+    signals: &'static [Signal],
+}
+
+impl<W: Write + Send> std::fmt::Debug for ParquetWriter<W> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ParquetWriter")
+            .field("signals", &self.signals)
+            .field("rows", &self.table.rows())
+            .finish_non_exhaustive()
+    }
+}
+
+/// The time series' columns: one required `DOUBLE` per signal, with its unit and meaning.
+pub fn signal_columns(signals: &[Signal]) -> Vec<Column> {
+    signals
+        .iter()
+        .map(|s| Column {
+            name: s.name.to_owned(),
+            kind: ColumnType::Double,
+            unit: s.unit.to_owned(),
+            meaning: s.meaning.to_owned(),
+        })
+        .collect()
+}
+
+impl<W: Write + Send> ParquetWriter<W> {
+    /// A writer of the columns `signals` into `out` (the file's magic bytes are written now).
+    pub fn new(out: W, signals: &'static [Signal]) -> Result<Self, SimError> {
+        Ok(Self {
+            table: Box::new(TableWriter::new(out, SCHEMA_NAME, signal_columns(signals))?),
+            signals,
+        })
+    }
+
+    /// The columns.
+    pub fn signals(&self) -> &'static [Signal] {
+        self.signals
+    }
+
+    /// Number of rows handed to the writer so far.
+    pub fn rows(&self) -> usize {
+        self.table.rows()
+    }
+
+    /// Writes the last rows and the footer, and hands back the underlying writer.
+    pub fn into_inner(self) -> Result<W, SimError> {
+        self.table.into_inner()
+    }
+}
+
 impl<W: Write + Send> Observer for ParquetWriter<W> {
     fn observe(&mut self, s: &Sample) -> Result<(), SimError> {
-        for (sig, column) in self.signals.iter().zip(&mut self.columns) {
-            column.push(sig.of(s));
-        }
-        self.rows += 1;
-        if self.columns[0].len() >= ROW_GROUP_ROWS {
-            self.flush_row_group()?;
-        }
-        Ok(())
+        self.table
+            .push_doubles(self.signals.iter().map(|sig| sig.of(s)))
     }
 
     fn finish(&mut self) -> Result<(), SimError> {
-        if self.finished {
-            return Ok(());
-        }
-        self.flush_row_group()?;
-        self.finished = true;
-        Ok(())
+        self.table.finish()
     }
 }
 
@@ -332,6 +636,86 @@ mod tests {
             &OPEN_LOOP_SIGNALS,
             7,
         );
+    }
+
+    #[test]
+    fn a_table_of_every_column_type_reads_back_and_refuses_a_wrong_value() {
+        use parquet::record::Field;
+        let col = |name: &str, kind| Column {
+            name: name.to_owned(),
+            kind,
+            unit: "1".to_owned(),
+            meaning: format!("the {name}"),
+        };
+        let cols = vec![
+            col("u", ColumnType::UInt64),
+            col("i", ColumnType::Int64),
+            col("x", ColumnType::Double),
+            col("m", ColumnType::NullableDouble),
+            col("b", ColumnType::Boolean),
+            col("s", ColumnType::Text),
+        ];
+        let mut w = TableWriter::new(Vec::new(), "t", cols.clone()).unwrap();
+        let rows = ROW_GROUP_ROWS + 3; // two row groups
+        let text: Vec<String> = (0..rows).map(|k| format!("c{k}·")).collect();
+        for (k, t) in text.iter().enumerate() {
+            let m = if k % 3 == 0 {
+                Value::Null
+            } else {
+                Value::Double(k as f64 / 7.0)
+            };
+            w.push_row(&[
+                Value::UInt64(u64::MAX - k as u64),
+                Value::Int64(-(k as i64)),
+                Value::Double(if k == 1 { f64::NAN } else { 0.5 * k as f64 }),
+                m,
+                Value::Boolean(k % 2 == 0),
+                Value::Text(t),
+            ])
+            .unwrap();
+        }
+        // a wrong row appends nothing
+        let e = w.push_row(&[Value::Null; 6]).unwrap_err();
+        assert!(e.to_string().contains("column `u`"), "{e}");
+        assert!(w.push_row(&[Value::Null]).is_err());
+        assert!(w.push_doubles([1.0; 6].into_iter()).is_err());
+        assert_eq!(w.rows(), rows);
+        let bytes = w.into_inner().unwrap();
+        let file = tempfile::tempfile().unwrap();
+        std::io::Write::write_all(&mut &file, &bytes).unwrap();
+        let reader = SerializedFileReader::new(file).unwrap();
+        assert_eq!(reader.num_row_groups(), 2);
+        let kv = reader
+            .metadata()
+            .file_metadata()
+            .key_value_metadata()
+            .unwrap();
+        assert!(
+            kv.iter()
+                .any(|k| k.key == "meaning.s" && k.value.as_deref() == Some("the s"))
+        );
+        let mut n = 0;
+        for (k, row) in reader.get_row_iter(None).unwrap().enumerate() {
+            let row = row.unwrap();
+            let f: Vec<Field> = row.get_column_iter().map(|(_, f)| f.clone()).collect();
+            assert_eq!(f[0], Field::ULong(u64::MAX - k as u64));
+            assert_eq!(f[1], Field::Long(-(k as i64)));
+            match (k, &f[2]) {
+                (1, Field::Double(x)) => assert!(x.is_nan()),
+                (_, x) => assert_eq!(*x, Field::Double(0.5 * k as f64)),
+            }
+            let m = if k % 3 == 0 {
+                Field::Null
+            } else {
+                Field::Double(k as f64 / 7.0)
+            };
+            assert_eq!(f[3], m);
+            assert_eq!(f[4], Field::Bool(k % 2 == 0));
+            assert_eq!(f[5], Field::Str(text[k].clone()));
+            n += 1;
+        }
+        assert_eq!(n, rows);
+        assert!(TableWriter::new(Vec::new(), "t", vec![cols[0].clone(), cols[0].clone()]).is_err());
     }
 
     #[test]

@@ -30,6 +30,7 @@ pub mod distribution;
 pub mod error;
 pub mod execute;
 pub mod output;
+pub mod output_parquet;
 pub mod overrides;
 pub mod plan;
 pub mod record;

@@ -5,7 +5,9 @@
 //! (appended run by run, in run order, each row flushed as it is written: `failures.csv`
 //! first, so that a row of `runs.csv` never lacks its failure), and, once every run of the
 //! study is in it, `summary.csv` and `ranking.csv`, computed by reading `runs.csv` back
-//! ([`finalize`]). A shard directory (`--shard K/N`) also holds `shard.txt` (`K/N`) and no
+//! ([`finalize`]). When the study's time series are Parquet
+//! ([`runs_format`](crate::output_parquet::runs_format)), `runs.parquet` is built from
+//! `runs.csv` once every run of the directory is in it ([`crate::output_parquet`]). A shard directory (`--shard K/N`) also holds `shard.txt` (`K/N`) and no
 //! statistics. Because the statistics are always computed from the text of `runs.csv`, a
 //! whole run, a resumed run and a merge of shards write the same bytes.
 //!
@@ -18,13 +20,16 @@ use std::fs::{self, File, OpenOptions};
 use std::io::{BufWriter, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
+use fractrack_sim::signal::TimeseriesFormat;
 use fractrack_sim::writer::{AtomicFile, write_file};
 
 use crate::aggregate::StudyStats;
 use crate::columns::{self, Status};
 use crate::error::StudyError;
+use crate::output_parquet::{RUNS_PARQUET, runs_format, write_runs_parquet};
 use crate::plan::Plan;
 use crate::record::{RunRecord, failures_row, parse_runs_row, runs_row};
+use crate::runner::TimeseriesOptions;
 use crate::shard::{Shard, check_cover};
 
 /// The filled-in study.
@@ -65,7 +70,7 @@ fn write_atomic(path: &Path, text: &str) -> Result<(), StudyError> {
 /// Appends runs to a study directory, in run order.
 pub struct Writer<'p> {
     plan: &'p Plan,
-    metrics: usize,
+    metric_keys: Vec<String>,
     runs: BufWriter<File>,
     failures: BufWriter<File>,
     runs_path: PathBuf,
@@ -75,18 +80,38 @@ pub struct Writer<'p> {
     count: u64,
     /// how many of them are written
     next: u64,
+    /// the directory
+    dir: PathBuf,
+    /// `runs.parquet` too, once every run is written
+    parquet: bool,
 }
 
 impl<'p> Writer<'p> {
     /// Prepares `dir` for the runs of `shard` (the whole study for [`Shard::WHOLE`] without
     /// `shard.txt`): writes `study.toml`, `shard.txt` and the headers; with `resume`, checks
-    /// that the directory is this study's and keeps the runs already recorded.
+    /// that the directory is this study's and keeps the runs already recorded. The study's
+    /// time-series format is the plan's own ([`runs_format`] without `--format`).
     pub fn open(
         plan: &'p Plan,
         metric_keys: &[&str],
         dir: &Path,
         shard: Option<Shard>,
         resume: bool,
+    ) -> Result<Self, StudyError> {
+        let format = runs_format(plan, &TimeseriesOptions::default());
+        Self::open_as(plan, metric_keys, dir, shard, resume, format)
+    }
+
+    /// [`Writer::open`] for a study whose time series are in `format` (`runs.parquet` is
+    /// written, once every run is, when it is Parquet; an earlier `runs.parquet` of
+    /// fractrack's is removed now).
+    pub fn open_as(
+        plan: &'p Plan,
+        metric_keys: &[&str],
+        dir: &Path,
+        shard: Option<Shard>,
+        resume: bool,
+        format: TimeseriesFormat,
     ) -> Result<Self, StudyError> {
         fs::create_dir_all(dir).map_err(io(dir))?;
         let study_toml = plan.study().filled_toml();
@@ -140,6 +165,13 @@ impl<'p> Writer<'p> {
             write_atomic(&runs_path, &runs_header)?;
             write_atomic(&failures_path, &failures_header)?;
         }
+        // rebuilt from runs.csv once it is complete (only fractrack's own is removed)
+        fractrack_sim::manifest::remove_if_ours(&dir.join(RUNS_PARQUET))?;
+        let parquet = format == TimeseriesFormat::Parquet;
+        let next = done.unwrap_or(0);
+        if parquet && next == count {
+            write_runs_parquet(plan, metric_keys, dir)?;
+        }
         let append = |p: &Path| {
             OpenOptions::new()
                 .append(true)
@@ -149,14 +181,16 @@ impl<'p> Writer<'p> {
         };
         Ok(Self {
             plan,
-            metrics: metric_keys.len(),
+            metric_keys: metric_keys.iter().map(|k| (*k).to_owned()).collect(),
             runs: append(&runs_path)?,
             failures: append(&failures_path)?,
             runs_path,
             failures_path,
             shard: runs_of,
             count,
-            next: done.unwrap_or(0),
+            next,
+            dir: dir.to_owned(),
+            parquet,
         })
     }
 
@@ -170,7 +204,8 @@ impl<'p> Writer<'p> {
         self.shard.k + (self.next + i) * self.shard.n
     }
 
-    /// Writes the next run's rows (it must be `pending_run(0)`) and flushes them.
+    /// Writes the next run's rows (it must be `pending_run(0)`) and flushes them; after the
+    /// last run, `runs.parquet` when the study's time series are Parquet.
     pub fn write(&mut self, record: &RunRecord) -> Result<(), StudyError> {
         let expected = (self.next < self.count).then(|| self.pending_run(0));
         if expected != Some(record.run) {
@@ -183,9 +218,9 @@ impl<'p> Writer<'p> {
         }
         let mut padded;
         let mut record = record;
-        if record.metrics.len() != self.metrics {
+        if record.metrics.len() != self.metric_keys.len() {
             padded = record.clone();
-            padded.metrics.resize(self.metrics, None);
+            padded.metrics.resize(self.metric_keys.len(), None);
             record = &padded;
         }
         let spec = self
@@ -205,6 +240,10 @@ impl<'p> Writer<'p> {
             .and_then(|()| self.runs.flush())
             .map_err(io(&self.runs_path))?;
         self.next += 1;
+        if self.parquet && self.next == self.count {
+            let keys: Vec<&str> = self.metric_keys.iter().map(String::as_str).collect();
+            write_runs_parquet(self.plan, &keys, &self.dir)?;
+        }
         Ok(())
     }
 }
@@ -403,7 +442,10 @@ pub fn read_study_toml(dir: &Path) -> Result<String, StudyError> {
 /// Merges shard directories of `plan`'s study into `out` (docs/studies.md §4): every shard
 /// must hold the same filled-in `study.toml` (the plan's) and all of its runs, and together
 /// they must cover every run exactly once; then `runs.csv` and `failures.csv` are merged in
-/// run order (streamed) and the statistics written as by a whole run.
+/// run order (streamed) and the statistics written as by a whole run. When the shards hold
+/// `runs.parquet` (they were run with Parquet time series), so does `out`, built from the
+/// merged `runs.csv` as a whole run builds it; shards of which only some hold it are an
+/// error naming one of each.
 pub fn merge<'p>(
     plan: &'p Plan,
     metric_keys: &[&str],
@@ -443,6 +485,20 @@ pub fn merge<'p>(
     }
     let named: Vec<(String, Shard)> = shards.iter().map(|s| (s.name.clone(), s.shard)).collect();
     check_cover(&named, plan.len())?;
+    let (with, without): (Vec<&PathBuf>, Vec<&PathBuf>) = shard_dirs
+        .iter()
+        .partition(|d| d.join(RUNS_PARQUET).is_file());
+    if let (Some(a), Some(b)) = (with.first(), without.first()) {
+        return Err(StudyError::Shards {
+            message: format!(
+                "{} holds {RUNS_PARQUET} and {} does not: the shards were run with different \
+                 time-series formats (--format)",
+                a.display(),
+                b.display()
+            ),
+        });
+    }
+    let parquet = without.is_empty();
     fs::create_dir_all(out).map_err(io(out))?;
     if shard_dirs
         .iter()
@@ -513,6 +569,11 @@ pub fn merge<'p>(
     }
     runs_out.commit()?;
     failures_out.commit()?;
+    if parquet {
+        write_runs_parquet(plan, metric_keys, out)?;
+    } else {
+        fractrack_sim::manifest::remove_if_ours(&out.join(RUNS_PARQUET))?;
+    }
     finalize(plan, metric_keys, out)
 }
 
