@@ -50,6 +50,13 @@ use crate::signal::Signal;
 /// 29 columns × 8 bytes ≈ 1.9 MB for a closed-loop run, in buffers allocated once and reused.
 pub const ROW_GROUP_ROWS: usize = 1 << 13;
 
+/// Rows of an all-`DOUBLE` table ([`TableWriter::push_doubles`], the time series) are
+/// gathered row by row into a block of this many rows (64 × 29 × 8 bytes ≈ 15 KB, in the L1
+/// cache), then moved column by column into the row group's column buffers: storing each
+/// sample's 29 values straight into 29 column buffers of 64 KB each made every store a
+/// likely cache miss (three quarters of the writer's time in `fractrack paper`).
+const BLOCK_ROWS: usize = 64;
+
 /// The time series' schema (message) name.
 pub const SCHEMA_NAME: &str = "fractrack_timeseries";
 
@@ -264,6 +271,9 @@ pub struct TableWriter<W: Write + Send> {
     buffers: Vec<Buffer>,
     /// every column is a [`ColumnType::Double`] (rows can come as [`TableWriter::push_doubles`])
     all_double: bool,
+    /// the latest rows of [`TableWriter::push_doubles`], row-major, not yet in `buffers`
+    /// (at most [`BLOCK_ROWS`])
+    block: Vec<f64>,
     /// rows in the buffers
     buffered: usize,
     rows: usize,
@@ -291,10 +301,16 @@ impl<W: Write + Send> TableWriter<W> {
         let schema = schema(schema_name, &columns).map_err(error)?;
         let out = SerializedFileWriter::new(out, Arc::new(schema), Arc::new(properties(&columns)))
             .map_err(error)?;
+        let all_double = columns.iter().all(|c| c.kind == ColumnType::Double);
         Ok(Self {
             out: Some(out),
             buffers: columns.iter().map(|c| Buffer::new(c.kind)).collect(),
-            all_double: columns.iter().all(|c| c.kind == ColumnType::Double),
+            all_double,
+            block: Vec::with_capacity(if all_double {
+                BLOCK_ROWS * columns.len()
+            } else {
+                0
+            }),
             columns,
             buffered: 0,
             rows: 0,
@@ -328,6 +344,7 @@ impl<W: Write + Send> TableWriter<W> {
                 c.name, c.kind
             )));
         }
+        self.unblock();
         for (buffer, v) in self.buffers.iter_mut().zip(row) {
             buffer.push(*v);
         }
@@ -352,12 +369,31 @@ impl<W: Write + Send> TableWriter<W> {
                 }
             )));
         }
-        for (buffer, v) in self.buffers.iter_mut().zip(values) {
-            if let Buffer::Double(b) = buffer {
-                b.push(v);
-            }
+        let n = self.columns.len();
+        let before = self.block.len();
+        self.block.extend(values.take(n));
+        if self.block.len() != before + n {
+            self.block.truncate(before);
+            return Err(invalid(format!("fewer numbers than the {n} columns")));
+        }
+        if self.block.len() >= BLOCK_ROWS * n {
+            self.unblock();
         }
         self.row_added()
+    }
+
+    /// Moves the rows of `block` into the column buffers.
+    fn unblock(&mut self) {
+        let n = self.columns.len();
+        if self.block.is_empty() || n == 0 {
+            return;
+        }
+        for (j, buffer) in self.buffers.iter_mut().enumerate() {
+            if let Buffer::Double(b) = buffer {
+                b.extend(self.block[j..].iter().step_by(n));
+            }
+        }
+        self.block.clear();
     }
 
     fn row_added(&mut self) -> Result<(), SimError> {
@@ -374,6 +410,7 @@ impl<W: Write + Send> TableWriter<W> {
         if self.buffered == 0 {
             return Ok(());
         }
+        self.unblock();
         let out = self.out.as_mut().ok_or_else(closed)?;
         let mut group = out.next_row_group().map_err(error)?;
         for buffer in &mut self.buffers {
