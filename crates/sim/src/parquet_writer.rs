@@ -34,11 +34,11 @@ use std::io::Write;
 use std::sync::Arc;
 
 use parquet::basic::{Compression, Encoding, LogicalType, Repetition, Type as PhysicalType};
-use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DoubleType, Int64Type};
+use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DataType, DoubleType, Int64Type};
 use parquet::errors::ParquetError;
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::{EnabledStatistics, WriterProperties, WriterVersion};
-use parquet::file::writer::SerializedFileWriter;
+use parquet::file::writer::{SerializedColumnWriter, SerializedFileWriter};
 use parquet::schema::types::Type;
 
 use crate::error::SimError;
@@ -419,42 +419,14 @@ impl<W: Write + Send> TableWriter<W> {
                 .map_err(error)?
                 .ok_or_else(|| error(ParquetError::General("missing column".to_owned())))?;
             match buffer {
-                Buffer::Double(v) => {
-                    column
-                        .typed::<DoubleType>()
-                        .write_batch(v, None, None)
-                        .map_err(error)?;
-                    v.clear();
-                }
+                Buffer::Double(v) => write_values::<DoubleType>(&mut column, v, None)?,
                 Buffer::NullableDouble { values, levels } => {
-                    column
-                        .typed::<DoubleType>()
-                        .write_batch(values, Some(levels), None)
-                        .map_err(error)?;
-                    values.clear();
+                    write_values::<DoubleType>(&mut column, values, Some(levels))?;
                     levels.clear();
                 }
-                Buffer::Int64(v) => {
-                    column
-                        .typed::<Int64Type>()
-                        .write_batch(v, None, None)
-                        .map_err(error)?;
-                    v.clear();
-                }
-                Buffer::Boolean(v) => {
-                    column
-                        .typed::<BoolType>()
-                        .write_batch(v, None, None)
-                        .map_err(error)?;
-                    v.clear();
-                }
-                Buffer::Text(v) => {
-                    column
-                        .typed::<ByteArrayType>()
-                        .write_batch(v, None, None)
-                        .map_err(error)?;
-                    v.clear();
-                }
+                Buffer::Int64(v) => write_values::<Int64Type>(&mut column, v, None)?,
+                Buffer::Boolean(v) => write_values::<BoolType>(&mut column, v, None)?,
+                Buffer::Text(v) => write_values::<ByteArrayType>(&mut column, v, None)?,
             }
             column.close().map_err(error)?;
         }
@@ -479,6 +451,21 @@ impl<W: Write + Send> TableWriter<W> {
         let out = self.out.take().ok_or_else(closed)?;
         out.into_inner().map_err(error)
     }
+}
+
+/// Hands a column chunk's `values` (and definition `levels`, for an optional column) to its
+/// writer, and empties `values`.
+fn write_values<T: DataType>(
+    column: &mut SerializedColumnWriter<'_>,
+    values: &mut Vec<T::T>,
+    levels: Option<&[i16]>,
+) -> Result<(), SimError> {
+    column
+        .typed::<T>()
+        .write_batch(values, levels, None)
+        .map_err(error)?;
+    values.clear();
+    Ok(())
 }
 
 fn closed() -> SimError {
