@@ -213,6 +213,16 @@ fn three_shards_merge_to_the_unsharded_study_and_threads_do_not_matter() {
         assert_runs_parquet_is_runs_csv(d);
     }
 
+    // shards run with different time-series formats are refused, naming one of each
+    fs::remove_file(shards[1].join("runs.parquet")).unwrap();
+    let out = fractrack(&[&args[..args.len() - 1], &[s(&t.path().join("mixed"))]].concat());
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("shard0 holds runs.parquet and") && err.contains("shard1 does not"),
+        "{err}"
+    );
+
     // a missing shard is refused, naming it
     let out = fractrack(&[
         "study",

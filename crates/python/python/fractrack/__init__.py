@@ -161,7 +161,7 @@ class StudyResult:
     files: Dict[str, bytes] = field(default_factory=dict, repr=False)
 
 
-_SHARD_FILES = ("study.toml", "runs.csv", "failures.csv", "shard.txt")
+_SHARD_FILES = ("study.toml", "runs.csv", "runs.parquet", "failures.csv", "shard.txt")
 
 
 def _tables(directory: str, shard: Optional[Tuple[int, int]], keep_files: bool) -> StudyResult:
