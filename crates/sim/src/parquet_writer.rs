@@ -13,6 +13,15 @@
 //! statistics per column chunk, one row group per [`ROW_GROUP_ROWS`] rows, so that memory
 //! stays bounded however many rows.
 //!
+//! The path of a time-series value, and its copies: the sample's 29 values go into a row-major
+//! block of 64 rows (in the L1 cache), which is moved column by column into the row group's
+//! column buffers; when a row group is complete each buffer is handed to the crate's column
+//! writer, whose `PLAIN` encoder copies it into its page buffer, and whose page assembly copies
+//! that once more (the levels and values of a data page are concatenated, even when there
+//! are no levels); the page then goes to the file unbuffered (it is larger than the buffers in
+//! the way), the kernel's copy into the page cache being the last. The crate's two copies
+//! cannot be avoided without writing the pages ourselves.
+//!
 //! Parquet's schema has no place for a unit, and the crate's writer cannot attach key–value
 //! metadata to one column chunk, so the units and meanings go in the file's key–value
 //! metadata, one pair per column: `unit.<column>` (e.g. `unit.tau_r = N·m`) and
