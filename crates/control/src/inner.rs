@@ -327,6 +327,16 @@ impl Op {
         }
     }
 
+    /// `(a.step(x), b.step(y))`, two fractional operators interleaved
+    /// ([`FracOperator::step_pair`], the same bits).
+    #[inline]
+    fn step_pair(a: &mut Op, b: &mut Op, x: f64, y: f64) -> (f64, f64) {
+        match (a, b) {
+            (Op::Fractional(a), Op::Fractional(b)) => a.step_pair(b, x, y),
+            (a, b) => (a.step(x), b.step(y)),
+        }
+    }
+
     fn reset(&mut self) {
         match self {
             Op::Trapezoid(op) => op.reset(),
@@ -539,11 +549,11 @@ impl InnerLoop {
             }
             None => (self.gains, false, None),
         };
-        // derivative branches first (they do not depend on the anti-windup decision)
-        let mut d = [0.0; 2];
-        for (c, ch) in self.channels.iter_mut().enumerate() {
-            d[c] = ch.derivative.step(e[c]);
-        }
+        // derivative branches first (they do not depend on the anti-windup decision); the two
+        // channels' operators step together (independent, so the same bits as one by one)
+        let [v, w] = &mut self.channels;
+        let (dv, dw) = Op::step_pair(&mut v.derivative, &mut w.derivative, e[0], e[1]);
+        let d = [dv, dw];
         let pd = |c: usize| gains[c].kp * e[c] + gains[c].kd * d[c];
         let mut frozen = [false; 2];
         if self.anti_windup && limits.is_some() {
@@ -556,12 +566,11 @@ impl InnerLoop {
                 *f = same_sign(e, x);
             }
         }
-        let mut u = [0.0; 2];
-        for (c, ch) in self.channels.iter_mut().enumerate() {
-            let i = ch.integral.step(if frozen[c] { 0.0 } else { e[c] });
-            ch.last_integral = i;
-            u[c] = pd(c) + gains[c].ki * i;
-        }
+        let input = |c: usize| if frozen[c] { 0.0 } else { e[c] };
+        let [v, w] = &mut self.channels;
+        let (iv, iw) = Op::step_pair(&mut v.integral, &mut w.integral, input(0), input(1));
+        (v.last_integral, w.last_integral) = (iv, iw);
+        let u = [pd(0) + gains[0].ki * iv, pd(1) + gains[1].ki * iw];
         let (torques, excess) = mix(u[0], u[1], limits);
         InnerOutput {
             torques,

@@ -222,20 +222,7 @@ impl<const M: usize> ModeBank<M> {
             let (coef, rest) = self.prepare();
             return self.finish(g, coef, rest);
         }
-        let (xa, xb, xc) = if self.slope {
-            let d1 = g - self.g1;
-            let d2 = self.g1 - self.g2;
-            // second step: ghost sample with Δ₃ = 2Δ₂ − Δ₁ (the quadratic through 0, 1, 2)
-            let d3 = if self.phase == 2 {
-                2.0 * d2 - d1
-            } else {
-                self.g2 - self.g3
-            };
-            (d3, d2, d1)
-        } else {
-            (self.g2, self.g1, g)
-        };
-        self.phase = 3;
+        let (xa, xb, xc) = self.triple(g);
         let n = self.len.min(M);
         let state = &mut self.state[..n];
         let decay = &self.decay[..n];
@@ -247,8 +234,71 @@ impl<const M: usize> ModeBank<M> {
             *s = d * *s + a * xa + b * xb + c * xc;
             acc += *s;
         }
+        self.close(acc, (xa, xb, xc), g)
+    }
+
+    /// Steps two banks with the same number of modes at once, `p` with the sample `gp` and
+    /// `q` with `gq`: exactly `(p.step(gp), q.step(gq))`, faster.
+    ///
+    /// Why it is faster: in [`Self::step`] every mode's update is independent, but the sum
+    /// `acc += sⱼ` is one serial chain of additions, so a bank costs about one floating-point
+    /// addition latency per mode. Here the two banks' chains run side by side in one loop
+    /// (two independent chains, which the processor overlaps). Why it gives the same bits:
+    /// each bank's modes are updated with the same expression and summed into its own
+    /// accumulator in the same order `j = 0, 1, …`; only the interleaving of two unrelated
+    /// computations changes. Banks in their first two steps, or of different sizes, are
+    /// stepped one after the other.
+    #[inline]
+    pub(crate) fn step_pair(p: &mut Self, q: &mut Self, gp: f64, gq: f64) -> (f64, f64) {
+        if p.phase < 2 || q.phase < 2 || p.len != q.len {
+            return (p.step(gp), q.step(gq));
+        }
+        let (pa, pb, pc) = p.triple(gp);
+        let (qa, qb, qc) = q.triple(gq);
+        let n = p.len.min(M);
+        let (ps, qs) = (&mut p.state[..n], &mut q.state[..n]);
+        let (pd, qd) = (&p.decay[..n], &q.decay[..n]);
+        let (pwa, qwa) = (&p.wa[..n], &q.wa[..n]);
+        let (pwb, qwb) = (&p.wb[..n], &q.wb[..n]);
+        let (pwc, qwc) = (&p.wc[..n], &q.wc[..n]);
+        let (mut pacc, mut qacc) = (0.0, 0.0);
+        for j in 0..n {
+            ps[j] = pd[j] * ps[j] + pwa[j] * pa + pwb[j] * pb + pwc[j] * pc;
+            pacc += ps[j];
+            qs[j] = qd[j] * qs[j] + qwa[j] * qa + qwb[j] * qb + qwc[j] * qc;
+            qacc += qs[j];
+        }
+        (
+            p.close(pacc, (pa, pb, pc), gp),
+            q.close(qacc, (qa, qb, qc), gq),
+        )
+    }
+
+    /// The input triple `(x_a, x_b, x_c)` of the sample `g` (phase ≥ 2; see the type docs).
+    #[inline(always)]
+    fn triple(&self, g: f64) -> (f64, f64, f64) {
+        if self.slope {
+            let d1 = g - self.g1;
+            let d2 = self.g1 - self.g2;
+            // second step: ghost sample with Δ₃ = 2Δ₂ − Δ₁ (the quadratic through 0, 1, 2)
+            let d3 = if self.phase == 2 {
+                2.0 * d2 - d1
+            } else {
+                self.g2 - self.g3
+            };
+            (d3, d2, d1)
+        } else {
+            (self.g2, self.g1, g)
+        }
+    }
+
+    /// Ends a step of phase ≥ 2 whose modes summed to `acc`: adds the newest interval and the
+    /// feed-through, shifts the sample history, returns the output.
+    #[inline(always)]
+    fn close(&mut self, acc: f64, (xa, xb, xc): (f64, f64, f64), g: f64) -> f64 {
         let l = &self.newest;
         let y = acc + l[0] * xa + l[1] * xb + l[2] * xc + self.direct * g;
+        self.phase = 3;
         self.g3 = self.g2;
         self.g2 = self.g1;
         self.g1 = g;
@@ -424,6 +474,36 @@ mod tests {
             a.reset();
             assert_eq!(a.state, [0.0; 4]);
             assert_eq!(a.phase, 0);
+        }
+    }
+
+    /// The paired step gives the bits of two single steps, also for banks of other sizes.
+    #[test]
+    fn step_pair_equals_two_steps() {
+        let dt = 0.01;
+        let mut modes = ModeSet::<4>::new();
+        modes.push(3.0, 2.0);
+        modes.push(0.5, 0.25);
+        modes.push(40.0, 7.0);
+        let mut fewer = ModeSet::<4>::new();
+        fewer.push(3.0, 2.0);
+        for drive in [
+            Drive::Value,
+            Drive::Slope { jump: true },
+            Drive::Slope { jump: false },
+        ] {
+            let bank = |m: &ModeSet<4>| ModeBank::new(m, m.local_moments(dt), drive, 0.3, dt);
+            for other in [&modes, &fewer] {
+                let (mut p, mut q) = (bank(&modes), bank(other));
+                let (mut p1, mut q1) = (p.clone(), q.clone());
+                for k in 0..50 {
+                    let (gp, gq) = (libm::sin(k as f64 * 0.1) + 1.0, libm::cos(k as f64 * 0.3));
+                    let (yp, yq) = ModeBank::step_pair(&mut p, &mut q, gp, gq);
+                    assert_eq!(yp.to_bits(), p1.step(gp).to_bits(), "{drive:?} k={k}");
+                    assert_eq!(yq.to_bits(), q1.step(gq).to_bits(), "{drive:?} k={k}");
+                }
+                assert_eq!((p, q), (p1, q1));
+            }
         }
     }
 }

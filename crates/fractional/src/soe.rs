@@ -262,6 +262,18 @@ impl SoeOperator {
         }
     }
 
+    /// Steps two operators at once, `self` with `u` and `other` with `v`: exactly
+    /// `(self.step(u), other.step(v))`, with their sums of modes interleaved (see
+    /// `ModeBank::step_pair`). Meant for two operators of the same kind, like the two
+    /// channels of a controller; any two are accepted.
+    #[inline]
+    pub fn step_pair(&mut self, other: &mut Self, u: f64, v: f64) -> (f64, f64) {
+        match (&self.post, &other.post) {
+            (None, None) => ModeBank::step_pair(&mut self.main, &mut other.main, u, v),
+            _ => (self.step(u), other.step(v)),
+        }
+    }
+
     /// Back to the state at construction.
     pub fn reset(&mut self) {
         self.main.reset();
