@@ -274,6 +274,34 @@ impl<const M: usize> ModeBank<M> {
         )
     }
 
+    /// [`Self::step_pair`] for two banks built alike (the same modes, drive, feed-through and
+    /// dt, so bit for bit the same coefficients; only their states and samples differ): `q`
+    /// is stepped with `p`'s coefficients, which are loaded once per mode for both. The
+    /// caller guarantees the likeness; the result is then exactly `(p.step(gp), q.step(gq))`.
+    #[inline]
+    pub(crate) fn step_twins(p: &mut Self, q: &mut Self, gp: f64, gq: f64) -> (f64, f64) {
+        if p.phase < 2 || q.phase < 2 || p.len != q.len {
+            return (p.step(gp), q.step(gq));
+        }
+        let (pa, pb, pc) = p.triple(gp);
+        let (qa, qb, qc) = q.triple(gq);
+        let n = p.len.min(M);
+        let (ps, qs) = (&mut p.state[..n], &mut q.state[..n]);
+        let (decay, wa, wb, wc) = (&p.decay[..n], &p.wa[..n], &p.wb[..n], &p.wc[..n]);
+        let (mut pacc, mut qacc) = (0.0, 0.0);
+        for j in 0..n {
+            let (d, a, b, c) = (decay[j], wa[j], wb[j], wc[j]);
+            ps[j] = d * ps[j] + a * pa + b * pb + c * pc;
+            qs[j] = d * qs[j] + a * qa + b * qb + c * qc;
+            pacc += ps[j];
+            qacc += qs[j];
+        }
+        (
+            p.close(pacc, (pa, pb, pc), gp),
+            q.close(qacc, (qa, qb, qc), gq),
+        )
+    }
+
     /// The input triple `(x_a, x_b, x_c)` of the sample `g` (phase ≥ 2; see the type docs).
     #[inline(always)]
     fn triple(&self, g: f64) -> (f64, f64, f64) {
@@ -477,7 +505,7 @@ mod tests {
         }
     }
 
-    /// The paired step gives the bits of two single steps, also for banks of other sizes.
+    /// The paired steps give the bits of two single steps, also for banks of other sizes.
     #[test]
     fn step_pair_equals_two_steps() {
         let dt = 0.01;
@@ -496,13 +524,22 @@ mod tests {
             for other in [&modes, &fewer] {
                 let (mut p, mut q) = (bank(&modes), bank(other));
                 let (mut p1, mut q1) = (p.clone(), q.clone());
+                let (mut p2, mut q2) = (p.clone(), q.clone());
+                let twins = core::ptr::eq(other, &modes);
                 for k in 0..50 {
                     let (gp, gq) = (libm::sin(k as f64 * 0.1) + 1.0, libm::cos(k as f64 * 0.3));
                     let (yp, yq) = ModeBank::step_pair(&mut p, &mut q, gp, gq);
                     assert_eq!(yp.to_bits(), p1.step(gp).to_bits(), "{drive:?} k={k}");
                     assert_eq!(yq.to_bits(), q1.step(gq).to_bits(), "{drive:?} k={k}");
+                    if twins {
+                        let (tp, tq) = ModeBank::step_twins(&mut p2, &mut q2, gp, gq);
+                        assert_eq!((tp.to_bits(), tq.to_bits()), (yp.to_bits(), yq.to_bits()));
+                    }
                 }
-                assert_eq!((p, q), (p1, q1));
+                assert_eq!((&p, &q), (&p1, &q1));
+                if twins {
+                    assert_eq!((p2, q2), (p1, q1));
+                }
             }
         }
     }
