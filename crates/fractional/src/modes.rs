@@ -237,47 +237,20 @@ impl<const M: usize> ModeBank<M> {
         self.close(acc, (xa, xb, xc), g)
     }
 
-    /// Steps two banks with the same number of modes at once, `p` with the sample `gp` and
-    /// `q` with `gq`: exactly `(p.step(gp), q.step(gq))`, faster.
+    /// Steps two banks built alike (the same modes, drive, feed-through and dt, so bit for bit
+    /// the same coefficients; only their states and samples differ) at once, `p` with the
+    /// sample `gp` and `q` with `gq`: exactly `(p.step(gp), q.step(gq))`, faster. The caller
+    /// guarantees the likeness.
     ///
     /// Why it is faster: in [`Self::step`] every mode's update is independent, but the sum
     /// `acc += sⱼ` is one serial chain of additions, so a bank costs about one floating-point
     /// addition latency per mode. Here the two banks' chains run side by side in one loop
-    /// (two independent chains, which the processor overlaps). Why it gives the same bits:
-    /// each bank's modes are updated with the same expression and summed into its own
-    /// accumulator in the same order `j = 0, 1, …`; only the interleaving of two unrelated
-    /// computations changes. Banks in their first two steps, or of different sizes, are
-    /// stepped one after the other.
-    #[inline]
-    pub(crate) fn step_pair(p: &mut Self, q: &mut Self, gp: f64, gq: f64) -> (f64, f64) {
-        if p.phase < 2 || q.phase < 2 || p.len != q.len {
-            return (p.step(gp), q.step(gq));
-        }
-        let (pa, pb, pc) = p.triple(gp);
-        let (qa, qb, qc) = q.triple(gq);
-        let n = p.len.min(M);
-        let (ps, qs) = (&mut p.state[..n], &mut q.state[..n]);
-        let (pd, qd) = (&p.decay[..n], &q.decay[..n]);
-        let (pwa, qwa) = (&p.wa[..n], &q.wa[..n]);
-        let (pwb, qwb) = (&p.wb[..n], &q.wb[..n]);
-        let (pwc, qwc) = (&p.wc[..n], &q.wc[..n]);
-        let (mut pacc, mut qacc) = (0.0, 0.0);
-        for j in 0..n {
-            ps[j] = pd[j] * ps[j] + pwa[j] * pa + pwb[j] * pb + pwc[j] * pc;
-            pacc += ps[j];
-            qs[j] = qd[j] * qs[j] + qwa[j] * qa + qwb[j] * qb + qwc[j] * qc;
-            qacc += qs[j];
-        }
-        (
-            p.close(pacc, (pa, pb, pc), gp),
-            q.close(qacc, (qa, qb, qc), gq),
-        )
-    }
-
-    /// [`Self::step_pair`] for two banks built alike (the same modes, drive, feed-through and
-    /// dt, so bit for bit the same coefficients; only their states and samples differ): `q`
-    /// is stepped with `p`'s coefficients, which are loaded once per mode for both. The
-    /// caller guarantees the likeness; the result is then exactly `(p.step(gp), q.step(gq))`.
+    /// (two independent chains, which the processor overlaps), and each mode's decay and
+    /// weights are loaded once for both. Why it gives the same bits: each bank's modes are
+    /// updated with the same expression and summed into its own accumulator in the same
+    /// order `j = 0, 1, …`; only the interleaving of two unrelated computations changes.
+    /// Banks in their first two steps, or of different sizes, are stepped one after the
+    /// other.
     #[inline]
     pub(crate) fn step_twins(p: &mut Self, q: &mut Self, gp: f64, gq: f64) -> (f64, f64) {
         if p.phase < 2 || q.phase < 2 || p.len != q.len {
@@ -505,42 +478,29 @@ mod tests {
         }
     }
 
-    /// The paired steps give the bits of two single steps, also for banks of other sizes.
+    /// The paired step of banks built alike gives the bits of two single steps.
     #[test]
-    fn step_pair_equals_two_steps() {
+    fn step_twins_equals_two_steps() {
         let dt = 0.01;
         let mut modes = ModeSet::<4>::new();
         modes.push(3.0, 2.0);
         modes.push(0.5, 0.25);
         modes.push(40.0, 7.0);
-        let mut fewer = ModeSet::<4>::new();
-        fewer.push(3.0, 2.0);
         for drive in [
             Drive::Value,
             Drive::Slope { jump: true },
             Drive::Slope { jump: false },
         ] {
-            let bank = |m: &ModeSet<4>| ModeBank::new(m, m.local_moments(dt), drive, 0.3, dt);
-            for other in [&modes, &fewer] {
-                let (mut p, mut q) = (bank(&modes), bank(other));
-                let (mut p1, mut q1) = (p.clone(), q.clone());
-                let (mut p2, mut q2) = (p.clone(), q.clone());
-                let twins = core::ptr::eq(other, &modes);
-                for k in 0..50 {
-                    let (gp, gq) = (libm::sin(k as f64 * 0.1) + 1.0, libm::cos(k as f64 * 0.3));
-                    let (yp, yq) = ModeBank::step_pair(&mut p, &mut q, gp, gq);
-                    assert_eq!(yp.to_bits(), p1.step(gp).to_bits(), "{drive:?} k={k}");
-                    assert_eq!(yq.to_bits(), q1.step(gq).to_bits(), "{drive:?} k={k}");
-                    if twins {
-                        let (tp, tq) = ModeBank::step_twins(&mut p2, &mut q2, gp, gq);
-                        assert_eq!((tp.to_bits(), tq.to_bits()), (yp.to_bits(), yq.to_bits()));
-                    }
-                }
-                assert_eq!((&p, &q), (&p1, &q1));
-                if twins {
-                    assert_eq!((p2, q2), (p1, q1));
-                }
+            let bank = || ModeBank::new(&modes, modes.local_moments(dt), drive, 0.3, dt);
+            let (mut p, mut q) = (bank(), bank());
+            let (mut p1, mut q1) = (bank(), bank());
+            for k in 0..50 {
+                let (gp, gq) = (libm::sin(k as f64 * 0.1) + 1.0, libm::cos(k as f64 * 0.3));
+                let (yp, yq) = ModeBank::step_twins(&mut p, &mut q, gp, gq);
+                assert_eq!(yp.to_bits(), p1.step(gp).to_bits(), "{drive:?} k={k}");
+                assert_eq!(yq.to_bits(), q1.step(gq).to_bits(), "{drive:?} k={k}");
             }
+            assert_eq!((p, q), (p1, q1));
         }
     }
 }

@@ -234,8 +234,8 @@ impl FracOperator {
 
 impl FracOperator {
     /// Steps two operators at once, `self` with `u` and `other` with `v`: exactly
-    /// `(self.step(u), other.step(v))`; two SOE operators interleave their sums of modes
-    /// ([`SoeOperator::step_pair`]), others step one after the other.
+    /// `(self.step(u), other.step(v))`; two SOE operators built alike interleave their sums of
+    /// modes ([`SoeOperator::step_pair`]), others step one after the other.
     #[inline]
     pub fn step_pair(&mut self, other: &mut Self, u: f64, v: f64) -> (f64, f64) {
         match (self, other) {

@@ -268,9 +268,9 @@ impl SoeOperator {
     }
 
     /// Steps two operators at once, `self` with `u` and `other` with `v`: exactly
-    /// `(self.step(u), other.step(v))`, with their sums of modes interleaved (see
-    /// `ModeBank::step_pair`). Meant for two operators of the same kind, like the two
-    /// channels of a controller; any two are accepted.
+    /// `(self.step(u), other.step(v))`. Two operators built alike (the two channels of a
+    /// controller) interleave their sums of modes and share their coefficient loads (see
+    /// `ModeBank::step_twins`); any other two are stepped one after the other.
     #[inline]
     pub fn step_pair(&mut self, other: &mut Self, u: f64, v: f64) -> (f64, f64) {
         match (&self.post, &other.post) {
@@ -279,7 +279,6 @@ impl SoeOperator {
             (None, None) if self.built == other.built => {
                 ModeBank::step_twins(&mut self.main, &mut other.main, u, v)
             }
-            (None, None) => ModeBank::step_pair(&mut self.main, &mut other.main, u, v),
             _ => (self.step(u), other.step(v)),
         }
     }
