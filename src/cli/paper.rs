@@ -22,6 +22,7 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use anyhow::Context;
 use fractrack_report as report;
@@ -137,6 +138,34 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
         fractrack_sim::manifest::guard(&job.dir, args.force);
     }
 
+    // The report is drawn as the runs finish: once a trajectory's last run is done, its
+    // figures and animation are drawn on the pool (they start as soon as a worker has no run
+    // left to take, so while the last runs finish); the rest of the report once all are done.
+    let options = report_options(&jobs)?;
+    let setup = setup(&jobs)?;
+    let mut trajectories: Vec<&str> = Vec::new();
+    for job in &jobs {
+        if !trajectories.contains(&job.trajectory.as_str()) {
+            trajectories.push(&job.trajectory);
+        }
+    }
+    let report = report::ReportBuilder::new(&args.out, &options, &trajectories)
+        .with_context(|| format!("cannot write the report under {}", args.out.display()))?;
+    let trajectory_of: Vec<usize> = jobs
+        .iter()
+        .map(|j| {
+            trajectories
+                .iter()
+                .position(|t| *t == j.trajectory)
+                .unwrap_or(0)
+        })
+        .collect();
+    // runs of each trajectory still to finish
+    let left: Vec<AtomicUsize> = (0..trajectories.len())
+        .map(|t| AtomicUsize::new(trajectory_of.iter().filter(|&&u| u == t).count()))
+        .collect();
+    let data: Vec<Mutex<Option<report::RunData>>> = jobs.iter().map(|_| Mutex::new(None)).collect();
+
     // the study's executor: runs in parallel (rayon), runs.csv written in run order
     let bar = indicatif::ProgressBar::new(jobs.len() as u64);
     bar.set_style(
@@ -146,30 +175,55 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
     let results: Vec<Mutex<Option<anyhow::Result<RunOutput>>>> =
         jobs.iter().map(|_| Mutex::new(None)).collect();
     let mut writer = Writer::open(&plan, metric_keys(), &study_dir, None, false)?;
-    fractrack_study::execute::execute(
-        &plan,
-        &mut writer,
-        |spec| {
-            let Some((job, slot)) = usize::try_from(spec.run)
-                .ok()
-                .and_then(|i| Some((jobs.get(i)?, results.get(i)?)))
-            else {
-                return record(spec, Err(format!("run {} is not a paper run", spec.run)));
-            };
-            let out = Run::of(&job.built)
-                .record(&PAPER_SIGNALS, ObserverMode::Every(FIGURE_EVERY))
-                .into_dir(&job.dir)
-                .execute()
-                .with_context(|| format!("run {} / {} failed", job.trajectory, job.controller));
-            let r = record(
-                spec,
-                out.as_ref().map(Clone::clone).map_err(|e| format!("{e:#}")),
-            );
-            *slot.lock().unwrap_or_else(|e| e.into_inner()) = Some(out);
-            r
-        },
-        |_| bar.inc(1),
-    )?;
+    let (builder, data, left, trajectory_of, n_jobs) =
+        (&report, &data, &left, &trajectory_of, jobs.len());
+    rayon::scope(|scope| {
+        fractrack_study::execute::execute(
+            &plan,
+            &mut writer,
+            |spec| {
+                let Some((i, job, slot)) = usize::try_from(spec.run)
+                    .ok()
+                    .and_then(|i| Some((i, jobs.get(i)?, results.get(i)?)))
+                else {
+                    return record(spec, Err(format!("run {} is not a paper run", spec.run)));
+                };
+                let out = Run::of(&job.built)
+                    .record(&PAPER_SIGNALS, ObserverMode::Every(FIGURE_EVERY))
+                    .into_dir(&job.dir)
+                    .execute()
+                    .with_context(|| format!("run {} / {} failed", job.trajectory, job.controller));
+                // the series go to the report, the rest stays for the table and metrics.json
+                let out = out.map(|mut out| {
+                    let series = std::mem::take(&mut out.series);
+                    let summary = out.clone();
+                    out.series = series;
+                    *lock(&data[i]) = Some(run_data(&job.built, out));
+                    summary
+                });
+                let r = record(
+                    spec,
+                    out.as_ref().map(Clone::clone).map_err(|e| format!("{e:#}")),
+                );
+                *lock(slot) = Some(out);
+                let t = trajectory_of[i];
+                if left[t].fetch_sub(1, Ordering::AcqRel) == 1 {
+                    scope.spawn(move |_| {
+                        let runs: Option<Vec<_>> = (0..n_jobs)
+                            .filter(|&k| trajectory_of[k] == t)
+                            .map(|k| lock(&data[k]).take())
+                            .collect();
+                        // a run that failed leaves its trajectory out: the command stops below
+                        if let Some(runs) = runs {
+                            builder.add(runs);
+                        }
+                    });
+                }
+                r
+            },
+            |_| bar.inc(1),
+        )
+    })?;
     bar.finish_and_clear();
     drop(writer);
 
@@ -181,13 +235,22 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
             .with_context(|| format!("run {} / {} did not run", job.trajectory, job.controller))?;
         outputs.push(out?);
     }
-    study_output::finalize(&plan, metric_keys(), &study_dir)?;
-
     let entries: Vec<_> = outputs.iter().filter_map(RunOutput::entry).collect();
-    writer::write_file(
-        &args.out.join(study::METRICS_FILE),
-        study::metrics_json(&entries).as_bytes(),
-    )?;
+    // the study's tables and metrics.json beside the rest of the report
+    let (study_files, finished) = rayon::join(
+        || -> anyhow::Result<()> {
+            study_output::finalize(&plan, metric_keys(), &study_dir)?;
+            writer::write_file(
+                &args.out.join(study::METRICS_FILE),
+                study::metrics_json(&entries).as_bytes(),
+            )?;
+            Ok(())
+        },
+        || report.finish(setup),
+    );
+    study_files?;
+    let (comparison, files) = finished
+        .with_context(|| format!("cannot write the report under {}", args.out.display()))?;
 
     let incomplete: Vec<String> = jobs
         .iter()
@@ -199,10 +262,6 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
         })
         .collect();
     let idle: Vec<bool> = outputs.iter().map(|o| o.scheduler_idle).collect();
-    let comparison = comparison(&jobs, outputs)?;
-    let options = report_options(&jobs)?;
-    let files = report::write_report_with(&comparison, &args.out, &options)
-        .with_context(|| format!("cannot write the report under {}", args.out.display()))?;
     // every file is written: now the table
     super::output::stdout(&format!(
         "{}\nreport: {}\nmetrics: {} and {}\nstudy: {} ({}, {}, {})\n",
@@ -235,6 +294,11 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The value behind a lock, whether or not a thread panicked while holding it.
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 /// A run's data for the report: its series (without the gains of a controller whose gains
 /// are fixed: nothing scheduled to draw) and metrics.
 pub fn run_data(built: &BuiltScenario, out: RunOutput) -> report::RunData {
@@ -256,19 +320,6 @@ pub fn run_data(built: &BuiltScenario, out: RunOutput) -> report::RunData {
         metrics: out.metrics.unwrap_or(report::Metrics::UNAVAILABLE),
         incomplete: out.incomplete,
     }
-}
-
-/// The report's input: the setup in words, and each run's series and metrics.
-fn comparison(jobs: &[Job], outputs: Vec<RunOutput>) -> anyhow::Result<report::Comparison> {
-    let runs = outputs
-        .into_iter()
-        .zip(jobs)
-        .map(|(out, job)| run_data(&job.built, out))
-        .collect();
-    Ok(report::Comparison {
-        setup: setup(jobs)?,
-        runs,
-    })
 }
 
 /// What the report draws: its figures' signals, and for the animations and the scheduler's

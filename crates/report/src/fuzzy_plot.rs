@@ -37,6 +37,7 @@ use std::path::{Path, PathBuf};
 use fractrack_fuzzy::{Engine, FuzzySystem, Term, TermKind, Vars};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use rayon::prelude::*;
 
 use crate::ReportError;
 use crate::figures::{ensure_font, text_style};
@@ -1252,25 +1253,34 @@ pub fn write_fuzzy_figures(
 ) -> Result<(Vec<FuzzyFigure>, Vec<FuzzyFigureFiles>), ReportError> {
     let all = specs(engine, overlay, opts)?;
     std::fs::create_dir_all(dir).map_err(|e| ReportError::io(dir, e))?;
-    let mut figures = Vec::new();
-    let mut files = Vec::new();
-    for f in all {
-        let svg = render_svg(&f, opts)?;
-        let svg_path = dir.join(format!("{}.svg", f.stem));
-        fractrack_sim::writer::write_file(&svg_path, svg.as_bytes())?;
-        let png = if opts.png {
-            let p = dir.join(format!("{}.png", f.stem));
-            render_png(&f, opts, &p)?;
-            Some(p)
-        } else {
-            None
-        };
-        files.push(FuzzyFigureFiles {
-            stem: f.stem.clone(),
-            svg: svg_path,
-            png,
-        });
-        figures.push(figure_of(f, svg));
+    // drawn in parallel, returned (and the first error reported) in order
+    let drawn: Vec<Result<(FuzzyFigure, FuzzyFigureFiles), ReportError>> = all
+        .into_par_iter()
+        .map(|f| {
+            let svg = render_svg(&f, opts)?;
+            let svg_path = dir.join(format!("{}.svg", f.stem));
+            fractrack_sim::writer::write_file(&svg_path, svg.as_bytes())?;
+            let png = if opts.png {
+                let p = dir.join(format!("{}.png", f.stem));
+                render_png(&f, opts, &p)?;
+                Some(p)
+            } else {
+                None
+            };
+            let files = FuzzyFigureFiles {
+                stem: f.stem.clone(),
+                svg: svg_path,
+                png,
+            };
+            Ok((figure_of(f, svg), files))
+        })
+        .collect();
+    let mut figures = Vec::with_capacity(drawn.len());
+    let mut files = Vec::with_capacity(drawn.len());
+    for d in drawn {
+        let (figure, file) = d?;
+        figures.push(figure);
+        files.push(file);
     }
     Ok((figures, files))
 }

@@ -96,6 +96,9 @@ pub mod synthetic;
 mod table;
 
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use rayon::prelude::*;
 
 pub use analysis::{
     BestEntry, ClaimCheck, Findings, PAPER_RISE_TIME_LIMIT, TorqueFinding, TorqueRow, Verdict,
@@ -179,34 +182,246 @@ pub const METRICS_CSV_FILE: &str = "metrics.csv";
 pub const REPORT_FILE: &str = "report.html";
 
 /// Writes the whole report with the given options.
+///
+/// The figures and the animation of each trajectory, the scheduler's pictures and the
+/// metrics table are drawn in parallel (rayon's current pool); every file's contents, and
+/// `report.html`, are the same whatever the number of threads.
 pub fn write_report_with(
     c: &Comparison,
     out_dir: &Path,
     opts: &ReportOptions,
 ) -> Result<ReportFiles, ReportError> {
     c.validate()?;
-    opts.figures.validate()?;
-    std::fs::create_dir_all(out_dir).map_err(|e| ReportError::io(out_dir, e))?;
-    let mut figure_opts = opts.figures.clone();
-    if figure_opts.torque_reference.is_none() {
-        figure_opts.torque_reference = opts.actuator.as_ref().map(|a| a.continuous_torque);
+    let trajectories = c.trajectories();
+    let report = ReportBuilder::new(out_dir, opts, &trajectories)?;
+    trajectories
+        .par_iter()
+        .for_each(|traj| report.add(c.runs_of(traj).cloned().collect()));
+    report.finish(c.setup.clone()).map(|(_, files)| files)
+}
+
+/// A report drawn as its trajectories' runs become available: [`ReportBuilder::add`] draws
+/// one trajectory's figures and animation (from any thread, e.g. while the runs of the other
+/// trajectories are still computed), [`ReportBuilder::finish`] the rest (the scheduler's
+/// pictures, `metrics.csv`, `report.html`). The files are those of [`write_report_with`] on
+/// the comparison of all the runs added, in the order of the trajectories given to
+/// [`ReportBuilder::new`], whatever the order in which they were added.
+///
+/// # Example
+/// ```
+/// use fractrack_report::*;
+/// let c = synthetic::comparison(50);
+/// let dir = tempfile::tempdir().unwrap();
+/// let opts = ReportOptions { figures: FigureOptions { png: false, ..Default::default() },
+///                            ..Default::default() };
+/// let report = ReportBuilder::new(dir.path(), &opts, &c.trajectories()).unwrap();
+/// for traj in c.trajectories().iter().rev() {
+///     report.add(c.runs_of(traj).cloned().collect());
+/// }
+/// let (all, files) = report.finish(c.setup.clone()).unwrap();
+/// assert_eq!(all.trajectories(), c.trajectories());
+/// assert!(files.html.exists());
+/// ```
+#[derive(Debug)]
+pub struct ReportBuilder {
+    out_dir: PathBuf,
+    opts: ReportOptions,
+    /// the figure options with the actuator's torque as the default torque reference
+    figure_opts: FigureOptions,
+    trajectories: Vec<String>,
+    /// per trajectory (in [`Self::trajectories`]' order): its runs and what drawing them gave
+    parts: Mutex<Vec<Option<Added>>>,
+    /// the first call of [`Self::add`] that fitted no trajectory's place
+    misuse: Mutex<Option<ReportError>>,
+}
+
+/// One trajectory's runs and its drawn share of the report.
+type Added = (Vec<RunData>, Result<TrajectoryPart, ReportError>);
+
+/// One trajectory's share of a report, drawn from its runs alone.
+#[derive(Debug)]
+struct TrajectoryPart {
+    /// the controllers of the runs it was drawn from, in order (the figures' colours follow
+    /// a controller's position in this list)
+    controllers: Vec<String>,
+    rendered: Vec<RenderedFigure>,
+    files: Vec<FigureFiles>,
+    animation: Option<pictures::DrawnAnimation>,
+}
+
+impl ReportBuilder {
+    /// A report into `out_dir` (created if missing) of the runs of `trajectories`, in this
+    /// order; the options are checked here, once.
+    pub fn new(
+        out_dir: &Path,
+        opts: &ReportOptions,
+        trajectories: &[&str],
+    ) -> Result<Self, ReportError> {
+        opts.figures.validate()?;
+        ensure_font()?;
+        std::fs::create_dir_all(out_dir).map_err(|e| ReportError::io(out_dir, e))?;
+        let mut figure_opts = opts.figures.clone();
+        if figure_opts.torque_reference.is_none() {
+            figure_opts.torque_reference = opts.actuator.as_ref().map(|a| a.continuous_torque);
+        }
+        Ok(Self {
+            out_dir: out_dir.to_path_buf(),
+            opts: opts.clone(),
+            figure_opts,
+            trajectories: trajectories.iter().map(|t| (*t).to_owned()).collect(),
+            parts: Mutex::new(trajectories.iter().map(|_| None).collect()),
+            misuse: Mutex::new(None),
+        })
     }
-    let (rendered, figures) = write_figures(c, &out_dir.join("figures"), &figure_opts)?;
-    let metrics_csv = out_dir.join(METRICS_CSV_FILE);
-    write_metrics_csv(c, &metrics_csv)?;
-    let findings = analyse(c, opts.actuator.as_ref());
-    let pictures = match &opts.pictures {
-        Some(p) => pictures::write_pictures(c, p, out_dir, opts.figures.png)?,
-        None => pictures::PictureOutput::default(),
-    };
-    let page = render_html_with(c, &findings, &rendered, &pictures.html);
-    let html = out_dir.join(REPORT_FILE);
-    fractrack_sim::writer::write_file(&html, page.as_bytes())?;
-    Ok(ReportFiles {
-        html,
-        metrics_csv,
-        figures,
-        fuzzy_figures: pictures.fuzzy,
-        animations: pictures.animations,
-    })
+
+    /// Adds every run of one trajectory (in the order the report lists them) and draws its
+    /// figures and animation, writing their files. What goes wrong (runs of no trajectory or
+    /// of several, a trajectory not given to [`Self::new`] or added twice, a run that cannot
+    /// be drawn) is returned by [`Self::finish`].
+    pub fn add(&self, runs: Vec<RunData>) {
+        let traj = runs
+            .first()
+            .map(|r| r.trajectory.clone())
+            .unwrap_or_default();
+        let slot = self.trajectories.iter().position(|t| *t == traj);
+        let sub = Comparison {
+            setup: Setup::default(),
+            runs,
+        };
+        let part = if sub.runs.iter().any(|r| r.trajectory != traj) {
+            Err(not_added(
+                traj.clone(),
+                "the runs added at once must be of one trajectory",
+            ))
+        } else if slot.is_none() {
+            Err(not_added(
+                traj.clone(),
+                "is not one of the report's trajectories",
+            ))
+        } else {
+            self.draw(&traj, &sub)
+        };
+        let mut parts = self.parts.lock().unwrap_or_else(|e| e.into_inner());
+        match slot.and_then(|i| parts.get_mut(i)) {
+            Some(entry) if entry.is_none() => *entry = Some((sub.runs, part)),
+            Some(_) => self.misuse(not_added(traj, "was added twice")),
+            None => self.misuse(
+                part.err()
+                    .unwrap_or_else(|| not_added(traj, "is not one of the report's trajectories")),
+            ),
+        }
+    }
+
+    /// Keeps the first misuse of [`Self::add`] for [`Self::finish`].
+    fn misuse(&self, e: ReportError) {
+        let mut first = self.misuse.lock().unwrap_or_else(|e| e.into_inner());
+        first.get_or_insert(e);
+    }
+
+    /// One trajectory's figures and animation, drawn in parallel.
+    fn draw(&self, traj: &str, sub: &Comparison) -> Result<TrajectoryPart, ReportError> {
+        sub.validate()?;
+        let animate = self.opts.pictures.as_ref().filter(|p| p.animations);
+        let (figures, animation) = rayon::join(
+            || write_figures(sub, &self.out_dir.join("figures"), &self.figure_opts),
+            || match animate {
+                Some(p) => pictures::write_animation(sub, traj, p, &self.out_dir),
+                None => Ok(None),
+            },
+        );
+        let (rendered, files) = figures?;
+        Ok(TrajectoryPart {
+            controllers: sub.controllers().into_iter().map(str::to_owned).collect(),
+            rendered,
+            files,
+            animation: animation?,
+        })
+    }
+
+    /// Draws the rest of the report (the scheduler's pictures, `metrics.csv`, `report.html`)
+    /// once every trajectory is added; returns the comparison of all the runs (`setup` and
+    /// the runs in trajectory order) and the files. The first error, in trajectory order, of
+    /// [`Self::add`] is returned here.
+    pub fn finish(self, setup: Setup) -> Result<(Comparison, ReportFiles), ReportError> {
+        if let Some(e) = self.misuse.into_inner().unwrap_or_else(|e| e.into_inner()) {
+            return Err(e);
+        }
+        let parts = self.parts.into_inner().unwrap_or_else(|e| e.into_inner());
+        let mut runs = Vec::new();
+        let mut drawn = Vec::with_capacity(parts.len());
+        for (traj, part) in self.trajectories.iter().zip(parts) {
+            let (r, part) = part.ok_or_else(|| not_added(traj.clone(), "was never added"))?;
+            runs.extend(r);
+            drawn.push(part?);
+        }
+        let c = Comparison { setup, runs };
+        c.validate()?;
+        let controllers = c.controllers();
+        // a trajectory without some controller draws the others in other colours than the
+        // whole comparison does: then the figures are drawn again from all the runs
+        let consistent = drawn.iter().all(|p| p.controllers == controllers);
+        let out_dir = &self.out_dir;
+        let opts = &self.opts;
+        let (figures, (table, scheduler)) = rayon::join(
+            || {
+                if consistent {
+                    Ok(None)
+                } else {
+                    write_figures(&c, &out_dir.join("figures"), &self.figure_opts).map(Some)
+                }
+            },
+            || {
+                rayon::join(
+                    || {
+                        let metrics_csv = out_dir.join(METRICS_CSV_FILE);
+                        write_metrics_csv(&c, &metrics_csv)
+                            .map(|()| (metrics_csv, analyse(&c, opts.actuator.as_ref())))
+                    },
+                    || match &opts.pictures {
+                        Some(p) => pictures::write_scheduler(&c, p, out_dir, opts.figures.png),
+                        None => Ok(Default::default()),
+                    },
+                )
+            },
+        );
+        let (metrics_csv, findings) = table?;
+        let (mut sections, fuzzy_figures) = scheduler?;
+        let (rendered, figures) = match figures? {
+            Some(redrawn) => redrawn,
+            None => {
+                let mut rendered = Vec::new();
+                let mut files = Vec::new();
+                for p in &mut drawn {
+                    rendered.append(&mut p.rendered);
+                    files.append(&mut p.files);
+                }
+                (rendered, files)
+            }
+        };
+        let animations: Vec<_> = drawn.iter().filter_map(|p| p.animation.as_ref()).collect();
+        sections.push_str(&pictures::animations_section(&animations));
+        let page = render_html_with(&c, &findings, &rendered, &sections);
+        let html = out_dir.join(REPORT_FILE);
+        fractrack_sim::writer::write_file(&html, page.as_bytes())?;
+        let animations = animations.iter().map(|a| a.page.clone()).collect();
+        Ok((
+            c,
+            ReportFiles {
+                html,
+                metrics_csv,
+                figures,
+                fuzzy_figures,
+                animations,
+            },
+        ))
+    }
+}
+
+/// A trajectory [`ReportBuilder`] could not take.
+fn not_added(trajectory: String, reason: &'static str) -> ReportError {
+    ReportError::InvalidData {
+        what: "report trajectory".to_owned(),
+        value: format!("{trajectory:?}"),
+        reason,
+    }
 }

@@ -118,15 +118,14 @@ pub fn operating_points(c: &Comparison) -> Option<OperatingPoints> {
     })
 }
 
-/// What [`write_pictures`] produced.
-#[derive(Debug, Clone, Default)]
-pub(crate) struct PictureOutput {
-    /// the HTML sections (scheduler, animations) for the report
+/// One trajectory's animation, written: its piece of the report's animations section and
+/// its standalone page.
+#[derive(Debug, Clone)]
+pub(crate) struct DrawnAnimation {
+    /// the section's HTML for this trajectory (heading, animation, note)
     pub html: String,
-    /// the scheduler's figure files
-    pub fuzzy: Vec<FuzzyFigureFiles>,
-    /// the standalone animation pages
-    pub animations: Vec<PathBuf>,
+    /// `<out>/animations/<trajectory>.html`
+    pub page: PathBuf,
 }
 
 /// The animation input of one trajectory of a comparison (its reference from the run with
@@ -164,91 +163,104 @@ pub fn animation_input<'a>(
     })
 }
 
-/// Draws the scheduler's pictures and the animations, writes their files under `out_dir`, and
-/// returns the report's HTML sections.
-pub(crate) fn write_pictures(
+/// Draws the scheduler's pictures (if [`Pictures::scheduler`]), writes their files under
+/// `out_dir/figures/`, and returns the report's scheduler section and the files.
+pub(crate) fn write_scheduler(
     c: &Comparison,
     p: &Pictures,
     out_dir: &Path,
     png: bool,
-) -> Result<PictureOutput, ReportError> {
-    let mut out = PictureOutput::default();
-    if let Some(engine) = &p.scheduler {
-        let overlay = operating_points(c).filter(|o| {
-            engine.input_index(&o.x_input).is_some() && engine.input_index(&o.y_input).is_some()
-        });
-        let opts = FuzzyPlotOptions {
-            png,
-            ..p.fuzzy.clone()
-        };
-        let (figures, files) =
-            write_fuzzy_figures(engine, overlay.as_ref(), &out_dir.join("figures"), &opts)?;
-        out.fuzzy = files;
+) -> Result<(String, Vec<FuzzyFigureFiles>), ReportError> {
+    let mut html = String::new();
+    let Some(engine) = &p.scheduler else {
+        return Ok((html, Vec::new()));
+    };
+    let overlay = operating_points(c).filter(|o| {
+        engine.input_index(&o.x_input).is_some() && engine.input_index(&o.y_input).is_some()
+    });
+    let opts = FuzzyPlotOptions {
+        png,
+        ..p.fuzzy.clone()
+    };
+    let (figures, files) =
+        write_fuzzy_figures(engine, overlay.as_ref(), &out_dir.join("figures"), &opts)?;
+    let _ = writeln!(
+        html,
+        "<h2>The fuzzy gain scheduler</h2>\n<p class=\"note\">The scheduler `{}` of the \
+         fuzzy controllers (docs/control.md §2.2): its terms, then its gains over the two \
+         inputs, computed by the system itself{}.</p>",
+        escape_html(&engine.name),
+        match &overlay {
+            Some(o) => format!(
+                ", with the {} operating points of the runs marked",
+                o.points.len()
+            ),
+            None => String::new(),
+        }
+    );
+    let mut in_surfaces = false;
+    for f in &figures {
+        if matches!(f.kind, FuzzyFigureKind::Surface { .. }) && !in_surfaces {
+            in_surfaces = true;
+            html.push_str("<h3>Control surfaces</h3>\n");
+        } else if !in_surfaces && matches!(f.kind, FuzzyFigureKind::Input { index: 0 }) {
+            html.push_str("<h3>Membership functions</h3>\n");
+        }
         let _ = writeln!(
-            out.html,
-            "<h2>The fuzzy gain scheduler</h2>\n<p class=\"note\">The scheduler `{}` of the \
-             fuzzy controllers (docs/control.md §2.2): its terms, then its gains over the two \
-             inputs, computed by the system itself{}.</p>",
-            escape_html(&engine.name),
-            match &overlay {
-                Some(o) => format!(
-                    ", with the {} operating points of the runs marked",
-                    o.points.len()
-                ),
-                None => String::new(),
-            }
+            html,
+            "<figure>\n{}\n<figcaption>{} ({}.svg)</figcaption>\n</figure>",
+            inline_svg(&f.svg),
+            escape_html(&f.caption),
+            escape_html(&f.stem)
         );
-        let mut in_surfaces = false;
-        for f in &figures {
-            if matches!(f.kind, FuzzyFigureKind::Surface { .. }) && !in_surfaces {
-                in_surfaces = true;
-                out.html.push_str("<h3>Control surfaces</h3>\n");
-            } else if !in_surfaces && matches!(f.kind, FuzzyFigureKind::Input { index: 0 }) {
-                out.html.push_str("<h3>Membership functions</h3>\n");
-            }
-            let _ = writeln!(
-                out.html,
-                "<figure>\n{}\n<figcaption>{} ({}.svg)</figcaption>\n</figure>",
-                inline_svg(&f.svg),
-                escape_html(&f.caption),
-                escape_html(&f.stem)
-            );
-        }
     }
-    if p.animations {
-        let mut section = String::new();
-        for traj in c.trajectories() {
-            let Some(input) = animation_input(c, traj, p.robot) else {
-                continue;
-            };
-            let anim = animation(&input, &p.animation)?;
-            let dir = out_dir.join("animations");
-            std::fs::create_dir_all(&dir).map_err(|e| ReportError::io(&dir, e))?;
-            let page = dir.join(format!("{traj}.html"));
-            let title = format!("{traj}: the robots of the comparison");
-            fractrack_sim::writer::write_file(&page, standalone_html(&anim, &title).as_bytes())?;
-            let _ = writeln!(
-                section,
-                "<h3>{t}</h3>\n{}<p class=\"note\">{} frames, one every {:.3} s of simulated \
-                 time; also as a page of its own: animations/{t}.html</p>",
-                anim.html,
-                anim.frames,
-                anim.frame_dt,
-                t = escape_html(traj)
-            );
-            out.animations.push(page);
-        }
-        if !section.is_empty() {
-            out.html.push_str(
-                "<h2>Animations</h2>\n<p class=\"note\">Each controller's robot (footprint \
-                 2b × 2b around the axle midpoint, wheels, heading wedge) on the reference \
-                 path, the ring the reference point; play, pause, drag the slider. Nothing is \
-                 loaded from elsewhere.</p>\n",
-            );
-            out.html.push_str(&section);
-        }
+    Ok((html, files))
+}
+
+/// Draws the animation of `traj` (if its runs all recorded their heading), writes its page
+/// `out_dir/animations/<traj>.html`, and returns it with its piece of the report's section.
+pub(crate) fn write_animation(
+    c: &Comparison,
+    traj: &str,
+    p: &Pictures,
+    out_dir: &Path,
+) -> Result<Option<DrawnAnimation>, ReportError> {
+    let Some(input) = animation_input(c, traj, p.robot) else {
+        return Ok(None);
+    };
+    let anim = animation(&input, &p.animation)?;
+    let dir = out_dir.join("animations");
+    std::fs::create_dir_all(&dir).map_err(|e| ReportError::io(&dir, e))?;
+    let page = dir.join(format!("{traj}.html"));
+    let title = format!("{traj}: the robots of the comparison");
+    fractrack_sim::writer::write_file(&page, standalone_html(&anim, &title).as_bytes())?;
+    let html = format!(
+        "<h3>{t}</h3>\n{}<p class=\"note\">{} frames, one every {:.3} s of simulated \
+         time; also as a page of its own: animations/{t}.html</p>\n",
+        anim.html,
+        anim.frames,
+        anim.frame_dt,
+        t = escape_html(traj)
+    );
+    Ok(Some(DrawnAnimation { html, page }))
+}
+
+/// The report's animations section of the trajectories' animations, in order (empty without
+/// any).
+pub(crate) fn animations_section(animations: &[&DrawnAnimation]) -> String {
+    if animations.is_empty() {
+        return String::new();
     }
-    Ok(out)
+    let mut html = String::from(
+        "<h2>Animations</h2>\n<p class=\"note\">Each controller's robot (footprint \
+         2b × 2b around the axle midpoint, wheels, heading wedge) on the reference \
+         path, the ring the reference point; play, pause, drag the slider. Nothing is \
+         loaded from elsewhere.</p>\n",
+    );
+    for a in animations {
+        html.push_str(&a.html);
+    }
+    html
 }
 
 #[cfg(test)]

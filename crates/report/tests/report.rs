@@ -5,8 +5,8 @@ use std::fs;
 use std::path::Path;
 
 use fractrack_report::{
-    FigureKind, FigureOptions, ReportError, ReportOptions, controller_label, format_table,
-    synthetic, write_report_with,
+    FigureKind, FigureOptions, ReportBuilder, ReportError, ReportOptions, controller_label,
+    format_table, synthetic, write_report_with,
 };
 
 fn small_options() -> ReportOptions {
@@ -334,4 +334,110 @@ fn degenerate_series_render_without_panicking() {
     assert!(table.contains("NaN "), "{table}");
     let csv = fs::read_to_string(&files.metrics_csv).unwrap();
     assert!(csv.contains("line,fopid,NaN,"), "{csv}");
+}
+
+#[test]
+fn files_do_not_depend_on_the_threads_or_the_order_trajectories_are_added() {
+    // three trajectories keep the debug-build PNG rendering short
+    let mut cmp = synthetic::comparison(81);
+    cmp.runs
+        .retain(|r| ["line", "l-shape", "circle"].contains(&r.trajectory.as_str()));
+    let pool = |n| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap()
+    };
+    let one = tempfile::tempdir().unwrap();
+    let three = tempfile::tempdir().unwrap();
+    let built = tempfile::tempdir().unwrap();
+    pool(1)
+        .install(|| write_report_with(&cmp, one.path(), &small_options()))
+        .unwrap();
+    pool(3)
+        .install(|| write_report_with(&cmp, three.path(), &small_options()))
+        .unwrap();
+    let (back, _) = pool(2).install(|| {
+        let trajectories = cmp.trajectories();
+        let report = ReportBuilder::new(built.path(), &small_options(), &trajectories).unwrap();
+        // added last trajectory first, from the pool's threads
+        rayon::scope(|s| {
+            for traj in trajectories.iter().rev() {
+                let (report, cmp) = (&report, &cmp);
+                s.spawn(move |_| report.add(cmp.runs_of(traj).cloned().collect()));
+            }
+        });
+        report.finish(cmp.setup.clone()).unwrap()
+    });
+    // (not `==`: the synthetic metrics hold NaN)
+    let names = |c: &fractrack_report::Comparison| {
+        c.runs
+            .iter()
+            .map(|r| (r.trajectory.clone(), r.controller.clone(), r.series.clone()))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(back.setup, cmp.setup);
+    assert_eq!(names(&back), names(&cmp));
+    let fa = all_files(one.path());
+    for other in [three.path(), built.path()] {
+        let fb = all_files(other);
+        assert_eq!(
+            fa.iter().map(|f| &f.0).collect::<Vec<_>>(),
+            fb.iter().map(|f| &f.0).collect::<Vec<_>>()
+        );
+        for ((name, da), (_, db)) in fa.iter().zip(&fb) {
+            assert!(da == db, "{name} differs");
+        }
+    }
+}
+
+#[test]
+fn a_report_builder_names_the_trajectory_it_cannot_take() {
+    let mut cmp = synthetic::comparison(20);
+    cmp.runs
+        .retain(|r| ["line", "circle"].contains(&r.trajectory.as_str()));
+    let opts = ReportOptions {
+        figures: FigureOptions {
+            png: false,
+            ..small_options().figures
+        },
+        pictures: None,
+        ..Default::default()
+    };
+    let runs = |t: &str| cmp.runs_of(t).cloned().collect::<Vec<_>>();
+    let dir = tempfile::tempdir().unwrap();
+    let finish = |adds: &[&str]| {
+        let report = ReportBuilder::new(dir.path(), &opts, &["line", "circle"]).unwrap();
+        for t in adds {
+            report.add(runs(t));
+        }
+        report.finish(cmp.setup.clone()).unwrap_err().to_string()
+    };
+    let missing = finish(&["line"]);
+    assert!(
+        missing.contains("\"circle\"") && missing.contains("never added"),
+        "{missing}"
+    );
+    let twice = finish(&["line", "line", "circle"]);
+    assert!(
+        twice.contains("\"line\"") && twice.contains("twice"),
+        "{twice}"
+    );
+    let mut sinusoid = synthetic::comparison(20);
+    sinusoid.runs.retain(|r| r.trajectory == "sinusoid");
+    let report = ReportBuilder::new(dir.path(), &opts, &["line", "circle"]).unwrap();
+    report.add(runs("line"));
+    report.add(runs("circle"));
+    report.add(sinusoid.runs);
+    let unknown = report.finish(cmp.setup.clone()).unwrap_err().to_string();
+    assert!(
+        unknown.contains("\"sinusoid\"") && unknown.contains("not one of"),
+        "{unknown}"
+    );
+    let mut mixed = runs("line");
+    mixed.extend(runs("circle"));
+    let report = ReportBuilder::new(dir.path(), &opts, &["line", "circle"]).unwrap();
+    report.add(mixed);
+    let mixed = report.finish(cmp.setup.clone()).unwrap_err().to_string();
+    assert!(mixed.contains("one trajectory"), "{mixed}");
 }
