@@ -322,14 +322,27 @@ impl ReportBuilder {
     fn draw(&self, traj: &str, sub: &Comparison) -> Result<TrajectoryPart, ReportError> {
         sub.validate()?;
         let animate = self.opts.pictures.as_ref().filter(|p| p.animations);
-        let (figures, animation) = rayon::join(
-            || write_figures(sub, &self.out_dir.join("figures"), &self.figure_opts),
+        let dir = self.out_dir.join("figures");
+        // the figures in two halves, so that the last trajectory's do not hold up the report
+        // on one thread (each half derives the trajectory's figure data once more: cheap next
+        // to drawing); FigureKind::ALL is the order they are drawn in
+        let (first, second) = FigureKind::ALL.split_at(FigureKind::ALL.len() / 2);
+        let ((a, b), animation) = rayon::join(
+            || {
+                rayon::join(
+                    || write_figures_of(sub, &dir, &self.figure_opts, first),
+                    || write_figures_of(sub, &dir, &self.figure_opts, second),
+                )
+            },
             || match animate {
                 Some(p) => pictures::write_animation(sub, traj, p, &self.out_dir),
                 None => Ok(None),
             },
         );
-        let (rendered, files) = figures?;
+        let (mut rendered, mut files) = a?;
+        let (more_rendered, more_files) = b?;
+        rendered.extend(more_rendered);
+        files.extend(more_files);
         Ok(TrajectoryPart {
             controllers: sub.controllers().into_iter().map(str::to_owned).collect(),
             rendered,

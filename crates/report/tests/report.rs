@@ -441,3 +441,18 @@ fn a_report_builder_names_the_trajectory_it_cannot_take() {
     let mixed = report.finish(cmp.setup.clone()).unwrap_err().to_string();
     assert!(mixed.contains("one trajectory"), "{mixed}");
 }
+
+#[test]
+fn a_trajectory_s_figures_are_drawn_in_the_order_of_figure_kind_all() {
+    // the report draws a trajectory's figures in parts by kind and puts them back in this order
+    let mut cmp = synthetic::comparison(30);
+    cmp.runs.retain(|r| r.trajectory == "circle");
+    let figs = fractrack_report::render_svg_figures(&cmp, &small_options().figures).unwrap();
+    let kinds: Vec<FigureKind> = figs.iter().map(|f| f.kind).collect();
+    let in_order: Vec<FigureKind> = FigureKind::ALL
+        .into_iter()
+        .filter(|k| kinds.contains(k))
+        .collect();
+    assert_eq!(kinds, in_order);
+    assert!(kinds.len() >= 5, "{kinds:?}");
+}

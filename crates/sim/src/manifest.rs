@@ -229,10 +229,17 @@ pub(crate) fn forget_temporary(tmp: &Path) {
     });
 }
 
-/// Records `dest` as fractrack's own (it has just been put in place).
-pub(crate) fn record(dest: &Path) {
+/// Records `dest` as fractrack's own (it has just been put in place by renaming `tmp`, a
+/// temporary in the same directory) and forgets `tmp`, in one store of the manifest: each
+/// store replaces the manifest file, which on a file system that discards freed blocks
+/// (ext4 `discard`) waits for the disk.
+pub(crate) fn record_renamed(tmp: &Path, dest: &Path) {
+    let tmp_name = split(tmp).filter(|(dir, _)| split(dest).is_some_and(|(d, _)| d == *dir));
     update(dest, |m, name| {
         m.files.insert(name);
+        if let Some((_, tmp_name)) = tmp_name {
+            m.pending.remove(&tmp_name);
+        }
     });
 }
 
@@ -299,5 +306,34 @@ mod tests {
         let odd = Manifest::parse("file\nfile a b\ntmp x notapid\nsomething else\nfile ok\n");
         assert_eq!(odd.files.iter().collect::<Vec<_>>(), ["a b", "ok"]);
         assert!(odd.pending.is_empty());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_committed_file_is_recorded_and_its_temporary_forgotten_in_one_store() {
+        let dir = tempfile::tempdir().unwrap();
+        guard(dir.path(), false);
+        let manifest = || std::fs::read_to_string(dir.path().join(MANIFEST_FILE)).unwrap();
+        let mut f = crate::writer::AtomicFile::create(&dir.path().join("a.csv")).unwrap();
+        let tmp = f
+            .temp_path()
+            .file_name()
+            .unwrap()
+            .to_string_lossy()
+            .into_owned();
+        let during = manifest();
+        assert!(during.contains(&format!("tmp {tmp} ")), "{during}");
+        std::io::Write::write_all(&mut f, b"x").unwrap();
+        let tmp_path = f.temp_path().to_path_buf();
+        f.commit().unwrap();
+        let after = manifest();
+        assert!(after.contains("file a.csv\n"), "{after}");
+        assert!(!after.contains("tmp "), "{after}");
+        // the renamed temporary is already forgotten: dropping its registration stores nothing
+        let before_forget = std::fs::metadata(dir.path().join(MANIFEST_FILE)).unwrap();
+        forget_temporary(&tmp_path);
+        let after_forget = std::fs::metadata(dir.path().join(MANIFEST_FILE)).unwrap();
+        use std::os::unix::fs::MetadataExt;
+        assert_eq!(before_forget.ino(), after_forget.ino());
     }
 }

@@ -207,9 +207,12 @@ impl AtomicFile {
                 .sync_data()
                 .map_err(|e| WriteError::new(&dest, e))?;
         }
+        let tmp_path = tmp.path().to_path_buf();
         tmp.persist(&dest)
             .map_err(|e| WriteError::new(&dest, e.error))?;
-        crate::manifest::record(&dest);
+        // recorded and its temporary forgotten at once (dropping `_live` then finds nothing
+        // left to forget)
+        crate::manifest::record_renamed(&tmp_path, &dest);
         Ok(())
     }
 }
