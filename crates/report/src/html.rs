@@ -53,6 +53,33 @@ td.best{font-weight:bold;background:#e8f4e8}.holds{color:#1a7f1a;font-weight:bol
 figure{margin:1em 0}figure svg{max-width:100%;height:auto}figcaption{font-size:0.9em;color:#555}\
 .note{color:#555;font-size:0.9em}tr.incomplete td{color:#999}";
 
+/// One row of a claims table (claim, verdict, evidence with its details as a list), the same in
+/// `paper`'s report and the study report.
+pub(crate) fn claim_row(
+    out: &mut String,
+    claim: &str,
+    verdict: Verdict,
+    finding: &str,
+    details: &[String],
+) {
+    let _ = write!(
+        out,
+        "<tr><td>{}</td><td><span class=\"{}\">{}</span></td><td>{}",
+        escape_html(claim),
+        verdict_class(verdict),
+        escape_html(verdict.as_str()),
+        escape_html(finding)
+    );
+    if !details.is_empty() {
+        out.push_str("<ul>");
+        for d in details {
+            let _ = write!(out, "<li>{}</li>", escape_html(d));
+        }
+        out.push_str("</ul>");
+    }
+    out.push_str("</td></tr>\n");
+}
+
 pub(crate) fn verdict_class(v: Verdict) -> &'static str {
     match v {
         Verdict::Holds => "holds",
@@ -158,22 +185,7 @@ pub fn render_html_with(
          <th>in this simulation</th><th>evidence</th></tr>\n",
     );
     for k in &findings.claims {
-        let _ = write!(
-            out,
-            "<tr><td>{}</td><td><span class=\"{}\">{}</span></td><td>{}",
-            escape_html(&k.claim),
-            verdict_class(k.verdict),
-            escape_html(k.verdict.as_str()),
-            escape_html(&k.finding)
-        );
-        if !k.details.is_empty() {
-            out.push_str("<ul>");
-            for d in &k.details {
-                let _ = write!(out, "<li>{}</li>", escape_html(d));
-            }
-            out.push_str("</ul>");
-        }
-        out.push_str("</td></tr>\n");
+        claim_row(&mut out, &k.claim, k.verdict, &k.finding, &k.details);
     }
     out.push_str("</table>\n");
 

@@ -44,7 +44,7 @@ use crate::distribution_plot::{
     DistributionFigure, DistributionKind, DistributionSample, write_distribution,
 };
 use crate::figures::{FigureKind, FigureOptions, RenderedFigure, write_figures_of};
-use crate::html::{STYLE, escape_html, inline_svg, verdict_class};
+use crate::html::{STYLE, claim_row, escape_html, inline_svg, verdict_class};
 use crate::model::{Comparison, Metrics, RunData, Setup};
 use crate::palette::series_style;
 use crate::study_data::{
@@ -470,22 +470,7 @@ pub fn write_study_report(
             out.push_str("<h3>The paper's claims here</h3>\n<table>\n<tr><th>claim</th><th>verdict</th><th>evidence</th></tr>\n");
             for (claim, per) in PAPER_CLAIMS.iter().zip(&claims) {
                 let Some(Some(c)) = per.get(gi) else { continue };
-                let _ = write!(
-                    out,
-                    "<tr><td>{}</td><td><span class=\"{}\">{}</span></td><td>{}",
-                    escape_html(claim.claim),
-                    verdict_class(c.verdict),
-                    c.verdict.as_str(),
-                    escape_html(&c.finding)
-                );
-                if !c.details.is_empty() {
-                    out.push_str("<ul>");
-                    for d in &c.details {
-                        let _ = write!(out, "<li>{}</li>", escape_html(d));
-                    }
-                    out.push_str("</ul>");
-                }
-                out.push_str("</td></tr>\n");
+                claim_row(&mut out, claim.claim, c.verdict, &c.finding, &c.details);
             }
             out.push_str("</table>\n");
         }
