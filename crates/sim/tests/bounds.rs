@@ -81,6 +81,6 @@ fn toml_errors_escape_control_characters_and_cut_long_lines() {
 fn an_unrepresentable_filter_names_its_key() {
     let text = format!("{CLOSED}n = 1e308\n");
     let e = build(&text).unwrap_err();
-    assert!(e.contains("controller.n = 100000000"), "{e}");
+    assert!(e.contains("controller.n = 1e308,"), "{e}");
     assert!(e.contains("cannot represent"), "{e}");
 }
