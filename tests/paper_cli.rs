@@ -234,6 +234,75 @@ fn paper_metrics_files_are_byte_identical_to_the_golden_files() {
     }
 }
 
+/// Largest relative change of a metric of `fractrack paper` against the reference values of
+/// `tests/golden/paper-metrics-12fff28.json` (the release binary of 12fff28, the first exact
+/// reproduction): the arithmetic may be reordered for speed (partial sums, shared
+/// trigonometry), which moves results at the rounding level, never more than this.
+const PAPER_RELATIVE_TOLERANCE: f64 = 1e-9;
+
+/// Every metric of `fractrack paper`'s `metrics.json` agrees with the 12fff28 reference values
+/// to [`PAPER_RELATIVE_TOLERANCE`] (relative, with an absolute floor of 1e-15 for values near
+/// 0); a "never" (null) stays null. Reports the largest deviation on stderr.
+#[test]
+#[ignore = "runs the whole comparison; in CI with --release"]
+fn paper_metrics_agree_with_the_reference_values_to_the_stated_tolerance() {
+    let dir = tempfile::tempdir().unwrap();
+    paper(dir.path(), None);
+    let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
+    let load = |p: &Path| -> serde_json::Value {
+        serde_json::from_slice(&read(p)).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+    };
+    let (got, want) = (
+        load(&dir.path().join("metrics.json")),
+        load(&golden.join("paper-metrics-12fff28.json")),
+    );
+    let (got, want) = (
+        got["runs"].as_array().unwrap(),
+        want["runs"].as_array().unwrap(),
+    );
+    assert_eq!(got.len(), want.len(), "number of runs");
+    let mut worst = (0.0_f64, String::new());
+    for (g, w) in got.iter().zip(want) {
+        let name = format!("{}/{}", w["trajectory"], w["controller"]);
+        assert_eq!(
+            (&g["trajectory"], &g["controller"]),
+            (&w["trajectory"], &w["controller"]),
+            "run order"
+        );
+        let (gm, wm) = (
+            g["metrics"].as_object().unwrap(),
+            w["metrics"].as_object().unwrap(),
+        );
+        assert_eq!(
+            gm.keys().collect::<Vec<_>>(),
+            wm.keys().collect::<Vec<_>>(),
+            "{name}: metric keys"
+        );
+        for (key, wv) in wm {
+            let gv = &gm[key];
+            match (gv.as_f64(), wv.as_f64()) {
+                (None, None) => {}
+                (Some(a), Some(b)) => {
+                    let rel = (a - b).abs()
+                        / (a.abs().max(b.abs()).max(1e-15 / PAPER_RELATIVE_TOLERANCE));
+                    if rel > worst.0 {
+                        worst = (rel, format!("{name} {key}: {a} vs {b}"));
+                    }
+                    assert!(
+                        rel <= PAPER_RELATIVE_TOLERANCE,
+                        "{name} {key}: {a} against the reference {b} (relative {rel:e})"
+                    );
+                }
+                _ => panic!("{name} {key}: {gv} against the reference {wv}"),
+            }
+        }
+    }
+    eprintln!(
+        "largest relative deviation from 12fff28: {:e} ({})",
+        worst.0, worst.1
+    );
+}
+
 /// `fractrack paper >/dev/full` and `fractrack paper | head -0`: every file is written before
 /// the table is printed; a full stdout is an error naming it (exit status 1), a reader that
 /// went away ends the command quietly (exit status 0); neither panics.
