@@ -122,6 +122,8 @@ pub mod model;
 pub mod norm;
 pub mod system;
 pub mod term;
+#[cfg(test)]
+mod testing;
 
 pub use error::FuzzyError;
 pub use formula::{Formula, Vars};

@@ -10,10 +10,13 @@
 //! 4. **Term pieces**: the terms of a piecewise-linear output are cut at the union of their
 //!    breakpoints and tabulated as `(value, slope)` per piece, so that evaluation reads the
 //!    straight pieces instead of sampling terms.
-//! 5. **Buffer sizing** (`sizing`): how many activations each output can receive, and how
+//! 5. **Affine images** ([`alias`]): an output whose terms and conclusions are an affine
+//!    (or mirrored) image of an earlier output's takes that output's centroid, mapped.
+//! 6. **Buffer sizing** (`sizing`): how many activations each output can receive, and how
 //!    much the exact integrator can need at once, bounded from the rules; every buffer is
 //!    allocated here, with that capacity, and never grows.
 
+pub(crate) mod alias;
 pub(crate) mod antecedent;
 pub(crate) mod flat;
 pub(crate) mod sizing;
@@ -50,6 +53,8 @@ pub(crate) struct Compiled {
     /// per output, the straight pieces of its terms (exact integration of piecewise-linear
     /// terms only)
     pub tables: Vec<Option<PlTable>>,
+    /// per output, the earlier output whose centroid it is an affine image of ([`alias`])
+    pub aliases: Vec<Option<alias::Alias>>,
     /// sizes of the exact integrator's buffers: activations, points, cuts, terms of the
     /// largest tabulated output
     pub scratch: (usize, usize, usize, usize),
@@ -123,7 +128,9 @@ impl Compiled {
             .map(|(v, _)| v.terms.len())
             .max()
             .unwrap_or(0);
+        let aliases = alias::aliases(&engine);
         Ok(Compiled {
+            aliases,
             engine,
             offsets,
             memberships,

@@ -1,7 +1,9 @@
 //! The exact centroid and bisector as fractrack 12fff28 computed them (the single `defuzz.rs`
 //! of commit 768aae8, copied verbatim but for what evaluates nothing: the sampled rules, the
-//! buffer sizing from an `Engine`, its own tests). A test oracle: the new integrator must give
-//! the same bits on every input, see the tests at the end.
+//! buffer sizing from an `Engine`, its own tests). A test oracle: the new integrator (whose
+//! arithmetic is reordered, and whose outputs may be mapped from another's centroid,
+//! [`crate::compile::alias`]) must agree with it to [`tests::BOUND`] of the output's scale on
+//! every input, see the tests at the end.
 #![allow(dead_code)]
 
 use alloc::vec::Vec;
@@ -931,19 +933,20 @@ mod tests {
 
     use super::*;
     use crate::defuzz::{FuzzyOutput, PlTable as Table, Scratch as NewScratch, exact};
-    use crate::model::defuzzifier::{Defuzzifier, IntegralRule, Integration};
-    use crate::model::engine::Engine;
-    use crate::model::rule_block::RuleBlock;
-    use crate::model::variable::{InputVariable, OutputVariable};
     use crate::system::{FuzzySystem, System};
     use crate::term::TermKind;
     use alloc::format;
     use alloc::string::String;
     use proptest::prelude::*;
 
-    /// The same bits, or both NaN.
-    fn same(new: f64, old: f64) -> bool {
-        new.to_bits() == old.to_bits() || (new.is_nan() && old.is_nan())
+    /// How far a result may be from the oracle's, relative to the output's scale (the larger
+    /// of its span and the magnitudes of its ends): rounding, not method.
+    pub(super) const BOUND: f64 = 1e-12;
+
+    /// Within [`BOUND`] of the output range `(min, max)`'s scale, or both NaN.
+    fn same(new: f64, old: f64, (min, max): (f64, f64)) -> bool {
+        let scale = (max - min).max(min.abs()).max(max.abs());
+        (new - old).abs() <= BOUND * scale || (new.is_nan() && old.is_nan())
     }
 
     /// The new centroid and bisector of `acts` (with the table when `tabulate` and the terms
@@ -977,7 +980,7 @@ mod tests {
             exact::centroid(&out, &mut sc),
             exact::bisector(&out, &mut sc),
         );
-        if same(nc, oc) && same(nb, ob) {
+        if same(nc, oc, (min, max)) && same(nb, ob, (min, max)) {
             Ok(())
         } else {
             Err(format!(
@@ -988,66 +991,10 @@ mod tests {
         }
     }
 
-    /// The paper's gain scheduler (Table I, as `fis/fuzzy-fopidf.fll`): five terms per
-    /// variable evenly spaced over the range, shoulders on the inputs' outer terms.
     fn paper(outputs: [(f64, f64); 3]) -> System {
-        const NAMES: [&str; 5] = ["NG", "N", "Z", "P", "PG"];
-        let five = |min: f64, max: f64, shoulders: bool| {
-            let h = (max - min) / 4.0;
-            (0..5).map(move |k| {
-                let p = min + k as f64 * h;
-                let (inf, name) = (f64::INFINITY, NAMES[k]);
-                Term::new(
-                    name,
-                    match (shoulders, k) {
-                        (true, 0) => TermKind::Trapezoid {
-                            a: -inf,
-                            b: -inf,
-                            c: p,
-                            d: p + h,
-                        },
-                        (true, 4) => TermKind::Trapezoid {
-                            a: p - h,
-                            b: p,
-                            c: inf,
-                            d: inf,
-                        },
-                        _ => TermKind::Triangle {
-                            a: p - h,
-                            b: p,
-                            c: p + h,
-                        },
-                    },
-                )
-            })
-        };
-        let mut e = Engine::new("fuzzy_fopidf");
-        for (name, min, max) in [("e_v", -1.0, 1.0), ("e_omega", -2.0, 2.0)] {
-            let mut v = InputVariable::new(name, min, max);
-            v.terms.extend(five(min, max, true));
-            e.inputs.push(v);
-        }
-        for (name, (min, max)) in ["k_p", "k_i", "k_d"].into_iter().zip(outputs) {
-            let mut v = OutputVariable::new(name, min, max).with_defuzzifier(
-                Defuzzifier::integral(IntegralRule::Centroid, 1000, Integration::Exact),
-            );
-            v.terms.extend(five(min, max, false));
-            e.outputs.push(v);
-        }
-        e.rule_blocks.push(RuleBlock::mamdani("table1"));
-        for (a, ta) in NAMES.iter().enumerate() {
-            for (b, tb) in NAMES.iter().enumerate() {
-                // Table I: K_P and K_I grow with e_v + e_omega, K_D falls
-                let p = (a + b).saturating_sub(2).min(4);
-                let (tp, td) = (NAMES[p], NAMES[4 - p]);
-                let rule = format!(
-                    "if e_v is {ta} and e_omega is {tb} then k_p is {tp} and k_i is {tp} \
-                     and k_d is {td}"
-                );
-                e.add_rule(0, &rule).expect("rule parses");
-            }
-        }
-        e.build().expect("paper scheduler builds")
+        crate::testing::paper_engine(outputs)
+            .build()
+            .expect("paper scheduler builds")
     }
 
     /// Evaluates `s` at `x` and checks every output against the oracle on the activations
@@ -1074,7 +1021,7 @@ mod tests {
                 Vars::EMPTY,
                 &mut old,
             );
-            if !same(yj, want) {
+            if !same(yj, want, (min, max)) {
                 return Err(format!("at {x:?}, output {j}: {yj:e} vs the old {want:e}"));
             }
             for tabulate in [true, false].into_iter().filter(|_| full) {
@@ -1086,7 +1033,7 @@ mod tests {
     }
 
     #[test]
-    fn paper_scheduler_gives_the_old_bits_on_a_dense_grid() {
+    fn paper_scheduler_agrees_with_the_old_centroid_on_a_dense_grid() {
         // e_v and e_omega a little beyond their ranges, through every vertex of their terms
         let mut s = paper([(0.0, 20.0), (0.0, 3.0), (0.0, 0.7)]);
         for i in -120..=120 {
@@ -1100,7 +1047,7 @@ mod tests {
     }
 
     #[test]
-    fn paper_scheduler_gives_the_old_bits_with_other_gain_ranges() {
+    fn paper_scheduler_agrees_with_the_old_centroid_with_other_gain_ranges() {
         let mut s = paper([(0.5, 7.3), (-1.1, 0.13), (1e-3, 2e-3)]);
         for i in -30..=30 {
             for j in -30..=30 {
@@ -1215,7 +1162,7 @@ mod tests {
         #![proptest_config(ProptestConfig::with_cases(1000))]
 
         #[test]
-        fn paper_scheduler_gives_the_old_bits_anywhere(
+        fn paper_scheduler_agrees_with_the_old_centroid_anywhere(
             ev in -1.5f64..1.5,
             ew in -3.0f64..3.0,
         ) {
@@ -1225,7 +1172,7 @@ mod tests {
         }
 
         #[test]
-        fn random_piecewise_linear_outputs_give_the_old_bits(
+        fn random_piecewise_linear_outputs_agree_with_the_old_integrals(
             (terms, acts) in linear_output(),
             agg in aggregation(),
             range in range(),
@@ -1241,7 +1188,7 @@ mod tests {
         #![proptest_config(ProptestConfig::with_cases(200))]
 
         #[test]
-        fn random_curved_outputs_give_the_old_bits(
+        fn random_curved_outputs_agree_with_the_old_integrals(
             (terms, acts) in curved_output(),
             agg in aggregation(),
             range in range(),

@@ -2,7 +2,8 @@
 //!
 //! One evaluation: clamp the inputs (`lock_range`), compute the membership table of every
 //! input term, evaluate every rule block (rule degrees, activation method, firing), then
-//! defuzzify each enabled output from its activations (the crate-private `defuzz` module). Every buffer was
+//! defuzzify each enabled output from its activations (the crate-private `defuzz` module),
+//! or map the centroid of the output it is an affine image of ([`crate::compile::alias`]). Every buffer was
 //! sized by the compile step; nothing allocates, and the error path carries only numbers.
 
 mod evaluation;
@@ -32,6 +33,9 @@ pub struct System {
     plan: Compiled,
     input_values: Vec<f64>,
     output_values: Vec<f64>,
+    /// per output, its defuzzified value before `lock_range` in the last evaluation (read by
+    /// the outputs that are affine images of it, [`crate::compile::alias`])
+    raw: Vec<f64>,
     status: Vec<OutputStatus>,
     /// per output, fixed capacity (a clone keeps it: [`Buf`])
     activations: Vec<Buf<Activated>>,
@@ -84,6 +88,7 @@ impl System {
         System {
             input_values: alloc::vec![f64::NAN; n_in],
             output_values: alloc::vec![f64::NAN; n_out],
+            raw: alloc::vec![f64::NAN; n_out],
             status: alloc::vec![OutputStatus::Default; n_out],
             activations: plan
                 .activations
@@ -112,6 +117,22 @@ impl System {
     /// The current (last evaluated) output values.
     pub fn output_values(&self) -> &[f64] {
         &self.output_values
+    }
+
+    /// The same system computing every output directly, none mapped from another's centroid
+    /// (to test [`crate::compile::alias`] against).
+    #[cfg(test)]
+    pub(crate) fn unaliased(mut self) -> System {
+        for a in &mut self.plan.aliases {
+            *a = None;
+        }
+        self
+    }
+
+    /// Which output each output's centroid is mapped from, and how.
+    #[cfg(test)]
+    pub(crate) fn aliases(&self) -> &[Option<crate::compile::alias::Alias>] {
+        &self.plan.aliases
     }
 
     /// The activations of output `j` in the last evaluation, and its table of straight
@@ -194,6 +215,12 @@ impl System {
             .block(b);
         }
         for (j, v) in engine.outputs.iter().enumerate() {
+            // an affine image of an output defuzzified in this evaluation: its centroid mapped
+            let mapped = self.plan.aliases.get(j).copied().flatten().and_then(|al| {
+                let src = self.raw.get(al.source).copied().unwrap_or(f64::NAN);
+                (self.status.get(al.source) == Some(&OutputStatus::Defuzzified))
+                    .then_some(al.offset + al.scale * src)
+            });
             let Some(status) = self.status.get_mut(j) else {
                 continue;
             };
@@ -211,6 +238,9 @@ impl System {
                     *status = OutputStatus::Default;
                     v.default_value
                 }
+            } else if let Some(m) = mapped {
+                *status = OutputStatus::Defuzzified;
+                m
             } else {
                 *status = OutputStatus::Defuzzified;
                 let vars = Vars {
@@ -236,6 +266,9 @@ impl System {
                     }
                 }
             };
+            if let Some(slot) = self.raw.get_mut(j) {
+                *slot = value;
+            }
             let value = if v.lock_range && !value.is_nan() {
                 value.clamp(v.min, v.max)
             } else {
