@@ -8,14 +8,25 @@
 //! `x = a + (c₂ − c₁)/(s₁ − s₂)`. Cut at all of them, the aggregate is one line on each
 //! sub-piece `[c, d]`, evaluated at its ends and handed to the [`Sink`] in closed form.
 //!
-//! The arithmetic is the one of the first exact centroid (fractrack 12fff28), operation for
-//! operation and piece for piece, so that the paper's results stay the same to the last bit:
-//! every candidate crossing cuts (also those that are not corners), the clipping point of a
-//! single line is a division by its slope, and the sub-pieces go to the sink in increasing
-//! abscissa. What is faster is around it: the crossings live on the call stack and are put
-//! in order by an insertion sort instead of a general sort, and two clipped lines (the
-//! paper's common piece: one rising and one falling term) take a branch-free path whose
-//! crossing of the two lines, which does not depend on the degrees, is tabulated with them.
+//! The arithmetic is free to differ from fractrack's first exact centroid at the rounding
+//! level (the results agree to 1e-12 of the output's scale, a test against that integrator
+//! kept as an oracle): what matters is the exact method, done with as little work as the
+//! piece allows.
+//!
+//! - **One clipped line** ([`clipped`]): one kink, where `L = w`, found with the slope's
+//!   inverse tabulated with the line (a product, no division).
+//! - **Two opposed clipped lines** ([`opposed`], the paper's common piece: a falling and a
+//!   rising term between two peaks). `g_f = min(F, w_f)` is nonincreasing and
+//!   `g_r = min(R, w_r)` nondecreasing, so `h = g_f − g_r` is nonincreasing and changes sign
+//!   once: `μ = g_f` left of that point `x*`, `g_r` right of it. `h` is linear between the
+//!   sorted kinks `{a, k_f, k_r, b}`, so `x*` is one linear interpolation on the segment
+//!   where `h` changes sign; each side is cut at its own kink. At most four sub-pieces, one
+//!   division, no sort.
+//! - **Two clipped lines in general** ([`two_clipped`]) and **up to [`SMALL`] lines**
+//!   (`few`): every candidate crossing cuts (also those that are not corners), put in order
+//!   by a sorting network or an insertion sort on the call stack.
+//!
+//! The sub-pieces go to the sink in increasing abscissa.
 
 use crate::defuzz::line::{Line, lines_mu};
 use crate::defuzz::sink::Sink;
@@ -60,6 +71,78 @@ pub(crate) fn one(a: f64, b: f64, l: &Line, acc: &mut impl Sink) {
             } else {
                 acc.linear(a, b, crate::norm::min(ya, l.w), crate::norm::min(yb, l.w));
             }
+        }
+    }
+}
+
+/// One line `y0 + slope·(x − a)`, clipped at `w`, with `inv = 1/slope` (0 for a flat line).
+#[inline]
+pub(crate) fn clipped(a: f64, b: f64, y0: f64, slope: f64, inv: f64, w: f64, acc: &mut impl Sink) {
+    let yb = y0 + slope * (b - a);
+    let x = a + (w - y0) * inv;
+    let (fa, fb) = (crate::norm::min(y0, w), crate::norm::min(yb, w));
+    if inv != 0.0 && x > a && x < b {
+        acc.linear(a, x, fa, w);
+        acc.linear(x, b, w, fb);
+    } else {
+        acc.linear(a, b, fa, fb);
+    }
+}
+
+/// A line of a piece: `(value at the left end, slope, 1/slope or 0)`, and its clipping level.
+pub(crate) type Clipped = ((f64, f64, f64), f64);
+
+/// `max(min(F, w_f), min(R, w_r))` on `[a, b]` for a nonincreasing `F` and a nondecreasing
+/// `R` of which one is nonnegative at every point (see the module docs).
+#[inline]
+pub(crate) fn opposed(a: f64, b: f64, fall: Clipped, rise: Clipped, acc: &mut impl Sink) {
+    let (((cf, sf, invf), wf), ((cr, sr, invr), wr)) = (fall, rise);
+    let inside = |x: f64, p: f64, q: f64| {
+        if x > p { if x < q { x } else { q } } else { p }
+    };
+    let gf = |x: f64| crate::norm::min(cf + sf * (x - a), wf);
+    let gr = |x: f64| crate::norm::min(cr + sr * (x - a), wr);
+    // g_f is wf up to its kink and F after it; g_r is R up to its kink and wr after it (a
+    // flat line's kink is `a`: its clipped value is the same either side)
+    let kf = inside(a + (wf - cf) * invf, a, b);
+    let kr = inside(a + (wr - cr) * invr, a, b);
+    let h = |x: f64| gf(x) - gr(x);
+    let (ha, hb) = (h(a), h(b));
+    // g_r everywhere (also for NaN), g_f everywhere, or a crossing inside
+    let xs = if ha <= 0.0 || ha.is_nan() {
+        a
+    } else if hb >= 0.0 || hb.is_nan() {
+        b
+    } else {
+        let (p1, p2) = if kf < kr { (kf, kr) } else { (kr, kf) };
+        let (h1, h2) = (h(p1), h(p2));
+        let (p, q, hp, hq) = if h1 < 0.0 {
+            (a, p1, ha, h1)
+        } else if h2 < 0.0 {
+            (p1, p2, h1, h2)
+        } else {
+            (p2, b, h2, hb)
+        };
+        // hp ≥ 0 > hq: h is linear on [p, q]
+        inside(p + (q - p) * (hp / (hp - hq)), p, q)
+    };
+    let v = crate::norm::max(gf(xs), gr(xs));
+    if xs > a {
+        let fa = gf(a);
+        if kf > a && kf < xs {
+            acc.linear(a, kf, fa, wf);
+            acc.linear(kf, xs, wf, v);
+        } else {
+            acc.linear(a, xs, fa, v);
+        }
+    }
+    if b > xs {
+        let fb = gr(b);
+        if kr > xs && kr < b {
+            acc.linear(xs, kr, v, wr);
+            acc.linear(kr, b, wr, fb);
+        } else {
+            acc.linear(xs, b, v, fb);
         }
     }
 }
@@ -131,8 +214,8 @@ pub(crate) fn crossing(a: f64, b: f64, l0: &Line, l1: &Line) -> f64 {
     if x > a && x < b { x } else { b }
 }
 
-/// The common case of [`few`]: the maximum of two clipped lines, with the same crossings,
-/// cuts and values, without branches until the pieces are handed over. The five candidate
+/// The maximum of two clipped lines in general: the crossings, cuts and values of [`few`],
+/// without branches until the pieces are handed over. The five candidate
 /// crossings are computed all (a crossing outside `(a, b)`, or of parallel lines, becomes
 /// `b`, which is a cut already) and put in order by a sorting network; `x01` is
 /// [`crossing`]`(a, b, l0, l1)`.

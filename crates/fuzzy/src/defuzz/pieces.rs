@@ -9,6 +9,19 @@ use crate::formula::Vars;
 use crate::norm::TNorm;
 use crate::term::Term;
 
+/// A term's straight line on one interval of a [`PlTable`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Cell {
+    /// the term
+    pub term: usize,
+    /// its value at the interval's left end
+    pub y0: f64,
+    /// its slope (1 per unit of the output)
+    pub slope: f64,
+    /// `1/slope`, 0 for a flat line (where a clipping level is reached: one product)
+    pub inv: f64,
+}
+
 /// The straight pieces of every term of a piecewise-linear output, precomputed at build time
 /// on the intervals between consecutive breakpoints of all its terms.
 #[derive(Debug, Clone)]
@@ -20,13 +33,17 @@ pub(crate) struct PlTable {
     pub(crate) lines: Vec<Option<(f64, f64)>>,
     /// per term, the intervals `first..end` outside which it is 0
     pub(crate) spans: Vec<(usize, usize)>,
-    /// the nonzero `(term, value at the left end, slope)` of interval `i`:
-    /// `cells[starts[i]..starts[i + 1]]`
-    pub(crate) cells: Vec<(usize, f64, f64)>,
+    /// the nonzero terms of interval `i`: `cells[starts[i]..starts[i + 1]]`
+    pub(crate) cells: Vec<Cell>,
     pub(crate) starts: Vec<usize>,
     /// per interval with two cells, where their lines cross
     /// ([`crate::defuzz::crossings::crossing`]); NaN elsewhere
     pub(crate) cross: Vec<f64>,
+    /// per interval with two cells of which one is nonincreasing and the other
+    /// nondecreasing, and at every point of the interval one of them nonnegative (the case
+    /// of [`crate::defuzz::crossings::opposed`]): whether the first is the nonincreasing one;
+    /// `None` for the other intervals
+    pub(crate) opposed: Vec<Option<bool>>,
     /// most terms nonzero on one interval
     pub(crate) max_cells: usize,
 }
@@ -77,21 +94,47 @@ impl PlTable {
         let mut starts = Vec::with_capacity(n + 1);
         let mut max_cells = 0;
         let mut cross = Vec::with_capacity(n);
+        let mut opposed = Vec::with_capacity(n);
         for (i, w) in xs.windows(2).enumerate() {
             let start = cells.len();
             starts.push(start);
-            for t in 0..terms.len() {
-                if let Some(&Some((y0, slope))) = lines.get(t * n + i) {
-                    cells.push((t, y0, slope));
+            for term in 0..terms.len() {
+                if let Some(&Some((y0, slope))) = lines.get(term * n + i) {
+                    let inv = if slope != 0.0 { 1.0 / slope } else { 0.0 };
+                    cells.push(Cell {
+                        term,
+                        y0,
+                        slope,
+                        inv,
+                    });
                 }
             }
             max_cells = max_cells.max(cells.len() - start);
-            let line =
-                |&(_, y0, slope): &(usize, f64, f64)| Line::new(y0, slope, 0.0, TNorm::Minimum);
-            cross.push(match (w, cells.get(start..)) {
-                ([a, b], Some([c0, c1])) => crossing(*a, *b, &line(c0), &line(c1)),
-                _ => f64::NAN,
-            });
+            let line = |c: &Cell| Line::new(c.y0, c.slope, 0.0, TNorm::Minimum);
+            let (cr, opp) = match (w, cells.get(start..)) {
+                ([a, b], Some([c0, c1])) => {
+                    let x01 = crossing(*a, *b, &line(c0), &line(c1));
+                    // the aggregate never needs its floor 0: at every point one of the lines
+                    // is nonnegative (their maximum is convex: checked at its corner and ends)
+                    let at = |c: &Cell, x: f64| c.y0 + c.slope * (x - a);
+                    let floorless = [*a, x01, *b]
+                        .iter()
+                        .all(|&x| at(c0, x).max(at(c1, x)) >= 0.0);
+                    let opp = if !floorless {
+                        None
+                    } else if c0.slope <= 0.0 && c1.slope >= 0.0 {
+                        Some(true)
+                    } else if c0.slope >= 0.0 && c1.slope <= 0.0 {
+                        Some(false)
+                    } else {
+                        None
+                    };
+                    (x01, opp)
+                }
+                _ => (f64::NAN, None),
+            };
+            cross.push(cr);
+            opposed.push(opp);
         }
         starts.push(cells.len());
         Some(PlTable {
@@ -101,6 +144,7 @@ impl PlTable {
             cells,
             starts,
             cross,
+            opposed,
             max_cells,
         })
     }
@@ -109,7 +153,7 @@ impl PlTable {
 impl PlTable {
     /// The nonzero terms of interval `i` (see [`PlTable::cells`]).
     #[inline]
-    pub(crate) fn cells(&self, i: usize) -> &[(usize, f64, f64)] {
+    pub(crate) fn cells(&self, i: usize) -> &[Cell] {
         match (self.starts.get(i), self.starts.get(i + 1)) {
             (Some(&s), Some(&e)) => self.cells.get(s..e).unwrap_or(&[]),
             _ => &[],

@@ -21,22 +21,23 @@ pub(crate) trait Sink {
     fn smooth(&mut self, lo: f64, hi: f64, a: f64, m: f64, f: &dyn Fn(f64) -> f64);
 }
 
-/// Accumulates `∫μ` and `∫x·μ`, piece by piece in the order the walk hands them over.
+/// Accumulates `∫μ` and `∫x·μ`, piece by piece in the order the walk hands them over, as
+/// `2∫μ` and `6∫x·μ` (the closed forms without their constant divisors, applied once).
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Moments {
-    area: f64,
-    moment: f64,
+    area2: f64,
+    moment6: f64,
 }
 
 impl Moments {
     /// `∫μ`.
     pub(crate) fn area(&self) -> f64 {
-        self.area
+        0.5 * self.area2
     }
 
     /// `∫x·μ / ∫μ`.
     pub(crate) fn centroid(&self) -> f64 {
-        self.moment / self.area
+        self.moment6 / (3.0 * self.area2)
     }
 }
 
@@ -52,13 +53,13 @@ impl Sink for Moments {
     #[inline(always)]
     fn linear(&mut self, c: f64, d: f64, fc: f64, fd: f64) {
         let h = d - c;
-        self.area += 0.5 * h * (fc + fd);
-        self.moment += h * (fc * (2.0 * c + d) + fd * (c + 2.0 * d)) / 6.0;
+        self.area2 += h * (fc + fd);
+        self.moment6 += h * (fc * (2.0 * c + d) + fd * (c + 2.0 * d));
     }
 
     fn smooth(&mut self, _lo: f64, _hi: f64, a: f64, m: f64, _f: &dyn Fn(f64) -> f64) {
-        self.area += a;
-        self.moment += m;
+        self.area2 += 2.0 * a;
+        self.moment6 += 6.0 * m;
     }
 }
 

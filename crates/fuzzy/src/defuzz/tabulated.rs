@@ -5,16 +5,17 @@
 //! Activations of one term merge into the strongest (`max(I(t, w₁), I(t, w₂)) = I(t, max(w₁,
 //! w₂))`), kept in a dense per-term array; only the intervals where an activated term is
 //! nonzero are visited, and on each the few activated lines go to the closed forms of
-//! [`crate::defuzz::crossings`] — no search, no buffer growing. The pieces and the
-//! arithmetic are those of the general walk ([`crate::defuzz::exact`]) on the same table, so
-//! either path gives the same bits.
+//! [`crate::defuzz::crossings`] — no search, no buffer growing; a piece of two opposed terms
+//! (one falling, one rising) and a single clipped term take the cheaper closed forms there.
+//! The general walk ([`crate::defuzz::exact`]) on the same table integrates the same set,
+//! equal to rounding.
 
 use core::cmp::Ordering;
 
 use crate::defuzz::Activated;
 use crate::defuzz::crossings::{self, SMALL};
 use crate::defuzz::line::Line;
-use crate::defuzz::pieces::PlTable;
+use crate::defuzz::pieces::{Cell, PlTable};
 use crate::defuzz::sink::Sink;
 use crate::norm::{SNorm, TNorm};
 
@@ -57,6 +58,12 @@ pub(crate) fn maximum(
         }
     }
     let none = Line::new(0.0, 0.0, 0.0, imp_t);
+    // one activated term on an interval: clipped (min, the slope's inverse tabulated) or
+    // scaled (product)
+    let single = |a: f64, b: f64, c: &Cell, w: f64, sink: &mut _| match imp_t {
+        TNorm::Minimum => crossings::clipped(a, b, c.y0, c.slope, c.inv, w, sink),
+        _ => crossings::one(a, b, &Line::new(c.y0, c.slope, w, imp_t), sink),
+    };
     let degree = |t: usize| degrees.get(t).copied().unwrap_or(0.0);
     for i in lo..hi {
         let (Some(&a), Some(&b)) = (table.xs.get(i), table.xs.get(i + 1)) else {
@@ -64,36 +71,52 @@ pub(crate) fn maximum(
         };
         match *table.cells(i) {
             [] => {}
-            [(t, y0, slope)] => {
-                let w = degree(t);
+            [c] => {
+                let w = degree(c.term);
                 if w > 0.0 {
-                    crossings::one(a, b, &Line::new(y0, slope, w, imp_t), sink);
+                    single(a, b, &c, w, sink);
                 }
             }
             // the common case (two overlapping terms), its crossing tabulated
-            [(t0, y00, s0), (t1, y01, s1)] => {
-                let (w0, w1) = (degree(t0), degree(t1));
-                let (l0, l1) = (Line::new(y00, s0, w0, imp_t), Line::new(y01, s1, w1, imp_t));
+            [c0, c1] => {
+                let (w0, w1) = (degree(c0.term), degree(c1.term));
                 match (w0 > 0.0, w1 > 0.0) {
                     (true, true) if imp_t == TNorm::Minimum => {
-                        let x01 = table.cross.get(i).copied().unwrap_or(f64::NAN);
-                        crossings::two_clipped(a, b, &l0, &l1, x01, sink);
+                        let l = |c: &Cell, w: f64| ((c.y0, c.slope, c.inv), w);
+                        match table.opposed.get(i).copied().flatten() {
+                            Some(true) => crossings::opposed(a, b, l(&c0, w0), l(&c1, w1), sink),
+                            Some(false) => crossings::opposed(a, b, l(&c1, w1), l(&c0, w0), sink),
+                            None => {
+                                let x01 = table.cross.get(i).copied().unwrap_or(f64::NAN);
+                                let (l0, l1) = (
+                                    Line::new(c0.y0, c0.slope, w0, imp_t),
+                                    Line::new(c1.y0, c1.slope, w1, imp_t),
+                                );
+                                crossings::two_clipped(a, b, &l0, &l1, x01, sink);
+                            }
+                        }
                     }
-                    (true, true) => crossings::piece(a, b, &[l0, l1], SNorm::Maximum, sink),
-                    (true, false) => crossings::one(a, b, &l0, sink),
-                    (false, true) => crossings::one(a, b, &l1, sink),
+                    (true, true) => {
+                        let (l0, l1) = (
+                            Line::new(c0.y0, c0.slope, w0, imp_t),
+                            Line::new(c1.y0, c1.slope, w1, imp_t),
+                        );
+                        crossings::piece(a, b, &[l0, l1], SNorm::Maximum, sink)
+                    }
+                    (true, false) => single(a, b, &c0, w0, sink),
+                    (false, true) => single(a, b, &c1, w1, sink),
                     (false, false) => {}
                 }
             }
             ref cells => {
                 let mut lines = [none; SMALL];
                 let mut k = 0usize;
-                for &(t, y0, slope) in cells {
-                    let w = degree(t);
+                for c in cells {
+                    let w = degree(c.term);
                     // written always, kept when activated: no branch on the data (k stays
                     // below the number of cells, at most SMALL)
                     if let Some(slot) = lines.get_mut(k) {
-                        *slot = Line::new(y0, slope, w, imp_t);
+                        *slot = Line::new(c.y0, c.slope, w, imp_t);
                     }
                     k += usize::from(w > 0.0);
                 }
