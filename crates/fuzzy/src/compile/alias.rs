@@ -264,9 +264,12 @@ mod tests {
             (lo2, hi2, &|y| hi2 - gamma * (y - lo), true),
         ];
         for (j, (min, max, f, flip)) in outputs.into_iter().enumerate() {
+            // defaults and lock_previous are each output's own
             let mut v = OutputVariable::new(format!("y{j}"), min, max)
                 .with_defuzzifier(exact)
-                .with_aggregation(Some(agg));
+                .with_aggregation(Some(agg))
+                .with_default(j as f64 - 1.0);
+            v.lock_previous = j == 2;
             for (k, kind) in kinds.iter().enumerate() {
                 v.terms.push(Term::new(NAMES[k], map(kind, f, flip)));
             }
@@ -365,7 +368,8 @@ mod tests {
     }
 
     /// Largest difference, relative to the larger of the output's span and its ends,
-    /// between the mapped and the directly computed outputs at `x`.
+    /// between the mapped and the directly computed outputs at `x` (where no rule fires,
+    /// both fall back alike).
     fn deviation(mapped: &mut System, direct: &mut System, x: [f64; 2]) -> f64 {
         let (mut a, mut b) = ([0.0; 3], [0.0; 3]);
         let sa = mapped.evaluate(&x, &mut a).unwrap().status().to_vec();
@@ -415,12 +419,12 @@ mod tests {
             beta in prop_oneof![0.001f64..1000.0, Just(0.15)],
             (lo2, len2) in (-10.0f64..10.0, 0.01f64..30.0),
             agg in prop_oneof![Just(SNorm::Maximum), Just(SNorm::UnboundedSum)],
-            xs in prop::collection::vec((-0.2f64..1.2, -0.2f64..1.2), 20),
+            xs in prop::collection::vec((-0.6f64..1.6, -0.6f64..1.6), 20),
         ) {
             let e = system(&kinds, (-0.5, 1.5), (alpha, beta), (lo2, lo2 + len2), &table, agg);
             let mut mapped = e.clone().build().unwrap();
             prop_assert!(mapped.aliases()[1].is_some() && mapped.aliases()[2].is_some());
-            let mut direct = e.build().unwrap().unaliased();
+            let mut direct = System::unaliased(e);
             let mut worst: f64 = 0.0;
             for (x, z) in xs {
                 worst = worst.max(deviation(&mut mapped, &mut direct, [x, z]));
@@ -433,7 +437,7 @@ mod tests {
     fn the_paper_schedulers_mapped_gains_on_a_dense_grid() {
         let e = crate::testing::paper_engine(PAPER);
         let mut mapped = e.clone().build().unwrap();
-        let mut direct = e.build().unwrap().unaliased();
+        let mut direct = System::unaliased(e);
         let mut worst: f64 = 0.0;
         for i in -120..=120 {
             for j in -120..=120 {

@@ -3,7 +3,8 @@
 //! no conclusion has hedges, the block compiles to one contiguous list of rules
 //! `(slots, weight, conclusions)` and one list of conclusions `(output, term)`, read in order
 //! without walking the rule structures. Conclusions about disabled outputs are left out
-//! (they never fire).
+//! (they never fire), and so are those about outputs whose centroid is mapped from another
+//! output's when no proposition reads them ([`crate::compile::alias`]).
 
 use alloc::vec::Vec;
 
@@ -42,8 +43,14 @@ pub(crate) struct FlatBlock {
     pub conclusions: Vec<(usize, usize)>,
 }
 
-/// The flat form of block `b` (whose rules compiled to `programs`), if it has one.
-pub(crate) fn flatten(engine: &Engine, b: &RuleBlock, programs: &[Program]) -> Option<FlatBlock> {
+/// The flat form of block `b` (whose rules compiled to `programs`), if it has one, without
+/// the conclusions about the outputs `drop` marks.
+pub(crate) fn flatten(
+    engine: &Engine,
+    b: &RuleBlock,
+    programs: &[Program],
+    drop: &[bool],
+) -> Option<FlatBlock> {
     if b.activation != Activation::General {
         return None;
     }
@@ -64,6 +71,7 @@ pub(crate) fn flatten(engine: &Engine, b: &RuleBlock, programs: &[Program]) -> O
             r.consequent
                 .iter()
                 .filter(|c| engine.outputs.get(c.output).is_some_and(|v| v.enabled))
+                .filter(|c| drop.get(c.output) != Some(&true))
                 .map(|c| (c.output, c.term)),
         );
         rules.push(FlatRule {

@@ -5,20 +5,23 @@
 //!    rule reference is checked, so that evaluation needs no checks that could fail.
 //! 2. **Name resolution**: `Function` terms bind their variable names to input and output
 //!    indices.
-//! 3. **Antecedents** become programs over a table of input memberships
+//! 3. **Fuzzification** ([`nonzero`]): per input, which terms can be nonzero on each
+//!    interval between their support ends, so that evaluation skips the others.
+//! 4. **Antecedents** become programs over a table of input memberships
 //!    (`antecedent`); blocks of plain rules are flattened (`flat`).
-//! 4. **Term pieces**: the terms of a piecewise-linear output are cut at the union of their
+//! 5. **Term pieces**: the terms of a piecewise-linear output are cut at the union of their
 //!    breakpoints and tabulated as `(value, slope)` per piece, so that evaluation reads the
 //!    straight pieces instead of sampling terms.
-//! 5. **Affine images** ([`alias`]): an output whose terms and conclusions are an affine
+//! 6. **Affine images** ([`alias`]): an output whose terms and conclusions are an affine
 //!    (or mirrored) image of an earlier output's takes that output's centroid, mapped.
-//! 6. **Buffer sizing** (`sizing`): how many activations each output can receive, and how
+//! 7. **Buffer sizing** (`sizing`): how many activations each output can receive, and how
 //!    much the exact integrator can need at once, bounded from the rules; every buffer is
 //!    allocated here, with that capacity, and never grows.
 
 pub(crate) mod alias;
 pub(crate) mod antecedent;
 pub(crate) mod flat;
+pub(crate) mod nonzero;
 pub(crate) mod sizing;
 mod validate;
 
@@ -40,6 +43,8 @@ pub(crate) struct Compiled {
     pub offsets: Vec<usize>,
     /// size of the membership table (terms of all inputs)
     pub memberships: usize,
+    /// per input, which of its terms can be nonzero where ([`nonzero`])
+    pub places: Vec<Option<nonzero::Places>>,
     /// per block and rule, how its antecedent is evaluated
     pub programs: Vec<Vec<Program>>,
     /// all postfix code, contiguous (`programs` hold ranges into it)
@@ -62,7 +67,13 @@ pub(crate) struct Compiled {
 
 impl Compiled {
     /// Validates `engine` and compiles it.
-    pub(crate) fn new(mut engine: Engine) -> Result<Compiled, FuzzyError> {
+    pub(crate) fn new(engine: Engine) -> Result<Compiled, FuzzyError> {
+        Compiled::with_images(engine, true)
+    }
+
+    /// Validates `engine` and compiles it; with `images`, outputs that are affine images of
+    /// an earlier one take its centroid, mapped ([`alias`]).
+    pub(crate) fn with_images(mut engine: Engine, images: bool) -> Result<Compiled, FuzzyError> {
         engine.validate()?;
         let in_names: Vec<String> = engine.inputs.iter().map(|v| v.name.clone()).collect();
         let out_names: Vec<String> = engine.outputs.iter().map(|v| v.name.clone()).collect();
@@ -95,11 +106,26 @@ impl Compiled {
             memberships += v.terms.len();
         }
         let (programs, code) = antecedent::programs(&engine.rule_blocks, &offsets);
+        let aliases = if images {
+            alias::aliases(&engine)
+        } else {
+            alloc::vec![None; engine.outputs.len()]
+        };
+        // an output mapped from another's centroid needs its own activations only if a
+        // proposition could read them (a program that is not all input slots)
+        let unread = !programs.iter().flatten().any(|p| match *p {
+            Program::Tree => true,
+            Program::Code(start, end) => code
+                .get(start..end)
+                .is_none_or(|ops| ops.iter().any(|op| matches!(op, Op::Prop(_)))),
+            _ => false,
+        });
+        let drop: Vec<bool> = aliases.iter().map(|a| unread && a.is_some()).collect();
         let flat = engine
             .rule_blocks
             .iter()
             .zip(&programs)
-            .map(|(b, p)| flat::flatten(&engine, b, p))
+            .map(|(b, p)| flat::flatten(&engine, b, p, &drop))
             .collect();
         let (mut acts, mut points, mut cuts) = (0usize, 2usize, 2usize);
         for j in 0..engine.outputs.len() {
@@ -128,8 +154,13 @@ impl Compiled {
             .map(|(v, _)| v.terms.len())
             .max()
             .unwrap_or(0);
-        let aliases = alias::aliases(&engine);
+        let places = engine
+            .inputs
+            .iter()
+            .map(|v| nonzero::Places::new(&v.terms))
+            .collect();
         Ok(Compiled {
+            places,
             aliases,
             engine,
             offsets,

@@ -991,19 +991,31 @@ mod tests {
         }
     }
 
-    fn paper(outputs: [(f64, f64); 3]) -> System {
-        crate::testing::paper_engine(outputs)
-            .build()
-            .expect("paper scheduler builds")
+    /// The paper's scheduler with these output ranges, as built and with every output
+    /// integrated directly (whose activations the oracle integrates).
+    fn paper(outputs: [(f64, f64); 3]) -> (System, System) {
+        let e = crate::testing::paper_engine(outputs);
+        (
+            e.clone().build().expect("paper scheduler builds"),
+            System::unaliased(e),
+        )
     }
 
     /// Evaluates `s` at `x` and checks every output against the oracle on the activations
     /// the system fired: the system's own value against the old centroid, and with `full`
     /// also both integrals with and without the table.
-    fn check_paper(s: &mut System, x: [f64; 2], full: bool) -> Result<(), String> {
+    fn check_paper(
+        (s, direct): &mut (System, System),
+        x: [f64; 2],
+        full: bool,
+    ) -> Result<(), String> {
         let mut y = [0.0; 3];
         s.evaluate(&x, &mut y).map_err(|e| format!("{e}"))?;
+        direct
+            .evaluate(&x, &mut [0.0; 3])
+            .map_err(|e| format!("{e}"))?;
         for (j, &yj) in y.iter().enumerate() {
+            let s = &*direct;
             let v = &s.engine().outputs[j];
             let (acts, table) = s.fuzzy_output(j);
             if table.is_none() {

@@ -156,6 +156,8 @@ impl Ctx<'_> {
             let x = m(r.a);
             let d = match r.op {
                 FlatOp::One | FlatOp::And if !positive(x) => continue,
+                // T(x, 0) = 0 for every T-norm: fires only below a negative threshold
+                FlatOp::And if self.threshold >= 0.0 && m(r.b) == 0.0 => continue,
                 FlatOp::One => x,
                 FlatOp::And => b.conjunction.map_or(f64::NAN, |t| t.compute(x, m(r.b))),
                 FlatOp::Or => b.disjunction.map_or(f64::NAN, |s| s.compute(x, m(r.b))),

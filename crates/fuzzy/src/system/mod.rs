@@ -122,11 +122,8 @@ impl System {
     /// The same system computing every output directly, none mapped from another's centroid
     /// (to test [`crate::compile::alias`] against).
     #[cfg(test)]
-    pub(crate) fn unaliased(mut self) -> System {
-        for a in &mut self.plan.aliases {
-            *a = None;
-        }
-        self
+    pub(crate) fn unaliased(engine: Engine) -> System {
+        System::new(Compiled::with_images(engine, false).expect("builds"))
     }
 
     /// Which output each output's centroid is mapped from, and how.
@@ -176,17 +173,30 @@ impl System {
                 outputs: &self.output_values,
             };
             let mut k = 0;
-            for (v, &x) in engine.inputs.iter().zip(&self.input_values) {
-                for t in &v.terms {
-                    if let Some(m) = self.memberships.get_mut(k) {
-                        // a disabled input makes its propositions 0
-                        *m = if v.enabled {
-                            t.membership(x, vars)
-                        } else {
-                            0.0
-                        };
+            for (i, (v, &x)) in engine.inputs.iter().zip(&self.input_values).enumerate() {
+                let n = v.terms.len();
+                let slots = self.memberships.get_mut(k..k + n).unwrap_or(&mut []);
+                k += n;
+                match self.plan.places.get(i).and_then(|p| p.as_ref()) {
+                    // only the terms that can be nonzero at x (compile::nonzero)
+                    Some(places) if v.enabled => {
+                        slots.fill(0.0);
+                        for &t in places.at(x) {
+                            if let (Some(m), Some(term)) = (slots.get_mut(t), v.terms.get(t)) {
+                                *m = term.membership(x, vars);
+                            }
+                        }
                     }
-                    k += 1;
+                    _ => {
+                        for (m, t) in slots.iter_mut().zip(&v.terms) {
+                            // a disabled input makes its propositions 0
+                            *m = if v.enabled {
+                                t.membership(x, vars)
+                            } else {
+                                0.0
+                            };
+                        }
+                    }
                 }
             }
         }
@@ -230,7 +240,12 @@ impl System {
             }
             let current = self.output_values.get(j).copied().unwrap_or(f64::NAN);
             let acts = self.activations.get(j).map(|a| a.as_slice()).unwrap_or(&[]);
-            let value = if acts.is_empty() {
+            // (a mapped output fires exactly when its source does; its own activations may
+            // have been left out, compile::flat)
+            let value = if let Some(m) = mapped {
+                *status = OutputStatus::Defuzzified;
+                m
+            } else if acts.is_empty() {
                 if v.lock_previous && current.is_finite() {
                     *status = OutputStatus::Previous;
                     current
@@ -238,9 +253,6 @@ impl System {
                     *status = OutputStatus::Default;
                     v.default_value
                 }
-            } else if let Some(m) = mapped {
-                *status = OutputStatus::Defuzzified;
-                m
             } else {
                 *status = OutputStatus::Defuzzified;
                 let vars = Vars {
