@@ -17,11 +17,10 @@
 //!   inverse tabulated with the line (a product, no division).
 //! - **Two opposed clipped lines** ([`opposed`], the paper's common piece: a falling and a
 //!   rising term between two peaks). `g_f = min(F, w_f)` is nonincreasing and
-//!   `g_r = min(R, w_r)` nondecreasing, so `h = g_f − g_r` is nonincreasing and changes sign
-//!   once: `μ = g_f` left of that point `x*`, `g_r` right of it. `h` is linear between the
-//!   sorted kinks `{a, k_f, k_r, b}`, so `x*` is one linear interpolation on the segment
-//!   where `h` changes sign; each side is cut at its own kink. At most four sub-pieces, one
-//!   division, no sort.
+//!   `g_r = min(R, w_r)` nondecreasing, so `g_f − g_r` changes sign once, at the point
+//!   `x*` where the two meet: `μ = g_f` left of it, `g_r` right of it, each cut at its own
+//!   kink. `x*` is in closed form (the lines' tabulated crossing, or where one line reaches
+//!   the other's level), so: four sub-pieces, no division, no sort, no branch on the data.
 //! - **Two clipped lines in general** ([`two_clipped`]) and **up to [`SMALL`] lines**
 //!   (`few`): every candidate crossing cuts (also those that are not corners), put in order
 //!   by a sorting network or an insertion sort on the call stack.
@@ -75,76 +74,62 @@ pub(crate) fn one(a: f64, b: f64, l: &Line, acc: &mut impl Sink) {
     }
 }
 
-/// One line `y0 + slope·(x − a)`, clipped at `w`, with `inv = 1/slope` (0 for a flat line).
+/// `x` clamped to `[p, q]` (`p` for NaN).
+#[inline(always)]
+fn inside(x: f64, p: f64, q: f64) -> f64 {
+    if x > p { if x < q { x } else { q } } else { p }
+}
+
+/// One line `y0 + slope·(x − a)`, clipped at `w`, with `inv = 1/slope` (0 for a flat line):
+/// two sub-pieces split at the kink clamped to `[a, b]` (one of them empty when the kink is
+/// outside), without a branch on the data.
 #[inline]
 pub(crate) fn clipped(a: f64, b: f64, y0: f64, slope: f64, inv: f64, w: f64, acc: &mut impl Sink) {
-    let yb = y0 + slope * (b - a);
-    let x = a + (w - y0) * inv;
-    let (fa, fb) = (crate::norm::min(y0, w), crate::norm::min(yb, w));
-    if inv != 0.0 && x > a && x < b {
-        acc.linear(a, x, fa, w);
-        acc.linear(x, b, w, fb);
-    } else {
-        acc.linear(a, b, fa, fb);
-    }
+    let g = |x: f64| crate::norm::min(y0 + slope * (x - a), w);
+    let x = inside(a + (w - y0) * inv, a, b);
+    let fx = g(x);
+    acc.linear(a, x, crate::norm::min(y0, w), fx);
+    acc.linear(x, b, fx, g(b));
 }
 
 /// A line of a piece: `(value at the left end, slope, 1/slope or 0)`, and its clipping level.
 pub(crate) type Clipped = ((f64, f64, f64), f64);
 
 /// `max(min(F, w_f), min(R, w_r))` on `[a, b]` for a nonincreasing `F` and a nondecreasing
-/// `R` of which one is nonnegative at every point (see the module docs).
+/// `R`, not both flat, of which one is nonnegative at every point, and `xc` where their
+/// lines cross (see the module docs).
+///
+/// The two meet at the value `v = min(w_f, w_r, F(x_c))`: at `x_c` if `F(x_c)` is the
+/// smallest, else where `R` reaches `w_f` (if `w_f ≤ w_r`) or where `F` reaches `w_r`. A
+/// flat line's inverse slope is taken as `∓∞`, which puts those points beyond the piece's
+/// ends exactly when the flat term dominates. Clamped to `[a, b]`, that point and the two
+/// kinks clamped to their sides give four sub-pieces (some of them empty), without a branch
+/// on the data.
 #[inline]
-pub(crate) fn opposed(a: f64, b: f64, fall: Clipped, rise: Clipped, acc: &mut impl Sink) {
+pub(crate) fn opposed(a: f64, b: f64, fall: Clipped, rise: Clipped, xc: f64, acc: &mut impl Sink) {
     let (((cf, sf, invf), wf), ((cr, sr, invr), wr)) = (fall, rise);
-    let inside = |x: f64, p: f64, q: f64| {
-        if x > p { if x < q { x } else { q } } else { p }
-    };
+    let invf = if sf == 0.0 { f64::NEG_INFINITY } else { invf };
+    let invr = if sr == 0.0 { f64::INFINITY } else { invr };
     let gf = |x: f64| crate::norm::min(cf + sf * (x - a), wf);
     let gr = |x: f64| crate::norm::min(cr + sr * (x - a), wr);
-    // g_f is wf up to its kink and F after it; g_r is R up to its kink and wr after it (a
-    // flat line's kink is `a`: its clipped value is the same either side)
-    let kf = inside(a + (wf - cf) * invf, a, b);
-    let kr = inside(a + (wr - cr) * invr, a, b);
-    let h = |x: f64| gf(x) - gr(x);
-    let (ha, hb) = (h(a), h(b));
-    // g_r everywhere (also for NaN), g_f everywhere, or a crossing inside
-    let xs = if ha <= 0.0 || ha.is_nan() {
-        a
-    } else if hb >= 0.0 || hb.is_nan() {
-        b
+    let lc = cf + sf * (xc - a);
+    let meet = if lc <= wf && lc <= wr {
+        xc
+    } else if wf <= wr {
+        a + (wf - cr) * invr
     } else {
-        let (p1, p2) = if kf < kr { (kf, kr) } else { (kr, kf) };
-        let (h1, h2) = (h(p1), h(p2));
-        let (p, q, hp, hq) = if h1 < 0.0 {
-            (a, p1, ha, h1)
-        } else if h2 < 0.0 {
-            (p1, p2, h1, h2)
-        } else {
-            (p2, b, h2, hb)
-        };
-        // hp ≥ 0 > hq: h is linear on [p, q]
-        inside(p + (q - p) * (hp / (hp - hq)), p, q)
+        a + (wr - cf) * invf
     };
+    let xs = inside(meet, a, b);
+    // g_f is wf up to its kink and F after it; g_r is R up to its kink and wr after it
+    let kf = inside(a + (wf - cf) * invf, a, xs);
+    let kr = inside(a + (wr - cr) * invr, xs, b);
     let v = crate::norm::max(gf(xs), gr(xs));
-    if xs > a {
-        let fa = gf(a);
-        if kf > a && kf < xs {
-            acc.linear(a, kf, fa, wf);
-            acc.linear(kf, xs, wf, v);
-        } else {
-            acc.linear(a, xs, fa, v);
-        }
-    }
-    if b > xs {
-        let fb = gr(b);
-        if kr > xs && kr < b {
-            acc.linear(xs, kr, v, wr);
-            acc.linear(kr, b, wr, fb);
-        } else {
-            acc.linear(xs, b, v, fb);
-        }
-    }
+    let (fkf, fkr) = (gf(kf), gr(kr));
+    acc.linear(a, kf, gf(a), fkf);
+    acc.linear(kf, xs, fkf, v);
+    acc.linear(xs, kr, v, fkr);
+    acc.linear(kr, b, fkr, gr(b));
 }
 
 /// Two to [`SMALL`] lines: cut at every candidate crossing inside `(a, b)`.
@@ -272,6 +257,67 @@ pub(crate) fn two_clipped(a: f64, b: f64, l0: &Line, l1: &Line, x01: f64, acc: &
             acc.linear(c, d, fc, fd);
             c = d;
             fc = fd;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::defuzz::sink::Moments;
+    use proptest::prelude::*;
+
+    /// `(area, centroid)` of what `f` hands to a sink.
+    fn moments(f: impl FnOnce(&mut Moments)) -> (f64, f64) {
+        let mut m = Moments::default();
+        f(&mut m);
+        (m.area(), m.centroid())
+    }
+
+    fn slope(sign: f64) -> impl Strategy<Value = f64> {
+        prop_oneof![1 => Just(0.0), 4 => (0.01f64..10.0).prop_map(move |s| sign * s)]
+    }
+
+    fn level() -> impl Strategy<Value = f64> {
+        prop_oneof![Just(1.0), Just(0.5), 1e-3f64..=1.0]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(3000))]
+
+        /// The closed forms of one and of two opposed clipped lines against the general
+        /// cutter (every candidate crossing), on lines that stay nonnegative.
+        #[test]
+        fn closed_forms_agree_with_the_general_cutter(
+            (a, len) in (-2.0f64..2.0, 0.01f64..3.0),
+            (sf, sr) in (slope(-1.0), slope(1.0)),
+            (tf, tr) in (0.0f64..=1.0, 0.0f64..=1.0),
+            (wf, wr) in (level(), level()),
+        ) {
+            prop_assume!(sf != 0.0 || sr != 0.0);
+            let b = a + len;
+            // F falls to its end value tf·(height) ≥ 0, R rises from tr·(…) ≥ 0
+            let (cf, cr) = (tf * 1.5 - sf * len, tr * 1.5);
+            let (cf, cr) = (cf.max(0.0), cr);
+            let (lf, lr) = (
+                Line::new(cf, sf, wf, TNorm::Minimum),
+                Line::new(cr, sr, wr, TNorm::Minimum),
+            );
+            let inv = |s: f64| if s != 0.0 { 1.0 / s } else { 0.0 };
+            let xc = a + (cr - cf) / (sf - sr);
+            let want = moments(|m| few(a, b, &[lf, lr], SNorm::Maximum, m));
+            let got = moments(|m| {
+                opposed(a, b, ((cf, sf, inv(sf)), wf), ((cr, sr, inv(sr)), wr), xc, m)
+            });
+            let scale = a.abs().max(b.abs());
+            prop_assert!((got.0 - want.0).abs() <= 1e-12 * want.0.abs().max(1.0), "{got:?} {want:?}");
+            prop_assert!((got.1 - want.1).abs() <= 1e-12 * scale, "{got:?} {want:?}");
+            for (l, w) in [((cf, sf), wf), ((cr, sr), wr)] {
+                let want = moments(|m| few(a, b, &[Line::new(l.0, l.1, w, TNorm::Minimum)], SNorm::Maximum, m));
+                let got = moments(|m| clipped(a, b, l.0, l.1, inv(l.1), w, m));
+                prop_assert!((got.0 - want.0).abs() <= 1e-12 * want.0.abs().max(1.0), "{got:?} {want:?}");
+                prop_assert!((got.1 - want.1).abs() <= 1e-12 * scale || (got.1.is_nan() && want.1.is_nan()), "{got:?} {want:?}");
+            }
         }
     }
 }

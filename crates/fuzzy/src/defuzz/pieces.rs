@@ -40,10 +40,11 @@ pub(crate) struct PlTable {
     /// ([`crate::defuzz::crossings::crossing`]); NaN elsewhere
     pub(crate) cross: Vec<f64>,
     /// per interval with two cells of which one is nonincreasing and the other
-    /// nondecreasing, and at every point of the interval one of them nonnegative (the case
-    /// of [`crate::defuzz::crossings::opposed`]): whether the first is the nonincreasing one;
+    /// nondecreasing, not both flat, and at every point of the interval one of them
+    /// nonnegative (the case of [`crate::defuzz::crossings::opposed`]): whether the first is
+    /// the nonincreasing one, and where their lines cross (possibly outside the interval);
     /// `None` for the other intervals
-    pub(crate) opposed: Vec<Option<bool>>,
+    pub(crate) opposed: Vec<Option<(bool, f64)>>,
     /// most terms nonzero on one interval
     pub(crate) max_cells: usize,
 }
@@ -120,12 +121,14 @@ impl PlTable {
                     let floorless = [*a, x01, *b]
                         .iter()
                         .all(|&x| at(c0, x).max(at(c1, x)) >= 0.0);
-                    let opp = if !floorless {
+                    // where the lines (extended) cross: they are not both flat
+                    let xc = a + (c1.y0 - c0.y0) / (c0.slope - c1.slope);
+                    let opp = if !floorless || (c0.slope == 0.0 && c1.slope == 0.0) {
                         None
                     } else if c0.slope <= 0.0 && c1.slope >= 0.0 {
-                        Some(true)
+                        Some((true, xc))
                     } else if c0.slope >= 0.0 && c1.slope <= 0.0 {
-                        Some(false)
+                        Some((false, xc))
                     } else {
                         None
                     };

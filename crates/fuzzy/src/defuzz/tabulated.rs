@@ -84,8 +84,12 @@ pub(crate) fn maximum(
                     (true, true) if imp_t == TNorm::Minimum => {
                         let l = |c: &Cell, w: f64| ((c.y0, c.slope, c.inv), w);
                         match table.opposed.get(i).copied().flatten() {
-                            Some(true) => crossings::opposed(a, b, l(&c0, w0), l(&c1, w1), sink),
-                            Some(false) => crossings::opposed(a, b, l(&c1, w1), l(&c0, w0), sink),
+                            Some((true, xc)) => {
+                                crossings::opposed(a, b, l(&c0, w0), l(&c1, w1), xc, sink)
+                            }
+                            Some((false, xc)) => {
+                                crossings::opposed(a, b, l(&c1, w1), l(&c0, w0), xc, sink)
+                            }
                             None => {
                                 let x01 = table.cross.get(i).copied().unwrap_or(f64::NAN);
                                 let (l0, l1) = (
