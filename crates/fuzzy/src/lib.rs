@@ -39,10 +39,12 @@
 //! ```
 //!
 //! so the centroid `∫y·μ / ∫μ` is computed exactly (to rounding) — no sampling. The pieces'
-//! integrals are summed in increasing abscissa and divided once at the end, with the same
-//! operations in the same order as fractrack's first exact centroid, so a result does not
-//! move by a bit from one version to the next (a test holds the new code to a copy of the
-//! old). Other terms
+//! integrals are summed in increasing abscissa and divided once at the end. The common
+//! pieces take cheaper closed forms (one clipped term; a falling and a rising clipped term,
+//! which meet once), and an output whose terms and rules are an affine image `y ↦ α + β·y`
+//! of an earlier output's takes that output's centroid, mapped (`α + β·c`, the same number
+//! mathematically). Results agree with fractrack's first exact centroid (kept as a test
+//! oracle) to 1e-12 of the output's scale: rounding, not method. Other terms
 //! and norms are integrated adaptively (Gauss–Kronrod 7–15, each interval checked against its
 //! halves) between their characteristic points and the kinks where an activated term crosses
 //! its clipping level or another activated term, to about 1e-13 relative. The bisector uses

@@ -5,14 +5,14 @@
 //!    rule reference is checked, so that evaluation needs no checks that could fail.
 //! 2. **Name resolution**: `Function` terms bind their variable names to input and output
 //!    indices.
-//! 3. **Fuzzification** ([`nonzero`]): per input, which terms can be nonzero on each
+//! 3. **Fuzzification** (`nonzero`): per input, which terms can be nonzero on each
 //!    interval between their support ends, so that evaluation skips the others.
 //! 4. **Antecedents** become programs over a table of input memberships
 //!    (`antecedent`); blocks of plain rules are flattened (`flat`).
 //! 5. **Term pieces**: the terms of a piecewise-linear output are cut at the union of their
 //!    breakpoints and tabulated as `(value, slope)` per piece, so that evaluation reads the
 //!    straight pieces instead of sampling terms.
-//! 6. **Affine images** ([`alias`]): an output whose terms and conclusions are an affine
+//! 6. **Affine images** (`alias`): an output whose terms and conclusions are an affine
 //!    (or mirrored) image of an earlier output's takes that output's centroid, mapped.
 //! 7. **Buffer sizing** (`sizing`): how many activations each output can receive, and how
 //!    much the exact integrator can need at once, bounded from the rules; every buffer is
@@ -43,7 +43,7 @@ pub(crate) struct Compiled {
     pub offsets: Vec<usize>,
     /// size of the membership table (terms of all inputs)
     pub memberships: usize,
-    /// per input, which of its terms can be nonzero where ([`nonzero`])
+    /// per input, which of its terms can be nonzero where (`nonzero`)
     pub places: Vec<Option<nonzero::Places>>,
     /// per block and rule, how its antecedent is evaluated
     pub programs: Vec<Vec<Program>>,
@@ -58,7 +58,7 @@ pub(crate) struct Compiled {
     /// per output, the straight pieces of its terms (exact integration of piecewise-linear
     /// terms only)
     pub tables: Vec<Option<PlTable>>,
-    /// per output, the earlier output whose centroid it is an affine image of ([`alias`])
+    /// per output, the earlier output whose centroid it is an affine image of (`alias`)
     pub aliases: Vec<Option<alias::Alias>>,
     /// sizes of the exact integrator's buffers: activations, points, cuts, terms of the
     /// largest tabulated output
@@ -72,7 +72,7 @@ impl Compiled {
     }
 
     /// Validates `engine` and compiles it; with `images`, outputs that are affine images of
-    /// an earlier one take its centroid, mapped ([`alias`]).
+    /// an earlier one take its centroid, mapped (`alias`).
     pub(crate) fn with_images(mut engine: Engine, images: bool) -> Result<Compiled, FuzzyError> {
         engine.validate()?;
         let in_names: Vec<String> = engine.inputs.iter().map(|v| v.name.clone()).collect();

@@ -21,7 +21,8 @@
 //! ∫_c^d μ = (d−c)(f_c+f_d)/2,     ∫_c^d x·μ = (d−c)(f_c(2c+d) + f_d(c+2d))/6
 //! ```
 //!
-//! are exact. For other norms (e.g. algebraic sum) the aggregate is smooth on each sub-piece
+//! are exact (see [`crate::defuzz::crossings`] for the closed forms of the common pieces,
+//! which cut only at the corners that exist). For other norms (e.g. algebraic sum) the aggregate is smooth on each sub-piece
 //! and is integrated by adaptive Gauss–Kronrod (7–15 points); curved terms likewise on the
 //! pieces between their characteristic points, to a relative tolerance of about 1e-13.
 //!

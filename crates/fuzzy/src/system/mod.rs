@@ -3,8 +3,9 @@
 //! One evaluation: clamp the inputs (`lock_range`), compute the membership table of every
 //! input term, evaluate every rule block (rule degrees, activation method, firing), then
 //! defuzzify each enabled output from its activations (the crate-private `defuzz` module),
-//! or map the centroid of the output it is an affine image of ([`crate::compile::alias`]). Every buffer was
-//! sized by the compile step; nothing allocates, and the error path carries only numbers.
+//! or map the centroid of the output it is an affine image of (`compile::alias`). Every
+//! buffer was sized by the compile step; nothing allocates, and the error path carries only
+//! numbers.
 
 mod evaluation;
 mod firing;
@@ -34,7 +35,7 @@ pub struct System {
     input_values: Vec<f64>,
     output_values: Vec<f64>,
     /// per output, its defuzzified value before `lock_range` in the last evaluation (read by
-    /// the outputs that are affine images of it, [`crate::compile::alias`])
+    /// the outputs that are affine images of it, `compile::alias`)
     raw: Vec<f64>,
     status: Vec<OutputStatus>,
     /// per output, fixed capacity (a clone keeps it: [`Buf`])
@@ -120,7 +121,7 @@ impl System {
     }
 
     /// The same system computing every output directly, none mapped from another's centroid
-    /// (to test [`crate::compile::alias`] against).
+    /// (to test `compile::alias` against).
     #[cfg(test)]
     pub(crate) fn unaliased(engine: Engine) -> System {
         System::new(Compiled::with_images(engine, false).expect("builds"))
