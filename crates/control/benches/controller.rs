@@ -38,6 +38,22 @@ fn errors(k: u64) -> (Twist, Twist) {
     )
 }
 
+/// One evaluation of the fuzzy gain scheduler alone (the shipped Table I system, exact
+/// centroid) on the inner-loop benches' errors.
+#[divan::bench]
+fn schedule(bencher: Bencher) {
+    let mut s = scheduler();
+    let mut k = 0u64;
+    bencher.bench_local(|| {
+        k += 1;
+        let (r, m) = errors(k);
+        divan::black_box(s.schedule(
+            divan::black_box(r.v - m.v),
+            divan::black_box(r.omega - m.omega),
+        ))
+    });
+}
+
 #[divan::bench(args = Preset::ALL, name = "inner_step")]
 fn inner_step(bencher: Bencher, preset: Preset) {
     let mut c = inner(preset);
