@@ -474,11 +474,16 @@ impl TermKind {
             TermKind::Triangle { a, c, .. } => (a, c),
             TermKind::Trapezoid { a, d, .. } => (a, d),
             TermKind::Rectangle { start, end } => (start, end),
+            // with the parameters out of order, the shape is nonzero beyond the bottom ends
             TermKind::PiShape {
                 bottom_left,
+                top_left,
+                top_right,
                 bottom_right,
-                ..
-            } => (bottom_left, bottom_right),
+            } => (
+                bottom_left.min(top_left),
+                bottom_right.max(top_right).max(top_left),
+            ),
             TermKind::Cosine { center, width } => (center - 0.5 * width, center + 0.5 * width),
             TermKind::Ramp { start, end } => {
                 if start < end {
@@ -490,7 +495,8 @@ impl TermKind {
                 }
             }
             TermKind::SShape { start, .. } => (start, inf),
-            TermKind::ZShape { end, .. } => (-inf, end),
+            // 1 up to `start` even when `start > end`
+            TermKind::ZShape { start, end } => (-inf, end.max(start)),
             _ => (-inf, inf),
         }
     }

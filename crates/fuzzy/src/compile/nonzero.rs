@@ -102,6 +102,7 @@ impl Places {
 mod tests {
     use super::*;
     use crate::formula::Vars;
+    use alloc::vec;
     use proptest::prelude::*;
 
     fn vertex() -> impl Strategy<Value = f64> {
@@ -121,6 +122,17 @@ mod tests {
             })
         };
         prop_oneof![
+            prop::collection::vec(vertex(), 3).prop_map(|v| TermKind::Triangle {
+                a: v[0],
+                b: v[1],
+                c: v[2]
+            }),
+            prop::collection::vec(vertex(), 4).prop_map(|v| TermKind::Trapezoid {
+                a: v[0],
+                b: v[1],
+                c: v[2],
+                d: v[3]
+            }),
             sorted(3).prop_map(|v| TermKind::Triangle {
                 a: v[0],
                 b: v[1],
@@ -139,11 +151,19 @@ mod tests {
             (vertex(), vertex()).prop_map(|(start, end)| TermKind::Ramp { start, end }),
             (vertex(), 0.1f64..1.0).prop_map(|(center, width)| TermKind::Cosine { center, width }),
             (-1.0f64..1.0, 0.1f64..1.0).prop_map(|(mean, sd)| TermKind::Gaussian { mean, sd }),
+            (vertex(), vertex()).prop_map(|(start, end)| TermKind::SShape { start, end }),
+            (vertex(), vertex()).prop_map(|(start, end)| TermKind::ZShape { start, end }),
+            prop::collection::vec(vertex(), 4).prop_map(|v| TermKind::PiShape {
+                bottom_left: v[0],
+                top_left: v[1],
+                top_right: v[2],
+                bottom_right: v[3],
+            }),
         ]
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(500))]
+        #![proptest_config(ProptestConfig::with_cases(2000))]
 
         /// Every term left out where `x` falls is 0 there, at the cuts too.
         #[test]
