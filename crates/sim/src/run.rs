@@ -491,9 +491,12 @@ impl<P: Plant> Simulation<P> {
             )),
         };
         let n = self.steps;
+        // (sin φ, cos φ) of the current state: one evaluation per sample for the outputs and
+        // the integration step
+        let mut heading = plant.heading_sin_cos(&y);
         for k in 0..=n {
             let t = k as f64 * self.dt;
-            let outputs = plant.outputs(&y);
+            let outputs = plant.outputs_with(&y, heading);
             let sensed = match &mut odometry {
                 None => Measurement {
                     pose: outputs.pose,
@@ -555,6 +558,12 @@ impl<P: Plant> Simulation<P> {
                 break;
             }
             let t1 = (k + 1) as f64 * self.dt;
+            if let (Stepper::Rk4(1), None) = (&stepper, &force) {
+                plant.rk4_step(t, t1 - t, &mut y, heading, applied);
+                check_finite(&y, t1)?;
+                heading = plant.heading_sin_cos(&y);
+                continue;
+            }
             let mut f = |tt: f64, s: &P::State, d: &mut P::State| {
                 plant.rhs(tt, s, applied, d);
                 if let Some(fe) = &force {
@@ -572,6 +581,7 @@ impl<P: Plant> Simulation<P> {
                 }
             }
             check_finite(&y, t1)?;
+            heading = plant.heading_sin_cos(&y);
         }
         Ok((
             RunSummary {

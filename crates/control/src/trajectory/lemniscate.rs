@@ -3,7 +3,7 @@
 
 use super::{Reference, Trajectory};
 use crate::error::ControlError;
-use core::f64::consts::{FRAC_PI_2, PI};
+use core::f64::consts::PI;
 
 /// The figure-eight `x_d = A sin(2πt/P)`, `y_d = A sin(4πt/P)`.
 ///
@@ -72,32 +72,26 @@ impl Default for Lemniscate {
     }
 }
 
-/// The unwrapped heading of the direction `(cos θ, 2 cos 2θ)`, continuous and 2π-periodic in θ.
-fn heading(theta: f64) -> f64 {
-    // reduce θ into [−π/2, 3π/2)
-    let two_pi = 2.0 * PI;
-    let mut th = theta - two_pi * libm::floor((theta + FRAC_PI_2) / two_pi);
-    // guard the rounding of the reduction
-    if th < -FRAC_PI_2 {
-        th += two_pi;
-    }
-    if th >= 1.5 * PI {
-        th -= two_pi;
-    }
-    if th <= FRAC_PI_2 {
-        libm::atan2(2.0 * libm::cos(2.0 * th), libm::cos(th))
+/// The unwrapped heading of the direction `(cos θ, 2 cos 2θ)`, continuous and 2π-periodic in θ,
+/// from `c1 = cos θ` and `c2 = cos 2θ`: on the right lobe (`cos θ ≥ 0`, θ ∈ [−π/2, π/2] mod
+/// 2π) `atan2(2 c2, c1)`, on the left one `−π − atan2(2 c2, −c1)` (θ' = θ − π has
+/// `cos θ' = −c1`, `cos 2θ' = c2`). At `cos θ = 0` both give `−π/2`.
+fn heading(c1: f64, c2: f64) -> f64 {
+    if c1 >= 0.0 {
+        libm::atan2(2.0 * c2, c1)
     } else {
-        let t2 = th - PI;
-        -PI - libm::atan2(2.0 * libm::cos(2.0 * t2), libm::cos(t2))
+        -PI - libm::atan2(2.0 * c2, -c1)
     }
 }
 
 impl Trajectory for Lemniscate {
+    /// One `sincos(θ)` (`θ = 2πt/P`), the double angle by `sin 2θ = 2 sin θ cos θ`,
+    /// `cos 2θ = (cos θ − sin θ)(cos θ + sin θ)`, and one `atan2` for the heading.
     fn sample(&self, t: f64) -> Reference {
         let w = 2.0 * PI / self.p;
         let a = self.a;
         let (s1, c1) = libm::sincos(w * t);
-        let (s2, c2) = libm::sincos(2.0 * w * t);
+        let (s2, c2) = (2.0 * s1 * c1, (c1 - s1) * (c1 + s1));
         Reference::from_derivatives(
             a * s1,
             a * s2,
@@ -105,7 +99,7 @@ impl Trajectory for Lemniscate {
             2.0 * a * w * c2,
             -a * w * w * s1,
             -4.0 * a * w * w * s2,
-            heading(w * t),
+            heading(c1, c2),
         )
     }
     fn default_duration(&self) -> f64 {
@@ -154,16 +148,52 @@ mod tests {
         );
     }
 
+    /// The heading at θ, as `sample` computes it.
+    fn heading_at(theta: f64) -> f64 {
+        let (s1, c1) = libm::sincos(theta);
+        heading(c1, (c1 - s1) * (c1 + s1))
+    }
+
+    /// The double-angle formulas agree with libm at θ and 2θ to a few ulp of 1.
+    #[test]
+    fn double_angle_matches_libm() {
+        for i in 0..=100_000 {
+            let theta = -20.0 + 40.0 * f64::from(i) / 100_000.0;
+            let (s1, c1) = libm::sincos(theta);
+            let (s2, c2) = libm::sincos(2.0 * theta);
+            assert!((2.0 * s1 * c1 - s2).abs() < 4e-15, "{theta}");
+            assert!(((c1 - s1) * (c1 + s1) - c2).abs() < 4e-15, "{theta}");
+        }
+    }
+
     proptest! {
         #[test]
         fn heading_matches_direction_and_is_continuous(theta in -20.0f64..20.0) {
-            let phi = heading(theta);
+            let phi = heading_at(theta);
             let (dx, dy) = (theta.cos(), 2.0 * (2.0 * theta).cos());
             let v = (dx * dx + dy * dy).sqrt();
             prop_assert!((phi.cos() - dx / v).abs() < 1e-12);
             prop_assert!((phi.sin() - dy / v).abs() < 1e-12);
             let h = 1e-6;
-            prop_assert!((heading(theta + h) - phi).abs() < 1e-4);
+            prop_assert!((heading_at(theta + h) - phi).abs() < 1e-4);
+        }
+    }
+
+    /// Across the lobes' junctions (cos θ = 0) the heading is continuous: −π/2 on both sides.
+    #[test]
+    fn heading_is_continuous_across_the_lobes() {
+        for k in -3..=3 {
+            let theta = core::f64::consts::FRAC_PI_2 + f64::from(k) * PI;
+            for d in [-1e-9, 0.0, 1e-9] {
+                let phi = heading_at(theta + d);
+                let turns = (phi + core::f64::consts::FRAC_PI_2) / (2.0 * PI);
+                assert!(
+                    (turns - libm::round(turns)).abs() < 1e-8,
+                    "{theta} {d}: {phi}"
+                );
+            }
+            let jump = heading_at(theta + 1e-9) - heading_at(theta - 1e-9);
+            assert!(jump.abs() < 1e-7, "{theta}: {jump}");
         }
     }
 }

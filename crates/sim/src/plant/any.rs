@@ -166,6 +166,39 @@ impl Plant for AnyPlant {
         }
     }
 
+    fn heading_sin_cos(&self, state: &AnyState) -> (f64, f64) {
+        match (self, state) {
+            (AnyPlant::Slip(p), AnyState::Slip(x)) => p.heading_sin_cos(x),
+            (AnyPlant::NoSlip(p), AnyState::NoSlip(x)) => p.heading_sin_cos(x),
+            _ => (f64::NAN, f64::NAN),
+        }
+    }
+
+    fn outputs_with(&self, state: &AnyState, heading: (f64, f64)) -> super::PlantOutputs {
+        match (self, state) {
+            (AnyPlant::Slip(p), AnyState::Slip(x)) => p.outputs_with(x, heading),
+            (AnyPlant::NoSlip(p), AnyState::NoSlip(x)) => p.outputs_with(x, heading),
+            _ => self.outputs(state),
+        }
+    }
+
+    /// The model's own step (the variant is matched once per step, not per stage).
+    #[inline]
+    fn rk4_step(
+        &self,
+        t: f64,
+        h: f64,
+        state: &mut AnyState,
+        heading: (f64, f64),
+        torques: WheelTorques,
+    ) {
+        match (self, state) {
+            (AnyPlant::Slip(p), AnyState::Slip(x)) => p.rk4_step(t, h, x, heading, torques),
+            (AnyPlant::NoSlip(p), AnyState::NoSlip(x)) => p.rk4_step(t, h, x, heading, torques),
+            (_, x) => x.as_mut_slice().fill(f64::NAN),
+        }
+    }
+
     fn outputs(&self, state: &AnyState) -> super::PlantOutputs {
         match (self, state) {
             (AnyPlant::Slip(p), AnyState::Slip(x)) => p.outputs(x),

@@ -2,6 +2,25 @@
 
 use super::params::{ContactLaw, RobotParams};
 
+/// Beyond this `|x|`, `tanh x` rounds to `±1` in f64: `1 − tanh x < 2 e^{−2x} ≤ 5.2·10⁻¹⁷`,
+/// below half an ulp under 1 (`2⁻⁵⁴ ≈ 5.55·10⁻¹⁷`).
+const TANH_IS_ONE: f64 = 19.1;
+
+/// `libm::tanh(x)`, bit for bit, answering `|x| > 19.1` (where it is exactly `±1`, a test checks
+/// libm there) without evaluating it: libm itself short-cuts only beyond 20 and computes an
+/// `expm1` in between. The friction laws' arguments (`ρ̇/ε` with `ε = 0.01 m/s`) are mostly
+/// there: a wheel faster than 0.191 m/s.
+#[inline]
+pub(crate) fn tanh(x: f64) -> f64 {
+    if x > TANH_IS_ONE {
+        1.0
+    } else if x < -TANH_IS_ONE {
+        -1.0
+    } else {
+        libm::tanh(x)
+    }
+}
+
 /// Ground-on-wheel forces of both wheels at one instant, N.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ContactForces {
@@ -61,7 +80,7 @@ impl RobotParams {
             },
             ContactLaw::Saturating => {
                 let fmax = self.f_max();
-                let sat = |c: f64, s: f64| -fmax * libm::tanh(c * s / fmax);
+                let sat = |c: f64, s: f64| -fmax * tanh(c * s / fmax);
                 ContactForces {
                     long_r: sat(self.c_long, sigma_r),
                     long_l: sat(self.c_long, sigma_l),
@@ -73,10 +92,10 @@ impl RobotParams {
             ContactLaw::PaperCoulomb => {
                 let k = 1.0 / self.epsilon;
                 ContactForces {
-                    long_r: -self.f_long_r * libm::tanh(sigma_r * k),
-                    long_l: -self.f_long_l * libm::tanh(sigma_l * k),
-                    lat_r: -self.f_lat_r * libm::tanh(eta_dot_r * k),
-                    lat_l: -self.f_lat_l * libm::tanh(eta_dot_l * k),
+                    long_r: -self.f_long_r * tanh(sigma_r * k),
+                    long_l: -self.f_long_l * tanh(sigma_l * k),
+                    lat_r: -self.f_lat_r * tanh(eta_dot_r * k),
+                    lat_l: -self.f_lat_l * tanh(eta_dot_l * k),
                     ..ContactForces::default()
                 }
             }
@@ -84,13 +103,39 @@ impl RobotParams {
         };
         if self.contact.has_rolling_resistance() {
             let k = 1.0 / self.epsilon;
-            f.rolling_r = self.f_long_r * libm::tanh(rho_dot_r * k);
-            f.rolling_l = self.f_long_l * libm::tanh(rho_dot_l * k);
+            f.rolling_r = self.f_long_r * tanh(rho_dot_r * k);
+            f.rolling_l = self.f_long_l * tanh(rho_dot_l * k);
         }
         if self.lateral_disturbance {
             f.lat_r += self.f_lat_r;
             f.lat_l += self.f_lat_l;
         }
         f
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The short-cut is libm's value wherever it applies, and libm's own value elsewhere.
+    #[test]
+    fn tanh_is_libm_bit_for_bit() {
+        for i in 0..=200_000 {
+            let x = 25.0 * f64::from(i) / 200_000.0;
+            assert_eq!(tanh(x).to_bits(), libm::tanh(x).to_bits(), "{x}");
+            assert_eq!(tanh(-x).to_bits(), libm::tanh(-x).to_bits(), "{x}");
+        }
+        for x in [
+            TANH_IS_ONE,
+            f64::from_bits(TANH_IS_ONE.to_bits() + 1),
+            1e300,
+            f64::INFINITY,
+        ] {
+            assert_eq!(tanh(x), libm::tanh(x));
+            assert_eq!(tanh(-x), libm::tanh(-x));
+        }
+        assert!(tanh(f64::NAN).is_nan());
+        assert_eq!(tanh(-0.0).to_bits(), (-0.0_f64).to_bits());
     }
 }

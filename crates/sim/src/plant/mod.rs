@@ -145,4 +145,40 @@ pub trait Plant {
             wheel_speeds: self.wheel_speeds(state),
         }
     }
+
+    /// `(sin φ, cos φ)` of the state's heading: what [`Plant::outputs_with`] and
+    /// [`Plant::rk4_step`] take, so that the executor evaluates them once per sample.
+    fn heading_sin_cos(&self, state: &Self::State) -> (f64, f64) {
+        libm::sincos(self.com_pose(state).phi)
+    }
+
+    /// [`Plant::outputs`], given `heading = ` [`Plant::heading_sin_cos`] of the same state (a
+    /// plant may use it instead of evaluating the trigonometry again; by default it is
+    /// ignored).
+    fn outputs_with(&self, state: &Self::State, heading: (f64, f64)) -> PlantOutputs {
+        let _ = heading;
+        self.outputs(state)
+    }
+
+    /// One classical RK4 step of [`Plant::rhs`] from `t` over `h` seconds under constant
+    /// `torques`, given `heading = ` [`Plant::heading_sin_cos`] of `state`: the same stages and
+    /// combination as [`Rk4::step`](crate::integrate::Rk4::step) (which is the default), a
+    /// plant may evaluate them faster (the slip model gets the stages' headings from `heading`
+    /// by angle addition, [`fractrack_control::angle::sin_cos_offset`]). Allocation-free.
+    fn rk4_step(
+        &self,
+        t: f64,
+        h: f64,
+        state: &mut Self::State,
+        heading: (f64, f64),
+        torques: WheelTorques,
+    ) {
+        let _ = heading;
+        crate::integrate::Rk4::step(
+            &mut |tt, s: &Self::State, d: &mut Self::State| self.rhs(tt, s, torques, d),
+            t,
+            h,
+            state,
+        );
+    }
 }

@@ -127,8 +127,8 @@ impl Plant for NoSlipPlant {
         let (mut tr, mut tl) = (torques.right, torques.left);
         if self.rolling {
             let k = 1.0 / p.epsilon;
-            tr -= r * p.f_long_r * libm::tanh(r * td_r * k);
-            tl -= r * p.f_long_l * libm::tanh(r * td_l * k);
+            tr -= r * p.f_long_r * super::contact::tanh(r * td_r * k);
+            tl -= r * p.f_long_l * super::contact::tanh(r * td_l * k);
         }
         let mra = p.mass * a;
         let d = &mut d.0;

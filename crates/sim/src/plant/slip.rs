@@ -1,8 +1,9 @@
 //! The slip model of docs/model.md in closed form.
 
+use fractrack_control::angle::sin_cos_offset;
 use fractrack_control::{Pose2, Twist, WheelTorques};
 
-use super::{Plant, RobotParams, SlipVelocities, Wrench};
+use super::{Plant, PlantOutputs, RobotParams, SlipVelocities, Wrench};
 use crate::error::SimError;
 use crate::integrate::OdeState;
 
@@ -310,17 +311,15 @@ impl SlipPlant {
     }
 }
 
-impl Plant for SlipPlant {
-    type State = SlipState;
-
-    #[inline]
-    fn rhs(&self, _t: f64, state: &SlipState, torques: WheelTorques, dstate: &mut SlipState) {
+impl SlipPlant {
+    /// The right-hand side with the heading's `(sin φ, cos φ)` given (`rhs` without its one
+    /// trigonometric call).
+    #[inline(always)]
+    fn rhs_with(&self, s: &[f64; 14], (sn, cs): (f64, f64), torques: WheelTorques) -> [f64; 14] {
         let p = &self.params;
-        let s = &state.0;
         let (n1, n2, n3, n4, n5) = (s[9], s[10], s[11], s[12], s[13]);
         let r = p.wheel_radius;
         let a = p.axle_offset;
-        let (sn, cs) = libm::sincos(s[2]);
         let u = 0.5 * (n2 + n3);
         let w = (n2 - n3) * self.inv_2b;
         let wg = n1 - a * w;
@@ -334,21 +333,94 @@ impl Plant for SlipPlant {
         let g4 = torques.right - r * f.long_r;
         let g5 = torques.left - r * f.long_l;
         let hi = &self.hinv;
-        let d = &mut dstate.0;
-        d[0] = u * cs - wg * sn;
-        d[1] = u * sn + wg * cs;
-        d[2] = w;
-        d[3] = n1;
-        d[4] = n1;
-        d[5] = n2;
-        d[6] = n3;
-        d[7] = n4;
-        d[8] = n5;
-        d[9] = hi[0][0] * g1 + hi[0][1] * g2 + hi[0][2] * g3;
-        d[10] = hi[1][0] * g1 + hi[1][1] * g2 + hi[1][2] * g3;
-        d[11] = hi[2][0] * g1 + hi[2][1] * g2 + hi[2][2] * g3;
-        d[12] = g4 * self.inv_iwy;
-        d[13] = g5 * self.inv_iwy;
+        [
+            u * cs - wg * sn,
+            u * sn + wg * cs,
+            w,
+            n1,
+            n1,
+            n2,
+            n3,
+            n4,
+            n5,
+            hi[0][0] * g1 + hi[0][1] * g2 + hi[0][2] * g3,
+            hi[1][0] * g1 + hi[1][1] * g2 + hi[1][2] * g3,
+            hi[2][0] * g1 + hi[2][1] * g2 + hi[2][2] * g3,
+            g4 * self.inv_iwy,
+            g5 * self.inv_iwy,
+        ]
+    }
+
+    /// [`Plant::reference_pose`] given the heading's `(sin φ, cos φ)`.
+    #[inline]
+    fn reference_pose_with(&self, state: &SlipState, (sn, cs): (f64, f64)) -> Pose2 {
+        let a = self.params.axle_offset;
+        Pose2::new(state.x() + a * cs, state.y() + a * sn, state.phi())
+    }
+}
+
+/// `out = y + c k`, entry by entry.
+#[inline(always)]
+fn axpy(y: &[f64; 14], c: f64, k: &[f64; 14]) -> [f64; 14] {
+    core::array::from_fn(|i| y[i] + c * k[i])
+}
+
+impl Plant for SlipPlant {
+    type State = SlipState;
+
+    #[inline]
+    fn rhs(&self, _t: f64, state: &SlipState, torques: WheelTorques, dstate: &mut SlipState) {
+        dstate.0 = self.rhs_with(&state.0, libm::sincos(state.0[2]), torques);
+    }
+
+    /// The stages of [`Rk4::step`](crate::integrate::Rk4::step), with the heading's sine and
+    /// cosine at each stage from `heading` by angle addition over the stage's heading
+    /// increment ([`sin_cos_offset`], within a few ulp of 1 of libm; libm beyond its range).
+    #[inline]
+    fn rk4_step(
+        &self,
+        _t: f64,
+        h: f64,
+        state: &mut SlipState,
+        heading: (f64, f64),
+        torques: WheelTorques,
+    ) {
+        let y = &state.0;
+        let phi = y[2];
+        let half = 0.5 * h;
+        let k1 = self.rhs_with(y, heading, torques);
+        let d2 = half * k1[2];
+        let k2 = self.rhs_with(
+            &axpy(y, half, &k1),
+            sin_cos_offset(phi, heading, d2),
+            torques,
+        );
+        let d3 = half * k2[2];
+        let k3 = self.rhs_with(
+            &axpy(y, half, &k2),
+            sin_cos_offset(phi, heading, d3),
+            torques,
+        );
+        let d4 = h * k3[2];
+        let k4 = self.rhs_with(&axpy(y, h, &k3), sin_cos_offset(phi, heading, d4), torques);
+        let h6 = h / 6.0;
+        let next: [f64; 14] =
+            core::array::from_fn(|i| y[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+        state.0 = next;
+    }
+
+    fn heading_sin_cos(&self, state: &SlipState) -> (f64, f64) {
+        libm::sincos(state.phi())
+    }
+
+    fn outputs_with(&self, state: &SlipState, heading: (f64, f64)) -> PlantOutputs {
+        PlantOutputs {
+            pose: self.reference_pose_with(state, heading),
+            com: self.com_pose(state),
+            twist: self.body_twist(state),
+            slip: self.slip(state),
+            wheel_speeds: self.wheel_speeds(state),
+        }
     }
 
     /// The first three rows of `S(φ)` are the velocity of G and the yaw rate in terms of `ν`
@@ -393,9 +465,7 @@ impl Plant for SlipPlant {
     }
 
     fn reference_pose(&self, state: &SlipState) -> Pose2 {
-        let a = self.params.axle_offset;
-        let (sn, cs) = libm::sincos(state.phi());
-        Pose2::new(state.x() + a * cs, state.y() + a * sn, state.phi())
+        self.reference_pose_with(state, libm::sincos(state.phi()))
     }
 
     fn com_pose(&self, state: &SlipState) -> Pose2 {
