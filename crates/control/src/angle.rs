@@ -26,6 +26,18 @@ pub fn sin_cos_small(delta: f64) -> (f64, f64) {
     (s, c)
 }
 
+/// `(sin a, cos a)`: [`sin_cos_small`] for `|a| ≤` [`SMALL_ANGLE_MAX`] (within 1 ulp of libm
+/// there), `libm::sincos` otherwise. For an angle that is usually small, such as a tracking
+/// controller's heading error.
+#[inline]
+pub fn sin_cos(a: f64) -> (f64, f64) {
+    if libm::fabs(a) <= SMALL_ANGLE_MAX {
+        sin_cos_small(a)
+    } else {
+        libm::sincos(a)
+    }
+}
+
 /// `(sin(φ + δ), cos(φ + δ))` from `(sin φ, cos φ)` (`sin_cos_phi`) and the step `δ` (rad) by
 /// the angle-addition formulas, with `sin δ, cos δ` from [`sin_cos_small`] when
 /// `|δ| ≤` [`SMALL_ANGLE_MAX`]; otherwise (or for a non-finite `δ`) `libm::sincos(φ + δ)`.
@@ -43,7 +55,7 @@ pub fn sin_cos_small(delta: f64) -> (f64, f64) {
 /// ```
 #[inline]
 pub fn sin_cos_offset(phi: f64, sin_cos_phi: (f64, f64), delta: f64) -> (f64, f64) {
-    if delta.abs() <= SMALL_ANGLE_MAX {
+    if libm::fabs(delta) <= SMALL_ANGLE_MAX {
         let (s, c) = sin_cos_phi;
         let (sd, cd) = sin_cos_small(delta);
         (s * cd + c * sd, c * cd - s * sd)
@@ -124,6 +136,11 @@ mod tests {
             );
         }
         assert!(worst.0 <= 1 && worst.1 <= 1, "{worst:?}");
+        for a in [0.5, -0.04, 3.0, 1e6] {
+            assert_eq!(sin_cos(a), libm::sincos(a));
+        }
+        assert_eq!(sin_cos(0.01), sin_cos_small(0.01));
+        assert!(sin_cos(f64::NAN).0.is_nan() && sin_cos(f64::INFINITY).1.is_nan());
     }
 
     /// The offset rotation is within 4·2⁻⁵³ of libm (plus the rounding of `φ + δ` that libm

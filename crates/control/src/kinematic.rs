@@ -32,7 +32,7 @@
 //! cross term `v_d e_y sin e_φ` is cancelled by the `k_y v_d e_y` term of `ω_ref`. This needs
 //! `k_x, k_y, k_φ > 0`, which [`KinematicController::new`] enforces.
 
-use crate::angle::wrap_angle;
+use crate::angle::{sin_cos, wrap_angle};
 use crate::error::ControlError;
 use crate::geometry::{Pose2, Twist};
 use crate::trajectory::Reference;
@@ -162,7 +162,8 @@ impl KinematicController {
     pub fn step(&self, pose: &Pose2, reference: &Reference) -> KinematicOutput {
         let error = TrackingError::of(pose, reference);
         let g = &self.gains;
-        let (s, c) = libm::sincos(error.e_phi);
+        // the heading error is small while tracking: its series (within 1 ulp of libm)
+        let (s, c) = sin_cos(error.e_phi);
         let v = reference.v * c + g.kx * error.e_x;
         let omega = reference.omega + g.ky * reference.v * error.e_y + g.kphi * s;
         KinematicOutput {

@@ -6,19 +6,61 @@ use super::params::{ContactLaw, RobotParams};
 /// below half an ulp under 1 (`2⁻⁵⁴ ≈ 5.55·10⁻¹⁷`).
 const TANH_IS_ONE: f64 = 19.1;
 
-/// `libm::tanh(x)`, bit for bit, answering `|x| > 19.1` (where it is exactly `±1`, a test checks
-/// libm there) without evaluating it: libm itself short-cuts only beyond 20 and computes an
-/// `expm1` in between. The friction laws' arguments (`ρ̇/ε` with `ε = 0.01 m/s`) are mostly
-/// there: a wheel faster than 0.191 m/s.
+/// Below this `|x|`, [`tanh`] is libm's (`log(3)/2`, where libm switches formulas too).
+const TANH_EXP_FORM: f64 = 0.549_306_144_334_054_8;
+
+/// `tanh x`, for the friction laws: `±1` exactly for `|x| > 19.1` (where it rounds to `±1`;
+/// libm computes an `expm1` up to 20), `(1 − e)/(1 + e)` with `e = e^{−2|x|}` from
+/// [`exp_neg`] for `0.5493 < |x| ≤ 19.1`, libm below.
+///
+/// Error in the middle range: `e ≤ 1/3`, its relative error `≤ 2` ulp (a test checks
+/// [`exp_neg`] against libm) enters `tanh` multiplied by `2e/(1 − e²) ≤ 3/4`, plus three
+/// roundings: within 3 ulp of `libm::tanh` (the test measures at most 2.7). The friction laws'
+/// arguments (`ρ̇/ε` with `ε = 0.01 m/s`) are mostly beyond 19.1: a wheel faster than
+/// 0.191 m/s.
 #[inline]
 pub(crate) fn tanh(x: f64) -> f64 {
-    if x > TANH_IS_ONE {
+    let a = libm::fabs(x);
+    let t = if a > TANH_IS_ONE {
         1.0
-    } else if x < -TANH_IS_ONE {
-        -1.0
+    } else if a > TANH_EXP_FORM {
+        let e = exp_neg(2.0 * a);
+        (1.0 - e) / (1.0 + e)
     } else {
-        libm::tanh(x)
-    }
+        // also NaN
+        return libm::tanh(x);
+    };
+    if x < 0.0 { -t } else { t }
+}
+
+const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1; // 0x3fe62e42_fee00000: 32 bits
+const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+
+/// `e^{−y}` for `1 ≤ y ≤ 40`: `y = m ln 2 − r` with `m = round(y / ln 2)` (so `|r| ≤ ln 2 / 2`,
+/// `m ln 2` split in two parts as in libm, the first exact), `e^{−y} = 2^{−m} e^{r}`, and
+/// `e^{r}` by its Taylor polynomial of degree 13 (first omitted term
+/// `(ln 2/2)¹⁴/14! ≈ 4.3·10⁻¹⁸`, 0.03 ulp) evaluated by Estrin's scheme. Within 2 ulp of
+/// `libm::exp(−y)` (tested over the range).
+#[inline]
+fn exp_neg(y: f64) -> f64 {
+    // y ∈ [1, 40]: m ∈ [1, 58], an exact i32 and an exact 2^{-m}
+    let m = (y * core::f64::consts::LOG2_E + 0.5) as i32;
+    let mf = f64::from(m);
+    let r = (mf * LN2_HI - y) + mf * LN2_LO;
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let r8 = r4 * r4;
+    let p01 = 1.0 + r;
+    let p23 = 1.0 / 2.0 + r * (1.0 / 6.0);
+    let p45 = 1.0 / 24.0 + r * (1.0 / 120.0);
+    let p67 = 1.0 / 720.0 + r * (1.0 / 5_040.0);
+    let p89 = 1.0 / 40_320.0 + r * (1.0 / 362_880.0);
+    let p1011 = 1.0 / 3_628_800.0 + r * (1.0 / 39_916_800.0);
+    let p1213 = 1.0 / 479_001_600.0 + r * (1.0 / 6_227_020_800.0);
+    let lo = (p01 + r2 * p23) + r4 * (p45 + r2 * p67);
+    let hi = (p89 + r2 * p1011) + r4 * p1213;
+    let scale = f64::from_bits(((1023 - m) as u64) << 52);
+    (lo + r8 * hi) * scale
 }
 
 /// Ground-on-wheel forces of both wheels at one instant, N.
@@ -70,6 +112,24 @@ impl RobotParams {
         rho_dot_r: f64,
         rho_dot_l: f64,
     ) -> ContactForces {
+        self.contact_forces_with(
+            1.0 / self.epsilon,
+            [sigma_r, sigma_l],
+            [eta_dot_r, eta_dot_l],
+            [rho_dot_r, rho_dot_l],
+        )
+    }
+
+    /// [`RobotParams::contact_forces`] with `1/ε` (1/(m/s)) precomputed by the caller.
+    #[inline(always)]
+    pub(crate) fn contact_forces_with(
+        &self,
+        inv_epsilon: f64,
+        [sigma_r, sigma_l]: [f64; 2],
+        [eta_dot_r, eta_dot_l]: [f64; 2],
+        [rho_dot_r, rho_dot_l]: [f64; 2],
+    ) -> ContactForces {
+        let k = inv_epsilon;
         let mut f = match self.contact {
             ContactLaw::LinearRolling | ContactLaw::Linear => ContactForces {
                 long_r: -self.c_long * sigma_r,
@@ -89,20 +149,16 @@ impl RobotParams {
                     ..ContactForces::default()
                 }
             }
-            ContactLaw::PaperCoulomb => {
-                let k = 1.0 / self.epsilon;
-                ContactForces {
-                    long_r: -self.f_long_r * tanh(sigma_r * k),
-                    long_l: -self.f_long_l * tanh(sigma_l * k),
-                    lat_r: -self.f_lat_r * tanh(eta_dot_r * k),
-                    lat_l: -self.f_lat_l * tanh(eta_dot_l * k),
-                    ..ContactForces::default()
-                }
-            }
+            ContactLaw::PaperCoulomb => ContactForces {
+                long_r: -self.f_long_r * tanh(sigma_r * k),
+                long_l: -self.f_long_l * tanh(sigma_l * k),
+                lat_r: -self.f_lat_r * tanh(eta_dot_r * k),
+                lat_l: -self.f_lat_l * tanh(eta_dot_l * k),
+                ..ContactForces::default()
+            },
             ContactLaw::None => ContactForces::default(),
         };
         if self.contact.has_rolling_resistance() {
-            let k = 1.0 / self.epsilon;
             f.rolling_r = self.f_long_r * tanh(rho_dot_r * k);
             f.rolling_l = self.f_long_l * tanh(rho_dot_l * k);
         }
@@ -118,24 +174,45 @@ impl RobotParams {
 mod tests {
     use super::*;
 
-    /// The short-cut is libm's value wherever it applies, and libm's own value elsewhere.
+    /// ulp distance of two finite doubles of the same sign
+    fn ulps(a: f64, b: f64) -> u64 {
+        (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs()
+    }
+
+    /// Within 3 ulp of libm everywhere, libm's own value below 0.5493, exactly ±1 beyond 19.1
+    /// (where libm is ±1 too).
     #[test]
-    fn tanh_is_libm_bit_for_bit() {
-        for i in 0..=200_000 {
-            let x = 25.0 * f64::from(i) / 200_000.0;
-            assert_eq!(tanh(x).to_bits(), libm::tanh(x).to_bits(), "{x}");
-            assert_eq!(tanh(-x).to_bits(), libm::tanh(-x).to_bits(), "{x}");
+    fn tanh_is_within_3_ulp_of_libm() {
+        let mut worst = 0;
+        for i in 0..=400_000 {
+            let x = 25.0 * f64::from(i) / 400_000.0;
+            for x in [x, -x] {
+                let (t, l) = (tanh(x), libm::tanh(x));
+                worst = worst.max(ulps(t, l));
+                if x.abs() <= TANH_EXP_FORM {
+                    assert_eq!(t.to_bits(), l.to_bits(), "{x}");
+                }
+                if x.abs() > TANH_IS_ONE {
+                    assert_eq!(l.abs(), 1.0, "{x}");
+                }
+            }
         }
-        for x in [
-            TANH_IS_ONE,
-            f64::from_bits(TANH_IS_ONE.to_bits() + 1),
-            1e300,
-            f64::INFINITY,
-        ] {
-            assert_eq!(tanh(x), libm::tanh(x));
-            assert_eq!(tanh(-x), libm::tanh(-x));
+        assert!(worst <= 3, "{worst}");
+        for x in [TANH_IS_ONE, TANH_EXP_FORM, 1e300, f64::INFINITY] {
+            assert!(ulps(tanh(x), libm::tanh(x)) <= 3, "{x}");
+            assert!(ulps(tanh(-x), libm::tanh(-x)) <= 3, "{x}");
         }
         assert!(tanh(f64::NAN).is_nan());
         assert_eq!(tanh(-0.0).to_bits(), (-0.0_f64).to_bits());
+    }
+
+    #[test]
+    fn exp_neg_is_within_2_ulp_of_libm() {
+        let mut worst = 0;
+        for i in 0..=1_000_000 {
+            let y = 1.0 + 39.0 * f64::from(i) / 1_000_000.0;
+            worst = worst.max(ulps(exp_neg(y), libm::exp(-y)));
+        }
+        assert!(worst <= 2, "{worst}");
     }
 }

@@ -168,6 +168,8 @@ pub struct SlipPlant {
     inv_iwy: f64,
     inv_2b: f64,
     m_total: f64,
+    /// 1 / epsilon, 1/(m/s)
+    inv_epsilon: f64,
 }
 
 impl SlipPlant {
@@ -239,6 +241,7 @@ impl SlipPlant {
             inv_iwy: 1.0 / iwy,
             inv_2b: 1.0 / (2.0 * b),
             m_total: h11,
+            inv_epsilon: 1.0 / params.epsilon,
         })
     }
 
@@ -323,7 +326,12 @@ impl SlipPlant {
         let u = 0.5 * (n2 + n3);
         let w = (n2 - n3) * self.inv_2b;
         let wg = n1 - a * w;
-        let f = p.contact_forces(n2 - r * n4, n3 - r * n5, n1, n1, n2, n3);
+        let f = p.contact_forces_with(
+            self.inv_epsilon,
+            [n2 - r * n4, n3 - r * n5],
+            [n1, n1],
+            [n2, n3],
+        );
         let mr = p.mass;
         let mw = p.wheel_mass;
         let au = a * u * self.inv_2b;
