@@ -33,8 +33,11 @@ pub(crate) fn tanh(x: f64) -> f64 {
     if x < 0.0 { -t } else { t }
 }
 
-const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1; // 0x3fe62e42_fee00000: 32 bits
-const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+/// `ln 2` rounded to 32 significant bits (libm's `ln2_hi`, 0.693147180369…): `m ln2_hi` is
+/// exact for `|m| < 2²¹`
+const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+/// `ln 2 − ln2_hi` (libm's `ln2_lo`, 1.9082149292705877e-10)
+const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
 
 /// `e^{−y}` for `1 ≤ y ≤ 40`: `y = m ln 2 − r` with `m = round(y / ln 2)` (so `|r| ≤ ln 2 / 2`,
 /// `m ln 2` split in two parts as in libm, the first exact), `e^{−y} = 2^{−m} e^{r}`, and
