@@ -26,7 +26,10 @@
 //!
 //! The closed loop is [`run::ClosedLoop`], an adapter that owns a trajectory and any
 //! [`fractrack_control::Controller`] (by default the two-loop controller) and calls
-//! `step(t, pose, twist, &trajectory.sample(t))`; open loop is [`run::OpenLoop`].
+//! `step(t, pose, twist, &trajectory.sample(t))`; open loop is [`run::OpenLoop`]. A scenario's
+//! closed loop samples its trajectory from a [`trajectory_table::TrajectoryTable`], the
+//! samples on the run's time grid computed once and shared by every run of the same
+//! trajectory and grid (a study's runs).
 //! Observers are plugged in from outside, each with an [`observer::ObserverMode`] (the one
 //! decimation): [`observer::CsvWriter`] (the time series), [`observer::MetricsObserver`]
 //! (docs/scenarios.md §4 via [`metrics::MetricsAccumulator`]), [`signal::SeriesRecorder`], a
@@ -76,6 +79,7 @@ pub mod scenario;
 pub mod sensing;
 pub mod signal;
 pub mod study;
+pub mod trajectory_table;
 pub mod writer;
 
 pub use error::SimError;

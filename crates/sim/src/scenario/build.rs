@@ -10,6 +10,7 @@ use crate::error::{SimError, finite, positive};
 use crate::observer::Observer;
 use crate::plant::{AnyPlant, NoSlipPlant, RobotParams, SlipPlant};
 use crate::run::{ClosedLoop, ControlPolicy, OpenLoop, RunSummary, Simulation};
+use crate::trajectory_table::TrajectoryTable;
 
 /// What a built scenario makes a fresh controller from, for every run. The closed loop keeps
 /// the validated ingredients and the parsed fuzzy system rather than a built controller, and
@@ -27,6 +28,7 @@ struct ClosedLoopRecipe {
     spec: TwoLoopSpec,
     robot: RobotParams,
     dt: f64,
+    steps: usize,
     duration: f64,
     engine: Option<fractrack_fuzzy::Engine>,
     trajectory: AnyTrajectory,
@@ -35,6 +37,23 @@ struct ClosedLoopRecipe {
 
 impl ClosedLoopRecipe {
     fn build(&self) -> Result<ClosedLoop<TwoLoopController, AnyTrajectory>, SimError> {
+        Ok(ClosedLoop::two_loop(
+            self.controller()?,
+            self.trajectory.clone(),
+        ))
+    }
+
+    /// The closed loop on the trajectory's samples on the run's grid, shared with every other
+    /// run of the same trajectory, `dt` and `n` ([`TrajectoryTable::shared`]): the same
+    /// numbers as [`ClosedLoopRecipe::build`], sampled once per study instead of once per run.
+    fn build_tabulated(&self) -> Result<ClosedLoop<TwoLoopController, TrajectoryTable>, SimError> {
+        Ok(ClosedLoop::two_loop(
+            self.controller()?,
+            TrajectoryTable::shared(&self.trajectory, self.dt, self.steps),
+        ))
+    }
+
+    fn controller(&self) -> Result<TwoLoopController, SimError> {
         let scheduler = match &self.engine {
             Some(engine) => Some(scheduler_from_engine(
                 engine.clone(),
@@ -42,7 +61,7 @@ impl ClosedLoopRecipe {
             )?),
             None => None,
         };
-        let c = build_two_loop_with(
+        build_two_loop_with(
             self.preset,
             &self.spec,
             &self.robot,
@@ -50,8 +69,7 @@ impl ClosedLoopRecipe {
             self.duration,
             scheduler,
             &self.limits,
-        )?;
-        Ok(ClosedLoop::two_loop(c, self.trajectory.clone()))
+        )
     }
 }
 
@@ -116,7 +134,7 @@ impl BuiltScenario {
     pub fn controller(&self) -> Result<Box<dyn ControlPolicy + Send>, SimError> {
         Ok(match &self.prototype {
             Prototype::OpenLoop(o) => Box::new(o.clone()),
-            Prototype::ClosedLoop(c) => Box::new(c.build()?),
+            Prototype::ClosedLoop(c) => Box::new(c.build_tabulated()?),
         })
     }
 
@@ -275,6 +293,7 @@ impl Scenario {
                     spec: spec.clone(),
                     robot: params,
                     dt: sim.dt,
+                    steps,
                     duration: steps as f64 * sim.dt,
                     engine,
                     trajectory: tr,

@@ -1,0 +1,188 @@
+//! A trajectory sampled once on a run's time grid and shared by every run that needs the same
+//! samples (a study's runs of one trajectory: docs/studies.md).
+//!
+//! The executor samples the reference at `t_k = k · dt`, `k = 0 … n` (a product, never
+//! accumulated; [`crate::run`]). Those `n + 1` samples depend only on the trajectory, `dt` and
+//! `n`, so a [`TrajectoryTable`] computes them once — `table[k] = trajectory.sample(k as f64 *
+//! dt)`, the executor's own expression, so a looked-up sample is bit for bit the one the
+//! trajectory would give — and every run with the same three shares them read-only. Any
+//! other time (not on the grid, or beyond it) is sampled from the trajectory itself.
+//!
+//! [`TrajectoryTable::shared`] keeps the most recent tables of the process (at most
+//! [`MAX_TABLES`], each at most [`MAX_TABLE_SAMPLES`] samples: bounded memory whatever the
+//! number of runs), so the runs of a study, on any thread, find the table the first of them
+//! made.
+//!
+//! # Example
+//! ```
+//! use fractrack_control::trajectory::{AnyTrajectory, Lemniscate, Trajectory};
+//! use fractrack_sim::trajectory_table::TrajectoryTable;
+//! let lemniscate = AnyTrajectory::Lemniscate(Lemniscate::default());
+//! let table = TrajectoryTable::shared(&lemniscate, 0.001, 50_000);
+//! let t = 1234.0 * 0.001;
+//! assert_eq!(table.sample(t), lemniscate.sample(t)); // from the table
+//! assert_eq!(table.sample(0.0005), lemniscate.sample(0.0005)); // off the grid: computed
+//! ```
+
+use std::sync::{Arc, Mutex};
+
+use fractrack_control::trajectory::{AnyTrajectory, Reference, Trajectory};
+
+/// The most tables [`TrajectoryTable::shared`] keeps (the oldest is dropped first).
+pub const MAX_TABLES: usize = 4;
+
+/// The most samples a shared table holds (`n + 1`; 72 bytes each, so at most 9.4 MB a table):
+/// a longer run samples its trajectory directly.
+pub const MAX_TABLE_SAMPLES: usize = 1 << 17;
+
+/// A trajectory with its samples on the grid `t_k = k · dt`, `k = 0 … n` (see the module
+/// docs). Cloning shares the samples.
+#[derive(Debug, Clone)]
+pub struct TrajectoryTable {
+    trajectory: AnyTrajectory,
+    dt: f64,
+    samples: Arc<[Reference]>,
+}
+
+/// The process's recent tables, most recent last.
+static TABLES: Mutex<Vec<TrajectoryTable>> = Mutex::new(Vec::new());
+
+impl TrajectoryTable {
+    /// The samples of `trajectory` at `k · dt`, `k = 0 … steps` (none if there would be more
+    /// than [`MAX_TABLE_SAMPLES`], or `dt` is not positive and finite).
+    pub fn new(trajectory: &AnyTrajectory, dt: f64, steps: usize) -> Self {
+        let samples: Arc<[Reference]> = if dt > 0.0 && dt.is_finite() && steps < MAX_TABLE_SAMPLES {
+            (0..=steps)
+                .map(|k| trajectory.sample(k as f64 * dt))
+                .collect()
+        } else {
+            Arc::new([])
+        };
+        Self {
+            trajectory: trajectory.clone(),
+            dt,
+            samples,
+        }
+    }
+
+    /// [`TrajectoryTable::new`], shared: the table of an earlier call with the same
+    /// trajectory, `dt` and `steps` if the process still keeps it (it keeps the
+    /// [`MAX_TABLES`] most recent), else a new one, which it keeps.
+    pub fn shared(trajectory: &AnyTrajectory, dt: f64, steps: usize) -> Self {
+        let matches = |t: &TrajectoryTable| {
+            t.dt.to_bits() == dt.to_bits()
+                && t.samples.len() == steps + 1
+                && t.trajectory == *trajectory
+        };
+        if steps >= MAX_TABLE_SAMPLES {
+            return Self::new(trajectory, dt, steps);
+        }
+        // a poisoned lock only means another thread panicked while holding it: the tables
+        // are whole (they are pushed and removed whole), so go on with them
+        let lock = || TABLES.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(t) = lock().iter().find(|t| matches(t)) {
+            return t.clone();
+        }
+        // computed outside the lock; a thread that raced us made the same samples
+        let table = Self::new(trajectory, dt, steps);
+        let mut tables = lock();
+        if let Some(t) = tables.iter().find(|t| matches(t)) {
+            return t.clone();
+        }
+        if tables.len() >= MAX_TABLES {
+            tables.remove(0);
+        }
+        tables.push(table.clone());
+        table
+    }
+
+    /// The trajectory.
+    pub fn trajectory(&self) -> &AnyTrajectory {
+        &self.trajectory
+    }
+
+    /// Number of tabulated samples (`n + 1`, or 0 for a run too long to tabulate).
+    pub fn len(&self) -> usize {
+        self.samples.len()
+    }
+
+    /// Whether nothing is tabulated.
+    pub fn is_empty(&self) -> bool {
+        self.samples.is_empty()
+    }
+}
+
+impl Trajectory for TrajectoryTable {
+    /// The tabulated sample when `t` is exactly a grid time `k as f64 * dt`, else the
+    /// trajectory's own.
+    #[inline]
+    fn sample(&self, t: f64) -> Reference {
+        let k = libm::round(t / self.dt);
+        if k >= 0.0 && k < self.samples.len() as f64 {
+            let k = k as usize;
+            if k as f64 * self.dt == t {
+                if let Some(r) = self.samples.get(k) {
+                    return *r;
+                }
+            }
+        }
+        self.trajectory.sample(t)
+    }
+    fn default_duration(&self) -> f64 {
+        self.trajectory.default_duration()
+    }
+    fn name(&self) -> &'static str {
+        self.trajectory.name()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fractrack_control::trajectory::{Circle, Lemniscate, Sinusoid};
+
+    /// Every grid sample is the trajectory's, bit for bit; off-grid and beyond-grid times too.
+    #[test]
+    fn samples_are_the_trajectorys() {
+        for (tr, dt, n) in [
+            (
+                AnyTrajectory::Lemniscate(Lemniscate::default()),
+                0.001,
+                50_000,
+            ),
+            (AnyTrajectory::Circle(Circle::default()), 0.003, 7_000),
+            (AnyTrajectory::Sinusoid(Sinusoid), 0.01, 2_000),
+        ] {
+            let table = TrajectoryTable::new(&tr, dt, n);
+            assert_eq!(table.len(), n + 1);
+            for k in 0..=n + 10 {
+                let t = k as f64 * dt;
+                assert_eq!(table.sample(t), tr.sample(t), "{k}");
+            }
+            for t in [0.5 * dt, -dt, 1e300, f64::NAN] {
+                let (a, b) = (table.sample(t), tr.sample(t));
+                assert!(a == b || (a.x.is_nan() && b.x.is_nan()), "{t}");
+            }
+            assert_eq!(table.name(), tr.name());
+            assert_eq!(table.default_duration(), tr.default_duration());
+        }
+    }
+
+    #[test]
+    fn shared_tables_are_shared_and_bounded() {
+        let tr = AnyTrajectory::Circle(Circle::new(0.3, 0.7).unwrap());
+        let a = TrajectoryTable::shared(&tr, 0.002, 1_000);
+        let b = TrajectoryTable::shared(&tr, 0.002, 1_000);
+        assert!(Arc::ptr_eq(&a.samples, &b.samples));
+        // another dt, n or trajectory is another table
+        let c = TrajectoryTable::shared(&tr, 0.001, 1_000);
+        let d = TrajectoryTable::shared(&tr, 0.002, 999);
+        assert!(!Arc::ptr_eq(&a.samples, &c.samples) && d.len() == 1_000);
+        // too long a run is not tabulated, and still samples right
+        let long = TrajectoryTable::shared(&tr, 0.001, MAX_TABLE_SAMPLES);
+        assert!(long.is_empty());
+        assert_eq!(long.sample(0.25), tr.sample(0.25));
+        assert!(TABLES.lock().unwrap().len() <= MAX_TABLES);
+        assert!(TrajectoryTable::new(&tr, f64::NAN, 10).is_empty());
+    }
+}
