@@ -24,6 +24,7 @@
 //! assert_eq!(table.sample(0.0005), lemniscate.sample(0.0005)); // off the grid: computed
 //! ```
 
+use std::cell::Cell;
 use std::sync::{Arc, Mutex};
 
 use fractrack_control::trajectory::{AnyTrajectory, Reference, Trajectory};
@@ -42,6 +43,9 @@ pub struct TrajectoryTable {
     trajectory: AnyTrajectory,
     dt: f64,
     samples: Arc<[Reference]>,
+    /// the grid index after the last one looked up: the executor asks for `t_0, t_1, …` in
+    /// order, so the next time is checked first, without a division
+    next: Cell<usize>,
 }
 
 /// The process's recent tables, most recent last.
@@ -62,6 +66,7 @@ impl TrajectoryTable {
             trajectory: trajectory.clone(),
             dt,
             samples,
+            next: Cell::new(0),
         }
     }
 
@@ -81,19 +86,26 @@ impl TrajectoryTable {
         // are whole (they are pushed and removed whole), so go on with them
         let lock = || TABLES.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(t) = lock().iter().find(|t| matches(t)) {
-            return t.clone();
+            return t.fresh();
         }
         // computed outside the lock; a thread that raced us made the same samples
         let table = Self::new(trajectory, dt, steps);
         let mut tables = lock();
         if let Some(t) = tables.iter().find(|t| matches(t)) {
-            return t.clone();
+            return t.fresh();
         }
         if tables.len() >= MAX_TABLES {
             tables.remove(0);
         }
         tables.push(table.clone());
         table
+    }
+
+    /// A clone that shares the samples, looking up from `t_0` again.
+    fn fresh(&self) -> Self {
+        let t = self.clone();
+        t.next.set(0);
+        t
     }
 
     /// The trajectory.
@@ -117,16 +129,23 @@ impl Trajectory for TrajectoryTable {
     /// trajectory's own.
     #[inline]
     fn sample(&self, t: f64) -> Reference {
-        let k = libm::round(t / self.dt);
-        if k >= 0.0 && k < self.samples.len() as f64 {
-            let k = k as usize;
-            if k as f64 * self.dt == t {
-                if let Some(r) = self.samples.get(k) {
-                    return *r;
-                }
+        let next = self.next.get();
+        let k = if next as f64 * self.dt == t {
+            next
+        } else {
+            let k = libm::round(t / self.dt);
+            if !(k >= 0.0 && k < self.samples.len() as f64 && k * self.dt == t) {
+                return self.trajectory.sample(t);
             }
+            k as usize
+        };
+        match self.samples.get(k) {
+            Some(r) => {
+                self.next.set(k + 1);
+                *r
+            }
+            None => self.trajectory.sample(t),
         }
-        self.trajectory.sample(t)
     }
     fn default_duration(&self) -> f64 {
         self.trajectory.default_duration()
@@ -156,6 +175,11 @@ mod tests {
             let table = TrajectoryTable::new(&tr, dt, n);
             assert_eq!(table.len(), n + 1);
             for k in 0..=n + 10 {
+                let t = k as f64 * dt;
+                assert_eq!(table.sample(t), tr.sample(t), "{k}");
+            }
+            // out of order, repeated, off the grid: still the trajectory's
+            for k in [7, 7, 3, n, 0, n + 1, 5] {
                 let t = k as f64 * dt;
                 assert_eq!(table.sample(t), tr.sample(t), "{k}");
             }

@@ -68,7 +68,14 @@ impl<const N: usize> OdeState for [f64; N] {
 }
 
 /// `Err(NonFiniteState)` naming the first NaN or infinite entry of `y`, found at time `t`.
+#[inline]
 pub fn check_finite<S: OdeState>(y: &S, t: f64) -> Result<(), SimError> {
+    // one sum first: finite whenever every entry is (unless it overflows, which the search
+    // below then clears), NaN or infinite whenever one is
+    let sum: f64 = y.as_slice().iter().sum();
+    if sum.is_finite() {
+        return Ok(());
+    }
     match y.as_slice().iter().position(|v| !v.is_finite()) {
         None => Ok(()),
         Some(i) => Err(SimError::NonFiniteState {
@@ -87,6 +94,34 @@ pub(crate) fn combine<S: OdeState>(out: &mut S, y: &S, h: f64, terms: &[(f64, &S
         let hc = h * c;
         for (oi, ki) in o.iter_mut().zip(k.as_slice()) {
             *oi += hc * ki;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn check_finite_names_the_first_bad_entry_and_passes_huge_finite_states() {
+        assert!(check_finite(&[1.0, -2.0, 3.0], 0.0).is_ok());
+        // finite entries whose sum overflows
+        assert!(check_finite(&[f64::MAX, f64::MAX, 1.0], 0.0).is_ok());
+        for (y, i) in [
+            ([1.0, f64::NAN, f64::INFINITY], 1),
+            ([f64::INFINITY, f64::NEG_INFINITY, 0.0], 0),
+            ([0.0, 1.0, f64::NEG_INFINITY], 2),
+        ] {
+            match check_finite(&y, 2.5) {
+                Err(SimError::NonFiniteState { time, .. }) => assert_eq!(time, 2.5, "{i}"),
+                other => panic!("{other:?}"),
+            }
+        }
+        let mut s = crate::plant::SlipState::default();
+        s.0[12] = f64::NAN;
+        match check_finite(&s, 1.0) {
+            Err(SimError::NonFiniteState { quantity, .. }) => assert_eq!(quantity, "theta_dot_r"),
+            other => panic!("{other:?}"),
         }
     }
 }
