@@ -246,7 +246,8 @@ impl Observer for SchedulerActivity {
     fn observe(&mut self, s: &Sample) -> Result<(), SimError> {
         let fired = s
             .telemetry
-            .and_then(|t| t.control)
+            .as_ref()
+            .and_then(|t| t.control.as_ref())
             .and_then(|c| c.scheduler_fired);
         if let Some(fired) = fired {
             self.scheduled += 1;

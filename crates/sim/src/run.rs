@@ -247,7 +247,7 @@ pub struct Sample {
 impl Sample {
     /// The true pose of the tracked point (P0 without a reference).
     pub fn tracked(&self) -> Pose2 {
-        match self.telemetry.map(|t| t.tracking) {
+        match self.telemetry.as_ref().map(|t| t.tracking) {
             Some(TrackingPoint::CenterOfMass { .. }) => self.outputs.com,
             _ => self.outputs.pose,
         }
@@ -257,6 +257,7 @@ impl Sample {
     /// rad.
     pub fn heading_error(&self) -> Option<f64> {
         self.telemetry
+            .as_ref()
             .map(|t| t.reference.phi - self.outputs.pose.phi)
     }
 }

@@ -66,11 +66,11 @@ impl fmt::Debug for Signal {
 const NAN: f64 = f64::NAN;
 
 fn reference(s: &Sample) -> Option<Reference> {
-    s.telemetry.map(|t| t.reference)
+    s.telemetry.as_ref().map(|t| t.reference)
 }
 
 fn control(s: &Sample) -> Option<ControlOutput> {
-    s.telemetry.and_then(|t| t.control)
+    s.telemetry.as_ref().and_then(|t| t.control)
 }
 
 macro_rules! signal {

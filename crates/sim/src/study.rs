@@ -289,7 +289,10 @@ impl<'a> Run<'a> {
         };
         let result = {
             let mut observers: Vec<&mut dyn Observer> =
-                vec![&mut metrics, &mut series, &mut count, &mut activity];
+                vec![&mut metrics, &mut count, &mut activity];
+            if series.mode != ObserverMode::Never {
+                observers.push(&mut series);
+            }
             if let Some(timeseries) = &mut timeseries {
                 observers.push(timeseries);
             }
