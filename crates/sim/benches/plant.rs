@@ -92,6 +92,22 @@ fn slip_rk4_step(bencher: Bencher) {
     });
 }
 
+/// The slip model's own RK4 step (`Plant::rk4_step`, what the executor uses): the same
+/// stages, the heading's trigonometry from one `sincos` by angle addition (here the sincos is
+/// included).
+#[divan::bench]
+fn slip_rk4_step_fused(bencher: Bencher) {
+    let p = plant(ContactLaw::LinearRolling);
+    let tau = WheelTorques::new(0.1, 0.08);
+    let y0 = moving_state();
+    bencher.bench_local(|| {
+        let mut y = black_box(y0);
+        let heading = p.heading_sin_cos(&y);
+        p.rk4_step(0.0, black_box(1e-3), &mut y, heading, tau);
+        black_box(y)
+    });
+}
+
 /// One RK4 step of the no-slip model.
 #[divan::bench]
 fn no_slip_rk4_step(bencher: Bencher) {

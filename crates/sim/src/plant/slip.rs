@@ -532,6 +532,47 @@ mod tests {
         }
     }
 
+    /// The fused RK4 step is the generic one up to the rounding of the heading's
+    /// trigonometry, for every contact law and for a fast turn (stage increments beyond the
+    /// series' range take libm's path).
+    #[test]
+    fn fused_rk4_step_matches_the_generic_step() {
+        use crate::integrate::Rk4;
+        let s0 = SlipState::from_parts(
+            [0.3, -0.1, 2.7, 0.001, 0.001, 0.2, 0.21, 2.0, 2.1],
+            [0.003, 0.31, 0.29, 3.2, 3.0],
+        );
+        for law in super::super::ContactLaw::ALL {
+            let p = SlipPlant::new(RobotParams {
+                contact: law,
+                ..RobotParams::default()
+            })
+            .unwrap();
+            let tau = WheelTorques::new(0.3, -0.2);
+            for (h, spin) in [(1e-3, 0.0), (1e-3, 10.0), (1e-3, 40.0), (2e-4, 4.0)] {
+                let mut s = s0;
+                s.0[10] += spin * 0.24; // ω = spin rad/s
+                s.0[11] -= spin * 0.24;
+                let (mut a, mut b) = (s, s);
+                for k in 0..50 {
+                    let t = k as f64 * h;
+                    Rk4::step(&mut |tt, x, d| p.rhs(tt, x, tau, d), t, h, &mut a);
+                    let heading = p.heading_sin_cos(&b);
+                    p.rk4_step(t, h, &mut b, heading, tau);
+                }
+                for i in 0..14 {
+                    let scale = a.0[i].abs().max(1.0);
+                    assert!(
+                        (a.0[i] - b.0[i]).abs() <= 1e-13 * scale,
+                        "{law:?} h {h} spin {spin} {i}: {} vs {}",
+                        a.0[i],
+                        b.0[i]
+                    );
+                }
+            }
+        }
+    }
+
     #[test]
     fn invalid_parameters_are_named() {
         let bad = RobotParams {
