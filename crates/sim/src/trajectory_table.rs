@@ -9,9 +9,9 @@
 //! other time (not on the grid, or beyond it) is sampled from the trajectory itself.
 //!
 //! [`TrajectoryTable::shared`] keeps the most recent tables of the process (at most
-//! [`MAX_TABLES`], each at most [`MAX_TABLE_SAMPLES`] samples: bounded memory whatever the
-//! number of runs), so the runs of a study, on any thread, find the table the first of them
-//! made.
+//! [`MAX_SHARED_SAMPLES`] samples in all, each table at most [`MAX_TABLE_SAMPLES`]: bounded
+//! memory whatever the number of runs), so the runs of a study, on any thread, find the table
+//! the first of them made.
 //!
 //! # Example
 //! ```
@@ -29,11 +29,12 @@ use std::sync::{Arc, Mutex};
 
 use fractrack_control::trajectory::{AnyTrajectory, Reference, Trajectory};
 
-/// The most tables [`TrajectoryTable::shared`] keeps (the oldest is dropped first).
-pub const MAX_TABLES: usize = 4;
+/// The most samples [`TrajectoryTable::shared`] keeps in all its tables together (72 bytes
+/// each: 18.9 MB; the oldest tables are dropped first). Five 50 s runs at 1 ms fit.
+pub const MAX_SHARED_SAMPLES: usize = 1 << 18;
 
-/// The most samples a shared table holds (`n + 1`; 72 bytes each, so at most 9.4 MB a table):
-/// a longer run samples its trajectory directly.
+/// The most samples a shared table holds (`n + 1`; 9.4 MB): a longer run samples its
+/// trajectory directly.
 pub const MAX_TABLE_SAMPLES: usize = 1 << 17;
 
 /// A trajectory with its samples on the grid `t_k = k · dt`, `k = 0 … n` (see the module
@@ -71,8 +72,8 @@ impl TrajectoryTable {
     }
 
     /// [`TrajectoryTable::new`], shared: the table of an earlier call with the same
-    /// trajectory, `dt` and `steps` if the process still keeps it (it keeps the
-    /// [`MAX_TABLES`] most recent), else a new one, which it keeps.
+    /// trajectory, `dt` and `steps` if the process still keeps it (it keeps the most recent
+    /// ones, [`MAX_SHARED_SAMPLES`] samples in all), else a new one, which it keeps.
     pub fn shared(trajectory: &AnyTrajectory, dt: f64, steps: usize) -> Self {
         let matches = |t: &TrajectoryTable| {
             t.dt.to_bits() == dt.to_bits()
@@ -94,7 +95,9 @@ impl TrajectoryTable {
         if let Some(t) = tables.iter().find(|t| matches(t)) {
             return t.fresh();
         }
-        if tables.len() >= MAX_TABLES {
+        while !tables.is_empty()
+            && tables.iter().map(Self::len).sum::<usize>() + table.len() > MAX_SHARED_SAMPLES
+        {
             tables.remove(0);
         }
         tables.push(table.clone());
@@ -206,7 +209,25 @@ mod tests {
         let long = TrajectoryTable::shared(&tr, 0.001, MAX_TABLE_SAMPLES);
         assert!(long.is_empty());
         assert_eq!(long.sample(0.25), tr.sample(0.25));
-        assert!(TABLES.lock().unwrap().len() <= MAX_TABLES);
+        let kept: usize = TABLES
+            .lock()
+            .unwrap()
+            .iter()
+            .map(TrajectoryTable::len)
+            .sum();
+        assert!(kept <= MAX_SHARED_SAMPLES);
+        // filling the store drops old tables and stays bounded
+        for i in 0..3 {
+            let big = TrajectoryTable::shared(&tr, 0.004 + f64::from(i) * 1e-4, 100_000);
+            assert_eq!(big.len(), 100_001);
+            let kept: usize = TABLES
+                .lock()
+                .unwrap()
+                .iter()
+                .map(TrajectoryTable::len)
+                .sum();
+            assert!(kept <= MAX_SHARED_SAMPLES, "{kept}");
+        }
         assert!(TrajectoryTable::new(&tr, f64::NAN, 10).is_empty());
     }
 }
