@@ -170,6 +170,8 @@ pub struct SlipPlant {
     m_total: f64,
     /// 1 / epsilon, 1/(m/s)
     inv_epsilon: f64,
+    /// `[m_r/2 + m_w, m_r a/2, m_r a/(2b)]` of the gyroscopic terms (kg, kg·m, kg)
+    gyro: [f64; 3],
 }
 
 impl SlipPlant {
@@ -242,6 +244,7 @@ impl SlipPlant {
             inv_2b: 1.0 / (2.0 * b),
             m_total: h11,
             inv_epsilon: 1.0 / params.epsilon,
+            gyro: [0.5 * mr + mw, 0.5 * mr * a, mr * a / (2.0 * b)],
         })
     }
 
@@ -332,12 +335,15 @@ impl SlipPlant {
             [n1, n1],
             [n2, n3],
         );
-        let mr = p.mass;
-        let mw = p.wheel_mass;
-        let au = a * u * self.inv_2b;
+        // the gyroscopic terms m_r ω (w_G/2 ± a u/(2b)) + m_w ω ν1 of Q − n, as
+        // ω ((m_r/2 + m_w) ν1 − (m_r a/2) ω ± (m_r a/(2b)) u): a shorter dependency chain
+        // from ω, and still exactly mirror-symmetric (ν1, ω → −ν1, −ω swaps g2 and g3)
+        let [c1, c2, c3] = self.gyro;
+        let common = c1 * n1 - c2 * w;
+        let x = c3 * u;
         let g1 = f.lat_r + f.lat_l - self.m_total * w * u;
-        let g2 = f.long_r - f.rolling_r + mr * w * (0.5 * wg + au) + mw * w * n1;
-        let g3 = f.long_l - f.rolling_l + mr * w * (0.5 * wg - au) + mw * w * n1;
+        let g2 = (f.long_r - f.rolling_r) + w * (common + x);
+        let g3 = (f.long_l - f.rolling_l) + w * (common - x);
         let g4 = torques.right - r * f.long_r;
         let g5 = torques.left - r * f.long_l;
         let hi = &self.hinv;
