@@ -327,16 +327,6 @@ impl Op {
         }
     }
 
-    /// `(a.step(x), b.step(y))`, two fractional operators interleaved
-    /// ([`FracOperator::step_pair`], the same bits).
-    #[inline]
-    fn step_pair(a: &mut Op, b: &mut Op, x: f64, y: f64) -> (f64, f64) {
-        match (a, b) {
-            (Op::Fractional(a), Op::Fractional(b)) => a.step_pair(b, x, y),
-            (a, b) => (a.step(x), b.step(y)),
-        }
-    }
-
     fn reset(&mut self) {
         match self {
             Op::Trapezoid(op) => op.reset(),
@@ -549,11 +539,9 @@ impl InnerLoop {
             }
             None => (self.gains, false, None),
         };
-        // derivative branches first (they do not depend on the anti-windup decision); the two
-        // channels' operators step together (independent, so the same bits as one by one)
+        // derivative branches first (they do not depend on the anti-windup decision)
         let [v, w] = &mut self.channels;
-        let (dv, dw) = Op::step_pair(&mut v.derivative, &mut w.derivative, e[0], e[1]);
-        let d = [dv, dw];
+        let d = [v.derivative.step(e[0]), w.derivative.step(e[1])];
         let pd = |c: usize| gains[c].kp * e[c] + gains[c].kd * d[c];
         let mut frozen = [false; 2];
         if self.anti_windup && limits.is_some() {
@@ -568,7 +556,7 @@ impl InnerLoop {
         }
         let input = |c: usize| if frozen[c] { 0.0 } else { e[c] };
         let [v, w] = &mut self.channels;
-        let (iv, iw) = Op::step_pair(&mut v.integral, &mut w.integral, input(0), input(1));
+        let (iv, iw) = (v.integral.step(input(0)), w.integral.step(input(1)));
         (v.last_integral, w.last_integral) = (iv, iw);
         let u = [pd(0) + gains[0].ki * iv, pd(1) + gains[1].ki * iw];
         let (torques, excess) = mix(u[0], u[1], limits);

@@ -5,8 +5,9 @@
 //!
 //! The input `g` is the piecewise-quadratic interpolant of the samples (or its derivative, for
 //! derivative-type operators), and every mode is discretised *exactly* for that interpolant:
-//! per step and mode this costs one decay and three multiply–adds, with coefficients computed
-//! once at construction (no `powf`, no allocation, the same cost at t = 1 s and t = 1 h).
+//! per step and mode this costs two multiplications and two additions (see [`ModeBank`] for
+//! how), with coefficients computed once at construction (no `powf`, no allocation, the same
+//! cost at t = 1 s and t = 1 h).
 //!
 //! * History: `Sⱼ(t_k) = ∫₀^{t_{k−1}} cⱼ e^{−rⱼ(t_k − s)} g(s) ds` obeys
 //!   `Sⱼ(t_k) = e^{−rⱼ dt} Sⱼ(t_{k−1}) + (contribution of [t_{k−2}, t_{k−1}])`; that interval is
@@ -92,27 +93,54 @@ impl<const M: usize> ModeSet<M> {
     }
 }
 
+/// Independent partial sums in the per-step sum over modes (see [`ModeBank`]): eight, four
+/// SSE2 registers of two, enough to keep the additions' latency off the critical path.
+const LANES: usize = 8;
+
 /// The discretised convolution (see the module docs).
 ///
-/// Internally the three per-mode coefficients act on an input triple `x = (x_a, x_b, x_c)`:
-/// the samples `(g_{k−2}, g_{k−1}, g_k)` for the value drive, the backward differences
-/// `(Δ₃, Δ₂, Δ₁) = (g_{k−2} − g_{k−3}, g_{k−1} − g_{k−2}, g_k − g_{k−1})` for the derivative drive
-/// (so that a constant input gives exactly zero).
+/// Internally the per-mode coefficients act on the drive sequence `x`: the samples `x_k = g_k`
+/// for the value drive, the backward differences `x_k = g_k − g_{k−1}` for the derivative
+/// drive (so that a constant input gives exactly zero). Mode `j`'s history obeys
+/// `sⱼ(k) = dⱼ sⱼ(k−1) + aⱼ x_{k−2} + bⱼ x_{k−1} + cⱼ x_k` (`dⱼ = e^{−rⱼ dt}`; the construction
+/// below gives a, b, c). Because the three input terms are consecutive samples of one
+/// sequence, the bank keeps instead the *remainder*
+///
+/// ```text
+/// rⱼ(k) = sⱼ(k) − cⱼ x_k − eⱼ x_{k−1},   eⱼ = bⱼ + dⱼ cⱼ,
+/// rⱼ(k) = dⱼ rⱼ(k−1) + ρⱼ x_{k−2},       ρⱼ = aⱼ + dⱼ eⱼ,
+/// Σⱼ sⱼ(k) = Σⱼ rⱼ(k) + (Σⱼ cⱼ) x_k + (Σⱼ eⱼ) x_{k−1}
+/// ```
+///
+/// (substitute the first line into the recursion of s): the same operator with two
+/// multiplications and two additions per mode and step instead of four and four. The sum
+/// over modes is split into [`LANES`] independent partial sums (mode `j` into lane
+/// `j mod LANES`, the lanes added pairwise at the end), so that it is not one serial chain of
+/// additions and the compiler can vectorise it. Both change the rounding of the result, not
+/// its value: against the direct recursion summed serially the outputs differ by at most
+/// ~1e-14 of the output's scale (the test `remainder_form_matches_the_serial_recursion`
+/// states the bound). The order of every
+/// operation is fixed, so the results are the same on every run and platform.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct ModeBank<const M: usize> {
     len: usize,
+    /// `len` rounded up to whole groups of [`LANES`] where `M` allows: the per-step loop runs
+    /// over these, the modes beyond `len` have zero coefficients (and so a zero state)
+    active: usize,
     decay: [f64; M],
+    /// ρⱼ, the weight of x_{k−2} in the remainder's recursion
+    rho: [f64; M],
+    /// aⱼ and cⱼ, for the first steps
     wa: [f64; M],
-    wb: [f64; M],
     wc: [f64; M],
     jump: [f64; M],
+    /// sⱼ up to the second sample, rⱼ from the third on
     state: [f64; M],
-    /// Σⱼ of wa, wb, wc
-    sums: [f64; 3],
+    /// the output's weights on (x_{k−2}, x_{k−1}, x_k) besides Σⱼ rⱼ: the newest interval's
+    /// plus (0, Σⱼ eⱼ, Σⱼ cⱼ)
+    out: [f64; 3],
     initial: f64,
     first: [f64; 2],
-    /// newest-interval weights on x_a, x_b, x_c
-    newest: [f64; 3],
     /// derivative drive (differences, cubic interpolation)
     slope: bool,
     direct: f64,
@@ -122,6 +150,135 @@ pub(crate) struct ModeBank<const M: usize> {
     g1: f64,
     g2: f64,
     g3: f64,
+}
+
+/// `sⱼ ← dⱼ sⱼ + wⱼ x` for every mode, returns `Σⱼ sⱼ`: mode `j` into partial sum
+/// `j mod LANES` (for whole groups of [`LANES`] modes; the few left over, if any, into one more
+/// partial sum), the partial sums added pairwise at the end. Written so that the compiler
+/// vectorises it for the baseline SSE2 of x86-64. Not inlined: as a function of its own its
+/// slices are known not to overlap, which the vectoriser needs (inlined into a step, where
+/// they are fields of one bank, it leaves the multiplications scalar).
+#[inline(never)]
+fn decay_and_sum(state: &mut [f64], decay: &[f64], w: &[f64], x: f64) -> f64 {
+    let mut acc = [0.0; LANES];
+    let mut s = state.chunks_exact_mut(LANES);
+    let mut d = decay.chunks_exact(LANES);
+    let mut c = w.chunks_exact(LANES);
+    for ((s, d), c) in (&mut s).zip(&mut d).zip(&mut c) {
+        for i in 0..LANES {
+            s[i] = d[i] * s[i] + c[i] * x;
+            acc[i] += s[i];
+        }
+    }
+    // (a separate partial sum: indexing `acc` by the tail's position stops the vectoriser)
+    let mut tail = 0.0;
+    for ((s, d), c) in s
+        .into_remainder()
+        .iter_mut()
+        .zip(d.remainder())
+        .zip(c.remainder())
+    {
+        *s = d * *s + c * x;
+        tail += *s;
+    }
+    // pairs (0, 1), (2, 3), … are registers: add them vertically first
+    let v = [
+        acc[0] + acc[4],
+        acc[1] + acc[5],
+        acc[2] + acc[6],
+        acc[3] + acc[7],
+    ];
+    (v[0] + v[2]) + (v[1] + v[3]) + tail
+}
+
+/// One mode's coefficients in the direct recursion
+/// `sⱼ(k) = dⱼ sⱼ(k−1) + aⱼ x_{k−2} + bⱼ x_{k−1} + cⱼ x_k` (see [`ModeBank`]).
+#[derive(Debug, Clone, Copy)]
+struct ModeWeights {
+    decay: f64,
+    a: f64,
+    b: f64,
+    c: f64,
+    /// the state after the first sample per unit first sample (the step at t = 0)
+    jump: f64,
+}
+
+impl ModeWeights {
+    /// The mode `weight · e^{−rate τ}` discretised exactly for the interpolant of `drive`.
+    fn new(rate: f64, weight: f64, drive: Drive, dt: f64) -> Self {
+        let c = weight;
+        let x = rate * dt;
+        let e = libm::exp(-x);
+        let [m0, m1, m2] = exp_moments(x);
+        match drive {
+            Drive::Value => {
+                // quadratic through k−2, k−1, k on [t_{k−2}, t_{k−1}] (φ = 1, 0, −1)
+                Self {
+                    decay: e,
+                    a: c * dt * e * 0.5 * (m1 + m2),
+                    b: c * dt * e * (m0 - m2),
+                    c: c * dt * e * 0.5 * (m2 - m1),
+                    jump: 0.0,
+                }
+            }
+            Drive::Slope { jump } => {
+                // derivative of the cubic through k−3, k−2, k−1, k (φ = 2, 1, 0, −1);
+                // ∫ e^{−x(1+φ)} (−L'(φ)) dφ with L' = c2 φ² + c1 φ + c0
+                let w = |c2: f64, c1: f64, c0: f64| -c * e * (c2 * m2 + c1 * m1 + c0 * m0);
+                let wk = w(-0.5, 1.0, -1.0 / 3.0);
+                let wk1 = w(1.5, -2.0, -0.5);
+                let wk2 = w(-1.5, 1.0, 1.0);
+                // on the differences Δ₃, Δ₂, Δ₁
+                Self {
+                    decay: e,
+                    a: wk + wk1 + wk2,
+                    b: wk + wk1,
+                    c: wk,
+                    jump: if jump { c * e } else { 0.0 },
+                }
+            }
+        }
+    }
+}
+
+/// The weights of the newest interval, from the kernel moments `local`.
+#[derive(Debug, Clone, Copy)]
+struct FirstWeights {
+    /// on `(x_{k−2}, x_{k−1}, x_k)` from the third sample on
+    newest: [f64; 3],
+    /// on `(g_1, g_0)` at the second sample
+    first: [f64; 2],
+    /// on `g_0` at the first sample
+    initial: f64,
+}
+
+impl FirstWeights {
+    fn new([l0, l1, l2]: [f64; 3], drive: Drive, dt: f64) -> Self {
+        match drive {
+            Drive::Value => Self {
+                newest: [
+                    0.5 * (l2 - l1),
+                    2.0 * l1 - l2,
+                    0.5 * (l2 - 3.0 * l1 + 2.0 * l0),
+                ],
+                first: [l0 - l1, l1],
+                initial: 0.0,
+            },
+            Drive::Slope { jump } => {
+                // derivative of the cubic through k, k−1, k−2, k−3 (ψ = 0, 1, 2, 3)
+                let w = |c2: f64, c1: f64, c0: f64| -(c2 * l2 + c1 * l1 + c0 * l0) / dt;
+                let n0 = w(-0.5, 2.0, -11.0 / 6.0);
+                let n1 = w(1.5, -5.0, 3.0);
+                let n2 = w(-1.5, 4.0, -1.5);
+                Self {
+                    newest: [n0 + n1 + n2, n0 + n1, n0],
+                    first: [l0 / dt, -l0 / dt],
+                    // cell average of the response to the step at t = 0 over the first interval
+                    initial: if jump { l0 / dt } else { 0.0 },
+                }
+            }
+        }
+    }
 }
 
 impl<const M: usize> ModeBank<M> {
@@ -137,16 +294,16 @@ impl<const M: usize> ModeBank<M> {
         let slope = matches!(drive, Drive::Slope { .. });
         let mut bank = Self {
             len: modes.len,
+            active: modes.len.div_ceil(LANES).saturating_mul(LANES).min(M),
             decay: [0.0; M],
+            rho: [0.0; M],
             wa: [0.0; M],
-            wb: [0.0; M],
             wc: [0.0; M],
             jump: [0.0; M],
             state: [0.0; M],
-            sums: [0.0; 3],
+            out: [0.0; 3],
             initial: 0.0,
             first: [0.0; 2],
-            newest: [0.0; 3],
             slope,
             direct,
             phase: 0,
@@ -155,198 +312,141 @@ impl<const M: usize> ModeBank<M> {
             g2: 0.0,
             g3: 0.0,
         };
+        // Σⱼ eⱼ, Σⱼ cⱼ
+        let mut sums = [0.0; 2];
         for j in 0..modes.len {
-            let c = modes.weight[j];
-            let x = modes.rate[j] * dt;
-            let e = libm::exp(-x);
-            let [m0, m1, m2] = exp_moments(x);
-            bank.decay[j] = e;
-            match drive {
-                Drive::Value => {
-                    // quadratic through k−2, k−1, k on [t_{k−2}, t_{k−1}] (φ = 1, 0, −1)
-                    bank.wa[j] = c * dt * e * 0.5 * (m1 + m2);
-                    bank.wb[j] = c * dt * e * (m0 - m2);
-                    bank.wc[j] = c * dt * e * 0.5 * (m2 - m1);
-                }
-                Drive::Slope { jump } => {
-                    // derivative of the cubic through k−3, k−2, k−1, k (φ = 2, 1, 0, −1);
-                    // ∫ e^{−x(1+φ)} (−L'(φ)) dφ with L' = c2 φ² + c1 φ + c0
-                    let w = |c2: f64, c1: f64, c0: f64| -c * e * (c2 * m2 + c1 * m1 + c0 * m0);
-                    let wk = w(-0.5, 1.0, -1.0 / 3.0);
-                    let wk1 = w(1.5, -2.0, -0.5);
-                    let wk2 = w(-1.5, 1.0, 1.0);
-                    // on the differences Δ₁, Δ₂, Δ₃
-                    bank.wc[j] = wk;
-                    bank.wb[j] = wk + wk1;
-                    bank.wa[j] = wk + wk1 + wk2;
-                    if jump {
-                        bank.jump[j] = c * e;
-                    }
-                }
-            }
-            bank.sums[0] += bank.wa[j];
-            bank.sums[1] += bank.wb[j];
-            bank.sums[2] += bank.wc[j];
+            let w = ModeWeights::new(modes.rate[j], modes.weight[j], drive, dt);
+            let ej = w.b + w.decay * w.c;
+            bank.decay[j] = w.decay;
+            bank.wa[j] = w.a;
+            bank.wc[j] = w.c;
+            bank.jump[j] = w.jump;
+            bank.rho[j] = w.a + w.decay * ej;
+            sums[0] += ej;
+            sums[1] += w.c;
         }
-        let [l0, l1, l2] = local;
-        match drive {
-            Drive::Value => {
-                bank.newest = [
-                    0.5 * (l2 - l1),
-                    2.0 * l1 - l2,
-                    0.5 * (l2 - 3.0 * l1 + 2.0 * l0),
-                ];
-                bank.first = [l0 - l1, l1];
-            }
-            Drive::Slope { jump } => {
-                bank.first = [l0 / dt, -l0 / dt];
-                // derivative of the cubic through k, k−1, k−2, k−3 (ψ = 0, 1, 2, 3)
-                let w = |c2: f64, c1: f64, c0: f64| -(c2 * l2 + c1 * l1 + c0 * l0) / dt;
-                let n0 = w(-0.5, 2.0, -11.0 / 6.0);
-                let n1 = w(1.5, -5.0, 3.0);
-                let n2 = w(-1.5, 4.0, -1.5);
-                bank.newest = [n0 + n1 + n2, n0 + n1, n0];
-                if jump {
-                    // cell average of the response to the step at t = 0 over the first interval
-                    bank.initial = l0 / dt;
-                }
-            }
-        }
+        let first = FirstWeights::new(local, drive, dt);
+        (bank.first, bank.initial) = (first.first, first.initial);
+        let l = first.newest;
+        bank.out = [l[0], l[1] + sums[0], l[2] + sums[1]];
         bank
     }
 
     /// One sample: returns the output at the same instant.
     #[inline]
     pub(crate) fn step(&mut self, g: f64) -> f64 {
-        if self.phase < 2 {
-            let (coef, rest) = self.prepare();
-            return self.finish(g, coef, rest);
-        }
-        let (xa, xb, xc) = self.triple(g);
         let n = self.len.min(M);
-        let state = &mut self.state[..n];
-        let decay = &self.decay[..n];
-        let wa = &self.wa[..n];
-        let wb = &self.wb[..n];
-        let wc = &self.wc[..n];
-        let mut acc = 0.0;
-        for ((((s, d), a), b), c) in state.iter_mut().zip(decay).zip(wa).zip(wb).zip(wc) {
-            *s = d * *s + a * xa + b * xb + c * xc;
-            acc += *s;
+        match self.phase {
+            0 | 1 => {
+                let (coef, rest) = self.prepare();
+                self.finish(g, coef, rest)
+            }
+            2 => {
+                // the third sample: from sⱼ to rⱼ (the drive is formed from g itself, so a
+                // constant input gives exactly zero)
+                let x = self.drive(g);
+                let mut acc = 0.0;
+                for j in 0..n {
+                    let (d, c) = (self.decay[j], self.wc[j]);
+                    self.state[j] = d * (self.state[j] - c * x[1]) + self.wa[j] * x[0];
+                    acc += self.state[j];
+                }
+                self.phase = 3;
+                self.close(acc, x, g)
+            }
+            _ => {
+                let x = self.drive(g);
+                let acc = self.decay_and_sum(x[0]);
+                self.close(acc, x, g)
+            }
         }
-        self.close(acc, (xa, xb, xc), g)
     }
 
-    /// Steps two banks built alike (the same modes, drive, feed-through and dt, so bit for bit
-    /// the same coefficients; only their states and samples differ) at once, `p` with the
-    /// sample `gp` and `q` with `gq`: exactly `(p.step(gp), q.step(gq))`, faster. The caller
-    /// guarantees the likeness.
-    ///
-    /// Why it is faster: in [`Self::step`] every mode's update is independent, but the sum
-    /// `acc += sⱼ` is one serial chain of additions, so a bank costs about one floating-point
-    /// addition latency per mode. Here the two banks' chains run side by side in one loop
-    /// (two independent chains, which the processor overlaps), and each mode's decay and
-    /// weights are loaded once for both. Why it gives the same bits: each bank's modes are
-    /// updated with the same expression and summed into its own accumulator in the same
-    /// order `j = 0, 1, …`; only the interleaving of two unrelated computations changes.
-    /// Banks in their first two steps, or of different sizes, are stepped one after the
-    /// other.
-    #[inline]
-    pub(crate) fn step_twins(p: &mut Self, q: &mut Self, gp: f64, gq: f64) -> (f64, f64) {
-        if p.phase < 2 || q.phase < 2 || p.len != q.len {
-            return (p.step(gp), q.step(gq));
-        }
-        let (pa, pb, pc) = p.triple(gp);
-        let (qa, qb, qc) = q.triple(gq);
-        let n = p.len.min(M);
-        let (ps, qs) = (&mut p.state[..n], &mut q.state[..n]);
-        let (decay, wa, wb, wc) = (&p.decay[..n], &p.wa[..n], &p.wb[..n], &p.wc[..n]);
-        let (mut pacc, mut qacc) = (0.0, 0.0);
-        for j in 0..n {
-            let (d, a, b, c) = (decay[j], wa[j], wb[j], wc[j]);
-            ps[j] = d * ps[j] + a * pa + b * pb + c * pc;
-            qs[j] = d * qs[j] + a * qa + b * qb + c * qc;
-            pacc += ps[j];
-            qacc += qs[j];
-        }
-        (
-            p.close(pacc, (pa, pb, pc), gp),
-            q.close(qacc, (qa, qb, qc), gq),
-        )
-    }
-
-    /// The input triple `(x_a, x_b, x_c)` of the sample `g` (phase ≥ 2; see the type docs).
+    /// Phase 3: `rⱼ ← dⱼ rⱼ + ρⱼ x_{k−2}` for every mode, returns `Σⱼ rⱼ`.
     #[inline(always)]
-    fn triple(&self, g: f64) -> (f64, f64, f64) {
+    fn decay_and_sum(&mut self, x2: f64) -> f64 {
+        let n = self.active.min(M);
+        decay_and_sum(&mut self.state[..n], &self.decay[..n], &self.rho[..n], x2)
+    }
+
+    /// The drive `(x_{k−2}, x_{k−1}, x_k)` with the sample `g_k = g` (phase ≥ 2).
+    #[inline(always)]
+    fn drive(&self, g: f64) -> [f64; 3] {
         if self.slope {
-            let d1 = g - self.g1;
-            let d2 = self.g1 - self.g2;
-            // second step: ghost sample with Δ₃ = 2Δ₂ − Δ₁ (the quadratic through 0, 1, 2)
-            let d3 = if self.phase == 2 {
-                2.0 * d2 - d1
+            let (x1, x0) = (self.g1 - self.g2, g - self.g1);
+            // third sample: ghost x_{k−2} = 2 x_{k−1} − x_k (the quadratic through 0, 1, 2)
+            let x2 = if self.phase == 2 {
+                2.0 * x1 - x0
             } else {
                 self.g2 - self.g3
             };
-            (d3, d2, d1)
+            [x2, x1, x0]
         } else {
-            (self.g2, self.g1, g)
+            [self.g2, self.g1, g]
         }
     }
 
-    /// Ends a step of phase ≥ 2 whose modes summed to `acc`: adds the newest interval and the
-    /// feed-through, shifts the sample history, returns the output.
+    /// Ends a step of phase ≥ 2 whose remainders summed to `acc`: adds the rest of the output,
+    /// shifts the sample history, returns the output.
     #[inline(always)]
-    fn close(&mut self, acc: f64, (xa, xb, xc): (f64, f64, f64), g: f64) -> f64 {
-        let l = &self.newest;
-        let y = acc + l[0] * xa + l[1] * xb + l[2] * xc + self.direct * g;
-        self.phase = 3;
+    fn close(&mut self, acc: f64, x: [f64; 3], g: f64) -> f64 {
+        let w = &self.out;
+        let y = acc + w[0] * x[0] + w[1] * x[1] + w[2] * x[2] + self.direct * g;
         self.g3 = self.g2;
         self.g2 = self.g1;
         self.g1 = g;
         y
     }
 
-    /// The input triple as `known + g · slope` for phase ≥ 2.
+    /// The drive triple `(x_{k−2}, x_{k−1}, x_k)` as `known + g · slope` for phase ≥ 2.
     fn inputs(&self) -> ([f64; 3], [f64; 3]) {
         let (g1, g2, g3) = (self.g1, self.g2, self.g3);
         match (self.slope, self.phase) {
             (false, _) => ([g2, g1, 0.0], [0.0, 0.0, 1.0]),
-            // second step: ghost sample with Δ₃ = 2Δ₂ − Δ₁ (the quadratic through 0, 1, 2)
+            // third sample: ghost x_{k−2} = 2 x_{k−1} − x_k (the quadratic through 0, 1, 2)
             (true, 2) => ([3.0 * g1 - 2.0 * g2, g1 - g2, -g1], [-1.0, 0.0, 1.0]),
             (true, _) => ([g2 - g3, g1 - g2, -g1], [0.0, 0.0, 1.0]),
         }
     }
 
+    /// The g-dependent part of mode `j`'s remainder at the third sample, per unit g.
+    #[inline(always)]
+    fn third_slope(&self, j: usize, p: &[f64; 3]) -> f64 {
+        self.wa[j] * p[0] - self.decay[j] * self.wc[j] * p[1]
+    }
+
     /// Splits the next output as `coef · g + rest` before the next sample `g` is known (for an
     /// implicit feedback loop); must be followed by [`Self::finish`] with the same `coef, rest`.
     pub(crate) fn prepare(&mut self) -> (f64, f64) {
+        let n = self.len.min(M);
         match self.phase {
             0 => (self.initial + self.direct, 0.0),
             1 => {
                 let mut acc = 0.0;
-                for j in 0..self.len.min(M) {
+                for j in 0..n {
                     self.state[j] = self.jump[j] * self.g0;
                     acc += self.state[j];
                 }
                 (self.first[0] + self.direct, acc + self.first[1] * self.g1)
             }
-            _ => {
+            phase => {
                 let (k, p) = self.inputs();
-                let mut acc = 0.0;
-                for j in 0..self.len.min(M) {
-                    self.state[j] = self.decay[j] * self.state[j]
-                        + self.wa[j] * k[0]
-                        + self.wb[j] * k[1]
-                        + self.wc[j] * k[2];
-                    acc += self.state[j];
-                }
-                let l = &self.newest;
-                let s = &self.sums;
-                let coef = (s[0] + l[0]) * p[0]
-                    + (s[1] + l[1]) * p[1]
-                    + (s[2] + l[2]) * p[2]
-                    + self.direct;
-                (coef, acc + l[0] * k[0] + l[1] * k[1] + l[2] * k[2])
+                let (acc, slope) = if phase == 2 {
+                    // from sⱼ to rⱼ: rⱼ = dⱼ (sⱼ − cⱼ x_{k−1}) + aⱼ x_{k−2}
+                    let (mut acc, mut slope) = (0.0, 0.0);
+                    for j in 0..n {
+                        let (d, c) = (self.decay[j], self.wc[j]);
+                        self.state[j] = d * (self.state[j] - c * k[1]) + self.wa[j] * k[0];
+                        acc += self.state[j];
+                        slope += self.third_slope(j, &p);
+                    }
+                    (acc, slope)
+                } else {
+                    (self.decay_and_sum(k[0]), 0.0)
+                };
+                let w = &self.out;
+                let coef = slope + w[0] * p[0] + w[1] * p[1] + w[2] * p[2] + self.direct;
+                (coef, acc + w[0] * k[0] + w[1] * k[1] + w[2] * k[2])
             }
         }
     }
@@ -364,11 +464,12 @@ impl<const M: usize> ModeBank<M> {
                 self.g1 = g;
                 self.phase = 2;
             }
-            _ => {
-                let (_, p) = self.inputs();
-                for j in 0..self.len.min(M) {
-                    self.state[j] +=
-                        g * (self.wa[j] * p[0] + self.wb[j] * p[1] + self.wc[j] * p[2]);
+            phase => {
+                if phase == 2 {
+                    let (_, p) = self.inputs();
+                    for j in 0..self.len.min(M) {
+                        self.state[j] += g * self.third_slope(j, &p);
+                    }
                 }
                 self.g3 = self.g2;
                 self.g2 = self.g1;
@@ -397,14 +498,9 @@ impl<const M: usize> ModeBank<M> {
     /// Whether every coefficient is finite.
     pub(crate) fn is_finite(&self) -> bool {
         let n = self.len.min(M);
-        let arrays = [&self.decay, &self.wa, &self.wb, &self.wc, &self.jump];
+        let arrays = [&self.decay, &self.rho, &self.wa, &self.wc, &self.jump];
         arrays.iter().all(|a| a[..n].iter().all(|x| x.is_finite()))
-            && self
-                .sums
-                .iter()
-                .chain(&self.newest)
-                .chain(&self.first)
-                .all(|x| x.is_finite())
+            && self.out.iter().chain(&self.first).all(|x| x.is_finite())
             && self.initial.is_finite()
             && self.direct.is_finite()
     }
@@ -478,29 +574,136 @@ mod tests {
         }
     }
 
-    /// The paired step of banks built alike gives the bits of two single steps.
-    #[test]
-    fn step_twins_equals_two_steps() {
-        let dt = 0.01;
-        let mut modes = ModeSet::<4>::new();
-        modes.push(3.0, 2.0);
-        modes.push(0.5, 0.25);
-        modes.push(40.0, 7.0);
-        for drive in [
-            Drive::Value,
-            Drive::Slope { jump: true },
-            Drive::Slope { jump: false },
-        ] {
-            let bank = || ModeBank::new(&modes, modes.local_moments(dt), drive, 0.3, dt);
-            let (mut p, mut q) = (bank(), bank());
-            let (mut p1, mut q1) = (bank(), bank());
-            for k in 0..50 {
-                let (gp, gq) = (libm::sin(k as f64 * 0.1) + 1.0, libm::cos(k as f64 * 0.3));
-                let (yp, yq) = ModeBank::step_twins(&mut p, &mut q, gp, gq);
-                assert_eq!(yp.to_bits(), p1.step(gp).to_bits(), "{drive:?} k={k}");
-                assert_eq!(yq.to_bits(), q1.step(gq).to_bits(), "{drive:?} k={k}");
+    /// The direct recursion `sⱼ ← dⱼ sⱼ + aⱼ x_{k−2} + bⱼ x_{k−1} + cⱼ x_k` summed serially in
+    /// the order of the modes: the arithmetic of the bank before the remainder form and the
+    /// partial sums, as a reference for their rounding.
+    struct Serial<const M: usize> {
+        len: usize,
+        w: [ModeWeights; M],
+        first: FirstWeights,
+        slope: bool,
+        s: [f64; M],
+        /// g_{k−1}, g_{k−2}, g_{k−3}
+        g: [f64; 3],
+        k: usize,
+    }
+
+    impl<const M: usize> Serial<M> {
+        fn new(modes: &ModeSet<M>, local: [f64; 3], drive: Drive, dt: f64) -> Self {
+            let zero = ModeWeights::new(0.0, 0.0, drive, dt);
+            let mut w = [zero; M];
+            for (j, w) in w.iter_mut().enumerate().take(modes.len) {
+                *w = ModeWeights::new(modes.rate[j], modes.weight[j], drive, dt);
             }
-            assert_eq!((p, q), (p1, q1));
+            Self {
+                len: modes.len,
+                w,
+                first: FirstWeights::new(local, drive, dt),
+                slope: matches!(drive, Drive::Slope { .. }),
+                s: [0.0; M],
+                g: [0.0; 3],
+                k: 0,
+            }
+        }
+
+        fn step(&mut self, g: f64) -> f64 {
+            let [g1, g2, g3] = self.g;
+            let f = self.first;
+            let y = match self.k {
+                0 => f.initial * g,
+                1 => {
+                    let mut acc = 0.0;
+                    for j in 0..self.len {
+                        self.s[j] = self.w[j].jump * g2;
+                        acc += self.s[j];
+                    }
+                    f.first[0] * g + (acc + f.first[1] * g1)
+                }
+                k => {
+                    let x = if !self.slope {
+                        [g2, g1, g]
+                    } else if k == 2 {
+                        [2.0 * (g1 - g2) - (g - g1), g1 - g2, g - g1]
+                    } else {
+                        [g2 - g3, g1 - g2, g - g1]
+                    };
+                    let mut acc = 0.0;
+                    for j in 0..self.len {
+                        let w = self.w[j];
+                        self.s[j] = w.decay * self.s[j] + w.a * x[0] + w.b * x[1] + w.c * x[2];
+                        acc += self.s[j];
+                    }
+                    let l = f.newest;
+                    acc + l[0] * x[0] + l[1] * x[1] + l[2] * x[2]
+                }
+            };
+            // (at k = 1 the slot g_{k−2} holds g_0, as the bank keeps it)
+            self.g = if self.k == 0 {
+                [g, g, 0.0]
+            } else {
+                [g, g1, g2]
+            };
+            self.k += 1;
+            y
+        }
+    }
+
+    /// The remainder form with partial sums against the direct recursion summed serially, for
+    /// the operators of the paper's controllers and the other two kinds (value and derivative
+    /// drive, with and without the step at t = 0), over 200 s at dt = 1 ms of a signal like a
+    /// tracking error (slow and fast components, an offset, a jump): the outputs differ by at
+    /// most 1e-13 of the output's largest magnitude over the run (measured 17 December 2026:
+    /// 7.3e-15 for I^0.85, 5.9e-16 for the filter, 1.3e-16 for D^0.5, 3.3e-16 for the
+    /// derivative branch).
+    #[test]
+    fn remainder_form_matches_the_serial_recursion() {
+        use crate::kernel::Density;
+        use crate::soe::soe_modes;
+        let (dt, horizon) = (1e-3, 3600.0);
+        let cases = [
+            ("I^0.85", Density::Power { beta: 0.15 }, Drive::Value),
+            (
+                "N/(s^0.75+N)",
+                Density::Filter {
+                    alpha: 0.75,
+                    n: 100.0,
+                },
+                Drive::Value,
+            ),
+            (
+                "D^0.5",
+                Density::Power { beta: 0.5 },
+                Drive::Slope { jump: true },
+            ),
+            (
+                "s^0.5 N/(s^0.75+N)",
+                Density::FilteredDerivative {
+                    mu: 0.5,
+                    alpha: 0.75,
+                    n: 100.0,
+                },
+                Drive::Slope { jump: false },
+            ),
+        ];
+        let signal = |k: usize| {
+            let t = k as f64 * dt;
+            let jump = if t > 20.0 { 0.3 } else { 0.0 };
+            0.1 + jump + 0.5 * libm::sin(0.7 * t) + 0.05 * libm::sin(40.0 * t) * libm::cos(0.1 * t)
+        };
+        for (name, density, drive) in cases {
+            let modes = soe_modes(&density, dt, horizon);
+            let local = density.local_moments(dt);
+            let mut bank = ModeBank::new(&modes, local, drive, 0.0, dt);
+            let mut serial = Serial::new(&modes, local, drive, dt);
+            let (mut scale, mut worst) = (0.0_f64, 0.0_f64);
+            for k in 0..200_000 {
+                let g = signal(k);
+                let (y, r) = (bank.step(g), serial.step(g));
+                scale = scale.max(r.abs());
+                worst = worst.max((y - r).abs());
+            }
+            let rel = worst / scale;
+            assert!(rel < 1e-13, "{name}: {rel:e} of {scale:e}");
         }
     }
 }

@@ -232,19 +232,6 @@ impl FracOperator {
     }
 }
 
-impl FracOperator {
-    /// Steps two operators at once, `self` with `u` and `other` with `v`: exactly
-    /// `(self.step(u), other.step(v))`; two SOE operators built alike interleave their sums of
-    /// modes ([`SoeOperator::step_pair`]), others step one after the other.
-    #[inline]
-    pub fn step_pair(&mut self, other: &mut Self, u: f64, v: f64) -> (f64, f64) {
-        match (self, other) {
-            (FracOperator::Soe(a), FracOperator::Soe(b)) => a.step_pair(b, u, v),
-            (a, b) => (a.step(u), b.step(v)),
-        }
-    }
-}
-
 impl FractionalOperator for FracOperator {
     #[inline]
     fn step(&mut self, u: f64) -> f64 {

@@ -267,22 +267,6 @@ impl SoeOperator {
         }
     }
 
-    /// Steps two operators at once, `self` with `u` and `other` with `v`: exactly
-    /// `(self.step(u), other.step(v))`. Two operators built alike (the two channels of a
-    /// controller) interleave their sums of modes and share their coefficient loads (see
-    /// `ModeBank::step_twins`); any other two are stepped one after the other.
-    #[inline]
-    pub fn step_pair(&mut self, other: &mut Self, u: f64, v: f64) -> (f64, f64) {
-        match (&self.post, &other.post) {
-            // built alike (the two channels of a controller): their coefficients are loaded
-            // once for both
-            (None, None) if self.built == other.built => {
-                ModeBank::step_twins(&mut self.main, &mut other.main, u, v)
-            }
-            _ => (self.step(u), other.step(v)),
-        }
-    }
-
     /// Back to the state at construction.
     pub fn reset(&mut self) {
         self.main.reset();
@@ -339,41 +323,6 @@ mod tests {
             );
             assert!(err < 2e-9, "beta={beta}: {err}");
             assert!(soe_modes(&Density::Power { beta }, 1e-3, 3600.0).len() < 80);
-        }
-    }
-
-    /// Two operators stepped together give the bits of each stepped alone, whether built
-    /// alike (shared coefficients), differently, or as a cascade.
-    #[test]
-    fn step_pair_is_two_steps() {
-        let s = Sampling::new(1e-3).unwrap();
-        let fd = |mu, lambda_f| OperatorSpec::FilteredDerivative {
-            mu,
-            lambda_f,
-            n: 100.0,
-            start: Start::Bumpless,
-        };
-        let specs = [
-            (
-                OperatorSpec::Integral { order: 0.85 },
-                OperatorSpec::Integral { order: 0.85 },
-            ),
-            (fd(0.5, 0.75), fd(0.5, 0.75)),
-            (fd(0.5, 0.75), OperatorSpec::Integral { order: 0.85 }),
-            (fd(0.5, 1.0), fd(0.5, 1.0)),
-        ];
-        for (a, b) in specs {
-            let (mut p, mut q) = (
-                SoeOperator::new(a, s).unwrap(),
-                SoeOperator::new(b, s).unwrap(),
-            );
-            let (mut p1, mut q1) = (p.clone(), q.clone());
-            for k in 0..300 {
-                let (u, v) = (libm::sin(k as f64 * 0.01), 0.3 - libm::cos(k as f64 * 0.02));
-                let (y, z) = p.step_pair(&mut q, u, v);
-                assert_eq!(y.to_bits(), p1.step(u).to_bits(), "{a:?} k={k}");
-                assert_eq!(z.to_bits(), q1.step(v).to_bits(), "{b:?} k={k}");
-            }
         }
     }
 
