@@ -318,12 +318,14 @@ enum Op {
 }
 
 impl Op {
-    #[inline]
+    /// The integer-order steps (a few operations) inline into the loop's step, the fractional
+    /// one is a call.
+    #[inline(always)]
     fn step(&mut self, x: f64) -> f64 {
         match self {
             Op::Trapezoid(op) => op.step(x),
             Op::BackwardEuler(op) => op.step(x),
-            Op::Fractional(op) => op.step(x),
+            Op::Fractional(op) => fractional_step(op, x),
         }
     }
 
@@ -338,6 +340,11 @@ impl Op {
     fn is_integer(&self) -> bool {
         !matches!(self, Op::Fractional(_))
     }
+}
+
+#[inline(never)]
+fn fractional_step(op: &mut FracOperator, x: f64) -> f64 {
+    op.step(x)
 }
 
 /// One channel's operators and the state the anti-windup needs.

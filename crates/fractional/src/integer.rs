@@ -13,7 +13,8 @@ use crate::operator::{FractionalOperator, Start};
 /// Trapezoidal integral `I_k = I_{k−1} + h (e_k + e_{k−1})/2`, `I_0 = 0`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrapezoidalIntegral {
-    h: f64,
+    /// h/2, s
+    half_h: f64,
     acc: f64,
     prev: Option<f64>,
 }
@@ -22,7 +23,7 @@ impl TrapezoidalIntegral {
     /// Step `dt` (s, finite, > 0).
     pub fn new(dt: f64) -> Result<Self, FracError> {
         Ok(Self {
-            h: check_positive("dt", dt)?,
+            half_h: check_positive("dt", dt)? * 0.5,
             acc: 0.0,
             prev: None,
         })
@@ -33,7 +34,8 @@ impl FractionalOperator for TrapezoidalIntegral {
     #[inline]
     fn step(&mut self, e: f64) -> f64 {
         if let Some(p) = self.prev {
-            self.acc += self.h * 0.5 * (e + p);
+            // h/2 once at construction: the same bits as h · 0.5 · (e + p)
+            self.acc += self.half_h * (e + p);
         }
         self.prev = Some(e);
         self.acc
@@ -52,7 +54,8 @@ impl FractionalOperator for TrapezoidalIntegral {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BackwardEulerDerivative {
     n: f64,
-    h: f64,
+    /// 1 + N h
+    denominator: f64,
     f: f64,
     prev: Option<f64>,
     start: Start,
@@ -61,9 +64,10 @@ pub struct BackwardEulerDerivative {
 impl BackwardEulerDerivative {
     /// Filter coefficient `n` (rad/s, finite, > 0), step `dt` (s, finite, > 0).
     pub fn new(n: f64, dt: f64) -> Result<Self, FracError> {
+        let (n, h) = (check_positive("n", n)?, check_positive("dt", dt)?);
         Ok(Self {
-            n: check_positive("n", n)?,
-            h: check_positive("dt", dt)?,
+            n,
+            denominator: 1.0 + n * h,
             f: 0.0,
             prev: None,
             start: Start::Bumpless,
@@ -85,7 +89,7 @@ impl FractionalOperator for BackwardEulerDerivative {
             (None, Start::Bumpless) => 0.0,
             (None, Start::Rest) => e,
         };
-        self.f = (self.f + self.n * dw) / (1.0 + self.n * self.h);
+        self.f = (self.f + self.n * dw) / self.denominator;
         self.prev = Some(e);
         self.f
     }
