@@ -192,8 +192,6 @@ pub(crate) struct ModeBank<const G: usize> {
 fn decay_and_sum(state: &mut [Group], decay: &[Group], w: &[Group], x: f64) -> f64 {
     let mut acc = [0.0; LANES];
     for ((s, d), c) in state.iter_mut().zip(decay).zip(w) {
-        // lane by lane, the form whose vectorisation was checked (31 instructions per group)
-        #[allow(clippy::needless_range_loop)]
         for i in 0..LANES {
             s.0[i] = d.0[i] * s.0[i] + c.0[i] * x;
             acc[i] += s.0[i];
@@ -364,7 +362,7 @@ impl<const G: usize> ModeBank<G> {
                 // the third sample: from sⱼ to rⱼ (the drive is formed from g itself, so a
                 // constant input gives exactly zero)
                 let x = self.drive(g);
-                let acc = self.switch_to_remainders(x);
+                let acc = self.to_remainders(x);
                 self.phase = 3;
                 self.close(acc, x, g)
             }
@@ -385,7 +383,7 @@ impl<const G: usize> ModeBank<G> {
 
     /// The third sample, from sⱼ to rⱼ: `rⱼ = dⱼ (sⱼ − cⱼ x_{k−1}) + aⱼ x_{k−2}` for the drive
     /// `x` (or its known part); returns `Σⱼ rⱼ`, summed in the order of the modes.
-    fn switch_to_remainders(&mut self, x: [f64; 3]) -> f64 {
+    fn to_remainders(&mut self, x: [f64; 3]) -> f64 {
         let mut acc = 0.0;
         for j in 0..self.len {
             let (d, c, a) = (at(&self.decay, j), at(&self.wc, j), at(&self.wa, j));
@@ -460,7 +458,7 @@ impl<const G: usize> ModeBank<G> {
                 let (k, p) = self.inputs();
                 let (acc, slope) = if phase == 2 {
                     let slope = (0..self.len).map(|j| self.third_slope(j, &p)).sum();
-                    (self.switch_to_remainders(k), slope)
+                    (self.to_remainders(k), slope)
                 } else {
                     (self.decay_and_sum(k[0]), 0.0)
                 };
