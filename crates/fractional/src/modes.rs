@@ -97,33 +97,6 @@ impl<const M: usize> ModeSet<M> {
 /// SSE2 registers of two, enough to keep the additions' latency off the critical path.
 const LANES: usize = 8;
 
-/// [`LANES`] consecutive modes' values of one coefficient or state, aligned so that SSE2 can
-/// use them as memory operands.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[repr(align(16))]
-pub(crate) struct Group([f64; LANES]);
-
-impl Group {
-    const ZERO: Group = Group([0.0; LANES]);
-}
-
-/// The number of [`Group`]s that hold `modes` modes (a bank's size parameter).
-pub(crate) const fn groups(modes: usize) -> usize {
-    modes.div_ceil(LANES)
-}
-
-/// Mode `j` of a grouped array.
-#[inline(always)]
-fn at<const G: usize>(a: &[Group; G], j: usize) -> f64 {
-    a[j / LANES].0[j % LANES]
-}
-
-/// Mode `j` of a grouped array, to write.
-#[inline(always)]
-fn at_mut<const G: usize>(a: &mut [Group; G], j: usize) -> &mut f64 {
-    &mut a[j / LANES].0[j % LANES]
-}
-
 /// The discretised convolution (see the module docs).
 ///
 /// Internally the per-mode coefficients act on the drive sequence `x`: the samples `x_k = g_k`
@@ -148,24 +121,21 @@ fn at_mut<const G: usize>(a: &mut [Group; G], j: usize) -> &mut f64 {
 /// ~1e-14 of the output's scale (the test `remainder_form_matches_the_serial_recursion`
 /// states the bound). The order of every
 /// operation is fixed, so the results are the same on every run and platform.
-///
-/// The bank holds at most `G` [`Group`]s of modes (`G · LANES` modes, see [`groups`]); the
-/// per-step loop runs over whole groups, the modes beyond `len` in the last one have zero
-/// coefficients (and so, for finite inputs, a zero state).
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) struct ModeBank<const G: usize> {
+pub(crate) struct ModeBank<const M: usize> {
     len: usize,
-    /// groups in use, `⌈len / LANES⌉`
-    used: usize,
-    decay: [Group; G],
+    /// `len` rounded up to whole groups of [`LANES`] where `M` allows: the per-step loop runs
+    /// over these, the modes beyond `len` have zero coefficients (and so a zero state)
+    active: usize,
+    decay: [f64; M],
     /// ρⱼ, the weight of x_{k−2} in the remainder's recursion
-    rho: [Group; G],
+    rho: [f64; M],
     /// aⱼ and cⱼ, for the first steps
-    wa: [Group; G],
-    wc: [Group; G],
-    jump: [Group; G],
+    wa: [f64; M],
+    wc: [f64; M],
+    jump: [f64; M],
     /// sⱼ up to the second sample, rⱼ from the third on
-    state: [Group; G],
+    state: [f64; M],
     /// the output's weights on (x_{k−2}, x_{k−1}, x_k) besides Σⱼ rⱼ: the newest interval's
     /// plus (0, Σⱼ eⱼ, Σⱼ cⱼ)
     out: [f64; 3],
@@ -183,19 +153,33 @@ pub(crate) struct ModeBank<const G: usize> {
 }
 
 /// `sⱼ ← dⱼ sⱼ + wⱼ x` for every mode, returns `Σⱼ sⱼ`: mode `j` into partial sum
-/// `j mod LANES`, the partial sums added pairwise at the end. Written so that the compiler
-/// vectorises it for the baseline SSE2 of x86-64 (aligned groups: the coefficients are memory
-/// operands). Not inlined: as a function of its own its slices are known not to overlap,
-/// which the vectoriser needs (inlined into a step, where they are fields of one bank, it
-/// leaves the multiplications scalar).
+/// `j mod LANES` (for whole groups of [`LANES`] modes; the few left over, if any, into one more
+/// partial sum), the partial sums added pairwise at the end. Written so that the compiler
+/// vectorises it for the baseline SSE2 of x86-64. Not inlined: as a function of its own its
+/// slices are known not to overlap, which the vectoriser needs (inlined into a step, where
+/// they are fields of one bank, it leaves the multiplications scalar).
 #[inline(never)]
-fn decay_and_sum(state: &mut [Group], decay: &[Group], w: &[Group], x: f64) -> f64 {
+fn decay_and_sum(state: &mut [f64], decay: &[f64], w: &[f64], x: f64) -> f64 {
     let mut acc = [0.0; LANES];
-    for ((s, d), c) in state.iter_mut().zip(decay).zip(w) {
+    let mut s = state.chunks_exact_mut(LANES);
+    let mut d = decay.chunks_exact(LANES);
+    let mut c = w.chunks_exact(LANES);
+    for ((s, d), c) in (&mut s).zip(&mut d).zip(&mut c) {
         for i in 0..LANES {
-            s.0[i] = d.0[i] * s.0[i] + c.0[i] * x;
-            acc[i] += s.0[i];
+            s[i] = d[i] * s[i] + c[i] * x;
+            acc[i] += s[i];
         }
+    }
+    // (a separate partial sum: indexing `acc` by the tail's position stops the vectoriser)
+    let mut tail = 0.0;
+    for ((s, d), c) in s
+        .into_remainder()
+        .iter_mut()
+        .zip(d.remainder())
+        .zip(c.remainder())
+    {
+        *s = d * *s + c * x;
+        tail += *s;
     }
     // pairs (0, 1), (2, 3), … are registers: add them vertically first
     let v = [
@@ -204,7 +188,7 @@ fn decay_and_sum(state: &mut [Group], decay: &[Group], w: &[Group], x: f64) -> f
         acc[2] + acc[6],
         acc[3] + acc[7],
     ];
-    (v[0] + v[2]) + (v[1] + v[3])
+    (v[0] + v[2]) + (v[1] + v[3]) + tail
 }
 
 /// One mode's coefficients in the direct recursion
@@ -297,11 +281,10 @@ impl FirstWeights {
     }
 }
 
-impl<const G: usize> ModeBank<G> {
+impl<const M: usize> ModeBank<M> {
     /// A bank for the kernel `modes` (lags ≥ dt) with newest-interval moments `local`, driven as
-    /// `drive`, plus a direct feed-through `direct · g_k`. Modes beyond the capacity
-    /// `G · LANES` are dropped (callers size their banks with [`groups`]).
-    pub(crate) fn new<const M: usize>(
+    /// `drive`, plus a direct feed-through `direct · g_k`.
+    pub(crate) fn new(
         modes: &ModeSet<M>,
         local: [f64; 3],
         drive: Drive,
@@ -309,16 +292,15 @@ impl<const G: usize> ModeBank<G> {
         dt: f64,
     ) -> Self {
         let slope = matches!(drive, Drive::Slope { .. });
-        let len = modes.len.min(M).min(G * LANES);
         let mut bank = Self {
-            len,
-            used: groups(len),
-            decay: [Group::ZERO; G],
-            rho: [Group::ZERO; G],
-            wa: [Group::ZERO; G],
-            wc: [Group::ZERO; G],
-            jump: [Group::ZERO; G],
-            state: [Group::ZERO; G],
+            len: modes.len,
+            active: modes.len.div_ceil(LANES).saturating_mul(LANES).min(M),
+            decay: [0.0; M],
+            rho: [0.0; M],
+            wa: [0.0; M],
+            wc: [0.0; M],
+            jump: [0.0; M],
+            state: [0.0; M],
             out: [0.0; 3],
             initial: 0.0,
             first: [0.0; 2],
@@ -332,14 +314,14 @@ impl<const G: usize> ModeBank<G> {
         };
         // Σⱼ eⱼ, Σⱼ cⱼ
         let mut sums = [0.0; 2];
-        for j in 0..len {
+        for j in 0..modes.len {
             let w = ModeWeights::new(modes.rate[j], modes.weight[j], drive, dt);
             let ej = w.b + w.decay * w.c;
-            *at_mut(&mut bank.decay, j) = w.decay;
-            *at_mut(&mut bank.wa, j) = w.a;
-            *at_mut(&mut bank.wc, j) = w.c;
-            *at_mut(&mut bank.jump, j) = w.jump;
-            *at_mut(&mut bank.rho, j) = w.a + w.decay * ej;
+            bank.decay[j] = w.decay;
+            bank.wa[j] = w.a;
+            bank.wc[j] = w.c;
+            bank.jump[j] = w.jump;
+            bank.rho[j] = w.a + w.decay * ej;
             sums[0] += ej;
             sums[1] += w.c;
         }
@@ -353,6 +335,7 @@ impl<const G: usize> ModeBank<G> {
     /// One sample: returns the output at the same instant.
     #[inline]
     pub(crate) fn step(&mut self, g: f64) -> f64 {
+        let n = self.len.min(M);
         match self.phase {
             0 | 1 => {
                 let (coef, rest) = self.prepare();
@@ -362,7 +345,12 @@ impl<const G: usize> ModeBank<G> {
                 // the third sample: from sⱼ to rⱼ (the drive is formed from g itself, so a
                 // constant input gives exactly zero)
                 let x = self.drive(g);
-                let acc = self.to_remainders(x);
+                let mut acc = 0.0;
+                for j in 0..n {
+                    let (d, c) = (self.decay[j], self.wc[j]);
+                    self.state[j] = d * (self.state[j] - c * x[1]) + self.wa[j] * x[0];
+                    acc += self.state[j];
+                }
                 self.phase = 3;
                 self.close(acc, x, g)
             }
@@ -377,21 +365,8 @@ impl<const G: usize> ModeBank<G> {
     /// Phase 3: `rⱼ ← dⱼ rⱼ + ρⱼ x_{k−2}` for every mode, returns `Σⱼ rⱼ`.
     #[inline(always)]
     fn decay_and_sum(&mut self, x2: f64) -> f64 {
-        let n = self.used.min(G);
+        let n = self.active.min(M);
         decay_and_sum(&mut self.state[..n], &self.decay[..n], &self.rho[..n], x2)
-    }
-
-    /// The third sample, from sⱼ to rⱼ: `rⱼ = dⱼ (sⱼ − cⱼ x_{k−1}) + aⱼ x_{k−2}` for the drive
-    /// `x` (or its known part); returns `Σⱼ rⱼ`, summed in the order of the modes.
-    fn to_remainders(&mut self, x: [f64; 3]) -> f64 {
-        let mut acc = 0.0;
-        for j in 0..self.len {
-            let (d, c, a) = (at(&self.decay, j), at(&self.wc, j), at(&self.wa, j));
-            let s = at_mut(&mut self.state, j);
-            *s = d * (*s - c * x[1]) + a * x[0];
-            acc += *s;
-        }
-        acc
     }
 
     /// The drive `(x_{k−2}, x_{k−1}, x_k)` with the sample `g_k = g` (phase ≥ 2).
@@ -437,28 +412,35 @@ impl<const G: usize> ModeBank<G> {
     /// The g-dependent part of mode `j`'s remainder at the third sample, per unit g.
     #[inline(always)]
     fn third_slope(&self, j: usize, p: &[f64; 3]) -> f64 {
-        at(&self.wa, j) * p[0] - at(&self.decay, j) * at(&self.wc, j) * p[1]
+        self.wa[j] * p[0] - self.decay[j] * self.wc[j] * p[1]
     }
 
     /// Splits the next output as `coef · g + rest` before the next sample `g` is known (for an
     /// implicit feedback loop); must be followed by [`Self::finish`] with the same `coef, rest`.
     pub(crate) fn prepare(&mut self) -> (f64, f64) {
+        let n = self.len.min(M);
         match self.phase {
             0 => (self.initial + self.direct, 0.0),
             1 => {
                 let mut acc = 0.0;
-                for j in 0..self.len {
-                    let s = at(&self.jump, j) * self.g0;
-                    *at_mut(&mut self.state, j) = s;
-                    acc += s;
+                for j in 0..n {
+                    self.state[j] = self.jump[j] * self.g0;
+                    acc += self.state[j];
                 }
                 (self.first[0] + self.direct, acc + self.first[1] * self.g1)
             }
             phase => {
                 let (k, p) = self.inputs();
                 let (acc, slope) = if phase == 2 {
-                    let slope = (0..self.len).map(|j| self.third_slope(j, &p)).sum();
-                    (self.to_remainders(k), slope)
+                    // from sⱼ to rⱼ: rⱼ = dⱼ (sⱼ − cⱼ x_{k−1}) + aⱼ x_{k−2}
+                    let (mut acc, mut slope) = (0.0, 0.0);
+                    for j in 0..n {
+                        let (d, c) = (self.decay[j], self.wc[j]);
+                        self.state[j] = d * (self.state[j] - c * k[1]) + self.wa[j] * k[0];
+                        acc += self.state[j];
+                        slope += self.third_slope(j, &p);
+                    }
+                    (acc, slope)
                 } else {
                     (self.decay_and_sum(k[0]), 0.0)
                 };
@@ -485,8 +467,8 @@ impl<const G: usize> ModeBank<G> {
             phase => {
                 if phase == 2 {
                     let (_, p) = self.inputs();
-                    for j in 0..self.len {
-                        *at_mut(&mut self.state, j) += g * self.third_slope(j, &p);
+                    for j in 0..self.len.min(M) {
+                        self.state[j] += g * self.third_slope(j, &p);
                     }
                 }
                 self.g3 = self.g2;
@@ -500,7 +482,7 @@ impl<const G: usize> ModeBank<G> {
 
     /// Back to the state at construction.
     pub(crate) fn reset(&mut self) {
-        self.state = [Group::ZERO; G];
+        self.state = [0.0; M];
         self.phase = 0;
         self.g0 = 0.0;
         self.g1 = 0.0;
@@ -515,10 +497,9 @@ impl<const G: usize> ModeBank<G> {
 
     /// Whether every coefficient is finite.
     pub(crate) fn is_finite(&self) -> bool {
+        let n = self.len.min(M);
         let arrays = [&self.decay, &self.rho, &self.wa, &self.wc, &self.jump];
-        arrays
-            .iter()
-            .all(|a| a.iter().all(|g| g.0.iter().all(|x| x.is_finite())))
+        arrays.iter().all(|a| a[..n].iter().all(|x| x.is_finite()))
             && self.out.iter().chain(&self.first).all(|x| x.is_finite())
             && self.initial.is_finite()
             && self.direct.is_finite()
@@ -546,7 +527,7 @@ mod tests {
         let mut modes = ModeSet::<4>::new();
         modes.push(r, 1.0);
         let local = modes.local_moments(dt);
-        let mut bank = ModeBank::<1>::new(&modes, local, Drive::Value, 0.0, dt);
+        let mut bank = ModeBank::new(&modes, local, Drive::Value, 0.0, dt);
         // y' = −r y + g, g = 1 + 2t + 3t², y(0) = 0
         let exact = |t: f64| {
             // particular solution p(t) = A + Bt + Ct²: C = 3/r, B = (2 − 2C)/r, A = (1 − B)/r
@@ -578,7 +559,7 @@ mod tests {
         modes.push(0.0, 0.5);
         let local = modes.local_moments(dt);
         for drive in [Drive::Value, Drive::Slope { jump: true }] {
-            let mut a = ModeBank::<1>::new(&modes, local, drive, 0.3, dt);
+            let mut a = ModeBank::new(&modes, local, drive, 0.3, dt);
             let mut b = a.clone();
             for k in 0..50 {
                 let g = libm::sin(k as f64 * 0.1) + 1.0;
@@ -588,7 +569,7 @@ mod tests {
                 assert!((ya - yb).abs() < 1e-14, "{drive:?} k={k}");
             }
             a.reset();
-            assert_eq!(a.state, [Group::ZERO]);
+            assert_eq!(a.state, [0.0; 4]);
             assert_eq!(a.phase, 0);
         }
     }
@@ -712,7 +693,7 @@ mod tests {
         for (name, density, drive) in cases {
             let modes = soe_modes(&density, dt, horizon);
             let local = density.local_moments(dt);
-            let mut bank = ModeBank::<{ groups(MAX_MODES) }>::new(&modes, local, drive, 0.0, dt);
+            let mut bank = ModeBank::new(&modes, local, drive, 0.0, dt);
             let mut serial = Serial::new(&modes, local, drive, dt);
             let (mut scale, mut worst) = (0.0_f64, 0.0_f64);
             for k in 0..200_000 {

@@ -19,7 +19,7 @@
 //! 60 s reaches down to 1/60 rad/s, near the default band's lower edge.
 
 use crate::error::{FracError, check_positive};
-use crate::modes::{Drive, ModeBank, ModeSet, groups};
+use crate::modes::{Drive, ModeBank, ModeSet};
 use crate::operator::{FractionalOperator, Offset, OperatorSpec};
 use crate::sampling::Sampling;
 
@@ -143,8 +143,8 @@ impl OustaloupBand {
 /// An operator realised with the Oustaloup method (see the module docs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct OustaloupOperator {
-    pre: Option<ModeBank<{ groups(OM) }>>,
-    core: ModeBank<{ groups(OM) }>,
+    pre: Option<ModeBank<OM>>,
+    core: ModeBank<OM>,
     feedback: Option<f64>,
     offset: Offset,
 }

@@ -20,7 +20,7 @@
 
 use crate::error::FracError;
 use crate::kernel::Density;
-use crate::modes::{Drive, MAX_MODES, ModeBank, ModeSet, groups};
+use crate::modes::{Drive, MAX_MODES, ModeBank, ModeSet};
 use crate::operator::{OperatorSpec, Start};
 use crate::sampling::Sampling;
 
@@ -135,7 +135,7 @@ impl NodeMap {
 /// `t^{−μ}` singularity of `D^μ` of a step, so that response is off by ~2e-5 at t = 0.1 s.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SoeOperator {
-    main: ModeBank<{ groups(MAX_MODES) }>,
+    main: ModeBank<MAX_MODES>,
     /// second stage of a cascade (derivative branch with λf = 1 and μ < 1: the exact first-order
     /// filter N/(s + N) after D^μ)
     post: Option<ModeBank<1>>,
@@ -278,12 +278,12 @@ impl SoeOperator {
 
 /// D^μ in Caputo form (derivative of the interpolant against τ^{−μ}/Γ(1−μ)) plus the step at
 /// t = 0 unless bumpless; μ = 1 is the one-sided three-point derivative.
-fn derivative(order: f64, start: Start, dt: f64, horizon: f64) -> ModeBank<{ groups(MAX_MODES) }> {
+fn derivative(order: f64, start: Start, dt: f64, horizon: f64) -> ModeBank<MAX_MODES> {
     let drive = Drive::Slope {
         jump: start == Start::Rest,
     };
     if order == 1.0 {
-        ModeBank::new(&ModeSet::<1>::new(), [1.0, 0.0, 0.0], drive, 0.0, dt)
+        ModeBank::new(&ModeSet::new(), [1.0, 0.0, 0.0], drive, 0.0, dt)
     } else {
         let d = Density::Power { beta: order };
         ModeBank::new(
