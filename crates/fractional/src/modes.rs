@@ -160,6 +160,9 @@ pub(crate) struct ModeBank<const M: usize> {
 /// they are fields of one bank, it leaves the multiplications scalar).
 #[inline(never)]
 fn decay_and_sum(state: &mut [f64], decay: &[f64], w: &[f64], x: f64) -> f64 {
+    // one length for the three (the callers pass equal ones): the loop then checks one end
+    let n = state.len().min(decay.len()).min(w.len());
+    let (state, decay, w) = (&mut state[..n], &decay[..n], &w[..n]);
     let mut acc = [0.0; LANES];
     let mut s = state.chunks_exact_mut(LANES);
     let mut d = decay.chunks_exact(LANES);
