@@ -2,8 +2,10 @@
 //!
 //! One evaluation: clamp the inputs (`lock_range`), compute the membership table of every
 //! input term, evaluate every rule block (rule degrees, activation method, firing), then
-//! defuzzify each enabled output from its activations (the crate-private `defuzz` module). Every buffer was
-//! sized by the compile step; nothing allocates, and the error path carries only numbers.
+//! defuzzify each enabled output from its activations (the crate-private `defuzz` module),
+//! or map the centroid of the output it is an affine image of (`compile::alias`). Every
+//! buffer was sized by the compile step; nothing allocates, and the error path carries only
+//! numbers.
 
 mod evaluation;
 mod firing;
@@ -32,6 +34,9 @@ pub struct System {
     plan: Compiled,
     input_values: Vec<f64>,
     output_values: Vec<f64>,
+    /// per output, its defuzzified value before `lock_range` in the last evaluation (read by
+    /// the outputs that are affine images of it, `compile::alias`)
+    raw: Vec<f64>,
     status: Vec<OutputStatus>,
     /// per output, fixed capacity (a clone keeps it: [`Buf`])
     activations: Vec<Buf<Activated>>,
@@ -84,6 +89,7 @@ impl System {
         System {
             input_values: alloc::vec![f64::NAN; n_in],
             output_values: alloc::vec![f64::NAN; n_out],
+            raw: alloc::vec![f64::NAN; n_out],
             status: alloc::vec![OutputStatus::Default; n_out],
             activations: plan
                 .activations
@@ -112,6 +118,19 @@ impl System {
     /// The current (last evaluated) output values.
     pub fn output_values(&self) -> &[f64] {
         &self.output_values
+    }
+
+    /// The same system computing every output directly, none mapped from another's centroid
+    /// (to test `compile::alias` against).
+    #[cfg(test)]
+    pub(crate) fn unaliased(engine: Engine) -> System {
+        System::new(Compiled::with_images(engine, false).expect("builds"))
+    }
+
+    /// Which output each output's centroid is mapped from, and how.
+    #[cfg(test)]
+    pub(crate) fn aliases(&self) -> &[Option<crate::compile::alias::Alias>] {
+        &self.plan.aliases
     }
 
     /// The activations of output `j` in the last evaluation, and its table of straight
@@ -155,17 +174,30 @@ impl System {
                 outputs: &self.output_values,
             };
             let mut k = 0;
-            for (v, &x) in engine.inputs.iter().zip(&self.input_values) {
-                for t in &v.terms {
-                    if let Some(m) = self.memberships.get_mut(k) {
-                        // a disabled input makes its propositions 0
-                        *m = if v.enabled {
-                            t.membership(x, vars)
-                        } else {
-                            0.0
-                        };
+            for (i, (v, &x)) in engine.inputs.iter().zip(&self.input_values).enumerate() {
+                let n = v.terms.len();
+                let slots = self.memberships.get_mut(k..k + n).unwrap_or(&mut []);
+                k += n;
+                match self.plan.places.get(i).and_then(|p| p.as_ref()) {
+                    // only the terms that can be nonzero at x (compile::nonzero)
+                    Some(places) if v.enabled => {
+                        slots.fill(0.0);
+                        for &t in places.at(x) {
+                            if let (Some(m), Some(term)) = (slots.get_mut(t), v.terms.get(t)) {
+                                *m = term.membership(x, vars);
+                            }
+                        }
                     }
-                    k += 1;
+                    _ => {
+                        for (m, t) in slots.iter_mut().zip(&v.terms) {
+                            // a disabled input makes its propositions 0
+                            *m = if v.enabled {
+                                t.membership(x, vars)
+                            } else {
+                                0.0
+                            };
+                        }
+                    }
                 }
             }
         }
@@ -194,6 +226,12 @@ impl System {
             .block(b);
         }
         for (j, v) in engine.outputs.iter().enumerate() {
+            // an affine image of an output defuzzified in this evaluation: its centroid mapped
+            let mapped = self.plan.aliases.get(j).copied().flatten().and_then(|al| {
+                let src = self.raw.get(al.source).copied().unwrap_or(f64::NAN);
+                (self.status.get(al.source) == Some(&OutputStatus::Defuzzified))
+                    .then_some(al.offset + al.scale * src)
+            });
             let Some(status) = self.status.get_mut(j) else {
                 continue;
             };
@@ -203,7 +241,12 @@ impl System {
             }
             let current = self.output_values.get(j).copied().unwrap_or(f64::NAN);
             let acts = self.activations.get(j).map(|a| a.as_slice()).unwrap_or(&[]);
-            let value = if acts.is_empty() {
+            // (a mapped output fires exactly when its source does; its own activations may
+            // have been left out, compile::flat)
+            let value = if let Some(m) = mapped {
+                *status = OutputStatus::Defuzzified;
+                m
+            } else if acts.is_empty() {
                 if v.lock_previous && current.is_finite() {
                     *status = OutputStatus::Previous;
                     current
@@ -236,6 +279,9 @@ impl System {
                     }
                 }
             };
+            if let Some(slot) = self.raw.get_mut(j) {
+                *slot = value;
+            }
             let value = if v.lock_range && !value.is_nan() {
                 value.clamp(v.min, v.max)
             } else {
