@@ -118,8 +118,8 @@ const LANES: usize = 8;
 /// `j mod LANES`, the lanes added pairwise at the end), so that it is not one serial chain of
 /// additions and the compiler can vectorise it. Both change the rounding of the result, not
 /// its value: against the direct recursion summed serially the outputs differ by at most
-/// ~1e-14 of the output's scale (the test `remainder_form_matches_the_serial_recursion`
-/// states the bound). The order of every
+/// 7.3e-15 of the output's largest magnitude over 200 s (the test
+/// `remainder_form_matches_the_serial_recursion` bounds it at 1e-13). The order of every
 /// operation is fixed, so the results are the same on every run and platform.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct ModeBank<const M: usize> {
