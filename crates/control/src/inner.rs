@@ -318,22 +318,14 @@ enum Op {
 }
 
 impl Op {
-    #[inline]
+    /// The integer-order steps (a few operations) inline into the loop's step, the fractional
+    /// one is a call.
+    #[inline(always)]
     fn step(&mut self, x: f64) -> f64 {
         match self {
             Op::Trapezoid(op) => op.step(x),
             Op::BackwardEuler(op) => op.step(x),
-            Op::Fractional(op) => op.step(x),
-        }
-    }
-
-    /// `(a.step(x), b.step(y))`, two fractional operators interleaved
-    /// ([`FracOperator::step_pair`], the same bits).
-    #[inline]
-    fn step_pair(a: &mut Op, b: &mut Op, x: f64, y: f64) -> (f64, f64) {
-        match (a, b) {
-            (Op::Fractional(a), Op::Fractional(b)) => a.step_pair(b, x, y),
-            (a, b) => (a.step(x), b.step(y)),
+            Op::Fractional(op) => fractional_step(op, x),
         }
     }
 
@@ -348,6 +340,11 @@ impl Op {
     fn is_integer(&self) -> bool {
         !matches!(self, Op::Fractional(_))
     }
+}
+
+#[inline(never)]
+fn fractional_step(op: &mut FracOperator, x: f64) -> f64 {
+    op.step(x)
 }
 
 /// One channel's operators and the state the anti-windup needs.
@@ -549,11 +546,9 @@ impl InnerLoop {
             }
             None => (self.gains, false, None),
         };
-        // derivative branches first (they do not depend on the anti-windup decision); the two
-        // channels' operators step together (independent, so the same bits as one by one)
+        // derivative branches first (they do not depend on the anti-windup decision)
         let [v, w] = &mut self.channels;
-        let (dv, dw) = Op::step_pair(&mut v.derivative, &mut w.derivative, e[0], e[1]);
-        let d = [dv, dw];
+        let d = [v.derivative.step(e[0]), w.derivative.step(e[1])];
         let pd = |c: usize| gains[c].kp * e[c] + gains[c].kd * d[c];
         let mut frozen = [false; 2];
         if self.anti_windup && limits.is_some() {
@@ -568,7 +563,7 @@ impl InnerLoop {
         }
         let input = |c: usize| if frozen[c] { 0.0 } else { e[c] };
         let [v, w] = &mut self.channels;
-        let (iv, iw) = Op::step_pair(&mut v.integral, &mut w.integral, input(0), input(1));
+        let (iv, iw) = (v.integral.step(input(0)), w.integral.step(input(1)));
         (v.last_integral, w.last_integral) = (iv, iw);
         let u = [pd(0) + gains[0].ki * iv, pd(1) + gains[1].ki * iw];
         let (torques, excess) = mix(u[0], u[1], limits);
