@@ -214,9 +214,11 @@ fn paper_is_deterministic_and_complete() {
 }
 
 /// `fractrack paper`'s `metrics.json` and `metrics.csv` are byte for byte the committed
-/// `tests/golden/paper-metrics.{json,csv}`: the files of the release binary of 12fff28, before
-/// the redesign of the house (they change only with the numbers of a run; bless an intended
-/// change by copying a release run's files there).
+/// `tests/golden/paper-metrics.{json,csv}`: the files of the current arithmetic (blessed at the
+/// faster step of issue 9, which moved them by at most 1.3e-13 relative from the 12fff28
+/// reference values, see the next test). They change only with the numbers of a run; bless an
+/// intended change by copying a release run's files there, after the tolerance test below
+/// has passed.
 #[test]
 #[ignore = "runs the whole comparison; in CI with --release"]
 fn paper_metrics_files_are_byte_identical_to_the_golden_files() {
