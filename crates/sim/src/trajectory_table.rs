@@ -209,24 +209,20 @@ mod tests {
         let long = TrajectoryTable::shared(&tr, 0.001, MAX_TABLE_SAMPLES);
         assert!(long.is_empty());
         assert_eq!(long.sample(0.25), tr.sample(0.25));
-        let kept: usize = TABLES
-            .lock()
-            .unwrap()
-            .iter()
-            .map(TrajectoryTable::len)
-            .sum();
-        assert!(kept <= MAX_SHARED_SAMPLES);
-        // filling the store drops old tables and stays bounded
-        for i in 0..3 {
-            let big = TrajectoryTable::shared(&tr, 0.004 + f64::from(i) * 1e-4, 100_000);
-            assert_eq!(big.len(), 100_001);
-            let kept: usize = TABLES
+        let kept = || -> usize {
+            TABLES
                 .lock()
                 .unwrap()
                 .iter()
                 .map(TrajectoryTable::len)
-                .sum();
-            assert!(kept <= MAX_SHARED_SAMPLES, "{kept}");
+                .sum()
+        };
+        assert!(kept() <= MAX_SHARED_SAMPLES);
+        // filling the store drops old tables and stays bounded
+        for i in 0..3 {
+            let big = TrajectoryTable::shared(&tr, 0.004 + f64::from(i) * 1e-4, 100_000);
+            assert_eq!(big.len(), 100_001);
+            assert!(kept() <= MAX_SHARED_SAMPLES, "{}", kept());
         }
         assert!(TrajectoryTable::new(&tr, f64::NAN, 10).is_empty());
     }
