@@ -216,7 +216,8 @@ fn paper_is_deterministic_and_complete() {
 /// `fractrack paper`'s `metrics.json` and `metrics.csv` are byte for byte the committed
 /// `tests/golden/paper-metrics.{json,csv}`: the files of the current arithmetic (blessed at the
 /// faster step of issue 9, which moved them by at most 1.3e-13 relative from the 12fff28
-/// reference values, see the next test). They change only with the numbers of a run; bless an
+/// reference values, see the next test; blessed again when a clipped term's flat top became
+/// its level exactly, which moved 65 of the 300 metrics by at most 6.4e-14 relative). They change only with the numbers of a run; bless an
 /// intended change by copying a release run's files there, after the tolerance test below
 /// has passed.
 #[test]

@@ -27,7 +27,7 @@
 //!
 //! The sub-pieces go to the sink in increasing abscissa.
 
-use crate::defuzz::line::{Line, lines_mu};
+use crate::defuzz::line::{Line, lines_mu, lines_mu_known};
 use crate::defuzz::sink::Sink;
 use crate::norm::{SNorm, TNorm};
 
@@ -80,14 +80,28 @@ fn inside(x: f64, p: f64, q: f64) -> f64 {
     if x > p { if x < q { x } else { q } } else { p }
 }
 
+/// The aggregate's value at a cut `x` found as a clipped line's kink (where the line reaches
+/// its level `w`): `w` itself when the kink is inside `(p, q)`, else `clamped`, the value at
+/// the end it was clamped to.
+///
+/// The line's own value there, `y₀ + s·(x − a)`, carries the rounding of `y₀` (about
+/// `ε·|y₀|`, with `y₀` up to 1), which is large against a small level: at a degree of
+/// `10⁻⁵` it moved a centroid by `10⁻¹²` of the output's span. At the kink the clipped line
+/// *is* its level, so the level is the exact value.
+#[inline(always)]
+fn at_kink(kink: f64, p: f64, q: f64, w: f64, clamped: f64) -> f64 {
+    if kink > p && kink < q { w } else { clamped }
+}
+
 /// One line `y0 + slope·(x − a)`, clipped at `w`, with `inv = 1/slope` (0 for a flat line):
 /// two sub-pieces split at the kink clamped to `[a, b]` (one of them empty when the kink is
 /// outside), without a branch on the data.
 #[inline]
 pub(crate) fn clipped(a: f64, b: f64, y0: f64, slope: f64, inv: f64, w: f64, acc: &mut impl Sink) {
     let g = |x: f64| crate::norm::min(y0 + slope * (x - a), w);
-    let x = inside(a + (w - y0) * inv, a, b);
-    let fx = g(x);
+    let kink = a + (w - y0) * inv;
+    let x = inside(kink, a, b);
+    let fx = at_kink(kink, a, b, w, g(x));
     acc.linear(a, x, crate::norm::min(y0, w), fx);
     acc.linear(x, b, fx, g(b));
 }
@@ -113,19 +127,29 @@ pub(crate) fn opposed(a: f64, b: f64, fall: Clipped, rise: Clipped, xc: f64, acc
     let gf = |x: f64| crate::norm::min(cf + sf * (x - a), wf);
     let gr = |x: f64| crate::norm::min(cr + sr * (x - a), wr);
     let lc = cf + sf * (xc - a);
-    let meet = if lc <= wf && lc <= wr {
-        xc
+    // where they meet, and the level there when it is where one line reaches the other's
+    // level (NaN at the lines' own crossing: the value is computed)
+    let (meet, level) = if lc <= wf && lc <= wr {
+        (xc, f64::NAN)
     } else if wf <= wr {
-        a + (wf - cr) * invr
+        (a + (wf - cr) * invr, wf)
     } else {
-        a + (wr - cf) * invf
+        (a + (wr - cf) * invf, wr)
     };
     let xs = inside(meet, a, b);
     // g_f is wf up to its kink and F after it; g_r is R up to its kink and wr after it
-    let kf = inside(a + (wf - cf) * invf, a, xs);
-    let kr = inside(a + (wr - cr) * invr, xs, b);
+    let (rkf, rkr) = (a + (wf - cf) * invf, a + (wr - cr) * invr);
+    let (kf, kr) = (inside(rkf, a, xs), inside(rkr, xs, b));
     let v = crate::norm::max(gf(xs), gr(xs));
-    let (fkf, fkr) = (gf(kf), gr(kr));
+    // at a kink, and where one reaches the other's level, the value is that level exactly;
+    // a kink clamped to `xs` takes the value there (where g_f and g_r meet)
+    let v = if level.is_nan() {
+        v
+    } else {
+        at_kink(meet, a, b, level, v)
+    };
+    let fkf = at_kink(rkf, a, xs, wf, if kf == xs { v } else { gf(kf) });
+    let fkr = at_kink(rkr, xs, b, wr, if kr == xs { v } else { gr(kr) });
     acc.linear(a, kf, gf(a), fkf);
     acc.linear(kf, xs, fkf, v);
     acc.linear(xs, kr, v, fkr);
@@ -133,16 +157,20 @@ pub(crate) fn opposed(a: f64, b: f64, fall: Clipped, rise: Clipped, xc: f64, acc
 }
 
 /// Two to [`SMALL`] lines: cut at every candidate crossing inside `(a, b)`.
+///
+/// A cut where a line reaches a level (its own or another line's) carries that line's
+/// activation there, known exactly (see [`at_kink`]); the others are evaluated.
 #[inline]
 fn few(a: f64, b: f64, lines: &[Line], agg: SNorm, acc: &mut impl Sink) {
-    let mut pts = [0.0f64; MAX_CROSSINGS];
+    const NONE: (usize, f64) = (usize::MAX, 0.0);
+    let mut pts = [(0.0f64, NONE); MAX_CROSSINGS];
     let mut np = 0usize;
-    let mut add = |c1: f64, s1: f64, c2: f64, s2: f64| {
+    let mut add = |c1: f64, s1: f64, c2: f64, s2: f64, known: (usize, f64)| {
         if s1 != s2 {
             let x = a + (c2 - c1) / (s1 - s2);
             if x > a && x < b {
                 if let Some(slot) = pts.get_mut(np) {
-                    *slot = x;
+                    *slot = (x, known);
                     np += 1;
                 }
             }
@@ -153,19 +181,26 @@ fn few(a: f64, b: f64, lines: &[Line], agg: SNorm, acc: &mut impl Sink) {
         TNorm::AlgebraicProduct => (l.w * l.y0, l.w * l.slope, false),
         _ => (l.y0, l.slope, true),
     };
+    // line `k`'s activation where its (effective) line reaches the level `v`: `v` scaled,
+    // `min(v, w)` clipped at `min` (another implication: not known, computed)
+    let reached = |k: usize, l: &Line, v: f64| match l.imp {
+        TNorm::AlgebraicProduct => (k, v),
+        TNorm::Minimum => (k, crate::norm::min(v, l.w)),
+        _ => NONE,
+    };
     for (k, lk) in lines.iter().enumerate() {
         let (ck, sk, clip_k) = eff(lk);
         if clip_k {
-            add(ck, sk, lk.w, 0.0);
+            add(ck, sk, lk.w, 0.0, reached(k, lk, lk.w));
         }
-        for ll in lines.iter().skip(k + 1) {
+        for (l, ll) in lines.iter().enumerate().skip(k + 1) {
             let (cl, sl, clip_l) = eff(ll);
-            add(ck, sk, cl, sl);
+            add(ck, sk, cl, sl, NONE);
             if clip_l {
-                add(ck, sk, ll.w, 0.0);
+                add(ck, sk, ll.w, 0.0, reached(k, lk, ll.w));
             }
             if clip_k {
-                add(cl, sl, lk.w, 0.0);
+                add(cl, sl, lk.w, 0.0, reached(l, ll, lk.w));
             }
         }
     }
@@ -173,16 +208,16 @@ fn few(a: f64, b: f64, lines: &[Line], agg: SNorm, acc: &mut impl Sink) {
     // insertion sort: a handful of values, all in (a, b) (no NaN, no signed zeros)
     for i in 1..pts.len() {
         let mut j = i;
-        while j > 0 && pts[j - 1] > pts[j] {
+        while j > 0 && pts[j - 1].0 > pts[j].0 {
             pts.swap(j - 1, j);
             j -= 1;
         }
     }
     let mut c = a;
     let mut fc = lines_mu(a, a, lines, agg);
-    for &d in pts.iter().chain(core::iter::once(&b)) {
+    for &(d, known) in pts.iter().chain(core::iter::once(&(b, NONE))) {
         if d > c {
-            let fd = lines_mu(d, a, lines, agg);
+            let fd = lines_mu_known(d, a, lines, agg, known);
             acc.linear(c, d, fc, fd);
             c = d;
             fc = fd;
@@ -206,20 +241,28 @@ pub(crate) fn crossing(a: f64, b: f64, l0: &Line, l1: &Line) -> f64 {
 /// [`crossing`]`(a, b, l0, l1)`.
 #[inline]
 pub(crate) fn two_clipped(a: f64, b: f64, l0: &Line, l1: &Line, x01: f64, acc: &mut impl Sink) {
-    let inside = |x: f64| if x > a && x < b { x } else { b };
-    // a line's crossing with a level `(c2, 0)`, as `few` computes it (`s1 − 0 = s1`)
-    let level = |c1: f64, s1: f64, c2: f64| inside(a + (c2 - c1) / s1);
     let (c0, s0, w0) = (l0.y0, l0.slope, l0.w);
     let (c1, s1, w1) = (l1.y0, l1.slope, l1.w);
+    let g0 = |x: f64| crate::norm::min(c0 + s0 * (x - a), w0);
+    let g1 = |x: f64| crate::norm::min(c1 + s1 * (x - a), w1);
+    let mu = |v0: f64, v1: f64| crate::norm::max(crate::norm::max(0.0, v0), v1);
+    let fb = mu(g0(b), g1(b));
+    // a line's crossing with a level `(c2, 0)`, as `few` computes it (`s1 − 0 = s1`), and
+    // the aggregate there, with that line's activation the level (exactly, see `at_kink`);
+    // outside `(a, b)`, `b`
+    let level = |c1: f64, s1: f64, c2: f64| a + (c2 - c1) / s1;
+    let cut = |x: f64, v: f64| if x > a && x < b { (x, v) } else { (b, fb) };
+    let (k00, k01) = (level(c0, s0, w0), level(c0, s0, w1));
+    let (k10, k11) = (level(c1, s1, w0), level(c1, s1, w1));
     let mut x = [
-        level(c0, s0, w0),
-        x01,
-        level(c0, s0, w1),
-        level(c1, s1, w0),
-        level(c1, s1, w1),
+        cut(k00, mu(w0, g1(k00))),
+        cut(x01, mu(g0(x01), g1(x01))),
+        cut(k01, mu(crate::norm::min(w1, w0), g1(k01))),
+        cut(k10, mu(g0(k10), crate::norm::min(w0, w1))),
+        cut(k11, mu(g0(k11), w1)),
     ];
-    // an optimal network for five values (nine comparators); no NaN, and equal values are
-    // the same bits (b, or crossings in (a, b), never −0)
+    // an optimal network for five values (nine comparators) on the abscissae; no NaN, and
+    // equal abscissae are the same bits (b, or crossings in (a, b), never −0)
     for (i, j) in [
         (0, 1),
         (3, 4),
@@ -232,7 +275,7 @@ pub(crate) fn two_clipped(a: f64, b: f64, l0: &Line, l1: &Line, x01: f64, acc: &
         (1, 2),
     ] {
         if let (Some(&p), Some(&q)) = (x.get(i), x.get(j)) {
-            let (lo, hi) = if q < p { (q, p) } else { (p, q) };
+            let (lo, hi) = if q.0 < p.0 { (q, p) } else { (p, q) };
             if let Some(s) = x.get_mut(i) {
                 *s = lo;
             }
@@ -241,19 +284,10 @@ pub(crate) fn two_clipped(a: f64, b: f64, l0: &Line, l1: &Line, x01: f64, acc: &
             }
         }
     }
-    let mu = |x: f64| {
-        let t0 = c0 + s0 * (x - a);
-        let t1 = c1 + s1 * (x - a);
-        crate::norm::max(
-            crate::norm::max(0.0, crate::norm::min(t0, w0)),
-            crate::norm::min(t1, w1),
-        )
-    };
     let mut c = a;
-    let mut fc = mu(a);
-    for &d in x.iter().chain(core::iter::once(&b)) {
+    let mut fc = mu(g0(a), g1(a));
+    for &(d, fd) in x.iter().chain(core::iter::once(&(b, fb))) {
         if d > c {
-            let fd = mu(d);
             acc.linear(c, d, fc, fd);
             c = d;
             fc = fd;

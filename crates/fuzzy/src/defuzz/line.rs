@@ -25,6 +25,17 @@ impl Line {
     }
 }
 
+/// The activation of line `l` at `x` (the piece starting at `a`): `I(L(x), w)`.
+#[inline(always)]
+fn activation(l: &Line, x: f64, a: f64) -> f64 {
+    let t = l.y0 + l.slope * (x - a);
+    match l.imp {
+        TNorm::Minimum => crate::norm::min(t, l.w),
+        TNorm::AlgebraicProduct => t * l.w,
+        other => other.compute(t, l.w),
+    }
+}
+
 /// The aggregate of `lines` at `x` (the piece starting at `a`).
 #[inline]
 pub(crate) fn lines_mu(x: f64, a: f64, lines: &[Line], agg: SNorm) -> f64 {
@@ -32,19 +43,34 @@ pub(crate) fn lines_mu(x: f64, a: f64, lines: &[Line], agg: SNorm) -> f64 {
     if agg == SNorm::Maximum {
         // the common Mamdani case, without the norms' dispatch
         for l in lines {
-            let t = l.y0 + l.slope * (x - a);
-            let v = match l.imp {
-                TNorm::Minimum => crate::norm::min(t, l.w),
-                TNorm::AlgebraicProduct => t * l.w,
-                other => other.compute(t, l.w),
-            };
-            r = crate::norm::max(r, v);
+            r = crate::norm::max(r, activation(l, x, a));
         }
         return r;
     }
     for l in lines {
-        let t = l.y0 + l.slope * (x - a);
-        r = agg.compute(r, l.imp.compute(t, l.w));
+        r = agg.compute(r, activation(l, x, a));
+    }
+    r
+}
+
+/// [`lines_mu`] with the activation of line `k` taken as `v`, its value at `x` known exactly
+/// (`x` a kink of that line: where it reaches a level); `k` out of range for none.
+#[inline]
+pub(crate) fn lines_mu_known(
+    x: f64,
+    a: f64,
+    lines: &[Line],
+    agg: SNorm,
+    (k, v): (usize, f64),
+) -> f64 {
+    let mut r = 0.0;
+    for (i, l) in lines.iter().enumerate() {
+        let act = if i == k { v } else { activation(l, x, a) };
+        r = if agg == SNorm::Maximum {
+            crate::norm::max(r, act)
+        } else {
+            agg.compute(r, act)
+        };
     }
     r
 }

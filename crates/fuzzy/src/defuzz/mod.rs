@@ -22,7 +22,13 @@
 //! ```
 //!
 //! are exact (see [`crate::defuzz::crossings`] for the closed forms of the common pieces,
-//! which cut only at the corners that exist). For other norms (e.g. algebraic sum) the aggregate is smooth on each sub-piece
+//! which cut only at the corners that exist). At a cut where a clipped line reaches a level
+//! (its own `w_k` or another's), its activation is that level, taken as it is rather than
+//! from the line: `L_k` at the cut carries the rounding of its value at the piece's end
+//! (about `ε`), which against a small degree `w_k` would move the centroid by `ε/w_k` of the
+//! span. So the centroid stays within a few ulps of the span at any degree
+//! (`tests/small_degrees.rs`, closed forms at degrees down to 10⁻¹²); the general cutter for
+//! more than four lines on one piece still takes the lines' values. For other norms (e.g. algebraic sum) the aggregate is smooth on each sub-piece
 //! and is integrated by adaptive Gauss–Kronrod (7–15 points); curved terms likewise on the
 //! pieces between their characteristic points, to a relative tolerance of about 1e-13.
 //!
