@@ -141,19 +141,29 @@ pub(crate) fn opposed(a: f64, b: f64, fall: Clipped, rise: Clipped, xc: f64, acc
     let (rkf, rkr) = (a + (wf - cf) * invf, a + (wr - cr) * invr);
     let (kf, kr) = (inside(rkf, a, xs), inside(rkr, xs, b));
     let v = crate::norm::max(gf(xs), gr(xs));
-    // at a kink, and where one reaches the other's level, the value is that level exactly;
-    // a kink clamped to `xs` takes the value there (where g_f and g_r meet)
+    // at a kink, and where one reaches the other's level, the value is that level exactly
+    // (see `at_kink`); a kink clamped to `a`, `xs` or `b` takes the value there (at `xs`,
+    // where g_f and g_r meet, `v`)
     let v = if level.is_nan() {
         v
     } else {
         at_kink(meet, a, b, level, v)
     };
-    let fkf = at_kink(rkf, a, xs, wf, if kf == xs { v } else { gf(kf) });
-    let fkr = at_kink(rkr, xs, b, wr, if kr == xs { v } else { gr(kr) });
-    acc.linear(a, kf, gf(a), fkf);
+    let (ga, gb) = (gf(a), gr(b));
+    let fkf = if rkf > a {
+        if rkf < xs { wf } else { v }
+    } else {
+        ga
+    };
+    let fkr = if rkr > xs {
+        if rkr < b { wr } else { gb }
+    } else {
+        v
+    };
+    acc.linear(a, kf, ga, fkf);
     acc.linear(kf, xs, fkf, v);
     acc.linear(xs, kr, v, fkr);
-    acc.linear(kr, b, fkr, gr(b));
+    acc.linear(kr, b, fkr, gb);
 }
 
 /// Two to [`SMALL`] lines: cut at every candidate crossing inside `(a, b)`.
