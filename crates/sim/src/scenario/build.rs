@@ -28,8 +28,8 @@ struct ClosedLoopRecipe {
     spec: TwoLoopSpec,
     robot: RobotParams,
     dt: f64,
+    /// the run's control steps `n`; its duration is `n·dt`
     steps: usize,
-    duration: f64,
     engine: Option<fractrack_fuzzy::Engine>,
     trajectory: AnyTrajectory,
     limits: Limits,
@@ -66,7 +66,7 @@ impl ClosedLoopRecipe {
             &self.spec,
             &self.robot,
             self.dt,
-            self.duration,
+            self.steps as f64 * self.dt,
             scheduler,
             &self.limits,
         )
@@ -294,7 +294,6 @@ impl Scenario {
                     robot: params,
                     dt: sim.dt,
                     steps,
-                    duration: steps as f64 * sim.dt,
                     engine,
                     trajectory: tr,
                     limits,
