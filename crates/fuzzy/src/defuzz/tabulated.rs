@@ -58,11 +58,13 @@ pub(crate) fn maximum(
         }
     }
     let none = Line::new(0.0, 0.0, 0.0, imp_t);
+    // a cell's line activated with degree `w`
+    let line = |c: &Cell, w: f64| Line::new(c.y0, c.slope, w, imp_t);
     // one activated term on an interval: clipped (min, the slope's inverse tabulated) or
     // scaled (product)
     let single = |a: f64, b: f64, c: &Cell, w: f64, sink: &mut _| match imp_t {
         TNorm::Minimum => crossings::clipped(a, b, c.y0, c.slope, c.inv, w, sink),
-        _ => crossings::one(a, b, &Line::new(c.y0, c.slope, w, imp_t), sink),
+        _ => crossings::one(a, b, &line(c, w), sink),
     };
     let degree = |t: usize| degrees.get(t).copied().unwrap_or(0.0);
     for i in lo..hi {
@@ -92,21 +94,18 @@ pub(crate) fn maximum(
                             }
                             None => {
                                 let x01 = table.cross.get(i).copied().unwrap_or(f64::NAN);
-                                let (l0, l1) = (
-                                    Line::new(c0.y0, c0.slope, w0, imp_t),
-                                    Line::new(c1.y0, c1.slope, w1, imp_t),
-                                );
+                                let (l0, l1) = (line(&c0, w0), line(&c1, w1));
                                 crossings::two_clipped(a, b, &l0, &l1, x01, sink);
                             }
                         }
                     }
-                    (true, true) => {
-                        let (l0, l1) = (
-                            Line::new(c0.y0, c0.slope, w0, imp_t),
-                            Line::new(c1.y0, c1.slope, w1, imp_t),
-                        );
-                        crossings::piece(a, b, &[l0, l1], SNorm::Maximum, sink)
-                    }
+                    (true, true) => crossings::piece(
+                        a,
+                        b,
+                        &[line(&c0, w0), line(&c1, w1)],
+                        SNorm::Maximum,
+                        sink,
+                    ),
                     (true, false) => single(a, b, &c0, w0, sink),
                     (false, true) => single(a, b, &c1, w1, sink),
                     (false, false) => {}
@@ -120,7 +119,7 @@ pub(crate) fn maximum(
                     // written always, kept when activated: no branch on the data (k stays
                     // below the number of cells, at most SMALL)
                     if let Some(slot) = lines.get_mut(k) {
-                        *slot = Line::new(c.y0, c.slope, w, imp_t);
+                        *slot = line(c, w);
                     }
                     k += usize::from(w > 0.0);
                 }
