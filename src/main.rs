@@ -43,7 +43,7 @@ fn main() -> std::process::ExitCode {
     // Ctrl-C, SIGTERM: the files being written are abandoned (their temporaries removed, the
     // destinations as they were), exit status 130
     let _ = ctrlc::set_handler(|| {
-        fractrack_sim::writer::remove_temporaries();
+        fractrack_results::writer::remove_temporaries();
         std::process::exit(130);
     });
     let cli = Cli::parse();

@@ -1,5 +1,5 @@
 //! The input tables of `fis eval --inputs` and `frac apply --input` go through one reader
-//! (`fractrack_sim::csv_table`): every error names the file, the line (counting every line,
+//! (`fractrack_results::csv_table`): every error names the file, the line (counting every line,
 //! CRLF blank lines too) and the column by its header name; a quote is not special.
 
 use std::path::Path;

@@ -7,7 +7,7 @@ use std::path::Path;
 use std::process::{Output, Stdio};
 
 use common::{CLOSED, bin, names, no_panic, run_cmd, stderr, wait_for, write};
-use fractrack_sim::manifest::MANIFEST_FILE;
+use fractrack_results::manifest::MANIFEST_FILE;
 
 mod common;
 

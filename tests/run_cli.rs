@@ -33,7 +33,7 @@ fn names(dir: &Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n != fractrack_sim::manifest::MANIFEST_FILE)
+        .filter(|n| n != fractrack_results::manifest::MANIFEST_FILE)
         .collect();
     names.sort();
     names

@@ -128,7 +128,7 @@ fn parquet_holds_the_csv_values_exactly_and_replaces_it() {
     assert_eq!(csv.1[0].len(), 601);
     assert_same(&pq, &csv);
     for (name, unit) in pq.0.iter().zip(&units) {
-        let signal = fractrack_sim::signal::Signal::named(name).unwrap();
+        let signal = fractrack_results::signal::Signal::named(name).unwrap();
         assert_eq!(unit, signal.unit, "{name}");
     }
     assert!(!pq_dir.join("timeseries.csv").exists());

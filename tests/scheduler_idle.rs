@@ -7,7 +7,7 @@ use std::path::Path;
 use std::process::Output;
 
 use common::{bin, idle_fll, stderr, write};
-use fractrack_sim::study::read_metrics_json;
+use fractrack_results::metrics_json::read_metrics_json;
 
 mod common;
 

@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use common::{bin, names, stderr, write};
-use fractrack_sim::manifest::MANIFEST_FILE;
+use fractrack_results::manifest::MANIFEST_FILE;
 
 mod common;
 

@@ -83,7 +83,8 @@ pub fn execute(cmd: FisCommand) -> anyhow::Result<()> {
             let context = || format!("converting {} to {}", input.display(), output.display());
             let format = Format::from_path(&output).with_context(context)?;
             let text = write(&engine, format).with_context(context)?;
-            fractrack_sim::writer::write_file(&output, text.as_bytes()).with_context(context)?;
+            fractrack_results::writer::write_file(&output, text.as_bytes())
+                .with_context(context)?;
             Ok(())
         }
     }
@@ -111,7 +112,7 @@ fn eval(args: &EvalArgs) -> anyhow::Result<()> {
 
     // bounded and streamed: a file without line ends (`/dev/zero`) is refused, not read into
     // memory; every error names the file, its line and the column
-    let mut reader = fractrack_sim::csv_table::CsvTable::open(&args.inputs)?;
+    let mut reader = fractrack_results::csv_table::CsvTable::open(&args.inputs)?;
     let file = reader.file().to_owned();
     let header: Vec<String> = reader.header().to_vec();
     // column of each input variable (the reader refuses a name given twice)

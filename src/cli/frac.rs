@@ -366,8 +366,8 @@ struct Signal {
 
 /// Reads CSV `t,u`; every error names the file and the line (and the column by name).
 fn read_signal(path: &Path) -> anyhow::Result<Signal> {
-    // bounded and streamed, each field a finite number (fractrack_sim::csv_table)
-    let mut reader = fractrack_sim::csv_table::CsvTable::open(path)?;
+    // bounded and streamed, each field a finite number (fractrack_results::csv_table)
+    let mut reader = fractrack_results::csv_table::CsvTable::open(path)?;
     let where_ = |line: u64| format!("{}: line {line}", path.display());
     if reader.header() != ["t", "u"] {
         bail!(

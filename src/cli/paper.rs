@@ -26,11 +26,11 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use anyhow::Context;
 use fractrack_report as report;
+use fractrack_results::signal::{self, REPORT_SIGNALS, TimeseriesFormat};
+use fractrack_results::writer;
 use fractrack_sim::observer::ObserverMode;
 use fractrack_sim::scenario::BuiltScenario;
-use fractrack_sim::signal::{self, REPORT_SIGNALS, TimeseriesFormat};
 use fractrack_sim::study::{self, Run, RunOutput};
-use fractrack_sim::writer;
 use fractrack_study::output::{self as study_output, Writer};
 use fractrack_study::plan::Plan;
 use fractrack_study::study_file::StudyFile;
@@ -104,14 +104,14 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
     }
     fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create output directory {}", args.out.display()))?;
-    fractrack_sim::manifest::guard(&args.out, args.force);
+    fractrack_results::manifest::guard(&args.out, args.force);
     // a file in the way that fractrack did not write stops the command before any work
     for name in [
         study::METRICS_FILE,
         fractrack_report::METRICS_CSV_FILE,
         fractrack_report::REPORT_FILE,
     ] {
-        fractrack_sim::manifest::ensure_replaceable(&args.out.join(name))?;
+        fractrack_results::manifest::ensure_replaceable(&args.out.join(name))?;
     }
     let study_dir = args.out.join(STUDY_DIR);
     for name in [
@@ -122,7 +122,7 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
         study_output::SUMMARY_CSV,
         study_output::RANKING_CSV,
     ] {
-        fractrack_sim::manifest::ensure_replaceable(&study_dir.join(name))?;
+        fractrack_results::manifest::ensure_replaceable(&study_dir.join(name))?;
     }
     for job in &jobs {
         let format = job.built.scenario().simulation.timeseries_format;
@@ -131,13 +131,13 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
             study::SCENARIO_FILE,
             study::METRICS_FILE,
         ] {
-            fractrack_sim::manifest::ensure_replaceable(&job.dir.join(name))?;
+            fractrack_results::manifest::ensure_replaceable(&job.dir.join(name))?;
         }
     }
     for job in &jobs {
         fs::create_dir_all(&job.dir)
             .with_context(|| format!("cannot create {}", job.dir.display()))?;
-        fractrack_sim::manifest::guard(&job.dir, args.force);
+        fractrack_results::manifest::guard(&job.dir, args.force);
     }
 
     // The report is drawn as the runs finish: once a trajectory's last run is done, its
@@ -245,7 +245,7 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
             study_output::finalize(&plan, metric_keys(), &study_dir)?;
             writer::write_file(
                 &args.out.join(study::METRICS_FILE),
-                study::metrics_json(&entries).as_bytes(),
+                fractrack_results::metrics_json::metrics_json(&entries).as_bytes(),
             )?;
             Ok(())
         },

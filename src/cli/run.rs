@@ -20,7 +20,7 @@
 //!   this one run, and the files written.
 //!
 //! Everything is validated before anything is written, and every file is written through the
-//! one atomic writer (`fractrack_sim::writer`: an exclusive, unpredictably named temporary in
+//! one atomic writer (`fractrack_results::writer`: an exclusive, unpredictably named temporary in
 //! `DIR`, renamed into place), so a bad scenario leaves no output. A run
 //! that diverges (non-finite state, or a position error beyond `simulation.divergence_bound`)
 //! still writes what it computed, marks it `"incomplete"` in `metrics.json`, and exits with an
@@ -31,11 +31,11 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use fractrack_report as report;
+use fractrack_results::signal::TimeseriesFormat;
 use fractrack_sim::SimError;
 use fractrack_sim::observer::{Observer, ObserverMode};
 use fractrack_sim::run::Sample;
 use fractrack_sim::scenario::{BuiltScenario, Scenario};
-use fractrack_sim::signal::TimeseriesFormat;
 use fractrack_sim::study::{METRICS_FILE, Run, SCENARIO_FILE};
 use fractrack_study::runner::TimeseriesOptions;
 
@@ -127,7 +127,7 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     let created = !args.out.exists();
     fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create output directory {}", args.out.display()))?;
-    fractrack_sim::manifest::guard(&args.out, args.force);
+    fractrack_results::manifest::guard(&args.out, args.force);
     let mut progress = Progress {
         bar: indicatif::ProgressBar::new(built.steps() as u64 + 1),
     };

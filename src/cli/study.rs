@@ -112,7 +112,7 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
     }) = args.command
     {
         fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
-        fractrack_sim::manifest::guard(&out, force);
+        fractrack_results::manifest::guard(&out, force);
         prepare_report(&out, !no_report)?;
         return merge(&shards, &out, args.threads, !no_report, &args.timeseries);
     }
@@ -125,7 +125,7 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
         .out
         .unwrap_or_else(|| PathBuf::from(format!("study-{}", plan.study().name)));
     fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
-    fractrack_sim::manifest::guard(&out, args.force);
+    fractrack_results::manifest::guard(&out, args.force);
     if let Some(k) = args.run {
         let spec = plan.run(k).with_context(|| {
             format!(
@@ -221,9 +221,9 @@ fn warn_idle_schedulers(plan: &Plan, dir: &Path) -> anyhow::Result<()> {
 fn prepare_report(out: &Path, report: bool) -> anyhow::Result<()> {
     let page = out.join(fractrack_report::REPORT_FILE);
     if report {
-        fractrack_sim::manifest::ensure_replaceable(&page)?;
+        fractrack_results::manifest::ensure_replaceable(&page)?;
     } else {
-        fractrack_sim::manifest::remove_if_ours(&page)?;
+        fractrack_results::manifest::remove_if_ours(&page)?;
     }
     Ok(())
 }

@@ -33,7 +33,7 @@ pub fn execute(args: TuneArgs) -> anyhow::Result<()> {
     let file = TuneFile::from_file(&args.file)?;
     fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
-    fractrack_sim::manifest::guard(&args.out, args.force);
+    fractrack_results::manifest::guard(&args.out, args.force);
     let mut b = rayon::ThreadPoolBuilder::new();
     if let Some(n) = args.threads {
         anyhow::ensure!(n >= 1, "--threads {n}: must be at least 1");

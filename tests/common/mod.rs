@@ -99,7 +99,7 @@ pub fn names(dir: &Path) -> Vec<String> {
 /// [`names`] but for the manifest.
 pub fn names_but_manifest(dir: &Path) -> Vec<String> {
     let mut v = names(dir);
-    v.retain(|n| n != fractrack_sim::manifest::MANIFEST_FILE);
+    v.retain(|n| n != fractrack_results::manifest::MANIFEST_FILE);
     v
 }
 

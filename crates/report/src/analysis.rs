@@ -8,7 +8,7 @@
 pub use crate::claims::{ClaimCheck, PAPER_RISE_TIME_LIMIT, Verdict, check_claims};
 use crate::model::{ActuatorReference, Comparison, controller_label};
 use crate::table::{TABLE_COLUMNS, best_controllers, format_value, rank_value};
-use fractrack_sim::metrics::{self, Metric};
+use fractrack_results::metric::{self, Metric};
 
 /// The best controllers of one trajectory for one metric.
 #[derive(Debug, Clone, PartialEq)]
@@ -219,7 +219,7 @@ pub fn analyse(c: &Comparison, actuator: Option<&ActuatorReference>) -> Findings
         let mut groups: Vec<(String, Vec<String>)> = Vec::new();
         for b in best
             .iter()
-            .filter(|b| b.trajectory == traj && b.metric != metrics::PEAK_TORQUE)
+            .filter(|b| b.trajectory == traj && b.metric != metric::PEAK_TORQUE)
         {
             let col = b.metric;
             let who = match b.controllers.len() {

@@ -15,15 +15,15 @@
 //! every comparison supports it, **does not hold** when one contradicts it, and is **not
 //! shown by this data** otherwise.
 
-use fractrack_study::stats::holm::holm;
-use fractrack_study::stats::summary::MeanInterval;
-use fractrack_study::stats::wilcoxon::signed_rank;
+use fractrack_results::stats::holm::holm;
+use fractrack_results::stats::summary::MeanInterval;
+use fractrack_results::stats::wilcoxon::signed_rank;
 
 use crate::analysis::join_and;
 use crate::model::{Comparison, PROPOSED_CONTROLLER, controller_label};
 use crate::study_data::{Group, RunTable};
 use crate::study_text::{estimate, p_text, percent, quantity};
-use fractrack_sim::metrics::Metric;
+use fractrack_results::metric::Metric;
 
 /// The paper's threshold for the rise time of its controller, s (`Tr < 5 s`).
 pub const PAPER_RISE_TIME_LIMIT: f64 = 5.0;

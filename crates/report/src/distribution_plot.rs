@@ -24,7 +24,7 @@ use crate::figures::{
     stride_indices, text_style, write_png,
 };
 use crate::palette::SeriesStyle;
-use fractrack_study::stats::percentile;
+use fractrack_results::stats::percentile;
 
 /// One controller's values.
 #[derive(Debug, Clone)]
@@ -270,7 +270,7 @@ pub(crate) fn write_distribution(
         let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
         draw(&root, fig).map_err(plot)?;
     }
-    fractrack_sim::writer::write_file(&dir.join(format!("{}.svg", fig.stem)), svg.as_bytes())?;
+    fractrack_results::writer::write_file(&dir.join(format!("{}.svg", fig.stem)), svg.as_bytes())?;
     if png {
         write_png(
             &dir.join(format!("{}.png", fig.stem)),

@@ -104,8 +104,8 @@ pub enum ReportError {
     },
 }
 
-impl From<fractrack_sim::writer::WriteError> for ReportError {
-    fn from(e: fractrack_sim::writer::WriteError) -> Self {
+impl From<fractrack_results::writer::WriteError> for ReportError {
+    fn from(e: fractrack_results::writer::WriteError) -> Self {
         Self::Io {
             path: e.path,
             source: e.source,

@@ -1259,7 +1259,7 @@ pub fn write_fuzzy_figures(
         .map(|f| {
             let svg = render_svg(&f, opts)?;
             let svg_path = dir.join(format!("{}.svg", f.stem));
-            fractrack_sim::writer::write_file(&svg_path, svg.as_bytes())?;
+            fractrack_results::writer::write_file(&svg_path, svg.as_bytes())?;
             let png = if opts.png {
                 let p = dir.join(format!("{}.png", f.stem));
                 render_png(&f, opts, &p)?;

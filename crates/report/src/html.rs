@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 
 use crate::analysis::{Findings, Verdict};
 use crate::figures::RenderedFigure;
-use fractrack_sim::metrics::{METRICS, Metric};
+use fractrack_results::metric::{METRICS, Metric};
 
 use crate::model::{Comparison, controller_label};
 use crate::table::{TABLE_COLUMNS, best_controllers, format_cell, format_value};

@@ -41,13 +41,13 @@
 //! inputs marked on its surfaces) and one animation per trajectory ([`animation`]), as set by
 //! [`ReportOptions::pictures`].
 //!
-//! Every file is written atomically through the one writer, [`fractrack_sim::writer`]
+//! Every file is written atomically through the one writer, [`fractrack_results::writer`]
 //! (an exclusive, unpredictably named temporary in the same directory, then a rename).
 //!
 //! # Example
 //! ```
 //! use fractrack_report::*;
-//! use fractrack_sim::signal::{T, TAU_L, TAU_R, X, X_D, Y, Y_D};
+//! use fractrack_results::signal::{T, TAU_L, TAU_R, X, X_D, Y, Y_D};
 //! let t: Vec<f64> = (0..=100).map(|k| k as f64 * 0.1).collect();
 //! let run = |ctrl: &str, lag: f64, iae: f64| RunData {
 //!     trajectory: "line".into(),
@@ -115,7 +115,7 @@ pub use figures::{
     paper_figures, render_svg_figures, render_svg_figures_of, stride_indices, write_figures,
     write_figures_of,
 };
-pub use fractrack_sim::metrics::{METRICS, Metric, NoValue};
+pub use fractrack_results::metric::{METRICS, Metric, NoValue};
 pub use fuzzy_plot::{
     FuzzyFigure, FuzzyFigureFiles, FuzzyFigureKind, FuzzyPlotOptions, OperatingPoints, Saturation,
     Surface, contour_lines, fuzzy_figures, saturation, surfaces_over, write_fuzzy_figures,
@@ -415,7 +415,7 @@ impl ReportBuilder {
         sections.push_str(&pictures::animations_section(&animations));
         let page = render_html_with(&c, &findings, &rendered, &sections);
         let html = out_dir.join(REPORT_FILE);
-        fractrack_sim::writer::write_file(&html, page.as_bytes())?;
+        fractrack_results::writer::write_file(&html, page.as_bytes())?;
         let animations = animations.iter().map(|a| a.page.clone()).collect();
         Ok((
             c,

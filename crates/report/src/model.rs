@@ -1,14 +1,14 @@
 //! The plain input types of a report: what a controller comparison produced.
 //!
 //! The metrics are the simulation's own [`Metrics`] (one definition, with its table
-//! [`fractrack_sim::metrics::METRICS`]); the rest are plain types the caller fills. All
+//! [`fractrack_results::metric::METRICS`]); the rest are plain types the caller fills. All
 //! quantities are SI.
 
 use std::collections::BTreeSet;
 
-pub use fractrack_sim::metrics::Metrics;
-pub use fractrack_sim::signal::Series;
-use fractrack_sim::signal::{self as sig};
+pub use fractrack_results::metric::Metrics;
+pub use fractrack_results::signal::Series;
+use fractrack_results::signal::{self as sig};
 use serde::{Deserialize, Serialize};
 
 use crate::ReportError;

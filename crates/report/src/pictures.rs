@@ -14,7 +14,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use fractrack_fuzzy::Engine;
-use fractrack_sim::signal as sig;
+use fractrack_results::signal as sig;
 
 use crate::ReportError;
 use crate::animation::{
@@ -233,7 +233,7 @@ pub(crate) fn write_animation(
     std::fs::create_dir_all(&dir).map_err(|e| ReportError::io(&dir, e))?;
     let page = dir.join(format!("{traj}.html"));
     let title = format!("{traj}: the robots of the comparison");
-    fractrack_sim::writer::write_file(&page, standalone_html(&anim, &title).as_bytes())?;
+    fractrack_results::writer::write_file(&page, standalone_html(&anim, &title).as_bytes())?;
     let html = format!(
         "<h3>{t}</h3>\n{}<p class=\"note\">{} frames, one every {:.3} s of simulated \
          time; also as a page of its own: animations/{t}.html</p>\n",

@@ -12,8 +12,8 @@ use std::fs::File;
 use std::io::BufReader;
 use std::path::Path;
 
-use fractrack_sim::metrics::METRICS;
-use fractrack_sim::signal::{self as sig, Series, Signal, TimeseriesFormat};
+use fractrack_results::metric::METRICS;
+use fractrack_results::signal::{self as sig, Series, Signal, TimeseriesFormat};
 use fractrack_study::columns::Status;
 use fractrack_study::output::{FAILURES_CSV, RUNS_CSV};
 use fractrack_study::plan::Plan;

@@ -28,12 +28,12 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use fractrack_sim::metrics::{METRICS, Metric};
+use fractrack_results::metric::{METRICS, Metric};
+use fractrack_results::stats::percentile;
 use fractrack_study::aggregate::{RankingRow, StudyStats, SummaryRow};
 use fractrack_study::columns::Status;
 use fractrack_study::distribution::Distribution;
 use fractrack_study::plan::Plan;
-use fractrack_study::stats::percentile;
 use fractrack_study::study_file::Timeseries;
 
 use crate::ReportError;
@@ -553,7 +553,7 @@ pub fn write_study_report(
     }
     out.push_str("</body>\n</html>\n");
     let html = dir.join(crate::REPORT_FILE);
-    fractrack_sim::writer::write_file(&html, out.as_bytes())?;
+    fractrack_results::writer::write_file(&html, out.as_bytes())?;
     Ok(StudyReportFiles {
         html,
         figures: files,
@@ -972,9 +972,9 @@ fn run_figures(
             Some(mut series) => {
                 if !c.fuzzy {
                     for gain in [
-                        fractrack_sim::signal::K_P,
-                        fractrack_sim::signal::K_I,
-                        fractrack_sim::signal::K_D,
+                        fractrack_results::signal::K_P,
+                        fractrack_results::signal::K_I,
+                        fractrack_results::signal::K_D,
                     ] {
                         series = series.without(gain);
                     }

@@ -9,7 +9,7 @@
 use std::f64::consts::PI;
 
 use crate::model::{Comparison, Metrics, RunData, Series, Setup};
-use fractrack_sim::signal::{self as sig, Signal};
+use fractrack_results::signal::{self as sig, Signal};
 
 /// Trajectory names and default durations, s (docs/scenarios.md §1).
 pub const TRAJECTORIES: [(&str, f64); 5] = [

@@ -7,7 +7,7 @@
 
 use std::path::Path;
 
-use fractrack_sim::metrics::{self, METRICS, Metric};
+use fractrack_results::metric::{self, METRICS, Metric};
 
 use crate::ReportError;
 use crate::model::{Comparison, RunData, controller_label};
@@ -15,12 +15,12 @@ use crate::model::{Comparison, RunData, controller_label};
 /// The table's columns: IAE, RMSE, max error in the last half, convergence time to 5 cm,
 /// rise time, peak torque (labels, units and what "none" prints come from the metric table).
 pub const TABLE_COLUMNS: [Metric; 6] = [
-    metrics::IAE,
-    metrics::RMSE,
-    metrics::MAX_ERROR_LAST_HALF,
-    metrics::CONVERGENCE_TIME_5CM,
-    metrics::RISE_TIME,
-    metrics::PEAK_TORQUE,
+    metric::IAE,
+    metric::RMSE,
+    metric::MAX_ERROR_LAST_HALF,
+    metric::CONVERGENCE_TIME_5CM,
+    metric::RISE_TIME,
+    metric::PEAK_TORQUE,
 ];
 
 /// The value a run is ranked by: finite and from a complete run, else `None` (ranks last).
@@ -245,7 +245,7 @@ pub fn write_metrics_csv(c: &Comparison, path: &Path) -> Result<(), ReportError>
         },
         other => other,
     })?;
-    fractrack_sim::writer::write_file(path, text.as_bytes())?;
+    fractrack_results::writer::write_file(path, text.as_bytes())?;
     Ok(())
 }
 

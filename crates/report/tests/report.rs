@@ -198,7 +198,7 @@ fn bad_input_is_rejected_before_writing() {
     let mut cmp = synthetic::comparison(11);
     cmp.runs[5]
         .series
-        .get_mut(&fractrack_sim::signal::TAU_L)
+        .get_mut(&fractrack_results::signal::TAU_L)
         .unwrap()
         .pop();
     let err = write_report_with(&cmp, &out, &small_options()).unwrap_err();
@@ -249,7 +249,7 @@ fn incomplete_and_non_finite_runs_are_reported_not_ranked() {
         .unwrap();
     run.incomplete = Some("position error above 100 m at t = 3.2 s".into());
     run.metrics.iae = 1e-9;
-    run.series.get_mut(&fractrack_sim::signal::X).unwrap()[50] = f64::NAN;
+    run.series.get_mut(&fractrack_results::signal::X).unwrap()[50] = f64::NAN;
     let dir = tempfile::tempdir().unwrap();
     let mut opts = small_options();
     opts.figures.png = false;
@@ -295,7 +295,7 @@ fn metrics_deserialize_from_the_metrics_json_schema() {
 #[test]
 fn degenerate_series_render_without_panicking() {
     use fractrack_report::{Comparison, Metrics, RunData, Series, Setup};
-    use fractrack_sim::signal as sig;
+    use fractrack_results::signal as sig;
     let empty = RunData {
         trajectory: "line".into(),
         controller: "pid".into(),

@@ -113,20 +113,6 @@ pub enum SimError {
         #[source]
         source: std::io::Error,
     },
-    /// A numeric CSV table a command reads ([`crate::csv_table`]) is malformed or holds a value
-    /// that is not a finite number: the file, its 1-based line (counting every line) and the
-    /// column's name where they are known.
-    #[error("{file}: {}{problem}", position(*line, column.as_deref()))]
-    InputCsv {
-        /// the file as the user named it
-        file: String,
-        /// 1-based line of the file, every line counted
-        line: Option<u64>,
-        /// the column's name in the header
-        column: Option<String>,
-        /// what is wrong, e.g. "`1e309` is not a finite number"
-        problem: String,
-    },
     /// The adaptive integrator needed a step smaller than its minimum step.
     #[error("step size collapsed below the minimum at t = {} s (step {} s)", number(*.time), number(*.step))]
     StepSizeTooSmall {
@@ -146,16 +132,6 @@ pub enum SimError {
     /// An observer failed to write its output.
     #[error("output error: {0}")]
     Output(#[from] std::io::Error),
-}
-
-/// `line N, column `c`: ` (as much of it as is known) before an error's text.
-fn position(line: Option<u64>, column: Option<&str>) -> String {
-    match (line, column) {
-        (Some(l), Some(c)) => format!("line {l}, column `{c}`: "),
-        (Some(l), None) => format!("line {l}: "),
-        (None, Some(c)) => format!("column `{c}`: "),
-        (None, None) => String::new(),
-    }
 }
 
 /// Checks `value > 0` and finite.
@@ -229,5 +205,11 @@ impl SimError {
             },
             other => other,
         }
+    }
+}
+
+impl From<fractrack_results::writer::WriteError> for SimError {
+    fn from(e: fractrack_results::writer::WriteError) -> Self {
+        SimError::Output(e.into())
     }
 }

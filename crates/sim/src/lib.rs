@@ -53,7 +53,7 @@
 //! ```
 //! use fractrack_sim::observer::ObserverMode;
 //! use fractrack_sim::scenario::Scenario;
-//! use fractrack_sim::signal::REPORT_SIGNALS;
+//! use fractrack_results::signal::REPORT_SIGNALS;
 //! use fractrack_sim::study::Run;
 //! let text = "[trajectory]\nkind = \"lemniscate\"\n[controller]\nkind = \"fuzzy-fopidf\"\n\
 //!             [simulation]\nduration = 0.2\n";
@@ -65,11 +65,9 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
-pub mod csv_table;
 pub mod disturbance;
 pub mod error;
 pub mod integrate;
-pub mod manifest;
 pub mod metrics;
 pub mod observer;
 pub mod parquet_writer;
@@ -80,7 +78,6 @@ pub mod sensing;
 pub mod signal;
 pub mod study;
 pub mod trajectory_table;
-pub mod writer;
 
 pub use error::SimError;
 /// How error messages write a number (re-exported: one definition, in fractrack-fractional).

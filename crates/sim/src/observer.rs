@@ -5,9 +5,11 @@
 use std::io::Write;
 
 use crate::error::SimError;
-use crate::metrics::{Metrics, MetricsAccumulator};
+use crate::metrics::MetricsAccumulator;
 use crate::run::Sample;
-use crate::signal::Signal;
+use crate::signal::value;
+use fractrack_results::metric::Metrics;
+use fractrack_results::signal::Signal;
 
 /// Something that watches a run sample by sample.
 pub trait Observer {
@@ -95,8 +97,8 @@ impl<O: Observer> Observer for Moded<O> {
 }
 
 /// Writes the header, then one CSV row per sample it is handed — the values of its
-/// [`Signal`]s, in order ([`CLOSED_LOOP_SIGNALS`](crate::signal::CLOSED_LOOP_SIGNALS) or
-/// [`OPEN_LOOP_SIGNALS`](crate::signal::OPEN_LOOP_SIGNALS)) —
+/// [`Signal`]s, in order ([`CLOSED_LOOP_SIGNALS`](fractrack_results::signal::CLOSED_LOOP_SIGNALS) or
+/// [`OPEN_LOOP_SIGNALS`](fractrack_results::signal::OPEN_LOOP_SIGNALS)) —
 /// numbers in Rust's shortest round-trip form, so a re-run is byte-identical. Decimate with
 /// [`ObserverMode::Every`].
 #[derive(Debug)]
@@ -164,7 +166,7 @@ impl<W: Write> Observer for CsvWriter<W> {
             if i > 0 {
                 line.push(b',');
             }
-            line.extend_from_slice(format_number(&mut buf, sig.of(s)).as_bytes());
+            line.extend_from_slice(format_number(&mut buf, value(sig, s)).as_bytes());
         }
         line.push(b'\n');
         self.out.write_all(line)?;

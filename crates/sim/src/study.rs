@@ -17,7 +17,7 @@
 //! - `DIR/scenario.toml`: the scenario with every default filled in, which re-runs to
 //!   byte-identical outputs.
 //!
-//! Each file is written through the one atomic writer ([`crate::writer`]). A run that
+//! Each file is written through the one atomic writer ([`fractrack_results::writer`]). A run that
 //! diverges still writes all three (series and metrics up to the divergence) and reports it in
 //! [`RunOutput::incomplete`] and in the run's `"incomplete"` entry of `metrics.json`.
 //!
@@ -28,7 +28,7 @@
 //! ```
 //! use fractrack_control::Preset;
 //! use fractrack_sim::observer::ObserverMode::Every;
-//! use fractrack_sim::signal::REPORT_SIGNALS;
+//! use fractrack_results::signal::REPORT_SIGNALS;
 //! use fractrack_sim::study::{Run, paper_scenario};
 //! let mut s = paper_scenario("circle", Preset::FuzzyFopidf).unwrap();
 //! s.simulation.duration = Some(0.5);
@@ -42,21 +42,21 @@
 use std::io::Write;
 use std::path::Path;
 
-use fractrack_control::Preset;
-use serde::{Deserialize, Serialize};
-
 use crate::error::SimError;
-use crate::metrics::Metrics;
 use crate::observer::{
     CsvWriter, MetricsObserver, Moded, Observer, ObserverMode, SchedulerActivity,
 };
 use crate::parquet_writer::ParquetWriter;
 use crate::run::Sample;
 use crate::scenario::{BuiltScenario, ControllerSpec, Scenario, TrajectorySpec};
-use crate::signal::{
-    CLOSED_LOOP_SIGNALS, OPEN_LOOP_SIGNALS, Series, SeriesRecorder, Signal, TimeseriesFormat,
+use crate::signal::SeriesRecorder;
+use fractrack_control::Preset;
+use fractrack_results::metric::Metrics;
+use fractrack_results::metrics_json::{RunEntry, metrics_json};
+use fractrack_results::signal::{
+    CLOSED_LOOP_SIGNALS, OPEN_LOOP_SIGNALS, Series, Signal, TimeseriesFormat,
 };
-use crate::writer::{AtomicFile, WriteError};
+use fractrack_results::writer::AtomicFile;
 
 /// The paper's five trajectories, in its order (docs/scenarios.md §1).
 pub const PAPER_TRAJECTORIES: [&str; 5] = ["line", "l-shape", "sinusoid", "circle", "lemniscate"];
@@ -117,68 +117,6 @@ impl RunOutput {
     }
 }
 
-/// One entry of `metrics.json`: keys in this order, `incomplete` only when the run diverged,
-/// `scheduler_idle` only when it is `true`. Reading ([`read_metrics_json`]) refuses unknown keys.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RunEntry {
-    /// trajectory name
-    pub trajectory: String,
-    /// controller kind
-    pub controller: String,
-    /// the 13 metrics (docs/scenarios.md §4; `null` for "never"); `null` if the run has no sample
-    pub metrics: Option<Metrics>,
-    /// why the run stopped early
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub incomplete: Option<String>,
-    /// present (and `true`) only when the controller's gain scheduler never fired during the
-    /// run, so that its gains stayed constant ([`RunOutput::scheduler_idle`])
-    #[serde(default, skip_serializing_if = "is_false")]
-    pub scheduler_idle: bool,
-}
-
-fn is_false(b: &bool) -> bool {
-    !*b
-}
-
-#[derive(Serialize)]
-struct MetricsFile<'a> {
-    runs: &'a [RunEntry],
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct MetricsFileOwned {
-    runs: Vec<RunEntry>,
-}
-
-/// Reads a `metrics.json` ([`metrics_json`]'s format) back: its runs. An unknown key, at the
-/// top, in a run or among the metrics, is an error naming it (as are a missing or repeated
-/// metric key).
-///
-/// # Example
-/// ```
-/// use fractrack_sim::study::read_metrics_json;
-/// let text = r#"{"runs": [{"trajectory": "line", "controller": "pid", "metrics": null}]}"#;
-/// assert_eq!(read_metrics_json(text).unwrap()[0].controller, "pid");
-/// let bad = r#"{"runs": [{"trajectory": "line", "controller": "pid", "metrics": null, "x": 1}]}"#;
-/// assert!(read_metrics_json(bad).unwrap_err().to_string().contains("`x`"));
-/// ```
-pub fn read_metrics_json(text: &str) -> Result<Vec<RunEntry>, serde_json::Error> {
-    serde_json::from_str::<MetricsFileOwned>(text).map(|f| f.runs)
-}
-
-/// `metrics.json` for `runs`: `{"runs": [...]}`, pretty-printed with two-space indents, numbers
-/// in shortest round-trip form (non-finite values as `null`), a final newline. Deterministic.
-pub fn metrics_json(runs: &[RunEntry]) -> String {
-    let mut s = serde_json::to_string_pretty(&MetricsFile { runs }).unwrap_or_else(|_| {
-        // serialising plain structs of numbers and strings cannot fail
-        String::from("{\"runs\": []}")
-    });
-    s.push('\n');
-    s
-}
-
 /// One run of a [`BuiltScenario`] through the executor, in argmin's manner: observers plugged
 /// in from outside with their [`ObserverMode`], optionally a [`Series`] recorded in memory,
 /// optionally the output files written into a directory, then [`Run::execute`].
@@ -186,7 +124,7 @@ pub fn metrics_json(runs: &[RunEntry]) -> String {
 /// ```
 /// use fractrack_control::Preset;
 /// use fractrack_sim::observer::{ObserverMode::Every, Recorder};
-/// use fractrack_sim::signal::{self, REPORT_SIGNALS};
+/// use fractrack_results::signal::{self, REPORT_SIGNALS};
 /// use fractrack_sim::study::{Run, paper_scenario};
 /// let mut s = paper_scenario("line", Preset::Pid).unwrap();
 /// s.simulation.duration = Some(0.1);
@@ -240,7 +178,7 @@ impl<'a> Run<'a> {
     }
 
     /// Writes the run's files into `dir` (which must exist; see the module docs), every one
-    /// atomically through [`crate::writer`]: the time series of every
+    /// atomically through [`fractrack_results::writer`]: the time series of every
     /// `simulation.output_every`-th sample and the last, in `simulation.timeseries_format`,
     /// the metrics, the filled-in scenario.
     #[must_use]
@@ -340,14 +278,14 @@ impl<'a> Run<'a> {
             scenario.commit()?;
             // an earlier run's files that do not describe this run (the other format's time
             // series; metrics.json of a run without a reference): only a file fractrack wrote
-            // is removed (crate::manifest)
+            // is removed (fractrack_results::manifest)
             for stale in other_formats(format) {
-                crate::manifest::remove_if_ours(&dir.join(stale.file_name()))?;
+                fractrack_results::manifest::remove_if_ours(&dir.join(stale.file_name()))?;
             }
             match metrics_file {
                 Some(f) => f.commit()?,
                 None => {
-                    crate::manifest::remove_if_ours(&dir.join(METRICS_FILE))?;
+                    fractrack_results::manifest::remove_if_ours(&dir.join(METRICS_FILE))?;
                 }
             }
         }
@@ -416,10 +354,7 @@ impl<'a> OutputFiles<'a> {
         let format = built.scenario().simulation.timeseries_format;
         // files removed after this run (they do not describe it): refuse now, before any
         // work, if one is not fractrack's
-        let removed = |name: &str| {
-            let path = dir.join(name);
-            crate::manifest::check_replace(&path).map_err(|e| WriteError::new(&path, e))
-        };
+        let removed = |name: &str| fractrack_results::manifest::ensure_replaceable(&dir.join(name));
         for stale in other_formats(format) {
             removed(stale.file_name())?;
         }

@@ -1,6 +1,7 @@
 //! Closed-loop runs, disturbances and divergence through the one executor.
 
 use fractrack_control::{Pose2, Preset, WheelTorques};
+use fractrack_results::signal::{self, REPORT_SIGNALS};
 use fractrack_sim::SimError;
 use fractrack_sim::disturbance::{Disturbances, ExternalForce, ForceProfile, Noise};
 use fractrack_sim::integrate::{OdeState, Rk4};
@@ -10,7 +11,6 @@ use fractrack_sim::plant::{
 };
 use fractrack_sim::run::{OpenLoop, Simulation};
 use fractrack_sim::scenario::Scenario;
-use fractrack_sim::signal::{self, REPORT_SIGNALS};
 use fractrack_sim::study::{PAPER_TRAJECTORIES, Run, paper_scenario};
 
 fn short(traj: &str, preset: Preset, duration: f64) -> Scenario {
@@ -681,7 +681,7 @@ fn run_to_dir_decimates_and_leaves_no_temporaries() {
     let json = std::fs::read_to_string(dir.path().join("metrics.json")).unwrap();
     assert_eq!(
         json,
-        fractrack_sim::study::metrics_json(&[out.entry().unwrap()])
+        fractrack_results::metrics_json::metrics_json(&[out.entry().unwrap()])
     );
 }
 

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use fractrack_sim::metrics::METRICS;
+use fractrack_results::metric::METRICS;
 use fractrack_sim::scenario::Scenario;
 use fractrack_sim::study::{METRICS_FILE, Run};
 

@@ -1,7 +1,8 @@
 //! Metrics against hand-computed values on synthetic signals (closed-form trapezoid sums).
 
 use fractrack_control::WheelTorques;
-use fractrack_sim::metrics::{METRICS, Metrics, MetricsAccumulator, NoValue};
+use fractrack_results::metric::{METRICS, Metrics, NoValue};
+use fractrack_sim::metrics::MetricsAccumulator;
 
 fn run(dt: f64, errors: &[f64]) -> Metrics {
     let mut m = MetricsAccumulator::new(dt, errors.len() - 1).unwrap();

@@ -14,9 +14,9 @@ use std::collections::BTreeMap;
 use crate::columns::Status;
 use crate::plan::Plan;
 use crate::record::{RunRecord, opt_text, value_text};
-use crate::stats::ranking::{RankRow, rank_group};
-use crate::stats::summary::{Summary, SummaryAccumulator};
 use crate::study_file::CONTROLLER_AXIS;
+use fractrack_results::stats::ranking::{RankRow, rank_group};
+use fractrack_results::stats::summary::{Summary, SummaryAccumulator};
 
 /// One row of `summary.csv`.
 #[derive(Debug, Clone, PartialEq)]

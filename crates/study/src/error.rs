@@ -20,7 +20,7 @@ pub enum StudyError {
     },
     /// A file could not be written (the one atomic writer's error, naming the file).
     #[error(transparent)]
-    Write(#[from] fractrack_sim::writer::WriteError),
+    Write(#[from] fractrack_results::writer::WriteError),
     /// A file is not valid TOML (the parser's message names line and column).
     #[error("{origin}: invalid TOML: {message}")]
     Toml {

@@ -38,7 +38,6 @@ pub mod runner;
 pub mod scenario_api;
 pub mod seed;
 pub mod shard;
-pub mod stats;
 pub mod study_file;
 pub mod warnings;
 

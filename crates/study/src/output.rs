@@ -21,8 +21,8 @@ use std::fs::{self, File, OpenOptions};
 use std::io::{BufWriter, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
-use fractrack_sim::signal::TimeseriesFormat;
-use fractrack_sim::writer::{AtomicFile, write_file};
+use fractrack_results::signal::TimeseriesFormat;
+use fractrack_results::writer::{AtomicFile, write_file};
 
 use crate::aggregate::StudyStats;
 use crate::columns::{self, Status};
@@ -175,19 +175,19 @@ impl<'p> Writer<'p> {
                 Some(s) => write_atomic(&dir.join(SHARD_TXT), &format!("{s}\n"))?,
                 None => {
                     // an earlier shard's marker (only fractrack's own: crate docs of
-                    // fractrack_sim::manifest)
-                    fractrack_sim::manifest::remove_if_ours(&dir.join(SHARD_TXT))?;
+                    // fractrack_results::manifest)
+                    fractrack_results::manifest::remove_if_ours(&dir.join(SHARD_TXT))?;
                 }
             }
             for p in [SUMMARY_CSV, RANKING_CSV] {
-                fractrack_sim::manifest::remove_if_ours(&dir.join(p))?;
+                fractrack_results::manifest::remove_if_ours(&dir.join(p))?;
             }
             write_atomic(&runs_path, &runs_header)?;
             write_atomic(&failures_path, &failures_header)?;
             write_atomic(&warnings_path, &warnings_header)?;
         }
         // rebuilt from runs.csv once it is complete (only fractrack's own is removed)
-        fractrack_sim::manifest::remove_if_ours(&dir.join(RUNS_PARQUET))?;
+        fractrack_results::manifest::remove_if_ours(&dir.join(RUNS_PARQUET))?;
         let parquet = format == TimeseriesFormat::Parquet;
         let next = done.unwrap_or(0);
         if parquet && next == count {
@@ -543,8 +543,8 @@ pub fn merge<'p>(
     }
     write_atomic(&out.join(STUDY_TOML), &study_toml)?;
     let shard_txt = out.join(SHARD_TXT);
-    // only a marker fractrack wrote is removed (fractrack_sim::manifest)
-    fractrack_sim::manifest::remove_if_ours(&shard_txt)?;
+    // only a marker fractrack wrote is removed (fractrack_results::manifest)
+    fractrack_results::manifest::remove_if_ours(&shard_txt)?;
     let runs_path = out.join(RUNS_CSV);
     let failures_path = out.join(FAILURES_CSV);
     let mut runs_out = AtomicFile::create(&runs_path)?;
@@ -619,7 +619,7 @@ pub fn merge<'p>(
     if parquet {
         write_runs_parquet(plan, metric_keys, out)?;
     } else {
-        fractrack_sim::manifest::remove_if_ours(&out.join(RUNS_PARQUET))?;
+        fractrack_results::manifest::remove_if_ours(&out.join(RUNS_PARQUET))?;
     }
     finalize(plan, metric_keys, out)
 }
@@ -637,10 +637,9 @@ pub fn copy_run_dir(from: &Path, to: &Path) -> Result<(), StudyError> {
         let is_file = fs::symlink_metadata(&p)
             .map(|m| m.is_file())
             .unwrap_or(false);
-        let ours = p
-            .file_name()
-            .and_then(|n| n.to_str())
-            .is_some_and(|n| n != fractrack_sim::manifest::MANIFEST_FILE && !n.starts_with('.'));
+        let ours = p.file_name().and_then(|n| n.to_str()).is_some_and(|n| {
+            n != fractrack_results::manifest::MANIFEST_FILE && !n.starts_with('.')
+        });
         if is_file && ours {
             files.push(p);
         }

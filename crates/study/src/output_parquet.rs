@@ -3,8 +3,8 @@
 //!
 //! The file is built from `runs.csv` once every run of the directory is in it, by streaming:
 //! `runs.csv` is read row by row and written through the one Parquet table writer
-//! ([`fractrack_sim::parquet_writer::TableWriter`], row groups of
-//! [`ROW_GROUP_ROWS`](fractrack_sim::parquet_writer::ROW_GROUP_ROWS) rows), so that memory
+//! ([`fractrack_results::parquet::TableWriter`], row groups of
+//! [`ROW_GROUP_ROWS`](fractrack_results::parquet::ROW_GROUP_ROWS) rows), so that memory
 //! stays bounded however many runs, and through the one atomic writer, so that a reader never
 //! sees half a file. Being a function of the text of `runs.csv` alone, it has the same bytes
 //! whether the study ran whole, resumed, or in shards merged (a Parquet file cannot be
@@ -29,10 +29,10 @@
 use std::fs::File;
 use std::path::Path;
 
-use fractrack_sim::metrics::Metric;
-use fractrack_sim::parquet_writer::{Column, ColumnType, TableWriter, Value};
-use fractrack_sim::signal::TimeseriesFormat;
-use fractrack_sim::writer::{AtomicFile, WriteError};
+use fractrack_results::metric::Metric;
+use fractrack_results::parquet::{Column, ColumnType, TableWriter, Value};
+use fractrack_results::signal::TimeseriesFormat;
+use fractrack_results::writer::{AtomicFile, WriteError};
 
 use crate::columns::{self, RUNS_LEADING, RUNS_STATUS};
 use crate::distribution::Distribution;
@@ -164,15 +164,8 @@ fn field<'a>(kind: ColumnType, text: &'a str) -> Option<Value<'a>> {
     })
 }
 
-fn write_error(path: &Path, e: fractrack_sim::SimError) -> StudyError {
-    let source = match e {
-        fractrack_sim::SimError::Output(io) => io,
-        other => std::io::Error::other(other.to_string()),
-    };
-    StudyError::Write(WriteError {
-        path: path.to_owned(),
-        source,
-    })
+fn write_error(path: &Path, source: std::io::Error) -> StudyError {
+    StudyError::Write(WriteError::new(path, source))
 }
 
 /// Writes `dir/runs.parquet` from `dir/runs.csv` (streamed; see the module docs). Every row

@@ -5,10 +5,10 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use fractrack_sim::metrics::{METRICS, Metric};
+use fractrack_results::metric::{METRICS, Metric};
+use fractrack_results::signal::TimeseriesFormat;
 use fractrack_sim::observer::{Observer, ObserverMode};
 use fractrack_sim::scenario::{BuiltScenario, Scenario};
-use fractrack_sim::signal::TimeseriesFormat;
 use fractrack_sim::study::{Run, RunOutput};
 
 use crate::aggregate::StudyStats;

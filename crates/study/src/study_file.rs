@@ -118,10 +118,11 @@ impl StudyFile {
     /// Reads and checks a study file; `metric_keys` are the keys `rank_by` may name.
     pub fn from_file(path: &Path, metric_keys: &[&str]) -> Result<Self, StudyError> {
         // bounded: a file without line ends (`/dev/zero`) is refused naming the line
-        let text = fractrack_sim::scenario::read_text(path).map_err(|source| StudyError::Read {
-            path: path.to_owned(),
-            source,
-        })?;
+        let text =
+            fractrack_results::limits::read_text(path).map_err(|source| StudyError::Read {
+                path: path.to_owned(),
+                source,
+            })?;
         Self::parse(&text, path, metric_keys)
     }
 

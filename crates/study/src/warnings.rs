@@ -87,7 +87,7 @@ pub fn read(path: &Path) -> Result<(Vec<(u64, String)>, u64), StudyError> {
 pub fn keep(path: &Path, header: &str, recorded: impl Fn(u64) -> bool) -> Result<(), StudyError> {
     let (rows, _) = read(path)?;
     if !path.exists() || fs::metadata(path).map(|m| m.len()).unwrap_or(0) < header.len() as u64 {
-        fractrack_sim::writer::write_file(path, header.as_bytes())?;
+        fractrack_results::writer::write_file(path, header.as_bytes())?;
         return Ok(());
     }
     let mut len = header.len() as u64;

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use fractrack_sim::metrics::METRICS;
+use fractrack_results::metric::METRICS;
 use fractrack_study::plan::Plan;
 use fractrack_study::study_file::StudyFile;
 

@@ -1,11 +1,11 @@
 //! Invariants of the statistics on arbitrary inputs.
 
-use fractrack_study::stats::holm::holm;
-use fractrack_study::stats::percentile::linear;
-use fractrack_study::stats::rank::{average_ranks, best_credit};
-use fractrack_study::stats::ranking::rank_group;
-use fractrack_study::stats::summary::Summary;
-use fractrack_study::stats::wilcoxon::signed_rank;
+use fractrack_results::stats::holm::holm;
+use fractrack_results::stats::percentile::linear;
+use fractrack_results::stats::rank::{average_ranks, best_credit};
+use fractrack_results::stats::ranking::rank_group;
+use fractrack_results::stats::summary::Summary;
+use fractrack_results::stats::wilcoxon::signed_rank;
 use proptest::prelude::*;
 
 /// Values with ties (few distinct values) and missing entries.

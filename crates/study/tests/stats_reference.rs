@@ -8,11 +8,11 @@
 //!   means, sd, interval ends, `p_best`, mean differences; asymptotic Wilcoxon p-values
 //!   (`erfc` from libm against scipy's `ndtr`).
 
-use fractrack_study::stats::holm::holm;
-use fractrack_study::stats::ranking::rank_group;
-use fractrack_study::stats::student_t;
-use fractrack_study::stats::summary::Summary;
-use fractrack_study::stats::wilcoxon::{Method, signed_rank};
+use fractrack_results::stats::holm::holm;
+use fractrack_results::stats::ranking::rank_group;
+use fractrack_results::stats::student_t;
+use fractrack_results::stats::summary::Summary;
+use fractrack_results::stats::wilcoxon::{Method, signed_rank};
 use serde_json::Value;
 
 const TOL: f64 = 1e-13;

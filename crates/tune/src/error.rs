@@ -52,7 +52,7 @@ pub enum TuneError {
     Study(#[from] fractrack_study::StudyError),
     /// A file could not be written (the one atomic writer's error, naming the file).
     #[error(transparent)]
-    Write(#[from] fractrack_sim::writer::WriteError),
+    Write(#[from] fractrack_results::writer::WriteError),
     /// The convergence figure could not be drawn.
     #[error("figure {figure}: {message}")]
     Figure {

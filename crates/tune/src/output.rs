@@ -17,7 +17,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use fractrack_report::{controller_color, ensure_font};
-use fractrack_sim::writer::write_file;
+use fractrack_results::writer::write_file;
 use plotters::prelude::*;
 
 use crate::Tuned;

@@ -5,10 +5,10 @@
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
-use fractrack_sim::metrics::METRICS;
+use fractrack_results::metric::METRICS;
+use fractrack_results::signal::{CLOSED_LOOP_SIGNALS, OPEN_LOOP_SIGNALS, Signal};
 use fractrack_sim::observer::ObserverMode;
 use fractrack_sim::scenario::Scenario;
-use fractrack_sim::signal::{CLOSED_LOOP_SIGNALS, OPEN_LOOP_SIGNALS, Signal};
 use fractrack_sim::study::Run;
 
 use super::study::{CHECK_EVERY, Cancel};

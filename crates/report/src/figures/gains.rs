@@ -7,7 +7,7 @@ use super::decimate::time_points;
 use super::spec::{FigureSpec, LegendEntry, Line, Panel};
 use super::specs::{Trajectory, curves, with_head};
 use crate::model::RunData;
-use fractrack_sim::signal as sig;
+use fractrack_results::signal as sig;
 
 /// K_P (0), K_I (1) or K_D (2) of a run with scheduled gains.
 fn gain(r: &RunData, which: usize) -> Option<&[f64]> {

@@ -6,7 +6,7 @@ use super::coincidence::{Span, coincidence_notes, coincident};
 use super::decimate::path_points;
 use super::spec::{FigureSpec, LEGEND_WIDTH, Line, Look, Panel, Y_LABEL_AREA};
 use super::specs::{Trajectory, curves, span_of, with_head};
-use fractrack_sim::signal as sig;
+use fractrack_results::signal as sig;
 
 /// The path figure of a trajectory.
 pub(super) fn figure(t: &Trajectory<'_>) -> FigureSpec {

@@ -7,7 +7,7 @@ use super::decimate::time_points;
 use super::spec::{FigureSpec, Line, Look, Panel};
 use super::specs::{Trajectory, curves, with_head};
 use crate::model::RunData;
-use fractrack_sim::signal as sig;
+use fractrack_results::signal as sig;
 
 fn difference(a: &[f64], b: &[f64]) -> Vec<f64> {
     a.iter().zip(b).map(|(p, q)| p - q).collect()

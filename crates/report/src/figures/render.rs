@@ -81,7 +81,7 @@ pub(crate) fn write_png(
         image::ColorType::Rgb8,
     )
     .map_err(|e| plot_err(e.to_string()))?;
-    fractrack_sim::writer::write_file(path, &png)?;
+    fractrack_results::writer::write_file(path, &png)?;
     Ok(())
 }
 
@@ -97,7 +97,7 @@ fn render_png(spec: &FigureSpec, opts: &FigureOptions, path: &Path) -> Result<()
 /// # Example
 /// ```
 /// # use fractrack_report::*;
-/// use fractrack_sim::signal::{T, TAU_L, TAU_R, X, X_D, Y, Y_D};
+/// use fractrack_results::signal::{T, TAU_L, TAU_R, X, X_D, Y, Y_D};
 /// let t: Vec<f64> = (0..50).map(|k| k as f64 * 0.1).collect();
 /// let series = Series::default()
 ///     .with(X_D, t.iter().map(|t| 0.3 * t).collect())
@@ -182,7 +182,7 @@ pub fn write_figures_of(
             let stem = spec.stem();
             let svg = render_svg(&spec, opts)?;
             let svg_path = dir.join(format!("{stem}.svg"));
-            fractrack_sim::writer::write_file(&svg_path, svg.as_bytes())?;
+            fractrack_results::writer::write_file(&svg_path, svg.as_bytes())?;
             let png_path = if opts.png {
                 let p = dir.join(format!("{stem}.png"));
                 render_png(&spec, opts, &p)?;

@@ -6,7 +6,7 @@ use super::spec::{FigureSpec, LegendEntry, Look, plot_height};
 use super::{FigureOptions, gains, path, position, torque, tracking_error};
 use crate::model::{Comparison, RunData, controller_label};
 use crate::palette::series_style;
-use fractrack_sim::signal as sig;
+use fractrack_results::signal as sig;
 
 /// The reference of a trajectory: from its run with the most samples (the first such run).
 fn reference_run<'a>(runs: &[&'a RunData]) -> Option<&'a RunData> {

@@ -11,7 +11,7 @@ use super::spec::{FigureSpec, LegendEntry, Line, Look, Mark, Panel};
 use super::specs::{Trajectory, curves, with_head};
 use crate::fuzzy_plot::fmt_num;
 use crate::model::RunData;
-use fractrack_sim::signal as sig;
+use fractrack_results::signal as sig;
 
 /// The torque range of the zoomed panel is ± this factor × the drive's torque.
 pub const TORQUE_ZOOM_FACTOR: f64 = 2.0;

@@ -7,7 +7,7 @@ use super::coincidence::{coincidence_notes, coincident};
 use super::decimate::time_points;
 use super::spec::{FigureSpec, Line, Panel};
 use super::specs::{Trajectory, curves, span_of, with_head};
-use fractrack_sim::signal as sig;
+use fractrack_results::signal as sig;
 
 /// The smallest error drawn on the log axis, relative to the largest (and at least 1 µm).
 const LOG_FLOOR_RELATIVE: f64 = 1e-6;

@@ -72,7 +72,6 @@ mod build;
 mod controller;
 mod disturbances;
 mod kind;
-mod limits;
 mod robot;
 mod sensing;
 mod simulation;
@@ -87,8 +86,8 @@ pub use controller::{
 pub use disturbances::{
     DisturbancesSection, ForceSpec, MeasurementNoiseSpec, MismatchSpec, TorqueNoiseSpec,
 };
+use fractrack_results::limits::read_text;
 pub use kind::toml_text;
-pub use limits::{LimitedReader, LineIndex, Lines, MAX_INPUT_BYTES, MAX_LINE_BYTES, read_text};
 pub use robot::{PlantModel, RobotSection};
 pub use sensing::{MeasurementKind, SensingSection};
 pub use simulation::SimulationSection;

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::run::{DEFAULT_DIVERGENCE_BOUND, IntegratorChoice};
-use crate::signal::TimeseriesFormat;
+use fractrack_results::signal::TimeseriesFormat;
 
 /// `[simulation]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -101,7 +101,8 @@ impl TrajectorySpec {
                     source,
                 };
                 let at = || format!("trajectory.file: {file}");
-                let mut lines = super::Lines::open(std::path::Path::new(file)).map_err(read)?;
+                let mut lines = fractrack_results::limits::Lines::open(std::path::Path::new(file))
+                    .map_err(read)?;
                 let mut waypoints = WaypointReader::new();
                 while let Some(line) = lines.next_line().map_err(read)? {
                     waypoints.line(line).map_err(ctl(at()))?;

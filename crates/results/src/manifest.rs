@@ -23,6 +23,8 @@ use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
+use crate::write_error::WriteError;
+
 /// The manifest's file name in each directory fractrack writes into.
 pub const MANIFEST_FILE: &str = ".fractrack-manifest";
 
@@ -143,7 +145,7 @@ fn may_be_running(pid: u32) -> bool {
 
 /// Removes the temporaries of processes that have ended (see the module docs).
 fn remove_orphans(dir: &Path, m: &mut Manifest) {
-    let live = crate::writer::live_temporaries();
+    let live = crate::temporaries::live_temporaries();
     m.pending.retain(|name, pid| {
         if may_be_running(*pid) || live.contains(&dir.join(name.as_str())) {
             return true;
@@ -194,8 +196,8 @@ fn not_ours() -> io::Error {
 /// Refuses, naming it, a destination that exists and is not fractrack's (in a guarded
 /// directory without `--force`); every write calls it before its temporary is created, and a
 /// command can call it for all its destinations before any work.
-pub fn ensure_replaceable(dest: &Path) -> Result<(), crate::writer::WriteError> {
-    check_replace(dest).map_err(|source| crate::writer::WriteError::new(dest, source))
+pub fn ensure_replaceable(dest: &Path) -> Result<(), WriteError> {
+    check_replace(dest).map_err(|source| WriteError::new(dest, source))
 }
 
 pub(crate) fn check_replace(dest: &Path) -> io::Result<()> {
@@ -268,7 +270,7 @@ fn update(path: &Path, change: impl FnOnce(&mut Manifest, String)) {
 /// Removes `path` if it is a file fractrack wrote (listed in its directory's manifest, or
 /// anywhere when the directory is not guarded); returns whether it removed it. A file that is
 /// not fractrack's is left in place, with an error naming it, unless `--force` was given.
-pub fn remove_if_ours(path: &Path) -> Result<bool, crate::writer::WriteError> {
+pub fn remove_if_ours(path: &Path) -> Result<bool, WriteError> {
     match std::fs::symlink_metadata(path) {
         Ok(m) if m.is_file() => {}
         _ => return Ok(false),
@@ -281,11 +283,11 @@ pub fn remove_if_ours(path: &Path) -> Result<bool, crate::writer::WriteError> {
         if let Some(force) = state.guard_of(&dir) {
             let ours = recordable(&name) && state.manifest(&dir).files.contains(&name);
             if !ours && !force {
-                return Err(crate::writer::WriteError::new(path, not_ours()));
+                return Err(WriteError::new(path, not_ours()));
             }
         }
     }
-    std::fs::remove_file(path).map_err(|source| crate::writer::WriteError::new(path, source))?;
+    std::fs::remove_file(path).map_err(|source| WriteError::new(path, source))?;
     update(path, |m, name| {
         m.files.remove(&name);
     });

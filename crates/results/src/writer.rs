@@ -11,7 +11,7 @@
 //!   that unwinds, and when the process ends through `main` returning. A process stopped by a
 //!   signal runs no destructor: its signal handler calls [`remove_temporaries`] (the
 //!   `fractrack` binary does on Ctrl-C and SIGTERM).
-//! - In a directory a command guards ([`crate::manifest::guard`], its `--out`), a file that
+//! - In a directory a command guards ([`manifest::guard`], its `--out`), a file that
 //!   exists and that fractrack did not write is never replaced (unless `--force`), and every
 //!   file written is recorded as fractrack's own (see [`crate::manifest`]).
 //! - Durability: [`DURABILITY`] is the one policy. The contents are handed to the kernel and
@@ -23,7 +23,7 @@
 //! # Example
 //! ```
 //! use std::io::Write;
-//! use fractrack_sim::writer::{AtomicFile, write_file};
+//! use fractrack_results::writer::{AtomicFile, write_file};
 //! let dir = tempfile::tempdir().unwrap();
 //! let path = dir.path().join("out.txt");
 //! write_file(&path, b"one\n").unwrap();
@@ -37,9 +37,13 @@
 
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 
 use tempfile::NamedTempFile;
+
+use crate::manifest;
+use crate::temporaries;
+pub use crate::temporaries::remove_temporaries;
+pub use crate::write_error::WriteError;
 
 /// Whether a file's contents are forced to the disk before it is renamed into place.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -53,87 +57,25 @@ pub enum Durability {
 /// The one durability policy of every file fractrack writes (see the module docs).
 pub const DURABILITY: Durability = Durability::Atomic;
 
-/// A file operation that failed, with the file it concerned.
-#[derive(Debug, thiserror::Error)]
-#[error("{}", describe(path, source))]
-pub struct WriteError {
-    /// the destination (or its directory)
-    pub path: PathBuf,
-    /// the operating system's error
-    #[source]
-    pub source: io::Error,
-}
-
-fn describe(path: &Path, source: &io::Error) -> String {
-    if source.kind() == io::ErrorKind::IsADirectory {
-        format!("cannot write {0}: {0} is a directory", path.display())
-    } else {
-        format!("cannot write {}: {source}", path.display())
-    }
-}
-
-impl WriteError {
-    pub(crate) fn new(path: &Path, source: io::Error) -> Self {
-        Self {
-            path: path.to_path_buf(),
-            source,
-        }
-    }
-}
-
-impl From<WriteError> for io::Error {
-    fn from(e: WriteError) -> Self {
-        io::Error::new(e.source.kind(), e)
-    }
-}
-
-impl From<WriteError> for crate::SimError {
-    fn from(e: WriteError) -> Self {
-        crate::SimError::Output(e.into())
-    }
-}
-
-/// The temporaries of this process that are neither committed nor dropped yet.
-static LIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
-
-/// Removes every temporary this process is writing (for a signal handler, before the process
-/// exits: the files being written are abandoned, their destinations stay as they were).
-pub fn remove_temporaries() {
-    let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
-    for path in live.drain(..) {
-        let _ = std::fs::remove_file(path);
-    }
-}
-
-/// A temporary's entry in [`LIVE`], removed when it is dropped (after the rename or the
+/// A temporary's entry in the registry of [`temporaries`], removed when it is dropped (after the rename or the
 /// temporary's own removal).
 #[derive(Debug)]
 struct Live(PathBuf);
 
 impl Live {
     fn new(path: &Path) -> Self {
-        let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
-        live.push(path.to_path_buf());
+        temporaries::register(path);
         Self(path.to_path_buf())
     }
 }
 
 impl Drop for Live {
     fn drop(&mut self) {
-        {
-            let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
-            if let Some(i) = live.iter().position(|p| *p == self.0) {
-                live.swap_remove(i);
-            }
-        }
-        // (LIVE is released first: the manifest's lock is never taken while holding it)
-        crate::manifest::forget_temporary(&self.0);
+        // (the registry's lock is released first: the manifest's lock is never taken while
+        // holding it)
+        temporaries::unregister(&self.0);
+        manifest::forget_temporary(&self.0);
     }
-}
-
-/// The temporaries this process is writing now (so orphan clean-up never takes one of them).
-pub(crate) fn live_temporaries() -> Vec<PathBuf> {
-    LIVE.lock().unwrap_or_else(|e| e.into_inner()).clone()
 }
 
 /// A file being written: a buffered writer on a hidden, exclusively created temporary beside
@@ -163,7 +105,7 @@ impl AtomicFile {
                 io::Error::from(io::ErrorKind::IsADirectory),
             ));
         }
-        crate::manifest::check_replace(dest).map_err(|e| WriteError::new(dest, e))?;
+        manifest::check_replace(dest).map_err(|e| WriteError::new(dest, e))?;
         let prefix = format!(".{name}.");
         let mut builder = tempfile::Builder::new();
         builder.prefix(&prefix).suffix(".tmp");
@@ -178,7 +120,7 @@ impl AtomicFile {
             .tempfile_in(dir)
             .map_err(|e| WriteError::new(dest, e))?;
         let live = Live::new(tmp.path());
-        crate::manifest::note_temporary(tmp.path());
+        manifest::note_temporary(tmp.path());
         Ok(Self {
             out: BufWriter::with_capacity(1 << 16, tmp),
             dest: dest.to_path_buf(),
@@ -212,7 +154,7 @@ impl AtomicFile {
             .map_err(|e| WriteError::new(&dest, e.error))?;
         // recorded and its temporary forgotten at once (dropping `_live` then finds nothing
         // left to forget)
-        crate::manifest::record_renamed(&tmp_path, &dest);
+        manifest::record_renamed(&tmp_path, &dest);
         Ok(())
     }
 }
@@ -316,7 +258,7 @@ mod tests {
         write_file(&p, b"old").unwrap();
         let f = AtomicFile::create(&p).unwrap();
         let tmp = f.temp_path().to_path_buf();
-        assert!(LIVE.lock().unwrap().contains(&tmp));
+        assert!(temporaries::live_temporaries().contains(&tmp));
         remove_temporaries();
         assert!(!tmp.exists());
         assert_eq!(std::fs::read(&p).unwrap(), b"old");
@@ -324,8 +266,7 @@ mod tests {
         assert_eq!(names(dir.path()), ["big.csv"]);
         write_file(&p, b"new").unwrap();
         assert!(
-            LIVE.lock()
-                .unwrap()
+            temporaries::live_temporaries()
                 .iter()
                 .all(|t| !t.starts_with(dir.path()))
         );

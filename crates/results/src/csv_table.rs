@@ -9,11 +9,11 @@
 //! bounded [`LimitedReader`] and parsed row by row as it is read: a file without line ends
 //! (`/dev/zero`) or larger than its bound is refused naming the line. Every error names the
 //! file, the 1-based line counting every line (blank ones too) and the column by its header
-//! name ([`SimError::InputCsv`]).
+//! name ([`InputCsvError`]).
 //!
 //! # Example
 //! ```
-//! use fractrack_sim::csv_table::CsvTable;
+//! use fractrack_results::csv_table::CsvTable;
 //! let mut table = CsvTable::new("t, u\n0, 1\n\n0.5, 2\n".as_bytes(), "in.csv").unwrap();
 //! assert_eq!(table.header(), ["t", "u"]);
 //! let row = table.next_row().unwrap().unwrap();
@@ -32,8 +32,8 @@ use std::io::Read;
 use std::path::Path;
 use std::rc::Rc;
 
-use crate::error::SimError;
-use crate::scenario::{LimitedReader, LineIndex};
+use crate::error::InputCsvError;
+use crate::limits::{LimitedReader, LineIndex};
 
 /// A numeric CSV table read row by row (see the module docs).
 pub struct CsvTable<R: Read> {
@@ -67,9 +67,9 @@ impl Row<'_> {
 
 impl CsvTable<std::fs::File> {
     /// Opens the table at `path` (named in errors as the path is written) and reads its header.
-    pub fn open(path: &Path) -> Result<Self, SimError> {
+    pub fn open(path: &Path) -> Result<Self, InputCsvError> {
         let file = path.display().to_string();
-        let inner = std::fs::File::open(path).map_err(|e| SimError::InputCsv {
+        let inner = std::fs::File::open(path).map_err(|e| InputCsvError {
             file: file.clone(),
             line: None,
             column: None,
@@ -82,7 +82,7 @@ impl CsvTable<std::fs::File> {
 impl<R: Read> CsvTable<R> {
     /// The table read from `inner`, which errors call `file`; reads the header (every name
     /// UTF-8, none empty, none twice).
-    pub fn new(inner: R, file: &str) -> Result<Self, SimError> {
+    pub fn new(inner: R, file: &str) -> Result<Self, InputCsvError> {
         let lines = Rc::new(RefCell::new(LineIndex::default()));
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(true)
@@ -90,7 +90,7 @@ impl<R: Read> CsvTable<R> {
             .quoting(false)
             .trim(csv::Trim::All)
             .from_reader(LimitedReader::with_index(inner, lines.clone()));
-        let err = |line: Option<u64>, column: Option<String>, problem: String| SimError::InputCsv {
+        let err = |line: Option<u64>, column: Option<String>, problem: String| InputCsvError {
             file: file.to_owned(),
             line,
             column,
@@ -155,7 +155,7 @@ impl<R: Read> CsvTable<R> {
     }
 
     /// The next row (`None` at the end of the file).
-    pub fn next_row(&mut self) -> Result<Option<Row<'_>>, SimError> {
+    pub fn next_row(&mut self) -> Result<Option<Row<'_>>, InputCsvError> {
         let more = self
             .reader
             .read_byte_record(&mut self.record)
@@ -168,7 +168,7 @@ impl<R: Read> CsvTable<R> {
             .record
             .position()
             .map_or(0, |p| self.lines.borrow_mut().line_at(p.byte()));
-        let err = |column: Option<&str>, problem: String| SimError::InputCsv {
+        let err = |column: Option<&str>, problem: String| InputCsvError {
             file: self.file.clone(),
             line: Some(line),
             column: column.map(str::to_owned),
@@ -212,7 +212,7 @@ impl<R: Read> CsvTable<R> {
 
 /// An error of the `csv` parser: a read error (the bounded reader's names its own line) or a
 /// malformed record, at the file's line.
-fn csv_error(file: &str, e: csv::Error, lines: Option<&Rc<RefCell<LineIndex>>>) -> SimError {
+fn csv_error(file: &str, e: csv::Error, lines: Option<&Rc<RefCell<LineIndex>>>) -> InputCsvError {
     let line = e.position().map(|p| match lines {
         Some(index) => index.borrow_mut().line_at(p.byte()),
         None => p.line(),
@@ -221,7 +221,7 @@ fn csv_error(file: &str, e: csv::Error, lines: Option<&Rc<RefCell<LineIndex>>>) 
         csv::ErrorKind::Io(io) => (None, io.to_string()),
         _ => (line, format!("malformed CSV: {e}")),
     };
-    SimError::InputCsv {
+    InputCsvError {
         file: file.to_owned(),
         line,
         column: None,

@@ -162,7 +162,7 @@ pub fn read_text(path: &Path) -> io::Result<String> {
 ///
 /// # Example
 /// ```
-/// use fractrack_sim::scenario::Lines;
+/// use fractrack_results::limits::Lines;
 /// let mut lines = Lines::new("t,x,y\r\n0,0,0\n".as_bytes());
 /// assert_eq!(lines.next_line().unwrap(), Some("t,x,y\r")); // only `\n` is removed
 /// assert_eq!(lines.next_line().unwrap(), Some("0,0,0"));

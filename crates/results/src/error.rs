@@ -1,0 +1,48 @@
+//! The crate's one error type.
+
+pub use crate::metric::UnknownMetric;
+pub use crate::write_error::WriteError;
+
+/// Everything that can go wrong in `fractrack-results`: a file that could not be written
+/// (naming it), a numeric input table that is malformed (naming the file, line and column), a
+/// metric key that is not one of [`crate::metric::METRICS`].
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ResultsError {
+    /// A file could not be written, replaced or removed.
+    #[error(transparent)]
+    Write(#[from] WriteError),
+    /// A numeric CSV table a command reads ([`crate::csv_table`]) is malformed or holds a value
+    /// that is not a finite number.
+    #[error(transparent)]
+    InputCsv(#[from] InputCsvError),
+    /// A metric key is unknown.
+    #[error(transparent)]
+    UnknownMetric(#[from] UnknownMetric),
+}
+
+/// A numeric CSV table a command reads ([`crate::csv_table`]) is malformed or holds a value
+/// that is not a finite number: the file, its 1-based line (counting every line) and the
+/// column's name where they are known.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{file}: {}{problem}", position(*line, column.as_deref()))]
+pub struct InputCsvError {
+    /// the file as the user named it
+    pub file: String,
+    /// 1-based line of the file, every line counted
+    pub line: Option<u64>,
+    /// the column's name in the header
+    pub column: Option<String>,
+    /// what is wrong, e.g. "`1e309` is not a finite number"
+    pub problem: String,
+}
+
+/// `line N, column `c`: ` (as much of it as is known) before an error's text.
+fn position(line: Option<u64>, column: Option<&str>) -> String {
+    match (line, column) {
+        (Some(l), Some(c)) => format!("line {l}, column `{c}`: "),
+        (Some(l), None) => format!("line {l}: "),
+        (None, Some(c)) => format!("column `{c}`: "),
+        (None, None) => String::new(),
+    }
+}

@@ -1,0 +1,62 @@
+//! The results layer of fractrack: what every front-end writes and reads, and nothing of the
+//! simulation itself. It sits under `fractrack-sim`, `fractrack-study` and `fractrack-report`,
+//! so that none of them needs the simulator to write a file or to read a result.
+//!
+//! # One results contract
+//!
+//! - [`metric`]: [`metric::METRICS`], the one table of the 13 metrics (key, label, unit, what
+//!   "none" prints, accessor on [`metric::Metrics`]) that `metrics.json`, `metrics.csv`,
+//!   `runs.csv`, the summaries and the reports use; a metric is named by its typed
+//!   [`metric::Metric`], never by a string past the parsing of a file.
+//! - [`signal`]: [`signal::ALL_SIGNALS`], the one table of the time-series columns (name,
+//!   unit, meaning, a typed [`signal::SignalId`]) and [`signal::Series`], sampled columns in
+//!   memory; the simulator reads each signal's value off its samples by the id.
+//! - [`metrics_json`]: the `metrics.json` format, written and read.
+//! - [`stats`]: the statistics of docs/studies.md §3 (mean, sd, percentiles, Student-t
+//!   intervals, ranks, the Wilcoxon signed-rank test as scipy computes it, Holm's adjustment),
+//!   pure functions of the values they are given.
+//!
+//! # Files
+//!
+//! - [`writer`]: the one way a file is written — atomically, through an exclusively created,
+//!   unpredictably named temporary renamed into place; [`manifest`]: which files of an output
+//!   directory are fractrack's own, so a command replaces or removes only those;
+//!   [`temporaries`]: the temporaries being written, for a signal handler. The manifest reads
+//!   the registry of temporaries, the writer both: no module reads one that reads it back.
+//! - [`parquet`]: the one Parquet table writer (time series and runs tables);
+//! - [`csv_table`]: the one reader of the numeric CSV tables commands take as input
+//!   (`fis eval --inputs`, `frac apply --input`), bounded by [`limits`].
+//!
+//! # Example
+//! ```
+//! use fractrack_results::metric::{METRICS, Metrics};
+//! use fractrack_results::writer::write_file;
+//! let dir = tempfile::tempdir().unwrap();
+//! let m = Metrics { iae: 0.25, ..Metrics::UNAVAILABLE };
+//! let header: Vec<&str> = METRICS.iter().map(|m| m.key).collect();
+//! let row: Vec<String> = METRICS
+//!     .iter()
+//!     .map(|k| k.of(&m).map_or(k.none_text().to_owned(), |v| v.to_string()))
+//!     .collect();
+//! let text = format!("{}\n{}\n", header.join(","), row.join(","));
+//! write_file(&dir.path().join("metrics.csv"), text.as_bytes()).unwrap();
+//! let written = std::fs::read_to_string(dir.path().join("metrics.csv")).unwrap();
+//! assert!(written.starts_with("iae,ise,") && written.contains("\n0.25,NaN,"));
+//! ```
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod csv_table;
+pub mod error;
+pub mod limits;
+pub mod manifest;
+pub mod metric;
+pub mod metrics_json;
+pub mod parquet;
+pub mod signal;
+pub mod stats;
+pub mod temporaries;
+pub mod write_error;
+pub mod writer;
+
+pub use error::{InputCsvError, ResultsError};
