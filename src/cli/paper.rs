@@ -31,13 +31,13 @@ use fractrack_results::writer;
 use fractrack_sim::observer::ObserverMode;
 use fractrack_sim::scenario::BuiltScenario;
 use fractrack_sim::study::{self, Run, RunOutput};
-use fractrack_study::output::{self as study_output, Writer};
+use fractrack_study::output as study_output;
 use fractrack_study::plan::Plan;
 use fractrack_study::study_file::StudyFile;
 
 use super::run::TimeseriesArgs;
-use fractrack_study::output_parquet::runs_format;
 use fractrack_study::runner::{metric_keys, record};
+use fractrack_study::study_run::StudyRun;
 
 /// Options of `fractrack paper`.
 #[derive(Debug, clap::Args)]
@@ -168,23 +168,18 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
         .collect();
     let data: Vec<Mutex<Option<report::RunData>>> = jobs.iter().map(|_| Mutex::new(None)).collect();
 
-    // the study's executor: runs in parallel (rayon), runs.csv written in run order
-    let bar = indicatif::ProgressBar::new(jobs.len() as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {elapsed}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
+    // the one study runner: runs in parallel (rayon), runs.csv written in run order, then the
+    // study's statistics
+    let mut bar = super::study::Progress::default();
     let results: Vec<Mutex<Option<anyhow::Result<RunOutput>>>> =
         jobs.iter().map(|_| Mutex::new(None)).collect();
-    let format = runs_format(&plan, &args.timeseries.options(Some(PAPER_FORMAT)));
-    let mut writer = Writer::open_as(&plan, metric_keys(), &study_dir, None, false, format)?;
     let (builder, data, left, trajectory_of, n_jobs) =
         (&report, &data, &left, &trajectory_of, jobs.len());
     rayon::scope(|scope| {
-        fractrack_study::execute::execute(
-            &plan,
-            &mut writer,
-            |spec| {
+        StudyRun::new(&plan, &study_dir)
+            .timeseries(args.timeseries.options(Some(PAPER_FORMAT)))
+            .observe(&mut bar)
+            .execute_with(|spec| {
                 let Some((i, job, slot)) = usize::try_from(spec.run)
                     .ok()
                     .and_then(|i| Some((i, jobs.get(i)?, results.get(i)?)))
@@ -223,12 +218,8 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
                     });
                 }
                 r
-            },
-            |_| bar.inc(1),
-        )
+            })
     })?;
-    bar.finish_and_clear();
-    drop(writer);
 
     let mut outputs = Vec::with_capacity(results.len());
     for (slot, job) in results.into_iter().zip(&jobs) {
@@ -239,19 +230,17 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
         outputs.push(out?);
     }
     let entries: Vec<_> = outputs.iter().filter_map(RunOutput::entry).collect();
-    // the study's tables and metrics.json beside the rest of the report
-    let (study_files, finished) = rayon::join(
-        || -> anyhow::Result<()> {
-            study_output::finalize(&plan, metric_keys(), &study_dir)?;
+    // metrics.json beside the rest of the report
+    let (metrics_file, finished) = rayon::join(
+        || {
             writer::write_file(
                 &args.out.join(study::METRICS_FILE),
                 fractrack_results::metrics_json::metrics_json(&entries).as_bytes(),
-            )?;
-            Ok(())
+            )
         },
         || report.finish(setup),
     );
-    study_files?;
+    metrics_file?;
     let (comparison, files) = finished
         .with_context(|| format!("cannot write the report under {}", args.out.display()))?;
 
@@ -259,8 +248,8 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
         .iter()
         .zip(&outputs)
         .filter_map(|(job, out)| {
-            out.incomplete
-                .as_ref()
+            out.termination
+                .incomplete()
                 .map(|why| format!("{} / {}: {why}", job.trajectory, job.controller))
         })
         .collect();
@@ -321,7 +310,7 @@ pub fn run_data(built: &BuiltScenario, out: RunOutput) -> report::RunData {
         controller: out.controller,
         series,
         metrics: out.metrics.unwrap_or(report::Metrics::UNAVAILABLE),
-        incomplete: out.incomplete,
+        incomplete: out.termination.incomplete().map(str::to_owned),
     }
 }
 

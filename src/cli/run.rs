@@ -161,7 +161,7 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     files.push(args.out.join(SCENARIO_FILE).display().to_string());
     let (samples, incomplete, has_metrics, scheduler_idle) = (
         out.samples,
-        out.incomplete.clone(),
+        out.termination.incomplete().map(str::to_owned),
         out.metrics.is_some(),
         out.scheduler_idle,
     );

@@ -22,14 +22,15 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use fractrack_study::columns::Status;
-use fractrack_study::execute::{Counts, execute};
-use fractrack_study::output::{self, Writer};
-use fractrack_study::output_parquet::runs_format;
+use fractrack_results::study::Status;
+use fractrack_study::aggregate::StudyStats;
+use fractrack_study::output;
 use fractrack_study::plan::Plan;
-use fractrack_study::runner::{self, metric_keys, run_dir, run_full, run_metrics};
+use fractrack_study::record::RunRecord;
+use fractrack_study::runner::{metric_keys, run_full};
 use fractrack_study::shard::Shard;
-use fractrack_study::study_file::{StudyFile, Timeseries};
+use fractrack_study::study_file::StudyFile;
+use fractrack_study::study_run::{Counts, StudyObserver, StudyRun, StudyTermination};
 use fractrack_study::warnings;
 
 use super::run::TimeseriesArgs;
@@ -89,13 +90,17 @@ pub enum StudyCommand {
     },
 }
 
-fn pool(threads: Option<usize>) -> anyhow::Result<rayon::ThreadPool> {
-    let mut b = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = threads {
-        anyhow::ensure!(n >= 1, "--threads {n}: must be at least 1");
-        b = b.num_threads(n);
+/// The worker threads (`--threads`, at most one per core: said on stderr when clamped).
+pub fn pool(threads: Option<usize>) -> anyhow::Result<rayon::ThreadPool> {
+    let p = fractrack_study::threads::worker_pool(threads)?;
+    if let Some(n) = p.clamped_from {
+        super::output::note(&format!(
+            "--threads {n}: this machine has {} cores; running on {} threads (the results do \
+             not depend on the count)",
+            p.threads, p.threads
+        ));
     }
-    b.build().context("cannot start the worker threads")
+    Ok(p.pool)
 }
 
 fn plan_of(path: &Path) -> anyhow::Result<Plan> {
@@ -152,12 +157,22 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
     }
     prepare_report(&out, shard.is_none() && !args.no_report)?;
     let pool = pool(args.threads)?;
-    let ts = &args.timeseries;
-    let counts = pool.install(|| run_study(&plan, &out, shard, args.resume, ts))?;
-    if shard.is_none() {
-        pool.install(|| finish(&plan, &out, !args.no_report, ts))?;
+    let mut bar = Progress::default();
+    let outcome = pool.install(|| {
+        StudyRun::new(&plan, &out)
+            .shard(shard)
+            .resume(args.resume)
+            .timeseries(args.timeseries.options(None))
+            .observe(&mut bar)
+            .execute()
+    })?;
+    if let Some(stats) = &outcome.stats {
+        pool.install(|| report(&plan, stats, &out, !args.no_report))?;
     }
-    report_counts(shard, counts, &out);
+    if outcome.termination == StudyTermination::Interrupted {
+        anyhow::bail!("the study was interrupted: `--resume` runs the rest");
+    }
+    report_counts(shard, outcome.counts, &out);
     warn_idle_schedulers(&plan, &out)?;
     Ok(())
 }
@@ -228,46 +243,43 @@ fn prepare_report(out: &Path, report: bool) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Runs the pending runs of `shard` into `out`.
-fn run_study(
-    plan: &Plan,
-    out: &Path,
-    shard: Option<Shard>,
-    resume: bool,
-    ts: &TimeseriesArgs,
-) -> anyhow::Result<Counts> {
-    let format = runs_format(plan, &ts.options(None));
-    let mut writer = Writer::open_as(plan, metric_keys(), out, shard, resume, format)?;
-    let bar = indicatif::ProgressBar::new(writer.pending());
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {elapsed}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    let all = plan.study().timeseries == Timeseries::All;
-    let counts = execute(
-        plan,
-        &mut writer,
-        |spec| {
-            if all {
-                run_full(spec, &run_dir(out, spec.run), &ts.options(None))
-            } else {
-                run_metrics(spec)
-            }
-        },
-        |_| bar.inc(1),
-    )?;
-    bar.finish_and_clear();
-    Ok(counts)
+/// A progress bar of the runs, on stderr.
+#[derive(Default)]
+pub struct Progress(Option<indicatif::ProgressBar>);
+
+impl StudyObserver for Progress {
+    fn start(&mut self, pending: u64) {
+        let bar = indicatif::ProgressBar::new(pending);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {elapsed}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        self.0 = Some(bar);
+    }
+    fn written(&mut self, _: &RunRecord) {
+        if let Some(bar) = &self.0 {
+            bar.inc(1);
+        }
+    }
+    fn end(&mut self, _: StudyTermination) {
+        if let Some(bar) = self.0.take() {
+            bar.finish_and_clear();
+        }
+    }
 }
 
-/// The statistics, the representative runs' time series and (with `report`) the report of a
-/// complete study directory.
-fn finish(plan: &Plan, out: &Path, report: bool, ts: &TimeseriesArgs) -> anyhow::Result<()> {
-    let stats = runner::finish(plan, out, &ts.options(None))?;
+/// With `report`, the report of a complete study directory whose statistics are `stats`.
+fn report(plan: &Plan, stats: &StudyStats<'_>, out: &Path, report: bool) -> anyhow::Result<()> {
     if report {
-        let files = fractrack_report::write_study_report(
-            &stats,
+        let results = fractrack_study::results::collect(
             plan,
+            stats,
+            out,
+            &fractrack_report::STUDY_REPORT_METRICS,
+        )
+        .with_context(|| format!("cannot write the report under {}", out.display()))?;
+        let files = fractrack_report::write_study_report(
+            &results,
             out,
             &fractrack_report::StudyReportOptions::default(),
         )
@@ -302,16 +314,13 @@ fn merge(
     let text = output::read_study_toml(first)?;
     let study = StudyFile::parse(&text, &first.join(output::STUDY_TOML), metric_keys())?;
     let plan = Plan::new(study)?;
-    output::merge(&plan, metric_keys(), shards, out)?;
-    if plan.study().timeseries == Timeseries::All {
-        for k in 0..plan.len() {
-            let to = run_dir(out, k);
-            if let Some(from) = shards.iter().map(|s| run_dir(s, k)).find(|d| d.exists()) {
-                output::copy_run_dir(&from, &to)?;
-            }
-        }
-    }
-    pool(threads)?.install(|| finish(&plan, out, report, ts))?;
+    let pool = pool(threads)?;
+    let stats = pool.install(|| {
+        StudyRun::new(&plan, out)
+            .timeseries(ts.options(None))
+            .merge(shards)
+    })?;
+    pool.install(|| self::report(&plan, &stats, out, report))?;
     super::output::note(&format!(
         "merged {} shards: {} runs → {}",
         shards.len(),

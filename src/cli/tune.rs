@@ -34,12 +34,7 @@ pub fn execute(args: TuneArgs) -> anyhow::Result<()> {
     fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     fractrack_results::manifest::guard(&args.out, args.force);
-    let mut b = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = args.threads {
-        anyhow::ensure!(n >= 1, "--threads {n}: must be at least 1");
-        b = b.num_threads(n);
-    }
-    let pool = b.build().context("cannot start the worker threads")?;
+    let pool = super::study::pool(args.threads)?;
     let started = Instant::now();
     let tuned = pool.install(|| {
         fractrack_tune::tune(&file, |t| {

@@ -284,17 +284,10 @@ fn _run<'py>(
 // ---- studies -----------------------------------------------------------------------------
 
 fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool, Error> {
-    let mut b = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = threads {
-        if n == 0 {
-            return Err(Error::argument("threads", 0, "must be at least 1"));
-        }
-        b = b.num_threads(n);
+    if threads == Some(0) {
+        return Err(Error::argument("threads", 0, "must be at least 1"));
     }
-    b.build().map_err(|e| Error::Io {
-        what: "cannot start the worker threads".to_owned(),
-        source: std::io::Error::other(e.to_string()),
-    })
+    Ok(fractrack_study::threads::worker_pool(threads)?.pool)
 }
 
 /// Runs a study (its text, or the file `origin` when `text` is None) or one shard `(k, n)`

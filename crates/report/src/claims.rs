@@ -21,9 +21,10 @@ use fractrack_results::stats::wilcoxon::signed_rank;
 
 use crate::analysis::join_and;
 use crate::model::{Comparison, PROPOSED_CONTROLLER, controller_label};
-use crate::study_data::{Group, RunTable};
+use crate::study_report::Group;
 use crate::study_text::{estimate, p_text, percent, quantity};
 use fractrack_results::metric::Metric;
+use fractrack_results::study::RunTable;
 
 /// The paper's threshold for the rise time of its controller, s (`Tr < 5 s`).
 pub const PAPER_RISE_TIME_LIMIT: f64 = 5.0;
@@ -205,7 +206,8 @@ impl Case for GroupCase<'_> {
     }
 
     fn value(&self, cell: usize, r: u64, metric: &str) -> Option<f64> {
-        self.runs.present(cell as u64 * self.replicates + r, metric)
+        let m = Metric::named(metric)?;
+        self.runs.present(cell as u64 * self.replicates + r, m)
     }
 }
 
@@ -568,7 +570,7 @@ pub fn check_claims(c: &Comparison) -> Vec<ClaimCheck> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::study_data::GroupController;
+    use crate::study_report::GroupController;
 
     fn ctrl(cell: usize, kind: &str) -> GroupController {
         GroupController {
@@ -610,7 +612,18 @@ mod tests {
             .flat_map(|c| (0..reps).map(move |r| (c, r)))
             .map(|(c, r)| f(c, r))
             .collect();
-        RunTable::of_iae(&v)
+        let mut t = RunTable::new(&[fractrack_results::metric::IAE]);
+        for x in v {
+            let status = if x.is_some() {
+                fractrack_results::study::Status::Ok
+            } else {
+                fractrack_results::study::Status::Failed
+            };
+            let mut metrics = [None; fractrack_results::metric::METRICS.len()];
+            metrics[0] = x;
+            t.push(status, &metrics);
+        }
+        t
     }
 
     #[test]

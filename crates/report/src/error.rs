@@ -36,6 +36,9 @@ pub enum ReportError {
         /// the csv crate's error text
         message: String,
     },
+    /// A study directory's file could not be read back (the error names it).
+    #[error(transparent)]
+    Results(#[from] fractrack_results::ResultsError),
     /// The comparison has no runs.
     #[error("the comparison has no runs")]
     NoRuns,

@@ -89,7 +89,6 @@ mod html;
 mod model;
 pub mod palette;
 mod pictures;
-mod study_data;
 pub mod study_report;
 mod study_text;
 pub mod synthetic;
@@ -126,6 +125,7 @@ pub use model::{
     controller_label,
 };
 pub use pictures::{Pictures, animation_input, operating_points, scheduler_units};
+pub use study_report::STUDY_REPORT_METRICS;
 pub use study_report::{StudyReportFiles, StudyReportOptions, write_study_report};
 pub use table::{
     TABLE_COLUMNS, best_controllers, format_cell, format_table, format_value, metrics_csv,

@@ -16,9 +16,36 @@ pub enum ResultsError {
     /// that is not a finite number.
     #[error(transparent)]
     InputCsv(#[from] InputCsvError),
+    /// A file of a study directory could not be opened or read.
+    #[error("I/O error on {}: {source}", path.display())]
+    Read {
+        /// the file
+        path: std::path::PathBuf,
+        /// the operating system's error
+        #[source]
+        source: std::io::Error,
+    },
+    /// A table or time series of a study directory is malformed.
+    #[error("reading {}: {message}", path.display())]
+    Table {
+        /// the file
+        path: std::path::PathBuf,
+        /// what is wrong
+        message: String,
+    },
     /// A metric key is unknown.
     #[error(transparent)]
     UnknownMetric(#[from] UnknownMetric),
+}
+
+impl ResultsError {
+    /// The error `source` reading `path`.
+    pub fn read(path: &std::path::Path, source: std::io::Error) -> Self {
+        Self::Read {
+            path: path.to_owned(),
+            source,
+        }
+    }
 }
 
 /// A numeric CSV table a command reads ([`crate::csv_table`]) is malformed or holds a value

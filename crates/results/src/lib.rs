@@ -16,6 +16,10 @@
 //!   intervals, ranks, the Wilcoxon signed-rank test as scipy computes it, Holm's adjustment),
 //!   pure functions of the values they are given.
 //!
+//! - [`study`]: a study's results as plain data ([`study::StudyResults`]: settings, cells,
+//!   summary and ranking rows, representative runs, every run's status), what the study crate
+//!   hands the report; [`study_dir`] reads a study directory's time series and listed rows.
+//!
 //! # Files
 //!
 //! - [`writer`]: the one way a file is written — atomically, through an exclusively created,
@@ -55,6 +59,8 @@ pub mod metrics_json;
 pub mod parquet;
 pub mod signal;
 pub mod stats;
+pub mod study;
+pub mod study_dir;
 pub mod temporaries;
 pub mod write_error;
 pub mod writer;

@@ -34,7 +34,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 opt(m.rise_time),
                 m.peak_torque,
                 ms,
-                out.incomplete
+                out.termination
+                    .incomplete()
                     .map_or(String::new(), |w| format!("  INCOMPLETE: {w}"))
             );
         }

@@ -129,6 +129,12 @@ pub enum SimError {
         /// the budget
         max_steps: usize,
     },
+    /// A cancel flag stopped the run ([`crate::termination::CancelCheck`]).
+    #[error("interrupted at t = {} s", number(*.time))]
+    Interrupted {
+        /// simulated time of the sample at which the flag was seen, s
+        time: f64,
+    },
     /// An observer failed to write its output.
     #[error("output error: {0}")]
     Output(#[from] std::io::Error),
@@ -184,6 +190,18 @@ impl SimError {
                 | SimError::StepSizeTooSmall { .. }
                 | SimError::TooManySteps { .. }
         )
+    }
+
+    /// The simulated time at which a diverging or interrupted run stopped.
+    pub fn time(&self) -> Option<f64> {
+        match self {
+            SimError::NonFiniteState { time, .. }
+            | SimError::Diverged { time, .. }
+            | SimError::StepSizeTooSmall { time, .. }
+            | SimError::TooManySteps { time, .. }
+            | SimError::Interrupted { time } => Some(*time),
+            _ => None,
+        }
     }
 
     /// The same error with `prefix.` put before the parameter or key name (used by the scenario

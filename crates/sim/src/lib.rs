@@ -77,6 +77,7 @@ pub mod scenario;
 pub mod sensing;
 pub mod signal;
 pub mod study;
+pub mod termination;
 pub mod trajectory_table;
 
 pub use error::SimError;

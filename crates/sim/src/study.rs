@@ -19,7 +19,7 @@
 //!
 //! Each file is written through the one atomic writer ([`fractrack_results::writer`]). A run that
 //! diverges still writes all three (series and metrics up to the divergence) and reports it in
-//! [`RunOutput::incomplete`] and in the run's `"incomplete"` entry of `metrics.json`.
+//! [`RunOutput::termination`] and in the run's `"incomplete"` entry of `metrics.json`.
 //!
 //! A [`BuiltScenario`] is `Send + Sync` and every run starts from a fresh controller, so runs
 //! may go in parallel (rayon) with results independent of the thread count.
@@ -33,7 +33,7 @@
 //! let mut s = paper_scenario("circle", Preset::FuzzyFopidf).unwrap();
 //! s.simulation.duration = Some(0.5);
 //! let out = Run::of(&s.build().unwrap()).record(&REPORT_SIGNALS, Every(10)).execute().unwrap();
-//! assert!(out.incomplete.is_none());
+//! assert!(out.termination.is_finished());
 //! assert_eq!(out.series.len(), 51); // every 10th of 500 steps, and the last
 //! let m = out.metrics.unwrap();
 //! assert!(m.max_error >= 1.0); // the circle starts 1 m from the robot
@@ -50,6 +50,7 @@ use crate::parquet_writer::ParquetWriter;
 use crate::run::Sample;
 use crate::scenario::{BuiltScenario, ControllerSpec, Scenario, TrajectorySpec};
 use crate::signal::SeriesRecorder;
+use crate::termination::{CANCEL_CHECK_EVERY, CancelCheck, Termination};
 use fractrack_control::Preset;
 use fractrack_results::metric::Metrics;
 use fractrack_results::metrics_json::{RunEntry, metrics_json};
@@ -57,6 +58,7 @@ use fractrack_results::signal::{
     CLOSED_LOOP_SIGNALS, OPEN_LOOP_SIGNALS, Series, Signal, TimeseriesFormat,
 };
 use fractrack_results::writer::AtomicFile;
+use std::sync::atomic::AtomicBool;
 
 /// The paper's five trajectories, in its order (docs/scenarios.md §1).
 pub const PAPER_TRAJECTORIES: [&str; 5] = ["line", "l-shape", "sinusoid", "circle", "lemniscate"];
@@ -92,9 +94,9 @@ pub struct RunOutput {
     pub controller: String,
     /// the metrics (`None` without a reference); for an incomplete run, over the samples it has
     pub metrics: Option<Metrics>,
-    /// `Some(reason)` if the run diverged, e.g.
-    /// `position error 1.235e2 m > 100 m at t = 3.456 s`
-    pub incomplete: Option<String>,
+    /// how the run ended: to the end, diverged (its outputs are those of what was computed),
+    /// or interrupted by a cancel flag (no file written)
+    pub termination: Termination,
     /// the recorded series (empty unless [`Run::record`] asked for one)
     pub series: Series,
     /// number of samples the run computed (`n + 1` when complete)
@@ -111,7 +113,7 @@ impl RunOutput {
             trajectory: self.trajectory.clone()?,
             controller: self.controller.clone(),
             metrics: self.metrics,
-            incomplete: self.incomplete.clone(),
+            incomplete: self.termination.incomplete().map(str::to_owned),
             scheduler_idle: self.scheduler_idle,
         })
     }
@@ -146,6 +148,7 @@ pub struct Run<'a> {
     observers: Vec<Moded<&'a mut dyn Observer>>,
     record: Option<(&'a [Signal], ObserverMode)>,
     dir: Option<&'a Path>,
+    cancel: Option<&'a AtomicBool>,
 }
 
 impl<'a> Run<'a> {
@@ -157,6 +160,7 @@ impl<'a> Run<'a> {
             observers: Vec::new(),
             record: None,
             dir: None,
+            cancel: None,
         }
     }
 
@@ -187,7 +191,15 @@ impl<'a> Run<'a> {
         self
     }
 
-    /// Runs it. A diverging run is not an error: see [`RunOutput::incomplete`] (its files are
+    /// Stops the run once `flag` is set (looked at every [`CANCEL_CHECK_EVERY`] samples):
+    /// it then ends [`Termination::Interrupted`] and writes no file.
+    #[must_use]
+    pub fn cancel_on(mut self, flag: &'a AtomicBool) -> Self {
+        self.cancel = Some(flag);
+        self
+    }
+
+    /// Runs it. A diverging run is not an error: see [`RunOutput::termination`] (its files are
     /// written too). An I/O error is an `Err` and leaves no file of this run behind.
     pub fn execute(mut self) -> Result<RunOutput, SimError> {
         let built = self.built;
@@ -202,6 +214,10 @@ impl<'a> Run<'a> {
             inner: SeriesRecorder::new(signals),
             mode,
         };
+        let mut cancel = self.cancel.map(|flag| Moded {
+            inner: CancelCheck(flag),
+            mode: ObserverMode::Every(CANCEL_CHECK_EVERY),
+        });
         let mut count = Counter(0);
         let mut activity = SchedulerActivity::default();
         let (mut timeseries, rest) = match files {
@@ -237,13 +253,21 @@ impl<'a> Run<'a> {
             for o in self.observers.iter_mut() {
                 observers.push(o);
             }
+            if let Some(c) = &mut cancel {
+                observers.push(c);
+            }
             built.run(&mut observers)
         };
-        let incomplete = match result {
-            Ok(_) => None,
-            Err(e) if e.is_divergence() => Some(e.to_string()),
+        let termination = match result {
+            Ok(_) => Termination::Finished,
+            Err(SimError::Interrupted { time }) => Termination::Interrupted { time },
+            Err(e) if e.is_divergence() => Termination::Diverged {
+                time: e.time().unwrap_or(f64::NAN),
+                reason: e.to_string(),
+            },
             Err(e) => return Err(e),
         };
+        let interrupted = matches!(termination, Termination::Interrupted { .. });
         let out = RunOutput {
             trajectory: built.trajectory_name().map(str::to_owned),
             controller: built.controller_name().to_owned(),
@@ -252,11 +276,15 @@ impl<'a> Run<'a> {
             } else {
                 None
             },
-            incomplete,
+            termination,
             series: series.inner.series,
             samples: count.0,
             scheduler_idle: activity.idle(),
         };
+        if interrupted {
+            // the temporaries are dropped (removed): no file of an interrupted run
+            return Ok(out);
+        }
         if let (Some(timeseries), Some(rest)) = (timeseries, rest) {
             let RestFiles {
                 mut scenario,

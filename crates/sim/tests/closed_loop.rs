@@ -33,7 +33,7 @@ fn every_paper_run_builds_and_runs_a_short_span() {
                 .record(&REPORT_SIGNALS, Every(1))
                 .execute()
                 .unwrap();
-            assert_eq!(out.incomplete, None, "{traj} {preset}");
+            assert_eq!(out.termination.incomplete(), None, "{traj} {preset}");
             assert_eq!(out.samples, 401);
             let m = out.metrics.unwrap();
             for v in [
@@ -135,7 +135,7 @@ fn divergence_bound_stops_the_run_and_keeps_the_metrics() {
         .execute()
         .unwrap();
     assert_eq!(
-        out.incomplete.as_deref(),
+        out.termination.incomplete(),
         Some("position error 1.000e0 m > 0.5 m at t = 0 s")
     );
     assert_eq!(out.samples, 1);
@@ -153,7 +153,7 @@ fn absurd_gains_diverge_with_time_and_partial_outputs() {
         .record(&REPORT_SIGNALS, Every(1))
         .execute()
         .unwrap();
-    let why = out.incomplete.expect("diverges");
+    let why = out.termination.incomplete().expect("diverges").to_owned();
     eprintln!("{why}");
     assert!(why.contains("at t = "), "{why}");
     assert!(out.samples > 1 && out.samples < 501, "{}", out.samples);
@@ -778,7 +778,7 @@ fn every_operator_method_runs_the_closed_loop() {
             .record(&REPORT_SIGNALS, Every(1))
             .execute()
             .unwrap();
-        assert!(out.incomplete.is_none(), "{method}");
+        assert!(out.termination.is_finished(), "{method}");
         out.metrics.unwrap()
     };
     let soe = run("method = \"soe\"\n");
@@ -812,7 +812,7 @@ fn closed_loop_on_the_no_slip_plant_tracks() {
         .record(&REPORT_SIGNALS, Every(1))
         .execute()
         .unwrap();
-    assert!(out.incomplete.is_none());
+    assert!(out.termination.is_finished());
     let m = out.metrics.unwrap();
     assert_eq!(m.max_error, 1.0);
     assert!(m.final_error < 0.5, "{m:?}");

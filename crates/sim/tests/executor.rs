@@ -190,3 +190,35 @@ proptest! {
         prop_assert!(s.build().is_ok());
     }
 }
+
+#[test]
+fn a_set_cancel_flag_interrupts_the_run_and_writes_no_file() {
+    use fractrack_sim::termination::Termination;
+    use std::sync::atomic::AtomicBool;
+    let text = "[trajectory]\nkind = \"line\"\n[controller]\nkind = \"pid\"\n\
+                [simulation]\nduration = 3.0\n";
+    let built = fractrack_sim::scenario::Scenario::from_toml_str(text, "t")
+        .unwrap()
+        .build()
+        .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let stop = AtomicBool::new(true);
+    let out = fractrack_sim::study::Run::of(&built)
+        .cancel_on(&stop)
+        .into_dir(dir.path())
+        .execute()
+        .unwrap();
+    // the flag is seen at the first sample
+    assert_eq!(out.termination, Termination::Interrupted { time: 0.0 });
+    assert_eq!(out.termination.incomplete(), None);
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    // an unset flag changes nothing
+    let go = AtomicBool::new(false);
+    let a = fractrack_sim::study::Run::of(&built)
+        .cancel_on(&go)
+        .execute()
+        .unwrap();
+    let b = fractrack_sim::study::Run::of(&built).execute().unwrap();
+    assert_eq!(a, b);
+    assert!(a.termination.is_finished());
+}

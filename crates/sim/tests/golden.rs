@@ -14,7 +14,7 @@ fn golden_metrics_json() {
     let built = scenario.build().unwrap();
     let dir = tempfile::tempdir().unwrap();
     let out = Run::of(&built).into_dir(dir.path()).execute().unwrap();
-    assert!(out.incomplete.is_none());
+    assert!(out.termination.is_finished());
     let got = std::fs::read_to_string(dir.path().join(METRICS_FILE)).unwrap();
     let path = golden.join("circle-pid-1s.metrics.json");
     if std::env::var_os("FRACTRACK_BLESS").is_some() {

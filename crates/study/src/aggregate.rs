@@ -11,36 +11,12 @@
 
 use std::collections::BTreeMap;
 
-use crate::columns::Status;
 use crate::plan::Plan;
 use crate::record::{RunRecord, opt_text, value_text};
 use crate::study_file::CONTROLLER_AXIS;
-use fractrack_results::stats::ranking::{RankRow, rank_group};
-use fractrack_results::stats::summary::{Summary, SummaryAccumulator};
-
-/// One row of `summary.csv`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SummaryRow {
-    /// the cell
-    pub cell: usize,
-    /// the metric's index among the metric keys
-    pub metric: usize,
-    /// runs of the cell whose status is not `ok`
-    pub n_failed: usize,
-    /// the statistics
-    pub summary: Summary,
-}
-
-/// One row of `ranking.csv`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RankingRow {
-    /// the group
-    pub group: usize,
-    /// the controller's index in the controller axis
-    pub controller: usize,
-    /// the statistics
-    pub rank: RankRow,
-}
+use fractrack_results::stats::ranking::rank_group;
+use fractrack_results::stats::summary::SummaryAccumulator;
+use fractrack_results::study::{RankingRow, Status, SummaryRow};
 
 /// The open cell: its index, one accumulator per metric, and its `(run, rank_by value)`s.
 struct OpenCell {

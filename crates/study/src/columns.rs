@@ -2,6 +2,8 @@
 //! header of every file is made here, and so is its documentation.
 
 use crate::study_file::{CONTROLLER_AXIS, StudyFile};
+#[cfg(test)]
+use fractrack_results::study::Status;
 
 /// One fixed column: its header and what it holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -190,38 +192,6 @@ pub fn ranking_header(study: &StudyFile) -> Vec<String> {
         .chain(std::iter::once(RANKING_CONTROLLER.name.to_owned()))
         .chain(names(&RANKING_STATS))
         .collect()
-}
-
-/// A run's status.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Status {
-    /// ran to the end
-    Ok,
-    /// stopped early (its metrics are those of what was computed; counts as failed)
-    Diverged,
-    /// could not be built
-    Failed,
-}
-
-impl Status {
-    /// As written in `runs.csv`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Self::Ok => "ok",
-            Self::Diverged => "diverged",
-            Self::Failed => "failed",
-        }
-    }
-
-    /// Reads it back.
-    pub fn parse(s: &str) -> Option<Self> {
-        match s {
-            "ok" => Some(Self::Ok),
-            "diverged" => Some(Self::Diverged),
-            "failed" => Some(Self::Failed),
-            _ => None,
-        }
-    }
 }
 
 #[cfg(test)]

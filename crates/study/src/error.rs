@@ -21,6 +21,9 @@ pub enum StudyError {
     /// A file could not be written (the one atomic writer's error, naming the file).
     #[error(transparent)]
     Write(#[from] fractrack_results::writer::WriteError),
+    /// A table of the study directory could not be read back (the error names the file).
+    #[error(transparent)]
+    Results(#[from] fractrack_results::ResultsError),
     /// A file is not valid TOML (the parser's message names line and column).
     #[error("{origin}: invalid TOML: {message}")]
     Toml {
@@ -91,6 +94,17 @@ pub enum StudyError {
         /// what does not fit, naming the directories, shards and runs
         message: String,
     },
+    /// `--threads N` cannot be used.
+    #[error("--threads {value}: {message}")]
+    Threads {
+        /// the number given
+        value: usize,
+        /// what is wrong
+        message: String,
+    },
+    /// The thread writing a study's runs panicked (a bug: nothing a study file can cause).
+    #[error("the thread writing the runs panicked")]
+    WriterPanicked,
     /// A representative run (`[study] timeseries = "representative"`) did not end `ok` when
     /// re-run for its time series.
     #[error("representative run {run}: {message}")]

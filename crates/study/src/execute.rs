@@ -12,14 +12,24 @@ use std::collections::BTreeMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::{Condvar, Mutex, mpsc};
 
-use crate::columns::Status;
 use crate::error::StudyError;
 use crate::output::Writer;
 use crate::plan::{Plan, RunSpec};
 use crate::record::RunRecord;
+use fractrack_results::study::Status;
 
 /// How many runs per thread may be ahead of the last one written.
 pub const WINDOW_PER_THREAD: usize = 8;
+
+/// How a study's execution ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StudyTermination {
+    /// every pending run was run and written
+    Finished,
+    /// a cancel flag stopped it: the runs written form a prefix of the pending ones (the
+    /// interrupted runs are not recorded), so `--resume` continues it
+    Interrupted,
+}
 
 /// How many runs ended how.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -50,7 +60,8 @@ struct Progress {
 
 /// Runs the writer's pending runs with `run_one` on the current rayon pool, writing each
 /// record in run order; `on_written` is called after each run is written (for a progress
-/// bar). Returns the counts of the runs written now.
+/// bar). A run for which `run_one` gives `None` (interrupted) stops the study: it and every
+/// later run go unwritten. Returns the counts of the runs written now and how it ended.
 ///
 /// The writing happens on a thread of its own (not one of the pool's), so that the pool's
 /// threads all run simulations and a pool of one thread cannot wait for itself.
@@ -59,9 +70,9 @@ pub fn execute<F>(
     writer: &mut Writer<'_>,
     run_one: F,
     mut on_written: impl FnMut(&RunRecord) + Send,
-) -> Result<Counts, StudyError>
+) -> Result<(Counts, StudyTermination), StudyError>
 where
-    F: Fn(&RunSpec) -> RunRecord + Sync,
+    F: Fn(&RunSpec) -> Option<RunRecord> + Sync,
 {
     let total = usize::try_from(writer.pending()).unwrap_or(usize::MAX);
     let first = writer.pending_run(0);
@@ -78,30 +89,37 @@ where
         stop: false,
     });
     let turn = Condvar::new();
-    let (tx, rx) = mpsc::channel::<(usize, RunRecord)>();
+    let (tx, rx) = mpsc::channel::<(usize, Option<RunRecord>)>();
     std::thread::scope(|threads_scope| {
         let (state, turn) = (&state, &turn);
         let writing = threads_scope.spawn(move || {
             let mut counts = Counts::default();
             let mut result = Ok(());
-            let mut waiting: BTreeMap<usize, RunRecord> = BTreeMap::new();
+            let mut termination = StudyTermination::Finished;
+            let mut waiting: BTreeMap<usize, Option<RunRecord>> = BTreeMap::new();
             let mut next = 0;
             for (i, record) in rx.iter() {
                 waiting.insert(i, record);
                 while let Some(record) = waiting.remove(&next) {
-                    if result.is_ok() {
-                        result = writer.write(&record);
-                        counts.add(record.status);
-                        on_written(&record);
+                    match record {
+                        Some(record)
+                            if result.is_ok() && termination == StudyTermination::Finished =>
+                        {
+                            result = writer.write(&record);
+                            counts.add(record.status);
+                            on_written(&record);
+                        }
+                        Some(_) => {}
+                        None => termination = StudyTermination::Interrupted,
                     }
                     next += 1;
                     let mut g = state.lock().unwrap_or_else(|e| e.into_inner());
                     g.written = next;
-                    g.stop |= result.is_err();
+                    g.stop |= result.is_err() || termination == StudyTermination::Interrupted;
                     turn.notify_all();
                 }
             }
-            result.map(|()| counts)
+            result.map(|()| (counts, termination))
         });
         rayon::scope(|scope| {
             for _ in 0..threads.min(total) {
@@ -129,25 +147,23 @@ where
             }
         });
         drop(tx);
-        writing.join().unwrap_or_else(|_| {
-            Err(StudyError::Shards {
-                message: "the thread writing the runs panicked".to_owned(),
-            })
-        })
+        writing.join().unwrap_or(Err(StudyError::WriterPanicked))
     })
 }
 
 /// One run, a panic turned into a `failed` record.
-fn one<F>(plan: &Plan, run: u64, run_one: &F) -> RunRecord
+fn one<F>(plan: &Plan, run: u64, run_one: &F) -> Option<RunRecord>
 where
-    F: Fn(&RunSpec) -> RunRecord + Sync,
+    F: Fn(&RunSpec) -> Option<RunRecord> + Sync,
 {
-    let failed = |message: String| RunRecord {
-        run,
-        status: Status::Failed,
-        metrics: Vec::new(),
-        message,
-        scheduler_idle: false,
+    let failed = |message: String| {
+        Some(RunRecord {
+            run,
+            status: Status::Failed,
+            metrics: Vec::new(),
+            message,
+            scheduler_idle: false,
+        })
     };
     let Some(spec) = plan.run(run) else {
         return failed(format!("run {run} is not in the study"));

@@ -34,11 +34,14 @@ pub mod output_parquet;
 pub mod overrides;
 pub mod plan;
 pub mod record;
+pub mod results;
 pub mod runner;
 pub mod scenario_api;
 pub mod seed;
 pub mod shard;
 pub mod study_file;
+pub mod study_run;
+pub mod threads;
 pub mod warnings;
 
 pub use error::StudyError;

@@ -25,7 +25,7 @@ use fractrack_results::signal::TimeseriesFormat;
 use fractrack_results::writer::{AtomicFile, write_file};
 
 use crate::aggregate::StudyStats;
-use crate::columns::{self, Status};
+use crate::columns;
 use crate::error::StudyError;
 use crate::output_parquet::{RUNS_PARQUET, runs_format, write_runs_parquet};
 use crate::plan::Plan;
@@ -33,13 +33,11 @@ use crate::record::{RunRecord, failures_row, parse_runs_row, runs_row};
 use crate::runner::TimeseriesOptions;
 use crate::shard::{Shard, check_cover};
 use crate::warnings;
+use fractrack_results::study::Status;
 
 /// The filled-in study.
 pub const STUDY_TOML: &str = "study.toml";
-/// One row per run.
-pub const RUNS_CSV: &str = "runs.csv";
-/// One row per run that is not `ok`.
-pub const FAILURES_CSV: &str = "failures.csv";
+pub use fractrack_results::study::{FAILURES_CSV, RUNS_CSV};
 /// One row per cell and metric.
 pub const SUMMARY_CSV: &str = "summary.csv";
 /// One row per group and controller.

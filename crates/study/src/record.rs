@@ -5,8 +5,8 @@
 //! a "never" metric is an empty field. Grid and random values are written as their TOML
 //! value, strings without quotes.
 
-use crate::columns::Status;
 use crate::plan::{Plan, RunSpec};
+use fractrack_results::study::Status;
 
 /// What a run gave: its status, its metrics (in the order of the metric keys; `None` =
 /// "never" or not computed) and, unless `ok`, why.

@@ -7,16 +7,18 @@ use std::path::{Path, PathBuf};
 
 use fractrack_results::metric::{METRICS, Metric};
 use fractrack_results::signal::TimeseriesFormat;
-use fractrack_sim::observer::{Observer, ObserverMode};
+use std::sync::atomic::AtomicBool;
+
 use fractrack_sim::scenario::{BuiltScenario, Scenario};
 use fractrack_sim::study::{Run, RunOutput};
+use fractrack_sim::termination::Termination;
 
 use crate::aggregate::StudyStats;
-use crate::columns::Status;
 use crate::error::StudyError;
 use crate::plan::{Plan, RunSpec};
 use crate::record::RunRecord;
 use crate::study_file::Timeseries;
+use fractrack_results::study::Status;
 
 /// The metric keys, in the order of `metrics.json` (the columns of `runs.csv`).
 pub fn metric_keys() -> &'static [&'static str] {
@@ -56,47 +58,48 @@ pub fn build(spec: &RunSpec, ts: &TimeseriesOptions) -> Result<BuiltScenario, St
     scenario.build().map_err(|e| e.to_string())
 }
 
-/// The record of a run from its outcome.
-pub fn record(spec: &RunSpec, out: Result<RunOutput, String>) -> RunRecord {
-    let keys = metric_keys();
-    match out {
+/// The record of a run from its outcome; `None` for a run a cancel flag interrupted (it is
+/// not recorded: a resumed study runs it again).
+pub fn record(spec: &RunSpec, out: Result<RunOutput, String>) -> Option<RunRecord> {
+    Some(match out {
         Err(message) => RunRecord {
             run: spec.run,
             status: Status::Failed,
-            metrics: vec![None; keys.len()],
+            metrics: vec![None; METRICS.len()],
             message,
             scheduler_idle: false,
         },
         Ok(out) => {
             let values = |m: &Metric| out.metrics.as_ref().and_then(|x| m.of(x));
+            let (status, message) = match out.termination {
+                Termination::Finished => (Status::Ok, String::new()),
+                Termination::Diverged { reason, .. } => (Status::Diverged, reason),
+                Termination::Interrupted { .. } => return None,
+            };
             RunRecord {
                 run: spec.run,
-                status: if out.incomplete.is_some() {
-                    Status::Diverged
-                } else {
-                    Status::Ok
-                },
+                status,
                 metrics: METRICS.iter().map(values).collect(),
-                message: out.incomplete.unwrap_or_default(),
+                message,
                 scheduler_idle: out.scheduler_idle,
             }
         }
-    }
+    })
 }
 
 /// Runs `spec`: in memory (metrics only) without `dir`, with the full outputs of `fractrack
-/// run` in `dir` (created, time series as `ts` says) with it; `observer` sees the samples its mode admits (a progress
-/// bar, a cancellation check: an error it returns stops the run, which is then `failed`).
+/// run` in `dir` (created, time series as `ts` says) with it; `cancel`, once set, stops the
+/// run, which is then not recorded (`None`).
 pub fn run_record(
     spec: &RunSpec,
     dir: Option<&Path>,
-    observer: Option<(&mut dyn Observer, ObserverMode)>,
+    cancel: Option<&AtomicBool>,
     ts: &TimeseriesOptions,
-) -> RunRecord {
+) -> Option<RunRecord> {
     let out = build(spec, ts).and_then(|b| {
         let mut run = Run::of(&b);
-        if let Some((o, mode)) = observer {
-            run = run.observe(o, mode);
+        if let Some(flag) = cancel {
+            run = run.cancel_on(flag);
         }
         if let Some(dir) = dir {
             fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
@@ -110,11 +113,24 @@ pub fn run_record(
 /// One run in memory (metrics only).
 pub fn run_metrics(spec: &RunSpec) -> RunRecord {
     run_record(spec, None, None, &TimeseriesOptions::default())
+        .unwrap_or_else(|| unreachable_interrupt(spec))
 }
 
 /// One run with the full outputs of `fractrack run` in `dir`, time series as `ts` says.
 pub fn run_full(spec: &RunSpec, dir: &Path, ts: &TimeseriesOptions) -> RunRecord {
-    run_record(spec, Some(dir), None, ts)
+    run_record(spec, Some(dir), None, ts).unwrap_or_else(|| unreachable_interrupt(spec))
+}
+
+/// The record of a run without a cancel flag that says it was interrupted (it cannot be):
+/// a failed run, so that nothing panics.
+fn unreachable_interrupt(spec: &RunSpec) -> RunRecord {
+    RunRecord {
+        run: spec.run,
+        status: Status::Failed,
+        metrics: vec![None; METRICS.len()],
+        message: "interrupted without a cancel flag".to_owned(),
+        scheduler_idle: false,
+    }
 }
 
 /// Where run `run`'s outputs go in a study directory: `DIR/runs/K`.

@@ -36,33 +36,9 @@ use fractrack_sim::scenario::toml_text;
 
 use crate::distribution::Distribution;
 use crate::error::StudyError;
-
-/// The grid axis naming the trajectory kind.
-pub const TRAJECTORY_AXIS: &str = "trajectory";
-/// The grid axis naming the controller (a kind or a file holding a `[controller]` table).
-pub const CONTROLLER_AXIS: &str = "controller";
-
-/// Which runs write their time series (docs/studies.md §2).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Timeseries {
-    /// none
-    None,
-    /// per cell, the run whose `rank_by` value is the cell's median (lower middle)
-    Representative,
-    /// every run
-    All,
-}
-
-impl Timeseries {
-    /// The study-file spelling.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Self::None => "none",
-            Self::Representative => "representative",
-            Self::All => "all",
-        }
-    }
-}
+pub use fractrack_results::study::{
+    CONTROLLER_AXIS, TRAJECTORY_AXIS, Timeseries, is_controller_file,
+};
 
 /// One `[grid]` key with its values, in file order.
 #[derive(Debug, Clone, PartialEq)]
@@ -461,11 +437,6 @@ fn written(dir: &Path, key: &str, value: &toml::Value) -> toml::Value {
         Some(s) if is_path_value(key, s) => toml::Value::String(written_path(dir, s)),
         _ => value.clone(),
     }
-}
-
-/// Whether a `controller` value names a file (it ends in `.toml`) rather than a kind.
-pub fn is_controller_file(value: &str) -> bool {
-    value.ends_with(".toml")
 }
 
 /// Whether a `trajectory` value names a waypoint file (`*.csv`, `t,x,y` rows: the trajectory

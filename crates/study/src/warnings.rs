@@ -16,8 +16,7 @@ use std::path::Path;
 use crate::error::StudyError;
 use crate::record::RunRecord;
 
-/// One row per run and warning.
-pub const WARNINGS_CSV: &str = "warnings.csv";
+pub use fractrack_results::study::WARNINGS_CSV;
 /// The warning of a run whose gain scheduler never fired (the `metrics.json` key).
 pub const SCHEDULER_IDLE: &str = "scheduler_idle";
 
@@ -107,7 +106,7 @@ pub fn keep(path: &Path, header: &str, recorded: impl Fn(u64) -> bool) -> Result
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::columns::Status;
+    use fractrack_results::study::Status;
 
     #[test]
     fn rows_read_back_and_resume_cuts_after_the_recorded_runs() {

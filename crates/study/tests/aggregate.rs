@@ -5,8 +5,8 @@ use std::path::Path;
 
 use fractrack_results::stats::ranking::rank_group;
 use fractrack_results::stats::summary::Summary;
+use fractrack_results::study::Status;
 use fractrack_study::aggregate::StudyStats;
-use fractrack_study::columns::Status;
 use fractrack_study::plan::Plan;
 use fractrack_study::record::{RunRecord, parse_runs_row, runs_row};
 use fractrack_study::study_file::StudyFile;

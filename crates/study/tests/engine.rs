@@ -4,7 +4,8 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use fractrack_study::columns::Status;
+use fractrack_results::study::Status;
+use fractrack_study::execute::StudyTermination;
 use fractrack_study::execute::execute;
 use fractrack_study::output::{self, Writer};
 use fractrack_study::plan::{Plan, RunSpec};
@@ -67,7 +68,7 @@ fn run_dir(plan: &Plan, dir: &Path, shard: Option<Shard>, resume: bool, threads:
         .unwrap();
     pool.install(|| {
         let mut w = Writer::open(plan, METRICS, dir, shard, resume).unwrap();
-        execute(plan, &mut w, fake, |_| {}).unwrap();
+        execute(plan, &mut w, |s| Some(fake(s)), |_| {}).unwrap();
     });
     if shard.is_none() {
         output::finalize(plan, METRICS, dir).unwrap();
@@ -248,19 +249,20 @@ fn a_panicking_run_is_a_failed_run() {
     let p = plan();
     let t = tmp();
     let mut w = Writer::open(&p, METRICS, t.path(), None, false).unwrap();
-    let counts = execute(
+    let (counts, termination) = execute(
         &p,
         &mut w,
         |s: &RunSpec| {
             if s.run == 5 {
                 panic!("boom {}", s.run)
             } else {
-                fake(s)
+                Some(fake(s))
             }
         },
         |_| {},
     )
     .unwrap();
+    assert_eq!(termination, StudyTermination::Finished);
     assert_eq!(counts.ok + counts.diverged + counts.failed, 42);
     let failures = fs::read_to_string(t.path().join("failures.csv")).unwrap();
     assert!(
@@ -268,4 +270,45 @@ fn a_panicking_run_is_a_failed_run() {
         "{failures}"
     );
     output::finalize(&p, METRICS, t.path()).unwrap();
+}
+
+#[test]
+fn an_interrupted_run_stops_the_study_at_a_prefix_that_resume_completes() {
+    let p = plan();
+    let whole = tmp();
+    run_dir(&p, whole.path(), None, false, 2);
+    let t = tmp();
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let (counts, termination) = pool.install(|| {
+            let mut w = Writer::open(&p, METRICS, t.path(), None, false).unwrap();
+            execute(
+                &p,
+                &mut w,
+                |s: &RunSpec| (s.run != 17).then(|| fake(s)),
+                |_| {},
+            )
+            .unwrap()
+        });
+        assert_eq!(termination, StudyTermination::Interrupted);
+        // runs 0 … 16 are recorded, nothing of 17 or after
+        assert_eq!(
+            counts.ok + counts.diverged + counts.failed,
+            17,
+            "{threads} threads"
+        );
+        let runs = fs::read_to_string(t.path().join("runs.csv")).unwrap();
+        assert_eq!(runs.lines().count(), 1 + 17, "{threads} threads");
+    }
+    run_dir(&p, t.path(), None, true, 2);
+    for f in ["runs.csv", "failures.csv", "summary.csv", "ranking.csv"] {
+        assert_eq!(
+            fs::read(whole.path().join(f)).unwrap(),
+            fs::read(t.path().join(f)).unwrap(),
+            "{f}"
+        );
+    }
 }

@@ -165,7 +165,7 @@ impl Objective {
             Ok(o) => o,
             Err(e) => return failed(format!("failed: {e}")),
         };
-        if let Some(reason) = out.incomplete {
+        if let Some(reason) = out.termination.incomplete() {
             return failed(format!("diverged: {reason}"));
         }
         let Some(m) = out.metrics else {

@@ -10,8 +10,8 @@ use fractrack_results::signal::{CLOSED_LOOP_SIGNALS, OPEN_LOOP_SIGNALS, Signal};
 use fractrack_sim::observer::ObserverMode;
 use fractrack_sim::scenario::Scenario;
 use fractrack_sim::study::Run;
+use fractrack_sim::termination::Termination;
 
-use super::study::{CHECK_EVERY, Cancel};
 use crate::error::Error;
 
 /// Where a scenario comes from.
@@ -49,7 +49,7 @@ pub struct Outcome {
 }
 
 /// Builds and runs `scenario`; `Err(Interrupted)` once `cancel` is set (checked every
-/// [`CHECK_EVERY`] samples).
+/// simulated second at dt = 1 ms).
 pub fn run(scenario: Scenario, cancel: &AtomicBool) -> Result<Outcome, Error> {
     let built = scenario.build()?;
     let signals: &'static [Signal] = if built.is_closed_loop() {
@@ -58,15 +58,13 @@ pub fn run(scenario: Scenario, cancel: &AtomicBool) -> Result<Outcome, Error> {
         &OPEN_LOOP_SIGNALS
     };
     let every = ObserverMode::Every(built.scenario().simulation.output_every);
-    let mut stop = Cancel(cancel);
-    let result = Run::of(&built)
-        .observe(&mut stop, ObserverMode::Every(CHECK_EVERY))
+    let out = Run::of(&built)
+        .cancel_on(cancel)
         .record(signals, every)
-        .execute();
-    if cancel.load(std::sync::atomic::Ordering::Relaxed) {
+        .execute()?;
+    if let Termination::Interrupted { .. } = out.termination {
         return Err(Error::Interrupted);
     }
-    let out = result?;
     let timeseries = signals
         .iter()
         .map(|s| (s, out.series.values(s).to_vec()))
@@ -78,7 +76,7 @@ pub fn run(scenario: Scenario, cancel: &AtomicBool) -> Result<Outcome, Error> {
     Ok(Outcome {
         timeseries,
         metrics,
-        incomplete: out.incomplete,
+        incomplete: out.termination.incomplete().map(str::to_owned),
         scenario: built.filled_toml()?,
         trajectory: out.trajectory,
         controller: out.controller,

@@ -1,43 +1,20 @@
 //! Studies through the study engine (`fractrack_study`): a whole study or one shard into a
 //! directory, and a merge of shard directories, exactly as `fractrack study` writes them
-//! (metrics only: the tables; time series of single runs come from [`super::run`]). A
-//! cancellation flag, checked by an observer every [`CHECK_EVERY`] samples of every run,
-//! stops a study early.
+//! (metrics only: the tables; time series of single runs come from [`super::run`]), through
+//! the study crate's one runner (`StudyRun`). A cancellation flag stops a study early.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 
-use fractrack_sim::SimError;
-use fractrack_sim::observer::{Observer, ObserverMode};
-use fractrack_sim::run::Sample;
-use fractrack_study::execute::{Counts, execute};
-use fractrack_study::output::{self, FAILURES_CSV, RANKING_CSV, RUNS_CSV, SUMMARY_CSV, Writer};
+use fractrack_study::output::{self, FAILURES_CSV, RANKING_CSV, RUNS_CSV, SUMMARY_CSV};
 use fractrack_study::plan::Plan;
-use fractrack_study::runner::{TimeseriesOptions, metric_keys, run_record};
+use fractrack_study::runner::metric_keys;
 use fractrack_study::shard::Shard;
 use fractrack_study::study_file::StudyFile;
+use fractrack_study::study_run::{Counts, StudyRun, StudyTermination};
 
 use super::table::{self, Table};
 use crate::error::Error;
-
-/// Samples between two checks of the cancellation flag (1 s of simulated time at dt = 1 ms).
-pub const CHECK_EVERY: usize = 1000;
-
-/// Stops a run (with an error) once `flag` is set.
-pub struct Cancel<'a>(pub &'a AtomicBool);
-
-impl Observer for Cancel<'_> {
-    fn observe(&mut self, _: &Sample) -> Result<(), SimError> {
-        if self.0.load(Ordering::Relaxed) {
-            Err(SimError::Output(std::io::Error::new(
-                std::io::ErrorKind::Interrupted,
-                "interrupted",
-            )))
-        } else {
-            Ok(())
-        }
-    }
-}
 
 /// A study file's plan: from its path, or from its text (`origin` names it in errors and
 /// relative paths start from its directory).
@@ -85,36 +62,23 @@ impl Tables {
 
 /// Runs the runs of `shard` (the whole study for `None`) of `plan` into `dir` on the current
 /// rayon pool: `study.toml`, `runs.csv`, `failures.csv`, `shard.txt` for a shard, and for the
-/// whole study the statistics. `Err(Interrupted)` once `cancel` is set.
+/// whole study the statistics. `Err(Interrupted)` once `cancel` is set (the directory then
+/// holds the runs finished before, which `fractrack study --resume` continues).
 pub fn run(
     plan: &Plan,
     dir: &Path,
     shard: Option<Shard>,
     cancel: &AtomicBool,
 ) -> Result<Counts, Error> {
-    let mut writer = Writer::open(plan, metric_keys(), dir, shard, false)?;
-    let counts = execute(
-        plan,
-        &mut writer,
-        |spec| {
-            let mut c = Cancel(cancel);
-            run_record(
-                spec,
-                None,
-                Some((&mut c, ObserverMode::Every(CHECK_EVERY))),
-                &TimeseriesOptions::default(),
-            )
-        },
-        |_| {},
-    )?;
-    drop(writer);
-    if cancel.load(Ordering::Relaxed) {
-        return Err(Error::Interrupted);
+    let outcome = StudyRun::new(plan, dir)
+        .shard(shard)
+        .tables_only()
+        .cancel_on(cancel)
+        .execute()?;
+    match outcome.termination {
+        StudyTermination::Finished => Ok(outcome.counts),
+        StudyTermination::Interrupted => Err(Error::Interrupted),
     }
-    if shard.is_none() {
-        output::finalize(plan, metric_keys(), dir)?;
-    }
-    Ok(counts)
 }
 
 /// Merges shard directories of one study (written by [`run`] or `fractrack study --shard`)
@@ -129,7 +93,7 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<(), Error> {
         what: format!("cannot create {}", out.display()),
         source,
     })?;
-    output::merge(&plan, metric_keys(), shards, out)?;
+    StudyRun::new(&plan, out).tables_only().merge(shards)?;
     Ok(())
 }
 

@@ -1,0 +1,189 @@
+//! The top of a study's page: its title, the counts and how to read it, the study's settings
+//! and the runs that are not ok.
+
+use std::fmt::Write as _;
+
+use fractrack_results::study::Status;
+use fractrack_results::study_dir::ListedRows;
+
+use super::groups::short_value;
+use super::{ALPHA, FAILURES_LISTED, Page};
+use crate::analysis::join_and;
+use crate::html::{STYLE, escape_html};
+
+/// The page's head and title.
+pub(super) fn head(page: &Page<'_>) -> String {
+    let (study, groups) = (&page.results.study, &page.groups);
+    let mut out = String::new();
+    let ctrl_labels: Vec<String> = groups
+        .first()
+        .map(|g| g.controllers.iter().map(|c| c.label.clone()).collect())
+        .unwrap_or_default();
+    let title = format!(
+        "Study {}: {} on {} group{}",
+        study.name,
+        join_and(&ctrl_labels.iter().map(String::as_str).collect::<Vec<_>>()),
+        groups.len(),
+        if groups.len() == 1 { "" } else { "s" }
+    );
+    let _ = write!(
+        out,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
+         <title>{t}</title>\n<style>{STYLE}td.num{{white-space:nowrap}}</style>\n</head>\n<body>\n<h1>{t}</h1>\n",
+        t = escape_html(&title)
+    );
+    out
+}
+
+/// The counts of runs, the warnings, and how to read the page.
+pub(super) fn notes(page: &Page<'_>) -> String {
+    let (results, reps, rank_metric) = (page.results, page.reps(), page.rank_metric());
+    let runs = &results.runs;
+    let mut out = String::new();
+    let count = |st: Status| {
+        (0..results.run_count())
+            .filter(|k| runs.status(*k) == st)
+            .count()
+    };
+    let (ok, diverged, failed) = (
+        count(Status::Ok),
+        count(Status::Diverged),
+        count(Status::Failed),
+    );
+    let _ = writeln!(
+        out,
+        "<p class=\"note\">{} runs: {} cells × {} replicate{}; {ok} ok, {diverged} diverged, \
+         {failed} failed. Controllers are ranked by {} [{}] (lower is better); every \
+         statement on this page is computed from runs.csv, summary.csv and ranking.csv \
+         (docs/studies.md §3).</p>",
+        results.run_count(),
+        results.cells.len(),
+        reps,
+        if reps == 1 { "" } else { "s" },
+        escape_html(rank_metric.label),
+        escape_html(rank_metric.unit)
+    );
+    // the runs whose gain scheduler never fired (warnings.csv, docs/studies.md §2)
+    let idle: Vec<String> = results.scheduler_idle.iter().map(u64::to_string).collect();
+    if !idle.is_empty() {
+        let more = if idle.len() > FAILURES_LISTED {
+            ", …"
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            out,
+            "<p class=\"note\"><b>{} run{} had a gain scheduler that never fired a rule</b> \
+             (run {}{more}; all in warnings.csv): every gain stayed at its output's default, \
+             so these were fixed-gain runs, and their metrics are those of that fixed-gain \
+             controller.</p>",
+            idle.len(),
+            if idle.len() == 1 { "" } else { "s" },
+            idle[..idle.len().min(FAILURES_LISTED)].join(", ")
+        );
+    }
+    if reps == 1 {
+        out.push_str(
+            "<p class=\"note\"><b>One replicate per cell:</b> there are no intervals and no \
+             tests (they need at least two replicates). The statements below compare single \
+             runs; they cannot say whether a difference is more than chance.</p>\n",
+        );
+    } else {
+        let _ = writeln!(
+            out,
+            "<p class=\"note\">How to read: <i>p_best</i> is the share of replicates in which \
+             a controller was best (a shared best split evenly). Differences are paired: the \
+             same replicate has the same robot, offsets and noise for every controller. A \
+             difference is one <i>this data supports</i> when its 95 % t-interval excludes 0 \
+             and its two-sided Wilcoxon signed-rank p-value, Holm-adjusted within the group, \
+             is below {ALPHA}; otherwise the controllers are <i>not distinguishable</i> with \
+             this data.</p>"
+        );
+        if reps < 6 {
+            let _ = writeln!(
+                out,
+                "<p class=\"note\"><b>{reps} replicates:</b> the smallest two-sided Wilcoxon \
+                 p-value of {reps} paired differences (without ties) is 2/2<sup>{reps}</sup> = {}, not below \
+                 {ALPHA}: no difference can be called supported with this few replicates (6 or \
+                 more are needed).</p>",
+                2.0 / f64::from(1u32 << reps.min(31))
+            );
+        }
+    }
+
+    out
+}
+
+/// The study's settings.
+pub(super) fn setup(page: &Page<'_>) -> String {
+    let (study, reps) = (&page.results.study, page.reps());
+    let mut out = String::new();
+    // setup
+    out.push_str("<h2>The study</h2>\n<table>\n");
+    let row = |out: &mut String, k: &str, v: &str| {
+        let _ = writeln!(
+            out,
+            "<tr><th>{}</th><td>{}</td></tr>",
+            escape_html(k),
+            escape_html(v)
+        );
+    };
+    row(&mut out, "name", &study.name);
+    row(&mut out, "seed", &study.seed.to_string());
+    row(&mut out, "replicates", &reps.to_string());
+    row(&mut out, "rank_by", study.rank_by.key);
+    row(&mut out, "timeseries", study.timeseries.as_str());
+    if let Some(base) = &study.base {
+        row(
+            &mut out,
+            "base",
+            &base
+                .file_name()
+                .map_or(String::new(), |f| f.to_string_lossy().into_owned()),
+        );
+    }
+    for g in &study.grid {
+        row(
+            &mut out,
+            &format!("[grid] {}", g.key),
+            &g.values
+                .iter()
+                .map(|v| short_value(v))
+                .collect::<Vec<_>>()
+                .join(", "),
+        );
+    }
+    for r in &study.random {
+        row(&mut out, &format!("[random] {}", r.key), &r.distribution);
+    }
+    out.push_str("</table>\n");
+    out
+}
+
+/// The runs that are not ok: the first of `failures.csv`.
+pub(super) fn failures(listed: &ListedRows) -> String {
+    let mut out = String::new();
+    if listed.failure_count > 0 {
+        let _ = writeln!(
+            out,
+            "<h2>Runs that are not ok</h2>\n<p>{} run(s) diverged or failed (failures.csv); \
+             they rank after every finite value and count in n_failed. The first {}:</p>\n\
+             <table>\n<tr><th>run</th><th>status</th><th>message</th></tr>",
+            listed.failure_count,
+            listed.failures.len()
+        );
+        for (r, s, m) in &listed.failures {
+            let _ = writeln!(
+                out,
+                "<tr><td class=\"num\">{}</td><td>{}</td><td>{}</td></tr>",
+                escape_html(r),
+                escape_html(s),
+                escape_html(m)
+            );
+        }
+        out.push_str("</table>\n");
+    }
+
+    out
+}

@@ -1,0 +1,230 @@
+//! The ranking of a group by `rank_by`, and one sentence per controller against the best.
+
+use std::fmt::Write as _;
+
+use fractrack_results::metric::Metric;
+use fractrack_results::study::{RankingRow, RunTable, StudyResults};
+
+use super::{ALPHA, Group, GroupController, Page, summary_of};
+use crate::analysis::join_and;
+use crate::claims::{GroupCase, Paired};
+use crate::html::escape_html;
+use crate::study_text::{estimate, p_text, percent, quantity};
+
+/// The section of group `g`.
+pub(super) fn section(page: &Page<'_>, g: &Group) -> String {
+    let rows: Vec<&RankingRow> = page
+        .results
+        .ranking
+        .iter()
+        .filter(|r| r.group == g.index)
+        .collect();
+    let mut out = String::new();
+    group_ranking(
+        &mut out,
+        page.results,
+        &page.results.runs,
+        page.reps(),
+        g,
+        &rows,
+        page.rank_metric(),
+    );
+    out
+}
+
+/// The ranking table and one sentence per controller against the best.
+fn group_ranking(
+    out: &mut String,
+    results: &StudyResults,
+    runs: &RunTable,
+    reps: u64,
+    g: &Group,
+    rows: &[&RankingRow],
+    m: &Metric,
+) {
+    let _ = writeln!(
+        out,
+        "<table>\n<tr><th>controller</th><th>mean rank</th><th>p_best</th><th>{l} mean \
+         [{u}], 95 % CI</th><th>{l} median</th><th>n (not ok)</th><th>difference to the best \
+         [{u}], 95 % CI</th><th>Wilcoxon p</th><th>Holm</th></tr>",
+        l = escape_html(m.label),
+        u = escape_html(m.unit)
+    );
+    let best = rows
+        .iter()
+        .find(|r| r.rank.is_best)
+        .and_then(|r| g.controllers.get(r.controller));
+    for r in rows {
+        let Some(c) = g.controllers.get(r.controller) else {
+            continue;
+        };
+        let s = summary_of(results, c.cell, m);
+        let mean = s.and_then(|s| s.summary.mean).map_or("–".to_owned(), |v| {
+            estimate(
+                v,
+                s.and_then(|s| s.summary.ci95_low),
+                s.and_then(|s| s.summary.ci95_high),
+                "",
+            )
+            .replace(", 95 % CI ", " ")
+        });
+        let median = s
+            .and_then(|s| s.summary.median)
+            .map_or("–".to_owned(), |v| quantity(v, ""));
+        let rk = &r.rank;
+        let diff = if rk.is_best {
+            "best".to_owned()
+        } else {
+            rk.mean_diff_vs_best.map_or("–".to_owned(), |d| {
+                estimate(d, rk.diff_ci95_low, rk.diff_ci95_high, "").replace(", 95 % CI ", " ")
+            })
+        };
+        let _ = writeln!(
+            out,
+            "<tr><td{} title=\"{}\">{}</td><td class=\"num\">{:.2}</td><td class=\"num\">{}</td><td \
+             class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{} ({})</td><td \
+             class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>",
+            if rk.is_best { " class=\"best\"" } else { "" },
+            escape_html(&c.axis),
+            escape_html(&c.label),
+            rk.mean_rank,
+            percent(rk.p_best),
+            escape_html(&mean),
+            escape_html(&median),
+            s.map_or(0, |s| s.summary.n),
+            s.map_or(0, |s| s.n_failed),
+            escape_html(&diff),
+            p_cell(rk.wilcoxon_p),
+            p_cell(rk.wilcoxon_p_holm)
+        );
+    }
+    out.push_str("</table>\n");
+    let Some(best) = best else {
+        return;
+    };
+    let valued = g
+        .controllers
+        .iter()
+        .any(|c| summary_of(results, c.cell, m).is_some_and(|s| s.summary.n > 0));
+    if !valued {
+        let _ = writeln!(
+            out,
+            "<p>No run of this group is ok with a value of {}: nothing to rank.</p>",
+            escape_html(m.label)
+        );
+        return;
+    }
+    out.push_str("<ul>\n");
+    let best_rank = rows
+        .iter()
+        .find(|r| r.rank.is_best)
+        .map_or(0.0, |r| r.rank.mean_rank);
+    let tied: Vec<&str> = rows
+        .iter()
+        .filter(|r| !r.rank.is_best && r.rank.mean_rank == best_rank)
+        .filter_map(|r| g.controllers.get(r.controller).map(|c| c.label.as_str()))
+        .collect();
+    let _ = writeln!(
+        out,
+        "<li>{} has the lowest mean rank by {}{}.</li>",
+        escape_html(&best.label),
+        escape_html(m.label),
+        if tied.is_empty() {
+            String::new()
+        } else {
+            escape_html(&format!(
+                ", tied with {} (the tie goes to the lower mean value, then the name)",
+                join_and(&tied)
+            ))
+        }
+    );
+    for r in rows.iter().filter(|r| !r.rank.is_best) {
+        let Some(c) = g.controllers.get(r.controller) else {
+            continue;
+        };
+        let _ = writeln!(
+            out,
+            "<li>{}</li>",
+            escape_html(&versus(best, c, r, runs, reps, g, m))
+        );
+    }
+    out.push_str("</ul>\n");
+}
+
+/// A p-value in a table cell: `0.002`, `< 0.001`, `–`.
+fn p_cell(p: Option<f64>) -> String {
+    match p {
+        None => "–".to_owned(),
+        p => p_text(p)
+            .trim_start_matches("p ")
+            .trim_start_matches("= ")
+            .to_owned(),
+    }
+}
+
+/// "B is better than C on G in 83 % of replicates; mean IAE difference …".
+pub(crate) fn versus(
+    best: &GroupController,
+    c: &GroupController,
+    r: &RankingRow,
+    runs: &RunTable,
+    reps: u64,
+    g: &Group,
+    m: &Metric,
+) -> String {
+    let case = GroupCase {
+        group: g,
+        runs,
+        replicates: reps,
+    };
+    let paired = Paired::of(&case, best.cell, c.cell, m.key);
+    let rk = &r.rank;
+    let on = g.title();
+    let (b, o) = (&best.label, &c.label);
+    if paired.d.is_empty() {
+        return format!(
+            "{b} and {o} were never both ok with a value of {} on {on}: no comparison.",
+            m.label
+        );
+    }
+    let Some(diff) = rk.mean_diff_vs_best else {
+        return format!("{b} and {o}: no paired difference.");
+    };
+    if reps == 1 {
+        let word = if diff > 0.0 {
+            "lower"
+        } else if diff < 0.0 {
+            "higher"
+        } else {
+            "the same"
+        };
+        return format!(
+            "{b} has a {word} {} than {o} on {on}: difference ({b} − {o}) {}. One replicate: \
+             no interval and no test, so this data cannot say whether the difference is more \
+             than chance.",
+            m.label,
+            quantity(-diff, m.unit)
+        );
+    }
+    let share = paired.better_share().unwrap_or(0.0);
+    let low = rk.diff_ci95_high.map(|h| -h);
+    let high = rk.diff_ci95_low.map(|l| -l);
+    let supported = rk.wilcoxon_p_holm.is_some_and(|p| p < ALPHA)
+        && (high.is_some_and(|h| h < 0.0) || low.is_some_and(|l| l > 0.0));
+    let verdict = if rk.wilcoxon_p_holm.is_none() && diff == 0.0 {
+        format!("{b} and {o} have the same {} in every replicate", m.label)
+    } else if supported {
+        "a difference this data supports".to_owned()
+    } else {
+        format!("{b} is not distinguishable from {o} with this data")
+    };
+    format!(
+        "{b} is better than {o} on {on} in {} of {} replicates; mean {} difference ({b} − {o}) \
+         {}, {} (Wilcoxon, Holm-adjusted): {verdict}.",
+        percent(share),
+        paired.d.len(),
+        m.label,
+        estimate(-diff, low, high, m.unit),
+        p_text(rk.wilcoxon_p_holm)
+    )
+}
