@@ -1,141 +1,20 @@
-//! Validation of a term's parameters.
+//! Validation of a term's parameters: each kind's requirements, on its parameters as the
+//! kinds' table names and orders them (see `kind.rs`).
 
 use crate::term::TermKind;
+use crate::term::kind::Parameters;
+
+/// A failed requirement: (parameter name, value, requirement).
+type Invalid = (&'static str, f64, &'static str);
+
+/// A requirement on one parameter, given its name and value.
+type Requirement = fn(&'static str, f64) -> Result<(), Invalid>;
 
 impl TermKind {
     /// Checks the parameters; on failure returns (parameter name, value, requirement).
     pub fn check(&self) -> Result<(), (&'static str, f64, &'static str)> {
-        fn not_nan(name: &'static str, v: f64) -> Result<(), (&'static str, f64, &'static str)> {
-            if v.is_nan() {
-                Err((name, v, "must not be NaN"))
-            } else {
-                Ok(())
-            }
-        }
-        fn finite(name: &'static str, v: f64) -> Result<(), (&'static str, f64, &'static str)> {
-            if v.is_finite() {
-                Ok(())
-            } else {
-                Err((name, v, "must be finite"))
-            }
-        }
-        fn nonzero(name: &'static str, v: f64) -> Result<(), (&'static str, f64, &'static str)> {
-            finite(name, v)?;
-            if v == 0.0 {
-                Err((name, v, "must not be 0"))
-            } else {
-                Ok(())
-            }
-        }
-        fn order(
-            names: &[&'static str],
-            vals: &[f64],
-        ) -> Result<(), (&'static str, f64, &'static str)> {
-            for (n, v) in names.iter().zip(vals) {
-                not_nan(n, *v)?;
-            }
-            for k in 1..vals.len() {
-                if vals[k] < vals[k - 1] {
-                    return Err((names[k], vals[k], "parameters must be in increasing order"));
-                }
-            }
-            Ok(())
-        }
-        match *self {
-            TermKind::Triangle { a, b, c } => order(&["a", "b", "c"], &[a, b, c]),
-            TermKind::Trapezoid { a, b, c, d } => order(&["a", "b", "c", "d"], &[a, b, c, d]),
-            TermKind::Rectangle { start, end } => order(&["start", "end"], &[start, end]),
-            TermKind::PiShape {
-                bottom_left,
-                top_left,
-                top_right,
-                bottom_right,
-            } => {
-                order(
-                    &["bottom_left", "top_left", "top_right", "bottom_right"],
-                    &[bottom_left, top_left, top_right, bottom_right],
-                )?;
-                for (n, v) in [
-                    ("bottom_left", bottom_left),
-                    ("top_left", top_left),
-                    ("top_right", top_right),
-                    ("bottom_right", bottom_right),
-                ] {
-                    finite(n, v)?;
-                }
-                Ok(())
-            }
-            TermKind::Gaussian { mean, sd } => {
-                finite("mean", mean)?;
-                nonzero("sd", sd)
-            }
-            TermKind::GaussianProduct {
-                mean_a,
-                sd_a,
-                mean_b,
-                sd_b,
-            } => {
-                finite("mean_a", mean_a)?;
-                nonzero("sd_a", sd_a)?;
-                finite("mean_b", mean_b)?;
-                nonzero("sd_b", sd_b)
-            }
-            TermKind::Bell {
-                center,
-                width,
-                slope,
-            } => {
-                finite("center", center)?;
-                nonzero("width", width)?;
-                finite("slope", slope)
-            }
-            TermKind::Sigmoid { inflection, slope } => {
-                finite("inflection", inflection)?;
-                finite("slope", slope)
-            }
-            TermKind::SigmoidDifference {
-                left,
-                rising,
-                falling,
-                right,
-            }
-            | TermKind::SigmoidProduct {
-                left,
-                rising,
-                falling,
-                right,
-            } => {
-                finite("left", left)?;
-                finite("rising", rising)?;
-                finite("falling", falling)?;
-                finite("right", right)
-            }
-            TermKind::Ramp { start, end } => {
-                finite("start", start)?;
-                finite("end", end)
-            }
-            TermKind::SShape { start, end } | TermKind::ZShape { start, end } => {
-                finite("start", start)?;
-                finite("end", end)?;
-                if end <= start {
-                    Err(("end", end, "must be greater than start"))
-                } else {
-                    Ok(())
-                }
-            }
-            TermKind::Spike { center, width } | TermKind::Cosine { center, width } => {
-                finite("center", center)?;
-                nonzero("width", width)
-            }
-            TermKind::Concave { inflection, end } => {
-                finite("inflection", inflection)?;
-                finite("end", end)
-            }
-            TermKind::Binary { start, direction } => {
-                not_nan("start", start)?;
-                not_nan("direction", direction)
-            }
-            TermKind::Discrete { ref points } => {
+        match self {
+            TermKind::Discrete { points } => {
                 if points.is_empty() {
                     return Err(("points", 0.0, "need at least one point"));
                 }
@@ -148,14 +27,106 @@ impl TermKind {
                 }
                 Ok(())
             }
-            TermKind::Constant { value } => not_nan("value", value),
-            TermKind::Linear { ref coefficients } => {
+            TermKind::Linear { coefficients } => {
                 for &c in coefficients {
                     finite("coefficient", c)?;
                 }
                 Ok(())
             }
             TermKind::Function { .. } => Ok(()),
+            kind => match kind.fixed_parameters() {
+                Some(p) => kind.check_fixed(&p),
+                None => Ok(()),
+            },
         }
     }
+
+    /// The requirements on the parameters `p` of a kind with a fixed number of them, checked
+    /// in fuzzylite's order.
+    fn check_fixed(&self, p: &Parameters) -> Result<(), Invalid> {
+        use TermKind as K;
+        match self {
+            K::Triangle { .. } | K::Trapezoid { .. } | K::Rectangle { .. } => {
+                all(p, not_nan)?;
+                increasing(p)
+            }
+            K::PiShape { .. } => {
+                all(p, not_nan)?;
+                increasing(p)?;
+                all(p, finite)
+            }
+            K::Gaussian { .. } | K::Spike { .. } | K::Cosine { .. } => each(p, &[finite, nonzero]),
+            K::GaussianProduct { .. } => each(p, &[finite, nonzero, finite, nonzero]),
+            K::Bell { .. } => each(p, &[finite, nonzero, finite]),
+            K::Sigmoid { .. }
+            | K::SigmoidDifference { .. }
+            | K::SigmoidProduct { .. }
+            | K::Ramp { .. }
+            | K::Concave { .. } => all(p, finite),
+            K::SShape { .. } | K::ZShape { .. } => {
+                all(p, finite)?;
+                let ((_, start), (name, end)) = (p.get(0), p.get(1));
+                if end <= start {
+                    Err((name, end, "must be greater than start"))
+                } else {
+                    Ok(())
+                }
+            }
+            K::Binary { .. } | K::Constant { .. } => all(p, not_nan),
+            K::Discrete { .. } | K::Linear { .. } | K::Function { .. } => Ok(()),
+        }
+    }
+}
+
+fn not_nan(name: &'static str, v: f64) -> Result<(), Invalid> {
+    if v.is_nan() {
+        Err((name, v, "must not be NaN"))
+    } else {
+        Ok(())
+    }
+}
+
+fn finite(name: &'static str, v: f64) -> Result<(), Invalid> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err((name, v, "must be finite"))
+    }
+}
+
+fn nonzero(name: &'static str, v: f64) -> Result<(), Invalid> {
+    finite(name, v)?;
+    if v == 0.0 {
+        Err((name, v, "must not be 0"))
+    } else {
+        Ok(())
+    }
+}
+
+/// `requirement` on every parameter, in order.
+fn all(p: &Parameters, requirement: Requirement) -> Result<(), Invalid> {
+    for (&name, &v) in p.names().iter().zip(p.values()) {
+        requirement(name, v)?;
+    }
+    Ok(())
+}
+
+/// `requirements[k]` on parameter `k`, in order (one requirement per parameter).
+fn each(p: &Parameters, requirements: &[Requirement]) -> Result<(), Invalid> {
+    debug_assert_eq!(requirements.len(), p.names().len(), "{:?}", p.names());
+    for ((&name, &v), requirement) in p.names().iter().zip(p.values()).zip(requirements) {
+        requirement(name, v)?;
+    }
+    Ok(())
+}
+
+/// Each parameter at least the one before.
+fn increasing(p: &Parameters) -> Result<(), Invalid> {
+    let (names, vals) = (p.names(), p.values());
+    for k in 1..vals.len() {
+        if vals[k] < vals[k - 1] {
+            return Err((names[k], vals[k], "parameters must be in increasing order"));
+        }
+    }
+    Ok(())
 }
