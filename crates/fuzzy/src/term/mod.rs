@@ -35,6 +35,7 @@ mod kind;
 mod membership;
 mod notation;
 mod points;
+mod shapes;
 #[cfg(test)]
 mod tests;
 
