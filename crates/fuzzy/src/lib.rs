@@ -124,7 +124,9 @@ pub mod model;
 pub mod norm;
 pub mod system;
 pub mod term;
+// systems the unit tests share: test code, kept out of the product tree
 #[cfg(test)]
+#[path = "../testing/systems.rs"]
 mod testing;
 
 pub use error::FuzzyError;

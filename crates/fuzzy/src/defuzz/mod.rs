@@ -40,7 +40,9 @@ mod crossings;
 mod exact;
 mod gauss_kronrod;
 mod line;
+// the frozen test oracle: test code, kept out of the product tree
 #[cfg(test)]
+#[path = "../../testing/oracle.rs"]
 mod oracle;
 mod pieces;
 pub(crate) mod quadrature;

@@ -1170,8 +1170,19 @@ mod tests {
         )
     }
 
+    /// Failures are kept beside this file, in `oracle.proptest-regressions` (proptest's
+    /// default place is parallel to `src/`, which this file is not in).
+    fn regressions() -> Option<alloc::boxed::Box<dyn proptest::test_runner::FailurePersistence>> {
+        Some(alloc::boxed::Box::new(
+            proptest::test_runner::FileFailurePersistence::WithSource("proptest-regressions"),
+        ))
+    }
+
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(1000))]
+        #![proptest_config(ProptestConfig {
+            failure_persistence: regressions(),
+            ..ProptestConfig::with_cases(1000)
+        })]
 
         #[test]
         fn paper_scheduler_agrees_with_the_old_centroid_anywhere(
@@ -1197,7 +1208,10 @@ mod tests {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(200))]
+        #![proptest_config(ProptestConfig {
+            failure_persistence: regressions(),
+            ..ProptestConfig::with_cases(200)
+        })]
 
         #[test]
         fn random_curved_outputs_agree_with_the_old_integrals(
