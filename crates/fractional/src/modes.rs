@@ -285,6 +285,33 @@ impl FirstWeights {
 }
 
 impl<const M: usize> ModeBank<M> {
+    /// The bank before [`Self::new`] fills it in: no modes, zero coefficients, before the first
+    /// sample. The one list of the fields' initial values ([`Self::reset`] clears the ones that
+    /// keep the input). `new` starts from it in place: a bank built as a struct literal of
+    /// groups of fields (tried: the coefficients, the input's memory) made the embedded
+    /// example's controller construction take 4.5 to 6.7 KB more stack (host build with its
+    /// profile), although the arithmetic is the same.
+    const EMPTY: Self = Self {
+        len: 0,
+        active: 0,
+        decay: [0.0; M],
+        rho: [0.0; M],
+        wa: [0.0; M],
+        wc: [0.0; M],
+        jump: [0.0; M],
+        state: [0.0; M],
+        out: [0.0; 3],
+        initial: 0.0,
+        first: [0.0; 2],
+        slope: false,
+        direct: 0.0,
+        phase: 0,
+        g0: 0.0,
+        g1: 0.0,
+        g2: 0.0,
+        g3: 0.0,
+    };
+
     /// A bank for the kernel `modes` (lags ≥ dt) with newest-interval moments `local`, driven as
     /// `drive`, plus a direct feed-through `direct · g_k`.
     pub(crate) fn new(
@@ -294,27 +321,11 @@ impl<const M: usize> ModeBank<M> {
         direct: f64,
         dt: f64,
     ) -> Self {
-        let slope = matches!(drive, Drive::Slope { .. });
-        let mut bank = Self {
-            len: modes.len,
-            active: modes.len.div_ceil(LANES).saturating_mul(LANES).min(M),
-            decay: [0.0; M],
-            rho: [0.0; M],
-            wa: [0.0; M],
-            wc: [0.0; M],
-            jump: [0.0; M],
-            state: [0.0; M],
-            out: [0.0; 3],
-            initial: 0.0,
-            first: [0.0; 2],
-            slope,
-            direct,
-            phase: 0,
-            g0: 0.0,
-            g1: 0.0,
-            g2: 0.0,
-            g3: 0.0,
-        };
+        let mut bank = Self::EMPTY;
+        bank.len = modes.len;
+        bank.active = modes.len.div_ceil(LANES).saturating_mul(LANES).min(M);
+        bank.slope = matches!(drive, Drive::Slope { .. });
+        bank.direct = direct;
         // Σⱼ eⱼ, Σⱼ cⱼ
         let mut sums = [0.0; 2];
         for j in 0..modes.len {
