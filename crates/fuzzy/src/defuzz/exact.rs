@@ -9,7 +9,7 @@ use crate::defuzz::quadrature::{Pending, REL_TOL, adaptive, roots};
 use crate::defuzz::scratch::Scratch;
 use crate::defuzz::sink::{Bisect, Moments, Sink};
 use crate::defuzz::tabulated;
-use crate::defuzz::{Activated, FuzzyOutput};
+use crate::defuzz::{Activated, FuzzyOutput, PlTable};
 use crate::norm::{SNorm, TNorm};
 
 fn is_linear_combination(agg: SNorm, acts: &[Activated]) -> bool {
@@ -96,6 +96,127 @@ fn line_piece(
     }
 }
 
+/// The fast path of [`walk`] for linear combinations of piecewise-linear terms: the straight
+/// pieces of every term were found at build time (`table`); only the intervals where an
+/// activated term is nonzero are visited.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn tabulated_walk(
+    sink: &mut impl Sink,
+    acts: &[Activated],
+    table: &PlTable,
+    agg: SNorm,
+    span: f64,
+    lines: &mut Buf<Line>,
+    cuts: &mut Buf<f64>,
+    stack: &mut Buf<Pending>,
+) {
+    let n = table.xs.len().saturating_sub(1);
+    let (mut lo, mut hi) = (n, 0usize);
+    for act in acts {
+        if let Some(&(first, end)) = table.spans.get(act.term) {
+            lo = lo.min(first);
+            hi = hi.max(end);
+        }
+    }
+    let mut pieces = 0usize;
+    for i in lo..hi {
+        let (Some(&a), Some(&b)) = (table.xs.get(i), table.xs.get(i + 1)) else {
+            continue;
+        };
+        lines.clear();
+        for act in acts {
+            if let Some(Some((y0, slope))) = table.lines.get(act.term * n + i) {
+                push(
+                    lines,
+                    Line::new(
+                        *y0,
+                        *slope,
+                        act.degree,
+                        act.implication.unwrap_or(TNorm::Minimum),
+                    ),
+                );
+            }
+        }
+        if !lines.is_empty() {
+            line_piece(
+                a,
+                b,
+                lines,
+                cuts,
+                agg,
+                true,
+                (0.0, 0.0),
+                span,
+                stack,
+                &mut pieces,
+                sink,
+            );
+        }
+    }
+}
+
+/// One piece `(a, b)` of [`walk`] where some activated term is curved: cut at the kinks
+/// (clipping crossings `μ_k(x) = w_k` for min implication and, for max aggregation, crossings
+/// of two activated terms), then adaptive quadrature of `f` (the aggregate) on each sub-piece.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn curved_piece(
+    a: f64,
+    b: f64,
+    acts: &[Activated],
+    out: &FuzzyOutput<'_>,
+    f: &impl Fn(f64) -> f64,
+    tol: (f64, f64),
+    cuts: &mut Buf<f64>,
+    stack: &mut Buf<Pending>,
+    pieces: &mut usize,
+    acc: &mut impl Sink,
+) {
+    let FuzzyOutput {
+        terms,
+        agg,
+        min,
+        max,
+        vars,
+        ..
+    } = *out;
+    let span = max - min;
+    cuts.clear();
+    push(cuts, a);
+    push(cuts, b);
+    let act = |k: usize, x: f64| -> f64 {
+        acts.get(k).map_or(0.0, |a| {
+            let t = terms
+                .get(a.term)
+                .map_or(f64::NAN, |t| t.membership(x, vars));
+            a.implication.unwrap_or(TNorm::Minimum).compute(t, a.degree)
+        })
+    };
+    let n = acts.len();
+    for k in 0..n {
+        let Some(ak) = acts.get(k) else { continue };
+        if ak.implication.unwrap_or(TNorm::Minimum) == TNorm::Minimum {
+            let t = terms.get(ak.term);
+            let g = |x: f64| t.map_or(0.0, |t| t.membership(x, vars)) - ak.degree;
+            roots(&g, a, b, cuts);
+        }
+        if matches!(agg, SNorm::Maximum) {
+            for l in (k + 1)..n {
+                roots(&|x: f64| act(k, x) - act(l, x), a, b, cuts);
+            }
+        }
+    }
+    cuts.sort_unstable_by(f64::total_cmp);
+    cuts.dedup();
+    for cw in cuts.windows(2) {
+        let [c, d] = *cw else { continue };
+        if d.partial_cmp(&c) == Some(core::cmp::Ordering::Greater) {
+            adaptive(f, c, d, tol, span, stack, pieces, acc);
+        }
+    }
+}
+
 /// Walks the aggregated set exactly, piece by piece in increasing abscissa, into `sink`.
 fn walk(sink: &mut impl Sink, out: &FuzzyOutput<'_>, sc: &mut Scratch) {
     let FuzzyOutput {
@@ -146,51 +267,8 @@ fn walk(sink: &mut impl Sink, out: &FuzzyOutput<'_>, sc: &mut Scratch) {
         });
     let linear = pl && is_linear_combination(agg, acts);
     if let (true, Some(table)) = (linear, table) {
-        // fast path: the pieces of every term were found at build time; only the intervals
-        // where an activated term is nonzero are visited
-        let n = table.xs.len().saturating_sub(1);
-        let (mut lo, mut hi) = (n, 0usize);
-        for act in acts {
-            if let Some(&(first, end)) = table.spans.get(act.term) {
-                lo = lo.min(first);
-                hi = hi.max(end);
-            }
-        }
-        let mut pieces = 0usize;
-        for i in lo..hi {
-            let (Some(&a), Some(&b)) = (table.xs.get(i), table.xs.get(i + 1)) else {
-                continue;
-            };
-            lines.clear();
-            for act in acts {
-                if let Some(Some((y0, slope))) = table.lines.get(act.term * n + i) {
-                    push(
-                        lines,
-                        Line::new(
-                            *y0,
-                            *slope,
-                            act.degree,
-                            act.implication.unwrap_or(TNorm::Minimum),
-                        ),
-                    );
-                }
-            }
-            if !lines.is_empty() {
-                line_piece(
-                    a,
-                    b,
-                    lines,
-                    cuts,
-                    agg,
-                    true,
-                    (0.0, 0.0),
-                    max - min,
-                    stack,
-                    &mut pieces,
-                    sink,
-                );
-            }
-        }
+        // fast path: the pieces of every term were found at build time
+        tabulated_walk(sink, acts, table, agg, max - min, lines, cuts, stack);
         return;
     }
 
@@ -233,41 +311,7 @@ fn walk(sink: &mut impl Sink, out: &FuzzyOutput<'_>, sc: &mut Scratch) {
             continue;
         }
         if !pl {
-            // cut at the kinks: clipping crossings μ_k(x) = w_k (min implication) and, for
-            // max/min aggregation, crossings of two activated terms
-            cuts.clear();
-            push(cuts, a);
-            push(cuts, b);
-            let act = |k: usize, x: f64| -> f64 {
-                acts.get(k).map_or(0.0, |a| {
-                    let t = terms
-                        .get(a.term)
-                        .map_or(f64::NAN, |t| t.membership(x, vars));
-                    a.implication.unwrap_or(TNorm::Minimum).compute(t, a.degree)
-                })
-            };
-            let n = acts.len();
-            for k in 0..n {
-                let Some(ak) = acts.get(k) else { continue };
-                if ak.implication.unwrap_or(TNorm::Minimum) == TNorm::Minimum {
-                    let t = terms.get(ak.term);
-                    let g = |x: f64| t.map_or(0.0, |t| t.membership(x, vars)) - ak.degree;
-                    roots(&g, a, b, cuts);
-                }
-                if matches!(agg, SNorm::Maximum) {
-                    for l in (k + 1)..n {
-                        roots(&|x: f64| act(k, x) - act(l, x), a, b, cuts);
-                    }
-                }
-            }
-            cuts.sort_unstable_by(f64::total_cmp);
-            cuts.dedup();
-            for cw in cuts.windows(2) {
-                let [c, d] = *cw else { continue };
-                if d.partial_cmp(&c) == Some(core::cmp::Ordering::Greater) {
-                    adaptive(&f, c, d, tol, span, stack, &mut pieces, acc);
-                }
-            }
+            curved_piece(a, b, acts, out, &f, tol, cuts, stack, &mut pieces, acc);
             continue;
         }
         // straight line of every activated term on (a, b), from two interior samples
