@@ -11,6 +11,7 @@ use crate::model::defuzzifier::{Integration, MAX_RESOLUTION};
 use crate::model::engine::Engine;
 use crate::model::rule::{MAX_ANTECEDENT_DEPTH, Rule, VariableRef};
 use crate::model::rule_block::{Activation, RuleBlock};
+use crate::model::variable::OutputVariable;
 use crate::norm::Hedge;
 use crate::term::{Term, TermKind};
 
@@ -36,67 +37,6 @@ impl Engine {
     /// Checks every reference, parameter and operator; the error names the culprit.
     pub fn validate(&self) -> Result<(), FuzzyError> {
         self.validate_names()?;
-        let check_name = |what: String, name: &str| -> Result<(), FuzzyError> {
-            let invalid = |reason| FuzzyError::InvalidName {
-                what: what.clone(),
-                name: name.to_string(),
-                reason,
-            };
-            let mut chars = name.chars();
-            match chars.next() {
-                None => return Err(invalid("must not be empty")),
-                Some(c) if c.is_ascii_digit() => {
-                    return Err(invalid("must not start with a digit"));
-                }
-                _ => {}
-            }
-            if name
-                .chars()
-                .any(|c| c.is_whitespace() || c == '(' || c == ')' || c == '#')
-            {
-                return Err(invalid("must not contain whitespace, parentheses or `#`"));
-            }
-            Ok(())
-        };
-        let check_terms = |var: &str, terms: &[Term], inputs: usize| -> Result<(), FuzzyError> {
-            for t in terms {
-                check_name(format!("term of variable `{var}`"), &t.name)?;
-                let param = |parameter, value, reason| FuzzyError::InvalidParameter {
-                    variable: var.to_string(),
-                    term: t.name.clone(),
-                    parameter,
-                    value,
-                    reason,
-                };
-                if !t.height.is_finite() {
-                    return Err(param("height", t.height, "must be finite"));
-                }
-                t.kind
-                    .check()
-                    .map_err(|(parameter, value, reason)| param(parameter, value, reason))?;
-                if let TermKind::Linear { coefficients } = &t.kind {
-                    if coefficients.len() != inputs && coefficients.len() != inputs + 1 {
-                        return Err(FuzzyError::LinearCoefficients {
-                            variable: var.to_string(),
-                            term: t.name.clone(),
-                            inputs,
-                            found: coefficients.len(),
-                        });
-                    }
-                }
-            }
-            Ok(())
-        };
-        let check_range = |var: &str, min: f64, max: f64| -> Result<(), FuzzyError> {
-            if min.is_nan() || max.is_nan() || min > max {
-                return Err(FuzzyError::InvalidRange {
-                    variable: var.to_string(),
-                    min,
-                    max,
-                });
-            }
-            Ok(())
-        };
         let n_in = self.inputs.len();
         // (duplicate names were refused by `validate_names` above)
         let check_variable = |what: &str, name: &str, (min, max), terms: &[Term]| {
@@ -109,40 +49,7 @@ impl Engine {
         }
         for v in &self.outputs {
             check_variable("output variable", &v.name, (v.min, v.max), &v.terms)?;
-            let out_err = |message: String| FuzzyError::InvalidOutput {
-                variable: v.name.clone(),
-                message,
-            };
-            if let Some(r) = v.defuzzifier.resolution() {
-                let integration = v.defuzzifier.integration();
-                let min = if integration == Some(Integration::Endpoints) {
-                    2
-                } else {
-                    1
-                };
-                if r < min || r > MAX_RESOLUTION {
-                    return Err(FuzzyError::InvalidResolution {
-                        variable: v.name.clone(),
-                        resolution: r,
-                        min,
-                        max: MAX_RESOLUTION,
-                    });
-                }
-                if !(v.min.is_finite() && v.max.is_finite() && v.min < v.max) {
-                    return Err(out_err(format!(
-                        "an integral defuzzifier needs a finite range with min < max, got [{}, {}]",
-                        v.min, v.max
-                    )));
-                }
-                let exact_rule = v.defuzzifier.rule().is_some_and(|r| r.has_exact());
-                if !exact_rule && integration == Some(Integration::Exact) {
-                    return Err(out_err(format!(
-                        "exact search is implemented for the centroid and the bisector, not \
-                         for {}; use Integration::Midpoint (fuzzylite) or Endpoints (MATLAB)",
-                        v.defuzzifier.fuzzylite_name()
-                    )));
-                }
-            }
+            check_defuzzifier(v)?;
         }
         if !(self.firing_threshold >= 0.0 && self.firing_threshold < 1.0) {
             return Err(FuzzyError::InvalidActivation {
@@ -332,4 +239,111 @@ impl Engine {
         }
         Ok(())
     }
+}
+
+/// A name usable in rules: not empty, not starting with a digit, without whitespace,
+/// parentheses or `#`.
+fn check_name(what: String, name: &str) -> Result<(), FuzzyError> {
+    let invalid = |reason| FuzzyError::InvalidName {
+        what: what.clone(),
+        name: name.to_string(),
+        reason,
+    };
+    let mut chars = name.chars();
+    match chars.next() {
+        None => return Err(invalid("must not be empty")),
+        Some(c) if c.is_ascii_digit() => {
+            return Err(invalid("must not start with a digit"));
+        }
+        _ => {}
+    }
+    if name
+        .chars()
+        .any(|c| c.is_whitespace() || c == '(' || c == ')' || c == '#')
+    {
+        return Err(invalid("must not contain whitespace, parentheses or `#`"));
+    }
+    Ok(())
+}
+
+/// The terms of variable `var` (of an engine of `inputs` inputs): names, heights, parameters.
+fn check_terms(var: &str, terms: &[Term], inputs: usize) -> Result<(), FuzzyError> {
+    for t in terms {
+        check_name(format!("term of variable `{var}`"), &t.name)?;
+        let param = |parameter, value, reason| FuzzyError::InvalidParameter {
+            variable: var.to_string(),
+            term: t.name.clone(),
+            parameter,
+            value,
+            reason,
+        };
+        if !t.height.is_finite() {
+            return Err(param("height", t.height, "must be finite"));
+        }
+        t.kind
+            .check()
+            .map_err(|(parameter, value, reason)| param(parameter, value, reason))?;
+        if let TermKind::Linear { coefficients } = &t.kind {
+            if coefficients.len() != inputs && coefficients.len() != inputs + 1 {
+                return Err(FuzzyError::LinearCoefficients {
+                    variable: var.to_string(),
+                    term: t.name.clone(),
+                    inputs,
+                    found: coefficients.len(),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A range `[min, max]` with `min ≤ max`.
+fn check_range(var: &str, min: f64, max: f64) -> Result<(), FuzzyError> {
+    if min.is_nan() || max.is_nan() || min > max {
+        return Err(FuzzyError::InvalidRange {
+            variable: var.to_string(),
+            min,
+            max,
+        });
+    }
+    Ok(())
+}
+
+/// The defuzzifier of output `v`: its resolution, and a range and a rule it can integrate.
+fn check_defuzzifier(v: &OutputVariable) -> Result<(), FuzzyError> {
+    let out_err = |message: String| FuzzyError::InvalidOutput {
+        variable: v.name.clone(),
+        message,
+    };
+    if let Some(r) = v.defuzzifier.resolution() {
+        let integration = v.defuzzifier.integration();
+        let min = if integration == Some(Integration::Endpoints) {
+            2
+        } else {
+            1
+        };
+        if r < min || r > MAX_RESOLUTION {
+            return Err(FuzzyError::InvalidResolution {
+                variable: v.name.clone(),
+                resolution: r,
+                min,
+                max: MAX_RESOLUTION,
+            });
+        }
+        if !(v.min.is_finite() && v.max.is_finite() && v.min < v.max) {
+            return Err(out_err(format!(
+                "an integral defuzzifier needs a finite range with min < max, got [{}, {}]",
+                v.min, v.max
+            )));
+        }
+        let exact_rule = v.defuzzifier.rule().is_some_and(|r| r.has_exact());
+        if !exact_rule && integration == Some(Integration::Exact) {
+            return Err(out_err(format!(
+                "exact search is implemented for the centroid and the bisector, not \
+                 for {}; use Integration::Midpoint (fuzzylite) or Endpoints (MATLAB)",
+                v.defuzzifier.fuzzylite_name()
+            )));
+        }
+    }
+    Ok(())
 }
