@@ -36,7 +36,7 @@ use fractrack_study::plan::Plan;
 use fractrack_study::study_file::StudyFile;
 
 use super::run::TimeseriesArgs;
-use fractrack_study::runner::{metric_keys, record};
+use fractrack_study::runner::record;
 use fractrack_study::study_run::StudyRun;
 
 /// Options of `fractrack paper`.
@@ -70,7 +70,7 @@ pub const FIGURE_EVERY: usize = 10;
 
 /// The plan of the paper's study: the 20 runs, trajectory-major in the paper's order.
 pub fn paper_plan() -> anyhow::Result<Plan> {
-    let study = StudyFile::parse(PAPER_STUDY, Path::new("studies/paper.toml"), metric_keys())?;
+    let study = StudyFile::parse(PAPER_STUDY, Path::new("studies/paper.toml"))?;
     Ok(Plan::new(study)?)
 }
 

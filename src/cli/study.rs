@@ -27,7 +27,7 @@ use fractrack_study::aggregate::StudyStats;
 use fractrack_study::output;
 use fractrack_study::plan::Plan;
 use fractrack_study::record::RunRecord;
-use fractrack_study::runner::{metric_keys, run_full};
+use fractrack_study::runner::run_full;
 use fractrack_study::shard::Shard;
 use fractrack_study::study_file::StudyFile;
 use fractrack_study::study_run::{Counts, StudyObserver, StudyRun, StudyTermination};
@@ -104,7 +104,7 @@ pub fn pool(threads: Option<usize>) -> anyhow::Result<rayon::ThreadPool> {
 }
 
 fn plan_of(path: &Path) -> anyhow::Result<Plan> {
-    let study = StudyFile::from_file(path, metric_keys())?;
+    let study = StudyFile::from_file(path)?;
     Ok(Plan::new(study)?)
 }
 
@@ -312,7 +312,7 @@ fn merge(
         .first()
         .context("merge needs at least one shard directory")?;
     let text = output::read_study_toml(first)?;
-    let study = StudyFile::parse(&text, &first.join(output::STUDY_TOML), metric_keys())?;
+    let study = StudyFile::parse(&text, &first.join(output::STUDY_TOML))?;
     let plan = Plan::new(study)?;
     let pool = pool(threads)?;
     let stats = pool.install(|| {

@@ -14,6 +14,7 @@ use std::collections::BTreeMap;
 use crate::plan::Plan;
 use crate::record::{RunRecord, opt_text, value_text};
 use crate::study_file::CONTROLLER_AXIS;
+use fractrack_results::metric::METRICS;
 use fractrack_results::stats::ranking::rank_group;
 use fractrack_results::stats::summary::SummaryAccumulator;
 use fractrack_results::study::{RankingRow, Status, SummaryRow};
@@ -44,15 +45,15 @@ pub struct StudyStats<'p> {
 }
 
 impl<'p> StudyStats<'p> {
-    /// For the runs of `plan` with `metric_keys` (in the order of the records' metrics).
-    pub fn new(plan: &'p Plan, metric_keys: &[&str]) -> Self {
-        let rank_by = metric_keys
+    /// For the runs of `plan` (the records' metrics in the order of [`METRICS`]).
+    pub fn new(plan: &'p Plan) -> Self {
+        let rank_by = METRICS
             .iter()
             .position(|m| *m == plan.study().rank_by)
             .unwrap_or(0);
         Self {
             plan,
-            metrics: metric_keys.len(),
+            metrics: METRICS.len(),
             rank_by,
             next: 0,
             cell: None,
@@ -194,7 +195,7 @@ impl<'p> StudyStats<'p> {
     }
 
     /// A `summary.csv` row as text (see [`crate::columns::summary_header`]).
-    pub fn summary_text(&self, row: &SummaryRow, metric_keys: &[&str]) -> Vec<String> {
+    pub fn summary_text(&self, row: &SummaryRow) -> Vec<String> {
         let s = &row.summary;
         let mut out: Vec<String> = self.plan.cells()[row.cell]
             .values
@@ -202,11 +203,9 @@ impl<'p> StudyStats<'p> {
             .map(value_text)
             .collect();
         out.push(
-            metric_keys
+            METRICS
                 .get(row.metric)
-                .copied()
-                .unwrap_or("")
-                .to_owned(),
+                .map_or(String::new(), |m| m.key.to_owned()),
         );
         out.push(s.n.to_string());
         out.push(row.n_failed.to_string());

@@ -2,6 +2,7 @@
 //! header of every file is made here, and so is its documentation.
 
 use crate::study_file::{CONTROLLER_AXIS, StudyFile};
+use fractrack_results::metric::METRICS;
 #[cfg(test)]
 use fractrack_results::study::Status;
 
@@ -151,12 +152,12 @@ fn names(cols: &[Column]) -> impl Iterator<Item = String> + '_ {
 }
 
 /// `runs.csv`: `run, replicate, seed, <grid keys>, <random keys>, status, <metrics>`.
-pub fn runs_header(study: &StudyFile, metric_keys: &[&str]) -> Vec<String> {
+pub fn runs_header(study: &StudyFile) -> Vec<String> {
     names(&RUNS_LEADING)
         .chain(study.grid.iter().map(|g| g.key.clone()))
         .chain(study.random.iter().map(|r| r.key.clone()))
         .chain(std::iter::once(RUNS_STATUS.name.to_owned()))
-        .chain(metric_keys.iter().map(|m| m.to_string()))
+        .chain(METRICS.iter().map(|m| m.key.to_owned()))
         .collect()
 }
 
@@ -205,12 +206,14 @@ mod tests {
             "[grid]\ntrajectory = [\"line\"]\ncontroller = [\"pid\"]\n\"controller.torque_limit\" = [3.0]\n\
              [random]\n\"robot.mass\" = { dist = \"uniform\", low = 1.0, high = 2.0 }\n",
             Path::new("/tmp/s.toml"),
-            &["iae", "ise"],
         )
         .unwrap();
         assert_eq!(
-            runs_header(&s, &["iae", "ise"]).join(","),
-            "run,replicate,seed,trajectory,controller,controller.torque_limit,robot.mass,status,iae,ise"
+            runs_header(&s).join(","),
+            format!(
+                "run,replicate,seed,trajectory,controller,controller.torque_limit,robot.mass,status,{}",
+                fractrack_results::metric::metric_keys().replace(", ", ",")
+            )
         );
         assert_eq!(
             summary_header(&s).join(","),

@@ -33,6 +33,7 @@ use crate::record::{RunRecord, failures_row, parse_runs_row, runs_row};
 use crate::runner::TimeseriesOptions;
 use crate::shard::{Shard, check_cover};
 use crate::warnings;
+use fractrack_results::metric::METRICS;
 use fractrack_results::study::Status;
 
 /// The filled-in study.
@@ -70,7 +71,6 @@ fn write_atomic(path: &Path, text: &str) -> Result<(), StudyError> {
 /// Appends runs to a study directory, in run order.
 pub struct Writer<'p> {
     plan: &'p Plan,
-    metric_keys: Vec<String>,
     runs: BufWriter<File>,
     failures: BufWriter<File>,
     runs_path: PathBuf,
@@ -96,13 +96,12 @@ impl<'p> Writer<'p> {
     /// time-series format is the plan's own ([`runs_format`] without `--format`).
     pub fn open(
         plan: &'p Plan,
-        metric_keys: &[&str],
         dir: &Path,
         shard: Option<Shard>,
         resume: bool,
     ) -> Result<Self, StudyError> {
         let format = runs_format(plan, &TimeseriesOptions::default());
-        Self::open_as(plan, metric_keys, dir, shard, resume, format)
+        Self::open_as(plan, dir, shard, resume, format)
     }
 
     /// [`Writer::open`] for a study whose time series are in `format` (`runs.parquet` is
@@ -110,7 +109,6 @@ impl<'p> Writer<'p> {
     /// fractrack's is removed now).
     pub fn open_as(
         plan: &'p Plan,
-        metric_keys: &[&str],
         dir: &Path,
         shard: Option<Shard>,
         resume: bool,
@@ -123,7 +121,7 @@ impl<'p> Writer<'p> {
         let failures_path = dir.join(FAILURES_CSV);
         let warnings_path = dir.join(warnings::WARNINGS_CSV);
         let warnings_header = csv_line(&columns::warnings_header());
-        let runs_header = csv_line(&columns::runs_header(plan.study(), metric_keys));
+        let runs_header = csv_line(&columns::runs_header(plan.study()));
         let failures_header = csv_line(&columns::failures_header());
         let runs_of = shard.unwrap_or(Shard::WHOLE);
         let count = runs_of.count(plan.len());
@@ -132,7 +130,7 @@ impl<'p> Writer<'p> {
         if resuming {
             let existing = fs::read_to_string(&study_path).map_err(io(&study_path))?;
             // the same study, wherever its files were (StudyFile::same_study)
-            if !plan.study().same_study(&existing, &study_path, metric_keys) {
+            if !plan.study().same_study(&existing, &study_path) {
                 return Err(StudyError::Shards {
                     message: format!(
                         "--resume: {} holds another study (its study.toml differs)",
@@ -156,7 +154,7 @@ impl<'p> Writer<'p> {
                     ),
                 });
             }
-            done = keep_recorded(plan, metric_keys, runs_of, &runs_path, &failures_path)?;
+            done = keep_recorded(plan, runs_of, &runs_path, &failures_path)?;
             if let Some(done) = done {
                 // the warnings of the runs kept (the shard's first `done`)
                 let recorded = |run: u64| {
@@ -189,7 +187,7 @@ impl<'p> Writer<'p> {
         let parquet = format == TimeseriesFormat::Parquet;
         let next = done.unwrap_or(0);
         if parquet && next == count {
-            write_runs_parquet(plan, metric_keys, dir)?;
+            write_runs_parquet(plan, dir)?;
         }
         let append = |p: &Path| {
             OpenOptions::new()
@@ -200,7 +198,6 @@ impl<'p> Writer<'p> {
         };
         Ok(Self {
             plan,
-            metric_keys: metric_keys.iter().map(|k| (*k).to_owned()).collect(),
             runs: append(&runs_path)?,
             failures: append(&failures_path)?,
             warnings: append(&warnings_path)?,
@@ -239,9 +236,9 @@ impl<'p> Writer<'p> {
         }
         let mut padded;
         let mut record = record;
-        if record.metrics.len() != self.metric_keys.len() {
+        if record.metrics.len() != METRICS.len() {
             padded = record.clone();
-            padded.metrics.resize(self.metric_keys.len(), None);
+            padded.metrics.resize(METRICS.len(), None);
             record = &padded;
         }
         let spec = self
@@ -268,8 +265,7 @@ impl<'p> Writer<'p> {
             .map_err(io(&self.runs_path))?;
         self.next += 1;
         if self.parquet && self.next == self.count {
-            let keys: Vec<&str> = self.metric_keys.iter().map(String::as_str).collect();
-            write_runs_parquet(self.plan, &keys, &self.dir)?;
+            write_runs_parquet(self.plan, &self.dir)?;
         }
         Ok(())
     }
@@ -317,7 +313,6 @@ fn complete_rows(
 /// its header (the study was stopped as it started: start again).
 fn keep_recorded(
     plan: &Plan,
-    metric_keys: &[&str],
     shard: Shard,
     runs_path: &Path,
     failures_path: &Path,
@@ -326,8 +321,7 @@ fn keep_recorded(
         return Ok(None);
     }
     // runs.csv: the complete rows that are the shard's runs in order
-    let metrics = metric_keys.len();
-    let runs_header = columns::runs_header(plan.study(), metric_keys);
+    let runs_header = columns::runs_header(plan.study());
     let Some(mut reader) = complete_rows(runs_path, &runs_header)? else {
         return Ok(None);
     };
@@ -341,7 +335,7 @@ fn keep_recorded(
             _ => break,
         }
         let row: Vec<String> = record.iter().map(str::to_owned).collect();
-        match parse_runs_row(plan, &row, metrics) {
+        match parse_runs_row(plan, &row) {
             Ok(r) if r.run == shard.k + statuses.len() as u64 * shard.n => {
                 statuses.push((r.run, r.status))
             }
@@ -395,11 +389,7 @@ fn keep_recorded(
 
 /// Reads a complete study's `runs.csv` back (streamed) and writes `summary.csv` and
 /// `ranking.csv`; returns the statistics (with each cell's representative run).
-pub fn finalize<'p>(
-    plan: &'p Plan,
-    metric_keys: &[&str],
-    dir: &Path,
-) -> Result<StudyStats<'p>, StudyError> {
+pub fn finalize<'p>(plan: &'p Plan, dir: &Path) -> Result<StudyStats<'p>, StudyError> {
     let runs_path = dir.join(RUNS_CSV);
     let file = File::open(&runs_path).map_err(io(&runs_path))?;
     let mut reader = csv::ReaderBuilder::new()
@@ -408,7 +398,7 @@ pub fn finalize<'p>(
     let bad = |message: String| StudyError::Shards {
         message: format!("{}: {message}", runs_path.display()),
     };
-    let want = columns::runs_header(plan.study(), metric_keys);
+    let want = columns::runs_header(plan.study());
     let header: Vec<String> = reader
         .headers()
         .map_err(|e| bad(e.to_string()))?
@@ -421,14 +411,14 @@ pub fn finalize<'p>(
             header.join(",")
         )));
     }
-    let mut stats = StudyStats::new(plan, metric_keys);
+    let mut stats = StudyStats::new(plan);
     let mut record = csv::StringRecord::new();
     while reader
         .read_record(&mut record)
         .map_err(|e| bad(e.to_string()))?
     {
         let row: Vec<String> = record.iter().map(str::to_owned).collect();
-        let r = parse_runs_row(plan, &row, metric_keys.len()).map_err(bad)?;
+        let r = parse_runs_row(plan, &row).map_err(bad)?;
         stats
             .push(&r)
             .map_err(|expected| bad(format!("run {} where run {expected} belongs", r.run)))?;
@@ -441,7 +431,7 @@ pub fn finalize<'p>(
     }
     let mut summary = csv_line(&columns::summary_header(plan.study()));
     for row in stats.summary() {
-        summary += &csv_line(&stats.summary_text(row, metric_keys));
+        summary += &csv_line(&stats.summary_text(row));
     }
     write_atomic(&dir.join(SUMMARY_CSV), &summary)?;
     let mut ranking = csv_line(&columns::ranking_header(plan.study()));
@@ -475,7 +465,6 @@ pub fn read_study_toml(dir: &Path) -> Result<String, StudyError> {
 /// error naming one of each.
 pub fn merge<'p>(
     plan: &'p Plan,
-    metric_keys: &[&str],
     shard_dirs: &[PathBuf],
     out: &Path,
 ) -> Result<StudyStats<'p>, StudyError> {
@@ -486,7 +475,7 @@ pub fn merge<'p>(
         // the same study, wherever each shard's files were (StudyFile::same_study)
         if !plan
             .study()
-            .same_study(&read_study_toml(dir)?, &dir.join(STUDY_TOML), metric_keys)
+            .same_study(&read_study_toml(dir)?, &dir.join(STUDY_TOML))
         {
             return Err(StudyError::Shards {
                 message: format!(
@@ -551,10 +540,7 @@ pub fn merge<'p>(
         let p = f.path().to_owned();
         f.write_all(line.as_bytes()).map_err(io(&p))
     };
-    w(
-        &mut runs_out,
-        csv_line(&columns::runs_header(plan.study(), metric_keys)),
-    )?;
+    w(&mut runs_out, csv_line(&columns::runs_header(plan.study())))?;
     w(&mut failures_out, csv_line(&columns::failures_header()))?;
     let mut record = csv::StringRecord::new();
     for run in 0..plan.len() {
@@ -571,7 +557,7 @@ pub fn merge<'p>(
             return Err(short(RUNS_CSV));
         }
         let row: Vec<String> = record.iter().map(str::to_owned).collect();
-        let r = parse_runs_row(plan, &row, metric_keys.len()).map_err(|m| StudyError::Shards {
+        let r = parse_runs_row(plan, &row).map_err(|m| StudyError::Shards {
             message: format!("{}/{RUNS_CSV}: {m}", s.name),
         })?;
         if r.run != run {
@@ -615,11 +601,11 @@ pub fn merge<'p>(
     failures_out.commit()?;
     warnings_out.commit()?;
     if parquet {
-        write_runs_parquet(plan, metric_keys, out)?;
+        write_runs_parquet(plan, out)?;
     } else {
         fractrack_results::manifest::remove_if_ours(&out.join(RUNS_PARQUET))?;
     }
-    finalize(plan, metric_keys, out)
+    finalize(plan, out)
 }
 
 /// Copies the files of a shard's run directory `from` into the merged run directory `to`

@@ -29,7 +29,7 @@
 use std::fs::File;
 use std::path::Path;
 
-use fractrack_results::metric::Metric;
+use fractrack_results::metric::METRICS;
 use fractrack_results::parquet::{Column, ColumnType, TableWriter, Value};
 use fractrack_results::signal::TimeseriesFormat;
 use fractrack_results::writer::{AtomicFile, WriteError};
@@ -100,7 +100,7 @@ fn random_type(d: &Distribution) -> ColumnType {
 }
 
 /// The columns of `runs.parquet`: the names of [`columns::runs_header`], in its order.
-pub fn runs_columns(plan: &Plan, metric_keys: &[&str]) -> Vec<Column> {
+pub fn runs_columns(plan: &Plan) -> Vec<Column> {
     let study = plan.study();
     let scenario_unit = "the scenario key's (docs/scenario-file.md)";
     let mut cols: Vec<Column> = RUNS_LEADING
@@ -130,10 +130,11 @@ pub fn runs_columns(plan: &Plan, metric_keys: &[&str]) -> Vec<Column> {
         unit: "1".to_owned(),
         meaning: RUNS_STATUS.doc.to_owned(),
     });
-    cols.extend(metric_keys.iter().map(|k| {
-        let m = Metric::named(k);
+    cols.extend(METRICS.iter().map(|metric| {
+        let k = metric.key;
+        let m = Some(metric);
         Column {
-            name: (*k).to_owned(),
+            name: k.to_owned(),
             kind: ColumnType::NullableDouble,
             unit: m.map_or(String::new(), |m| m.unit.to_owned()),
             meaning: m.map_or(String::new(), |m| {
@@ -144,9 +145,7 @@ pub fn runs_columns(plan: &Plan, metric_keys: &[&str]) -> Vec<Column> {
     debug_assert!(
         cols.iter()
             .map(|c| c.name.as_str())
-            .eq(columns::runs_header(study, metric_keys)
-                .iter()
-                .map(String::as_str))
+            .eq(columns::runs_header(study).iter().map(String::as_str))
     );
     cols
 }
@@ -170,7 +169,7 @@ fn write_error(path: &Path, source: std::io::Error) -> StudyError {
 
 /// Writes `dir/runs.parquet` from `dir/runs.csv` (streamed; see the module docs). Every row
 /// is checked against the plan as [`parse_runs_row`] does.
-pub fn write_runs_parquet(plan: &Plan, metric_keys: &[&str], dir: &Path) -> Result<(), StudyError> {
+pub fn write_runs_parquet(plan: &Plan, dir: &Path) -> Result<(), StudyError> {
     let csv_path = dir.join(crate::output::RUNS_CSV);
     let dest = dir.join(RUNS_PARQUET);
     let file = File::open(&csv_path).map_err(|source| StudyError::Read {
@@ -183,7 +182,7 @@ pub fn write_runs_parquet(plan: &Plan, metric_keys: &[&str], dir: &Path) -> Resu
     let bad = |message: String| StudyError::Shards {
         message: format!("{}: {message}", csv_path.display()),
     };
-    let cols = runs_columns(plan, metric_keys);
+    let cols = runs_columns(plan);
     let header_ok = reader
         .headers()
         .is_ok_and(|h| h.iter().eq(cols.iter().map(|c| c.name.as_str())));
@@ -201,7 +200,7 @@ pub fn write_runs_parquet(plan: &Plan, metric_keys: &[&str], dir: &Path) -> Resu
     {
         row_text.clear();
         row_text.extend(record.iter().map(str::to_owned));
-        let r = parse_runs_row(plan, &row_text, metric_keys.len()).map_err(bad)?;
+        let r = parse_runs_row(plan, &row_text).map_err(bad)?;
         let values = kinds
             .iter()
             .zip(&row_text)

@@ -6,6 +6,7 @@
 //! value, strings without quotes.
 
 use crate::plan::{Plan, RunSpec};
+use fractrack_results::metric::METRICS;
 use fractrack_results::study::Status;
 
 /// What a run gave: its status, its metrics (in the order of the metric keys; `None` =
@@ -73,8 +74,9 @@ pub fn failures_row(record: &RunRecord) -> Option<Vec<String>> {
 
 /// Reads a `runs.csv` row back, checking it against the plan (its replicate, seed, grid and
 /// random values must be the plan's: a row of another study is refused); the message (which
-/// `runs.csv` does not hold) is left empty. `metrics` is the number of metric columns.
-pub fn parse_runs_row(plan: &Plan, row: &[String], metrics: usize) -> Result<RunRecord, String> {
+/// `runs.csv` does not hold) is left empty. The metric columns are those of [`METRICS`].
+pub fn parse_runs_row(plan: &Plan, row: &[String]) -> Result<RunRecord, String> {
+    let metrics = METRICS.len();
     let run: u64 = row
         .first()
         .and_then(|r| r.parse().ok())

@@ -10,7 +10,7 @@ use std::io::BufReader;
 use std::path::Path;
 
 use fractrack_results::ResultsError;
-use fractrack_results::metric::{METRICS, Metric};
+use fractrack_results::metric::Metric;
 use fractrack_results::study::{
     CellResults, GridAxis, RandomAxis, RunTable, StudyInfo, StudyResults, TwoLoop, WARNINGS_CSV,
 };
@@ -47,7 +47,7 @@ pub fn collect(
     kept: &[Metric],
 ) -> Result<StudyResults, StudyError> {
     let s = plan.study();
-    let rank_by = *Metric::named(&s.rank_by).unwrap_or(&METRICS[0]);
+    let rank_by = s.rank_by;
     let study = StudyInfo {
         name: s.name.clone(),
         seed: s.seed,
@@ -153,7 +153,7 @@ fn run_table(plan: &Plan, dir: &Path, keep: &[Metric]) -> Result<RunTable, Study
     {
         row.clear();
         row.extend(record.iter().map(str::to_owned));
-        let r = parse_runs_row(plan, &row, METRICS.len()).map_err(bad)?;
+        let r = parse_runs_row(plan, &row).map_err(bad)?;
         if r.run != table.len() as u64 {
             return Err(bad(format!("run {} where run {} belongs", r.run, table.len())).into());
         }

@@ -20,12 +20,6 @@ use crate::record::RunRecord;
 use crate::study_file::Timeseries;
 use fractrack_results::study::Status;
 
-/// The metric keys, in the order of `metrics.json` (the columns of `runs.csv`).
-pub fn metric_keys() -> &'static [&'static str] {
-    static KEYS: std::sync::OnceLock<Vec<&'static str>> = std::sync::OnceLock::new();
-    KEYS.get_or_init(|| METRICS.iter().map(|m| m.key).collect())
-}
-
 /// Time-series options given for every run of a study from outside its files (the command
 /// line's `--format` and `--output-every`): each, when set, replaces the run scenario's
 /// `simulation.timeseries_format` or `simulation.output_every`. They change what a run writes,
@@ -146,7 +140,7 @@ pub fn finish<'p>(
     out: &Path,
     ts: &TimeseriesOptions,
 ) -> Result<StudyStats<'p>, StudyError> {
-    let stats = crate::output::finalize(plan, metric_keys(), out)?;
+    let stats = crate::output::finalize(plan, out)?;
     if plan.study().timeseries == Timeseries::Representative {
         use rayon::prelude::*;
         let reps: Vec<u64> = stats.representative().iter().flatten().copied().collect();

@@ -36,6 +36,7 @@ use fractrack_sim::scenario::toml_text;
 
 use crate::distribution::Distribution;
 use crate::error::StudyError;
+use fractrack_results::metric::{self, Metric, metric_keys};
 pub use fractrack_results::study::{
     CONTROLLER_AXIS, TRAJECTORY_AXIS, Timeseries, is_controller_file,
 };
@@ -76,7 +77,7 @@ pub struct StudyFile {
     /// `[study] replicates`
     pub replicates: u64,
     /// `[study] rank_by`
-    pub rank_by: String,
+    pub rank_by: Metric,
     /// `[study] timeseries`
     pub timeseries: Timeseries,
     /// `[study] base`, absolute
@@ -92,19 +93,19 @@ type Leaf = (usize, String, toml::Value);
 
 impl StudyFile {
     /// Reads and checks a study file; `metric_keys` are the keys `rank_by` may name.
-    pub fn from_file(path: &Path, metric_keys: &[&str]) -> Result<Self, StudyError> {
+    pub fn from_file(path: &Path) -> Result<Self, StudyError> {
         // bounded: a file without line ends (`/dev/zero`) is refused naming the line
         let text =
             fractrack_results::limits::read_text(path).map_err(|source| StudyError::Read {
                 path: path.to_owned(),
                 source,
             })?;
-        Self::parse(&text, path, metric_keys)
+        Self::parse(&text, path)
     }
 
     /// Checks the text of a study file; `path` names it in errors, gives the default name
     /// (its stem) and the directory relative paths start from.
-    pub fn parse(text: &str, path: &Path, metric_keys: &[&str]) -> Result<Self, StudyError> {
+    pub fn parse(text: &str, path: &Path) -> Result<Self, StudyError> {
         let path = std::path::absolute(path).unwrap_or_else(|_| path.to_owned());
         let origin = path.display().to_string();
         let dir = path.parent().unwrap_or(Path::new("/")).to_owned();
@@ -152,7 +153,7 @@ impl StudyFile {
             dir: dir.clone(),
             seed: 0,
             replicates: 1,
-            rank_by: "iae".to_owned(),
+            rank_by: metric::IAE,
             timeseries: Timeseries::Representative,
             base: None,
             grid: Vec::new(),
@@ -177,12 +178,12 @@ impl StudyFile {
                         Some(r) if r >= 1 => study.replicates = r as u64,
                         _ => return Err(bad("must be an integer ≥ 1")),
                     },
-                    "rank_by" => match v.as_str() {
-                        Some(s) if metric_keys.contains(&s) => study.rank_by = s.to_owned(),
-                        _ => {
+                    "rank_by" => match v.as_str().and_then(Metric::named) {
+                        Some(m) => study.rank_by = *m,
+                        None => {
                             return Err(bad(&format!(
                                 "must be a metric key (one of {})",
-                                metric_keys.join(", ")
+                                metric_keys()
                             )));
                         }
                     },
@@ -215,17 +216,6 @@ impl StudyFile {
         }
         let dir = study.dir.clone();
         study.base = base.map(|b| absolute(&dir, &b));
-        if !metric_keys.contains(&study.rank_by.as_str()) {
-            return Err(StudyError::Missing {
-                origin: origin.clone(),
-                key: "[study] rank_by".to_owned(),
-                message: format!(
-                    "the default \"{}\" is not a metric key (one of {})",
-                    study.rank_by,
-                    metric_keys.join(", ")
-                ),
-            });
-        }
 
         // [grid]
         if let Some(t) = section("grid")? {
@@ -338,8 +328,8 @@ impl StudyFile {
     /// Whether `text` (a `study.toml`, read from `path`) is this study, written in this
     /// directory or another: the same [`StudyFile::portable_toml`]. `--resume` and `study
     /// merge` accept only the same study.
-    pub fn same_study(&self, text: &str, path: &Path, metric_keys: &[&str]) -> bool {
-        StudyFile::parse(text, path, metric_keys)
+    pub fn same_study(&self, text: &str, path: &Path) -> bool {
+        StudyFile::parse(text, path)
             .is_ok_and(|other| other.portable_toml() == self.portable_toml())
     }
 
@@ -367,7 +357,7 @@ impl StudyFile {
         out += &format!("name = {}\n", q(&self.name));
         out += &format!("seed = {}\n", self.seed);
         out += &format!("replicates = {}\n", self.replicates);
-        out += &format!("rank_by = {}\n", q(&self.rank_by));
+        out += &format!("rank_by = {}\n", q(self.rank_by.key));
         out += &format!("timeseries = {}\n", q(self.timeseries.as_str()));
         if let Some(b) = &self.base {
             let b = b.display().to_string();
@@ -640,10 +630,8 @@ pub(crate) fn distribution_toml(d: &Distribution) -> String {
 mod tests {
     use super::*;
 
-    const METRICS: &[&str] = &["iae", "ise"];
-
     fn parse(text: &str) -> Result<StudyFile, StudyError> {
-        StudyFile::parse(text, Path::new("/tmp/studies/s.toml"), METRICS)
+        StudyFile::parse(text, Path::new("/tmp/studies/s.toml"))
     }
 
     fn err(text: &str) -> String {
@@ -660,7 +648,7 @@ mod tests {
         )
         .unwrap();
         assert_eq!((s.name.as_str(), s.seed, s.replicates), ("s", 0, 1));
-        assert_eq!(s.rank_by, "iae");
+        assert_eq!(s.rank_by, metric::IAE);
         assert_eq!(s.timeseries, Timeseries::Representative);
         let keys: Vec<&str> = s.grid.iter().map(|g| g.key.as_str()).collect();
         assert_eq!(
@@ -720,16 +708,15 @@ mod tests {
         // study.toml: absolute, and back as written, wherever it is read from
         let filled = s.filled_toml();
         assert!(filled.contains("\"/tmp/studies/data/a.fll\""), "{filled}");
-        let elsewhere =
-            StudyFile::parse(&filled, Path::new("/mnt/out/study.toml"), METRICS).unwrap();
+        let elsewhere = StudyFile::parse(&filled, Path::new("/mnt/out/study.toml")).unwrap();
         assert_eq!(elsewhere.grid, s.grid);
         assert_eq!(elsewhere.random, s.random);
-        assert!(s.same_study(&filled, Path::new("/mnt/out/study.toml"), METRICS));
+        assert!(s.same_study(&filled, Path::new("/mnt/out/study.toml")));
         // the same study written under another directory is the same study; another is not
         let moved = filled.replace("/tmp/studies", "/home/someone/work");
-        assert!(s.same_study(&moved, Path::new("/x/study.toml"), METRICS));
+        assert!(s.same_study(&moved, Path::new("/x/study.toml")));
         let other = filled.replace("a.fll", "c.fll");
-        assert!(!s.same_study(&other, Path::new("/x/study.toml"), METRICS));
+        assert!(!s.same_study(&other, Path::new("/x/study.toml")));
     }
 
     #[test]
@@ -745,7 +732,7 @@ mod tests {
             ),
             (
                 "[study]\nrank_by = \"iea\"\n",
-                "[study] rank_by = \"iea\": must be a metric key (one of iae, ise)",
+                "[study] rank_by = \"iea\": must be a metric key (one of iae, ise, itae,",
             ),
             (
                 "[study]\ntimeseries = \"some\"\n",

@@ -32,7 +32,7 @@ use crate::output::{self, Writer};
 use crate::output_parquet::runs_format;
 use crate::plan::{Plan, RunSpec};
 use crate::record::RunRecord;
-use crate::runner::{TimeseriesOptions, finish, metric_keys, run_dir, run_record};
+use crate::runner::{TimeseriesOptions, finish, run_dir, run_record};
 use crate::shard::Shard;
 use crate::study_file::Timeseries;
 
@@ -150,14 +150,7 @@ impl<'a> StudyRun<'a> {
     {
         let plan = self.plan;
         let format = runs_format(plan, &self.timeseries);
-        let mut writer = Writer::open_as(
-            plan,
-            metric_keys(),
-            self.dir,
-            self.shard,
-            self.resume,
-            format,
-        )?;
+        let mut writer = Writer::open_as(plan, self.dir, self.shard, self.resume, format)?;
         for o in self.observers.iter_mut() {
             o.start(writer.pending());
         }
@@ -202,7 +195,7 @@ impl<'a> StudyRun<'a> {
     /// runs.
     pub fn merge(self, shards: &[PathBuf]) -> Result<StudyStats<'a>, StudyError> {
         let (plan, out) = (self.plan, self.dir);
-        output::merge(plan, metric_keys(), shards, out)?;
+        output::merge(plan, shards, out)?;
         if plan.study().timeseries == Timeseries::All && !self.tables_only {
             for k in 0..plan.len() {
                 let to = run_dir(out, k);
@@ -218,7 +211,7 @@ impl<'a> StudyRun<'a> {
     /// representative runs' outputs.
     fn statistics(&self) -> Result<StudyStats<'a>, StudyError> {
         if self.tables_only {
-            output::finalize(self.plan, metric_keys(), self.dir)
+            output::finalize(self.plan, self.dir)
         } else {
             finish(self.plan, self.dir, &self.timeseries)
         }

@@ -5,18 +5,17 @@ use std::path::Path;
 
 use fractrack_results::stats::ranking::rank_group;
 use fractrack_results::stats::summary::Summary;
+use fractrack_results::metric::METRICS;
 use fractrack_results::study::Status;
 use fractrack_study::aggregate::StudyStats;
 use fractrack_study::plan::Plan;
 use fractrack_study::record::{RunRecord, parse_runs_row, runs_row};
 use fractrack_study::study_file::StudyFile;
 
-const METRICS: &[&str] = &["iae", "ise"];
-
 fn plan(grid: &str, replicates: u64) -> Plan {
     let text = format!("[study]\nreplicates = {replicates}\nbase = \"base.toml\"\n[grid]\n{grid}");
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/inline.toml");
-    Plan::new(StudyFile::parse(&text, &path, METRICS).unwrap()).unwrap()
+    Plan::new(StudyFile::parse(&text, &path).unwrap()).unwrap()
 }
 
 /// A made-up outcome of run k: failed every 7th, "never" ise every 5th.
@@ -27,11 +26,12 @@ fn record(k: u64) -> RunRecord {
         Status::Ok
     };
     let iae = ((k * 37) % 11) as f64 * 0.1 + 1.0;
-    let metrics = if status == Status::Failed {
-        vec![None, None]
-    } else {
-        vec![Some(iae), (k % 5 != 0).then_some(iae * iae)]
-    };
+    // iae and ise (the first two of METRICS), the other metrics never
+    let mut metrics = vec![None; METRICS.len()];
+    if status != Status::Failed {
+        metrics[0] = Some(iae);
+        metrics[1] = (k % 5 != 0).then_some(iae * iae);
+    }
     RunRecord {
         run: k,
         status,
@@ -42,14 +42,14 @@ fn record(k: u64) -> RunRecord {
 }
 
 fn check(plan: &Plan) {
-    let mut s = StudyStats::new(plan, METRICS);
+    let mut s = StudyStats::new(plan);
     for k in 0..plan.len() {
         s.push(&record(k)).unwrap();
     }
     assert!(s.is_complete());
     let reps = plan.study().replicates;
     // summaries: the cell's ok finite values, directly
-    assert_eq!(s.summary().len(), plan.cells().len() * 2);
+    assert_eq!(s.summary().len(), plan.cells().len() * METRICS.len());
     for row in s.summary() {
         let runs = (row.cell as u64 * reps)..((row.cell as u64 + 1) * reps);
         let values: Vec<f64> = runs
@@ -113,7 +113,7 @@ fn controller_last_and_first() {
 #[test]
 fn out_of_order_is_refused() {
     let p = plan("controller = [\"pid\"]\n", 3);
-    let mut s = StudyStats::new(&p, METRICS);
+    let mut s = StudyStats::new(&p);
     assert_eq!(s.push(&record(1)), Err(0));
     s.push(&record(0)).unwrap();
     assert_eq!(s.push(&record(0)), Err(1));
@@ -129,10 +129,10 @@ fn rows_read_back_exactly_and_refuse_another_study() {
         let spec = p.run(k).unwrap();
         let rec = record(k);
         let row = runs_row(&p, &spec, &rec);
-        assert_eq!(parse_runs_row(&p, &row, 2).unwrap(), rec);
+        assert_eq!(parse_runs_row(&p, &row).unwrap(), rec);
         let mut other = row.clone();
         other[3] = "circle".into();
-        let e = parse_runs_row(&p, &other, 2).unwrap_err();
+        let e = parse_runs_row(&p, &other).unwrap_err();
         assert!(e.contains("the row says"), "{e}");
     }
 }

@@ -13,8 +13,6 @@ use fractrack_study::record::RunRecord;
 use fractrack_study::shard::Shard;
 use fractrack_study::study_file::StudyFile;
 
-const METRICS: &[&str] = &["iae", "ise", "rise_time"];
-
 fn plan_with_seed(seed: u64) -> Plan {
     let text = format!(
         "[study]\nseed = {seed}\nreplicates = 7\nbase = \"base.toml\"\n\
@@ -22,7 +20,7 @@ fn plan_with_seed(seed: u64) -> Plan {
          [random]\n\"disturbances.mismatch.mass\" = {{ dist = \"uniform\", low = 0.9, high = 1.1 }}\n"
     );
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/engine.toml");
-    Plan::new(StudyFile::parse(&text, &path, METRICS).unwrap()).unwrap()
+    Plan::new(StudyFile::parse(&text, &path).unwrap()).unwrap()
 }
 
 fn plan() -> Plan {
@@ -67,11 +65,11 @@ fn run_dir(plan: &Plan, dir: &Path, shard: Option<Shard>, resume: bool, threads:
         .build()
         .unwrap();
     pool.install(|| {
-        let mut w = Writer::open(plan, METRICS, dir, shard, resume).unwrap();
+        let mut w = Writer::open(plan, dir, shard, resume).unwrap();
         execute(plan, &mut w, |s| Some(fake(s)), |_| {}).unwrap();
     });
     if shard.is_none() {
-        output::finalize(plan, METRICS, dir).unwrap();
+        output::finalize(plan, dir).unwrap();
     }
 }
 
@@ -141,7 +139,7 @@ fn thread_count_shards_and_merge_give_the_same_bytes() {
         let merged = t
             .path()
             .join(format!("merged-{}", cut.len() + cut[0].len()));
-        output::merge(&p, METRICS, &dirs, &merged).unwrap();
+        output::merge(&p, &dirs, &merged).unwrap();
         assert_eq!(files(&merged), want, "merge of {cut:?}");
     }
 }
@@ -193,7 +191,7 @@ fn refusals_name_the_shards() {
     );
     let merge = |dirs: &[&str]| {
         let dirs: Vec<PathBuf> = dirs.iter().map(|n| d(n)).collect();
-        output::merge(&p, METRICS, &dirs, &d("out"))
+        output::merge(&p, &dirs, &d("out"))
             .err()
             .unwrap()
             .to_string()
@@ -221,7 +219,6 @@ fn refusals_name_the_shards() {
     let e = pool.install(|| {
         Writer::open(
             &plan_with_seed(12),
-            METRICS,
             &d("a"),
             Some(Shard::parse("0/2").unwrap()),
             true,
@@ -231,16 +228,10 @@ fn refusals_name_the_shards() {
         .to_string()
     });
     assert!(e.contains("holds another study"), "{e}");
-    let e = Writer::open(
-        &p,
-        METRICS,
-        &d("a"),
-        Some(Shard::parse("1/2").unwrap()),
-        true,
-    )
-    .err()
-    .unwrap()
-    .to_string();
+    let e = Writer::open(&p, &d("a"), Some(Shard::parse("1/2").unwrap()), true)
+        .err()
+        .unwrap()
+        .to_string();
     assert!(e.contains("was written for shard 0/2, not 1/2"), "{e}");
 }
 
@@ -248,7 +239,7 @@ fn refusals_name_the_shards() {
 fn a_panicking_run_is_a_failed_run() {
     let p = plan();
     let t = tmp();
-    let mut w = Writer::open(&p, METRICS, t.path(), None, false).unwrap();
+    let mut w = Writer::open(&p, t.path(), None, false).unwrap();
     let (counts, termination) = execute(
         &p,
         &mut w,
@@ -269,7 +260,7 @@ fn a_panicking_run_is_a_failed_run() {
         failures.contains("5,failed,the run panicked: boom 5"),
         "{failures}"
     );
-    output::finalize(&p, METRICS, t.path()).unwrap();
+    output::finalize(&p, t.path()).unwrap();
 }
 
 #[test]
@@ -284,7 +275,7 @@ fn an_interrupted_run_stops_the_study_at_a_prefix_that_resume_completes() {
             .build()
             .unwrap();
         let (counts, termination) = pool.install(|| {
-            let mut w = Writer::open(&p, METRICS, t.path(), None, false).unwrap();
+            let mut w = Writer::open(&p, t.path(), None, false).unwrap();
             execute(
                 &p,
                 &mut w,

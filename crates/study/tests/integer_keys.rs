@@ -4,7 +4,6 @@
 //! naming the key. Which keys are integers, the scenario parser decides.
 
 use fractrack_study::plan::Plan;
-use fractrack_study::runner::metric_keys;
 use fractrack_study::study_file::StudyFile;
 
 const BASE: &str = "[trajectory]\nkind = \"circle\"\n[controller]\nkind = \"pid\"\n\
@@ -16,8 +15,7 @@ fn plan(random: &str, replicates: u32) -> Result<Plan, String> {
     std::fs::write(dir.path().join("base.toml"), BASE).unwrap();
     let text =
         format!("[study]\nreplicates = {replicates}\nbase = \"base.toml\"\n[random]\n{random}\n");
-    let study = StudyFile::parse(&text, &dir.path().join("s.toml"), metric_keys())
-        .map_err(|e| e.to_string())?;
+    let study = StudyFile::parse(&text, &dir.path().join("s.toml")).map_err(|e| e.to_string())?;
     Plan::new(study).map_err(|e| e.to_string())
 }
 

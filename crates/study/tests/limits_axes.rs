@@ -13,7 +13,7 @@ fn fixtures() -> PathBuf {
 
 fn plan(text: &str) -> Result<Plan, StudyError> {
     let path = fixtures().join("inline-limits-study.toml");
-    Plan::new(StudyFile::parse(text, &path, &["iae"])?)
+    Plan::new(StudyFile::parse(text, &path)?)
 }
 
 #[test]

@@ -8,8 +8,6 @@ use fractrack_study::plan::Plan;
 use fractrack_study::seed::replicate_seed;
 use fractrack_study::study_file::StudyFile;
 
-const METRICS: &[&str] = &["iae", "ise"];
-
 fn fixtures() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures")
 }
@@ -17,7 +15,7 @@ fn fixtures() -> PathBuf {
 /// A study file written next to the fixtures (so `base` paths are relative to them).
 fn plan(text: &str) -> Result<Plan, StudyError> {
     let path = fixtures().join("inline-study.toml");
-    Plan::new(StudyFile::parse(text, &path, METRICS)?)
+    Plan::new(StudyFile::parse(text, &path)?)
 }
 
 fn err(text: &str) -> String {
@@ -182,7 +180,7 @@ fn a_csv_trajectory_value_is_a_waypoint_file() {
     std::fs::write(dir.path().join("path.csv"), "t,x,y\n0,0,0\n2,1,0\n4,1,1\n").unwrap();
     let path = dir.path().join("s.toml");
     let text = "[grid]\ntrajectory = [\"line\", \"path.csv\"]\ncontroller = [\"pid\"]\n";
-    let p = Plan::new(StudyFile::parse(text, &path, METRICS).unwrap()).unwrap();
+    let p = Plan::new(StudyFile::parse(text, &path).unwrap()).unwrap();
     let t = p.cells()[1].scenario["trajectory"].as_table().unwrap();
     assert_eq!(t["kind"].as_str(), Some("waypoints"));
     let file = t["file"].as_str().unwrap();
@@ -193,7 +191,7 @@ fn a_csv_trajectory_value_is_a_waypoint_file() {
     let s = p.run(1).unwrap().parse().unwrap().build().unwrap();
     assert_eq!(s.steps(), 4000); // the last waypoint's time at dt = 1 ms
     let text = "[grid]\ntrajectory = [\"missing.csv\"]\ncontroller = [\"pid\"]\n";
-    let e = Plan::new(StudyFile::parse(text, &path, METRICS).unwrap())
+    let e = Plan::new(StudyFile::parse(text, &path).unwrap())
         .unwrap_err()
         .to_string();
     assert!(e.contains("missing.csv"), "{e}");

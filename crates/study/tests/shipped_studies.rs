@@ -3,22 +3,14 @@
 
 use std::path::Path;
 
-use fractrack_results::metric::METRICS;
 use fractrack_study::plan::Plan;
 use fractrack_study::study_file::StudyFile;
 
-/// The metric keys, in the order of `metrics.json`.
-fn metric_keys() -> Vec<String> {
-    METRICS.iter().map(|m| m.key.to_owned()).collect()
-}
-
 fn plan(name: &str) -> Plan {
-    let keys = metric_keys();
-    let keys: Vec<&str> = keys.iter().map(String::as_str).collect();
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../studies")
         .join(name);
-    let study = StudyFile::from_file(&path, &keys).unwrap_or_else(|e| panic!("{e}"));
+    let study = StudyFile::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
     Plan::new(study).unwrap_or_else(|e| panic!("{e}"))
 }
 

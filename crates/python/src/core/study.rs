@@ -8,7 +8,6 @@ use std::sync::atomic::AtomicBool;
 
 use fractrack_study::output::{self, FAILURES_CSV, RANKING_CSV, RUNS_CSV, SUMMARY_CSV};
 use fractrack_study::plan::Plan;
-use fractrack_study::runner::metric_keys;
 use fractrack_study::shard::Shard;
 use fractrack_study::study_file::StudyFile;
 use fractrack_study::study_run::{Counts, StudyRun, StudyTermination};
@@ -20,8 +19,8 @@ use crate::error::Error;
 /// relative paths start from its directory).
 pub fn plan(text: Option<&str>, origin: &Path) -> Result<Plan, Error> {
     let study = match text {
-        Some(text) => StudyFile::parse(text, origin, metric_keys())?,
-        None => StudyFile::from_file(origin, metric_keys())?,
+        Some(text) => StudyFile::parse(text, origin)?,
+        None => StudyFile::from_file(origin)?,
     };
     Ok(Plan::new(study)?)
 }
