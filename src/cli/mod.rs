@@ -1,5 +1,6 @@
 //! The subcommands, one module each.
 
+pub mod common;
 pub mod fis;
 pub mod frac;
 pub mod output;

@@ -26,7 +26,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use anyhow::Context;
 use fractrack_report as report;
-use fractrack_results::signal::{self, REPORT_SIGNALS, TimeseriesFormat};
+use fractrack_results::signal::TimeseriesFormat;
 use fractrack_results::writer;
 use fractrack_sim::observer::ObserverMode;
 use fractrack_sim::scenario::BuiltScenario;
@@ -35,7 +35,9 @@ use fractrack_study::output as study_output;
 use fractrack_study::plan::Plan;
 use fractrack_study::study_file::StudyFile;
 
-use super::run::TimeseriesArgs;
+use super::common::{
+    FIGURE_EVERY, PAPER_SIGNALS, Progress, TimeseriesArgs, idle_scheduler_warning, run_data,
+};
 use fractrack_study::runner::record;
 use fractrack_study::study_run::StudyRun;
 
@@ -64,9 +66,6 @@ pub const STUDY_DIR: &str = "study";
 /// otherwise: Parquet, which holds every sample exactly (105 MB) and is written in a fraction of
 /// the time the 240 MB of CSV text take (docs/timeseries.md).
 pub const PAPER_FORMAT: TimeseriesFormat = TimeseriesFormat::Parquet;
-
-/// Every how many control steps a sample goes into the report's figures (1 ms × 10 = 10 ms).
-pub const FIGURE_EVERY: usize = 10;
 
 /// The plan of the paper's study: the 20 runs, trajectory-major in the paper's order.
 pub fn paper_plan() -> anyhow::Result<Plan> {
@@ -170,7 +169,7 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
 
     // the one study runner: runs in parallel (rayon), runs.csv written in run order, then the
     // study's statistics
-    let mut bar = super::study::Progress::default();
+    let mut bar = Progress::default();
     let results: Vec<Mutex<Option<anyhow::Result<RunOutput>>>> =
         jobs.iter().map(|_| Mutex::new(None)).collect();
     let (builder, data, left, trajectory_of, n_jobs) =
@@ -269,7 +268,7 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
 
     for (job, idle) in jobs.iter().zip(&idle) {
         if *idle {
-            super::output::note(&super::run::idle_scheduler_warning(&format!(
+            super::output::note(&idle_scheduler_warning(&format!(
                 "{} / {}",
                 job.trajectory, job.controller
             )));
@@ -290,50 +289,6 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
 fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|e| e.into_inner())
 }
-
-/// A run's data for the report: its series (without the gains of a controller whose gains
-/// are fixed: nothing scheduled to draw) and metrics.
-pub fn run_data(built: &BuiltScenario, out: RunOutput) -> report::RunData {
-    let mut series = out.series;
-    let scheduled = built
-        .scenario()
-        .controller
-        .two_loop()
-        .is_some_and(|(_, spec)| spec.fis.is_some());
-    if !scheduled {
-        for gain in [signal::K_P, signal::K_I, signal::K_D] {
-            series = series.without(gain);
-        }
-    }
-    report::RunData {
-        trajectory: out.trajectory.unwrap_or_else(|| "run".to_owned()),
-        controller: out.controller,
-        series,
-        metrics: out.metrics.unwrap_or(report::Metrics::UNAVAILABLE),
-        incomplete: out.termination.incomplete().map(str::to_owned),
-    }
-}
-
-/// What the report draws: its figures' signals, and for the animations and the scheduler's
-/// operating points the heading and the velocities with their references.
-pub const PAPER_SIGNALS: [signal::Signal; 16] = [
-    REPORT_SIGNALS[0],
-    REPORT_SIGNALS[1],
-    REPORT_SIGNALS[2],
-    REPORT_SIGNALS[3],
-    REPORT_SIGNALS[4],
-    REPORT_SIGNALS[5],
-    REPORT_SIGNALS[6],
-    REPORT_SIGNALS[7],
-    REPORT_SIGNALS[8],
-    REPORT_SIGNALS[9],
-    REPORT_SIGNALS[10],
-    signal::PHI,
-    signal::V,
-    signal::V_REF,
-    signal::OMEGA,
-    signal::OMEGA_REF,
-];
 
 /// The report's pictures: the scheduler the fuzzy runs used (drawn with where they took it),
 /// the robot's size for the animations, and a torque limit of the scenarios, if any, as the

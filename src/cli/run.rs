@@ -31,55 +31,15 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use fractrack_report as report;
-use fractrack_results::signal::TimeseriesFormat;
 use fractrack_sim::SimError;
 use fractrack_sim::observer::{Observer, ObserverMode};
 use fractrack_sim::run::Sample;
 use fractrack_sim::scenario::{BuiltScenario, Scenario};
 use fractrack_sim::study::{METRICS_FILE, Run, SCENARIO_FILE};
-use fractrack_study::runner::TimeseriesOptions;
 
-use super::paper::{FIGURE_EVERY, PAPER_SIGNALS, run_data};
-
-/// The time-series options of `run`, `study` and `paper`: they override the scenario's
-/// `[simulation]` keys of the same meaning, and land in the filled-in `scenario.toml`.
-#[derive(Debug, Clone, Default, clap::Args)]
-pub struct TimeseriesArgs {
-    /// Time-series file format: csv (timeseries.csv) or parquet (timeseries.parquet) [default:
-    /// the scenario's simulation.timeseries_format, csv; for `fractrack paper`: parquet].
-    #[arg(long, value_name = "FORMAT")]
-    pub format: Option<TimeseriesFormat>,
-    /// Write every K-th control step to the time series (and always the last) [default: the
-    /// scenario's simulation.output_every, 1].
-    #[arg(long, value_name = "K", value_parser = output_every)]
-    pub output_every: Option<usize>,
-}
-
-fn output_every(text: &str) -> Result<usize, String> {
-    match text.parse::<usize>() {
-        Ok(k) if k >= 1 => Ok(k),
-        _ => Err(format!(
-            "`{text}` is not a whole number of control steps ≥ 1"
-        )),
-    }
-}
-
-impl TimeseriesArgs {
-    /// The options for the runs of a study or of `fractrack paper` (`--format`, else
-    /// `default` if given; `--output-every`).
-    pub fn options(&self, default: Option<TimeseriesFormat>) -> TimeseriesOptions {
-        TimeseriesOptions {
-            format: self.format.or(default),
-            output_every: self.output_every,
-        }
-    }
-
-    /// Sets the scenario's `simulation.timeseries_format` (to `--format`, else to `default`
-    /// if given) and `simulation.output_every` (to `--output-every`, if given).
-    pub fn apply(&self, scenario: &mut Scenario, default: Option<TimeseriesFormat>) {
-        self.options(default).apply(scenario);
-    }
-}
+use super::common::{
+    FIGURE_EVERY, PAPER_SIGNALS, TimeseriesArgs, idle_scheduler_warning, run_data,
+};
 
 /// Options of `fractrack run`.
 #[derive(Debug, clap::Args)]
@@ -224,13 +184,4 @@ fn write_figures(
     };
     report::write_figures(comparison, dir, &options)?;
     Ok(())
-}
-
-/// The warning for a run whose gain scheduler never fired a rule (`what` names the run).
-pub(crate) fn idle_scheduler_warning(what: &str) -> String {
-    format!(
-        "warning: the gain scheduler of {what} never fired a rule: every gain stayed at its \
-         output's default (or the fallback gains), so this was a fixed-gain run; metrics.json \
-         flags it with \"scheduler_idle\": true"
-    )
 }

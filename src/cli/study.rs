@@ -26,14 +26,13 @@ use fractrack_results::study::Status;
 use fractrack_study::aggregate::StudyStats;
 use fractrack_study::output;
 use fractrack_study::plan::Plan;
-use fractrack_study::record::RunRecord;
 use fractrack_study::runner::run_full;
 use fractrack_study::shard::Shard;
 use fractrack_study::study_file::StudyFile;
-use fractrack_study::study_run::{Counts, StudyObserver, StudyRun, StudyTermination};
+use fractrack_study::study_run::{Counts, StudyRun, StudyTermination};
 use fractrack_study::warnings;
 
-use super::run::TimeseriesArgs;
+use super::common::{Progress, TimeseriesArgs, idle_scheduler_warning};
 
 /// Options of `fractrack study`.
 #[derive(Debug, clap::Args)]
@@ -148,7 +147,7 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
             out.display()
         ))?;
         if r.scheduler_idle {
-            super::output::note(&super::run::idle_scheduler_warning(&format!("run {k}")));
+            super::output::note(&idle_scheduler_warning(&format!("run {k}")));
         }
         if r.status == Status::Failed {
             anyhow::bail!("run {k} failed: {}", r.message);
@@ -241,31 +240,6 @@ fn prepare_report(out: &Path, report: bool) -> anyhow::Result<()> {
         fractrack_results::manifest::remove_if_ours(&page)?;
     }
     Ok(())
-}
-
-/// A progress bar of the runs, on stderr.
-#[derive(Default)]
-pub struct Progress(Option<indicatif::ProgressBar>);
-
-impl StudyObserver for Progress {
-    fn start(&mut self, pending: u64) {
-        let bar = indicatif::ProgressBar::new(pending);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {elapsed}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        self.0 = Some(bar);
-    }
-    fn written(&mut self, _: &RunRecord) {
-        if let Some(bar) = &self.0 {
-            bar.inc(1);
-        }
-    }
-    fn end(&mut self, _: StudyTermination) {
-        if let Some(bar) = self.0.take() {
-            bar.finish_and_clear();
-        }
-    }
 }
 
 /// With `report`, the report of a complete study directory whose statistics are `stats`.

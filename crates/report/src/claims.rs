@@ -21,7 +21,7 @@ use fractrack_results::stats::wilcoxon::signed_rank;
 
 use crate::analysis::join_and;
 use crate::model::{Comparison, PROPOSED_CONTROLLER, controller_label};
-use crate::study_report::Group;
+use crate::study_report::groups::Group;
 use crate::study_text::{estimate, p_text, percent, quantity};
 use fractrack_results::metric::Metric;
 use fractrack_results::study::RunTable;
@@ -570,7 +570,7 @@ pub fn check_claims(c: &Comparison) -> Vec<ClaimCheck> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::study_report::GroupController;
+    use crate::study_report::groups::GroupController;
 
     fn ctrl(cell: usize, kind: &str) -> GroupController {
         GroupController {

@@ -32,7 +32,7 @@
 //! trajectory and grid (a study's runs).
 //! Observers are plugged in from outside, each with an [`observer::ObserverMode`] (the one
 //! decimation): [`observer::CsvWriter`] (the time series), [`observer::MetricsObserver`]
-//! (docs/scenarios.md §4 via [`metrics::MetricsAccumulator`]), [`signal::SeriesRecorder`], a
+//! (docs/scenarios.md §4 via [`metrics::MetricsAccumulator`]), [`observer::SeriesRecorder`], a
 //! progress bar in the CLI.
 //!
 //! # One results contract
@@ -73,6 +73,7 @@ pub mod observer;
 pub mod parquet_writer;
 pub mod plant;
 pub mod run;
+pub mod sample;
 pub mod scenario;
 pub mod sensing;
 pub mod signal;

@@ -6,10 +6,10 @@ use std::io::Write;
 
 use crate::error::SimError;
 use crate::metrics::MetricsAccumulator;
-use crate::run::Sample;
+use crate::sample::Sample;
 use crate::signal::value;
 use fractrack_results::metric::Metrics;
-use fractrack_results::signal::Signal;
+use fractrack_results::signal::{Series, Signal};
 
 /// Something that watches a run sample by sample.
 pub trait Observer {
@@ -277,6 +277,31 @@ pub fn format_number(buf: &mut ryu::Buffer, v: f64) -> &str {
     }
     let s = buf.format_finite(v);
     s.strip_suffix(".0").unwrap_or(s)
+}
+
+/// Records a [`Series`] of the given signals in memory, one row per sample it is handed
+/// (plug it in with [`ObserverMode::Every`](ObserverMode::Every) to
+/// decimate).
+#[derive(Debug, Clone, Default)]
+pub struct SeriesRecorder {
+    /// what has been recorded
+    pub series: Series,
+}
+
+impl SeriesRecorder {
+    /// A recorder of `signals`.
+    pub fn new(signals: &[Signal]) -> Self {
+        Self {
+            series: Series::new(signals),
+        }
+    }
+}
+
+impl Observer for SeriesRecorder {
+    fn observe(&mut self, s: &Sample) -> Result<(), SimError> {
+        self.series.push_row(|sig| value(sig, s));
+        Ok(())
+    }
 }
 
 #[cfg(test)]

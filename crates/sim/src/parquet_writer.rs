@@ -45,7 +45,7 @@ use fractrack_results::parquet::{SCHEMA_NAME, TableWriter, signal_columns};
 
 use crate::error::SimError;
 use crate::observer::Observer;
-use crate::run::Sample;
+use crate::sample::Sample;
 use crate::signal::value;
 use fractrack_results::signal::Signal;
 
@@ -109,9 +109,9 @@ impl<W: Write + Send> Observer for ParquetWriter<W> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::observer::SeriesRecorder;
     use crate::observer::{Moded, ObserverMode};
     use crate::scenario::Scenario;
-    use crate::signal::SeriesRecorder;
     use fractrack_results::parquet::{
         Column, ColumnType, ROW_GROUP_ROWS, Value, meaning_key, unit_key,
     };

@@ -32,7 +32,7 @@ use core::f64::consts::TAU;
 use fractrack_control::{Pose2, Twist};
 
 use crate::error::SimError;
-use crate::run::Measurement;
+use crate::sample::Measurement;
 
 /// How the controller measures the pose and twist of P0.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -1,7 +1,7 @@
 //! The time-series signals' values: [`value`] reads a [`Signal`] (the catalogue of
-//! `fractrack_results::signal`: name, unit, meaning) off a [`Sample`], and
-//! [`SeriesRecorder`] records a [`Series`] of them in memory (docs/timeseries.md describes
-//! every column).
+//! `fractrack_results::signal`: name, unit, meaning) off a [`Sample`]; the observers of
+//! [`crate::observer`] write them (`CsvWriter`) or record them in memory (`SeriesRecorder`)
+//! (docs/timeseries.md describes every column).
 //!
 //! A value a sample lacks (no reference, no controller report) is `NaN`.
 //!
@@ -9,7 +9,7 @@
 //! ```
 //! use fractrack_results::signal::{self, CLOSED_LOOP_SIGNALS};
 //! use fractrack_sim::scenario::Scenario;
-//! use fractrack_sim::signal::SeriesRecorder;
+//! use fractrack_sim::observer::SeriesRecorder;
 //! use fractrack_sim::study::Run;
 //! let text = "[trajectory]\nkind = \"line\"\n[controller]\nkind = \"pid\"\n\
 //!             [simulation]\nduration = 0.01\n";
@@ -20,11 +20,9 @@
 //! ```
 
 use fractrack_control::{ControlOutput, trajectory::Reference};
-use fractrack_results::signal::{Series, Signal, SignalId};
+use fractrack_results::signal::{Signal, SignalId};
 
-use crate::error::SimError;
-use crate::observer::Observer;
-use crate::run::Sample;
+use crate::sample::Sample;
 
 const NAN: f64 = f64::NAN;
 
@@ -69,30 +67,5 @@ pub fn value(signal: &Signal, s: &Sample) -> f64 {
         SignalId::SigmaL => s.outputs.slip.sigma_l,
         SignalId::ThetaDotR => s.outputs.wheel_speeds[0],
         SignalId::ThetaDotL => s.outputs.wheel_speeds[1],
-    }
-}
-
-/// Records a [`Series`] of the given signals in memory, one row per sample it is handed
-/// (plug it in with [`ObserverMode::Every`](crate::observer::ObserverMode::Every) to
-/// decimate).
-#[derive(Debug, Clone, Default)]
-pub struct SeriesRecorder {
-    /// what has been recorded
-    pub series: Series,
-}
-
-impl SeriesRecorder {
-    /// A recorder of `signals`.
-    pub fn new(signals: &[Signal]) -> Self {
-        Self {
-            series: Series::new(signals),
-        }
-    }
-}
-
-impl Observer for SeriesRecorder {
-    fn observe(&mut self, s: &Sample) -> Result<(), SimError> {
-        self.series.push_row(|sig| value(sig, s));
-        Ok(())
     }
 }

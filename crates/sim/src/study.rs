@@ -43,13 +43,13 @@ use std::io::Write;
 use std::path::Path;
 
 use crate::error::SimError;
+use crate::observer::SeriesRecorder;
 use crate::observer::{
     CsvWriter, MetricsObserver, Moded, Observer, ObserverMode, SchedulerActivity,
 };
 use crate::parquet_writer::ParquetWriter;
-use crate::run::Sample;
+use crate::sample::Sample;
 use crate::scenario::{BuiltScenario, ControllerSpec, Scenario, TrajectorySpec};
-use crate::signal::SeriesRecorder;
 use crate::termination::{CANCEL_CHECK_EVERY, CancelCheck, Termination};
 use fractrack_control::Preset;
 use fractrack_results::metric::Metrics;

@@ -4,7 +4,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::error::SimError;
 use crate::observer::Observer;
-use crate::run::Sample;
+use crate::sample::Sample;
 
 /// Samples between two looks at a cancel flag (1 s of simulated time at dt = 1 ms).
 pub const CANCEL_CHECK_EVERY: usize = 1000;

@@ -42,6 +42,7 @@ pub mod shard;
 pub mod study_file;
 pub mod study_run;
 pub mod threads;
+pub mod timeseries_options;
 pub mod warnings;
 
 pub use error::StudyError;

@@ -40,7 +40,7 @@ use crate::error::StudyError;
 use crate::overrides::get_dotted;
 use crate::plan::Plan;
 use crate::record::parse_runs_row;
-use crate::runner::TimeseriesOptions;
+use crate::timeseries_options::TimeseriesOptions;
 
 /// The runs table in Parquet.
 pub const RUNS_PARQUET: &str = "runs.parquet";
@@ -170,7 +170,7 @@ fn write_error(path: &Path, source: std::io::Error) -> StudyError {
 /// Writes `dir/runs.parquet` from `dir/runs.csv` (streamed; see the module docs). Every row
 /// is checked against the plan as [`parse_runs_row`] does.
 pub fn write_runs_parquet(plan: &Plan, dir: &Path) -> Result<(), StudyError> {
-    let csv_path = dir.join(crate::output::RUNS_CSV);
+    let csv_path = dir.join(fractrack_results::study::RUNS_CSV);
     let dest = dir.join(RUNS_PARQUET);
     let file = File::open(&csv_path).map_err(|source| StudyError::Read {
         path: csv_path.clone(),

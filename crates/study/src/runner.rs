@@ -6,10 +6,9 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use fractrack_results::metric::{METRICS, Metric};
-use fractrack_results::signal::TimeseriesFormat;
 use std::sync::atomic::AtomicBool;
 
-use fractrack_sim::scenario::{BuiltScenario, Scenario};
+use fractrack_sim::scenario::BuiltScenario;
 use fractrack_sim::study::{Run, RunOutput};
 use fractrack_sim::termination::Termination;
 
@@ -18,31 +17,8 @@ use crate::error::StudyError;
 use crate::plan::{Plan, RunSpec};
 use crate::record::RunRecord;
 use crate::study_file::Timeseries;
+pub use crate::timeseries_options::TimeseriesOptions;
 use fractrack_results::study::Status;
-
-/// Time-series options given for every run of a study from outside its files (the command
-/// line's `--format` and `--output-every`): each, when set, replaces the run scenario's
-/// `simulation.timeseries_format` or `simulation.output_every`. They change what a run writes,
-/// never its metrics.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct TimeseriesOptions {
-    /// the time-series file format, or the scenario's own
-    pub format: Option<TimeseriesFormat>,
-    /// write every K-th control step (and always the last), or the scenario's own
-    pub output_every: Option<usize>,
-}
-
-impl TimeseriesOptions {
-    /// Sets the options that are given on `scenario`.
-    pub fn apply(&self, scenario: &mut Scenario) {
-        if let Some(format) = self.format {
-            scenario.simulation.timeseries_format = format;
-        }
-        if let Some(k) = self.output_every {
-            scenario.simulation.output_every = k;
-        }
-    }
-}
 
 /// Builds a run's scenario with the time-series options `ts`; the error is the run's failure
 /// message.

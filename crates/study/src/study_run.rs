@@ -32,9 +32,10 @@ use crate::output::{self, Writer};
 use crate::output_parquet::runs_format;
 use crate::plan::{Plan, RunSpec};
 use crate::record::RunRecord;
-use crate::runner::{TimeseriesOptions, finish, run_dir, run_record};
+use crate::runner::{finish, run_dir, run_record};
 use crate::shard::Shard;
 use crate::study_file::Timeseries;
+use crate::timeseries_options::TimeseriesOptions;
 
 /// Sees a study's runs as they are written, in run order (a progress bar, a log).
 pub trait StudyObserver: Send {

@@ -26,7 +26,7 @@
 //! the same bytes, whether it ran whole, resumed or in shards merged.
 
 mod distribution;
-mod groups;
+pub(crate) mod groups;
 mod overview;
 mod paper_claims;
 mod ranking;
