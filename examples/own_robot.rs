@@ -57,14 +57,14 @@ fn main() -> anyhow::Result<()> {
                 out.error.distance(),
                 out.reference.v,
                 out.reference.omega,
-                out.gains.kp,
-                out.torques.right,
-                out.torques.left,
+                out.inner.gains.kp,
+                out.inner.torques.right,
+                out.inner.torques.left,
             );
         }
         if k < n {
             // hold the torques over [t_k, t_k+1) and advance the robot
-            let torques = out.torques;
+            let torques = out.inner.torques;
             Rk4::step(
                 &mut |tt, s: &_, d: &mut _| plant.rhs(tt, s, torques, d),
                 t,

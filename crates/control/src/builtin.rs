@@ -110,7 +110,7 @@ mod tests {
         for k in 0..100 {
             let t = f64::from(k) * 0.001;
             let out = c.step(t, &pose, &Twist::default(), &path.sample(t));
-            assert!(out.torques.right.is_finite() && out.torques.left.is_finite());
+            assert!(out.inner.torques.right.is_finite() && out.inner.torques.left.is_finite());
             pose.x += 1e-5;
         }
     }

@@ -10,38 +10,24 @@
 
 use crate::command_limits::{CommandLimiter, CommandLimits};
 use crate::error::ControlError;
-use crate::geometry::{Pose2, Twist, WheelTorques};
+use crate::geometry::{Pose2, Twist};
 use crate::inner::{InnerLoop, InnerOutput};
 use crate::kinematic::{KinematicController, TrackingError};
 use crate::trajectory::Reference;
-use fractrack_fractional::Gains;
 
-/// What a controller reports besides the torques, for recorders and figures.
+/// What a controller reports at one step: the torques and, for recorders and figures, how
+/// it got them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControlOutput {
-    /// the wheel torques to hold over `[t_k, t_{k+1})`, after the torque limit, N·m
-    pub torques: WheelTorques,
     /// the tracked point's error in the robot frame (`e_x`, `e_y` in m, `e_φ` in rad)
     pub error: TrackingError,
     /// the velocity references `(v_ref, ω_ref)` of the outer loop that the inner loop
     /// tracks (after the command limits, if any), m/s and rad/s
     pub reference: Twist,
-    /// velocity error `e_v = v_ref − v`, m/s
-    pub e_v: f64,
-    /// yaw-rate error `e_ω = ω_ref − ω`, rad/s
-    pub e_omega: f64,
-    /// channel commands before mixing and limiting, `(u_v, u_ω)`, N·m
-    pub u: [f64; 2],
-    /// the gains used at this step (scheduled for the fuzzy presets)
-    pub gains: Gains,
-    /// whether the torque limit clipped a wheel at this step
-    pub saturated: bool,
-    /// whether the integrator input of the v- / ω-channel was frozen (anti-windup)
-    pub frozen: [bool; 2],
-    /// whether the scheduler could not give gains and the previous ones were held
-    pub scheduler_held: bool,
-    /// whether a rule of the gain scheduler fired at this step; `None` without a scheduler
-    pub scheduler_fired: Option<bool>,
+    /// the inner loop's step: the wheel torques (N·m) to hold over `[t_k, t_{k+1})`, the
+    /// velocity errors (m/s, rad/s), the channel commands (N·m), the gains, and the flags of
+    /// the torque limit, the anti-windup and the scheduler (see [`InnerOutput`])
+    pub inner: InnerOutput,
 }
 
 /// A tracking controller: one call per control period.
@@ -105,7 +91,7 @@ impl TrackingPoint {
 ///     .unwrap();
 /// let reference = Circle::default().sample(0.0);
 /// let out = c.step(0.0, &Pose2::default(), &Twist::default(), &reference);
-/// assert!(out.torques.right.is_finite() && out.torques.left.is_finite());
+/// assert!(out.inner.torques.right.is_finite() && out.inner.torques.left.is_finite());
 /// assert_eq!(out.error.e_y, -1.0); // the circle starts 1 m to the right of the robot
 /// ```
 #[derive(Debug, Clone)]
@@ -186,29 +172,10 @@ impl Controller for TwoLoopController {
             Some(l) => l.limit(&outer.reference),
             None => outer.reference,
         };
-        let InnerOutput {
-            torques,
-            e_v,
-            e_omega,
-            u,
-            gains,
-            saturated,
-            frozen,
-            scheduler_held,
-            scheduler_fired,
-        } = self.inner.step(&commanded, twist);
         ControlOutput {
-            torques,
             error: outer.error,
             reference: commanded,
-            e_v,
-            e_omega,
-            u,
-            gains,
-            saturated,
-            frozen,
-            scheduler_held,
-            scheduler_fired,
+            inner: self.inner.step(&commanded, twist),
         }
     }
 

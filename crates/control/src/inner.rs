@@ -401,24 +401,30 @@ impl Channel {
     }
 }
 
-/// What the inner loop computes in one step.
+/// What the inner loop computes in one step (also the inner part of a two-loop
+/// [`ControlOutput`](crate::ControlOutput)).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct InnerOutput {
-    /// the wheel torques after the torque limit, N·m
+    /// the wheel torques `(τ_r, τ_l)` to hold over `[t_k, t_{k+1})`, after the torque limit,
+    /// N·m
     pub torques: WheelTorques,
     /// velocity error `e_v = v_ref − v`, m/s
     pub e_v: f64,
     /// yaw-rate error `e_ω = ω_ref − ω`, rad/s
     pub e_omega: f64,
-    /// channel commands `(u_v, u_ω)` before the limit, N·m
+    /// channel commands `(u_v, u_ω)` before mixing and limiting, N·m
     pub u: [f64; 2],
-    /// the gains used at this step (the v-channel's, when the channels differ)
+    /// the gains used at this step: fixed, or scheduled for the fuzzy presets (the
+    /// v-channel's when the channels differ); `K_P` in N·m per unit of the channel's error
+    /// (N·m·s/m for v, N·m·s/rad for ω), `K_I` in N·m per (error unit · s^λ), `K_D` in N·m
+    /// per (error unit / s^μ)
     pub gains: Gains,
-    /// whether the limit clipped a wheel
+    /// whether the torque limit clipped a wheel at this step
     pub saturated: bool,
-    /// whether the integrator input of the v- / ω-channel was frozen
+    /// whether the integrator input of the v- / ω-channel was frozen (anti-windup)
     pub frozen: [bool; 2],
-    /// whether the scheduler held the previous gains (see [`crate::Scheduled::held`])
+    /// whether the scheduler could not give gains and the previous ones were held (see
+    /// [`crate::Scheduled::held`])
     pub scheduler_held: bool,
     /// whether a rule of the scheduler fired at this step (see [`crate::Scheduled::fired`]);
     /// `None` without a scheduler

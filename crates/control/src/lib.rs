@@ -60,8 +60,8 @@
 //! let path = Lemniscate::default();
 //! // one control period: measured pose of P0 and body twist in, wheel torques out
 //! let out = controller.step(0.0, &Pose2::default(), &Twist::default(), &path.sample(0.0));
-//! assert!(out.torques.right.is_finite());
-//! assert_eq!(out.gains.kp, 10.0);
+//! assert!(out.inner.torques.right.is_finite());
+//! assert_eq!(out.inner.gains.kp, 10.0);
 //! # Ok::<(), fractrack_control::ControlError>(())
 //! ```
 #![no_std]

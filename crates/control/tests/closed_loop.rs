@@ -35,7 +35,7 @@ fn final_error(c: &mut dyn Controller, tr: &dyn Trajectory, duration: f64) -> f6
     for k in 0..n {
         let t = k as f64 * dt;
         let out = c.step(t, &pose, &twist, &tr.sample(t));
-        let (tr_, tl) = (out.torques.right, out.torques.left);
+        let (tr_, tl) = (out.inner.torques.right, out.inner.torques.left);
         assert!(
             tr_.is_finite() && tl.is_finite(),
             "{}: non-finite torque at t = {t}",

@@ -202,13 +202,13 @@ fn the_two_loop_controller_steps_without_allocating() {
                     c.step(t, &pose, &twist, &r)
                 };
                 let first = step(&mut c, 0); // warm-up
-                let mut saturated = first.saturated;
+                let mut saturated = first.inner.saturated;
                 let mut scheduled = false;
                 let n = allocations(|| {
                     for k in 1..3000 {
                         let out = std::hint::black_box(step(&mut c, k));
-                        saturated |= out.saturated;
-                        scheduled |= out.gains != first.gains;
+                        saturated |= out.inner.saturated;
+                        scheduled |= out.inner.gains != first.inner.gains;
                     }
                     c.reset();
                     for k in 0..100 {

@@ -250,7 +250,7 @@ impl Observer for SchedulerActivity {
             .telemetry
             .as_ref()
             .and_then(|t| t.control.as_ref())
-            .and_then(|c| c.scheduler_fired);
+            .and_then(|c| c.inner.scheduler_fired);
         if let Some(fired) = fired {
             self.scheduled += 1;
             self.fired += usize::from(fired);

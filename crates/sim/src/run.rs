@@ -202,7 +202,7 @@ impl<C: fractrack_control::Controller, T: Trajectory> ControlPolicy for ClosedLo
             .controller
             .step(t, &measured.pose, &measured.twist, &reference);
         Command {
-            torques: out.torques,
+            torques: out.inner.torques,
             telemetry: Some(Telemetry {
                 reference,
                 tracking: self.tracking,

@@ -74,7 +74,7 @@ impl Observer for LimitCheck {
         assert!((r.v - self.last.v).abs() <= pioneer_3dx::A_MAX * self.dt * tol);
         assert!((r.omega - self.last.omega).abs() <= pioneer_3dx::ALPHA_MAX * self.dt * tol);
         self.last = r;
-        self.clipped += usize::from(c.saturated);
+        self.clipped += usize::from(c.inner.saturated);
         self.samples += 1;
         Ok(())
     }

@@ -101,7 +101,7 @@ fn main() -> ! {
         #[cfg(feature = "semihosting")]
         if k % 500 == 0 || k == 2000 {
             let e = libm::hypot(reference.x - pose.x, reference.y - pose.y);
-            let g = out.gains;
+            let g = out.inner.gains;
             cortex_m_semihosting::hprintln!(
                 "t = {:.1} s: position error {:.4} m, gains kp {:.3} ki {:.3} kd {:.4}",
                 t,
@@ -115,7 +115,7 @@ fn main() -> ! {
             }
         }
         // the motor driver's register, in effect: the compiler must compute the torques
-        robot.apply(&core::hint::black_box(out.torques));
+        robot.apply(&core::hint::black_box(out.inner.torques));
         k = k.wrapping_add(1);
     }
 }
