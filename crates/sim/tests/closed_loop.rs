@@ -585,11 +585,7 @@ fn files_are_relative_to_the_scenario() {
         "t,x,y\n0,0,0\n1,0.5,0\n2,1,0.3\n3,1.2,0.8\n",
     )
     .unwrap();
-    std::fs::write(
-        dir.path().join("mine.fll"),
-        fractrack_sim::scenario::BUILTIN_FIS_TEXT,
-    )
-    .unwrap();
+    std::fs::write(dir.path().join("mine.fll"), fractrack_control::builtin::FLL).unwrap();
     let scen = dir.path().join("s.toml");
     std::fs::write(
         &scen,
@@ -617,7 +613,7 @@ fn files_are_relative_to_the_scenario() {
     let builtin = short_s.clone();
     let mut builtin = builtin;
     if let fractrack_sim::scenario::ControllerSpec::TwoLoop { spec, .. } = &mut builtin.controller {
-        spec.fis = Some(fractrack_sim::scenario::BUILTIN_FIS.to_owned());
+        spec.fis = Some(fractrack_control::builtin::NAME.to_owned());
     }
     assert_eq!(
         Run::of(&builtin.build().unwrap())
@@ -843,7 +839,7 @@ fn a_fis_file_schedules_like_the_builtin_fll() {
             .unwrap()
     };
     let from_fis = run(&fis.display().to_string());
-    let builtin = run(fractrack_sim::scenario::BUILTIN_FIS);
+    let builtin = run(fractrack_control::builtin::NAME);
     let (a, b) = (
         from_fis.series.values(&signal::K_P),
         builtin.series.values(&signal::K_P),

@@ -1,7 +1,7 @@
 //! Validating a scenario once and building what runs it.
 
 use fractrack_control::trajectory::{AnyTrajectory, Trajectory};
-use fractrack_control::{Method, Preset, TwoLoopController, WheelTorques};
+use fractrack_control::{Method, Preset, TwoLoopController, WheelTorques, builtin};
 use fractrack_fractional::number;
 
 use super::controller::{Limits, build_two_loop_with, scheduler_from_engine};
@@ -57,7 +57,7 @@ impl ClosedLoopRecipe {
         let scheduler = match &self.engine {
             Some(engine) => Some(scheduler_from_engine(
                 engine.clone(),
-                self.spec.fis.as_deref().unwrap_or(BUILTIN_FIS),
+                self.spec.fis.as_deref().unwrap_or(builtin::NAME),
             )?),
             None => None,
         };
@@ -284,7 +284,7 @@ impl Scenario {
             (ControllerSpec::TwoLoop { preset, spec }, Some(tr)) => {
                 let preset = *preset;
                 let engine = if preset.is_fuzzy() {
-                    Some(load_fis(spec.fis.as_deref().unwrap_or(BUILTIN_FIS))?)
+                    Some(load_fis(spec.fis.as_deref().unwrap_or(builtin::NAME))?)
                 } else {
                     None
                 };

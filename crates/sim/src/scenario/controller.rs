@@ -4,7 +4,7 @@ use std::path::Path;
 
 use fractrack_control::{
     CommandLimits, DriveLimit, FopidfOrders, FuzzyScheduler, Gains, InnerLoop, KinematicController,
-    KinematicGains, Method, Preset, TrackingPoint, TwoLoopController,
+    KinematicGains, Method, Preset, TrackingPoint, TwoLoopController, builtin,
 };
 use fractrack_formats::Format;
 use fractrack_fractional::{OustaloupBand, number};
@@ -111,13 +111,6 @@ pub struct OpenLoopSpec {
     pub torques: [f64; 2],
 }
 
-/// The name of the shipped scheduler (`fis/fuzzy-fopidf.fll`, the paper's Table I), embedded
-/// in the library: `fis = "builtin:fuzzy-fopidf"`.
-pub const BUILTIN_FIS: &str = "builtin:fuzzy-fopidf";
-
-/// The text of the shipped scheduler `fis/fuzzy-fopidf.fll`.
-pub const BUILTIN_FIS_TEXT: &str = include_str!("../../../../fis/fuzzy-fopidf.fll");
-
 /// Which point the kinematic loop tracks (docs/control.md §1): the file's name for
 /// [`TrackingPoint`], whose centre-of-mass offset comes from `robot.axle_offset`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -171,7 +164,8 @@ pub struct TwoLoopSpec {
     /// 10, 1.5, 0.35)
     #[serde(flatten)]
     pub gains: Option<Gains>,
-    /// the gain scheduler (fuzzy presets): [`BUILTIN_FIS`] (default) or a path to an FLL, FIS
+    /// the gain scheduler (fuzzy presets): `"builtin:fuzzy-fopidf"` ([`builtin::NAME`], the
+    /// shipped `fis/fuzzy-fopidf.fll` embedded in the library; default) or a path to an FLL, FIS
     /// or FCL file (by extension; relative to the scenario file's directory, made absolute
     /// when the file is read)
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -207,7 +201,7 @@ impl TwoLoopSpec {
             kinematic: KinematicGains::PAPER,
             tracking_point: TrackingPointName::default(),
             gains: (!fuzzy).then_some(Gains::TABLE_III),
-            fis: fuzzy.then(|| BUILTIN_FIS.to_owned()),
+            fis: fuzzy.then(|| builtin::NAME.to_owned()),
             output_max: OutputMax::default(),
             orders: preset.orders(),
             method: Method::default(),
@@ -343,11 +337,12 @@ fn read_method(keys: &mut Keys) -> Result<Method, toml::de::Error> {
     })
 }
 
-/// Reads the fuzzy system named by `fis`: [`BUILTIN_FIS`] (the embedded
-/// `fis/fuzzy-fopidf.fll`) or a path to an FLL, FIS or FCL file (format by extension).
+/// Reads the fuzzy system named by `fis`: [`builtin::NAME`] (the embedded
+/// `fis/fuzzy-fopidf.fll`, [`builtin::FLL`]) or a path to an FLL, FIS or FCL file (format by
+/// extension).
 pub fn load_fis(fis: &str) -> Result<fractrack_fuzzy::Engine, SimError> {
-    if fis == BUILTIN_FIS {
-        fractrack_formats::parse_named(BUILTIN_FIS_TEXT, Format::Fll, BUILTIN_FIS)
+    if fis == builtin::NAME {
+        fractrack_formats::parse_named(builtin::FLL, Format::Fll, builtin::NAME)
     } else {
         fractrack_formats::read_path(Path::new(fis))
     }
@@ -387,7 +382,9 @@ pub fn build_two_loop(
     duration: f64,
 ) -> Result<TwoLoopController, SimError> {
     let scheduler = if preset.is_fuzzy() {
-        Some(load_scheduler(spec.fis.as_deref().unwrap_or(BUILTIN_FIS))?)
+        Some(load_scheduler(
+            spec.fis.as_deref().unwrap_or(builtin::NAME),
+        )?)
     } else {
         None
     };

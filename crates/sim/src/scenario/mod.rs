@@ -80,8 +80,8 @@ mod trajectory;
 pub use actuator::{ActuatorProfile, LimitsSection, pioneer_3dx};
 pub use build::BuiltScenario;
 pub use controller::{
-    BUILTIN_FIS, BUILTIN_FIS_TEXT, ControllerSpec, OpenLoopSpec, OutputMax, TrackingPointName,
-    TwoLoopSpec, build_two_loop, load_fis, load_scheduler,
+    ControllerSpec, OpenLoopSpec, OutputMax, TrackingPointName, TwoLoopSpec, build_two_loop,
+    load_fis, load_scheduler,
 };
 pub use disturbances::{
     DisturbancesSection, ForceSpec, MeasurementNoiseSpec, MismatchSpec, TorqueNoiseSpec,
@@ -151,11 +151,11 @@ pub struct Scenario {
 
 /// Whether `value` of the dotted scenario key `key` is a file path (resolved against the
 /// scenario file's directory): `trajectory.file`, and `controller.fis` unless it names the
-/// embedded scheduler ([`BUILTIN_FIS`]).
+/// embedded scheduler ([`fractrack_control::builtin::NAME`]).
 pub fn is_path(key: &str, value: &str) -> bool {
     match key {
         "trajectory.file" => true,
-        "controller.fis" => value != BUILTIN_FIS,
+        "controller.fis" => value != fractrack_control::builtin::NAME,
         _ => false,
     }
 }
