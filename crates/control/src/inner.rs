@@ -254,18 +254,15 @@ impl InnerLoopBuilder {
                 });
             }
         }
-        let o = self.orders;
-        for (name, value) in [("lambda", o.lambda), ("mu", o.mu), ("lambda_f", o.lambda_f)] {
-            if !(value > 0.0 && value <= 1.0) {
-                return Err(ControlError::InvalidOrder { name, value });
+        // the orders in (0, 1] and N > 0 as the fractional crate checks them (in the order
+        // lambda, mu, lambda_f, n), reported as this crate's errors
+        let params = self.orders.validated().map_err(|e| match e {
+            FracError::InvalidOrder { name, value } => ControlError::InvalidOrder { name, value },
+            FracError::NotPositive { name, value } => {
+                ControlError::NonPositiveParameter { name, value }
             }
-        }
-        if !(o.n > 0.0 && o.n.is_finite()) {
-            return Err(ControlError::NonPositiveParameter {
-                name: "n",
-                value: o.n,
-            });
-        }
+            e => ControlError::Fractional(e),
+        })?;
         validate_gains(&self.gains_v)?;
         validate_gains(&self.gains_omega)?;
         let drive = match self.limit {
@@ -282,7 +279,6 @@ impl InnerLoopBuilder {
         if let Some(h) = self.horizon {
             sampling = sampling.with_horizon(h.max(self.dt))?;
         }
-        let params = self.orders;
         let channel = || Channel::new(&params, sampling, self.method);
         Ok(InnerLoop {
             preset: self.preset,

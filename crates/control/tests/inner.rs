@@ -233,6 +233,39 @@ fn parameters_are_validated_by_name() {
             value: 0.0
         }
     );
+    // non-finite orders and N, and the first bad one of several is the one named
+    assert_eq!(
+        err(InnerLoop::builder(Preset::Fopid).lambda(f64::INFINITY)),
+        ControlError::InvalidOrder {
+            name: "lambda",
+            value: f64::INFINITY
+        }
+    );
+    assert!(matches!(
+        err(InnerLoop::builder(Preset::Fopid).mu(f64::NAN)),
+        ControlError::InvalidOrder { name: "mu", value } if value.is_nan()
+    ));
+    assert_eq!(
+        err(InnerLoop::builder(Preset::Pid).filter_n(f64::INFINITY)),
+        ControlError::NonPositiveParameter {
+            name: "n",
+            value: f64::INFINITY
+        }
+    );
+    assert!(matches!(
+        err(InnerLoop::builder(Preset::Pid).filter_n(f64::NAN)),
+        ControlError::NonPositiveParameter { name: "n", value } if value.is_nan()
+    ));
+    assert_eq!(
+        err(InnerLoop::builder(Preset::Fopid)
+            .lambda_f(2.0)
+            .mu(0.0)
+            .filter_n(-1.0)),
+        ControlError::InvalidOrder {
+            name: "mu",
+            value: 0.0
+        }
+    );
     assert_eq!(
         err(InnerLoop::builder(Preset::Pid).dt(-1e-3)),
         ControlError::NonPositiveParameter {
