@@ -17,6 +17,16 @@ pub fn validate_gains(gains: &Gains) -> Result<(), ControlError> {
     Ok(())
 }
 
+/// `gains` with `K_P`, `K_I`, `K_D` each multiplied by its factor of `scale`.
+#[inline]
+fn scaled(gains: Gains, [sp, si, sd]: [f64; 3]) -> Gains {
+    Gains {
+        kp: gains.kp * sp,
+        ki: gains.ki * si,
+        kd: gains.kd * sd,
+    }
+}
+
 /// Names of the scheduler's variables in its fuzzy system.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct SchedulerNames {
@@ -176,12 +186,7 @@ impl FuzzyScheduler {
             }
             self.scale[i] = m / top;
         }
-        let [sp, si, sd] = self.scale;
-        self.fallback = Gains {
-            kp: self.fallback.kp * sp,
-            ki: self.fallback.ki * si,
-            kd: self.fallback.kd * sd,
-        };
+        self.fallback = scaled(self.fallback, self.scale);
         self.last = self.fallback;
         Ok(self)
     }
@@ -224,12 +229,7 @@ impl FuzzyScheduler {
             read(&self.outputs, id),
         ) {
             (Some(kp), Some(ki), Some(kd)) => {
-                let [sp, si, sd] = self.scale;
-                self.last = Gains {
-                    kp: kp * sp,
-                    ki: ki * si,
-                    kd: kd * sd,
-                };
+                self.last = scaled(Gains { kp, ki, kd }, self.scale);
                 Scheduled {
                     gains: self.last,
                     held: false,
