@@ -103,14 +103,12 @@ pub fn names_but_manifest(dir: &Path) -> Vec<String> {
     v
 }
 
-const SHIPPED_FLL: &str = include_str!("../../fis/fuzzy-fopidf.fll");
-
 /// The shipped scheduler with every `e_v` term moved to 50…70 m/s, far beyond any velocity
 /// error of a run, and each gain's default set to `default`: no rule ever fires.
 pub fn idle_fll(default: &str) -> String {
     let mut out = String::new();
     let mut in_e_v = false;
-    for line in SHIPPED_FLL.lines() {
+    for line in fractrack_control::builtin::FLL.lines() {
         let t = line.trim_start();
         if t.starts_with("InputVariable:") || t.starts_with("OutputVariable:") {
             in_e_v = t == "InputVariable: e_v";
