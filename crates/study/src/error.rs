@@ -10,50 +10,16 @@ use fractrack_sim::SimError;
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum StudyError {
-    /// A file could not be read.
-    #[error("cannot read {}: {source}", path.display())]
-    Read {
-        /// the file
-        path: PathBuf,
-        /// the I/O error
-        source: std::io::Error,
-    },
+    /// An input file (a study file, a tuning file, a table it names) could not be read, is
+    /// not valid TOML, or has a key with a value it cannot have.
+    #[error(transparent)]
+    File(#[from] FileError),
     /// A file could not be written (the one atomic writer's error, naming the file).
     #[error(transparent)]
     Write(#[from] fractrack_results::writer::WriteError),
     /// A table of the study directory could not be read back (the error names the file).
     #[error(transparent)]
     Results(#[from] fractrack_results::ResultsError),
-    /// A file is not valid TOML (the parser's message names line and column).
-    #[error("{origin}: invalid TOML: {message}")]
-    Toml {
-        /// the file
-        origin: String,
-        /// the parser's message
-        message: String,
-    },
-    /// A key of the study file has a value it cannot have.
-    #[error("{origin}: {key} = {value}: {message}")]
-    Key {
-        /// the study file
-        origin: String,
-        /// the key with its section, e.g. `[grid] controller.torque_limit`
-        key: String,
-        /// the offending value as TOML
-        value: String,
-        /// what is wrong
-        message: String,
-    },
-    /// A key the study needs is absent.
-    #[error("{origin}: missing {key}: {message}")]
-    Missing {
-        /// the study file
-        origin: String,
-        /// the missing key or axis
-        key: String,
-        /// why it is needed
-        message: String,
-    },
     /// A grid or random key or value does not give a valid scenario (a key that is not a
     /// scenario key, a value of the wrong type, a grid value that cannot be built).
     #[error("{origin}: {what}: {source}")]
@@ -112,6 +78,52 @@ pub enum StudyError {
         /// the run number
         run: u64,
         /// why it failed or diverged
+        message: String,
+    },
+}
+
+/// What can be wrong with an input file of keys and values (a study file, a tuning file, the
+/// tables they name): shared by the study's and the tuning's errors, each naming the file and
+/// the key.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum FileError {
+    /// The file could not be read.
+    #[error("cannot read {}: {source}", path.display())]
+    Read {
+        /// the file
+        path: PathBuf,
+        /// the I/O error
+        source: std::io::Error,
+    },
+    /// The file is not valid TOML (the parser's message names line and column).
+    #[error("{origin}: invalid TOML: {message}")]
+    Toml {
+        /// the file
+        origin: String,
+        /// the parser's message
+        message: String,
+    },
+    /// A key has a value it cannot have, or is not a key of the file.
+    #[error("{origin}: {key} = {value}: {message}")]
+    Key {
+        /// the file
+        origin: String,
+        /// the key with its section, e.g. `[grid] controller.torque_limit`
+        key: String,
+        /// the offending value as TOML
+        value: String,
+        /// what is wrong
+        message: String,
+    },
+    /// A key the file needs is absent.
+    #[error("{origin}: missing {key}: {message}")]
+    Missing {
+        /// the file
+        origin: String,
+        /// the missing key or axis
+        key: String,
+        /// why it is needed
         message: String,
     },
 }

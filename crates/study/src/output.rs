@@ -26,7 +26,7 @@ use fractrack_results::writer::{AtomicFile, write_file};
 
 use crate::aggregate::StudyStats;
 use crate::columns;
-use crate::error::StudyError;
+use crate::error::{FileError, StudyError};
 use crate::output_parquet::{RUNS_PARQUET, runs_format, write_runs_parquet};
 use crate::plan::Plan;
 use crate::record::{RunRecord, failures_row, parse_runs_row, runs_row};
@@ -47,9 +47,11 @@ pub const RANKING_CSV: &str = "ranking.csv";
 pub const SHARD_TXT: &str = "shard.txt";
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> StudyError + '_ {
-    move |source| StudyError::Read {
-        path: path.to_owned(),
-        source,
+    move |source| {
+        StudyError::from(FileError::Read {
+            path: path.to_owned(),
+            source,
+        })
     }
 }
 

@@ -36,7 +36,7 @@ use fractrack_results::writer::{AtomicFile, WriteError};
 
 use crate::columns::{self, RUNS_LEADING, RUNS_STATUS};
 use crate::distribution::Distribution;
-use crate::error::StudyError;
+use crate::error::{FileError, StudyError};
 use crate::overrides::get_dotted;
 use crate::plan::Plan;
 use crate::record::parse_runs_row;
@@ -172,9 +172,11 @@ fn write_error(path: &Path, source: std::io::Error) -> StudyError {
 pub fn write_runs_parquet(plan: &Plan, dir: &Path) -> Result<(), StudyError> {
     let csv_path = dir.join(fractrack_results::study::RUNS_CSV);
     let dest = dir.join(RUNS_PARQUET);
-    let file = File::open(&csv_path).map_err(|source| StudyError::Read {
-        path: csv_path.clone(),
-        source,
+    let file = File::open(&csv_path).map_err(|source| {
+        StudyError::from(FileError::Read {
+            path: csv_path.clone(),
+            source,
+        })
     })?;
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)

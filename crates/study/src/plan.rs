@@ -30,7 +30,7 @@ use fractrack_sim::SimError;
 use fractrack_sim::scenario::{Scenario, toml_text};
 
 use crate::distribution::{Distribution, to_integer};
-use crate::error::StudyError;
+use crate::error::{FileError, StudyError};
 use crate::overrides::{remove_dotted, set_dotted};
 use crate::scenario_api;
 use crate::seed::{SplitMix64, replicate_seed};
@@ -134,13 +134,13 @@ impl Plan {
             None => {
                 for axis in [TRAJECTORY_AXIS, CONTROLLER_AXIS] {
                     if study.grid_index(axis).is_none() {
-                        return Err(StudyError::Missing {
+                        return Err(StudyError::from(FileError::Missing {
                             origin,
                             key: format!("[grid] {axis}"),
                             message: format!(
                                 "a study without a base scenario needs the `{axis}` axis"
                             ),
-                        });
+                        }));
                     }
                 }
                 (toml::Table::new(), false)
@@ -233,12 +233,12 @@ impl Plan {
                     continue;
                 }
                 set_dotted(&mut table, &g.key, study.resolve(&g.key, v)).map_err(|message| {
-                    StudyError::Key {
+                    StudyError::from(FileError::Key {
                         origin: origin.clone(),
                         key: format!("[grid] {}", g.key),
                         value: toml_text(v),
                         message,
-                    }
+                    })
                 })?;
                 scenario_api::parse(&scenario_api::to_text(&table), &cell_origin)
                     .map_err(|e| blame(&g.key, v, e))?;
@@ -261,14 +261,16 @@ impl Plan {
                     } else {
                         v
                     };
-                    let bad = |message: String| StudyError::Key {
-                        origin: origin.clone(),
-                        key: format!("[random] {}", r.key),
-                        value: distribution_toml(&r.dist),
-                        message: format!(
-                            "a draw of {} in cell {c} ({here}): {message}",
-                            toml_text(&v)
-                        ),
+                    let bad = |message: String| {
+                        StudyError::from(FileError::Key {
+                            origin: origin.clone(),
+                            key: format!("[random] {}", r.key),
+                            value: distribution_toml(&r.dist),
+                            message: format!(
+                                "a draw of {} in cell {c} ({here}): {message}",
+                                toml_text(&v)
+                            ),
+                        })
                     };
                     let with = |v: &toml::Value| -> Result<toml::Table, StudyError> {
                         let mut t = with_random.clone();

@@ -35,7 +35,7 @@ use fractrack_sim::number;
 use fractrack_sim::scenario::toml_text;
 
 use crate::distribution::Distribution;
-use crate::error::StudyError;
+use crate::error::{FileError, StudyError};
 use fractrack_results::metric::{self, Metric, metric_keys};
 pub use fractrack_results::study::{
     CONTROLLER_AXIS, TRAJECTORY_AXIS, Timeseries, is_controller_file,
@@ -95,11 +95,12 @@ impl StudyFile {
     /// Reads and checks a study file; `metric_keys` are the keys `rank_by` may name.
     pub fn from_file(path: &Path) -> Result<Self, StudyError> {
         // bounded: a file without line ends (`/dev/zero`) is refused naming the line
-        let text =
-            fractrack_results::limits::read_text(path).map_err(|source| StudyError::Read {
+        let text = fractrack_results::limits::read_text(path).map_err(|source| {
+            StudyError::from(FileError::Read {
                 path: path.to_owned(),
                 source,
-            })?;
+            })
+        })?;
         Self::parse(&text, path)
     }
 
@@ -109,17 +110,20 @@ impl StudyFile {
         let path = std::path::absolute(path).unwrap_or_else(|_| path.to_owned());
         let origin = path.display().to_string();
         let dir = path.parent().unwrap_or(Path::new("/")).to_owned();
-        let doc = toml_edit::ImDocument::parse(text).map_err(|e| StudyError::Toml {
-            origin: origin.clone(),
-            message: e.to_string().trim_end().to_owned(),
+        let doc = toml_edit::ImDocument::parse(text).map_err(|e| {
+            StudyError::from(FileError::Toml {
+                origin: origin.clone(),
+                message: e.to_string().trim_end().to_owned(),
+            })
         })?;
-        let key_err =
-            |key: String, value: &dyn std::fmt::Display, message: String| StudyError::Key {
+        let key_err = |key: String, value: &dyn std::fmt::Display, message: String| {
+            StudyError::from(FileError::Key {
                 origin: origin.clone(),
                 key,
                 value: value.to_string(),
                 message,
-            };
+            })
+        };
         let key_err = |key: String, value: &toml::Value, message: String| {
             key_err(key, &toml_text(value), message)
         };

@@ -13,7 +13,7 @@ use std::fs::{self, File, OpenOptions};
 use std::io::Read;
 use std::path::Path;
 
-use crate::error::StudyError;
+use crate::error::{FileError, StudyError};
 use crate::record::RunRecord;
 
 pub use fractrack_results::study::WARNINGS_CSV;
@@ -30,9 +30,11 @@ pub fn rows(record: &RunRecord) -> Vec<Vec<String>> {
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> StudyError + '_ {
-    move |source| StudyError::Read {
-        path: path.to_owned(),
-        source,
+    move |source| {
+        StudyError::from(FileError::Read {
+            path: path.to_owned(),
+            source,
+        })
     }
 }
 

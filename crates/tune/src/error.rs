@@ -1,7 +1,5 @@
 //! The crate's one error type.
 
-use std::path::PathBuf;
-
 use fractrack_sim::SimError;
 
 /// Everything that stops a tuning: an unreadable or invalid tuning file, a training or
@@ -10,34 +8,11 @@ use fractrack_sim::SimError;
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum TuneError {
-    /// A file could not be read.
-    #[error("cannot read {}: {source}", path.display())]
-    Read {
-        /// the file
-        path: PathBuf,
-        /// the I/O error
-        source: std::io::Error,
-    },
-    /// The tuning file is not valid TOML (the parser's message names line and column).
-    #[error("{origin}: invalid TOML: {message}")]
-    Toml {
-        /// the file
-        origin: String,
-        /// the parser's message
-        message: String,
-    },
-    /// A key has a value it cannot have, or is not a key of the tuning file.
-    #[error("{origin}: {key} = {value}: {message}")]
-    Key {
-        /// the file (or `tune options` for options given in code)
-        origin: String,
-        /// the key with its section, e.g. `[tune] budget`
-        key: String,
-        /// the offending value as TOML
-        value: String,
-        /// what is wrong
-        message: String,
-    },
+    /// The tuning file (or a file it names) could not be read, is not valid TOML, or has a
+    /// key with a value it cannot have (the file and key named; `tune options` as the file
+    /// for options given in code).
+    #[error(transparent)]
+    File(#[from] fractrack_study::FileError),
     /// A scenario the objective runs cannot be read or built.
     #[error("{what}: {source}")]
     Scenario {

@@ -41,6 +41,7 @@ pub mod tune_file;
 pub use error::TuneError;
 
 use fractrack_control::Preset;
+use fractrack_study::FileError;
 use fractrack_study::scenario_api;
 
 use crate::objective::{NamedScenario, Objective, RunScore};
@@ -132,7 +133,7 @@ pub fn tune_one(
         .iter()
         .any(|r| r.status == objective::NO_TORQUE_LIMIT)
     {
-        return Err(TuneError::Key {
+        return Err(TuneError::from(FileError::Key {
             origin: "tuning file".to_owned(),
             key: "[tune] w_effort".to_owned(),
             value: problem.training.w_effort.to_string(),
@@ -140,7 +141,7 @@ pub fn tune_one(
                 "the effort term needs a torque limit: give [limits] torque_max (or a profile) in \
                  the base scenario, or [controller] torque_limit"
                     .to_owned(),
-        });
+        }));
     }
     let f = |unit: &[f64]| -> f64 {
         let table = space.table(&space.point(unit), &problem.common);

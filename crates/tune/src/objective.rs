@@ -21,6 +21,7 @@ use fractrack_study::overrides::remove_dotted;
 use fractrack_study::scenario_api;
 
 use crate::error::TuneError;
+use fractrack_study::FileError;
 
 /// The score of a run that diverged or could not be built, m.
 pub const DIVERGED_SCORE: f64 = 1.0;
@@ -66,7 +67,7 @@ impl NamedScenario {
             } else if TRAJECTORY_NAMES.contains(&entry) {
                 trajectory.insert("kind".to_owned(), entry.into());
             } else {
-                return Err(TuneError::Key {
+                return Err(TuneError::from(FileError::Key {
                     origin: dir.display().to_string(),
                     key: "scenario".to_owned(),
                     value: format!("\"{entry}\""),
@@ -75,7 +76,7 @@ impl NamedScenario {
                          *.toml",
                         TRAJECTORY_NAMES.join(", ")
                     ),
-                });
+                }));
             }
             let mut t = base.clone();
             t.insert("trajectory".to_owned(), toml::Value::Table(trajectory));

@@ -39,6 +39,7 @@
 use cmaes::{CMAESOptions, DVector, TerminationReason};
 
 use crate::error::TuneError;
+use fractrack_study::FileError;
 
 /// What the optimiser is told.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -68,11 +69,13 @@ impl Default for OptimiserOptions {
 impl OptimiserOptions {
     /// Checks the options once; errors name the `[tune]` key.
     pub fn validate(&self) -> Result<(), TuneError> {
-        let bad = |key: &str, value: String, message: &str| TuneError::Key {
-            origin: "tune options".to_owned(),
-            key: format!("[tune] {key}"),
-            value,
-            message: message.to_owned(),
+        let bad = |key: &str, value: String, message: &str| {
+            TuneError::from(FileError::Key {
+                origin: "tune options".to_owned(),
+                key: format!("[tune] {key}"),
+                value,
+                message: message.to_owned(),
+            })
         };
         if self.population < 2 {
             return Err(bad(
@@ -148,12 +151,12 @@ where
 {
     options.validate()?;
     if start.is_empty() {
-        return Err(TuneError::Key {
+        return Err(TuneError::from(FileError::Key {
             origin: "tune options".to_owned(),
             key: "parameters".to_owned(),
             value: "[]".to_owned(),
             message: "nothing to tune".to_owned(),
-        });
+        }));
     }
     let folded = |u: &DVector<f64>| -> f64 {
         let x: Vec<f64> = u.iter().map(|&v| reflect(v)).collect();
@@ -164,11 +167,13 @@ where
         .population_size(options.population)
         .seed(options.seed)
         .build(folded)
-        .map_err(|e| TuneError::Key {
-            origin: "tune options".to_owned(),
-            key: "[tune] population, sigma0".to_owned(),
-            value: format!("{}, {}", options.population, options.sigma0),
-            message: format!("CMA-ES refuses them: {e:?}"),
+        .map_err(|e| {
+            TuneError::from(FileError::Key {
+                origin: "tune options".to_owned(),
+                key: "[tune] population, sigma0".to_owned(),
+                value: format!("{}, {}", options.population, options.sigma0),
+                message: format!("CMA-ES refuses them: {e:?}"),
+            })
         })?;
     let mut history = Vec::new();
     let mut stop = "budget".to_owned();

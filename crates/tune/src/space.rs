@@ -22,6 +22,7 @@
 use fractrack_control::Preset;
 
 use crate::error::TuneError;
+use fractrack_study::FileError;
 
 /// One tuned parameter: its controller key, bounds and starting value.
 #[derive(Debug, Clone, PartialEq)]
@@ -99,15 +100,17 @@ impl Space {
     ) -> Result<Self, TuneError> {
         let mut space = Self::of(preset);
         for (key, [low, high]) in bounds {
-            let bad = |message: &str| TuneError::Key {
-                origin: origin.to_owned(),
-                key: format!("[bounds] {key}"),
-                value: format!(
-                    "[{}, {}]",
-                    fractrack_sim::number(*low),
-                    fractrack_sim::number(*high)
-                ),
-                message: message.to_owned(),
+            let bad = |message: &str| {
+                TuneError::from(FileError::Key {
+                    origin: origin.to_owned(),
+                    key: format!("[bounds] {key}"),
+                    value: format!(
+                        "[{}, {}]",
+                        fractrack_sim::number(*low),
+                        fractrack_sim::number(*high)
+                    ),
+                    message: message.to_owned(),
+                })
             };
             let Some(&name) = BOUNDABLE.iter().find(|k| *k == key) else {
                 return Err(bad(&format!(

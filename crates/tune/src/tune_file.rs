@@ -32,6 +32,7 @@ use fractrack_control::Preset;
 use crate::error::TuneError;
 use crate::optimise::OptimiserOptions;
 use crate::space::{BOUNDABLE, Space};
+use fractrack_study::FileError;
 
 /// The default training scenarios.
 pub const DEFAULT_TRAINING: [&str; 3] = ["line", "sinusoid", "circle"];
@@ -71,9 +72,11 @@ pub struct TuneFile {
 impl TuneFile {
     /// Reads and checks a tuning file.
     pub fn from_file(path: &Path) -> Result<Self, TuneError> {
-        let text = std::fs::read_to_string(path).map_err(|source| TuneError::Read {
-            path: path.to_owned(),
-            source,
+        let text = std::fs::read_to_string(path).map_err(|source| {
+            TuneError::from(FileError::Read {
+                path: path.to_owned(),
+                source,
+            })
         })?;
         Self::parse(&text, path)
     }
@@ -84,15 +87,19 @@ impl TuneFile {
         let path = std::path::absolute(path).unwrap_or_else(|_| path.to_owned());
         let origin = path.display().to_string();
         let dir = path.parent().unwrap_or(Path::new("/")).to_owned();
-        let doc: toml::Table = toml::from_str(text).map_err(|e| TuneError::Toml {
-            origin: origin.clone(),
-            message: e.to_string().trim_end().replace('\n', " "),
+        let doc: toml::Table = toml::from_str(text).map_err(|e| {
+            TuneError::from(FileError::Toml {
+                origin: origin.clone(),
+                message: e.to_string().trim_end().replace('\n', " "),
+            })
         })?;
-        let key_err = |key: String, value: &toml::Value, message: String| TuneError::Key {
-            origin: origin.clone(),
-            key,
-            value: fractrack_sim::scenario::toml_text(value),
-            message,
+        let key_err = |key: String, value: &toml::Value, message: String| {
+            TuneError::from(FileError::Key {
+                origin: origin.clone(),
+                key,
+                value: fractrack_sim::scenario::toml_text(value),
+                message,
+            })
         };
         let mut tune = toml::Table::new();
         let mut common = toml::Table::new();
@@ -232,17 +239,17 @@ impl TuneFile {
             }
         }
         file.optimiser.validate().map_err(|e| match e {
-            TuneError::Key {
+            TuneError::File(FileError::Key {
                 key,
                 value,
                 message,
                 ..
-            } => TuneError::Key {
+            }) => TuneError::from(FileError::Key {
                 origin: origin.clone(),
                 key,
                 value,
                 message,
-            },
+            }),
             other => other,
         })?;
         file.spaces = presets
