@@ -1,0 +1,200 @@
+//! Contour levels at a "nice" step, and the contour lines of a surface (marching squares).
+
+use std::collections::HashMap;
+
+/// A step of 1, 2, 2.5 or 5 × 10^k close to `span / count`.
+pub(crate) fn nice_step(span: f64, count: usize) -> f64 {
+    let raw = span / count.max(1) as f64;
+    if !(raw.is_finite() && raw > 0.0) {
+        return 1.0;
+    }
+    let mag = 10f64.powf(raw.log10().floor());
+    let f = raw / mag;
+    let m = if f <= 1.0 {
+        1.0
+    } else if f <= 2.0 {
+        2.0
+    } else if f <= 2.5 {
+        2.5
+    } else if f <= 5.0 {
+        5.0
+    } else {
+        10.0
+    };
+    m * mag
+}
+
+/// Contour levels strictly inside `(lo, hi)` at multiples of a nice step.
+pub(super) fn contour_levels(lo: f64, hi: f64, count: usize) -> Vec<f64> {
+    if !(lo.is_finite() && hi.is_finite() && hi > lo) {
+        return Vec::new();
+    }
+    let step = nice_step(hi - lo, count);
+    let mut k = (lo / step).floor() as i64 + 1;
+    let mut out = Vec::new();
+    loop {
+        let v = k as f64 * step;
+        if v >= hi || out.len() > 200 {
+            break;
+        }
+        if v > lo {
+            out.push(v);
+        }
+        k += 1;
+    }
+    out
+}
+
+/// The contour lines of `z` (row-major over `xs × ys`) at `level`, as polylines (marching
+/// squares, linear interpolation on the cell edges, saddles resolved by the cell mean).
+pub fn contour_lines(xs: &[f64], ys: &[f64], z: &[f64], level: f64) -> Vec<Vec<(f64, f64)>> {
+    let nx = xs.len();
+    let ny = ys.len();
+    if nx < 2 || ny < 2 || z.len() != nx * ny {
+        return Vec::new();
+    }
+    let v = |i: usize, j: usize| z[j * nx + i];
+    // edge ids: horizontal (i,j)-(i+1,j) = 2(j·nx+i), vertical (i,j)-(i,j+1) = 2(j·nx+i)+1
+    let h = |i: usize, j: usize| 2 * (j * nx + i);
+    let vt = |i: usize, j: usize| 2 * (j * nx + i) + 1;
+    let cross = |a: f64, b: f64| a.is_finite() && b.is_finite() && ((a >= level) != (b >= level));
+    let point = |edge: usize| -> (f64, f64) {
+        let node = edge / 2;
+        let (i, j) = (node % nx, node / nx);
+        let (a, (i2, j2)) = (
+            v(i, j),
+            if edge % 2 == 0 {
+                (i + 1, j)
+            } else {
+                (i, j + 1)
+            },
+        );
+        let b = v(i2, j2);
+        let f = ((level - a) / (b - a)).clamp(0.0, 1.0);
+        (xs[i] + f * (xs[i2] - xs[i]), ys[j] + f * (ys[j2] - ys[j]))
+    };
+    let mut segments: Vec<(usize, usize)> = Vec::new();
+    for j in 0..ny - 1 {
+        for i in 0..nx - 1 {
+            let (a, b, c, d) = (v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1));
+            // edges in order bottom, right, top, left
+            let edges = [
+                (cross(a, b), h(i, j)),
+                (cross(b, c), vt(i + 1, j)),
+                (cross(d, c), h(i, j + 1)),
+                (cross(a, d), vt(i, j)),
+            ];
+            let hits: Vec<usize> = edges.iter().filter(|e| e.0).map(|e| e.1).collect();
+            match hits.len() {
+                2 => segments.push((hits[0], hits[1])),
+                4 => {
+                    let centre = 0.25 * (a + b + c + d);
+                    if (centre >= level) == (a >= level) {
+                        // a's region joins the centre: cut off b and d
+                        segments.push((hits[0], hits[1]));
+                        segments.push((hits[2], hits[3]));
+                    } else {
+                        segments.push((hits[0], hits[3]));
+                        segments.push((hits[1], hits[2]));
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    // chain segments through shared edges
+    let mut at: HashMap<usize, Vec<usize>> = HashMap::new();
+    for (k, (p, q)) in segments.iter().enumerate() {
+        at.entry(*p).or_default().push(k);
+        at.entry(*q).or_default().push(k);
+    }
+    let mut used = vec![false; segments.len()];
+    let mut lines = Vec::new();
+    for start in 0..segments.len() {
+        if used[start] {
+            continue;
+        }
+        used[start] = true;
+        let (p, q) = segments[start];
+        let mut chain = std::collections::VecDeque::from([p, q]);
+        for forward in [true, false] {
+            loop {
+                let end = if forward {
+                    chain.back().copied()
+                } else {
+                    chain.front().copied()
+                };
+                let Some(end) = end else { break };
+                let next = at
+                    .get(&end)
+                    .and_then(|ks| ks.iter().copied().find(|k| !used[*k]));
+                let Some(k) = next else { break };
+                used[k] = true;
+                let (a, b) = segments[k];
+                let other = if a == end { b } else { a };
+                if forward {
+                    chain.push_back(other);
+                } else {
+                    chain.push_front(other);
+                }
+            }
+        }
+        lines.push(chain.into_iter().map(point).collect());
+    }
+    lines
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fuzzy_plot::layout::linspace;
+
+    #[test]
+    fn nice_levels() {
+        assert_eq!(nice_step(10.0, 10), 1.0);
+        assert_eq!(nice_step(16.67, 10), 2.0);
+        assert_eq!(
+            contour_levels(1.667, 18.333, 10),
+            vec![2.0, 4.0, 6.0, 8.0, 10.0, 12.0, 14.0, 16.0, 18.0]
+        );
+        assert!(contour_levels(1.0, 1.0, 10).is_empty());
+    }
+
+    #[test]
+    fn contour_of_a_plane_is_one_straight_line() {
+        let xs = linspace(0.0, 1.0, 11);
+        let ys = linspace(0.0, 1.0, 11);
+        let z: Vec<f64> = ys
+            .iter()
+            .flat_map(|y| xs.iter().map(move |x| x + y))
+            .collect();
+        let lines = contour_lines(&xs, &ys, &z, 0.95);
+        assert_eq!(lines.len(), 1, "{lines:?}");
+        for (x, y) in &lines[0] {
+            assert!((x + y - 0.95).abs() < 1e-12);
+        }
+        // from one edge of the square to the other
+        let (a, b) = (lines[0][0], *lines[0].last().unwrap());
+        assert!(
+            a.0.min(a.1).abs() < 1e-12 && b.0.min(b.1).abs() < 1e-12,
+            "{a:?} {b:?}"
+        );
+    }
+
+    #[test]
+    fn contour_of_a_cone_is_closed() {
+        let xs = linspace(-1.0, 1.0, 41);
+        let ys = xs.clone();
+        let z: Vec<f64> = ys
+            .iter()
+            .flat_map(|y| xs.iter().map(move |x| (x * x + y * y).sqrt()))
+            .collect();
+        let lines = contour_lines(&xs, &ys, &z, 0.5);
+        assert_eq!(lines.len(), 1);
+        let l = &lines[0];
+        assert_eq!(l.first(), l.last(), "a closed ring");
+        for (x, y) in l {
+            assert!(((x * x + y * y).sqrt() - 0.5).abs() < 0.01);
+        }
+    }
+}
