@@ -6,7 +6,7 @@
 
 use std::fmt::Write as _;
 
-use crate::analysis::{Findings, Verdict};
+use crate::analysis::{Findings, TorqueFinding, Verdict};
 use crate::figures::RenderedFigure;
 use fractrack_results::metric::{METRICS, Metric};
 
@@ -150,6 +150,26 @@ pub fn render_html_with(
     sections: &str,
 ) -> String {
     let mut out = String::new();
+    out.push_str(&head(c));
+    out.push_str(&summary_section(findings));
+    out.push_str(&claims_section(findings));
+    out.push_str(&incomplete_section(findings));
+    out.push_str(&setup_section(c));
+    out.push_str(&metrics_section(c));
+    if let Some(tf) = &findings.torque {
+        out.push_str(&torque_section(tf));
+    }
+    out.push_str(&figures_section(c, figures));
+    out.push_str(sections);
+    out.push_str(DEFINITIONS);
+    out.push_str("</body>\n</html>\n");
+    out
+}
+
+/// The page's head, its title (the setup's, else "Controller comparison") and what the runs
+/// are.
+fn head(c: &Comparison) -> String {
+    let mut out = String::new();
     let title = if c.setup.title.is_empty() {
         "Controller comparison".to_string()
     } else {
@@ -171,15 +191,23 @@ pub fn render_html_with(
         c.trajectories().len(),
         c.controllers().len()
     );
+    out
+}
 
-    // Summary.
+/// What the simulation shows, as a list.
+fn summary_section(findings: &Findings) -> String {
+    let mut out = String::new();
     out.push_str("<h2>What the simulation shows</h2>\n<ul>\n");
     for s in &findings.summary {
         let _ = writeln!(out, "<li>{}</li>", escape_html(s));
     }
     out.push_str("</ul>\n");
+    out
+}
 
-    // Claims.
+/// The paper's claims checked, as a table.
+fn claims_section(findings: &Findings) -> String {
+    let mut out = String::new();
     out.push_str(
         "<h2>The paper's claims in these results</h2>\n<table>\n<tr><th>claim (paper)</th>\
          <th>in this simulation</th><th>evidence</th></tr>\n",
@@ -188,7 +216,12 @@ pub fn render_html_with(
         claim_row(&mut out, &k.claim, k.verdict, &k.finding, &k.details);
     }
     out.push_str("</table>\n");
+    out
+}
 
+/// The incomplete runs and why (empty if every run completed).
+fn incomplete_section(findings: &Findings) -> String {
+    let mut out = String::new();
     if !findings.incomplete.is_empty() {
         out.push_str("<h2>Incomplete runs</h2>\n<ul>\n");
         for (t, ctrl, why) in &findings.incomplete {
@@ -202,8 +235,12 @@ pub fn render_html_with(
         }
         out.push_str("</ul>\n");
     }
+    out
+}
 
-    // Setup.
+/// The setup's key/value entries, as a table.
+fn setup_section(c: &Comparison) -> String {
+    let mut out = String::new();
     out.push_str("<h2>Setup</h2>\n");
     if c.setup.entries.is_empty() {
         out.push_str("<p>No setup was recorded.</p>\n");
@@ -219,8 +256,12 @@ pub fn render_html_with(
         }
         out.push_str("</table>\n");
     }
+    out
+}
 
-    // Metrics.
+/// The table's metrics, and every metric folded away.
+fn metrics_section(c: &Comparison) -> String {
+    let mut out = String::new();
     out.push_str(
         "<h2>Metrics</h2>\n<p>* and bold: lowest (best) per trajectory; \"never\" ranks last; \
          incomplete runs are not ranked.</p>\n",
@@ -229,60 +270,73 @@ pub fn render_html_with(
     out.push_str("<details><summary>All metrics</summary>\n");
     metrics_table(&mut out, c, &METRICS);
     out.push_str("</details>\n");
+    out
+}
 
-    // Torques.
-    if let Some(tf) = &findings.torque {
-        let _ = writeln!(
+/// The peak torques against the actuator: the statements, the reference and the table.
+fn torque_section(tf: &TorqueFinding) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "<h2>Peak torques and the actuator: {}</h2>",
+        escape_html(&tf.actuator.name)
+    );
+    out.push_str("<ul>\n");
+    for s in &tf.statements {
+        let _ = writeln!(out, "<li>{}</li>", escape_html(s));
+    }
+    out.push_str("</ul>\n");
+    let _ = writeln!(
+        out,
+        "<p><strong>Reference:</strong> {} N·m per wheel sustained{}. {}</p>",
+        escape_html(&format_value(tf.actuator.continuous_torque)),
+        tf.actuator.stall_torque.map_or(String::new(), |s| format!(
+            ", {} N·m stall",
+            escape_html(&format_value(s))
+        )),
+        escape_html(&tf.actuator.source)
+    );
+    out.push_str(&torque_table(tf));
+    out
+}
+
+/// The peak torque of every run and its ratio to the actuator's (and its stall torque).
+fn torque_table(tf: &TorqueFinding) -> String {
+    let mut out = String::new();
+    out.push_str(
+        "<table>\n<tr><th>trajectory</th><th>controller</th><th>peak |τ| [N·m]</th>\
+         <th>peak / reference</th>",
+    );
+    let has_stall = tf.actuator.stall_torque.is_some();
+    if has_stall {
+        out.push_str("<th>peak / stall</th>");
+    }
+    out.push_str("</tr>\n");
+    for r in &tf.rows {
+        let _ = write!(
             out,
-            "<h2>Peak torques and the actuator: {}</h2>",
-            escape_html(&tf.actuator.name)
+            "<tr><td>{}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>",
+            escape_html(&r.trajectory),
+            escape_html(controller_label(&r.controller)),
+            r.peak_torque.map_or("n/a".to_string(), format_value),
+            r.ratio_continuous.map_or("n/a".to_string(), format_value)
         );
-        out.push_str("<ul>\n");
-        for s in &tf.statements {
-            let _ = writeln!(out, "<li>{}</li>", escape_html(s));
-        }
-        out.push_str("</ul>\n");
-        let _ = writeln!(
-            out,
-            "<p><strong>Reference:</strong> {} N·m per wheel sustained{}. {}</p>",
-            escape_html(&format_value(tf.actuator.continuous_torque)),
-            tf.actuator.stall_torque.map_or(String::new(), |s| format!(
-                ", {} N·m stall",
-                escape_html(&format_value(s))
-            )),
-            escape_html(&tf.actuator.source)
-        );
-        out.push_str(
-            "<table>\n<tr><th>trajectory</th><th>controller</th><th>peak |τ| [N·m]</th>\
-             <th>peak / reference</th>",
-        );
-        let has_stall = tf.actuator.stall_torque.is_some();
         if has_stall {
-            out.push_str("<th>peak / stall</th>");
-        }
-        out.push_str("</tr>\n");
-        for r in &tf.rows {
             let _ = write!(
                 out,
-                "<tr><td>{}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>",
-                escape_html(&r.trajectory),
-                escape_html(controller_label(&r.controller)),
-                r.peak_torque.map_or("n/a".to_string(), format_value),
-                r.ratio_continuous.map_or("n/a".to_string(), format_value)
+                "<td class=\"num\">{}</td>",
+                r.ratio_stall.map_or("n/a".to_string(), format_value)
             );
-            if has_stall {
-                let _ = write!(
-                    out,
-                    "<td class=\"num\">{}</td>",
-                    r.ratio_stall.map_or("n/a".to_string(), format_value)
-                );
-            }
-            out.push_str("</tr>\n");
         }
-        out.push_str("</table>\n");
+        out.push_str("</tr>\n");
     }
+    out.push_str("</table>\n");
+    out
+}
 
-    // Figures.
+/// Every trajectory's figures inline, in the order they were drawn.
+fn figures_section(c: &Comparison, figures: &[RenderedFigure]) -> String {
+    let mut out = String::new();
     out.push_str("<h2>Figures</h2>\n");
     for traj in c.trajectories() {
         let _ = writeln!(out, "<h3>{}</h3>", escape_html(traj));
@@ -297,25 +351,20 @@ pub fn render_html_with(
             );
         }
     }
-
-    out.push_str(sections);
-
-    // Definitions.
-    out.push_str(
-        "<h2>Definitions</h2>\n<ul>\n\
-         <li>e(t): distance between the reference point and the tracked point (the axle \
-         midpoint); e_X = x_d − x, e_Y = y_d − y in the world frame.</li>\n\
-         <li>IAE = ∫ e dt, RMSE = sqrt(∫ e² dt / T), trapezoidal rule over the samples.</li>\n\
-         <li>max e, last half: the largest error over the samples k ≥ n/2.</li>\n\
-         <li>t conv. 5 cm: the first time after which the error stays at or below 5 cm; \
-         never if it is above 5 cm at the end.</li>\n\
-         <li>rise time (the paper's Tr): t10 − t90 of the decay of the error from its peak; \
-         never if it does not fall to 10 % of its peak.</li>\n\
-         <li>peak |τ|: the largest wheel torque of either wheel over the run.</li>\n</ul>\n",
-    );
-    out.push_str("</body>\n</html>\n");
     out
 }
+
+/// What the metrics mean.
+const DEFINITIONS: &str = "<h2>Definitions</h2>\n<ul>\n\
+     <li>e(t): distance between the reference point and the tracked point (the axle \
+     midpoint); e_X = x_d − x, e_Y = y_d − y in the world frame.</li>\n\
+     <li>IAE = ∫ e dt, RMSE = sqrt(∫ e² dt / T), trapezoidal rule over the samples.</li>\n\
+     <li>max e, last half: the largest error over the samples k ≥ n/2.</li>\n\
+     <li>t conv. 5 cm: the first time after which the error stays at or below 5 cm; \
+     never if it is above 5 cm at the end.</li>\n\
+     <li>rise time (the paper's Tr): t10 − t90 of the decay of the error from its peak; \
+     never if it does not fall to 10 % of its peak.</li>\n\
+     <li>peak |τ|: the largest wheel torque of either wheel over the run.</li>\n</ul>\n";
 
 #[cfg(test)]
 mod tests {
