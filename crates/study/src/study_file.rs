@@ -163,130 +163,15 @@ impl StudyFile {
             grid: Vec::new(),
             random: Vec::new(),
         };
-        let mut base = None;
         if let Some(t) = section("study")? {
-            for (k, item) in t.iter() {
-                let key = format!("[study] {k}");
-                let Some(v) = item_value(item) else { continue };
-                let bad = |m: &str| key_err(key.clone(), &v, m.to_owned());
-                match k {
-                    "name" => match v.as_str() {
-                        Some(s) if !s.trim().is_empty() => study.name = s.to_owned(),
-                        _ => return Err(bad("must be a non-empty string")),
-                    },
-                    "seed" => match v.as_integer() {
-                        Some(s) if s >= 0 => study.seed = s as u64,
-                        _ => return Err(bad("must be an integer ≥ 0")),
-                    },
-                    "replicates" => match v.as_integer() {
-                        Some(r) if r >= 1 => study.replicates = r as u64,
-                        _ => return Err(bad("must be an integer ≥ 1")),
-                    },
-                    "rank_by" => match v.as_str().and_then(Metric::named) {
-                        Some(m) => study.rank_by = *m,
-                        None => {
-                            return Err(bad(&format!(
-                                "must be a metric key (one of {})",
-                                metric_keys()
-                            )));
-                        }
-                    },
-                    "timeseries" => {
-                        study.timeseries = match v.as_str() {
-                            Some("none") => Timeseries::None,
-                            Some("representative") => Timeseries::Representative,
-                            Some("all") => Timeseries::All,
-                            _ => {
-                                return Err(bad("must be \"none\", \"representative\" or \"all\""));
-                            }
-                        }
-                    }
-                    "base" => match v.as_str() {
-                        Some(s) if !s.is_empty() => base = Some(s.to_owned()),
-                        _ => return Err(bad("must be a path to a scenario file")),
-                    },
-                    "dir" => match v.as_str() {
-                        Some(s) if !s.is_empty() => study.dir = absolute(&dir, s),
-                        _ => return Err(bad("must be a path to a directory")),
-                    },
-                    _ => {
-                        return Err(bad(
-                            "unknown key (expected name, seed, replicates, rank_by, timeseries, \
-                             base, dir)",
-                        ));
-                    }
-                }
-            }
+            study_keys(&mut study, t, &key_err)?;
         }
-        let dir = study.dir.clone();
-        study.base = base.map(|b| absolute(&dir, &b));
-
-        // [grid]
         if let Some(t) = section("grid")? {
-            let mut leaves = Vec::new();
-            collect_leaves(t, "", &|_| false, &mut leaves);
-            for (_, key, v) in leaves {
-                let k = format!("[grid] {key}");
-                let bad = |m: &str| key_err(k.clone(), &v, m.to_owned());
-                let toml::Value::Array(values) = &v else {
-                    return Err(bad("must be a list of values"));
-                };
-                if values.is_empty() {
-                    return Err(bad("is an empty list: give at least one value"));
-                }
-                let values = values.clone();
-                for (i, x) in values.iter().enumerate() {
-                    if values[..i].contains(x) {
-                        return Err(bad(&format!("lists {} twice", toml_text(x))));
-                    }
-                }
-                if key == TRAJECTORY_AXIS || key == CONTROLLER_AXIS {
-                    for x in &values {
-                        if x.as_str().is_none() {
-                            return Err(bad(&format!(
-                                "{}: a {key} value is a string (a kind{})",
-                                toml_text(x),
-                                if key == CONTROLLER_AXIS {
-                                    " or a path to a TOML file"
-                                } else {
-                                    " or a path to a waypoint CSV file"
-                                }
-                            )));
-                        }
-                    }
-                }
-                let values = values.iter().map(|x| written(&dir, &key, x)).collect();
-                study.grid.push(GridKey { key, values });
-            }
+            grid_keys(&mut study, t, &key_err)?;
         }
-
-        // [random]
         if let Some(t) = section("random")? {
-            let mut leaves = Vec::new();
-            let is_dist = |t: &toml::Table| t.contains_key("dist");
-            collect_leaves(t, "", &is_dist, &mut leaves);
-            for (_, key, v) in leaves {
-                let k = format!("[random] {key}");
-                if key == TRAJECTORY_AXIS || key == CONTROLLER_AXIS {
-                    return Err(key_err(
-                        k,
-                        &v,
-                        format!("`{key}` is an axis of [grid], not a random key"),
-                    ));
-                }
-                if study.grid.iter().any(|g| g.key == key) {
-                    return Err(key_err(k, &v, "is also a [grid] key".to_owned()));
-                }
-                let dist = match parse_distribution(&v).map_err(|m| key_err(k.clone(), &v, m))? {
-                    Distribution::Choice { values } => Distribution::Choice {
-                        values: values.iter().map(|x| written(&dir, &key, x)).collect(),
-                    },
-                    other => other,
-                };
-                study.random.push(RandomKey { key, dist });
-            }
+            random_keys(&mut study, t, &key_err)?;
         }
-
         let total = study.cells().checked_mul(study.replicates);
         if total.is_none_or(|n| n > u64::MAX / 2) {
             return Err(key_err(
@@ -628,6 +513,152 @@ pub(crate) fn distribution_toml(d: &Distribution) -> String {
             toml_text(&toml::Value::Array(values.clone()))
         ),
     }
+}
+
+/// The error of a key and its value, in a study file's words.
+type KeyErr<'a> = dyn Fn(String, &toml::Value, String) -> StudyError + 'a;
+
+/// `[study]`: name, seed, replicates, rank_by, timeseries, base, dir.
+fn study_keys(
+    study: &mut StudyFile,
+    t: &toml_edit::Table,
+    key_err: &KeyErr<'_>,
+) -> Result<(), StudyError> {
+    let mut base = None;
+    let dir = study.dir.clone();
+    for (k, item) in t.iter() {
+        let key = format!("[study] {k}");
+        let Some(v) = item_value(item) else { continue };
+        let bad = |m: &str| key_err(key.clone(), &v, m.to_owned());
+        match k {
+            "name" => match v.as_str() {
+                Some(s) if !s.trim().is_empty() => study.name = s.to_owned(),
+                _ => return Err(bad("must be a non-empty string")),
+            },
+            "seed" => match v.as_integer() {
+                Some(s) if s >= 0 => study.seed = s as u64,
+                _ => return Err(bad("must be an integer ≥ 0")),
+            },
+            "replicates" => match v.as_integer() {
+                Some(r) if r >= 1 => study.replicates = r as u64,
+                _ => return Err(bad("must be an integer ≥ 1")),
+            },
+            "rank_by" => match v.as_str().and_then(Metric::named) {
+                Some(m) => study.rank_by = *m,
+                None => {
+                    return Err(bad(&format!(
+                        "must be a metric key (one of {})",
+                        metric_keys()
+                    )));
+                }
+            },
+            "timeseries" => {
+                study.timeseries = match v.as_str() {
+                    Some("none") => Timeseries::None,
+                    Some("representative") => Timeseries::Representative,
+                    Some("all") => Timeseries::All,
+                    _ => {
+                        return Err(bad("must be \"none\", \"representative\" or \"all\""));
+                    }
+                }
+            }
+            "base" => match v.as_str() {
+                Some(s) if !s.is_empty() => base = Some(s.to_owned()),
+                _ => return Err(bad("must be a path to a scenario file")),
+            },
+            "dir" => match v.as_str() {
+                Some(s) if !s.is_empty() => study.dir = absolute(&dir, s),
+                _ => return Err(bad("must be a path to a directory")),
+            },
+            _ => {
+                return Err(bad(
+                    "unknown key (expected name, seed, replicates, rank_by, timeseries, \
+                         base, dir)",
+                ));
+            }
+        }
+    }
+    let dir = study.dir.clone();
+    study.base = base.map(|b| absolute(&dir, &b));
+    Ok(())
+}
+
+/// `[grid]`: each key a non-empty list of distinct values; the axes' values strings.
+fn grid_keys(
+    study: &mut StudyFile,
+    t: &toml_edit::Table,
+    key_err: &KeyErr<'_>,
+) -> Result<(), StudyError> {
+    let dir = study.dir.clone();
+    let mut leaves = Vec::new();
+    collect_leaves(t, "", &|_| false, &mut leaves);
+    for (_, key, v) in leaves {
+        let k = format!("[grid] {key}");
+        let bad = |m: &str| key_err(k.clone(), &v, m.to_owned());
+        let toml::Value::Array(values) = &v else {
+            return Err(bad("must be a list of values"));
+        };
+        if values.is_empty() {
+            return Err(bad("is an empty list: give at least one value"));
+        }
+        let values = values.clone();
+        for (i, x) in values.iter().enumerate() {
+            if values[..i].contains(x) {
+                return Err(bad(&format!("lists {} twice", toml_text(x))));
+            }
+        }
+        if key == TRAJECTORY_AXIS || key == CONTROLLER_AXIS {
+            for x in &values {
+                if x.as_str().is_none() {
+                    return Err(bad(&format!(
+                        "{}: a {key} value is a string (a kind{})",
+                        toml_text(x),
+                        if key == CONTROLLER_AXIS {
+                            " or a path to a TOML file"
+                        } else {
+                            " or a path to a waypoint CSV file"
+                        }
+                    )));
+                }
+            }
+        }
+        let values = values.iter().map(|x| written(&dir, &key, x)).collect();
+        study.grid.push(GridKey { key, values });
+    }
+    Ok(())
+}
+
+/// `[random]`: each key a distribution, none an axis or a `[grid]` key.
+fn random_keys(
+    study: &mut StudyFile,
+    t: &toml_edit::Table,
+    key_err: &KeyErr<'_>,
+) -> Result<(), StudyError> {
+    let dir = study.dir.clone();
+    let mut leaves = Vec::new();
+    let is_dist = |t: &toml::Table| t.contains_key("dist");
+    collect_leaves(t, "", &is_dist, &mut leaves);
+    for (_, key, v) in leaves {
+        let k = format!("[random] {key}");
+        if key == TRAJECTORY_AXIS || key == CONTROLLER_AXIS {
+            return Err(key_err(
+                k,
+                &v,
+                format!("`{key}` is an axis of [grid], not a random key"),
+            ));
+        }
+        if study.grid.iter().any(|g| g.key == key) {
+            return Err(key_err(k, &v, "is also a [grid] key".to_owned()));
+        }
+        let dist = match parse_distribution(&v).map_err(|m| key_err(k.clone(), &v, m))? {
+            Distribution::Choice { values } => Distribution::Choice {
+                values: values.iter().map(|x| written(&dir, &key, x)).collect(),
+            },
+            other => other,
+        };
+        study.random.push(RandomKey { key, dist });
+    }
+    Ok(())
 }
 
 #[cfg(test)]
