@@ -6,8 +6,8 @@
 //! F_0 = 0,   F_k = (F_{k−1} + N (w_k − w_{k−1})) / (1 + N h)        (N s/(s + N), backward Euler)
 //! ```
 
+use crate::branches::Branches;
 use crate::error::{FracError, check_positive};
-use crate::fopidf::Branches;
 use crate::operator::{FractionalOperator, Start};
 
 /// Trapezoidal integral `I_k = I_{k−1} + h (e_k + e_{k−1})/2`, `I_0 = 0`.

@@ -62,6 +62,7 @@
 #[cfg(feature = "alloc")]
 extern crate alloc;
 
+mod branches;
 mod error;
 mod fopidf;
 mod grunwald;
@@ -75,8 +76,9 @@ mod quadrature;
 mod sampling;
 mod soe;
 
+pub use branches::{Branches, Gains};
 pub use error::FracError;
-pub use fopidf::{Branches, Fopidf, FopidfLaw, FopidfOrders, Gains};
+pub use fopidf::{Fopidf, FopidfLaw, FopidfOrders};
 pub use grunwald::{GL_FULL_MEMORY, GL_MAX_MEMORY, GlOperator};
 pub use integer::{BackwardEulerDerivative, IntegerPidf, TrapezoidalIntegral};
 pub use modes::MAX_MODES;
