@@ -6,8 +6,9 @@
 use crate::branches::{Branches, Gains};
 use crate::error::{FracError, check_order, check_positive};
 use crate::integer::IntegerPidf;
-use crate::operator::{FracOperator, FractionalOperator, Method, OperatorSpec, Start};
+use crate::operator::{FracOperator, Method};
 use crate::sampling::Sampling;
+use crate::spec::{FractionalOperator, OperatorSpec, Start};
 
 /// Orders and filter coefficient of the FOPIDF law. With the `serde` feature it reads and
 /// writes itself as the keys `lambda`, `mu`, `lambda_f`, `n`.

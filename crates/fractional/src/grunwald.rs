@@ -16,8 +16,8 @@
 //! by that filter.
 
 use crate::error::FracError;
-use crate::operator::{FractionalOperator, Offset, OperatorSpec};
 use crate::sampling::Sampling;
+use crate::spec::{FractionalOperator, Offset, OperatorSpec};
 
 /// Longest GL memory, samples (the full memory is `ceil(horizon/dt) + 1`).
 pub const GL_MAX_MEMORY: usize = 50_000_000;

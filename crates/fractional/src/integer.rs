@@ -8,7 +8,7 @@
 
 use crate::branches::Branches;
 use crate::error::{FracError, check_positive};
-use crate::operator::{FractionalOperator, Start};
+use crate::spec::{FractionalOperator, Start};
 
 /// Trapezoidal integral `I_k = I_{k−1} + h (e_k + e_{k−1})/2`, `I_0 = 0`.
 #[derive(Debug, Clone, Copy, PartialEq)]

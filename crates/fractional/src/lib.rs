@@ -75,6 +75,7 @@ mod oustaloup;
 mod quadrature;
 mod sampling;
 mod soe;
+mod spec;
 
 pub use branches::{Branches, Gains};
 pub use error::FracError;
@@ -83,7 +84,8 @@ pub use grunwald::{GL_FULL_MEMORY, GL_MAX_MEMORY, GlOperator};
 pub use integer::{BackwardEulerDerivative, IntegerPidf, TrapezoidalIntegral};
 pub use modes::MAX_MODES;
 pub use number::{Number, number};
-pub use operator::{FracOperator, FractionalOperator, Method, OperatorSpec, Start};
+pub use operator::{FracOperator, Method};
 pub use oustaloup::{OUSTALOUP_MAX_ORDER, OustaloupBand, OustaloupOperator};
 pub use sampling::{DEFAULT_HORIZON, Sampling};
 pub use soe::SoeOperator;
+pub use spec::{FractionalOperator, OperatorSpec, Start};

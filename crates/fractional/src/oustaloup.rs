@@ -20,8 +20,8 @@
 
 use crate::error::{FracError, check_positive};
 use crate::modes::{Drive, ModeBank, ModeSet};
-use crate::operator::{FractionalOperator, Offset, OperatorSpec};
 use crate::sampling::Sampling;
+use crate::spec::{FractionalOperator, Offset, OperatorSpec};
 
 /// Largest Oustaloup order N (2N + 2 sections).
 pub const OUSTALOUP_MAX_ORDER: usize = 20;

@@ -21,8 +21,8 @@
 use crate::error::FracError;
 use crate::kernel::Density;
 use crate::modes::{Drive, MAX_MODES, ModeBank, ModeSet};
-use crate::operator::{OperatorSpec, Start};
 use crate::sampling::Sampling;
+use crate::spec::{OperatorSpec, Start};
 
 /// Trapezoid step in ln r for power kernels.
 const H_POWER: f64 = 0.4;
