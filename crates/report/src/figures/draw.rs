@@ -1,18 +1,14 @@
 //! Drawing a [`FigureSpec`], generic over the backend (SVG or bitmap).
 
 use plotters::coord::Shift;
-use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::axes::{bounds, decade_label, equal_aspect, padded, tick_formatter};
+use super::chart::Drawn;
 use super::font::text_style;
 use super::legend::draw_legend;
 use super::line::{clip_y, draw_line, draw_line_markers, draw_marker};
 use super::spec::{FigureSpec, LEGEND_WIDTH, MARGIN, X_LABEL_AREA, Y_LABEL_AREA};
-
-pub(crate) type Drawn = Result<(), String>;
-
-pub(crate) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 pub(super) fn draw_figure<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,

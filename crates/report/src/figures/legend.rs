@@ -3,7 +3,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::draw::Drawn;
+use super::chart::Drawn;
 use super::font::text_style;
 use super::spec::LegendEntry;
 use crate::palette::Marker;

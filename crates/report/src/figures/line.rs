@@ -2,7 +2,7 @@
 
 use plotters::prelude::*;
 
-use super::draw::{Chart, Drawn};
+use super::chart::{Chart, Drawn};
 use super::spec::Look;
 use crate::palette::Marker;
 

@@ -28,6 +28,7 @@
 //! left out. The same input gives the same bytes.
 
 mod axes;
+mod chart;
 mod coincidence;
 mod decimate;
 mod draw;
@@ -45,8 +46,8 @@ mod specs;
 mod torque;
 mod tracking_error;
 
+pub(crate) use chart::Drawn;
 pub use decimate::{minmax_indices, stride_indices};
-pub(crate) use draw::Drawn;
 pub use font::ensure_font;
 pub(crate) use font::text_style;
 pub use kind::{FigureKind, paper_figures};

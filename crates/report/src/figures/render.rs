@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::draw::{Drawn, draw_figure};
+use super::chart::Drawn;
+use super::draw::draw_figure;
 use super::font::ensure_font;
 use super::spec::{FigureSpec, figure_size};
 use super::specs::figure_specs;
