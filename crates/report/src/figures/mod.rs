@@ -45,6 +45,7 @@ mod spec;
 mod specs;
 mod torque;
 mod tracking_error;
+mod trajectory;
 
 pub(crate) use chart::Drawn;
 pub use decimate::{minmax_indices, stride_indices};

@@ -5,7 +5,7 @@ use super::FigureKind;
 use super::coincidence::{Span, coincidence_notes, coincident};
 use super::decimate::path_points;
 use super::spec::{FigureSpec, LEGEND_WIDTH, Line, Look, Panel, Y_LABEL_AREA};
-use super::specs::{Trajectory, curves, span_of, with_head};
+use super::trajectory::{Trajectory, curves, span_of, with_head};
 use fractrack_results::signal as sig;
 
 /// The path figure of a trajectory.

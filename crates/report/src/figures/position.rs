@@ -5,7 +5,7 @@ use super::FigureKind;
 use super::coincidence::{coincidence_notes, coincident};
 use super::decimate::time_points;
 use super::spec::{FigureSpec, Line, Look, Panel};
-use super::specs::{Trajectory, curves, with_head};
+use super::trajectory::{Trajectory, curves, with_head};
 use crate::model::RunData;
 use fractrack_results::signal as sig;
 

@@ -8,7 +8,7 @@ use super::FigureKind;
 use super::coincidence::{coincidence_notes, coincident};
 use super::decimate::time_points;
 use super::spec::{FigureSpec, LegendEntry, Line, Look, Mark, Panel};
-use super::specs::{Trajectory, curves, with_head};
+use super::trajectory::{Trajectory, curves, with_head};
 use crate::fuzzy_plot::fmt_num;
 use crate::model::RunData;
 use fractrack_results::signal as sig;

@@ -6,7 +6,7 @@ use super::axes::decade_label;
 use super::coincidence::{coincidence_notes, coincident};
 use super::decimate::time_points;
 use super::spec::{FigureSpec, Line, Panel};
-use super::specs::{Trajectory, curves, span_of, with_head};
+use super::trajectory::{Trajectory, curves, span_of, with_head};
 use fractrack_results::signal as sig;
 
 /// The smallest error drawn on the log axis, relative to the largest (and at least 1 µm).
