@@ -3,9 +3,9 @@
 
 use std::path::Path;
 
+use fractrack_results::metric::METRICS;
 use fractrack_results::stats::ranking::rank_group;
 use fractrack_results::stats::summary::Summary;
-use fractrack_results::metric::METRICS;
 use fractrack_results::study::Status;
 use fractrack_study::aggregate::StudyStats;
 use fractrack_study::plan::Plan;
