@@ -62,6 +62,7 @@
 #[cfg(feature = "alloc")]
 extern crate alloc;
 
+mod branches;
 mod error;
 mod fopidf;
 mod grunwald;
@@ -74,14 +75,17 @@ mod oustaloup;
 mod quadrature;
 mod sampling;
 mod soe;
+mod spec;
 
+pub use branches::{Branches, Gains};
 pub use error::FracError;
-pub use fopidf::{Branches, Fopidf, FopidfLaw, FopidfOrders, Gains};
+pub use fopidf::{Fopidf, FopidfLaw, FopidfOrders};
 pub use grunwald::{GL_FULL_MEMORY, GL_MAX_MEMORY, GlOperator};
 pub use integer::{BackwardEulerDerivative, IntegerPidf, TrapezoidalIntegral};
 pub use modes::MAX_MODES;
 pub use number::{Number, number};
-pub use operator::{FracOperator, FractionalOperator, Method, OperatorSpec, Start};
+pub use operator::{FracOperator, Method};
 pub use oustaloup::{OUSTALOUP_MAX_ORDER, OustaloupBand, OustaloupOperator};
 pub use sampling::{DEFAULT_HORIZON, Sampling};
 pub use soe::SoeOperator;
+pub use spec::{FractionalOperator, OperatorSpec, Start};
