@@ -12,7 +12,7 @@ use super::figure::FuzzyFigureKind;
 use super::layout::{Chart, Drawn, file_safe, fmt_num, plot_err, with_unit};
 use super::operating_points::{OperatingPoints, check_inputs, draw_marks, marks_on, pair_order};
 use super::options::FuzzyPlotOptions;
-use super::spec::{FigSpec, Spec};
+use super::spec::{FigSpec, Spec, SurfacePlot};
 use super::surface::{Surface, surfaces_over};
 use crate::ReportError;
 use crate::figures::text_style;
@@ -20,20 +20,6 @@ use crate::palette;
 
 /// Width of the colour bar beside the plot, px.
 const COLORBAR_WIDTH: u32 = 110;
-
-/// The plot of one surface.
-#[derive(Debug, Clone)]
-pub(super) struct SurfacePlot {
-    surface: Box<Surface>,
-    x_desc: String,
-    y_desc: String,
-    z_desc: String,
-    levels: Vec<f64>,
-    z_range: (f64, f64),
-    /// binned operating points: (x, y, count), and the largest count
-    bins: Vec<(f64, f64, usize)>,
-    max_bin: usize,
-}
 
 /// For every pair of inputs `a < b`, every output's surface (over the overlay's axis order
 /// where it names the pair, its points marked).

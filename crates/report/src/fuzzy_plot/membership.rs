@@ -12,27 +12,10 @@ use super::layout::{
     Chart, Drawn, file_safe, finite_range, fmt_num, linspace, plot_err, with_unit,
 };
 use super::options::FuzzyPlotOptions;
-use super::spec::{FigSpec, Spec};
+use super::spec::{Curve, FigSpec, Spec, VariablePlot};
 use crate::ReportError;
 use crate::figures::text_style;
 use crate::palette;
-
-/// One term drawn: its curve `(x, μ(x))`, or a stem.
-#[derive(Debug, Clone)]
-pub(super) struct Curve {
-    name: String,
-    points: Vec<(f64, f64)>,
-    /// a Takagi–Sugeno constant drawn as a stem at this value
-    stem: Option<f64>,
-}
-
-/// The plot of a variable's terms.
-#[derive(Debug, Clone)]
-pub(super) struct VariablePlot {
-    x_desc: String,
-    range: (f64, f64),
-    curves: Vec<Curve>,
-}
 
 /// A term's curve over `[lo, hi]`: `samples` points plus its breakpoints inside, so corners
 /// are exact (a `Constant` as a stem).

@@ -55,8 +55,11 @@ pub use options::FuzzyPlotOptions;
 pub use surface::{Surface, surfaces_over};
 
 use crate::ReportError;
+use control_surface::surface_specs;
+use membership::variable_specs;
+use operating_points::OperatingPoints as Overlay;
 use render::{figure_of, render_png, render_svg};
-use spec::specs;
+use spec::FigSpec;
 
 /// Draws every picture of `engine` as SVG: one figure per variable (inputs, then outputs),
 /// then for every pair of inputs every output's surface; `overlay`'s points are marked on the
@@ -134,4 +137,17 @@ pub fn write_fuzzy_figures(
         files.push(file);
     }
     Ok((figures, files))
+}
+
+/// Every figure of `engine`, in order: the variables (inputs, then outputs), then the surfaces.
+fn specs(
+    engine: &Engine,
+    overlay: Option<&Overlay>,
+    opts: &FuzzyPlotOptions,
+) -> Result<Vec<FigSpec>, ReportError> {
+    opts.validate()?;
+    crate::figures::ensure_font()?;
+    let mut out = variable_specs(engine, opts)?;
+    out.extend(surface_specs(engine, overlay, opts)?);
+    Ok(out)
 }

@@ -1,14 +1,9 @@
-//! A figure before it is drawn: which picture, its stem, title and caption, and its plot.
+//! A figure before it is drawn: which picture, its stem, title and caption, and its plot —
+//! the terms of a variable ([`VariablePlot`]) or a surface ([`SurfacePlot`]). The builders
+//! (`membership`, `control_surface`) make them; `render` draws them.
 
-use fractrack_fuzzy::Engine;
-
-use super::control_surface::{SurfacePlot, surface_specs};
 use super::figure::FuzzyFigureKind;
-use super::membership::{VariablePlot, variable_specs};
-use super::operating_points::OperatingPoints;
-use super::options::FuzzyPlotOptions;
-use crate::ReportError;
-use crate::figures::ensure_font;
+use super::surface::Surface;
 
 /// What a figure plots.
 #[derive(Debug, Clone)]
@@ -29,15 +24,33 @@ pub(super) struct FigSpec {
     pub(super) spec: Spec,
 }
 
-/// Every figure of `engine`, in order: the variables (inputs, then outputs), then the surfaces.
-pub(super) fn specs(
-    engine: &Engine,
-    overlay: Option<&OperatingPoints>,
-    opts: &FuzzyPlotOptions,
-) -> Result<Vec<FigSpec>, ReportError> {
-    opts.validate()?;
-    ensure_font()?;
-    let mut out = variable_specs(engine, opts)?;
-    out.extend(surface_specs(engine, overlay, opts)?);
-    Ok(out)
+/// One term drawn: its curve `(x, μ(x))`, or a stem.
+#[derive(Debug, Clone)]
+pub(super) struct Curve {
+    pub(super) name: String,
+    pub(super) points: Vec<(f64, f64)>,
+    /// a Takagi–Sugeno constant drawn as a stem at this value
+    pub(super) stem: Option<f64>,
+}
+
+/// The plot of a variable's terms.
+#[derive(Debug, Clone)]
+pub(super) struct VariablePlot {
+    pub(super) x_desc: String,
+    pub(super) range: (f64, f64),
+    pub(super) curves: Vec<Curve>,
+}
+
+/// The plot of one surface.
+#[derive(Debug, Clone)]
+pub(super) struct SurfacePlot {
+    pub(super) surface: Box<Surface>,
+    pub(super) x_desc: String,
+    pub(super) y_desc: String,
+    pub(super) z_desc: String,
+    pub(super) levels: Vec<f64>,
+    pub(super) z_range: (f64, f64),
+    /// binned operating points: (x, y, count), and the largest count
+    pub(super) bins: Vec<(f64, f64, usize)>,
+    pub(super) max_bin: usize,
 }
