@@ -125,186 +125,26 @@ impl Plan {
     /// mistake, naming its key and value.
     pub fn new(study: StudyFile) -> Result<Self, StudyError> {
         let origin = study.path.display().to_string();
-        let (base, base_seed) = match &study.base {
-            Some(path) => scenario_api::load_base(path).map_err(|source| StudyError::Base {
-                origin: origin.clone(),
-                value: toml::Value::String(path.display().to_string()).to_string(),
-                source: Box::new(source),
-            })?,
-            None => {
-                for axis in [TRAJECTORY_AXIS, CONTROLLER_AXIS] {
-                    if study.grid_index(axis).is_none() {
-                        return Err(StudyError::from(FileError::Missing {
-                            origin,
-                            key: format!("[grid] {axis}"),
-                            message: format!(
-                                "a study without a base scenario needs the `{axis}` axis"
-                            ),
-                        }));
-                    }
-                }
-                (toml::Table::new(), false)
-            }
-        };
+        let (base, base_seed) = base_table(&study, &origin)?;
         let sets_seed_key = study.grid.iter().any(|g| g.key == SEED_KEY)
             || study.random.iter().any(|r| r.key == SEED_KEY);
         let set_seed = !base_seed && !sets_seed_key;
 
-        // the controller axis's tables, read once
-        let controllers: Vec<toml::Value> = match study.grid_index(CONTROLLER_AXIS) {
-            None => Vec::new(),
-            Some(j) => study.grid[j]
-                .values
-                .iter()
-                .map(|v| {
-                    let s = v.as_str().unwrap_or_default();
-                    if is_controller_file(s) {
-                        let file = study.resolve(CONTROLLER_AXIS, v);
-                        let file = std::path::Path::new(file.as_str().unwrap_or_default());
-                        scenario_api::controller_file(file).map_err(|source| StudyError::Scenario {
-                            origin: origin.clone(),
-                            what: format!("[grid] controller = {}", toml_text(v)),
-                            source: Box::new(source),
-                        })
-                    } else {
-                        let mut t = toml::Table::new();
-                        t.insert("kind".to_owned(), v.clone());
-                        Ok(toml::Value::Table(t))
-                    }
-                })
-                .collect::<Result<_, _>>()?,
-        };
-
+        let controllers = controller_tables(&study, &origin)?;
         let n_cells = usize::try_from(study.cells()).unwrap_or(usize::MAX);
         let mut cells = Vec::with_capacity(n_cells.min(1 << 16));
         let mut integer: Vec<Option<bool>> = vec![None; study.random.len()];
         for c in 0..n_cells {
             let values = cell_values(&study, c);
-            let here = describe(&study, &values);
-            let blame = |key: &str, value: &toml::Value, source: SimError| StudyError::Scenario {
-                origin: origin.clone(),
-                what: format!("[grid] {key} = {} (cell {c}: {here})", toml_text(value)),
-                source: Box::new(source),
-            };
-            let cell_origin = format!("of cell {c}");
-            let mut table = base.clone();
-            // the axes first
-            for (g, v) in study.grid.iter().zip(&values) {
-                if g.key == TRAJECTORY_AXIS {
-                    let mut t = toml::Table::new();
-                    match v.as_str() {
-                        Some(file) if is_waypoint_file(file) => {
-                            t.insert("kind".to_owned(), "waypoints".into());
-                            t.insert("file".to_owned(), study.resolve(TRAJECTORY_AXIS, v));
-                        }
-                        _ => {
-                            t.insert("kind".to_owned(), v.clone());
-                        }
-                    }
-                    table.insert(TRAJECTORY_AXIS.to_owned(), toml::Value::Table(t));
-                    remove_dotted(&mut table, "simulation.duration");
-                    remove_dotted(&mut table, "robot.initial");
-                } else if g.key == CONTROLLER_AXIS {
-                    let j = g.values.iter().position(|x| x == v).unwrap_or(0);
-                    table.insert(CONTROLLER_AXIS.to_owned(), controllers[j].clone());
-                }
-            }
-            let axes: Vec<String> = study
-                .grid
-                .iter()
-                .zip(&values)
-                .filter(|(g, _)| g.key == TRAJECTORY_AXIS || g.key == CONTROLLER_AXIS)
-                .map(|(g, v)| format!("{} = {}", g.key, toml_text(v)))
-                .collect();
-            scenario_api::parse(&scenario_api::to_text(&table), &cell_origin).map_err(
-                |source| StudyError::Scenario {
-                    origin: origin.clone(),
-                    what: if axes.is_empty() {
-                        format!("[study] base (cell {c}: {here})")
-                    } else {
-                        format!("[grid] {} (cell {c}: {here})", axes.join(", "))
-                    },
-                    source: Box::new(source),
-                },
+            let table = cell_table(&study, c, &values, &base, &controllers, &origin)?;
+            check_random(
+                &study,
+                c,
+                &describe(&study, &values),
+                &table,
+                &mut integer,
+                &origin,
             )?;
-            // then the other grid keys, each parsed as it is applied
-            for (g, v) in study.grid.iter().zip(&values) {
-                if g.key == TRAJECTORY_AXIS || g.key == CONTROLLER_AXIS {
-                    continue;
-                }
-                set_dotted(&mut table, &g.key, study.resolve(&g.key, v)).map_err(|message| {
-                    StudyError::from(FileError::Key {
-                        origin: origin.clone(),
-                        key: format!("[grid] {}", g.key),
-                        value: toml_text(v),
-                        message,
-                    })
-                })?;
-                scenario_api::parse(&scenario_api::to_text(&table), &cell_origin)
-                    .map_err(|e| blame(&g.key, v, e))?;
-            }
-            let text = scenario_api::to_text(&table);
-            scenario_api::check_builds(&text, &cell_origin).map_err(|source| {
-                StudyError::Scenario {
-                    origin: origin.clone(),
-                    what: format!("[grid] cell {c} ({here})"),
-                    source: Box::new(source),
-                }
-            })?;
-            // each random key, in kind, on top of the grid; a float draw that the key refuses
-            // but whose rounding it takes makes the key an integer key (decided in cell 0)
-            let mut with_random = table.clone();
-            for (i, r) in study.random.iter().enumerate() {
-                for v in representatives(&r.dist) {
-                    let v = if integer[i] == Some(true) {
-                        to_integer(v)
-                    } else {
-                        v
-                    };
-                    let bad = |message: String| {
-                        StudyError::from(FileError::Key {
-                            origin: origin.clone(),
-                            key: format!("[random] {}", r.key),
-                            value: distribution_toml(&r.dist),
-                            message: format!(
-                                "a draw of {} in cell {c} ({here}): {message}",
-                                toml_text(&v)
-                            ),
-                        })
-                    };
-                    let with = |v: &toml::Value| -> Result<toml::Table, StudyError> {
-                        let mut t = with_random.clone();
-                        set_dotted(&mut t, &r.key, study.resolve(&r.key, v)).map_err(&bad)?;
-                        Ok(t)
-                    };
-                    let t = with(&v)?;
-                    let parsed = scenario_api::parse(&scenario_api::to_text(&t), &cell_origin);
-                    with_random = match parsed {
-                        Ok(_) => {
-                            integer[i].get_or_insert(false);
-                            t
-                        }
-                        Err(e) => {
-                            let rounded = to_integer(v.clone());
-                            let continuous = !matches!(r.dist, Distribution::Choice { .. });
-                            let as_integer = (continuous && integer[i].is_none() && rounded != v)
-                                .then(|| with(&rounded))
-                                .transpose()?
-                                .filter(|t| {
-                                    scenario_api::parse(&scenario_api::to_text(t), &cell_origin)
-                                        .is_ok()
-                                });
-                            match as_integer {
-                                Some(t) => {
-                                    integer[i] = Some(true);
-                                    t
-                                }
-                                None => return Err(bad(e.to_string())),
-                            }
-                        }
-                    };
-                }
-            }
             cells.push(Cell {
                 index: c,
                 values,
@@ -426,4 +266,203 @@ fn cell_values(study: &StudyFile, c: usize) -> Vec<toml::Value> {
         rest /= len;
     }
     values
+}
+/// The base scenario's table and whether it fixes `disturbances.seed` (an empty table
+/// without a base, which needs both axes).
+fn base_table(study: &StudyFile, origin: &str) -> Result<(toml::Table, bool), StudyError> {
+    Ok(match &study.base {
+        Some(path) => scenario_api::load_base(path).map_err(|source| StudyError::Base {
+            origin: origin.to_owned(),
+            value: toml::Value::String(path.display().to_string()).to_string(),
+            source: Box::new(source),
+        })?,
+        None => {
+            for axis in [TRAJECTORY_AXIS, CONTROLLER_AXIS] {
+                if study.grid_index(axis).is_none() {
+                    return Err(StudyError::from(FileError::Missing {
+                        origin: origin.to_owned(),
+                        key: format!("[grid] {axis}"),
+                        message: format!("a study without a base scenario needs the `{axis}` axis"),
+                    }));
+                }
+            }
+            (toml::Table::new(), false)
+        }
+    })
+}
+
+/// The controller axis's tables, read once: a kind as `{ kind }`, a file as its
+/// `[controller]` table.
+fn controller_tables(study: &StudyFile, origin: &str) -> Result<Vec<toml::Value>, StudyError> {
+    Ok(match study.grid_index(CONTROLLER_AXIS) {
+        None => Vec::new(),
+        Some(j) => study.grid[j]
+            .values
+            .iter()
+            .map(|v| {
+                let s = v.as_str().unwrap_or_default();
+                if is_controller_file(s) {
+                    let file = study.resolve(CONTROLLER_AXIS, v);
+                    let file = std::path::Path::new(file.as_str().unwrap_or_default());
+                    scenario_api::controller_file(file).map_err(|source| StudyError::Scenario {
+                        origin: origin.to_owned(),
+                        what: format!("[grid] controller = {}", toml_text(v)),
+                        source: Box::new(source),
+                    })
+                } else {
+                    let mut t = toml::Table::new();
+                    t.insert("kind".to_owned(), v.clone());
+                    Ok(toml::Value::Table(t))
+                }
+            })
+            .collect::<Result<_, _>>()?,
+    })
+}
+
+/// Cell `c`'s scenario table: the base, the axes, then the other grid keys, each checked by
+/// the scenario's parser as it is applied, and the whole built once.
+fn cell_table(
+    study: &StudyFile,
+    c: usize,
+    values: &[toml::Value],
+    base: &toml::Table,
+    controllers: &[toml::Value],
+    origin: &str,
+) -> Result<toml::Table, StudyError> {
+    let here = describe(study, values);
+    let blame = |key: &str, value: &toml::Value, source: SimError| StudyError::Scenario {
+        origin: origin.to_owned(),
+        what: format!("[grid] {key} = {} (cell {c}: {here})", toml_text(value)),
+        source: Box::new(source),
+    };
+    let cell_origin = format!("of cell {c}");
+    let mut table = base.clone();
+    // the axes first
+    for (g, v) in study.grid.iter().zip(values) {
+        if g.key == TRAJECTORY_AXIS {
+            let mut t = toml::Table::new();
+            match v.as_str() {
+                Some(file) if is_waypoint_file(file) => {
+                    t.insert("kind".to_owned(), "waypoints".into());
+                    t.insert("file".to_owned(), study.resolve(TRAJECTORY_AXIS, v));
+                }
+                _ => {
+                    t.insert("kind".to_owned(), v.clone());
+                }
+            }
+            table.insert(TRAJECTORY_AXIS.to_owned(), toml::Value::Table(t));
+            remove_dotted(&mut table, "simulation.duration");
+            remove_dotted(&mut table, "robot.initial");
+        } else if g.key == CONTROLLER_AXIS {
+            let j = g.values.iter().position(|x| x == v).unwrap_or(0);
+            table.insert(CONTROLLER_AXIS.to_owned(), controllers[j].clone());
+        }
+    }
+    let axes: Vec<String> = study
+        .grid
+        .iter()
+        .zip(values)
+        .filter(|(g, _)| g.key == TRAJECTORY_AXIS || g.key == CONTROLLER_AXIS)
+        .map(|(g, v)| format!("{} = {}", g.key, toml_text(v)))
+        .collect();
+    scenario_api::parse(&scenario_api::to_text(&table), &cell_origin).map_err(|source| {
+        StudyError::Scenario {
+            origin: origin.to_owned(),
+            what: if axes.is_empty() {
+                format!("[study] base (cell {c}: {here})")
+            } else {
+                format!("[grid] {} (cell {c}: {here})", axes.join(", "))
+            },
+            source: Box::new(source),
+        }
+    })?;
+    // then the other grid keys, each parsed as it is applied
+    for (g, v) in study.grid.iter().zip(values) {
+        if g.key == TRAJECTORY_AXIS || g.key == CONTROLLER_AXIS {
+            continue;
+        }
+        set_dotted(&mut table, &g.key, study.resolve(&g.key, v)).map_err(|message| {
+            StudyError::from(FileError::Key {
+                origin: origin.to_owned(),
+                key: format!("[grid] {}", g.key),
+                value: toml_text(v),
+                message,
+            })
+        })?;
+        scenario_api::parse(&scenario_api::to_text(&table), &cell_origin)
+            .map_err(|e| blame(&g.key, v, e))?;
+    }
+    let text = scenario_api::to_text(&table);
+    scenario_api::check_builds(&text, &cell_origin).map_err(|source| StudyError::Scenario {
+        origin: origin.to_owned(),
+        what: format!("[grid] cell {c} ({here})"),
+        source: Box::new(source),
+    })?;
+    Ok(table)
+}
+
+/// Checks every `[random]` key of cell `c` (whose table is `table`) with representative
+/// draws, in kind, on top of the grid; a float draw that the key refuses but whose rounding it
+/// takes makes the key an integer key (`integer[i]`, decided in cell 0).
+fn check_random(
+    study: &StudyFile,
+    c: usize,
+    here: &str,
+    table: &toml::Table,
+    integer: &mut [Option<bool>],
+    origin: &str,
+) -> Result<(), StudyError> {
+    let cell_origin = format!("of cell {c}");
+    let mut with_random = table.clone();
+    for (i, r) in study.random.iter().enumerate() {
+        for v in representatives(&r.dist) {
+            let v = if integer[i] == Some(true) {
+                to_integer(v)
+            } else {
+                v
+            };
+            let bad = |message: String| {
+                StudyError::from(FileError::Key {
+                    origin: origin.to_owned(),
+                    key: format!("[random] {}", r.key),
+                    value: distribution_toml(&r.dist),
+                    message: format!(
+                        "a draw of {} in cell {c} ({here}): {message}",
+                        toml_text(&v)
+                    ),
+                })
+            };
+            let with = |v: &toml::Value| -> Result<toml::Table, StudyError> {
+                let mut t = with_random.clone();
+                set_dotted(&mut t, &r.key, study.resolve(&r.key, v)).map_err(&bad)?;
+                Ok(t)
+            };
+            let t = with(&v)?;
+            let parsed = scenario_api::parse(&scenario_api::to_text(&t), &cell_origin);
+            with_random = match parsed {
+                Ok(_) => {
+                    integer[i].get_or_insert(false);
+                    t
+                }
+                Err(e) => {
+                    let rounded = to_integer(v.clone());
+                    let continuous = !matches!(r.dist, Distribution::Choice { .. });
+                    let as_integer = (continuous && integer[i].is_none() && rounded != v)
+                        .then(|| with(&rounded))
+                        .transpose()?
+                        .filter(|t| {
+                            scenario_api::parse(&scenario_api::to_text(t), &cell_origin).is_ok()
+                        });
+                    match as_integer {
+                        Some(t) => {
+                            integer[i] = Some(true);
+                            t
+                        }
+                        None => return Err(bad(e.to_string())),
+                    }
+                }
+            };
+        }
+    }
+    Ok(())
 }
