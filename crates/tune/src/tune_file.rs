@@ -101,52 +101,7 @@ impl TuneFile {
                 message,
             })
         };
-        let mut tune = toml::Table::new();
-        let mut common = toml::Table::new();
-        let mut bounds = Vec::new();
-        for (k, v) in &doc {
-            match (k.as_str(), v) {
-                ("tune", toml::Value::Table(t)) => tune = t.clone(),
-                ("controller", toml::Value::Table(t)) => common = t.clone(),
-                ("bounds", toml::Value::Table(t)) => {
-                    for (key, b) in t {
-                        let pair = b.as_array().and_then(|a| match a.as_slice() {
-                            [lo, hi] => Some([number(lo)?, number(hi)?]),
-                            _ => None,
-                        });
-                        let Some(pair) = pair else {
-                            return Err(key_err(
-                                format!("[bounds] {key}"),
-                                b,
-                                "must be [low, high], two numbers".to_owned(),
-                            ));
-                        };
-                        bounds.push((key.clone(), pair));
-                    }
-                }
-                ("tune" | "controller" | "bounds", other) => {
-                    return Err(key_err(k.clone(), other, "must be a table".to_owned()));
-                }
-                (_, other) => {
-                    return Err(key_err(
-                        k.clone(),
-                        other,
-                        "unknown section (expected [tune], [controller], [bounds])".to_owned(),
-                    ));
-                }
-            }
-        }
-        for key in common.keys() {
-            if key == "kind" || BOUNDABLE.contains(&key.as_str()) || key == "fis" {
-                return Err(key_err(
-                    format!("[controller] {key}"),
-                    &common[key],
-                    "is set per controller by the tuning (the table holds the keys every \
-                     tuned controller shares: limits, anti_windup, method, …)"
-                        .to_owned(),
-                ));
-            }
-        }
+        let (tune, common, bounds) = sections(&doc, &key_err)?;
         let mut file = TuneFile {
             name: path
                 .file_stem()
@@ -160,84 +115,7 @@ impl TuneFile {
             held_out: DEFAULT_HELD_OUT.map(str::to_owned).to_vec(),
             common,
         };
-        let mut presets = ALL_PRESETS.to_vec();
-        for (k, v) in &tune {
-            let key = format!("[tune] {k}");
-            let bad = |m: &str| key_err(key.clone(), v, m.to_owned());
-            let count = |v: &toml::Value| {
-                v.as_integer()
-                    .filter(|&i| i >= 1)
-                    .and_then(|i| usize::try_from(i).ok())
-            };
-            match k.as_str() {
-                "name" => match v.as_str() {
-                    Some(s) if !s.trim().is_empty() => file.name = s.to_owned(),
-                    _ => return Err(bad("must be a non-empty string")),
-                },
-                "controllers" => {
-                    let names = strings(v).ok_or_else(|| bad("must be a list of kinds"))?;
-                    if names.is_empty() {
-                        return Err(bad("must name at least one controller"));
-                    }
-                    presets.clear();
-                    for n in &names {
-                        let p = Preset::from_name(n).ok_or_else(|| {
-                            bad(&format!(
-                                "\"{n}\" is not a controller (expected pid, fopid, fuzzy-pid, \
-                                 fuzzy-fopidf)"
-                            ))
-                        })?;
-                        if presets.contains(&p) {
-                            return Err(bad(&format!("\"{n}\" is named twice")));
-                        }
-                        presets.push(p);
-                    }
-                }
-                "budget" => {
-                    file.optimiser.budget = count(v).ok_or_else(|| bad("must be an integer ≥ 1"))?
-                }
-                "population" => {
-                    file.optimiser.population =
-                        count(v).ok_or_else(|| bad("must be an integer ≥ 1"))?
-                }
-                "sigma0" => {
-                    file.optimiser.sigma0 = number(v).ok_or_else(|| bad("must be a number"))?
-                }
-                "seed" => match v.as_integer() {
-                    Some(s) if s >= 0 => file.optimiser.seed = s as u64,
-                    _ => return Err(bad("must be an integer ≥ 0")),
-                },
-                "w_effort" => match number(v) {
-                    Some(w) if w >= 0.0 && w.is_finite() => file.w_effort = w,
-                    _ => return Err(bad("must be a finite number ≥ 0")),
-                },
-                "base" => match v.as_str() {
-                    Some(s) if !s.is_empty() => {
-                        let p = dir.join(s);
-                        file.base = Some(std::path::absolute(&p).unwrap_or(p));
-                    }
-                    _ => return Err(bad("must be a path to a scenario file")),
-                },
-                "training" | "held_out" => {
-                    let names =
-                        strings(v).ok_or_else(|| bad("must be a list of scenarios (strings)"))?;
-                    if k == "training" && names.is_empty() {
-                        return Err(bad("must name at least one scenario"));
-                    }
-                    if k == "training" {
-                        file.training = names;
-                    } else {
-                        file.held_out = names;
-                    }
-                }
-                _ => {
-                    return Err(bad(
-                        "unknown key (expected name, controllers, budget, population, sigma0, \
-                         seed, w_effort, base, training, held_out)",
-                    ));
-                }
-            }
-        }
+        let presets = tune_keys(&mut file, &tune, &dir, &key_err)?;
         file.optimiser.validate().map_err(|e| match e {
             TuneError::File(FileError::Key {
                 key,
@@ -263,6 +141,152 @@ impl TuneFile {
     pub fn dir(&self) -> &Path {
         self.path.parent().unwrap_or(Path::new("/"))
     }
+}
+
+/// The error of a key and its value, in a tuning file's words.
+type KeyErr<'a> = dyn Fn(String, &toml::Value, String) -> TuneError + 'a;
+
+/// A bound: the `[bounds]` key and its `[low, high]`.
+type Bound = (String, [f64; 2]);
+
+/// The file's sections: `[tune]`, `[controller]` (checked to hold no tuned key) and the
+/// `[bounds]` pairs.
+fn sections(
+    doc: &toml::Table,
+    key_err: &KeyErr<'_>,
+) -> Result<(toml::Table, toml::Table, Vec<Bound>), TuneError> {
+    let mut tune = toml::Table::new();
+    let mut common = toml::Table::new();
+    let mut bounds = Vec::new();
+    for (k, v) in doc {
+        match (k.as_str(), v) {
+            ("tune", toml::Value::Table(t)) => tune = t.clone(),
+            ("controller", toml::Value::Table(t)) => common = t.clone(),
+            ("bounds", toml::Value::Table(t)) => {
+                for (key, b) in t {
+                    let pair = b.as_array().and_then(|a| match a.as_slice() {
+                        [lo, hi] => Some([number(lo)?, number(hi)?]),
+                        _ => None,
+                    });
+                    let Some(pair) = pair else {
+                        return Err(key_err(
+                            format!("[bounds] {key}"),
+                            b,
+                            "must be [low, high], two numbers".to_owned(),
+                        ));
+                    };
+                    bounds.push((key.clone(), pair));
+                }
+            }
+            ("tune" | "controller" | "bounds", other) => {
+                return Err(key_err(k.clone(), other, "must be a table".to_owned()));
+            }
+            (_, other) => {
+                return Err(key_err(
+                    k.clone(),
+                    other,
+                    "unknown section (expected [tune], [controller], [bounds])".to_owned(),
+                ));
+            }
+        }
+    }
+    for key in common.keys() {
+        if key == "kind" || BOUNDABLE.contains(&key.as_str()) || key == "fis" {
+            return Err(key_err(
+                format!("[controller] {key}"),
+                &common[key],
+                "is set per controller by the tuning (the table holds the keys every \
+                 tuned controller shares: limits, anti_windup, method, …)"
+                    .to_owned(),
+            ));
+        }
+    }
+    Ok((tune, common, bounds))
+}
+
+/// `[tune]`'s keys into `file`; the controllers to tune (every preset by default).
+fn tune_keys(
+    file: &mut TuneFile,
+    tune: &toml::Table,
+    dir: &Path,
+    key_err: &KeyErr<'_>,
+) -> Result<Vec<Preset>, TuneError> {
+    let mut presets = ALL_PRESETS.to_vec();
+    for (k, v) in tune {
+        let key = format!("[tune] {k}");
+        let bad = |m: &str| key_err(key.clone(), v, m.to_owned());
+        let count = |v: &toml::Value| {
+            v.as_integer()
+                .filter(|&i| i >= 1)
+                .and_then(|i| usize::try_from(i).ok())
+        };
+        match k.as_str() {
+            "name" => match v.as_str() {
+                Some(s) if !s.trim().is_empty() => file.name = s.to_owned(),
+                _ => return Err(bad("must be a non-empty string")),
+            },
+            "controllers" => {
+                let names = strings(v).ok_or_else(|| bad("must be a list of kinds"))?;
+                if names.is_empty() {
+                    return Err(bad("must name at least one controller"));
+                }
+                presets.clear();
+                for n in &names {
+                    let p = Preset::from_name(n).ok_or_else(|| {
+                        bad(&format!(
+                            "\"{n}\" is not a controller (expected pid, fopid, fuzzy-pid, \
+                             fuzzy-fopidf)"
+                        ))
+                    })?;
+                    if presets.contains(&p) {
+                        return Err(bad(&format!("\"{n}\" is named twice")));
+                    }
+                    presets.push(p);
+                }
+            }
+            "budget" => {
+                file.optimiser.budget = count(v).ok_or_else(|| bad("must be an integer ≥ 1"))?
+            }
+            "population" => {
+                file.optimiser.population = count(v).ok_or_else(|| bad("must be an integer ≥ 1"))?
+            }
+            "sigma0" => file.optimiser.sigma0 = number(v).ok_or_else(|| bad("must be a number"))?,
+            "seed" => match v.as_integer() {
+                Some(s) if s >= 0 => file.optimiser.seed = s as u64,
+                _ => return Err(bad("must be an integer ≥ 0")),
+            },
+            "w_effort" => match number(v) {
+                Some(w) if w >= 0.0 && w.is_finite() => file.w_effort = w,
+                _ => return Err(bad("must be a finite number ≥ 0")),
+            },
+            "base" => match v.as_str() {
+                Some(s) if !s.is_empty() => {
+                    let p = dir.join(s);
+                    file.base = Some(std::path::absolute(&p).unwrap_or(p));
+                }
+                _ => return Err(bad("must be a path to a scenario file")),
+            },
+            "training" | "held_out" => {
+                let names =
+                    strings(v).ok_or_else(|| bad("must be a list of scenarios (strings)"))?;
+                if k == "training" && names.is_empty() {
+                    return Err(bad("must name at least one scenario"));
+                }
+                if k == "training" {
+                    file.training = names;
+                } else {
+                    file.held_out = names;
+                }
+            }
+            _ => {
+                return Err(bad(
+                    "unknown key (expected name, controllers, budget, population, sigma0, \
+                     seed, w_effort, base, training, held_out)",
+                ));
+            }
+        }
+    }
+    Ok(presets)
 }
 
 fn number(v: &toml::Value) -> Option<f64> {
