@@ -83,61 +83,9 @@ struct Job {
 pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
     // Everything is built and validated before anything is written.
     let plan = paper_plan()?;
-    let mut jobs = Vec::new();
-    for k in 0..plan.len() {
-        let spec = plan.run(k).context("paper run")?;
-        let mut scenario = spec.parse()?;
-        args.timeseries.apply(&mut scenario, Some(PAPER_FORMAT));
-        let built = scenario.build().with_context(|| format!("paper run {k}"))?;
-        let trajectory = built
-            .trajectory_name()
-            .context("paper run without a trajectory")?;
-        let controller = built.controller_name().to_owned();
-        let dir = args.out.join(trajectory).join(&controller);
-        jobs.push(Job {
-            trajectory: trajectory.to_owned(),
-            controller,
-            built,
-            dir,
-        });
-    }
-    fs::create_dir_all(&args.out)
-        .with_context(|| format!("cannot create output directory {}", args.out.display()))?;
-    fractrack_results::manifest::guard(&args.out, args.force);
-    // a file in the way that fractrack did not write stops the command before any work
-    for name in [
-        study::METRICS_FILE,
-        fractrack_report::METRICS_CSV_FILE,
-        fractrack_report::REPORT_FILE,
-    ] {
-        fractrack_results::manifest::ensure_replaceable(&args.out.join(name))?;
-    }
+    let jobs = jobs(&plan, &args)?;
     let study_dir = args.out.join(STUDY_DIR);
-    for name in [
-        study_output::STUDY_TOML,
-        study_output::RUNS_CSV,
-        fractrack_study::output_parquet::RUNS_PARQUET,
-        study_output::FAILURES_CSV,
-        study_output::SUMMARY_CSV,
-        study_output::RANKING_CSV,
-    ] {
-        fractrack_results::manifest::ensure_replaceable(&study_dir.join(name))?;
-    }
-    for job in &jobs {
-        let format = job.built.scenario().simulation.timeseries_format;
-        for name in [
-            format.file_name(),
-            study::SCENARIO_FILE,
-            study::METRICS_FILE,
-        ] {
-            fractrack_results::manifest::ensure_replaceable(&job.dir.join(name))?;
-        }
-    }
-    for job in &jobs {
-        fs::create_dir_all(&job.dir)
-            .with_context(|| format!("cannot create {}", job.dir.display()))?;
-        fractrack_results::manifest::guard(&job.dir, args.force);
-    }
+    prepare_outputs(&args, &jobs, &study_dir)?;
 
     // The report is drawn as the runs finish: once a trajectory's last run is done, its
     // figures and animation are drawn on the pool (they start as soon as a worker has no run
@@ -266,7 +214,12 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
         study_output::RANKING_CSV,
     ))?;
 
-    for (job, idle) in jobs.iter().zip(&idle) {
+    warn_of(&jobs, &idle, &incomplete)
+}
+
+/// The runs whose scheduler never fired, on stderr; an error listing the runs that diverged.
+fn warn_of(jobs: &[Job], idle: &[bool], incomplete: &[String]) -> anyhow::Result<()> {
+    for (job, idle) in jobs.iter().zip(idle) {
         if *idle {
             super::output::note(&idle_scheduler_warning(&format!(
                 "{} / {}",
@@ -281,6 +234,72 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
             jobs.len(),
             incomplete.join("\n  ")
         );
+    }
+    Ok(())
+}
+
+/// Every run of the paper's plan, built and validated before anything is written, with the
+/// directory of its outputs.
+fn jobs(plan: &Plan, args: &PaperArgs) -> anyhow::Result<Vec<Job>> {
+    let mut jobs = Vec::new();
+    for k in 0..plan.len() {
+        let spec = plan.run(k).context("paper run")?;
+        let mut scenario = spec.parse()?;
+        args.timeseries.apply(&mut scenario, Some(PAPER_FORMAT));
+        let built = scenario.build().with_context(|| format!("paper run {k}"))?;
+        let trajectory = built
+            .trajectory_name()
+            .context("paper run without a trajectory")?;
+        let controller = built.controller_name().to_owned();
+        let dir = args.out.join(trajectory).join(&controller);
+        jobs.push(Job {
+            trajectory: trajectory.to_owned(),
+            controller,
+            built,
+            dir,
+        });
+    }
+    Ok(jobs)
+}
+
+/// Creates the output directories, each guarded: a file in the way that fractrack did not
+/// write stops the command before any work.
+fn prepare_outputs(args: &PaperArgs, jobs: &[Job], study_dir: &Path) -> anyhow::Result<()> {
+    fs::create_dir_all(&args.out)
+        .with_context(|| format!("cannot create output directory {}", args.out.display()))?;
+    fractrack_results::manifest::guard(&args.out, args.force);
+    // a file in the way that fractrack did not write stops the command before any work
+    for name in [
+        study::METRICS_FILE,
+        fractrack_report::METRICS_CSV_FILE,
+        fractrack_report::REPORT_FILE,
+    ] {
+        fractrack_results::manifest::ensure_replaceable(&args.out.join(name))?;
+    }
+    for name in [
+        study_output::STUDY_TOML,
+        study_output::RUNS_CSV,
+        fractrack_study::output_parquet::RUNS_PARQUET,
+        study_output::FAILURES_CSV,
+        study_output::SUMMARY_CSV,
+        study_output::RANKING_CSV,
+    ] {
+        fractrack_results::manifest::ensure_replaceable(&study_dir.join(name))?;
+    }
+    for job in jobs {
+        let format = job.built.scenario().simulation.timeseries_format;
+        for name in [
+            format.file_name(),
+            study::SCENARIO_FILE,
+            study::METRICS_FILE,
+        ] {
+            fractrack_results::manifest::ensure_replaceable(&job.dir.join(name))?;
+        }
+    }
+    for job in jobs {
+        fs::create_dir_all(&job.dir)
+            .with_context(|| format!("cannot create {}", job.dir.display()))?;
+        fractrack_results::manifest::guard(&job.dir, args.force);
     }
     Ok(())
 }
