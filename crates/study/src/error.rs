@@ -52,14 +52,9 @@ pub enum StudyError {
         /// what is wrong
         message: &'static str,
     },
-    /// Shard or study directories that do not fit together: shards of another study,
-    /// overlapping or missing shards, a directory resumed with another study or shard, a
-    /// `runs.csv` that is not the study's.
-    #[error("{message}")]
-    Shards {
-        /// what does not fit, naming the directories, shards and runs
-        message: String,
-    },
+    /// Shard or study directories that do not fit together (see [`DirectoryError`]).
+    #[error(transparent)]
+    Directory(#[from] DirectoryError),
     /// `--threads N` cannot be used.
     #[error("--threads {value}: {message}")]
     Threads {
@@ -125,5 +120,124 @@ pub enum FileError {
         key: String,
         /// why it is needed
         message: String,
+    },
+}
+
+/// Study or shard directories that do not fit together, naming the directories, shards and
+/// runs: a directory resumed with another study or shard, shards of another study, overlapping
+/// or missing shards, a table that is not the study's.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum DirectoryError {
+    /// `--resume` on a directory of another study.
+    #[error("--resume: {} holds another study (its study.toml differs)", dir.display())]
+    ResumeOtherStudy {
+        /// the directory
+        dir: PathBuf,
+    },
+    /// `--resume` on a directory written for another shard.
+    #[error("--resume: {} was written for shard {recorded}, not {given}", dir.display())]
+    ResumeOtherShard {
+        /// the directory
+        dir: PathBuf,
+        /// the shard its `shard.txt` names, or `(whole study)`
+        recorded: String,
+        /// the shard asked for, or `(whole study)`
+        given: String,
+    },
+    /// A run handed to the writer out of order (a bug of the caller).
+    #[error("run {run} written out of order (expected {expected:?})")]
+    OutOfOrder {
+        /// the run handed
+        run: u64,
+        /// the run the writer expected, if any is pending
+        expected: Option<u64>,
+    },
+    /// A run number that is not in the study.
+    #[error("run {run} is not in the study")]
+    NotInStudy {
+        /// the run number
+        run: u64,
+    },
+    /// A table of a study directory that is not the study's or is malformed.
+    #[error("{}: {message}", path.display())]
+    Table {
+        /// the file
+        path: PathBuf,
+        /// what is wrong
+        message: String,
+    },
+    /// A shard of another study than the first shard's.
+    #[error("{shard} belongs to another study (its study.toml differs from {})", first.display())]
+    OtherStudy {
+        /// the shard directory, as named
+        shard: String,
+        /// the first shard directory
+        first: PathBuf,
+    },
+    /// Shards written with different time-series formats.
+    #[error(
+        "{} holds {parquet} and {} does not: the shards were run with different time-series \
+         formats (--format)",
+        with.display(),
+        without.display()
+    )]
+    MixedFormats {
+        /// the runs table's Parquet file name
+        parquet: &'static str,
+        /// a shard with it
+        with: PathBuf,
+        /// a shard without it
+        without: PathBuf,
+    },
+    /// `--out` is one of the shards.
+    #[error("--out {} is one of the shards", out.display())]
+    OutIsShard {
+        /// the output directory
+        out: PathBuf,
+    },
+    /// A shard's table lacks one of its runs.
+    #[error("{shard}: {file} lacks run {run} of its shard {range}")]
+    ShardLacksRun {
+        /// the shard directory, as named
+        shard: String,
+        /// `runs.csv` or `failures.csv`
+        file: &'static str,
+        /// the run
+        run: u64,
+        /// the shard, `K/N`
+        range: String,
+    },
+    /// A shard's `runs.csv` holds more runs than its shard has.
+    #[error("{shard}: {file} holds runs beyond its shard {range}")]
+    ShardBeyond {
+        /// the shard directory, as named
+        shard: String,
+        /// `runs.csv`
+        file: &'static str,
+        /// the shard, `K/N`
+        range: String,
+    },
+    /// Two shards hold the same run.
+    #[error("shards overlap: run {run} is in both {a} (shard {a_shard}) and {b} (shard {b_shard})")]
+    Overlap {
+        /// the run
+        run: u64,
+        /// one shard directory and its shard
+        a: String,
+        /// `K/N` of `a`
+        a_shard: String,
+        /// the other shard directory
+        b: String,
+        /// `K/N` of `b`
+        b_shard: String,
+    },
+    /// No shard holds a run.
+    #[error("a shard is missing: run {run} is in none of {have}")]
+    MissingShard {
+        /// the run
+        run: u64,
+        /// the shards given, `DIR (K/N)`, comma-separated
+        have: String,
     },
 }

@@ -45,4 +45,4 @@ pub mod threads;
 pub mod timeseries_options;
 pub mod warnings;
 
-pub use error::{FileError, StudyError};
+pub use error::{DirectoryError, FileError, StudyError};

@@ -26,7 +26,7 @@ use fractrack_results::writer::{AtomicFile, write_file};
 
 use crate::aggregate::StudyStats;
 use crate::columns;
-use crate::error::{FileError, StudyError};
+use crate::error::{DirectoryError, FileError, StudyError};
 use crate::output_parquet::{RUNS_PARQUET, runs_format, write_runs_parquet};
 use crate::plan::Plan;
 use crate::record::{RunRecord, failures_row, parse_runs_row, runs_row};
@@ -133,12 +133,10 @@ impl<'p> Writer<'p> {
             let existing = fs::read_to_string(&study_path).map_err(io(&study_path))?;
             // the same study, wherever its files were (StudyFile::same_study)
             if !plan.study().same_study(&existing, &study_path) {
-                return Err(StudyError::Shards {
-                    message: format!(
-                        "--resume: {} holds another study (its study.toml differs)",
-                        dir.display()
-                    ),
-                });
+                return Err(DirectoryError::ResumeOtherStudy {
+                    dir: dir.to_owned(),
+                }
+                .into());
             }
             if existing != study_toml {
                 write_atomic(&study_path, &study_toml)?;
@@ -147,14 +145,15 @@ impl<'p> Writer<'p> {
             let recorded = fs::read_to_string(&shard_path).ok();
             let want = shard.map(|s| format!("{s}\n"));
             if recorded != want {
-                return Err(StudyError::Shards {
-                    message: format!(
-                        "--resume: {} was written for shard {}, not {}",
-                        dir.display(),
-                        recorded.as_deref().map_or("(whole study)", str::trim),
-                        shard.map_or("(whole study)".to_owned(), |s| s.to_string())
-                    ),
-                });
+                return Err(DirectoryError::ResumeOtherShard {
+                    dir: dir.to_owned(),
+                    recorded: recorded
+                        .as_deref()
+                        .map_or("(whole study)", str::trim)
+                        .to_owned(),
+                    given: shard.map_or("(whole study)".to_owned(), |s| s.to_string()),
+                }
+                .into());
             }
             done = keep_recorded(plan, runs_of, &runs_path, &failures_path)?;
             if let Some(done) = done {
@@ -229,12 +228,11 @@ impl<'p> Writer<'p> {
     pub fn write(&mut self, record: &RunRecord) -> Result<(), StudyError> {
         let expected = (self.next < self.count).then(|| self.pending_run(0));
         if expected != Some(record.run) {
-            return Err(StudyError::Shards {
-                message: format!(
-                    "run {} written out of order (expected {expected:?})",
-                    record.run
-                ),
-            });
+            return Err(DirectoryError::OutOfOrder {
+                run: record.run,
+                expected,
+            }
+            .into());
         }
         let mut padded;
         let mut record = record;
@@ -246,9 +244,7 @@ impl<'p> Writer<'p> {
         let spec = self
             .plan
             .run(record.run)
-            .ok_or_else(|| StudyError::Shards {
-                message: format!("run {} is not in the study", record.run),
-            })?;
+            .ok_or(DirectoryError::NotInStudy { run: record.run })?;
         for row in warnings::rows(record) {
             self.warnings
                 .write_all(csv_line(&row).as_bytes())
@@ -397,8 +393,11 @@ pub fn finalize<'p>(plan: &'p Plan, dir: &Path) -> Result<StudyStats<'p>, StudyE
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
         .from_reader(std::io::BufReader::new(file));
-    let bad = |message: String| StudyError::Shards {
-        message: format!("{}: {message}", runs_path.display()),
+    let bad = |message: String| {
+        StudyError::from(DirectoryError::Table {
+            path: runs_path.to_owned(),
+            message,
+        })
     };
     let want = columns::runs_header(plan.study());
     let header: Vec<String> = reader
@@ -479,12 +478,11 @@ pub fn merge<'p>(
             .study()
             .same_study(&read_study_toml(dir)?, &dir.join(STUDY_TOML))
         {
-            return Err(StudyError::Shards {
-                message: format!(
-                    "{name} belongs to another study (its study.toml differs from {})",
-                    shard_dirs[0].display()
-                ),
-            });
+            return Err(DirectoryError::OtherStudy {
+                shard: name.to_string(),
+                first: shard_dirs[0].to_owned(),
+            }
+            .into());
         }
         let p = dir.join(SHARD_TXT);
         let shard = match fs::read_to_string(&p) {
@@ -511,14 +509,12 @@ pub fn merge<'p>(
         .iter()
         .partition(|d| d.join(RUNS_PARQUET).is_file());
     if let (Some(a), Some(b)) = (with.first(), without.first()) {
-        return Err(StudyError::Shards {
-            message: format!(
-                "{} holds {RUNS_PARQUET} and {} does not: the shards were run with different \
-                 time-series formats (--format)",
-                a.display(),
-                b.display()
-            ),
-        });
+        return Err(DirectoryError::MixedFormats {
+            parquet: RUNS_PARQUET,
+            with: a.to_path_buf(),
+            without: b.to_path_buf(),
+        }
+        .into());
     }
     let parquet = without.is_empty();
     fs::create_dir_all(out).map_err(io(out))?;
@@ -526,9 +522,10 @@ pub fn merge<'p>(
         .iter()
         .any(|d| fs::canonicalize(d).ok() == fs::canonicalize(out).ok())
     {
-        return Err(StudyError::Shards {
-            message: format!("--out {} is one of the shards", out.display()),
-        });
+        return Err(DirectoryError::OutIsShard {
+            out: out.to_owned(),
+        }
+        .into());
     }
     write_atomic(&out.join(STUDY_TOML), &study_toml)?;
     let shard_txt = out.join(SHARD_TXT);
@@ -549,18 +546,21 @@ pub fn merge<'p>(
         let Some(s) = shards.iter_mut().find(|s| s.shard.contains(run)) else {
             continue; // check_cover made sure there is one
         };
-        let short = |what: &str| StudyError::Shards {
-            message: format!(
-                "{}: {what} lacks run {run} of its shard {}",
-                s.name, s.shard
-            ),
+        let short = |file: &'static str| {
+            StudyError::from(DirectoryError::ShardLacksRun {
+                shard: s.name.to_string(),
+                file,
+                run,
+                range: s.shard.to_string(),
+            })
         };
         if !matches!(s.runs.read_record(&mut record), Ok(true)) {
             return Err(short(RUNS_CSV));
         }
         let row: Vec<String> = record.iter().map(str::to_owned).collect();
-        let r = parse_runs_row(plan, &row).map_err(|m| StudyError::Shards {
-            message: format!("{}/{RUNS_CSV}: {m}", s.name),
+        let r = parse_runs_row(plan, &row).map_err(|message| DirectoryError::Table {
+            path: Path::new(&s.name.to_string()).join(RUNS_CSV),
+            message,
         })?;
         if r.run != run {
             return Err(short(RUNS_CSV));
@@ -578,12 +578,12 @@ pub fn merge<'p>(
     }
     for s in &mut shards {
         if matches!(s.runs.read_record(&mut record), Ok(true)) {
-            return Err(StudyError::Shards {
-                message: format!(
-                    "{}: {RUNS_CSV} holds runs beyond its shard {}",
-                    s.name, s.shard
-                ),
-            });
+            return Err(DirectoryError::ShardBeyond {
+                shard: s.name.to_string(),
+                file: RUNS_CSV,
+                range: s.shard.to_string(),
+            }
+            .into());
         }
     }
     // warnings.csv: every shard's rows of its own runs, in run order (one entry per warning

@@ -36,7 +36,7 @@ use fractrack_results::writer::{AtomicFile, WriteError};
 
 use crate::columns::{self, RUNS_LEADING, RUNS_STATUS};
 use crate::distribution::Distribution;
-use crate::error::{FileError, StudyError};
+use crate::error::{DirectoryError, FileError, StudyError};
 use crate::overrides::get_dotted;
 use crate::plan::Plan;
 use crate::record::parse_runs_row;
@@ -181,8 +181,11 @@ pub fn write_runs_parquet(plan: &Plan, dir: &Path) -> Result<(), StudyError> {
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
         .from_reader(std::io::BufReader::new(file));
-    let bad = |message: String| StudyError::Shards {
-        message: format!("{}: {message}", csv_path.display()),
+    let bad = |message: String| {
+        StudyError::from(DirectoryError::Table {
+            path: csv_path.clone(),
+            message,
+        })
     };
     let cols = runs_columns(plan);
     let header_ok = reader

@@ -4,7 +4,7 @@
 
 use core::fmt;
 
-use crate::error::StudyError;
+use crate::error::{DirectoryError, StudyError};
 
 /// The runs `run mod n = k`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -81,12 +81,14 @@ pub fn check_cover(shards: &[(String, Shard)], total: u64) -> Result<(), StudyEr
         for s in shards {
             if s.1.contains(run) {
                 if let Some(o) = owner {
-                    return Err(StudyError::Shards {
-                        message: format!(
-                            "shards overlap: run {run} is in both {} (shard {}) and {} (shard {})",
-                            o.0, o.1, s.0, s.1
-                        ),
-                    });
+                    return Err(DirectoryError::Overlap {
+                        run,
+                        a: o.0.clone(),
+                        a_shard: o.1.to_string(),
+                        b: s.0.clone(),
+                        b_shard: s.1.to_string(),
+                    }
+                    .into());
                 }
                 owner = Some(s);
             }
@@ -96,12 +98,11 @@ pub fn check_cover(shards: &[(String, Shard)], total: u64) -> Result<(), StudyEr
                 .iter()
                 .map(|s| format!("{} ({})", s.0, s.1))
                 .collect();
-            return Err(StudyError::Shards {
-                message: format!(
-                    "a shard is missing: run {run} is in none of {}",
-                    have.join(", ")
-                ),
-            });
+            return Err(DirectoryError::MissingShard {
+                run,
+                have: have.join(", "),
+            }
+            .into());
         }
     }
     Ok(())

@@ -13,7 +13,7 @@ use std::fs::{self, File, OpenOptions};
 use std::io::Read;
 use std::path::Path;
 
-use crate::error::{FileError, StudyError};
+use crate::error::{DirectoryError, FileError, StudyError};
 use crate::record::RunRecord;
 
 pub use fractrack_results::study::WARNINGS_CSV;
@@ -58,13 +58,11 @@ pub fn read(path: &Path) -> Result<(Vec<(u64, String)>, u64), StudyError> {
             break;
         }
         let fields: Vec<&str> = line.trim_end_matches('\n').split(',').collect();
-        let bad = || StudyError::Shards {
-            message: format!(
-                "{}: line {}: {:?} is not `run,warning`",
-                path.display(),
-                i + 1,
-                line.trim_end()
-            ),
+        let bad = || {
+            StudyError::from(DirectoryError::Table {
+                path: path.to_owned(),
+                message: format!("line {}: {:?} is not `run,warning`", i + 1, line.trim_end()),
+            })
         };
         if i == 0 {
             if fields != ["run", "warning"] {
