@@ -359,3 +359,91 @@ fn a_bad_study_file_runs_nothing_and_names_the_key() {
         "{err}"
     );
 }
+
+/// A study whose controller axis names a file, under `root/proj/`.
+fn file_axis_study(root: &Path) -> PathBuf {
+    let proj = root.join("proj");
+    fs::create_dir_all(proj.join("ctl")).unwrap();
+    fs::write(proj.join("base.toml"), BASE).unwrap();
+    fs::write(
+        proj.join("ctl/tuned.toml"),
+        "[controller]\nkind = \"pid\"\nkp = 2.0\n",
+    )
+    .unwrap();
+    let path = proj.join("study.toml");
+    fs::write(
+        &path,
+        "[study]\nname = \"moved\"\nseed = 2\nreplicates = 2\ntimeseries = \"none\"\n\
+         base = \"base.toml\"\n[grid]\ncontroller = [\"pid\", \"ctl/tuned.toml\"]\n",
+    )
+    .unwrap();
+    path
+}
+
+#[test]
+fn a_merge_on_another_machine_plans_from_the_local_study_file() {
+    let t = tempfile::tempdir().unwrap();
+    // "machine A" runs the whole study and its shards where the files are
+    let a = t.path().join("a");
+    let file = file_axis_study(&a);
+    let whole = t.path().join("whole");
+    ok(&["study", s(&file), "--out", s(&whole), "--no-report"]);
+    let shards: Vec<PathBuf> = (0..2)
+        .map(|k| {
+            let d = t.path().join(format!("shard{k}"));
+            ok(&[
+                "study",
+                s(&file),
+                "--shard",
+                &format!("{k}/2"),
+                "--out",
+                s(&d),
+            ]);
+            d
+        })
+        .collect();
+    // on "machine B" the project sits elsewhere: the first shard's absolute paths are gone
+    let b = t.path().join("b");
+    fs::rename(&a, &b).unwrap();
+    let moved = b.join("proj/study.toml");
+    let mut args: Vec<&str> = vec!["study", "merge"];
+    args.extend(shards.iter().map(|d| s(d)));
+    let out = t.path().join("merged");
+    args.extend(["--out", s(&out), "--no-report"]);
+    let failed = fractrack(&args);
+    assert!(
+        !failed.status.success(),
+        "merge read files that were moved away"
+    );
+    let err = String::from_utf8_lossy(&failed.stderr);
+    assert!(
+        err.contains("cannot read") && err.contains("/a/proj/"),
+        "{err}"
+    );
+    // with --study, the local file plans it: the same tables as the whole study
+    args.extend(["--study", s(&moved)]);
+    ok(&args);
+    for f in ["runs.csv", "failures.csv", "summary.csv", "ranking.csv"] {
+        assert_eq!(
+            fs::read(whole.join(f)).unwrap(),
+            fs::read(out.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    // a study file of another study is refused, naming the shard
+    let other = b.join("proj/other.toml");
+    fs::write(
+        &other,
+        fs::read_to_string(&moved)
+            .unwrap()
+            .replace("seed = 2", "seed = 3"),
+    )
+    .unwrap();
+    let mut args2: Vec<&str> = vec!["study", "merge"];
+    args2.extend(shards.iter().map(|d| s(d)));
+    args2.extend(["--out", s(&out), "--force", "--study", s(&other)]);
+    let refused = fractrack(&args2);
+    assert!(!refused.status.success());
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert!(err.contains("another study"), "{err}");
+}

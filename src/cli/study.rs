@@ -86,6 +86,11 @@ pub enum StudyCommand {
         /// Do not write the report (`report.html` and `figures/`).
         #[arg(long)]
         no_report: bool,
+        /// Plan the merge from this study file (its paths, on this machine) instead of the
+        /// first shard's `study.toml`, whose paths are those of the machine that ran it; every
+        /// shard must still be of the same study.
+        #[arg(long, value_name = "STUDY.toml")]
+        study: Option<PathBuf>,
     },
 }
 
@@ -113,12 +118,20 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
         out,
         force,
         no_report,
+        study,
     }) = args.command
     {
         fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
         fractrack_results::manifest::guard(&out, force);
         prepare_report(&out, !no_report)?;
-        return merge(&shards, &out, args.threads, !no_report, &args.timeseries);
+        let merging = Merging {
+            shards: &shards,
+            out: &out,
+            study: study.as_deref(),
+            threads: args.threads,
+            report: !no_report,
+        };
+        return merge(&merging, &args.timeseries);
     }
     let Some(path) = args.study else {
         anyhow::bail!("missing the study file");
@@ -275,19 +288,28 @@ fn report_counts(shard: Option<Shard>, c: Counts, out: &Path) {
     ));
 }
 
-fn merge(
-    shards: &[PathBuf],
-    out: &Path,
+/// What `fractrack study merge` merges, into where, planned from which file.
+struct Merging<'a> {
+    shards: &'a [PathBuf],
+    out: &'a Path,
+    /// `--study`: plan from this file rather than the first shard's `study.toml`
+    study: Option<&'a Path>,
     threads: Option<usize>,
     report: bool,
-    ts: &TimeseriesArgs,
-) -> anyhow::Result<()> {
+}
+
+fn merge(m: &Merging<'_>, ts: &TimeseriesArgs) -> anyhow::Result<()> {
+    let (shards, out, threads, report) = (m.shards, m.out, m.threads, m.report);
     let first = shards
         .first()
         .context("merge needs at least one shard directory")?;
-    let text = output::read_study_toml(first)?;
-    let study = StudyFile::parse(&text, &first.join(output::STUDY_TOML))?;
-    let plan = Plan::new(study)?;
+    let plan = match m.study {
+        Some(path) => plan_of(path)?,
+        None => {
+            let text = output::read_study_toml(first)?;
+            Plan::new(StudyFile::parse(&text, &first.join(output::STUDY_TOML))?)?
+        }
+    };
     let pool = pool(threads)?;
     let stats = pool.install(|| {
         StudyRun::new(&plan, out)
