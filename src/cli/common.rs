@@ -1,11 +1,8 @@
-//! What several subcommands share: the time-series options, a run's data for the report and
-//! the signals it records, the progress bar of a study's runs, the warning of a scheduler
-//! that never fired.
+//! What several subcommands share: the time-series options, the progress bar of a study's
+//! runs, the warning of a scheduler that never fired.
 
-use fractrack_report as report;
-use fractrack_results::signal::{self, REPORT_SIGNALS, TimeseriesFormat};
-use fractrack_sim::scenario::{BuiltScenario, Scenario};
-use fractrack_sim::study::RunOutput;
+use fractrack_results::signal::TimeseriesFormat;
+use fractrack_sim::scenario::Scenario;
 use fractrack_study::record::RunRecord;
 use fractrack_study::runner::TimeseriesOptions;
 use fractrack_study::study_run::{StudyObserver, StudyTermination};
@@ -49,53 +46,6 @@ impl TimeseriesArgs {
         self.options(default).apply(scenario);
     }
 }
-
-/// Every how many control steps a sample goes into the report's figures (1 ms × 10 = 10 ms).
-pub const FIGURE_EVERY: usize = 10;
-
-/// A run's data for the report: its series (without the gains of a controller whose gains
-/// are fixed: nothing scheduled to draw) and metrics.
-pub fn run_data(built: &BuiltScenario, out: RunOutput) -> report::RunData {
-    let mut series = out.series;
-    let scheduled = built
-        .scenario()
-        .controller
-        .two_loop()
-        .is_some_and(|(_, spec)| spec.fis.is_some());
-    if !scheduled {
-        for gain in [signal::K_P, signal::K_I, signal::K_D] {
-            series = series.without(gain);
-        }
-    }
-    report::RunData {
-        trajectory: out.trajectory.unwrap_or_else(|| "run".to_owned()),
-        controller: out.controller,
-        series,
-        metrics: out.metrics.unwrap_or(report::Metrics::UNAVAILABLE),
-        incomplete: out.termination.incomplete().map(str::to_owned),
-    }
-}
-
-/// What the report draws: its figures' signals, and for the animations and the scheduler's
-/// operating points the heading and the velocities with their references.
-pub const PAPER_SIGNALS: [signal::Signal; 16] = [
-    REPORT_SIGNALS[0],
-    REPORT_SIGNALS[1],
-    REPORT_SIGNALS[2],
-    REPORT_SIGNALS[3],
-    REPORT_SIGNALS[4],
-    REPORT_SIGNALS[5],
-    REPORT_SIGNALS[6],
-    REPORT_SIGNALS[7],
-    REPORT_SIGNALS[8],
-    REPORT_SIGNALS[9],
-    REPORT_SIGNALS[10],
-    signal::PHI,
-    signal::V,
-    signal::V_REF,
-    signal::OMEGA,
-    signal::OMEGA_REF,
-];
 
 /// A progress bar of the runs, on stderr.
 #[derive(Default)]

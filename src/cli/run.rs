@@ -37,9 +37,8 @@ use fractrack_sim::run::Sample;
 use fractrack_sim::scenario::{BuiltScenario, Scenario};
 use fractrack_sim::study::{METRICS_FILE, Run, SCENARIO_FILE};
 
-use super::common::{
-    FIGURE_EVERY, PAPER_SIGNALS, TimeseriesArgs, idle_scheduler_warning, run_data,
-};
+use super::common::{TimeseriesArgs, idle_scheduler_warning};
+use fractrack_paper::{FIGURE_EVERY, PAPER_SIGNALS, run_data};
 
 /// Options of `fractrack run`.
 #[derive(Debug, clap::Args)]
