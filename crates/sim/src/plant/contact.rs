@@ -11,12 +11,20 @@ const TANH_EXP_FORM: f64 = 0.549_306_144_334_054_8;
 
 /// `tanh x`, for the friction laws: `±1` exactly for `|x| > 19.1` (where it rounds to `±1`;
 /// libm computes an `expm1` up to 20), `(1 − e)/(1 + e)` with `e = e^{−2|x|}` from
-/// [`exp_neg`] for `0.5493 < |x| ≤ 19.1`, libm below.
+/// `libm::exp` for `0.5493 < |x| ≤ 19.1`, libm below.
 ///
-/// Error in the middle range: `e ≤ 1/3`, its relative error `≤ 2` ulp (a test checks
-/// [`exp_neg`] against libm) enters `tanh` multiplied by `2e/(1 − e²) ≤ 3/4`, plus three
-/// roundings: within 3 ulp of `libm::tanh` (the test measures at most 2.7). The friction laws'
-/// arguments (`ρ̇/ε` with `ε = 0.01 m/s`) are mostly beyond 19.1: a wheel faster than
+/// `libm::exp` rather than `f64::exp`: the standard library's calls the platform's C library,
+/// whose last bits differ between platforms, while libm (pure Rust, like every other
+/// elementary function of the plant and the controllers) gives the same bits everywhere.
+///
+/// Error in the middle range: `e ≤ 1/3`, its relative error (`libm::exp`, under 1 ulp) enters
+/// `tanh` multiplied by `2e/(1 − e²) ≤ 3/4`, plus three roundings, and libm's `tanh` has its
+/// own: within 3 ulp of `libm::tanh` by that bound. Measured (24 December 2026): at most
+/// 2 ulp (for under 0.05 % of the points; 0 or 1 ulp for the others) on a grid of 20 000 001
+/// points of `[0, 25]` and one of 20 000 001 points of the middle range (the hand-written
+/// exponential this replaced reached 3 ulp there); the test checks at most 2 ulp on 4 000 002
+/// grid points of `[−25, 25]` and 1 000 000 random points of the middle range. The friction
+/// laws' arguments (`ρ̇/ε` with `ε = 0.01 m/s`) are mostly beyond 19.1: a wheel faster than
 /// 0.191 m/s.
 #[inline]
 pub(crate) fn tanh(x: f64) -> f64 {
@@ -24,46 +32,13 @@ pub(crate) fn tanh(x: f64) -> f64 {
     let t = if a > TANH_IS_ONE {
         1.0
     } else if a > TANH_EXP_FORM {
-        let e = exp_neg(2.0 * a);
+        let e = libm::exp(-2.0 * a);
         (1.0 - e) / (1.0 + e)
     } else {
         // also NaN
         return libm::tanh(x);
     };
     if x < 0.0 { -t } else { t }
-}
-
-/// `ln 2` rounded to 32 significant bits (libm's `ln2_hi`, 0.693147180369…): `m ln2_hi` is
-/// exact for `|m| < 2²¹`
-const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
-/// `ln 2 − ln2_hi` (libm's `ln2_lo`, 1.9082149292705877e-10)
-const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
-
-/// `e^{−y}` for `1 ≤ y ≤ 40`: `y = m ln 2 − r` with `m = round(y / ln 2)` (so `|r| ≤ ln 2 / 2`,
-/// `m ln 2` split in two parts as in libm, the first exact), `e^{−y} = 2^{−m} e^{r}`, and
-/// `e^{r}` by its Taylor polynomial of degree 13 (first omitted term
-/// `(ln 2/2)¹⁴/14! ≈ 4.3·10⁻¹⁸`, 0.03 ulp) evaluated by Estrin's scheme. Within 2 ulp of
-/// `libm::exp(−y)` (tested over the range).
-#[inline]
-fn exp_neg(y: f64) -> f64 {
-    // y ∈ [1, 40]: m ∈ [1, 58], an exact i32 and an exact 2^{-m}
-    let m = (y * core::f64::consts::LOG2_E + 0.5) as i32;
-    let mf = f64::from(m);
-    let r = (mf * LN2_HI - y) + mf * LN2_LO;
-    let r2 = r * r;
-    let r4 = r2 * r2;
-    let r8 = r4 * r4;
-    let p01 = 1.0 + r;
-    let p23 = 1.0 / 2.0 + r * (1.0 / 6.0);
-    let p45 = 1.0 / 24.0 + r * (1.0 / 120.0);
-    let p67 = 1.0 / 720.0 + r * (1.0 / 5_040.0);
-    let p89 = 1.0 / 40_320.0 + r * (1.0 / 362_880.0);
-    let p1011 = 1.0 / 3_628_800.0 + r * (1.0 / 39_916_800.0);
-    let p1213 = 1.0 / 479_001_600.0 + r * (1.0 / 6_227_020_800.0);
-    let lo = (p01 + r2 * p23) + r4 * (p45 + r2 * p67);
-    let hi = (p89 + r2 * p1011) + r4 * p1213;
-    let scale = f64::from_bits(((1023 - m) as u64) << 52);
-    (lo + r8 * hi) * scale
 }
 
 /// Ground-on-wheel forces of both wheels at one instant, N.
@@ -182,40 +157,49 @@ mod tests {
         (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs()
     }
 
-    /// Within 3 ulp of libm everywhere, libm's own value below 0.5493, exactly ±1 beyond 19.1
-    /// (where libm is ±1 too).
+    /// Within 2 ulp of libm at every point tried (the bound of [`tanh`]'s docs is 3; the worst
+    /// measured, printed, is 2), libm's own value below 0.5493, exactly ±1 beyond 19.1 (where
+    /// libm is ±1 too).
     #[test]
-    fn tanh_is_within_3_ulp_of_libm() {
-        let mut worst = 0;
-        for i in 0..=400_000 {
-            let x = 25.0 * f64::from(i) / 400_000.0;
-            for x in [x, -x] {
-                let (t, l) = (tanh(x), libm::tanh(x));
-                worst = worst.max(ulps(t, l));
-                if x.abs() <= TANH_EXP_FORM {
-                    assert_eq!(t.to_bits(), l.to_bits(), "{x}");
-                }
-                if x.abs() > TANH_IS_ONE {
-                    assert_eq!(l.abs(), 1.0, "{x}");
-                }
+    fn tanh_is_within_2_ulp_of_libm() {
+        let mut worst = (0, 0.0);
+        let mut check = |x: f64| {
+            let (t, l) = (tanh(x), libm::tanh(x));
+            let d = ulps(t, l);
+            if d > worst.0 {
+                worst = (d, x);
             }
+            if libm::fabs(x) <= TANH_EXP_FORM {
+                assert_eq!(t.to_bits(), l.to_bits(), "{x}");
+            }
+            if libm::fabs(x) > TANH_IS_ONE {
+                assert_eq!(l.abs(), 1.0, "{x}");
+            }
+        };
+        for i in 0..=2_000_000 {
+            let x = 25.0 * f64::from(i) / 2_000_000.0;
+            check(x);
+            check(-x);
         }
-        assert!(worst <= 3, "{worst}");
+        // random points of the middle range (a fixed xorshift stream)
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        for _ in 0..1_000_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            check(TANH_EXP_FORM + (TANH_IS_ONE - TANH_EXP_FORM) * u);
+        }
+        eprintln!(
+            "tanh: at most {} ulp from libm::tanh (at {})",
+            worst.0, worst.1
+        );
+        assert!(worst.0 <= 2, "{worst:?}");
         for x in [TANH_IS_ONE, TANH_EXP_FORM, 1e300, f64::INFINITY] {
-            assert!(ulps(tanh(x), libm::tanh(x)) <= 3, "{x}");
-            assert!(ulps(tanh(-x), libm::tanh(-x)) <= 3, "{x}");
+            assert!(ulps(tanh(x), libm::tanh(x)) <= 2, "{x}");
+            assert!(ulps(tanh(-x), libm::tanh(-x)) <= 2, "{x}");
         }
         assert!(tanh(f64::NAN).is_nan());
         assert_eq!(tanh(-0.0).to_bits(), (-0.0_f64).to_bits());
-    }
-
-    #[test]
-    fn exp_neg_is_within_2_ulp_of_libm() {
-        let mut worst = 0;
-        for i in 0..=1_000_000 {
-            let y = 1.0 + 39.0 * f64::from(i) / 1_000_000.0;
-            worst = worst.max(ulps(exp_neg(y), libm::exp(-y)));
-        }
-        assert!(worst <= 2, "{worst}");
     }
 }
