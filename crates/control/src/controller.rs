@@ -53,6 +53,20 @@ pub trait Controller {
     /// unwrapped) and body `twist` (`v` in m/s, `ω` in rad/s), tracking `reference`.
     fn step(&mut self, t: f64, pose: &Pose2, twist: &Twist, reference: &Reference)
     -> ControlOutput;
+    /// [`Controller::step`] with `sin_cos_phi`, if given, `libm::sincos(pose.phi)` computed
+    /// by the caller already (the simulator, from the true heading, when the measured one is
+    /// that value): the same output bit for bit. By default it is ignored.
+    fn step_with_heading(
+        &mut self,
+        t: f64,
+        pose: &Pose2,
+        sin_cos_phi: Option<(f64, f64)>,
+        twist: &Twist,
+        reference: &Reference,
+    ) -> ControlOutput {
+        let _ = sin_cos_phi;
+        self.step(t, pose, twist, reference)
+    }
     /// Back to the state after construction.
     fn reset(&mut self);
 }
@@ -84,10 +98,18 @@ impl TrackingPoint {
     pub fn from_p0(&self, p0: &Pose2) -> Pose2 {
         match *self {
             Self::AxleMidpoint => *p0,
-            Self::CenterOfMass { a } => {
-                let (s, c) = libm::sincos(p0.phi);
-                Pose2::new(p0.x - a * c, p0.y - a * s, p0.phi)
-            }
+            Self::CenterOfMass { .. } => self.from_p0_with(p0, libm::sincos(p0.phi)),
+        }
+    }
+
+    /// [`TrackingPoint::from_p0`] with `sin_cos_phi = libm::sincos(p0.phi)` given by the
+    /// caller: the same pose bit for bit when it is that value. The tracked point has P0's
+    /// heading, so the same sine and cosine serve its tracking error.
+    #[inline]
+    pub fn from_p0_with(&self, p0: &Pose2, (s, c): (f64, f64)) -> Pose2 {
+        match *self {
+            Self::AxleMidpoint => *p0,
+            Self::CenterOfMass { a } => Pose2::new(p0.x - a * c, p0.y - a * s, p0.phi),
         }
     }
 }
@@ -175,13 +197,29 @@ impl TwoLoopController {
 impl Controller for TwoLoopController {
     fn step(
         &mut self,
-        _t: f64,
+        t: f64,
         pose: &Pose2,
         twist: &Twist,
         reference: &Reference,
     ) -> ControlOutput {
-        let tracked = self.point.from_p0(pose);
-        let outer = self.outer.step(&tracked, reference);
+        self.step_with_heading(t, pose, None, twist, reference)
+    }
+
+    /// One sine and cosine of the measured heading per step (the given one, or libm's): the
+    /// tracked point's pose and its tracking error both take it (the tracked point has P0's
+    /// heading).
+    #[inline]
+    fn step_with_heading(
+        &mut self,
+        _t: f64,
+        pose: &Pose2,
+        sin_cos_phi: Option<(f64, f64)>,
+        twist: &Twist,
+        reference: &Reference,
+    ) -> ControlOutput {
+        let sin_cos_phi = sin_cos_phi.unwrap_or_else(|| libm::sincos(pose.phi));
+        let tracked = self.point.from_p0_with(pose, sin_cos_phi);
+        let outer = self.outer.step_with(&tracked, sin_cos_phi, reference);
         let commanded = match &mut self.limiter {
             Some(l) => l.limit(&outer.reference),
             None => outer.reference,

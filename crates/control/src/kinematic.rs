@@ -91,7 +91,14 @@ impl TrackingError {
     /// assert!((e.e_x).abs() < 1e-15 && (e.e_y + 1.0).abs() < 1e-15); // reference is to the right
     /// ```
     pub fn of(pose: &Pose2, reference: &Reference) -> Self {
-        let (s, c) = libm::sincos(pose.phi);
+        Self::of_with(pose, libm::sincos(pose.phi), reference)
+    }
+
+    /// [`TrackingError::of`] with `sin_cos_phi = libm::sincos(pose.phi)` given by the caller
+    /// (who has it already): the same numbers bit for bit when it is that value.
+    #[inline]
+    pub fn of_with(pose: &Pose2, sin_cos_phi: (f64, f64), reference: &Reference) -> Self {
+        let (s, c) = sin_cos_phi;
         let dx = reference.x - pose.x;
         let dy = reference.y - pose.y;
         Self {
@@ -160,7 +167,19 @@ impl KinematicController {
     /// Errors and velocity references for the tracked point's `pose` and the `reference`
     /// (eqs. 7, 12). Pure, allocation-free, panic-free.
     pub fn step(&self, pose: &Pose2, reference: &Reference) -> KinematicOutput {
-        let error = TrackingError::of(pose, reference);
+        self.step_with(pose, libm::sincos(pose.phi), reference)
+    }
+
+    /// [`KinematicController::step`] with `sin_cos_phi = libm::sincos(pose.phi)` given by the
+    /// caller ([`TrackingError::of_with`]): the same numbers bit for bit when it is that value.
+    #[inline]
+    pub fn step_with(
+        &self,
+        pose: &Pose2,
+        sin_cos_phi: (f64, f64),
+        reference: &Reference,
+    ) -> KinematicOutput {
+        let error = TrackingError::of_with(pose, sin_cos_phi, reference);
         let g = &self.gains;
         // the heading error is small while tracking: its series (within 1 ulp of libm)
         let (s, c) = sin_cos(error.e_phi);

@@ -119,3 +119,41 @@ fn controllers_can_move_between_threads() {
     send_sync::<TwoLoopController>();
     send_sync::<fractrack_control::trajectory::AnyTrajectory>();
 }
+
+/// `step_with_heading` given `libm::sincos` of the measured heading (or nothing) is `step` bit
+/// for bit, for both tracking points: one sincos serves the tracked point and its error.
+#[test]
+fn step_with_the_headings_sincos_is_step() {
+    for point in [
+        TrackingPoint::AxleMidpoint,
+        TrackingPoint::CenterOfMass { a: 0.05 },
+    ] {
+        for preset in Preset::ALL {
+            let (mut a, mut b, mut c) = (
+                controller(preset, point),
+                controller(preset, point),
+                controller(preset, point),
+            );
+            let tr = Lemniscate::default();
+            for k in 0..2000 {
+                let t = k as f64 * 1e-3;
+                let pose = Pose2::new(0.01 * t, -0.02 * t, 0.4 + 0.7 * t);
+                let twist = Twist::new(0.2, 0.3 * libm::sin(t));
+                let r = tr.sample(t);
+                let want = a.step(t, &pose, &twist, &r);
+                let given = b.step_with_heading(t, &pose, Some(libm::sincos(pose.phi)), &twist, &r);
+                let none = c.step_with_heading(t, &pose, None, &twist, &r);
+                assert_eq!(
+                    format!("{want:?}"),
+                    format!("{given:?}"),
+                    "{preset:?} {point:?} {k}"
+                );
+                assert_eq!(
+                    format!("{want:?}"),
+                    format!("{none:?}"),
+                    "{preset:?} {point:?} {k}"
+                );
+            }
+        }
+    }
+}
