@@ -565,11 +565,9 @@ impl<P: Plant> Simulation<P> {
                 heading = plant.heading_sin_cos(&y);
                 continue;
             }
-            let mut f = |tt: f64, s: &P::State, d: &mut P::State| {
-                plant.rhs(tt, s, applied, d);
-                if let Some(fe) = &force {
-                    plant.add_wrench(s, &fe.at(tt), d);
-                }
+            let mut f = |tt: f64, s: &P::State, d: &mut P::State| match &force {
+                None => plant.rhs(tt, s, applied, d),
+                Some(fe) => plant.rhs_with_wrench(tt, s, applied, &fe.at(tt), d),
             };
             match &mut stepper {
                 Stepper::Dopri5(dp) => dp.integrate(&mut f, t, t1, &mut y)?,

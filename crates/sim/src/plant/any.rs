@@ -166,6 +166,25 @@ impl Plant for AnyPlant {
         }
     }
 
+    fn rhs_with_wrench(
+        &self,
+        t: f64,
+        state: &AnyState,
+        torques: WheelTorques,
+        wrench: &Wrench,
+        dstate: &mut AnyState,
+    ) {
+        match (self, state, dstate) {
+            (AnyPlant::Slip(p), AnyState::Slip(x), AnyState::Slip(d)) => {
+                p.rhs_with_wrench(t, x, torques, wrench, d)
+            }
+            (AnyPlant::NoSlip(p), AnyState::NoSlip(x), AnyState::NoSlip(d)) => {
+                p.rhs_with_wrench(t, x, torques, wrench, d)
+            }
+            (_, _, d) => d.as_mut_slice().fill(f64::NAN),
+        }
+    }
+
     fn heading_sin_cos(&self, state: &AnyState) -> (f64, f64) {
         match (self, state) {
             (AnyPlant::Slip(p), AnyState::Slip(x)) => p.heading_sin_cos(x),

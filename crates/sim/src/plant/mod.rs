@@ -73,7 +73,13 @@ impl Wrench {
 
     /// The force's components in the body frame at heading `phi`: `(forward, lateral)`, N.
     pub fn body_force(&self, phi: f64) -> (f64, f64) {
-        let (s, c) = libm::sincos(phi);
+        self.body_force_with(libm::sincos(phi))
+    }
+
+    /// [`Wrench::body_force`] with `(sin φ, cos φ)` given (the same numbers bit for bit when
+    /// it is `libm::sincos(phi)`).
+    #[inline]
+    pub fn body_force_with(&self, (s, c): (f64, f64)) -> (f64, f64) {
         (c * self.fx + s * self.fy, -s * self.fx + c * self.fy)
     }
 }
@@ -134,6 +140,20 @@ pub trait Plant {
     /// `f = [F_x, F_y, M_z, 0, …]` (only the first three rows of `S` act), multiplied by the
     /// inverse reduced inertia. Allocation-free.
     fn add_wrench(&self, state: &Self::State, wrench: &Wrench, dstate: &mut Self::State);
+
+    /// [`Plant::rhs`] followed by [`Plant::add_wrench`] (the default), the same numbers bit
+    /// for bit; a plant may evaluate the state's heading trigonometry once for both.
+    fn rhs_with_wrench(
+        &self,
+        t: f64,
+        state: &Self::State,
+        torques: WheelTorques,
+        wrench: &Wrench,
+        dstate: &mut Self::State,
+    ) {
+        self.rhs(t, state, torques, dstate);
+        self.add_wrench(state, wrench, dstate);
+    }
 
     /// All outputs at once.
     fn outputs(&self, state: &Self::State) -> PlantOutputs {

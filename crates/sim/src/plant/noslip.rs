@@ -2,9 +2,9 @@
 
 use fractrack_control::{Pose2, Twist, WheelTorques};
 
-use super::{Plant, RobotParams, SlipVelocities, Wrench};
+use super::{Plant, PlantOutputs, RobotParams, SlipVelocities, Wrench};
 use crate::error::SimError;
-use crate::integrate::OdeState;
+use crate::integrate::{OdeState, Rk4};
 
 /// The 7-entry state of the no-slip model:
 /// `[x, y, phi, theta_r, theta_l, u, omega]` — centre of mass G (m, m), heading (rad), wheel
@@ -109,18 +109,20 @@ impl NoSlipPlant {
     pub fn kinetic_energy(&self, state: &NoSlipState) -> f64 {
         0.5 * (state.u() * state.u() / self.inv_meq + state.omega() * state.omega() / self.inv_ieq)
     }
-}
 
-impl Plant for NoSlipPlant {
-    type State = NoSlipState;
-
-    #[inline]
-    fn rhs(&self, _t: f64, state: &NoSlipState, torques: WheelTorques, d: &mut NoSlipState) {
+    /// The right-hand side with `(sin φ, cos φ) = sin_cos_phi` of the state's heading given.
+    #[inline(always)]
+    fn rhs_with(
+        &self,
+        state: &NoSlipState,
+        (sn, cs): (f64, f64),
+        torques: WheelTorques,
+        d: &mut NoSlipState,
+    ) {
         let p = &self.params;
         let s = &state.0;
         let (r, b, a) = (p.wheel_radius, p.half_track, p.axle_offset);
         let (u, w) = (s[5], s[6]);
-        let (sn, cs) = libm::sincos(s[2]);
         let inv_r = 1.0 / r;
         let td_r = (u + b * w) * inv_r;
         let td_l = (u - b * w) * inv_r;
@@ -141,15 +143,90 @@ impl Plant for NoSlipPlant {
         d[6] = (b * (tr - tl) * inv_r + mra * u * w) * self.inv_ieq;
     }
 
+    /// [`Plant::add_wrench`] with `heading = libm::sincos(φ)` of the state given.
+    #[inline(always)]
+    fn add_wrench_with(&self, heading: (f64, f64), wrench: &Wrench, d: &mut NoSlipState) {
+        let a = self.params.axle_offset;
+        let (ff, fl) = wrench.body_force_with(heading);
+        d.0[5] += ff * self.inv_meq;
+        d.0[6] += (wrench.mz - a * fl) * self.inv_ieq;
+    }
+
+    /// [`Plant::reference_pose`] given the heading's `(sin φ, cos φ)`.
+    fn reference_pose_with(&self, state: &NoSlipState, (sn, cs): (f64, f64)) -> Pose2 {
+        let a = self.params.axle_offset;
+        Pose2::new(state.x() + a * cs, state.y() + a * sn, state.phi())
+    }
+}
+
+impl Plant for NoSlipPlant {
+    type State = NoSlipState;
+
+    #[inline]
+    fn rhs(&self, _t: f64, state: &NoSlipState, torques: WheelTorques, d: &mut NoSlipState) {
+        self.rhs_with(state, libm::sincos(state.0[2]), torques, d);
+    }
+
+    /// [`Rk4::step`] with the first stage's heading trigonometry from `heading` (the same
+    /// value the executor computed for the outputs) instead of evaluating it again: the same
+    /// stages bit for bit.
+    #[inline]
+    fn rk4_step(
+        &self,
+        t: f64,
+        h: f64,
+        state: &mut NoSlipState,
+        heading: (f64, f64),
+        torques: WheelTorques,
+    ) {
+        // Rk4::step evaluates its first stage at `state` itself
+        let mut first = Some(heading);
+        Rk4::step(
+            &mut |_t, s: &NoSlipState, d: &mut NoSlipState| {
+                let sc = first.take().unwrap_or_else(|| libm::sincos(s.0[2]));
+                self.rhs_with(s, sc, torques, d);
+            },
+            t,
+            h,
+            state,
+        );
+    }
+
+    fn heading_sin_cos(&self, state: &NoSlipState) -> (f64, f64) {
+        libm::sincos(state.phi())
+    }
+
+    fn outputs_with(&self, state: &NoSlipState, heading: (f64, f64)) -> PlantOutputs {
+        PlantOutputs {
+            pose: self.reference_pose_with(state, heading),
+            com: self.com_pose(state),
+            twist: self.body_twist(state),
+            slip: self.slip(state),
+            wheel_speeds: self.wheel_speeds(state),
+        }
+    }
+
     /// In the coordinates `(u, ω)` the velocity of G is `u` forward and `−a ω` lateral, so
     /// the force's body components `(F_f, F_l)` and the moment give the generalized forces
     /// `Q_u = F_f`, `Q_ω = M_z − a F_l` (power `F · v_G + M_z ω`); the lateral force otherwise
     /// meets the no-slip constraint.
     fn add_wrench(&self, state: &NoSlipState, wrench: &Wrench, d: &mut NoSlipState) {
-        let a = self.params.axle_offset;
-        let (ff, fl) = wrench.body_force(state.phi());
-        d.0[5] += ff * self.inv_meq;
-        d.0[6] += (wrench.mz - a * fl) * self.inv_ieq;
+        self.add_wrench_with(libm::sincos(state.phi()), wrench, d);
+    }
+
+    /// One `sincos` of the stage's heading for both the right-hand side and the wrench.
+    #[inline]
+    fn rhs_with_wrench(
+        &self,
+        _t: f64,
+        state: &NoSlipState,
+        torques: WheelTorques,
+        wrench: &Wrench,
+        d: &mut NoSlipState,
+    ) {
+        let heading = libm::sincos(state.0[2]);
+        self.rhs_with(state, heading, torques, d);
+        self.add_wrench_with(heading, wrench, d);
     }
 
     fn initial_state(&self, p0: Pose2) -> NoSlipState {
@@ -162,9 +239,7 @@ impl Plant for NoSlipPlant {
     }
 
     fn reference_pose(&self, state: &NoSlipState) -> Pose2 {
-        let a = self.params.axle_offset;
-        let (sn, cs) = libm::sincos(state.phi());
-        Pose2::new(state.x() + a * cs, state.y() + a * sn, state.phi())
+        self.reference_pose_with(state, libm::sincos(state.phi()))
     }
 
     fn com_pose(&self, state: &NoSlipState) -> Pose2 {
@@ -206,6 +281,35 @@ mod tests {
         assert!((1.0 / (p.wheel_radius * p.m_eq()) - 0.597757).abs() < 1e-6);
         assert!((p.half_track / (p.wheel_radius * p.i_eq()) - 4.095720).abs() < 1e-6);
         assert!((p.f_max() - 50.3).abs() < 0.05);
+    }
+
+    /// The step and outputs given the heading's sincos, and the right-hand side with a wrench
+    /// sharing one, are the generic ones bit for bit.
+    #[test]
+    fn shared_heading_trigonometry_changes_no_bit() {
+        let plant = NoSlipPlant::new(RobotParams::default()).unwrap();
+        let mut s = plant.initial_state(Pose2::new(0.1, -0.2, 2.5));
+        s.0[NoSlipState::U] = 0.4;
+        s.0[NoSlipState::OMEGA] = -1.3;
+        let tau = WheelTorques::new(0.3, -0.1);
+        let heading = plant.heading_sin_cos(&s);
+        assert_eq!(plant.outputs_with(&s, heading), plant.outputs(&s));
+        let mut fast = s;
+        plant.rk4_step(0.0, 1e-3, &mut fast, heading, tau);
+        let mut generic = s;
+        Rk4::step(
+            &mut |t, y: &NoSlipState, d: &mut NoSlipState| plant.rhs(t, y, tau, d),
+            0.0,
+            1e-3,
+            &mut generic,
+        );
+        assert_eq!(fast.0.map(f64::to_bits), generic.0.map(f64::to_bits));
+        let w = Wrench::new(1.0, -2.0, 0.3);
+        let (mut a, mut b) = (s, s);
+        plant.rhs_with_wrench(0.0, &s, tau, &w, &mut a);
+        plant.rhs(0.0, &s, tau, &mut b);
+        plant.add_wrench(&s, &w, &mut b);
+        assert_eq!(a.0.map(f64::to_bits), b.0.map(f64::to_bits));
     }
 
     #[test]

@@ -365,6 +365,23 @@ impl SlipPlant {
         ]
     }
 
+    /// [`Plant::add_wrench`] with `heading = libm::sincos(φ)` of the state given.
+    #[inline(always)]
+    fn add_wrench_with(&self, heading: (f64, f64), wrench: &Wrench, dstate: &mut SlipState) {
+        let a = self.params.axle_offset;
+        let (ff, fl) = wrench.body_force_with(heading);
+        let q1 = fl;
+        let half = 0.5 * ff;
+        let m = (wrench.mz - a * fl) * self.inv_2b;
+        let q2 = half + m;
+        let q3 = half - m;
+        let hi = &self.hinv;
+        let d = &mut dstate.0;
+        d[9] += hi[0][0] * q1 + hi[0][1] * q2 + hi[0][2] * q3;
+        d[10] += hi[1][0] * q1 + hi[1][1] * q2 + hi[1][2] * q3;
+        d[11] += hi[2][0] * q1 + hi[2][1] * q2 + hi[2][2] * q3;
+    }
+
     /// [`Plant::reference_pose`] given the heading's `(sin φ, cos φ)`.
     #[inline]
     fn reference_pose_with(&self, state: &SlipState, (sn, cs): (f64, f64)) -> Pose2 {
@@ -455,18 +472,22 @@ impl Plant for SlipPlant {
     ///
     /// whose power `Q_ext · ν = F · v_G + M_z φ̇` is the wrench's power on the platform.
     fn add_wrench(&self, state: &SlipState, wrench: &Wrench, dstate: &mut SlipState) {
-        let a = self.params.axle_offset;
-        let (ff, fl) = wrench.body_force(state.phi());
-        let q1 = fl;
-        let half = 0.5 * ff;
-        let m = (wrench.mz - a * fl) * self.inv_2b;
-        let q2 = half + m;
-        let q3 = half - m;
-        let hi = &self.hinv;
-        let d = &mut dstate.0;
-        d[9] += hi[0][0] * q1 + hi[0][1] * q2 + hi[0][2] * q3;
-        d[10] += hi[1][0] * q1 + hi[1][1] * q2 + hi[1][2] * q3;
-        d[11] += hi[2][0] * q1 + hi[2][1] * q2 + hi[2][2] * q3;
+        self.add_wrench_with(libm::sincos(state.phi()), wrench, dstate);
+    }
+
+    /// One `sincos` of the stage's heading for both the right-hand side and the wrench.
+    #[inline]
+    fn rhs_with_wrench(
+        &self,
+        _t: f64,
+        state: &SlipState,
+        torques: WheelTorques,
+        wrench: &Wrench,
+        dstate: &mut SlipState,
+    ) {
+        let heading = libm::sincos(state.0[2]);
+        dstate.0 = self.rhs_with(&state.0, heading, torques);
+        self.add_wrench_with(heading, wrench, dstate);
     }
 
     fn initial_state(&self, p0: Pose2) -> SlipState {
@@ -577,6 +598,24 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The right-hand side with a wrench, sharing one sincos of the heading, is the
+    /// right-hand side followed by the wrench bit for bit.
+    #[test]
+    fn rhs_with_wrench_is_rhs_then_wrench_bit_for_bit() {
+        let p = SlipPlant::new(RobotParams::default()).unwrap();
+        let s = SlipState::from_parts(
+            [0.3, -0.1, -2.2, 0.001, 0.001, 0.2, 0.21, 2.0, 2.1],
+            [0.003, 0.31, 0.29, 3.2, 3.0],
+        );
+        let tau = WheelTorques::new(0.3, -0.2);
+        let w = Wrench::new(0.5, 1.5, -0.2);
+        let (mut a, mut b) = (s, s);
+        p.rhs_with_wrench(0.0, &s, tau, &w, &mut a);
+        p.rhs(0.0, &s, tau, &mut b);
+        p.add_wrench(&s, &w, &mut b);
+        assert_eq!(a.0.map(f64::to_bits), b.0.map(f64::to_bits));
     }
 
     #[test]
