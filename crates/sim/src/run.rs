@@ -91,6 +91,19 @@ impl From<WheelTorques> for Command {
 pub trait ControlPolicy {
     /// The command for this control period.
     fn update(&mut self, t: f64, measured: &Measurement) -> Command;
+    /// [`ControlPolicy::update`] with `sin_cos_phi`, if given, `libm::sincos(measured.pose.phi)`
+    /// computed already (the executor has it when the measured heading is the true one, or
+    /// the odometry's that it computed): the same command bit for bit. What the executor
+    /// calls; by default it is ignored.
+    fn update_with_heading(
+        &mut self,
+        t: f64,
+        measured: &Measurement,
+        sin_cos_phi: Option<(f64, f64)>,
+    ) -> Command {
+        let _ = sin_cos_phi;
+        self.update(t, measured)
+    }
     /// Back to the state after construction.
     fn reset(&mut self) {}
 }
@@ -197,10 +210,29 @@ impl<T: Trajectory> ClosedLoop<TwoLoopController, T> {
 
 impl<C: fractrack_control::Controller, T: Trajectory> ControlPolicy for ClosedLoop<C, T> {
     fn update(&mut self, t: f64, measured: &Measurement) -> Command {
+        self.update_with_heading(t, measured, None)
+    }
+
+    /// [`fractrack_control::Controller::step_with_heading`]: the controller takes the
+    /// executor's sine and cosine of the heading, when given, instead of evaluating them again.
+    /// Never inlined (into [`ControlPolicy::update`]): so the controller's step has one call
+    /// site, here, and is inlined into it whole (callgrind: about 1 % fewer instructions per
+    /// run than with two copies and an out-of-line step).
+    #[inline(never)]
+    fn update_with_heading(
+        &mut self,
+        t: f64,
+        measured: &Measurement,
+        sin_cos_phi: Option<(f64, f64)>,
+    ) -> Command {
         let reference = self.trajectory.sample(t);
-        let out = self
-            .controller
-            .step(t, &measured.pose, &measured.twist, &reference);
+        let out = self.controller.step_with_heading(
+            t,
+            &measured.pose,
+            sin_cos_phi,
+            &measured.twist,
+            &reference,
+        );
         Command {
             torques: out.torques,
             telemetry: Some(Telemetry {
@@ -514,7 +546,17 @@ impl<P: Plant> Simulation<P> {
                 ),
                 twist: Twist::new(sensed.twist.v + m[3], sensed.twist.omega + m[4]),
             };
-            let Command { torques, telemetry } = controller.update(t, &measured);
+            // one sincos per heading and step: the controller takes the one at hand when the
+            // measured heading is its angle bit for bit (no heading noise, or a zero draw): the
+            // true heading's (`heading_sin_cos` is `libm::sincos` of the CoM pose's heading),
+            // or the odometry's when its update computed it
+            let same = |phi: f64| phi.to_bits() == measured.pose.phi.to_bits();
+            let known = match &odometry {
+                None => same(outputs.com.phi).then_some(heading),
+                Some(o) => o.heading_sin_cos().filter(|_| same(sensed.pose.phi)),
+            };
+            let Command { torques, telemetry } =
+                controller.update_with_heading(t, &measured, known);
             let applied = if k < n {
                 let nz = noise.torque();
                 let (r, l) = (torques.right + nz[0], torques.left + nz[1]);

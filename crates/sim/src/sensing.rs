@@ -93,6 +93,8 @@ pub struct Odometry {
     last: Option<[i64; 2]>,
     pose: Pose2,
     twist: Twist,
+    /// `libm::sincos(pose.phi)` when the last update computed it (the end of an arc)
+    sin_cos: Option<(f64, f64)>,
 }
 
 impl Odometry {
@@ -104,7 +106,14 @@ impl Odometry {
             last: None,
             pose: initial,
             twist: Twist::default(),
+            sin_cos: None,
         }
+    }
+
+    /// `libm::sincos` of the dead-reckoned heading, when the last [`Odometry::update`]
+    /// computed it (it ended an arc at that heading), bit for bit; `None` otherwise.
+    pub fn heading_sin_cos(&self) -> Option<(f64, f64)> {
+        self.sin_cos
     }
 
     /// Reads the encoders at the wheel angles `[θ_r, θ_l]` (rad) of this control step and
@@ -124,12 +133,15 @@ impl Odometry {
             let dphi = r * (dr - dl) / (2.0 * self.encoders.half_track);
             let phi = self.pose.phi;
             let (dx, dy) = if libm::fabs(dphi) < 1e-6 {
+                self.sin_cos = None;
                 let (s, c) = libm::sincos(phi + dphi / 2.0);
                 (ds * c, ds * s)
             } else {
                 let k = ds / dphi;
-                let (s0, c0) = libm::sincos(phi);
+                // the previous arc's end is this one's start: the same angle, the same bits
+                let (s0, c0) = self.sin_cos.unwrap_or_else(|| libm::sincos(phi));
                 let (s1, c1) = libm::sincos(phi + dphi);
+                self.sin_cos = Some((s1, c1));
                 (k * (s1 - s0), -k * (c1 - c0))
             };
             self.pose = Pose2::new(self.pose.x + dx, self.pose.y + dy, phi + dphi);
@@ -157,6 +169,34 @@ mod tests {
         assert_eq!(e.count(f64::NAN), 0);
         assert!(Encoders::new(0, 0.1, 0.2).is_err());
         assert!(Encoders::new(10, -0.1, 0.2).is_err());
+    }
+
+    /// The arc's end sincos kept for the next arc's start (and handed to the controller) is
+    /// `libm::sincos` of the heading bit for bit, through straight and turning stretches.
+    #[test]
+    fn the_kept_heading_sincos_is_the_headings() {
+        let e = Encoders::new(20_000, 0.1, 0.25).unwrap();
+        let mut odo = Odometry::new(e, Pose2::new(0.0, 0.0, 0.7), 1e-3);
+        let mut kept = 0;
+        for k in 0..=4000 {
+            let t = k as f64 * 1e-3;
+            // straight for a while (dφ = 0: no sincos kept), then turning both ways
+            let (wr, wl) = if t < 1.0 {
+                (5.0, 5.0)
+            } else {
+                (6.0 + 3.0 * libm::sin(3.0 * t), 4.0)
+            };
+            let m = odo.update([wr * t, wl * t]);
+            if let Some(sc) = odo.heading_sin_cos() {
+                kept += 1;
+                let want = libm::sincos(m.pose.phi);
+                assert_eq!(
+                    (sc.0.to_bits(), sc.1.to_bits()),
+                    (want.0.to_bits(), want.1.to_bits())
+                );
+            }
+        }
+        assert!(kept > 1000, "{kept}");
     }
 
     #[test]

@@ -167,7 +167,10 @@ pub trait Plant {
     }
 
     /// `(sin φ, cos φ)` of the state's heading: what [`Plant::outputs_with`] and
-    /// [`Plant::rk4_step`] take, so that the executor evaluates them once per sample.
+    /// [`Plant::rk4_step`] take, so that the executor evaluates them once per sample. It must
+    /// be `libm::sincos(self.com_pose(state).phi)` bit for bit (the default): the executor
+    /// also hands it to the controller in place of the controller's own `libm::sincos` of the
+    /// measured heading when that heading is the same value.
     fn heading_sin_cos(&self, state: &Self::State) -> (f64, f64) {
         libm::sincos(self.com_pose(state).phi)
     }
