@@ -114,9 +114,18 @@ fn parallel_runs_equal_sequential_runs() {
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
     assert_eq!(seq, par);
-    // and the same built scenario twice in a row
+    // and the same built scenario twice in a row (each run steps its own copy of the
+    // controller built once), and the scenario built anew
     assert_eq!(
         Run::of(&built[0])
+            .record(&REPORT_SIGNALS, Every(7))
+            .execute()
+            .unwrap(),
+        seq[0]
+    );
+    let anew = short("circle", Preset::FuzzyPid, 0.3).build().unwrap();
+    assert_eq!(
+        Run::of(&anew)
             .record(&REPORT_SIGNALS, Every(7))
             .execute()
             .unwrap(),

@@ -13,9 +13,10 @@ use crate::run::{ClosedLoop, ControlPolicy, OpenLoop, RunSummary, Simulation};
 use crate::trajectory_table::TrajectoryTable;
 
 /// What a built scenario makes a fresh controller from, for every run. The closed loop keeps
-/// the validated ingredients and the parsed fuzzy system rather than a built controller, and
-/// builds the controller anew each time, so that every run starts from zero history whatever
-/// an earlier run left in the controller's state.
+/// the controller built (and so validated) once, by [`Scenario::build`], and never steps it:
+/// every run steps a copy of it, so that every run starts from zero history whatever an
+/// earlier run did, and the controller (its fractional operators' coefficients, the fuzzy
+/// scheduler's compilation) is built once per built scenario, not again for each run.
 #[derive(Debug, Clone)]
 enum Prototype {
     OpenLoop(OpenLoop),
@@ -24,57 +25,66 @@ enum Prototype {
 
 #[derive(Debug, Clone)]
 struct ClosedLoopRecipe {
-    preset: Preset,
-    spec: TwoLoopSpec,
-    robot: RobotParams,
+    /// the controller as built: never stepped
+    controller: TwoLoopController,
     dt: f64,
     /// the run's control steps `n`; its duration is `n·dt`
     steps: usize,
-    engine: Option<fractrack_fuzzy::Engine>,
     trajectory: AnyTrajectory,
-    limits: Limits,
 }
 
 impl ClosedLoopRecipe {
-    fn build(&self) -> Result<ClosedLoop<TwoLoopController, AnyTrajectory>, SimError> {
-        Ok(ClosedLoop::two_loop(
-            self.controller()?,
-            self.trajectory.clone(),
-        ))
+    /// Builds the controller once (the errors are the scenario's).
+    fn new(
+        preset: Preset,
+        spec: &TwoLoopSpec,
+        robot: &RobotParams,
+        dt: f64,
+        steps: usize,
+        trajectory: AnyTrajectory,
+        limits: &Limits,
+    ) -> Result<Self, SimError> {
+        let fis = spec.fis.as_deref().unwrap_or(BUILTIN_FIS);
+        let scheduler = if preset.is_fuzzy() {
+            Some(scheduler_from_engine(load_fis(fis)?, fis)?)
+        } else {
+            None
+        };
+        let controller = build_two_loop_with(
+            preset,
+            spec,
+            robot,
+            dt,
+            steps as f64 * dt,
+            scheduler,
+            limits,
+        )?;
+        Ok(Self {
+            controller,
+            dt,
+            steps,
+            trajectory,
+        })
+    }
+
+    /// A fresh closed loop: a copy of the controller on the trajectory.
+    fn build(&self) -> ClosedLoop<TwoLoopController, AnyTrajectory> {
+        ClosedLoop::two_loop(self.controller.clone(), self.trajectory.clone())
     }
 
     /// The closed loop on the trajectory's samples on the run's grid, shared with every other
     /// run of the same trajectory, `dt` and `n` ([`TrajectoryTable::shared`]): the same
     /// numbers as [`ClosedLoopRecipe::build`], sampled once per study instead of once per run.
-    fn build_tabulated(&self) -> Result<ClosedLoop<TwoLoopController, TrajectoryTable>, SimError> {
-        Ok(ClosedLoop::two_loop(
-            self.controller()?,
+    fn build_tabulated(&self) -> ClosedLoop<TwoLoopController, TrajectoryTable> {
+        ClosedLoop::two_loop(
+            self.controller.clone(),
             TrajectoryTable::shared(&self.trajectory, self.dt, self.steps),
-        ))
-    }
-
-    fn controller(&self) -> Result<TwoLoopController, SimError> {
-        let scheduler = match &self.engine {
-            Some(engine) => Some(scheduler_from_engine(
-                engine.clone(),
-                self.spec.fis.as_deref().unwrap_or(BUILTIN_FIS),
-            )?),
-            None => None,
-        };
-        build_two_loop_with(
-            self.preset,
-            &self.spec,
-            &self.robot,
-            self.dt,
-            self.steps as f64 * self.dt,
-            scheduler,
-            &self.limits,
         )
     }
 }
 
 /// A validated scenario, ready to run (any number of times, from any thread: it is `Send +
-/// Sync`, and every run starts from a fresh copy of the controller).
+/// Sync`, and every run starts from a fresh copy of the controller, built once).
 #[derive(Debug, Clone)]
 pub struct BuiltScenario {
     /// the plant (the model `robot.model` names), initial state and timing
@@ -129,12 +139,13 @@ impl BuiltScenario {
         self.trajectory.is_some()
     }
 
-    /// A fresh controller for one run (built anew from the validated scenario; it cannot fail
-    /// for a scenario that built, the `Result` only guards that).
+    /// A fresh controller for one run: a copy of the one [`Scenario::build`] built, never
+    /// stepped (it cannot fail; the `Result` is kept for the callers written when it was
+    /// built anew here).
     pub fn controller(&self) -> Result<Box<dyn ControlPolicy + Send>, SimError> {
         Ok(match &self.prototype {
             Prototype::OpenLoop(o) => Box::new(o.clone()),
-            Prototype::ClosedLoop(c) => Box::new(c.build_tabulated()?),
+            Prototype::ClosedLoop(c) => Box::new(c.build_tabulated()),
         })
     }
 
@@ -145,7 +156,7 @@ impl BuiltScenario {
     ) -> Option<Result<ClosedLoop<TwoLoopController, AnyTrajectory>, SimError>> {
         match &self.prototype {
             Prototype::OpenLoop(_) => None,
-            Prototype::ClosedLoop(c) => Some(c.build()),
+            Prototype::ClosedLoop(c) => Some(Ok(c.build())),
         }
     }
 
@@ -282,24 +293,9 @@ impl Scenario {
                 })
             }
             (ControllerSpec::TwoLoop { preset, spec }, Some(tr)) => {
-                let preset = *preset;
-                let engine = if preset.is_fuzzy() {
-                    Some(load_fis(spec.fis.as_deref().unwrap_or(BUILTIN_FIS))?)
-                } else {
-                    None
-                };
-                let recipe = ClosedLoopRecipe {
-                    preset,
-                    spec: spec.clone(),
-                    robot: params,
-                    dt: sim.dt,
-                    steps,
-                    engine,
-                    trajectory: tr,
-                    limits,
-                };
-                // validate once: every later build of the same recipe succeeds alike
-                recipe.build()?;
+                // built (and validated) once: every run steps a copy
+                let recipe =
+                    ClosedLoopRecipe::new(*preset, spec, &params, sim.dt, steps, tr, &limits)?;
                 Prototype::ClosedLoop(Box::new(recipe))
             }
             (ControllerSpec::TwoLoop { .. }, None) => {
