@@ -73,7 +73,13 @@ impl Wrench {
 
     /// The force's components in the body frame at heading `phi`: `(forward, lateral)`, N.
     pub fn body_force(&self, phi: f64) -> (f64, f64) {
-        let (s, c) = libm::sincos(phi);
+        self.body_force_with(libm::sincos(phi))
+    }
+
+    /// [`Wrench::body_force`] with `(sin φ, cos φ)` given (the same numbers bit for bit when
+    /// it is `libm::sincos(phi)`).
+    #[inline]
+    pub fn body_force_with(&self, (s, c): (f64, f64)) -> (f64, f64) {
         (c * self.fx + s * self.fy, -s * self.fx + c * self.fy)
     }
 }
@@ -135,6 +141,20 @@ pub trait Plant {
     /// inverse reduced inertia. Allocation-free.
     fn add_wrench(&self, state: &Self::State, wrench: &Wrench, dstate: &mut Self::State);
 
+    /// [`Plant::rhs`] followed by [`Plant::add_wrench`] (the default), the same numbers bit
+    /// for bit; a plant may evaluate the state's heading trigonometry once for both.
+    fn rhs_with_wrench(
+        &self,
+        t: f64,
+        state: &Self::State,
+        torques: WheelTorques,
+        wrench: &Wrench,
+        dstate: &mut Self::State,
+    ) {
+        self.rhs(t, state, torques, dstate);
+        self.add_wrench(state, wrench, dstate);
+    }
+
     /// All outputs at once.
     fn outputs(&self, state: &Self::State) -> PlantOutputs {
         PlantOutputs {
@@ -147,7 +167,10 @@ pub trait Plant {
     }
 
     /// `(sin φ, cos φ)` of the state's heading: what [`Plant::outputs_with`] and
-    /// [`Plant::rk4_step`] take, so that the executor evaluates them once per sample.
+    /// [`Plant::rk4_step`] take, so that the executor evaluates them once per sample. It must
+    /// be `libm::sincos(self.com_pose(state).phi)` bit for bit (the default): the executor
+    /// also hands it to the controller in place of the controller's own `libm::sincos` of the
+    /// measured heading when that heading is the same value.
     fn heading_sin_cos(&self, state: &Self::State) -> (f64, f64) {
         libm::sincos(self.com_pose(state).phi)
     }
