@@ -5,7 +5,7 @@
 //!
 //! - [`core`]: the Rust side of every call, free of Python — a scenario through
 //!   `fractrack_sim::study::Run`, a study or shard through the study engine
-//!   (`fractrack_study::execute`, `output::finalize`, `output::merge`), a fuzzy system from
+//!   (the one runner, `fractrack_study::study_run::StudyRun`, tables only), a fuzzy system from
 //!   `fractrack_formats` evaluated on many points in parallel, the fractional operators and the
 //!   FOPIDF law of `fractrack_fractional` on a sampled signal, the inner loop of
 //!   `fractrack_control` step by step. Unit-tested by `cargo test -p fractrack-python`.
