@@ -66,16 +66,17 @@ pub struct RunSpec {
     pub seed: u64,
     /// the value drawn for each `[random]` key, in file order
     pub draws: Vec<toml::Value>,
-    /// the run's scenario as TOML, or why the draws could not be applied
-    pub scenario: Result<String, String>,
+    /// the run's scenario table (its cell's, checked when the plan was made, with the draws
+    /// and the seed set as fields), or why the draws could not be applied
+    pub scenario: Result<toml::Table, String>,
 }
 
 impl RunSpec {
-    /// Parses the run's scenario (an error makes the run `failed`).
+    /// The run's typed scenario, read from its table (an error makes the run `failed`).
     pub fn parse(&self) -> Result<Scenario, SimError> {
         let origin = format!("run {}", self.run);
         match &self.scenario {
-            Ok(text) => scenario_api::parse(text, &origin),
+            Ok(table) => Scenario::from_table(table.clone(), &origin),
             Err(message) => Err(SimError::ParseScenario {
                 origin,
                 message: message.clone(),
@@ -221,7 +222,7 @@ impl Plan {
             replicate,
             seed,
             draws,
-            scenario: applied.map(|()| scenario_api::to_text(&table)),
+            scenario: applied.map(|()| table),
         })
     }
 

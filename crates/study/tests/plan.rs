@@ -22,10 +22,6 @@ fn err(text: &str) -> String {
     plan(text).unwrap_err().to_string()
 }
 
-fn table(text: &str) -> toml::Table {
-    toml::from_str(text).unwrap()
-}
-
 #[test]
 fn run_order_seeds_and_common_random_numbers() {
     let p = plan(
@@ -61,7 +57,7 @@ fn run_order_seeds_and_common_random_numbers() {
     assert_ne!(p.run(0).unwrap().draws, p.run(1).unwrap().draws);
     // the run's scenario carries the draws and parses; the base fixes the seed
     let run = p.run(4).unwrap();
-    let t = table(run.scenario.as_ref().unwrap());
+    let t = run.scenario.clone().unwrap();
     assert_eq!(t["disturbances"]["mismatch"]["mass"], run.draws[0]);
     assert_eq!(t["robot"]["initial"]["y"], run.draws[1]);
     assert_eq!(t["disturbances"]["seed"].as_integer(), Some(5));
@@ -78,7 +74,7 @@ fn run_order_seeds_and_common_random_numbers() {
 fn run_seed_goes_to_the_scenario_when_the_base_has_none() {
     let p = plan("[study]\nseed = 3\nreplicates = 2\nbase = \"base_unseeded.toml\"\n").unwrap();
     let run = p.run(1).unwrap();
-    let t = table(run.scenario.as_ref().unwrap());
+    let t = run.scenario.clone().unwrap();
     assert_eq!(
         t["disturbances"]["seed"].as_integer(),
         Some(replicate_seed(3, 1) as i64)

@@ -180,6 +180,18 @@ impl Scenario {
         })
     }
 
+    /// A scenario from a TOML table already read (a study's cell with its draws applied):
+    /// the same checks of keys and types as [`Scenario::from_toml_str`], without a text to
+    /// parse; `origin` goes into the error message.
+    pub fn from_table(table: toml::Table, origin: &str) -> Result<Self, SimError> {
+        toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| SimError::ParseScenario {
+                origin: fractrack_formats::escape_controls(origin),
+                message: fractrack_formats::escape_controls(e.to_string().trim_end()),
+            })
+    }
+
     /// Reads and parses a scenario file; relative paths in it are resolved against the file's
     /// directory and made absolute.
     pub fn from_file(path: &Path) -> Result<Self, SimError> {
