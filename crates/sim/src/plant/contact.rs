@@ -11,18 +11,22 @@ const TANH_EXP_FORM: f64 = 0.549_306_144_334_054_8;
 
 /// `tanh x`, for the friction laws: `±1` exactly for `|x| > 19.1` (where it rounds to `±1`;
 /// libm computes an `expm1` up to 20), `(1 − e)/(1 + e)` with `e = e^{−2|x|}` from
-/// `libm::exp` for `0.5493 < |x| ≤ 19.1`, libm below.
+/// `f64::exp` for `0.5493 < |x| ≤ 19.1`, libm below.
 ///
-/// `libm::exp` rather than `f64::exp`: the standard library's calls the platform's C library,
-/// whose last bits differ between platforms, while libm (pure Rust, like every other
-/// elementary function of the plant and the controllers) gives the same bits everywhere.
+/// `f64::exp`, the platform's C library's `exp` (glibc's on Linux, under 1 ulp): measured
+/// (24 December 2026, `fractrack study` of the Monte Carlo's PID runs) about 15 % faster in a
+/// whole run than the pure-Rust `libm::exp`, and faster than the hand-written exponential it
+/// replaced. Its last bit may differ between platforms' C libraries, so results agree across
+/// platforms to the rounding level, not bit for bit (on one platform they are deterministic,
+/// whatever the threads or shards).
 ///
-/// Error in the middle range: `e ≤ 1/3`, its relative error (`libm::exp`, under 1 ulp) enters
+/// Error in the middle range: `e ≤ 1/3`, its relative error (`exp`, under 1 ulp) enters
 /// `tanh` multiplied by `2e/(1 − e²) ≤ 3/4`, plus three roundings, and libm's `tanh` has its
-/// own: within 3 ulp of `libm::tanh` by that bound. Measured (24 December 2026): at most
-/// 2 ulp (for under 0.05 % of the points; 0 or 1 ulp for the others) on a grid of 20 000 001
-/// points of `[0, 25]` and one of 20 000 001 points of the middle range (the hand-written
-/// exponential this replaced reached 3 ulp there); the test checks at most 2 ulp on 4 000 002
+/// own: within 3 ulp of `libm::tanh` by that bound. Measured with glibc's `exp` (24 December
+/// 2026): at most 2 ulp (12 615 of the 40 000 002 points, 0.03 %; 0 or 1 ulp for the others)
+/// on a grid of 20 000 001 points of `[0, 25]` and one of 20 000 001 points of the middle
+/// range (the hand-written exponential this replaced reached 3 ulp there, `libm::exp` 2 ulp
+/// on under 0.05 % of them); the test checks at most 2 ulp on 4 000 002
 /// grid points of `[−25, 25]` and 1 000 000 random points of the middle range. The friction
 /// laws' arguments (`ρ̇/ε` with `ε = 0.01 m/s`) are mostly beyond 19.1: a wheel faster than
 /// 0.191 m/s.
@@ -32,7 +36,7 @@ pub(crate) fn tanh(x: f64) -> f64 {
     let t = if a > TANH_IS_ONE {
         1.0
     } else if a > TANH_EXP_FORM {
-        let e = libm::exp(-2.0 * a);
+        let e = (-2.0 * a).exp();
         (1.0 - e) / (1.0 + e)
     } else {
         // also NaN
