@@ -35,6 +35,7 @@ use fractrack_results::writer;
 use fractrack_sim::observer::ObserverMode;
 use fractrack_sim::scenario::BuiltScenario;
 use fractrack_sim::study::{self, Run, RunOutput};
+use fractrack_sim::trajectory_table::TrajectoryTables;
 use fractrack_study::output as study_output;
 use fractrack_study::plan::Plan;
 use fractrack_study::runner::record;
@@ -197,6 +198,8 @@ pub fn run(
 
     // the one study runner: runs in parallel (rayon), runs.csv written in run order, then the
     // study's statistics
+    // the trajectories' tables, each computed once and shared by its four runs
+    let tables = TrajectoryTables::new();
     let results: Vec<Mutex<Option<Result<RunOutput, PaperError>>>> =
         jobs.iter().map(|_| Mutex::new(None)).collect();
     let (builder, data, left, trajectory_of, n_jobs) =
@@ -213,6 +216,7 @@ pub fn run(
                     return record(spec, Err(format!("run {} is not a paper run", spec.run)));
                 };
                 let out = Run::of(&job.built)
+                    .tables(&tables)
                     .record(&PAPER_SIGNALS, ObserverMode::Every(FIGURE_EVERY))
                     .into_dir(&job.dir)
                     .execute()

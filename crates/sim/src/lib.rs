@@ -28,8 +28,9 @@
 //! [`fractrack_control::Controller`] (by default the two-loop controller) and calls
 //! `step(t, pose, twist, &trajectory.sample(t))`; open loop is [`run::OpenLoop`]. A scenario's
 //! closed loop samples its trajectory from a [`trajectory_table::TrajectoryTable`], the
-//! samples on the run's time grid computed once and shared by every run of the same
-//! trajectory and grid (a study's runs).
+//! samples on the run's time grid computed once; a study's runner owns a
+//! [`trajectory_table::TrajectoryTables`] that its runs of the same trajectory and grid share
+//! ([`study::Run::tables`]).
 //! Observers are plugged in from outside, each with an [`observer::ObserverMode`] (the one
 //! decimation): [`observer::CsvWriter`] (the time series), [`observer::MetricsObserver`]
 //! (docs/scenarios.md §4 via [`metrics::MetricsAccumulator`]), [`observer::SeriesRecorder`], a

@@ -51,6 +51,7 @@ use crate::parquet_writer::ParquetWriter;
 use crate::sample::Sample;
 use crate::scenario::{BuiltScenario, ControllerSpec, Scenario, TrajectorySpec};
 use crate::termination::{CANCEL_CHECK_EVERY, CancelCheck, Termination};
+use crate::trajectory_table::TrajectoryTables;
 use fractrack_control::Preset;
 use fractrack_results::metric::Metrics;
 use fractrack_results::metrics_json::{RunEntry, metrics_json};
@@ -149,6 +150,7 @@ pub struct Run<'a> {
     record: Option<(&'a [Signal], ObserverMode)>,
     dir: Option<&'a Path>,
     cancel: Option<&'a AtomicBool>,
+    tables: Option<&'a TrajectoryTables>,
 }
 
 impl<'a> Run<'a> {
@@ -161,6 +163,7 @@ impl<'a> Run<'a> {
             record: None,
             dir: None,
             cancel: None,
+            tables: None,
         }
     }
 
@@ -188,6 +191,14 @@ impl<'a> Run<'a> {
     #[must_use]
     pub fn into_dir(mut self, dir: &'a Path) -> Self {
         self.dir = Some(dir);
+        self
+    }
+
+    /// Takes the trajectory's samples from `tables`, shared with the other runs it is handed
+    /// to (a study's, a tuning's): the same numbers as a run that tabulates its own.
+    #[must_use]
+    pub fn tables(mut self, tables: &'a TrajectoryTables) -> Self {
+        self.tables = Some(tables);
         self
     }
 
@@ -256,7 +267,7 @@ impl<'a> Run<'a> {
             if let Some(c) = &mut cancel {
                 observers.push(c);
             }
-            built.run(&mut observers)
+            built.run_with(&mut observers, self.tables)
         };
         let termination = match result {
             Ok(_) => Termination::Finished,

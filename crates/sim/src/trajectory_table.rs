@@ -8,17 +8,19 @@
 //! trajectory would give — and every run with the same three shares them read-only. Any
 //! other time (not on the grid, or beyond it) is sampled from the trajectory itself.
 //!
-//! [`TrajectoryTable::shared`] keeps the most recent tables of the process (at most
-//! [`MAX_SHARED_SAMPLES`] samples in all, each table at most [`MAX_TABLE_SAMPLES`]: bounded
-//! memory whatever the number of runs), so the runs of a study, on any thread, find the table
-//! the first of them made.
+//! [`TrajectoryTables`] keeps the most recent tables of whoever owns it — a study's runner, a
+//! tuning, `fractrack paper` — (at most [`MAX_SHARED_SAMPLES`] samples in all, each table at
+//! most [`MAX_TABLE_SAMPLES`]: bounded memory whatever the number of runs), so the runs it
+//! hands it to, on any thread, find the table the first of them made; it goes when its owner
+//! is done. A run without one tabulates its own.
 //!
 //! # Example
 //! ```
 //! use fractrack_control::trajectory::{AnyTrajectory, Lemniscate, Trajectory};
-//! use fractrack_sim::trajectory_table::TrajectoryTable;
+//! use fractrack_sim::trajectory_table::TrajectoryTables;
 //! let lemniscate = AnyTrajectory::Lemniscate(Lemniscate::default());
-//! let table = TrajectoryTable::shared(&lemniscate, 0.001, 50_000);
+//! let tables = TrajectoryTables::new();
+//! let table = tables.get(&lemniscate, 0.001, 50_000);
 //! let t = 1234.0 * 0.001;
 //! assert_eq!(table.sample(t), lemniscate.sample(t)); // from the table
 //! assert_eq!(table.sample(0.0005), lemniscate.sample(0.0005)); // off the grid: computed
@@ -29,7 +31,7 @@ use std::sync::{Arc, Mutex};
 
 use fractrack_control::trajectory::{AnyTrajectory, Reference, Trajectory};
 
-/// The most samples [`TrajectoryTable::shared`] keeps in all its tables together (72 bytes
+/// The most samples a [`TrajectoryTables`] keeps in all its tables together (72 bytes
 /// each: 18.9 MB; the oldest tables are dropped first). Five 50 s runs at 1 ms fit.
 pub const MAX_SHARED_SAMPLES: usize = 1 << 18;
 
@@ -49,8 +51,12 @@ pub struct TrajectoryTable {
     next: Cell<usize>,
 }
 
-/// The process's recent tables, most recent last.
-static TABLES: Mutex<Vec<TrajectoryTable>> = Mutex::new(Vec::new());
+/// The recent tables of a study (or a tuning, a comparison), most recent last: shared by the
+/// runs it is handed to, dropped with it.
+#[derive(Debug, Default)]
+pub struct TrajectoryTables {
+    tables: Mutex<Vec<TrajectoryTable>>,
+}
 
 impl TrajectoryTable {
     /// The samples of `trajectory` at `k · dt`, `k = 0 … steps` (none if there would be more
@@ -69,39 +75,6 @@ impl TrajectoryTable {
             samples,
             next: Cell::new(0),
         }
-    }
-
-    /// [`TrajectoryTable::new`], shared: the table of an earlier call with the same
-    /// trajectory, `dt` and `steps` if the process still keeps it (it keeps the most recent
-    /// ones, [`MAX_SHARED_SAMPLES`] samples in all), else a new one, which it keeps.
-    pub fn shared(trajectory: &AnyTrajectory, dt: f64, steps: usize) -> Self {
-        let matches = |t: &TrajectoryTable| {
-            t.dt.to_bits() == dt.to_bits()
-                && t.samples.len() == steps + 1
-                && t.trajectory == *trajectory
-        };
-        if steps >= MAX_TABLE_SAMPLES {
-            return Self::new(trajectory, dt, steps);
-        }
-        // a poisoned lock only means another thread panicked while holding it: the tables
-        // are whole (they are pushed and removed whole), so go on with them
-        let lock = || TABLES.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(t) = lock().iter().find(|t| matches(t)) {
-            return t.fresh();
-        }
-        // computed outside the lock; a thread that raced us made the same samples
-        let table = Self::new(trajectory, dt, steps);
-        let mut tables = lock();
-        if let Some(t) = tables.iter().find(|t| matches(t)) {
-            return t.fresh();
-        }
-        while !tables.is_empty()
-            && tables.iter().map(Self::len).sum::<usize>() + table.len() > MAX_SHARED_SAMPLES
-        {
-            tables.remove(0);
-        }
-        tables.push(table.clone());
-        table
     }
 
     /// A clone that shares the samples, looking up from `t_0` again.
@@ -124,6 +97,47 @@ impl TrajectoryTable {
     /// Whether nothing is tabulated.
     pub fn is_empty(&self) -> bool {
         self.samples.is_empty()
+    }
+}
+
+impl TrajectoryTables {
+    /// No table yet.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// [`TrajectoryTable::new`], shared: the table of an earlier call with the same
+    /// trajectory, `dt` and `steps` if it still keeps it (it keeps the most recent ones,
+    /// [`MAX_SHARED_SAMPLES`] samples in all), else a new one, which it keeps.
+    pub fn get(&self, trajectory: &AnyTrajectory, dt: f64, steps: usize) -> TrajectoryTable {
+        let matches = |t: &TrajectoryTable| {
+            t.dt.to_bits() == dt.to_bits()
+                && t.samples.len() == steps + 1
+                && t.trajectory == *trajectory
+        };
+        if steps >= MAX_TABLE_SAMPLES {
+            return TrajectoryTable::new(trajectory, dt, steps);
+        }
+        // a poisoned lock only means another thread panicked while holding it: the tables
+        // are whole (they are pushed and removed whole), so go on with them
+        let lock = || self.tables.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(t) = lock().iter().find(|t| matches(t)) {
+            return t.fresh();
+        }
+        // computed outside the lock; a thread that raced us made the same samples
+        let table = TrajectoryTable::new(trajectory, dt, steps);
+        let mut tables = lock();
+        if let Some(t) = tables.iter().find(|t| matches(t)) {
+            return t.fresh();
+        }
+        while !tables.is_empty()
+            && tables.iter().map(TrajectoryTable::len).sum::<usize>() + table.len()
+                > MAX_SHARED_SAMPLES
+        {
+            tables.remove(0);
+        }
+        tables.push(table.clone());
+        table
     }
 }
 
@@ -198,19 +212,21 @@ mod tests {
     #[test]
     fn shared_tables_are_shared_and_bounded() {
         let tr = AnyTrajectory::Circle(Circle::new(0.3, 0.7).unwrap());
-        let a = TrajectoryTable::shared(&tr, 0.002, 1_000);
-        let b = TrajectoryTable::shared(&tr, 0.002, 1_000);
+        let tables = TrajectoryTables::new();
+        let a = tables.get(&tr, 0.002, 1_000);
+        let b = tables.get(&tr, 0.002, 1_000);
         assert!(Arc::ptr_eq(&a.samples, &b.samples));
         // another dt, n or trajectory is another table
-        let c = TrajectoryTable::shared(&tr, 0.001, 1_000);
-        let d = TrajectoryTable::shared(&tr, 0.002, 999);
+        let c = tables.get(&tr, 0.001, 1_000);
+        let d = tables.get(&tr, 0.002, 999);
         assert!(!Arc::ptr_eq(&a.samples, &c.samples) && d.len() == 1_000);
         // too long a run is not tabulated, and still samples right
-        let long = TrajectoryTable::shared(&tr, 0.001, MAX_TABLE_SAMPLES);
+        let long = tables.get(&tr, 0.001, MAX_TABLE_SAMPLES);
         assert!(long.is_empty());
         assert_eq!(long.sample(0.25), tr.sample(0.25));
         let kept = || -> usize {
-            TABLES
+            tables
+                .tables
                 .lock()
                 .unwrap()
                 .iter()
@@ -220,10 +236,16 @@ mod tests {
         assert!(kept() <= MAX_SHARED_SAMPLES);
         // filling the store drops old tables and stays bounded
         for i in 0..3 {
-            let big = TrajectoryTable::shared(&tr, 0.004 + f64::from(i) * 1e-4, 100_000);
+            let big = tables.get(&tr, 0.004 + f64::from(i) * 1e-4, 100_000);
             assert_eq!(big.len(), 100_001);
             assert!(kept() <= MAX_SHARED_SAMPLES, "{}", kept());
         }
         assert!(TrajectoryTable::new(&tr, f64::NAN, 10).is_empty());
+        // another owner's tables are its own
+        let other = TrajectoryTables::new();
+        assert!(!Arc::ptr_eq(
+            &other.get(&tr, 0.002, 1_000).samples,
+            &a.samples
+        ));
     }
 }

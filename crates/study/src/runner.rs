@@ -11,6 +11,7 @@ use std::sync::atomic::AtomicBool;
 use fractrack_sim::scenario::BuiltScenario;
 use fractrack_sim::study::{Run, RunOutput};
 use fractrack_sim::termination::Termination;
+use fractrack_sim::trajectory_table::TrajectoryTables;
 
 use crate::aggregate::StudyStats;
 use crate::error::StudyError;
@@ -57,17 +58,31 @@ pub fn record(spec: &RunSpec, out: Result<RunOutput, String>) -> Option<RunRecor
     })
 }
 
+/// How a study runs each run: the trajectory tables its runs share, and the cancel flag that
+/// stops them (a run it stops is not recorded).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RunContext<'a> {
+    /// the study's trajectory tables, shared by its runs
+    pub tables: Option<&'a TrajectoryTables>,
+    /// once set, stops the runs
+    pub cancel: Option<&'a AtomicBool>,
+}
+
 /// Runs `spec`: in memory (metrics only) without `dir`, with the full outputs of `fractrack
-/// run` in `dir` (created, time series as `ts` says) with it; `cancel`, once set, stops the
-/// run, which is then not recorded (`None`).
+/// run` in `dir` (created, time series as `ts` says) with it; `cx.cancel`, once set, stops
+/// the run, which is then not recorded (`None`).
 pub fn run_record(
     spec: &RunSpec,
     dir: Option<&Path>,
-    cancel: Option<&AtomicBool>,
+    cx: RunContext<'_>,
     ts: &TimeseriesOptions,
 ) -> Option<RunRecord> {
+    let cancel = cx.cancel;
     let out = build(spec, ts).and_then(|b| {
         let mut run = Run::of(&b);
+        if let Some(tables) = cx.tables {
+            run = run.tables(tables);
+        }
         if let Some(flag) = cancel {
             run = run.cancel_on(flag);
         }
@@ -82,13 +97,19 @@ pub fn run_record(
 
 /// One run in memory (metrics only).
 pub fn run_metrics(spec: &RunSpec) -> RunRecord {
-    run_record(spec, None, None, &TimeseriesOptions::default())
-        .unwrap_or_else(|| unreachable_interrupt(spec))
+    run_record(
+        spec,
+        None,
+        RunContext::default(),
+        &TimeseriesOptions::default(),
+    )
+    .unwrap_or_else(|| unreachable_interrupt(spec))
 }
 
 /// One run with the full outputs of `fractrack run` in `dir`, time series as `ts` says.
 pub fn run_full(spec: &RunSpec, dir: &Path, ts: &TimeseriesOptions) -> RunRecord {
-    run_record(spec, Some(dir), None, ts).unwrap_or_else(|| unreachable_interrupt(spec))
+    run_record(spec, Some(dir), RunContext::default(), ts)
+        .unwrap_or_else(|| unreachable_interrupt(spec))
 }
 
 /// The record of a run without a cancel flag that says it was interrupted (it cannot be):

@@ -32,10 +32,11 @@ use crate::output::{self, Writer};
 use crate::output_parquet::runs_format;
 use crate::plan::{Plan, RunSpec};
 use crate::record::RunRecord;
-use crate::runner::{finish, run_dir, run_record};
+use crate::runner::{RunContext, finish, run_dir, run_record};
 use crate::shard::Shard;
 use crate::study_file::Timeseries;
 use crate::timeseries_options::TimeseriesOptions;
+use fractrack_sim::trajectory_table::TrajectoryTables;
 
 /// Sees a study's runs as they are written, in run order (a progress bar, a log).
 pub trait StudyObserver: Send {
@@ -137,9 +138,16 @@ impl<'a> StudyRun<'a> {
     pub fn execute(self) -> Result<StudyOutcome<'a>, StudyError> {
         let (dir, ts, cancel) = (self.dir, self.timeseries, self.cancel);
         let all = self.plan.study().timeseries == Timeseries::All && !self.tables_only;
+        // the study's trajectory tables: each computed once, shared by its runs, dropped
+        // with the study
+        let tables = TrajectoryTables::new();
+        let cx = RunContext {
+            tables: Some(&tables),
+            cancel,
+        };
         self.execute_with(move |spec| {
             let out = all.then(|| run_dir(dir, spec.run));
-            run_record(spec, out.as_deref(), cancel, &ts)
+            run_record(spec, out.as_deref(), cx, &ts)
         })
     }
 

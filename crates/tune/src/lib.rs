@@ -84,10 +84,12 @@ impl Problem {
             training: Objective {
                 scenarios: resolve(&file.training)?,
                 w_effort: file.w_effort,
+                tables: Default::default(),
             },
             held_out: Objective {
                 scenarios: resolve(&file.held_out)?,
                 w_effort: file.w_effort,
+                tables: Default::default(),
             },
             common: file.common.clone(),
         })

@@ -13,6 +13,9 @@
 //! the plant, the limits of its `[controller]` and any disturbance with its fixed seed — so
 //! `J` is deterministic.
 
+use std::sync::Arc;
+
+use fractrack_sim::trajectory_table::TrajectoryTables;
 use std::path::{Path, PathBuf};
 
 use fractrack_sim::scenario::Scenario;
@@ -134,6 +137,19 @@ pub struct Objective {
     pub scenarios: Vec<NamedScenario>,
     /// `w_effort ≥ 0`
     pub w_effort: f64,
+    /// the trajectory tables every evaluation's runs share
+    pub tables: Tables,
+}
+
+/// The trajectory tables a tuning's runs share: each trajectory tabulated once for all the
+/// evaluations. A cache, not part of what the objective means: any two compare equal.
+#[derive(Debug, Clone, Default)]
+pub struct Tables(pub Arc<TrajectoryTables>);
+
+impl PartialEq for Tables {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl Objective {
@@ -162,7 +178,7 @@ impl Objective {
             Ok(b) => b,
             Err(e) => return failed(format!("failed: {e}")),
         };
-        let out = match Run::of(&built).execute() {
+        let out = match Run::of(&built).tables(&self.tables.0).execute() {
             Ok(o) => o,
             Err(e) => return failed(format!("failed: {e}")),
         };

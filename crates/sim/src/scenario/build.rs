@@ -10,7 +10,7 @@ use crate::error::{SimError, finite, positive};
 use crate::observer::Observer;
 use crate::plant::{AnyPlant, NoSlipPlant, RobotParams, SlipPlant};
 use crate::run::{ClosedLoop, ControlPolicy, OpenLoop, RunSummary, Simulation};
-use crate::trajectory_table::TrajectoryTable;
+use crate::trajectory_table::{TrajectoryTable, TrajectoryTables};
 
 /// What a built scenario makes a fresh controller from, for every run. The closed loop keeps
 /// the controller built (and so validated) once, by [`Scenario::build`], and never steps it:
@@ -72,14 +72,19 @@ impl ClosedLoopRecipe {
         ClosedLoop::two_loop(self.controller.clone(), self.trajectory.clone())
     }
 
-    /// The closed loop on the trajectory's samples on the run's grid, shared with every other
-    /// run of the same trajectory, `dt` and `n` ([`TrajectoryTable::shared`]): the same
-    /// numbers as [`ClosedLoopRecipe::build`], sampled once per study instead of once per run.
-    fn build_tabulated(&self) -> ClosedLoop<TwoLoopController, TrajectoryTable> {
-        ClosedLoop::two_loop(
-            self.controller.clone(),
-            TrajectoryTable::shared(&self.trajectory, self.dt, self.steps),
-        )
+    /// The closed loop on the trajectory's samples on the run's grid: from `tables`, shared
+    /// with every other run it is handed to of the same trajectory, `dt` and `n`
+    /// ([`TrajectoryTables::get`]), else tabulated for this run alone; the same numbers as
+    /// [`ClosedLoopRecipe::build`].
+    fn build_tabulated(
+        &self,
+        tables: Option<&TrajectoryTables>,
+    ) -> ClosedLoop<TwoLoopController, TrajectoryTable> {
+        let table = match tables {
+            Some(t) => t.get(&self.trajectory, self.dt, self.steps),
+            None => TrajectoryTable::new(&self.trajectory, self.dt, self.steps),
+        };
+        ClosedLoop::two_loop(self.controller.clone(), table)
     }
 }
 
@@ -143,9 +148,18 @@ impl BuiltScenario {
     /// stepped (it cannot fail; the `Result` is kept for the callers written when it was
     /// built anew here).
     pub fn controller(&self) -> Result<Box<dyn ControlPolicy + Send>, SimError> {
+        self.controller_with(None)
+    }
+
+    /// [`Self::controller`], its trajectory's samples from `tables` where given (shared by
+    /// the runs of a study).
+    pub fn controller_with(
+        &self,
+        tables: Option<&TrajectoryTables>,
+    ) -> Result<Box<dyn ControlPolicy + Send>, SimError> {
         Ok(match &self.prototype {
             Prototype::OpenLoop(o) => Box::new(o.clone()),
-            Prototype::ClosedLoop(c) => Box::new(c.build_tabulated()),
+            Prototype::ClosedLoop(c) => Box::new(c.build_tabulated(tables)),
         })
     }
 
@@ -163,7 +177,16 @@ impl BuiltScenario {
     /// Runs the scenario through the executor with the given observers (see
     /// [`Simulation::run`] for what happens on divergence).
     pub fn run(&self, observers: &mut [&mut dyn Observer]) -> Result<RunSummary, SimError> {
-        let mut ctl = self.controller()?;
+        self.run_with(observers, None)
+    }
+
+    /// [`Self::run`], the trajectory's samples from `tables` where given.
+    pub fn run_with(
+        &self,
+        observers: &mut [&mut dyn Observer],
+        tables: Option<&TrajectoryTables>,
+    ) -> Result<RunSummary, SimError> {
+        let mut ctl = self.controller_with(tables)?;
         self.simulation.run(ctl.as_mut(), observers)
     }
 }
