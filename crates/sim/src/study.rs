@@ -195,7 +195,7 @@ impl<'a> Run<'a> {
     }
 
     /// Takes the trajectory's samples from `tables`, shared with the other runs it is handed
-    /// to (a study's, a tuning's): the same numbers as a run that takes its scenario's own.
+    /// to (a study's, a tuning's): the same numbers as a run that tabulates its own.
     #[must_use]
     pub fn tables(mut self, tables: &'a TrajectoryTables) -> Self {
         self.tables = Some(tables);

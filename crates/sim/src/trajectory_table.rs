@@ -12,8 +12,7 @@
 //! tuning, `fractrack paper` — (at most [`MAX_SHARED_SAMPLES`] samples in all, each table at
 //! most [`MAX_TABLE_SAMPLES`]: bounded memory whatever the number of runs), so the runs it
 //! hands it to, on any thread, find the table the first of them made; it goes when its owner
-//! is done. A run handed none takes its scenario's own table (a `BuiltScenario` keeps the one
-//! its first such run tabulated).
+//! is done. A run without one tabulates its own.
 //!
 //! # Example
 //! ```
@@ -98,20 +97,6 @@ impl TrajectoryTable {
     /// Whether nothing is tabulated.
     pub fn is_empty(&self) -> bool {
         self.samples.is_empty()
-    }
-}
-
-impl Clone for TrajectoryTables {
-    /// The same tables (their samples shared).
-    fn clone(&self) -> Self {
-        let tables = self
-            .tables
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .clone();
-        Self {
-            tables: Mutex::new(tables),
-        }
     }
 }
 

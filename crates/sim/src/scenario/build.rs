@@ -31,9 +31,6 @@ struct ClosedLoopRecipe {
     /// the run's control steps `n`; its duration is `n·dt`
     steps: usize,
     trajectory: AnyTrajectory,
-    /// the trajectory's samples, tabulated at the first run handed no tables and kept for the
-    /// scenario's later runs
-    own_table: TrajectoryTables,
 }
 
 impl ClosedLoopRecipe {
@@ -67,7 +64,6 @@ impl ClosedLoopRecipe {
             dt,
             steps,
             trajectory,
-            own_table: TrajectoryTables::new(),
         })
     }
 
@@ -78,15 +74,15 @@ impl ClosedLoopRecipe {
 
     /// The closed loop on the trajectory's samples on the run's grid: from `tables`, shared
     /// with every other run it is handed to of the same trajectory, `dt` and `n`
-    /// ([`TrajectoryTables::get`]), else the scenario's own (tabulated at its first run); the
-    /// same numbers as [`ClosedLoopRecipe::build`].
+    /// ([`TrajectoryTables::get`]), else tabulated for this run alone; the same numbers as
+    /// [`ClosedLoopRecipe::build`].
     fn build_tabulated(
         &self,
         tables: Option<&TrajectoryTables>,
     ) -> ClosedLoop<TwoLoopController, TrajectoryTable> {
         let table = match tables {
             Some(t) => t.get(&self.trajectory, self.dt, self.steps),
-            None => self.own_table.get(&self.trajectory, self.dt, self.steps),
+            None => TrajectoryTable::new(&self.trajectory, self.dt, self.steps),
         };
         ClosedLoop::two_loop(self.controller.clone(), table)
     }
