@@ -280,21 +280,7 @@ pub fn run(
         source: Box::new(source),
     })?;
 
-    let incomplete: Vec<String> = jobs
-        .iter()
-        .zip(&outputs)
-        .filter_map(|(job, out)| {
-            out.termination
-                .incomplete()
-                .map(|why| format!("{} / {}: {why}", job.trajectory, job.controller))
-        })
-        .collect();
-    let idle: Vec<String> = jobs
-        .iter()
-        .zip(&outputs)
-        .filter(|(_, out)| out.scheduler_idle)
-        .map(|(job, _)| format!("{} / {}", job.trajectory, job.controller))
-        .collect();
+    let (incomplete, idle) = flagged(&jobs, &outputs);
     Ok(PaperOutcome {
         comparison,
         files,
@@ -304,6 +290,27 @@ pub fn run(
         incomplete,
         idle,
     })
+}
+
+/// The runs that diverged (`trajectory / controller: why`) and those whose gain scheduler never
+/// fired (`trajectory / controller`).
+fn flagged(jobs: &[Job], outputs: &[RunOutput]) -> (Vec<String>, Vec<String>) {
+    let incomplete = jobs
+        .iter()
+        .zip(outputs)
+        .filter_map(|(job, out)| {
+            out.termination
+                .incomplete()
+                .map(|why| format!("{} / {}: {why}", job.trajectory, job.controller))
+        })
+        .collect();
+    let idle = jobs
+        .iter()
+        .zip(outputs)
+        .filter(|(_, out)| out.scheduler_idle)
+        .map(|(job, _)| format!("{} / {}", job.trajectory, job.controller))
+        .collect();
+    (incomplete, idle)
 }
 
 /// Every run of the paper's plan, built and validated before anything is written, with the
