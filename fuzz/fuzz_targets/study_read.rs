@@ -6,11 +6,9 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     if let Ok(text) = std::str::from_utf8(data) {
-        let keys: Vec<&str> = fractrack_results::metric::METRICS.iter().map(|m| m.key).collect();
         let _ = fractrack_study::study_file::StudyFile::parse(
             text,
             std::path::Path::new("/nonexistent/fuzz/study.toml"),
-            &keys,
         );
     }
 });
