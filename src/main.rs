@@ -60,23 +60,11 @@ fn main() -> std::process::ExitCode {
         Err(err) if cli::output::is_broken_pipe(&err) => std::process::ExitCode::SUCCESS,
         Err(err) => {
             // backstop: no control character of an input reaches the terminal raw
-            let text = fractrack_formats::escape_controls(&message(&err));
+            let text = fractrack_formats::escape_controls(&fractrack_results::error::chain_text(
+                err.as_ref(),
+            ));
             cli::output::note(&format!("error: {text}"));
             std::process::ExitCode::FAILURE
         }
     }
-}
-
-/// The error and its causes, `: `-separated, each cause once: a library error whose message
-/// already quotes its source (`cannot read …: No such file`) does not repeat it.
-fn message(err: &anyhow::Error) -> String {
-    let mut text = err.to_string();
-    for cause in err.chain().skip(1) {
-        let cause = cause.to_string();
-        if !text.contains(&cause) {
-            text.push_str(": ");
-            text.push_str(&cause);
-        }
-    }
-    text
 }

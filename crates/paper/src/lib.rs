@@ -30,6 +30,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use fractrack_report as report;
+use fractrack_results::error::chain_text;
 use fractrack_results::signal::{self, REPORT_SIGNALS, TimeseriesFormat};
 use fractrack_results::writer;
 use fractrack_sim::observer::ObserverMode;
@@ -233,7 +234,10 @@ pub fn run(
                     *lock(&data[i]) = Some(run_data(&job.built, out));
                     summary
                 });
-                let r = record(spec, out.as_ref().map(Clone::clone).map_err(chain));
+                let r = record(
+                    spec,
+                    out.as_ref().map(Clone::clone).map_err(|e| chain_text(e)),
+                );
                 *lock(slot) = Some(out);
                 let t = trajectory_of[i];
                 if left[t].fetch_sub(1, Ordering::AcqRel) == 1 {
@@ -531,19 +535,4 @@ fn integrator_text(spec: &fractrack_sim::run::IntegratorChoice) -> String {
             o.rtol, o.atol
         ),
     }
-}
-
-/// An error and its causes, `: `-separated (a failed run's message in `failures.csv`).
-fn chain(e: &PaperError) -> String {
-    let mut text = e.to_string();
-    let mut source = std::error::Error::source(e);
-    while let Some(s) = source {
-        let cause = s.to_string();
-        if !text.contains(&cause) {
-            text.push_str(": ");
-            text.push_str(&cause);
-        }
-        source = s.source();
-    }
-    text
 }

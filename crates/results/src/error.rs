@@ -73,3 +73,20 @@ fn position(line: Option<u64>, column: Option<&str>) -> String {
         (None, None) => String::new(),
     }
 }
+
+/// An error and its causes, `: `-separated, each cause once: a cause whose text the message
+/// already quotes (`cannot read …: No such file`) is not repeated. What a command prints, and
+/// what a failed run's row of `failures.csv` says.
+pub fn chain_text(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        let cause = s.to_string();
+        if !text.contains(&cause) {
+            text.push_str(": ");
+            text.push_str(&cause);
+        }
+        source = s.source();
+    }
+    text
+}
