@@ -24,7 +24,8 @@
 //!
 //! - [`writer`]: the one way a file is written — atomically, through an exclusively created,
 //!   unpredictably named temporary renamed into place; [`manifest`]: which files of an output
-//!   directory are fractrack's own, so a command replaces or removes only those;
+//!   directory are fractrack's own, so a command replaces or removes only those; [`lock`]:
+//!   one process at a time writes a study directory;
 //!   [`temporaries`]: the temporaries being written, for a signal handler. The manifest reads
 //!   the registry of temporaries, the writer both: no module reads one that reads it back.
 //! - [`parquet`]: the one Parquet table writer (time series and runs tables);
@@ -53,6 +54,7 @@
 pub mod csv_table;
 pub mod error;
 pub mod limits;
+pub mod lock;
 pub mod manifest;
 pub mod metric;
 pub mod metrics_json;

@@ -13,7 +13,14 @@
 //! - each temporary is recorded (`tmp NAME PID`) before it is created and forgotten once it is
 //!   renamed or removed. A process killed outright (SIGKILL, a power cut) leaves its
 //!   temporaries behind; the next command into the directory removes those whose recording
-//!   process no longer runs — files it can prove are fractrack's own, never anything else.
+//!   process no longer runs — files it can prove are fractrack's own, never anything else;
+//! - the destination is recorded with its temporary, *before* the rename that puts it in
+//!   place (the intent), so that no instant exists at which a file fractrack put in place is
+//!   not listed: a process stopped between the rename and the next store of the manifest
+//!   leaves a file that the next command may replace. A write that is abandoned (an error,
+//!   Ctrl-C before the rename) takes back the record of a destination it had added, and the
+//!   next command takes back the record of a killed process's destination that never came
+//!   to exist.
 //!
 //! Outside a guarded directory (the library used on its own, tests) nothing is recorded or
 //! refused. The manifest itself is replaced atomically (temporary + rename).
@@ -146,28 +153,52 @@ fn may_be_running(pid: u32) -> bool {
 /// Removes the temporaries of processes that have ended (see the module docs).
 fn remove_orphans(dir: &Path, m: &mut Manifest) {
     let live = crate::temporaries::live_temporaries();
+    let mut unclaimed = Vec::new();
     m.pending.retain(|name, pid| {
         if may_be_running(*pid) || live.contains(&dir.join(name.as_str())) {
             return true;
         }
         let path = dir.join(name.as_str());
+        if let Some(dest) = destination_of(name) {
+            // the killed process's intent: a destination it never put in place is not ours
+            if std::fs::symlink_metadata(dir.join(dest)).is_err() {
+                unclaimed.push(dest.to_owned());
+            }
+        }
         match std::fs::symlink_metadata(&path) {
             Ok(meta) if meta.is_file() => std::fs::remove_file(&path).is_err(),
             // gone already, or not a plain file (never ours to remove)
             _ => false,
         }
     });
+    for dest in unclaimed {
+        m.files.remove(&dest);
+    }
+}
+
+/// The destination a temporary of [`crate::writer`] was written for: `.NAME.RANDOM.tmp` →
+/// `NAME`.
+fn destination_of(temporary: &str) -> Option<&str> {
+    let inner = temporary.strip_prefix('.')?.strip_suffix(".tmp")?;
+    let (dest, _random) = inner.rsplit_once('.')?;
+    (!dest.is_empty()).then_some(dest)
 }
 
 /// Writes `m` as `dir`'s manifest, atomically.
+/// Its temporary is one of this process's temporaries while it exists, so that a signal
+/// handler removes it too.
 fn store(dir: &Path, m: &Manifest) -> io::Result<()> {
     let mut tmp = tempfile::Builder::new()
         .prefix(".fractrack-manifest.")
         .suffix(".tmp")
         .tempfile_in(dir)?;
-    tmp.write_all(m.text().as_bytes())?;
-    tmp.persist(dir.join(MANIFEST_FILE)).map_err(|e| e.error)?;
-    Ok(())
+    let tmp_path = tmp.path().to_path_buf();
+    crate::temporaries::register(&tmp_path);
+    let stored = tmp
+        .write_all(m.text().as_bytes())
+        .and_then(|()| tmp.persist(dir.join(MANIFEST_FILE)).map_err(|e| e.error));
+    crate::temporaries::unregister(&tmp_path);
+    stored.map(drop)
 }
 
 fn lock() -> std::sync::MutexGuard<'static, State> {
@@ -217,24 +248,41 @@ pub(crate) fn check_replace(dest: &Path) -> io::Result<()> {
     Err(not_ours())
 }
 
-/// Records a temporary about to be used (before anything is written into it).
-pub(crate) fn note_temporary(tmp: &Path) {
+/// Records a temporary about to be used (before anything is written into it) and the
+/// destination it will be renamed to, in one store (the intent: module docs); returns
+/// whether the destination was not listed before (an abandoned write then takes its record
+/// back, [`forget_temporary`]).
+pub(crate) fn note_temporary(tmp: &Path, dest: &Path) -> bool {
+    let dest_name = split(dest)
+        .filter(|(d, name)| split(tmp).is_some_and(|(t, _)| t == *d) && recordable(name))
+        .map(|(_, name)| name);
+    let mut claimed = false;
     update(tmp, |m, name| {
         m.pending.insert(name, std::process::id());
+        if let Some(dest) = dest_name {
+            claimed = m.files.insert(dest);
+        }
     });
+    claimed
 }
 
-/// Forgets a temporary (renamed into place, or removed).
-pub(crate) fn forget_temporary(tmp: &Path) {
+/// Forgets a temporary (renamed into place, or removed) and, for a write abandoned before
+/// its rename, the record of the destination `unclaim` that its [`note_temporary`] added.
+pub(crate) fn forget_temporary(tmp: &Path, unclaim: Option<&Path>) {
+    let unclaim = unclaim.and_then(split).map(|(_, name)| name);
     update(tmp, |m, name| {
         m.pending.remove(&name);
+        if let Some(dest) = unclaim {
+            m.files.remove(&dest);
+        }
     });
 }
 
 /// Records `dest` as fractrack's own (it has just been put in place by renaming `tmp`, a
-/// temporary in the same directory) and forgets `tmp`, in one store of the manifest: each
-/// store replaces the manifest file, which on a file system that discards freed blocks
-/// (ext4 `discard`) waits for the disk.
+/// temporary in the same directory; [`note_temporary`] recorded it already, unless the
+/// directory's manifest was unwritable then) and forgets `tmp`, in one store of the
+/// manifest: each store replaces the manifest file, which on a file system that discards
+/// freed blocks (ext4 `discard`) waits for the disk.
 pub(crate) fn record_renamed(tmp: &Path, dest: &Path) {
     let tmp_name = split(tmp).filter(|(dir, _)| split(dest).is_some_and(|(d, _)| d == *dir));
     update(dest, |m, name| {
@@ -333,9 +381,83 @@ mod tests {
         assert!(!after.contains("tmp "), "{after}");
         // the renamed temporary is already forgotten: dropping its registration stores nothing
         let before_forget = std::fs::metadata(dir.path().join(MANIFEST_FILE)).unwrap();
-        forget_temporary(&tmp_path);
+        forget_temporary(&tmp_path, None);
         let after_forget = std::fs::metadata(dir.path().join(MANIFEST_FILE)).unwrap();
         use std::os::unix::fs::MetadataExt;
         assert_eq!(before_forget.ino(), after_forget.ino());
+    }
+
+    #[test]
+    fn the_destination_is_recorded_before_its_rename_and_taken_back_if_abandoned() {
+        let dir = tempfile::tempdir().unwrap();
+        guard(dir.path(), false);
+        let manifest = || std::fs::read_to_string(dir.path().join(MANIFEST_FILE)).unwrap();
+        let f = crate::writer::AtomicFile::create(&dir.path().join("series.csv")).unwrap();
+        // a process stopped from here on (after the rename too) leaves a file listed as ours
+        assert!(manifest().contains("file series.csv\n"), "{}", manifest());
+        drop(f);
+        assert!(!manifest().contains("series.csv"), "{}", manifest());
+        // a destination that was ours before stays ours when a new write of it is abandoned
+        crate::writer::write_file(&dir.path().join("kept.csv"), b"1").unwrap();
+        drop(crate::writer::AtomicFile::create(&dir.path().join("kept.csv")).unwrap());
+        assert!(manifest().contains("file kept.csv\n"), "{}", manifest());
+    }
+
+    #[test]
+    fn a_killed_writers_intent_is_kept_only_for_a_file_that_came_to_exist() {
+        // a process that no longer runs recorded two writes: one renamed into place (killed
+        // before its next store), one killed before the rename
+        let dir = tempfile::tempdir().unwrap();
+        let dead = u32::MAX - 1;
+        std::fs::write(dir.path().join("renamed.csv"), b"x").unwrap();
+        std::fs::write(dir.path().join(".never.csv.abc123.tmp"), b"half").unwrap();
+        let text = format!(
+            "{HEADER}\nfile renamed.csv\nfile never.csv\ntmp .renamed.csv.xyz789.tmp {dead}\n\
+             tmp .never.csv.abc123.tmp {dead}\n"
+        );
+        std::fs::write(dir.path().join(MANIFEST_FILE), text).unwrap();
+        guard(dir.path(), false);
+        let after = std::fs::read_to_string(dir.path().join(MANIFEST_FILE)).unwrap();
+        assert_eq!(after, format!("{HEADER}\nfile renamed.csv\n"));
+        assert!(!dir.path().join(".never.csv.abc123.tmp").exists());
+        // and the renamed file may be replaced, as an uninterrupted command's would be
+        crate::writer::write_file(&dir.path().join("renamed.csv"), b"y").unwrap();
+        assert_eq!(destination_of(".a.b.csv.Xy12Z9.tmp"), Some("a.b.csv"));
+        assert_eq!(destination_of(".fractrack-manifest.tmp"), None);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_file_written_in_place_is_never_reached_through_a_link_nor_if_not_ours() {
+        use crate::writer::{Reopen, reopen};
+        let dir = tempfile::tempdir().unwrap();
+        guard(dir.path(), false);
+        let outside = tempfile::tempdir().unwrap();
+        let victim = outside.path().join("runs.csv");
+        std::fs::write(&victim, b"another study's rows\n").unwrap();
+        let link = dir.path().join("runs.csv");
+        std::os::unix::fs::symlink(&victim, &link).unwrap();
+        for how in [Reopen::Append, Reopen::ReadWrite] {
+            let err = reopen(&link, how).unwrap_err().to_string();
+            assert!(err.contains("runs.csv"), "{err}");
+        }
+        assert_eq!(std::fs::read(&victim).unwrap(), b"another study's rows\n");
+        // a plain file that fractrack did not write is not appended to either
+        std::fs::remove_file(&link).unwrap();
+        std::fs::write(&link, b"mine\n").unwrap();
+        let err = reopen(&link, Reopen::Append).unwrap_err().to_string();
+        assert!(err.contains("did not write it"), "{err}");
+        // one of fractrack's is
+        std::fs::remove_file(&link).unwrap();
+        crate::writer::write_file(&link, b"ours\n").unwrap();
+        let mut f = reopen(&link, Reopen::Append).unwrap();
+        std::io::Write::write_all(&mut f, b"more\n").unwrap();
+        assert_eq!(std::fs::read(&link).unwrap(), b"ours\nmore\n");
+        // and a link is refused outside a guarded directory too
+        let free = tempfile::tempdir().unwrap();
+        let link = free.path().join("runs.csv");
+        std::os::unix::fs::symlink(&victim, &link).unwrap();
+        let err = reopen(&link, Reopen::Append).unwrap_err().to_string();
+        assert!(err.contains("symbolic link"), "{err}");
     }
 }

@@ -58,14 +58,24 @@ pub enum Durability {
 pub const DURABILITY: Durability = Durability::Atomic;
 
 /// A temporary's entry in the registry of [`temporaries`], removed when it is dropped (after the rename or the
-/// temporary's own removal).
+/// temporary's own removal), with the destination its manifest record claimed for it.
 #[derive(Debug)]
-struct Live(PathBuf);
+struct Live {
+    tmp: PathBuf,
+    /// the destination, when the manifest listed it only because of this write: its record
+    /// is taken back if the write is abandoned (`None` once committed)
+    claimed: Option<PathBuf>,
+}
 
 impl Live {
-    fn new(path: &Path) -> Self {
-        temporaries::register(path);
-        Self(path.to_path_buf())
+    fn new(tmp: &Path, dest: &Path) -> Self {
+        temporaries::register(tmp);
+        // the intent, recorded before anything is written (crate::manifest)
+        let claimed = manifest::note_temporary(tmp, dest).then(|| dest.to_path_buf());
+        Self {
+            tmp: tmp.to_path_buf(),
+            claimed,
+        }
     }
 }
 
@@ -73,8 +83,8 @@ impl Drop for Live {
     fn drop(&mut self) {
         // (the registry's lock is released first: the manifest's lock is never taken while
         // holding it)
-        temporaries::unregister(&self.0);
-        manifest::forget_temporary(&self.0);
+        temporaries::unregister(&self.tmp);
+        manifest::forget_temporary(&self.tmp, self.claimed.as_deref());
     }
 }
 
@@ -86,7 +96,7 @@ pub struct AtomicFile {
     out: BufWriter<NamedTempFile>,
     dest: PathBuf,
     // dropped after `out` (field order): unregistered once the temporary is gone or renamed
-    _live: Live,
+    live: Live,
 }
 
 impl AtomicFile {
@@ -119,12 +129,11 @@ impl AtomicFile {
         let tmp = builder
             .tempfile_in(dir)
             .map_err(|e| WriteError::new(dest, e))?;
-        let live = Live::new(tmp.path());
-        manifest::note_temporary(tmp.path());
+        let live = Live::new(tmp.path(), dest);
         Ok(Self {
             out: BufWriter::with_capacity(1 << 16, tmp),
             dest: dest.to_path_buf(),
-            _live: live,
+            live,
         })
     }
 
@@ -140,7 +149,11 @@ impl AtomicFile {
 
     /// Writes everything out and renames the temporary over the destination.
     pub fn commit(self) -> Result<(), WriteError> {
-        let Self { out, dest, _live } = self;
+        let Self {
+            out,
+            dest,
+            mut live,
+        } = self;
         let tmp = out
             .into_inner()
             .map_err(|e| WriteError::new(&dest, e.into_error()))?;
@@ -152,7 +165,9 @@ impl AtomicFile {
         let tmp_path = tmp.path().to_path_buf();
         tmp.persist(&dest)
             .map_err(|e| WriteError::new(&dest, e.error))?;
-        // recorded and its temporary forgotten at once (dropping `_live` then finds nothing
+        // in place: the destination's record stays (dropping `live` forgets nothing more)
+        live.claimed = None;
+        // recorded and its temporary forgotten at once (dropping `live` then finds nothing
         // left to forget)
         manifest::record_renamed(&tmp_path, &dest);
         Ok(())
@@ -169,6 +184,52 @@ impl Write for AtomicFile {
     fn flush(&mut self) -> io::Result<()> {
         self.out.flush()
     }
+}
+
+/// How [`reopen`] opens a file that exists.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reopen {
+    /// to append to it (a study's `runs.csv` as its runs are written)
+    Append,
+    /// to read it and cut it short (`--resume` truncating a row an interruption cut)
+    ReadWrite,
+}
+
+/// Opens `path`, which must exist, for appending or for reading and writing — the only files
+/// fractrack writes in place rather than through a temporary. It is opened without following a
+/// symbolic link (a link planted under its name is refused, its target untouched), must be a
+/// plain file, and in a guarded directory must be fractrack's own (listed in the manifest,
+/// unless `--force`).
+pub fn reopen(path: &Path, how: Reopen) -> Result<std::fs::File, WriteError> {
+    let err = |source| WriteError::new(path, source);
+    manifest::check_replace(path).map_err(err)?;
+    let mut options = std::fs::OpenOptions::new();
+    match how {
+        Reopen::Append => options.append(true),
+        Reopen::ReadWrite => options.read(true).write(true),
+    };
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NOFOLLOW);
+    }
+    let file = options.open(path).map_err(|e| {
+        #[cfg(unix)]
+        if e.raw_os_error() == Some(libc::ELOOP) {
+            return err(io::Error::new(
+                io::ErrorKind::InvalidInput,
+                "it is a symbolic link (fractrack never writes through one)",
+            ));
+        }
+        err(e)
+    })?;
+    if !file.metadata().map_err(err)?.is_file() {
+        return Err(err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "it is not a plain file",
+        )));
+    }
+    Ok(file)
 }
 
 /// Writes `bytes` to `dest` atomically.
