@@ -121,9 +121,9 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
         study,
     }) = args.command
     {
+        let fresh = !out.exists();
         fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
         fractrack_results::manifest::guard(&out, force);
-        prepare_report(&out, !no_report)?;
         let merging = Merging {
             shards: &shards,
             out: &out,
@@ -131,7 +131,13 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
             threads: args.threads,
             report: !no_report,
         };
-        return merge(&merging, &args.timeseries);
+        let merged =
+            prepare_report(&out, !no_report).and_then(|()| merge(&merging, &args.timeseries));
+        if merged.is_err() && fresh {
+            // a refused merge changes nothing: not even the directory it would have made
+            remove_fresh_dir(&out);
+        }
+        return merged;
     }
     let Some(path) = args.study else {
         anyhow::bail!("missing the study file");
@@ -150,7 +156,7 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
                 plan.len().saturating_sub(1)
             )
         })?;
-        let r = run_full(&spec, &out, &args.timeseries.options(None));
+        let r = run_full(&spec, &out, &args.timeseries.options(None))?;
         super::output::stdout(&format!(
             "run {k} (cell {}, replicate {}, seed {}): {} → {}\n",
             spec.cell,
@@ -242,6 +248,25 @@ fn warn_idle_schedulers(plan: &Plan, dir: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Removes `dir`, which this command created, if nothing but fractrack's own bookkeeping
+/// (its manifest, its lock file) is in it.
+fn remove_fresh_dir(dir: &Path) {
+    let bookkeeping = [
+        fractrack_results::manifest::MANIFEST_FILE,
+        fractrack_results::lock::LOCK_FILE,
+    ];
+    let Ok(entries) = fs::read_dir(dir) else {
+        return;
+    };
+    let names: Vec<_> = entries.flatten().map(|e| e.file_name()).collect();
+    if names.iter().all(|n| bookkeeping.iter().any(|b| n == *b)) {
+        for n in names {
+            let _ = fs::remove_file(dir.join(n));
+        }
+        let _ = fs::remove_dir(dir);
+    }
+}
+
 /// Before any run: a report that fractrack did not write is in the way (an error naming it,
 /// unless `--force`); without a report to write, an earlier one of fractrack's goes, so that
 /// no page describes other runs than the directory's.
@@ -311,12 +336,16 @@ fn merge(m: &Merging<'_>, ts: &TimeseriesArgs) -> anyhow::Result<()> {
         }
     };
     let pool = pool(threads)?;
-    let stats = pool.install(|| {
+    let outcome = pool.install(|| {
         StudyRun::new(&plan, out)
             .timeseries(ts.options(None))
             .merge(shards)
     })?;
-    pool.install(|| self::report(&plan, &stats, out, report))?;
+    if let Some(stats) = &outcome.stats {
+        pool.install(|| self::report(&plan, stats, out, report))?;
+    }
+    // the directory is another process's to take only once the report is written
+    drop(outcome);
     super::output::note(&format!(
         "merged {} shards: {} runs → {}",
         shards.len(),

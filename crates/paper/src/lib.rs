@@ -214,7 +214,10 @@ pub fn run(
                     .ok()
                     .and_then(|i| Some((i, jobs.get(i)?, results.get(i)?)))
                 else {
-                    return record(spec, Err(format!("run {} is not a paper run", spec.run)));
+                    return Ok(record(
+                        spec,
+                        Err(format!("run {} is not a paper run", spec.run)),
+                    ));
                 };
                 let out = Run::of(&job.built)
                     .tables(&tables)
@@ -252,7 +255,7 @@ pub fn run(
                         }
                     });
                 }
-                r
+                Ok(r)
             })
     })?;
 

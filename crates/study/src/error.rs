@@ -63,6 +63,23 @@ pub enum StudyError {
         /// what is wrong
         message: String,
     },
+    /// A run's outputs (its directory, time series, `metrics.json`, `scenario.toml`) could not
+    /// be written — a full disk, a directory in the way: the study stops and the run is not
+    /// recorded, so `--resume` runs it again once the cause is gone. (A run is `failed` only
+    /// for what the run itself did.)
+    #[error(
+        "run {run}: {source}; the run is not recorded (`--resume` runs it again once this is fixed)"
+    )]
+    RunOutput {
+        /// the run number
+        run: u64,
+        /// the simulator's output error (it names the file and the operating system's error)
+        #[source]
+        source: Box<SimError>,
+    },
+    /// The study directory (or a shard being merged) is in use by another process.
+    #[error(transparent)]
+    Locked(#[from] fractrack_results::lock::LockError),
     /// The thread writing a study's runs panicked (a bug: nothing a study file can cause).
     #[error("the thread writing the runs panicked")]
     WriterPanicked,

@@ -6,7 +6,10 @@
 //! and send its record to the calling thread, which writes records in run order; a worker
 //! waits rather than run more than [`WINDOW_PER_THREAD`] × threads runs ahead of the last
 //! one written, so at most that many records are held, however many runs the study has. A
-//! run that panics is recorded as `failed` with the panic's message, and the study goes on.
+//! run that panics is recorded as `failed` with the panic's message, and the study goes on. A
+//! run whose outputs cannot be written ([`StudyError::RunOutput`]) stops the study with that
+//! error: it and every later run go unrecorded, so the directory holds a prefix that
+//! `--resume` completes.
 
 use std::collections::BTreeMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -17,6 +20,10 @@ use crate::output::Writer;
 use crate::plan::{Plan, RunSpec};
 use crate::record::RunRecord;
 use fractrack_results::study::Status;
+
+/// What one run gives the study's writer: its record, `None` when a cancel flag interrupted
+/// it (not recorded), or an error that stops the study (its outputs could not be written).
+pub type RunResult = Result<Option<RunRecord>, StudyError>;
 
 /// How many runs per thread may be ahead of the last one written.
 pub const WINDOW_PER_THREAD: usize = 8;
@@ -43,7 +50,8 @@ pub struct Counts {
 }
 
 impl Counts {
-    fn add(&mut self, s: Status) {
+    /// Counts one run that ended `s`.
+    pub fn add(&mut self, s: Status) {
         match s {
             Status::Ok => self.ok += 1,
             Status::Diverged => self.diverged += 1,
@@ -60,8 +68,9 @@ struct Progress {
 
 /// Runs the writer's pending runs with `run_one` on the current rayon pool, writing each
 /// record in run order; `on_written` is called after each run is written (for a progress
-/// bar). A run for which `run_one` gives `None` (interrupted) stops the study: it and every
-/// later run go unwritten. Returns the counts of the runs written now and how it ended.
+/// bar). A run for which `run_one` gives `Ok(None)` (interrupted) stops the study, and one
+/// for which it gives an error stops it with that error: it and every later run go
+/// unwritten. Returns the counts of the runs written now and how it ended.
 ///
 /// The writing happens on a thread of its own (not one of the pool's), so that the pool's
 /// threads all run simulations and a pool of one thread cannot wait for itself.
@@ -72,7 +81,7 @@ pub fn execute<F>(
     mut on_written: impl FnMut(&RunRecord) + Send,
 ) -> Result<(Counts, StudyTermination), StudyError>
 where
-    F: Fn(&RunSpec) -> Option<RunRecord> + Sync,
+    F: Fn(&RunSpec) -> RunResult + Sync,
 {
     let total = usize::try_from(writer.pending()).unwrap_or(usize::MAX);
     let first = writer.pending_run(0);
@@ -89,28 +98,28 @@ where
         stop: false,
     });
     let turn = Condvar::new();
-    let (tx, rx) = mpsc::channel::<(usize, Option<RunRecord>)>();
+    let (tx, rx) = mpsc::channel::<(usize, RunResult)>();
     std::thread::scope(|threads_scope| {
         let (state, turn) = (&state, &turn);
         let writing = threads_scope.spawn(move || {
             let mut counts = Counts::default();
             let mut result = Ok(());
             let mut termination = StudyTermination::Finished;
-            let mut waiting: BTreeMap<usize, Option<RunRecord>> = BTreeMap::new();
+            let mut waiting: BTreeMap<usize, RunResult> = BTreeMap::new();
             let mut next = 0;
             for (i, record) in rx.iter() {
                 waiting.insert(i, record);
                 while let Some(record) = waiting.remove(&next) {
+                    let going = result.is_ok() && termination == StudyTermination::Finished;
                     match record {
-                        Some(record)
-                            if result.is_ok() && termination == StudyTermination::Finished =>
-                        {
+                        Ok(Some(record)) if going => {
                             result = writer.write(&record);
                             counts.add(record.status);
                             on_written(&record);
                         }
-                        Some(_) => {}
-                        None => termination = StudyTermination::Interrupted,
+                        Ok(None) if going => termination = StudyTermination::Interrupted,
+                        Err(e) if going => result = Err(e),
+                        _ => {}
                     }
                     next += 1;
                     let mut g = state.lock().unwrap_or_else(|e| e.into_inner());
@@ -152,18 +161,18 @@ where
 }
 
 /// One run, a panic turned into a `failed` record.
-fn one<F>(plan: &Plan, run: u64, run_one: &F) -> Option<RunRecord>
+fn one<F>(plan: &Plan, run: u64, run_one: &F) -> RunResult
 where
-    F: Fn(&RunSpec) -> Option<RunRecord> + Sync,
+    F: Fn(&RunSpec) -> RunResult + Sync,
 {
     let failed = |message: String| {
-        Some(RunRecord {
+        Ok(Some(RunRecord {
             run,
             status: Status::Failed,
             metrics: Vec::new(),
             message,
             scheduler_idle: false,
-        })
+        }))
     };
     let Some(spec) = plan.run(run) else {
         return failed(format!("run {run} is not in the study"));

@@ -17,12 +17,12 @@
 //! is dropped), keeps the matching rows of `failures.csv`, and goes on from the first run
 //! missing.
 
-use std::fs::{self, File, OpenOptions};
+use std::fs::{self, File};
 use std::io::{BufWriter, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 use fractrack_results::signal::TimeseriesFormat;
-use fractrack_results::writer::{AtomicFile, write_file};
+use fractrack_results::writer::{AtomicFile, Reopen, WriteError, reopen, write_file};
 
 use crate::aggregate::StudyStats;
 use crate::columns;
@@ -53,6 +53,11 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> StudyError + '_ {
             source,
         })
     }
+}
+
+/// The error of writing `path` ("cannot write …", the operating system's error).
+fn cannot_write(path: &Path) -> impl FnOnce(std::io::Error) -> StudyError + '_ {
+    move |source| StudyError::from(WriteError::new(path, source))
 }
 
 /// One CSV record as text (RFC 4180 quoting, `\n` line ends).
@@ -116,7 +121,7 @@ impl<'p> Writer<'p> {
         resume: bool,
         format: TimeseriesFormat,
     ) -> Result<Self, StudyError> {
-        fs::create_dir_all(dir).map_err(io(dir))?;
+        fs::create_dir_all(dir).map_err(cannot_write(dir))?;
         let study_toml = plan.study().filled_toml();
         let study_path = dir.join(STUDY_TOML);
         let runs_path = dir.join(RUNS_CSV);
@@ -190,12 +195,9 @@ impl<'p> Writer<'p> {
         if parquet && next == count {
             write_runs_parquet(plan, dir)?;
         }
-        let append = |p: &Path| {
-            OpenOptions::new()
-                .append(true)
-                .open(p)
-                .map(BufWriter::new)
-                .map_err(io(p))
+        // written in place: never through a link, and only fractrack's own file
+        let append = |p: &Path| -> Result<BufWriter<File>, StudyError> {
+            Ok(BufWriter::new(reopen(p, Reopen::Append)?))
         };
         Ok(Self {
             plan,
@@ -249,18 +251,18 @@ impl<'p> Writer<'p> {
             self.warnings
                 .write_all(csv_line(&row).as_bytes())
                 .and_then(|()| self.warnings.flush())
-                .map_err(io(&self.warnings_path))?;
+                .map_err(cannot_write(&self.warnings_path))?;
         }
         if let Some(row) = failures_row(record) {
             self.failures
                 .write_all(csv_line(&row).as_bytes())
                 .and_then(|()| self.failures.flush())
-                .map_err(io(&self.failures_path))?;
+                .map_err(cannot_write(&self.failures_path))?;
         }
         self.runs
             .write_all(csv_line(&runs_row(self.plan, &spec, record)).as_bytes())
             .and_then(|()| self.runs.flush())
-            .map_err(io(&self.runs_path))?;
+            .map_err(cannot_write(&self.runs_path))?;
         self.next += 1;
         if self.parquet && self.next == self.count {
             write_runs_parquet(self.plan, &self.dir)?;
@@ -376,11 +378,10 @@ fn keep_recorded(
         }
     }
     for (p, len) in [(runs_path, keep), (failures_path, keep_f)] {
-        OpenOptions::new()
-            .write(true)
-            .open(p)
-            .and_then(|f| f.set_len(len))
-            .map_err(io(p))?;
+        // cut in place: never through a link, and only fractrack's own file
+        reopen(p, Reopen::ReadWrite)?
+            .set_len(len)
+            .map_err(cannot_write(p))?;
     }
     Ok(Some(done as u64))
 }
@@ -457,6 +458,18 @@ pub fn read_study_toml(dir: &Path) -> Result<String, StudyError> {
     fs::read_to_string(&p).map_err(io(&p))
 }
 
+/// What [`merge`] wrote: the merged runs' counts, the shards' time-series format, the
+/// statistics.
+pub struct Merged<'p> {
+    /// how many of the study's runs were ok, diverged, failed
+    pub counts: crate::execute::Counts,
+    /// the format the shards' time series were written in (Parquet when they hold
+    /// `runs.parquet`)
+    pub format: TimeseriesFormat,
+    /// the whole study's statistics, as [`finalize`] writes them
+    pub stats: StudyStats<'p>,
+}
+
 /// Merges shard directories of `plan`'s study into `out` (docs/studies.md §4): every shard
 /// must hold the same filled-in `study.toml` (the plan's) and all of its runs, and together
 /// they must cover every run exactly once; then `runs.csv` and `failures.csv` are merged in
@@ -464,11 +477,25 @@ pub fn read_study_toml(dir: &Path) -> Result<String, StudyError> {
 /// `runs.parquet` (they were run with Parquet time series), so does `out`, built from the
 /// merged `runs.csv` as a whole run builds it; shards of which only some hold it are an
 /// error naming one of each.
+///
+/// Everything is checked before anything is put in place: the merged tables are written
+/// under their temporaries while every shard's rows are read and checked, and only then are
+/// `study.toml` and the tables renamed into place, so a refused merge leaves `out` as it
+/// was.
 pub fn merge<'p>(
     plan: &'p Plan,
     shard_dirs: &[PathBuf],
     out: &Path,
-) -> Result<StudyStats<'p>, StudyError> {
+) -> Result<Merged<'p>, StudyError> {
+    if shard_dirs
+        .iter()
+        .any(|d| fs::canonicalize(d).ok() == fs::canonicalize(out).ok())
+    {
+        return Err(DirectoryError::OutIsShard {
+            out: out.to_owned(),
+        }
+        .into());
+    }
     let study_toml = plan.study().filled_toml();
     let mut shards = Vec::new();
     for dir in shard_dirs {
@@ -517,30 +544,68 @@ pub fn merge<'p>(
         .into());
     }
     let parquet = without.is_empty();
-    fs::create_dir_all(out).map_err(io(out))?;
-    if shard_dirs
-        .iter()
-        .any(|d| fs::canonicalize(d).ok() == fs::canonicalize(out).ok())
-    {
-        return Err(DirectoryError::OutIsShard {
-            out: out.to_owned(),
-        }
-        .into());
+    fs::create_dir_all(out).map_err(cannot_write(out))?;
+    // every destination replaceable before anything is written
+    for f in [STUDY_TOML, SHARD_TXT, RUNS_PARQUET] {
+        fractrack_results::manifest::ensure_replaceable(&out.join(f))?;
     }
+    let mut runs_out = AtomicFile::create(&out.join(RUNS_CSV))?;
+    let mut failures_out = AtomicFile::create(&out.join(FAILURES_CSV))?;
+    let mut warnings_out = AtomicFile::create(&out.join(warnings::WARNINGS_CSV))?;
+    let counts = merge_rows(plan, &mut shards, &mut runs_out, &mut failures_out)?;
+    // warnings.csv: every shard's rows of its own runs, in run order (one entry per warning
+    // held in memory: 8 bytes and a word)
+    let mut all_warnings = Vec::new();
+    for (dir, s) in shard_dirs.iter().zip(&shards) {
+        let (rows, _) = warnings::read(&dir.join(warnings::WARNINGS_CSV))?;
+        all_warnings.extend(rows.into_iter().filter(|(run, _)| s.shard.contains(*run)));
+    }
+    all_warnings.sort();
+    write_line(&mut warnings_out, csv_line(&columns::warnings_header()))?;
+    for (run, warning) in all_warnings {
+        write_line(&mut warnings_out, csv_line(&[run.to_string(), warning]))?;
+    }
+    // everything checked: now into place
     write_atomic(&out.join(STUDY_TOML), &study_toml)?;
-    let shard_txt = out.join(SHARD_TXT);
     // only a marker fractrack wrote is removed (fractrack_results::manifest)
-    fractrack_results::manifest::remove_if_ours(&shard_txt)?;
-    let runs_path = out.join(RUNS_CSV);
-    let failures_path = out.join(FAILURES_CSV);
-    let mut runs_out = AtomicFile::create(&runs_path)?;
-    let mut failures_out = AtomicFile::create(&failures_path)?;
-    let w = |f: &mut AtomicFile, line: String| {
-        let p = f.path().to_owned();
-        f.write_all(line.as_bytes()).map_err(io(&p))
-    };
-    w(&mut runs_out, csv_line(&columns::runs_header(plan.study())))?;
-    w(&mut failures_out, csv_line(&columns::failures_header()))?;
+    fractrack_results::manifest::remove_if_ours(&out.join(SHARD_TXT))?;
+    runs_out.commit()?;
+    failures_out.commit()?;
+    warnings_out.commit()?;
+    if parquet {
+        write_runs_parquet(plan, out)?;
+    } else {
+        fractrack_results::manifest::remove_if_ours(&out.join(RUNS_PARQUET))?;
+    }
+    Ok(Merged {
+        counts,
+        format: if parquet {
+            TimeseriesFormat::Parquet
+        } else {
+            TimeseriesFormat::Csv
+        },
+        stats: finalize(plan, out)?,
+    })
+}
+
+/// Writes `line` to the merged file `f`.
+fn write_line(f: &mut AtomicFile, line: String) -> Result<(), StudyError> {
+    let p = f.path().to_owned();
+    f.write_all(line.as_bytes()).map_err(cannot_write(&p))
+}
+
+/// The rows of `runs.csv` and `failures.csv` of every shard, checked and written in run
+/// order into `runs_out` and `failures_out` (still under their temporaries); the counts of
+/// the runs' statuses.
+fn merge_rows(
+    plan: &Plan,
+    shards: &mut [ShardDir],
+    runs_out: &mut AtomicFile,
+    failures_out: &mut AtomicFile,
+) -> Result<crate::execute::Counts, StudyError> {
+    let mut counts = crate::execute::Counts::default();
+    write_line(runs_out, csv_line(&columns::runs_header(plan.study())))?;
+    write_line(failures_out, csv_line(&columns::failures_header()))?;
     let mut record = csv::StringRecord::new();
     for run in 0..plan.len() {
         let Some(s) = shards.iter_mut().find(|s| s.shard.contains(run)) else {
@@ -565,7 +630,8 @@ pub fn merge<'p>(
         if r.run != run {
             return Err(short(RUNS_CSV));
         }
-        w(&mut runs_out, csv_line(&row))?;
+        counts.add(r.status);
+        write_line(runs_out, csv_line(&row))?;
         if r.status != Status::Ok {
             let ok = matches!(s.failures.read_record(&mut record), Ok(true))
                 && record.get(0) == Some(run.to_string().as_str());
@@ -573,10 +639,10 @@ pub fn merge<'p>(
                 return Err(short(FAILURES_CSV));
             }
             let row: Vec<String> = record.iter().map(str::to_owned).collect();
-            w(&mut failures_out, csv_line(&row))?;
+            write_line(failures_out, csv_line(&row))?;
         }
     }
-    for s in &mut shards {
+    for s in shards.iter_mut() {
         if matches!(s.runs.read_record(&mut record), Ok(true)) {
             return Err(DirectoryError::ShardBeyond {
                 shard: s.name.to_string(),
@@ -586,28 +652,7 @@ pub fn merge<'p>(
             .into());
         }
     }
-    // warnings.csv: every shard's rows of its own runs, in run order (one entry per warning
-    // held in memory: 8 bytes and a word)
-    let mut all_warnings = Vec::new();
-    for (dir, s) in shard_dirs.iter().zip(&shards) {
-        let (rows, _) = warnings::read(&dir.join(warnings::WARNINGS_CSV))?;
-        all_warnings.extend(rows.into_iter().filter(|(run, _)| s.shard.contains(*run)));
-    }
-    all_warnings.sort();
-    let mut warnings_out = AtomicFile::create(&out.join(warnings::WARNINGS_CSV))?;
-    w(&mut warnings_out, csv_line(&columns::warnings_header()))?;
-    for (run, warning) in all_warnings {
-        w(&mut warnings_out, csv_line(&[run.to_string(), warning]))?;
-    }
-    runs_out.commit()?;
-    failures_out.commit()?;
-    warnings_out.commit()?;
-    if parquet {
-        write_runs_parquet(plan, out)?;
-    } else {
-        fractrack_results::manifest::remove_if_ours(&out.join(RUNS_PARQUET))?;
-    }
-    finalize(plan, out)
+    Ok(counts)
 }
 
 /// Copies the files of a shard's run directory `from` into the merged run directory `to`
@@ -616,7 +661,7 @@ pub fn merge<'p>(
 /// and an interrupted copy leaves no partial file. Subdirectories are not copied (a run
 /// directory has none).
 pub fn copy_run_dir(from: &Path, to: &Path) -> Result<(), StudyError> {
-    fs::create_dir_all(to).map_err(io(to))?;
+    fs::create_dir_all(to).map_err(cannot_write(to))?;
     let mut files: Vec<PathBuf> = Vec::new();
     for entry in fs::read_dir(from).map_err(io(from))? {
         let p = entry.map_err(io(from))?.path();
@@ -636,7 +681,7 @@ pub fn copy_run_dir(from: &Path, to: &Path) -> Result<(), StudyError> {
         let dest = to.join(name);
         let mut out = AtomicFile::create(&dest)?;
         let mut src = File::open(&p).map_err(io(&p))?;
-        std::io::copy(&mut src, &mut out).map_err(io(&dest))?;
+        std::io::copy(&mut src, &mut out).map_err(cannot_write(&dest))?;
         out.commit()?;
     }
     Ok(())

@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use fractrack_results::metric::{METRICS, Metric};
 use std::sync::atomic::AtomicBool;
 
+use fractrack_sim::SimError;
 use fractrack_sim::scenario::BuiltScenario;
 use fractrack_sim::study::{Run, RunOutput};
 use fractrack_sim::termination::Termination;
@@ -20,6 +21,7 @@ use crate::record::RunRecord;
 use crate::study_file::Timeseries;
 pub use crate::timeseries_options::TimeseriesOptions;
 use fractrack_results::study::Status;
+use fractrack_results::writer::WriteError;
 
 /// Builds a run's scenario with the time-series options `ts`; the error is the run's failure
 /// message.
@@ -70,46 +72,70 @@ pub struct RunContext<'a> {
 
 /// Runs `spec`: in memory (metrics only) without `dir`, with the full outputs of `fractrack
 /// run` in `dir` (created, time series as `ts` says) with it; `cx.cancel`, once set, stops
-/// the run, which is then not recorded (`None`).
+/// the run, which is then not recorded (`Ok(None)`).
+///
+/// A run is `failed` only for what the run itself did (a scenario that cannot be built, an
+/// error of the simulation). Outputs that cannot be written — a full disk, a directory in the
+/// way — are the study's error ([`StudyError::RunOutput`], naming the file and the operating
+/// system's error): the run is not recorded, so that `--resume` runs it again once the cause
+/// is gone.
 pub fn run_record(
     spec: &RunSpec,
     dir: Option<&Path>,
     cx: RunContext<'_>,
     ts: &TimeseriesOptions,
-) -> Option<RunRecord> {
-    let cancel = cx.cancel;
-    let out = build(spec, ts).and_then(|b| {
-        let mut run = Run::of(&b);
-        if let Some(tables) = cx.tables {
-            run = run.tables(tables);
-        }
-        if let Some(flag) = cancel {
-            run = run.cancel_on(flag);
-        }
-        if let Some(dir) = dir {
-            fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-            run = run.into_dir(dir);
-        }
-        run.execute().map_err(|e| e.to_string())
-    });
-    record(spec, out)
+) -> Result<Option<RunRecord>, StudyError> {
+    let built = match build(spec, ts) {
+        Ok(b) => b,
+        Err(message) => return Ok(record(spec, Err(message))),
+    };
+    let mut run = Run::of(&built);
+    if let Some(tables) = cx.tables {
+        run = run.tables(tables);
+    }
+    if let Some(flag) = cx.cancel {
+        run = run.cancel_on(flag);
+    }
+    if let Some(dir) = dir {
+        fs::create_dir_all(dir).map_err(|source| StudyError::RunOutput {
+            run: spec.run,
+            source: Box::new(SimError::from(WriteError::new(dir, source))),
+        })?;
+        run = run.into_dir(dir);
+    }
+    match run.execute() {
+        Err(source @ SimError::Output(_)) => Err(StudyError::RunOutput {
+            run: spec.run,
+            source: Box::new(source),
+        }),
+        out => Ok(record(spec, out.map_err(|e| e.to_string()))),
+    }
 }
 
 /// One run in memory (metrics only).
 pub fn run_metrics(spec: &RunSpec) -> RunRecord {
-    run_record(
+    match run_record(
         spec,
         None,
         RunContext::default(),
         &TimeseriesOptions::default(),
-    )
-    .unwrap_or_else(|| unreachable_interrupt(spec))
+    ) {
+        Ok(Some(r)) => r,
+        Ok(None) => unreachable_interrupt(spec),
+        // a run in memory writes nothing; an error is the run's
+        Err(e) => record(spec, Err(e.to_string())).unwrap_or_else(|| unreachable_interrupt(spec)),
+    }
 }
 
-/// One run with the full outputs of `fractrack run` in `dir`, time series as `ts` says.
-pub fn run_full(spec: &RunSpec, dir: &Path, ts: &TimeseriesOptions) -> RunRecord {
-    run_record(spec, Some(dir), RunContext::default(), ts)
-        .unwrap_or_else(|| unreachable_interrupt(spec))
+/// One run with the full outputs of `fractrack run` in `dir`, time series as `ts` says; an
+/// output that cannot be written is an error ([`run_record`]).
+pub fn run_full(
+    spec: &RunSpec,
+    dir: &Path,
+    ts: &TimeseriesOptions,
+) -> Result<RunRecord, StudyError> {
+    Ok(run_record(spec, Some(dir), RunContext::default(), ts)?
+        .unwrap_or_else(|| unreachable_interrupt(spec)))
 }
 
 /// The record of a run without a cancel flag that says it was interrupted (it cannot be):
@@ -147,7 +173,7 @@ pub fn finish<'p>(
                     run: k,
                     message: "not a run of the study".to_owned(),
                 })?;
-                let r = run_full(&spec, &run_dir(out, k), ts);
+                let r = run_full(&spec, &run_dir(out, k), ts)?;
                 if r.status == Status::Ok {
                     Ok(())
                 } else {

@@ -27,7 +27,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::aggregate::StudyStats;
 use crate::error::StudyError;
-pub use crate::execute::{Counts, StudyTermination};
+pub use crate::execute::{Counts, RunResult, StudyTermination};
 use crate::output::{self, Writer};
 use crate::output_parquet::runs_format;
 use crate::plan::{Plan, RunSpec};
@@ -36,6 +36,7 @@ use crate::runner::{RunContext, finish, run_dir, run_record};
 use crate::shard::Shard;
 use crate::study_file::Timeseries;
 use crate::timeseries_options::TimeseriesOptions;
+use fractrack_results::lock::DirLock;
 use fractrack_sim::trajectory_table::TrajectoryTables;
 
 /// Sees a study's runs as they are written, in run order (a progress bar, a log).
@@ -48,14 +49,18 @@ pub trait StudyObserver: Send {
     fn end(&mut self, _termination: StudyTermination) {}
 }
 
-/// What a study's execution gave.
+/// What a study's execution (or merge) gave. The directory stays locked for this process
+/// ([`DirLock`]) until the outcome is dropped, so that a front-end writes its report before
+/// another process may take the directory.
 pub struct StudyOutcome<'p> {
-    /// how many of the runs written now were ok, diverged, failed
+    /// how many of the runs written now (merged, for a merge) were ok, diverged, failed
     pub counts: Counts,
     /// whether every pending run was written
     pub termination: StudyTermination,
     /// the whole study's statistics (`None` for a shard or an interrupted study)
     pub stats: Option<StudyStats<'p>>,
+    /// the exclusive use of the directory
+    _lock: DirLock,
 }
 
 /// A study to run into a directory (see the module docs).
@@ -151,13 +156,15 @@ impl<'a> StudyRun<'a> {
         })
     }
 
-    /// Runs the pending runs with `run_one` (`None`: the run was interrupted, and the study
-    /// stops), then, for the whole study, its statistics and representative runs.
+    /// Runs the pending runs with `run_one` (`Ok(None)`: the run was interrupted, and the
+    /// study stops; an error stops it with that error, the run unrecorded), then, for the
+    /// whole study, its statistics and representative runs.
     pub fn execute_with<F>(mut self, run_one: F) -> Result<StudyOutcome<'a>, StudyError>
     where
-        F: Fn(&RunSpec) -> Option<RunRecord> + Sync,
+        F: Fn(&RunSpec) -> RunResult + Sync,
     {
         let plan = self.plan;
+        let lock = DirLock::acquire(self.dir)?;
         let format = runs_format(plan, &self.timeseries);
         let mut writer = Writer::open_as(plan, self.dir, self.shard, self.resume, format)?;
         for o in self.observers.iter_mut() {
@@ -170,7 +177,7 @@ impl<'a> StudyRun<'a> {
             &mut writer,
             |spec| {
                 if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-                    return None;
+                    return Ok(None);
                 }
                 run_one(spec)
             },
@@ -195,16 +202,32 @@ impl<'a> StudyRun<'a> {
             counts,
             termination,
             stats,
+            _lock: lock,
         })
     }
 
     /// Joins the shard directories `shards` of the study into the whole study's files in
     /// the directory (byte for byte what the whole study writes, docs/studies.md §4), with
     /// the runs' directories of `timeseries = "all"`, the statistics and the representative
-    /// runs.
-    pub fn merge(self, shards: &[PathBuf]) -> Result<StudyStats<'a>, StudyError> {
+    /// runs (in the shards' time-series format, as the whole study writes them). The
+    /// directory and every shard are locked while it merges: a shard still being written is
+    /// refused. Everything the shards hold is checked before the first file is written, so a
+    /// refused merge changes nothing.
+    pub fn merge(mut self, shards: &[PathBuf]) -> Result<StudyOutcome<'a>, StudyError> {
         let (plan, out) = (self.plan, self.dir);
-        output::merge(plan, shards, out)?;
+        let lock = DirLock::acquire(out)?;
+        // (the directory itself given as a shard is refused by the merge, naming it)
+        let out_path = std::fs::canonicalize(out).ok();
+        let _shard_locks = shards
+            .iter()
+            .filter(|s| std::fs::canonicalize(s).ok() != out_path)
+            .map(|s| DirLock::acquire(s))
+            .collect::<Result<Vec<_>, _>>()?;
+        let merged = output::merge(plan, shards, out)?;
+        if self.timeseries.format.is_none() {
+            // the representative runs in the format the shards' runs were written in
+            self.timeseries.format = Some(merged.format);
+        }
         if plan.study().timeseries == Timeseries::All && !self.tables_only {
             for k in 0..plan.len() {
                 let to = run_dir(out, k);
@@ -213,7 +236,17 @@ impl<'a> StudyRun<'a> {
                 }
             }
         }
-        self.statistics()
+        let stats = if self.tables_only {
+            merged.stats
+        } else {
+            finish(plan, out, &self.timeseries)?
+        };
+        Ok(StudyOutcome {
+            counts: merged.counts,
+            termination: StudyTermination::Finished,
+            stats: Some(stats),
+            _lock: lock,
+        })
     }
 
     /// The statistics of the complete study directory and, unless [`Self::tables_only`], the

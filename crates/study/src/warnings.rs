@@ -9,7 +9,9 @@
 //! never lacks its warning), cut back to the recorded runs on `--resume`, and merged in run
 //! order by `study merge` — a whole, a resumed and a merged study write the same bytes.
 
-use std::fs::{self, File, OpenOptions};
+use std::fs::{self, File};
+
+use fractrack_results::writer::{Reopen, WriteError, reopen};
 use std::io::Read;
 use std::path::Path;
 
@@ -96,11 +98,10 @@ pub fn keep(path: &Path, header: &str, recorded: impl Fn(u64) -> bool) -> Result
         }
         len += (run.to_string().len() + 1 + warning.len() + 1) as u64;
     }
-    OpenOptions::new()
-        .write(true)
-        .open(path)
-        .and_then(|f| f.set_len(len))
-        .map_err(io(path))
+    let file = reopen(path, Reopen::ReadWrite)?;
+    file.set_len(len)
+        .map_err(|source| WriteError::new(path, source))?;
+    Ok(())
 }
 
 #[cfg(test)]

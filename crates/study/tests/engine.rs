@@ -66,7 +66,7 @@ fn run_dir(plan: &Plan, dir: &Path, shard: Option<Shard>, resume: bool, threads:
         .unwrap();
     pool.install(|| {
         let mut w = Writer::open(plan, dir, shard, resume).unwrap();
-        execute(plan, &mut w, |s| Some(fake(s)), |_| {}).unwrap();
+        execute(plan, &mut w, |s| Ok(Some(fake(s))), |_| {}).unwrap();
     });
     if shard.is_none() {
         output::finalize(plan, dir).unwrap();
@@ -247,7 +247,7 @@ fn a_panicking_run_is_a_failed_run() {
             if s.run == 5 {
                 panic!("boom {}", s.run)
             } else {
-                Some(fake(s))
+                Ok(Some(fake(s)))
             }
         },
         |_| {},
@@ -279,7 +279,7 @@ fn an_interrupted_run_stops_the_study_at_a_prefix_that_resume_completes() {
             execute(
                 &p,
                 &mut w,
-                |s: &RunSpec| (s.run != 17).then(|| fake(s)),
+                |s: &RunSpec| Ok((s.run != 17).then(|| fake(s))),
                 |_| {},
             )
             .unwrap()
