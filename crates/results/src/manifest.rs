@@ -131,6 +131,7 @@ impl State {
                 .unwrap_or_default();
             let before = m.clone();
             remove_orphans(dir, &mut m);
+            remove_orphan_stores(dir);
             if m != before {
                 let _ = store(dir, &m);
             }
@@ -184,12 +185,42 @@ fn destination_of(temporary: &str) -> Option<&str> {
     (!dest.is_empty()).then_some(dest)
 }
 
+/// How the temporaries of a manifest's store begin: `.fractrack-manifest.PID.RANDOM.tmp`.
+const STORE_PREFIX: &str = ".fractrack-manifest.";
+
+/// Removes the temporaries of manifest stores that a process that no longer runs left in
+/// `dir` (killed between creating one and renaming it): the process id in the name says
+/// whose it was.
+fn remove_orphan_stores(dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let live = crate::temporaries::live_temporaries();
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let Some(pid) = name
+            .to_str()
+            .and_then(|n| n.strip_prefix(STORE_PREFIX))
+            .and_then(|n| n.strip_suffix(".tmp"))
+            .and_then(|n| n.split_once('.'))
+            .and_then(|(pid, _)| pid.parse::<u32>().ok())
+        else {
+            continue;
+        };
+        let path = e.path();
+        let plain = std::fs::symlink_metadata(&path).is_ok_and(|m| m.is_file());
+        if plain && !may_be_running(pid) && !live.contains(&path) {
+            let _ = std::fs::remove_file(&path);
+        }
+    }
+}
+
 /// Writes `m` as `dir`'s manifest, atomically.
 /// Its temporary is one of this process's temporaries while it exists, so that a signal
 /// handler removes it too.
 fn store(dir: &Path, m: &Manifest) -> io::Result<()> {
     let mut tmp = tempfile::Builder::new()
-        .prefix(".fractrack-manifest.")
+        .prefix(&format!("{STORE_PREFIX}{}.", std::process::id()))
         .suffix(".tmp")
         .tempfile_in(dir)?;
     let tmp_path = tmp.path().to_path_buf();
@@ -416,9 +447,18 @@ mod tests {
              tmp .never.csv.abc123.tmp {dead}\n"
         );
         std::fs::write(dir.path().join(MANIFEST_FILE), text).unwrap();
+        // and a store of the manifest it was killed in
+        let store_litter = format!("{STORE_PREFIX}{dead}.Ab12Cd.tmp");
+        std::fs::write(dir.path().join(&store_litter), b"half a manifest").unwrap();
+        std::fs::write(dir.path().join(".fractrack-manifest.x.tmp"), b"?").unwrap();
         guard(dir.path(), false);
         let after = std::fs::read_to_string(dir.path().join(MANIFEST_FILE)).unwrap();
         assert_eq!(after, format!("{HEADER}\nfile renamed.csv\n"));
+        assert!(!dir.path().join(&store_litter).exists());
+        assert!(
+            dir.path().join(".fractrack-manifest.x.tmp").exists(),
+            "not provably ours"
+        );
         assert!(!dir.path().join(".never.csv.abc123.tmp").exists());
         // and the renamed file may be replaced, as an uninterrupted command's would be
         crate::writer::write_file(&dir.path().join("renamed.csv"), b"y").unwrap();

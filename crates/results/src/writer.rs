@@ -119,17 +119,31 @@ impl AtomicFile {
         let prefix = format!(".{name}.");
         let mut builder = tempfile::Builder::new();
         builder.prefix(&prefix).suffix(".tmp");
+        let mut options = std::fs::OpenOptions::new();
+        // exclusively (O_CREAT | O_EXCL: never through a planted file or link)
+        options.read(true).write(true).create_new(true);
         // an output file, not a secret: created with mode 0666 less the umask, as any file a
         // program writes (tempfile's own default, 0600, would make every result private)
         #[cfg(unix)]
         {
-            use std::os::unix::fs::PermissionsExt;
-            builder.permissions(std::fs::Permissions::from_mode(0o666));
+            use std::os::unix::fs::OpenOptionsExt;
+            options.mode(0o666);
         }
+        // the temporary is registered and recorded (with its destination) under its name
+        // before it is created, so that no instant exists at which a process stopped leaves
+        // a temporary that nobody knows of
+        let mut live = None;
         let tmp = builder
-            .tempfile_in(dir)
+            .make_in(dir, |path| {
+                let candidate = Live::new(path, dest);
+                let file = options.open(path)?;
+                live = Some(candidate);
+                Ok(file)
+            })
             .map_err(|e| WriteError::new(dest, e))?;
-        let live = Live::new(tmp.path(), dest);
+        let Some(live) = live else {
+            return Err(WriteError::new(dest, io::Error::other("no temporary")));
+        };
         Ok(Self {
             out: BufWriter::with_capacity(1 << 16, tmp),
             dest: dest.to_path_buf(),
@@ -174,15 +188,21 @@ impl AtomicFile {
     }
 }
 
+/// An error of writing to the temporary of `dest`, naming `dest` ("cannot write …": a full
+/// disk says which file it stopped).
+fn naming(dest: &Path) -> impl FnOnce(io::Error) -> io::Error + '_ {
+    move |e| io::Error::from(WriteError::new(dest, e))
+}
+
 impl Write for AtomicFile {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
-        self.out.write(buf)
+        self.out.write(buf).map_err(naming(&self.dest))
     }
     fn write_all(&mut self, buf: &[u8]) -> io::Result<()> {
-        self.out.write_all(buf)
+        self.out.write_all(buf).map_err(naming(&self.dest))
     }
     fn flush(&mut self) -> io::Result<()> {
-        self.out.flush()
+        self.out.flush().map_err(naming(&self.dest))
     }
 }
 
