@@ -28,6 +28,10 @@
 //!   [`temporaries`]: the temporaries being written, for a signal handler. The manifest reads
 //!   the registry of temporaries, the writer both: no module reads one that reads it back.
 //! - [`parquet`]: the one Parquet table writer (time series and runs tables);
+//! - [`name`]: the one rule for a name used as a path component, the one derivation of a
+//!   file name from a name, and the one rule for what a report calls a file (the shortest
+//!   unique suffix of its path); [`escape`]: the one escaping rule per format (TOML comments,
+//!   CSV fields) for a user's text written into a file;
 //! - [`csv_table`]: the one reader of the numeric CSV tables commands take as input
 //!   (`fis eval --inputs`, `frac apply --input`), bounded by [`limits`].
 //!
@@ -52,10 +56,12 @@
 
 pub mod csv_table;
 pub mod error;
+pub mod escape;
 pub mod limits;
 pub mod manifest;
 pub mod metric;
 pub mod metrics_json;
+pub mod name;
 pub mod parquet;
 pub mod signal;
 pub mod stats;

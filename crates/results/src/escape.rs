@@ -1,0 +1,98 @@
+//! The one escaping rule per format for a user's text written into a file fractrack or
+//! another program reads back:
+//!
+//! - a TOML string: the `toml` crate's serialisation (`toml::Value::String(s).to_string()`,
+//!   or `toml::to_string` of a table), never `format!` — no rule of this module;
+//! - a TOML (or CSV, or any `#`) comment: [`comment`], one line whatever the text holds;
+//! - a CSV field: [`csv_field`], RFC 4180 quoting;
+//! - HTML: the report's `escape_html`;
+//! - a terminal: `fractrack_formats::escape_controls`.
+
+use std::fmt::Write as _;
+
+/// `text` fit for a comment that ends at the end of the line: every control character (the
+/// line feed and carriage return too, which would end the comment and make the rest live
+/// text) written as its Rust escape, `\u{a}`.
+///
+/// # Example
+/// ```
+/// use fractrack_results::escape::comment;
+/// assert_eq!(comment("fair\n[controller]\nkp = 1"), "fair\\u{a}[controller]\\u{a}kp = 1");
+/// assert_eq!(comment("plain # text"), "plain # text");
+/// ```
+pub fn comment(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if c.is_control() {
+            let _ = write!(out, "{}", c.escape_unicode());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// `field` as one CSV field (RFC 4180, as the `csv` crate reads it): quoted, with its quotes
+/// doubled, when it holds a comma, a quote, a line feed or a carriage return (or begins or
+/// ends with a space), else as it is.
+///
+/// # Example
+/// ```
+/// use fractrack_results::escape::csv_field;
+/// assert_eq!(csv_field("line"), "line");
+/// assert_eq!(csv_field("a,\"b\""), "\"a,\"\"b\"\"\"");
+/// ```
+pub fn csv_field(field: &str) -> String {
+    if field.contains([',', '"', '\n', '\r']) || field.starts_with(' ') || field.ends_with(' ') {
+        format!("\"{}\"", field.replace('"', "\"\""))
+    } else {
+        field.to_owned()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const HOSTILE: [&str; 10] = [
+        "new\nline",
+        "carriage\rreturn",
+        "quote\"d",
+        "back\\slash",
+        "\"\"\"",
+        "# hash",
+        "a,b",
+        "<script>alert(1)</script>",
+        "\u{1b}[31mred",
+        " padded ",
+    ];
+
+    #[test]
+    fn a_comment_is_one_line() {
+        for h in HOSTILE.iter().chain(&["nul\0byte"]) {
+            let c = comment(h);
+            assert!(!c.chars().any(char::is_control), "{c:?}");
+            let doc = format!("# {c}\nkey = 1\n");
+            let parsed: toml::Table = toml::from_str(&doc).unwrap();
+            assert_eq!(parsed.len(), 1, "{doc}");
+        }
+    }
+
+    #[test]
+    fn csv_fields_read_back_as_written() {
+        let row: Vec<String> = HOSTILE.iter().map(|h| csv_field(h)).collect();
+        let text = format!("{}\n", row.join(","));
+        let mut r = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .from_reader(text.as_bytes());
+        let back: Vec<String> = r
+            .records()
+            .next()
+            .unwrap()
+            .unwrap()
+            .iter()
+            .map(str::to_owned)
+            .collect();
+        assert_eq!(back, HOSTILE);
+    }
+}
