@@ -37,6 +37,7 @@ use fractrack_sim::scenario::toml_text;
 use crate::distribution::Distribution;
 use crate::error::{FileError, StudyError};
 use fractrack_results::metric::{self, Metric, metric_keys};
+use fractrack_results::name::check_component;
 pub use fractrack_results::study::{
     CONTROLLER_AXIS, TRAJECTORY_AXIS, Timeseries, is_controller_file,
 };
@@ -165,6 +166,14 @@ impl StudyFile {
         };
         if let Some(t) = section("study")? {
             study_keys(&mut study, t, &key_err)?;
+        }
+        if let Err(problem) = check_component(&study.name) {
+            // the default, the file's stem, is held to the same rule as a name given
+            return Err(key_err(
+                "[study] name".to_owned(),
+                &toml::Value::String(study.name.clone()),
+                format!("(the file's stem, the default) {problem}"),
+            ));
         }
         if let Some(t) = section("grid")? {
             grid_keys(&mut study, t, &key_err)?;
@@ -531,9 +540,10 @@ fn study_keys(
         let Some(v) = item_value(item) else { continue };
         let bad = |m: &str| key_err(key.clone(), &v, m.to_owned());
         match k {
-            "name" => match v.as_str() {
-                Some(s) if !s.trim().is_empty() => study.name = s.to_owned(),
-                _ => return Err(bad("must be a non-empty string")),
+            "name" => match v.as_str().map(|s| (s, check_component(s))) {
+                Some((s, Ok(()))) => study.name = s.to_owned(),
+                Some((_, Err(problem))) => return Err(bad(&problem.to_string())),
+                None => return Err(bad("must be a non-empty string")),
             },
             "seed" => match v.as_integer() {
                 Some(s) if s >= 0 => study.seed = s as u64,
@@ -855,5 +865,42 @@ mod tests {
                 ]
             }
         );
+    }
+
+    #[test]
+    fn a_name_that_would_leave_its_directory_is_refused() {
+        let at = Path::new("/tmp/s.toml");
+        for (name, why) in [
+            ("x/../../elsewhere", "path separator"),
+            ("..", "relative directory"),
+            ("/etc", "path separator"),
+            ("a\\\\b", "path separator"),
+            ("a\\u001b[31m", "control character"),
+            ("a\\nb", "control character"),
+        ] {
+            let text = format!("[study]\nname = \"{name}\"\n");
+            let e = StudyFile::parse(&text, at).unwrap_err().to_string();
+            assert!(e.contains("[study] name = ") && e.contains(why), "{e}");
+            assert!(
+                !e.chars().any(|c| c.is_control()),
+                "raw control character in {e:?}"
+            );
+        }
+        let long = "x".repeat(101);
+        let e = StudyFile::parse(&format!("[study]\nname = \"{long}\"\n"), at)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("101 bytes"), "{e}");
+        assert_eq!(
+            StudyFile::parse("[study]\nname = \"ok.name-1\"\n", at)
+                .unwrap()
+                .name,
+            "ok.name-1"
+        );
+        // the default, the file's stem, is held to the same rule
+        let e = StudyFile::parse("", &Path::new("/tmp").join(format!("{long}.toml")))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("[study] name") && e.contains("stem"), "{e}");
     }
 }

@@ -260,6 +260,7 @@ pub fn toml_text(v: &toml::Value) -> String {
                 v.to_string()
             }
         }
+        toml::Value::String(s) if s.chars().any(char::is_control) => one_line_string(s),
         toml::Value::Array(items) => {
             let items: Vec<String> = items.iter().map(toml_text).collect();
             format!("[{}]", items.join(", "))
@@ -274,7 +275,7 @@ pub fn toml_text(v: &toml::Value) -> String {
                     let key = if bare {
                         k.clone()
                     } else {
-                        toml::Value::String(k.clone()).to_string()
+                        toml_text(&toml::Value::String(k.clone()))
                     };
                     format!("{key} = {}", toml_text(v))
                 })
@@ -285,9 +286,41 @@ pub fn toml_text(v: &toml::Value) -> String {
     }
 }
 
+/// A string holding control characters as a one-line TOML basic string: `\\`, `\"`, `\n`,
+/// `\t`, `\r` and `\uXXXX` for the other controls (TOML's own serialiser would write a
+/// multi-line `"""` string, and an error message would span lines).
+fn one_line_string(s: &str) -> String {
+    let mut out = String::with_capacity(s.len() + 2);
+    out.push('"');
+    for c in s.chars() {
+        match c {
+            '\\' => out.push_str("\\\\"),
+            '"' => out.push_str("\\\""),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            '\r' => out.push_str("\\r"),
+            c if c.is_control() => out.push_str(&format!("\\u{:04X}", u32::from(c))),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
 #[cfg(test)]
 mod toml_text_tests {
     use super::toml_text;
+
+    #[test]
+    fn strings_with_control_characters_stay_on_one_line_and_read_back() {
+        for s in ["a\nb", "\u{1b}[31m\"q\"\\", "nul\0", "tab\t\r", "\u{85}c1"] {
+            let text = toml_text(&toml::Value::String(s.to_owned()));
+            assert!(!text.chars().any(char::is_control), "{text:?}");
+            let back: toml::Table = toml::from_str(&format!("k = {text}")).unwrap();
+            assert_eq!(back["k"].as_str(), Some(s));
+        }
+        assert_eq!(toml_text(&toml::Value::String("plain".into())), "\"plain\"");
+    }
 
     #[test]
     fn floats_are_short_at_every_magnitude() {
