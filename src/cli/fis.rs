@@ -69,13 +69,22 @@ pub fn execute(cmd: FisCommand) -> anyhow::Result<()> {
             };
             let (_, files) = fractrack_report::write_fuzzy_figures(&engine, None, &out, &opts)
                 .with_context(|| format!("plotting {}", system.display()))?;
+            let mut listed = String::new();
             for f in &files {
-                println!("{}", f.svg.display());
+                listed += &format!("{}\n", f.svg.display());
                 if let Some(png) = &f.png {
-                    println!("{}", png.display());
+                    listed += &format!("{}\n", png.display());
+                }
+                if f.stem != f.name {
+                    // a name unfit for a file (or too long): which file holds its figure
+                    super::output::note(&format!(
+                        "note: figure {} → {}",
+                        fractrack_sim::scenario::toml_text(&toml::Value::String(f.name.clone())),
+                        f.svg.display()
+                    ));
                 }
             }
-            Ok(())
+            super::output::stdout(&listed)
         }
         FisCommand::Convert { input, output } => {
             let engine = read_path(&input)?;

@@ -29,10 +29,11 @@ pub fn stdout_with(write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> anyh
         .context("cannot write to standard output")
 }
 
-/// Writes one line to stderr; a failure is ignored.
+/// Writes one line to stderr, its control characters escaped (a name from a file cannot
+/// drive the terminal: [`fractrack_formats::escape_controls`]); a failure is ignored.
 pub fn note(line: &str) {
     let mut err = io::stderr().lock();
-    let _ = writeln!(err, "{line}");
+    let _ = writeln!(err, "{}", fractrack_formats::escape_controls(line));
 }
 
 /// Whether the error comes from writing to a pipe whose reader has gone.

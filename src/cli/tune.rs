@@ -34,6 +34,8 @@ pub fn execute(args: TuneArgs) -> anyhow::Result<()> {
     fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     fractrack_results::manifest::guard(&args.out, args.force);
+    // every output can be written, before any evaluation
+    fractrack_tune::output::check_destinations(&args.out, &file)?;
     let pool = super::study::pool(args.threads)?;
     let started = Instant::now();
     let tuned = pool.install(|| {

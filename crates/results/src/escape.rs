@@ -3,7 +3,7 @@
 //!
 //! - a TOML string: the `toml` crate's serialisation (`toml::Value::String(s).to_string()`,
 //!   or `toml::to_string` of a table), never `format!` — no rule of this module;
-//! - a TOML (or CSV, or any `#`) comment: [`comment`], one line whatever the text holds;
+//! - a TOML (or CSV, or any `#`) comment: [`one_line`], one line whatever the text holds (also a figure's title);
 //! - a CSV field: [`csv_field`], RFC 4180 quoting;
 //! - HTML: the report's `escape_html`;
 //! - a terminal: `fractrack_formats::escape_controls`.
@@ -16,11 +16,11 @@ use std::fmt::Write as _;
 ///
 /// # Example
 /// ```
-/// use fractrack_results::escape::comment;
-/// assert_eq!(comment("fair\n[controller]\nkp = 1"), "fair\\u{a}[controller]\\u{a}kp = 1");
-/// assert_eq!(comment("plain # text"), "plain # text");
+/// use fractrack_results::escape::one_line;
+/// assert_eq!(one_line("fair\n[controller]\nkp = 1"), "fair\\u{a}[controller]\\u{a}kp = 1");
+/// assert_eq!(one_line("plain # text"), "plain # text");
 /// ```
-pub fn comment(text: &str) -> String {
+pub fn one_line(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         if c.is_control() {
@@ -70,7 +70,7 @@ mod tests {
     #[test]
     fn a_comment_is_one_line() {
         for h in HOSTILE.iter().chain(&["nul\0byte"]) {
-            let c = comment(h);
+            let c = one_line(h);
             assert!(!c.chars().any(char::is_control), "{c:?}");
             let doc = format!("# {c}\nkey = 1\n");
             let parsed: toml::Table = toml::from_str(&doc).unwrap();

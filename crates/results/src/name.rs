@@ -173,7 +173,10 @@ pub fn file_stems<S: AsRef<str>>(names: &[S], fallback: &str) -> Vec<String> {
         let mut k = 2;
         while !seen.insert(s.clone()) {
             let tail = format!("-{k}");
-            *s = format!("{}{tail}", &base[..base.len().min(MAX_NAME_BYTES - tail.len())]);
+            *s = format!(
+                "{}{tail}",
+                &base[..base.len().min(MAX_NAME_BYTES - tail.len())]
+            );
             k += 1;
         }
     }
@@ -234,7 +237,14 @@ mod tests {
 
     #[test]
     fn a_component_is_one_component() {
-        for ok in ["s", "mass-robustness", "a.b", "tuned pid", "é", &"x".repeat(100)] {
+        for ok in [
+            "s",
+            "mass-robustness",
+            "a.b",
+            "tuned pid",
+            "é",
+            &"x".repeat(100),
+        ] {
             assert_eq!(check_component(ok), Ok(()), "{ok:?}");
         }
         let bad: [(&str, NameProblem); 10] = [
@@ -285,7 +295,10 @@ mod tests {
         let set: std::collections::HashSet<&String> = stems.iter().collect();
         assert_eq!(set.len(), names.len(), "{stems:?}");
         for s in &stems {
-            assert!(s.len() <= MAX_NAME_BYTES && check_component(s).is_ok(), "{s}");
+            assert!(
+                s.len() <= MAX_NAME_BYTES && check_component(s).is_ok(),
+                "{s}"
+            );
         }
         // ordinary names are left exactly as they are
         assert_eq!(file_stems(&["pid", "fopid"], "x"), ["pid", "fopid"]);
@@ -305,7 +318,10 @@ mod tests {
             shortest_unique_suffixes(&["/r/a/x/pid.toml", "/r/x/pid.toml"]),
             ["a/x/pid", "r/x/pid"]
         );
-        assert_eq!(shortest_unique_suffixes(&["x/pid", "pid"]), ["x/pid", "pid"]);
+        assert_eq!(
+            shortest_unique_suffixes(&["x/pid", "pid"]),
+            ["x/pid", "pid"]
+        );
         assert_eq!(shortest_unique_suffixes(&["p.toml", "p.toml"]), ["p", "p"]);
         assert_eq!(shortest_unique_suffixes(&["pid"]), ["pid"]);
     }

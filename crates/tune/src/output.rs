@@ -14,10 +14,11 @@
 //!   `key=value` pairs in the last column, `parameters`.
 
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use fractrack_report::{controller_color, ensure_font};
-use fractrack_results::writer::write_file;
+use fractrack_results::escape::{csv_field, one_line};
+use fractrack_results::writer::{AtomicFile, write_file};
 use plotters::prelude::*;
 
 use crate::Tuned;
@@ -34,12 +35,33 @@ fn num(v: f64) -> String {
     }
 }
 
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_owned()
+/// The files [`write`] writes into `dir` for the controllers of `file`, in order.
+pub fn destinations(dir: &Path, file: &TuneFile) -> Vec<PathBuf> {
+    let mut out: Vec<PathBuf> = file
+        .spaces
+        .iter()
+        .map(|s| dir.join(format!("{}.toml", s.preset.name())))
+        .collect();
+    for name in [
+        "convergence.csv",
+        "scores.csv",
+        "summary.csv",
+        "convergence.svg",
+    ] {
+        out.push(dir.join(name));
     }
+    out
+}
+
+/// Before any evaluation: every file [`write`] will write into `dir` can be written — not a
+/// directory, not a file fractrack did not write (in a guarded directory without `--force`),
+/// and its directory takes a new file. Each is checked as the writer itself starts a file (a
+/// temporary created and removed), so that a tuning does not find out after all its work.
+pub fn check_destinations(dir: &Path, file: &TuneFile) -> Result<(), TuneError> {
+    for dest in destinations(dir, file) {
+        drop(AtomicFile::create(&dest)?);
+    }
+    Ok(())
 }
 
 /// The text of `DIR/<controller>.toml`.
@@ -50,19 +72,19 @@ pub fn controller_toml(t: &Tuned, file: &TuneFile) -> String {
         "# {} tuned by `fractrack tune` ({}): CMA-ES, seed {}, {} of {} evaluations \
          (population {}), stopped by: {}",
         t.preset.name(),
-        file.name,
+        one_line(&file.name),
         file.optimiser.seed,
         t.minimum.evaluations,
         file.optimiser.budget,
         file.optimiser.population,
-        t.minimum.stop
+        one_line(&t.minimum.stop)
     );
     let _ = writeln!(
         s,
         "# J on the training scenarios ({}): {} m; on the held-out ({}): {} m",
-        file.training.join(", "),
+        one_line(&file.training.join(", ")),
         num(mean(&t.training)),
-        file.held_out.join(", "),
+        one_line(&file.held_out.join(", ")),
         num(mean(&t.held_out))
     );
     let mut doc = toml::Table::new();
@@ -180,7 +202,9 @@ pub fn convergence_svg(file: &TuneFile, tuned: &[Tuned]) -> Result<String, TuneE
         root.fill(&WHITE).map_err(|e| fig_err(e.to_string()))?;
         let title = format!(
             "{}: best J on the training scenarios (CMA-ES, seed {}, budget {})",
-            file.name, file.optimiser.seed, file.optimiser.budget
+            one_line(&file.name),
+            file.optimiser.seed,
+            file.optimiser.budget
         );
         let mut chart = ChartBuilder::on(&root)
             .caption(title, ("sans-serif", 18))

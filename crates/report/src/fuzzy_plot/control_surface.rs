@@ -9,7 +9,7 @@ use plotters::prelude::*;
 
 use super::contour::{contour_levels, contour_lines};
 use super::figure::FuzzyFigureKind;
-use super::layout::{Chart, Drawn, file_safe, fmt_num, plot_err, with_unit};
+use super::layout::{Chart, Drawn, fmt_num, plot_err, system_name, with_unit};
 use super::operating_points::{OperatingPoints, check_inputs, draw_marks, marks_on, pair_order};
 use super::options::FuzzyPlotOptions;
 use super::spec::{FigSpec, Spec, SurfacePlot};
@@ -28,7 +28,7 @@ pub(super) fn surface_specs(
     overlay: Option<&OperatingPoints>,
     opts: &FuzzyPlotOptions,
 ) -> Result<Vec<FigSpec>, ReportError> {
-    let sys = file_safe(&engine.name);
+    let sys = system_name(engine);
     let n = engine.inputs.len();
     if let Some(o) = overlay {
         check_inputs(engine, o)?;
@@ -39,14 +39,14 @@ pub(super) fn surface_specs(
             // the overlay's axis order, if it names this pair
             let (x, y, points) = pair_order(engine, overlay, a, b);
             for s in surfaces_over(engine, x, y, opts.grid)? {
-                out.push(surface_spec(engine, &sys, s, points, opts));
+                out.push(surface_spec(engine, sys, s, points, opts));
             }
         }
     }
     Ok(out)
 }
 
-/// The figure of one surface of system `sys` (its file-safe name).
+/// The figure of one surface of system `sys` (its name, [`system_name`]).
 fn surface_spec(
     engine: &Engine,
     sys: &str,
@@ -83,12 +83,8 @@ fn surface_spec(
             y,
             output: s.output,
         },
-        stem: format!(
-            "{sys}-surface-{}-{}-{}",
-            file_safe(&ov.name),
-            file_safe(&xv.name),
-            file_safe(&yv.name)
-        ),
+        name: format!("{sys}-surface-{}-{}-{}", ov.name, xv.name, yv.name),
+        stem: String::new(),
         title,
         caption,
         spec: Spec::Surface(SurfacePlot {

@@ -32,7 +32,10 @@ pub enum FuzzyFigureKind {
 pub struct FuzzyFigure {
     /// which picture
     pub kind: FuzzyFigureKind,
-    /// file stem, `<system>-mf-<variable>` or `<system>-surface-<output>-<x>-<y>`
+    /// the figure's name, `<system>-mf-<variable>` or `<system>-surface-<output>-<x>-<y>`
+    pub name: String,
+    /// its file stem: the name, or (a name unfit for a file, or too long) derived from it,
+    /// unique among the system's figures ([`fractrack_results::name::file_stems`])
     pub stem: String,
     /// the figure's title (drawn in the figure)
     pub title: String,
@@ -45,6 +48,8 @@ pub struct FuzzyFigure {
 /// The files of one fuzzy figure.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct FuzzyFigureFiles {
+    /// the figure's name
+    pub name: String,
     /// file stem
     pub stem: String,
     /// the SVG file

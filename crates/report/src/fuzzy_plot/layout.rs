@@ -50,20 +50,14 @@ pub(super) fn finite_range(
     }
 }
 
-/// A name fit for a file stem: ASCII letters, digits, `-` and `_`, anything else `_`
-/// (`fis` if empty).
-pub(super) fn file_safe(name: &str) -> String {
-    let s: String = name
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    if s.is_empty() { "fis".to_string() } else { s }
+/// The system's name as its figures' names begin (`fis` if it has none); the figures' file
+/// stems are derived from their names by [`fractrack_results::name::file_stems`].
+pub(super) fn system_name(engine: &Engine) -> &str {
+    if engine.name.is_empty() {
+        "fis"
+    } else {
+        &engine.name
+    }
 }
 
 /// `name [unit]`, or `name` without a unit.

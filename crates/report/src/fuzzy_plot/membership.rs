@@ -9,7 +9,7 @@ use plotters::prelude::*;
 
 use super::figure::FuzzyFigureKind;
 use super::layout::{
-    Chart, Drawn, file_safe, finite_range, fmt_num, linspace, plot_err, with_unit,
+    Chart, Drawn, finite_range, fmt_num, linspace, plot_err, system_name, with_unit,
 };
 use super::options::FuzzyPlotOptions;
 use super::spec::{Curve, FigSpec, Spec, VariablePlot};
@@ -52,7 +52,7 @@ pub(super) fn variable_specs(
     engine: &Engine,
     opts: &FuzzyPlotOptions,
 ) -> Result<Vec<FigSpec>, ReportError> {
-    let sys = file_safe(&engine.name);
+    let sys = system_name(engine);
     let mut out = Vec::new();
     let vars = engine
         .inputs
@@ -120,7 +120,8 @@ pub(super) fn variable_specs(
         }
         out.push(FigSpec {
             kind,
-            stem: format!("{sys}-mf-{}", file_safe(name)),
+            name: format!("{sys}-mf-{name}"),
+            stem: String::new(),
             title,
             caption,
             spec: Spec::Variable(VariablePlot {

@@ -122,6 +122,7 @@ pub fn write_fuzzy_figures(
                 None
             };
             let files = FuzzyFigureFiles {
+                name: f.name.clone(),
                 stem: f.stem.clone(),
                 svg: svg_path,
                 png,
@@ -139,7 +140,8 @@ pub fn write_fuzzy_figures(
     Ok((figures, files))
 }
 
-/// Every figure of `engine`, in order: the variables (inputs, then outputs), then the surfaces.
+/// Every figure of `engine`, in order: the variables (inputs, then outputs), then the
+/// surfaces; each with its file stem, derived from its name and unique among them.
 fn specs(
     engine: &Engine,
     overlay: Option<&Overlay>,
@@ -149,5 +151,77 @@ fn specs(
     crate::figures::ensure_font()?;
     let mut out = variable_specs(engine, opts)?;
     out.extend(surface_specs(engine, overlay, opts)?);
+    let names: Vec<&str> = out.iter().map(|f| f.name.as_str()).collect();
+    let stems = fractrack_results::name::file_stems(&names, "fis");
+    for (f, stem) in out.iter_mut().zip(stems) {
+        f.stem = stem;
+    }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fractrack_fuzzy::{InputVariable, OutputVariable, RuleBlock, Term, TermKind};
+
+    fn system(name: &str, inputs: &[&str]) -> Engine {
+        let tri = |n: &str, a, b, c| Term::new(n, TermKind::Triangle { a, b, c });
+        let mut e = Engine::new(name);
+        for v in inputs {
+            e.inputs.push(
+                InputVariable::new(*v, 0.0, 1.0)
+                    .with_term(tri("lo", -1.0, 0.0, 1.0))
+                    .with_term(tri("hi", 0.0, 1.0, 2.0)),
+            );
+        }
+        e.outputs.push(
+            OutputVariable::new("z", 0.0, 1.0)
+                .with_term(tri("lo", -1.0, 0.0, 1.0))
+                .with_term(tri("hi", 0.0, 1.0, 2.0)),
+        );
+        e.rule_blocks.push(RuleBlock::mamdani(""));
+        e
+    }
+
+    #[test]
+    fn figure_files_are_safe_bounded_and_unique() {
+        let opts = FuzzyPlotOptions {
+            grid: 5,
+            png: false,
+            ..Default::default()
+        };
+        let long = "s".repeat(300);
+        for (sys, vars) in [
+            ("sys", ["a.b", "a_b", "a?b"]),
+            (long.as_str(), ["a", "b", "c"]),
+            ("../up", ["a/b", "a\\b", "a_b"]),
+        ] {
+            let e = system(sys, &vars);
+            let dir = tempfile::tempdir().unwrap();
+            let (figs, files) = write_fuzzy_figures(&e, None, dir.path(), &opts).unwrap();
+            let stems: std::collections::HashSet<&str> =
+                files.iter().map(|f| f.stem.as_str()).collect();
+            assert_eq!(stems.len(), figs.len(), "{stems:?}");
+            for f in &files {
+                assert!(f.stem.len() <= fractrack_results::name::MAX_NAME_BYTES);
+                assert_eq!(f.svg.parent(), Some(dir.path()));
+                assert!(f.svg.is_file(), "{}", f.svg.display());
+            }
+            // every figure has a file of its own
+            assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), figs.len());
+        }
+        // ordinary names are the file names, as they were
+        let e = system("scheduler", &["e_v", "e_w"]);
+        let figs = fuzzy_figures(&e, None, &opts).unwrap();
+        let stems: Vec<&str> = figs.iter().map(|f| f.stem.as_str()).collect();
+        assert_eq!(
+            stems,
+            [
+                "scheduler-mf-e_v",
+                "scheduler-mf-e_w",
+                "scheduler-mf-z",
+                "scheduler-surface-z-e_v-e_w"
+            ]
+        );
+    }
 }

@@ -54,6 +54,7 @@ pub(super) fn render_png(
 pub(super) fn figure_of(f: FigSpec, svg: String) -> FuzzyFigure {
     FuzzyFigure {
         kind: f.kind,
+        name: f.name,
         stem: f.stem,
         title: f.title,
         caption: f.caption,

@@ -18,6 +18,9 @@ pub(super) enum Spec {
 #[derive(Debug, Clone)]
 pub(super) struct FigSpec {
     pub(super) kind: FuzzyFigureKind,
+    /// the figure's name, from the system's and its variables' names
+    pub(super) name: String,
+    /// its file stem, derived from the name ([`super::specs`])
     pub(super) stem: String,
     pub(super) title: String,
     pub(super) caption: String,

@@ -6,9 +6,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use fractrack_results::metric::{self, Metric};
-use fractrack_results::study::{
-    CONTROLLER_AXIS, StudyResults, TRAJECTORY_AXIS, is_controller_file,
-};
+use fractrack_results::study::{CONTROLLER_AXIS, StudyResults, TRAJECTORY_AXIS};
 
 use crate::model::controller_label;
 
@@ -80,14 +78,15 @@ impl Group {
         }
     }
 
-    /// A file-safe name, unique in the study: `g<index>` and the group's values.
+    /// A file-safe name, unique in the study: `g<index>` and the group's values, derived by
+    /// [`fractrack_results::name::file_stem`].
     pub(crate) fn slug(&self) -> String {
         let mut s = format!("g{}", self.index);
         for (_, v) in &self.keys {
             s.push('-');
-            s.extend(v.chars().map(safe_char));
+            s.push_str(v);
         }
-        s.chars().take(64).collect()
+        fractrack_results::name::file_stem(&s, "g")
     }
 
     /// The smallest torque limit of the group's controllers, if any sets one.
@@ -99,24 +98,10 @@ impl Group {
     }
 }
 
-/// A character as a file name may hold it (A-Z a-z 0-9 . _ -, else `_`).
-fn safe_char(c: char) -> char {
-    if c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-') {
-        c
-    } else {
-        '_'
-    }
-}
-
-/// A name fit for a file name: [`safe_char`]s, at most 64, not starting with `.`.
+/// A name fit for a file name: [`fractrack_results::name::file_stem`] (`controller` when
+/// nothing of it is left).
 pub(crate) fn file_safe(name: &str) -> String {
-    let s: String = name.chars().map(safe_char).take(64).collect();
-    let s = s.trim_start_matches('.');
-    if s.is_empty() {
-        "controller".to_owned()
-    } else {
-        s.to_owned()
-    }
+    fractrack_results::name::file_stem(name, "controller")
 }
 
 /// A grid value as the report shows it: a path (the filled-in study makes them absolute) by
@@ -134,10 +119,30 @@ pub(crate) fn short_value(text: &str) -> String {
     }
 }
 
+/// What the report calls each controller of a group, and the name its figures' file names
+/// come from: the shortest suffix of its path that is unique in the group
+/// ([`fractrack_results::name::shortest_unique_suffixes`]: `a/x/pid.toml` and `b/x/pid.toml`
+/// are `a/x/pid` and `b/x/pid`, `a/pid.toml` and `b/fopid.toml` are `pid` and `fopid`), a
+/// kind being a path of one component; a one-component name of one of the paper's kinds is
+/// shown as the paper writes it ([`controller_label`]: `PID`).
+fn controller_labels(controllers: &[GroupController]) -> Vec<(String, String)> {
+    let paths: Vec<&str> = controllers.iter().map(|c| c.axis.as_str()).collect();
+    fractrack_results::name::shortest_unique_suffixes(&paths)
+        .into_iter()
+        .map(|name| {
+            let label = if name.contains('/') {
+                name.clone()
+            } else {
+                controller_label(&name).to_owned()
+            };
+            (label, name)
+        })
+        .collect()
+}
+
 /// The groups of a study, each with its controllers' kinds, limits and durations.
 pub(crate) fn groups(results: &StudyResults) -> Vec<Group> {
     let study = &results.study;
-    let ctrl_axis = study.grid.iter().position(|g| g.key == CONTROLLER_AXIS);
     let mut groups: BTreeMap<usize, Group> = BTreeMap::new();
     for (c, cell) in results.cells.iter().enumerate() {
         let (g, ci) = (cell.group, cell.controller);
@@ -148,13 +153,6 @@ pub(crate) fn groups(results: &StudyResults) -> Vec<Group> {
             .get(ci)
             .cloned()
             .unwrap_or_default();
-        let name = if ctrl_axis.is_some() && is_controller_file(&axis) {
-            Path::new(&axis)
-                .file_stem()
-                .map_or(axis.clone(), |s| s.to_string_lossy().into_owned())
-        } else {
-            axis.clone()
-        };
         let group = groups.entry(g).or_insert_with(|| Group {
             index: g,
             keys: study
@@ -170,8 +168,8 @@ pub(crate) fn groups(results: &StudyResults) -> Vec<Group> {
         group.controllers.push(GroupController {
             cell: c,
             axis,
-            label: controller_label(&name).to_owned(),
-            id: file_safe(&name),
+            label: String::new(),
+            id: String::new(),
             kind: two_loop.map(|t| t.kind.clone()),
             fuzzy: two_loop.is_some_and(|t| t.fuzzy),
             torque_limit: two_loop.and_then(|t| t.torque_limit),
@@ -180,24 +178,10 @@ pub(crate) fn groups(results: &StudyResults) -> Vec<Group> {
     }
     let mut out: Vec<Group> = groups.into_values().collect();
     for g in &mut out {
-        // two controller files with the same stem: name them by their folder too
-        let labels: Vec<String> = g.controllers.iter().map(|c| c.label.clone()).collect();
-        for c in &mut g.controllers {
-            if labels.iter().filter(|l| **l == c.label).count() > 1 {
-                let p = Path::new(&c.axis);
-                let parent = p
-                    .parent()
-                    .and_then(Path::file_name)
-                    .map(|f| f.to_string_lossy().into_owned());
-                let stem = p
-                    .file_stem()
-                    .map_or(c.axis.clone(), |f| f.to_string_lossy().into_owned());
-                c.label = match parent {
-                    Some(d) => format!("{d}/{stem}"),
-                    None => stem,
-                };
-                c.id = file_safe(&c.label);
-            }
+        let labels = controller_labels(&g.controllers);
+        for (c, (label, name)) in g.controllers.iter_mut().zip(labels) {
+            c.id = file_safe(&name);
+            c.label = label;
         }
         // the paper's kind as the figures' name where it is unique (fixed colours)
         let kinds: Vec<Option<String>> = g.controllers.iter().map(|c| c.kind.clone()).collect();
@@ -226,6 +210,36 @@ mod tests {
         assert_eq!(short_value("/a/b/warehouse.csv"), "b/warehouse.csv");
         assert_eq!(short_value("/warehouse.csv"), "warehouse.csv");
         assert_eq!(short_value("lemniscate"), "lemniscate");
+    }
+
+    fn controller(axis: &str) -> GroupController {
+        GroupController {
+            cell: 0,
+            axis: axis.to_owned(),
+            label: String::new(),
+            id: String::new(),
+            kind: None,
+            fuzzy: false,
+            torque_limit: None,
+            duration: None,
+        }
+    }
+
+    #[test]
+    fn controllers_are_labelled_by_their_shortest_unique_suffix() {
+        let labels = |axes: &[&str]| -> Vec<(String, String)> {
+            controller_labels(&axes.iter().map(|a| controller(a)).collect::<Vec<_>>())
+        };
+        let l = labels(&["/s/a/x/pid.toml", "/s/b/x/pid.toml"]);
+        assert_eq!(l[0].0, "a/x/pid");
+        assert_eq!(l[1].0, "b/x/pid");
+        assert_ne!(file_safe(&l[0].1), file_safe(&l[1].1));
+        let l = labels(&["/s/a/pid.toml", "/s/b/fopid.toml"]);
+        assert_eq!((l[0].1.as_str(), l[1].1.as_str()), ("pid", "fopid"));
+        // a one-component name of a paper kind is shown as the paper writes it
+        assert_eq!((l[0].0.as_str(), l[1].0.as_str()), ("PID", "FOPID"));
+        let l = labels(&["pid", "/s/tuned/pid.toml"]);
+        assert_eq!((l[0].0.as_str(), l[1].0.as_str()), ("PID", "tuned/pid"));
     }
 
     #[test]
