@@ -177,7 +177,13 @@ fn tune_checks_its_outputs_before_any_evaluation() {
         fs::create_dir_all(&out).unwrap();
         fs::set_permissions(&out, fs::Permissions::from_mode(0o555)).unwrap();
         let enforced = fs::write(out.join("probe"), "").is_err();
-        if enforced {
+        // as root, permissions do not hold: /proc/self takes no new file either
+        let unwritable = if enforced {
+            Some(out.clone())
+        } else {
+            Some(Path::new("/proc/self").to_owned()).filter(|p| p.is_dir())
+        };
+        if let Some(out) = unwritable {
             let o = fractrack(&["tune", s(&file), "--out", s(&out), "--threads", "1"]);
             let e = stderr(&o);
             assert_eq!(o.status.code(), Some(1), "{e}");
