@@ -44,7 +44,7 @@ pub enum ReportError {
     NoRuns,
     /// A trajectory or controller name cannot be used (it becomes part of a file name).
     #[error(
-        "invalid {field} name {value:?}: use 1 to 64 characters from A-Z a-z 0-9 . _ - (not starting with '.')"
+        "invalid {field} name {value:?}: use 1 to 100 characters from A-Z a-z 0-9 . _ - (not starting with '.')"
     )]
     InvalidName {
         /// `trajectory` or `controller`

@@ -152,14 +152,13 @@ impl ActuatorReference {
     }
 }
 
-/// Checks that a name can be used in a file name.
+/// Checks that a name can be used as a file name as it is: one path component
+/// ([`fractrack_results::name::check_component`]) that is its own derived file name
+/// ([`fractrack_results::name::file_stem`]: ASCII letters, digits, `.`, `_`, `-`, not
+/// starting with `.`).
 pub(crate) fn check_name(field: &'static str, value: &str) -> Result<(), ReportError> {
-    let ok = !value.is_empty()
-        && value.len() <= 64
-        && !value.starts_with('.')
-        && value
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-'));
+    use fractrack_results::name::{check_component, file_stem};
+    let ok = check_component(value).is_ok() && file_stem(value, "") == value;
     if ok {
         Ok(())
     } else {
@@ -270,7 +269,7 @@ mod tests {
     fn names_are_checked() {
         assert!(check_name("trajectory", "l-shape").is_ok());
         assert!(check_name("trajectory", "fuzzy_pid.2").is_ok());
-        for bad in ["", ".hidden", "a/b", "a b", "é", &"x".repeat(65)] {
+        for bad in ["", ".hidden", "a/b", "a b", "é", "..", &"x".repeat(101)] {
             assert!(
                 matches!(
                     check_name("trajectory", bad),
