@@ -290,3 +290,38 @@ fn the_study_report_tells_controller_files_apart_by_their_paths() {
         "the label, escaped"
     );
 }
+
+#[test]
+fn fis_names_reach_csv_quoted_and_the_terminal_escaped() {
+    let dir = tempfile::tempdir().unwrap();
+    let fll = Path::new(env!("CARGO_MANIFEST_DIR")).join("fis/fuzzy-fopidf.fll");
+    let text = fs::read_to_string(&fll).unwrap();
+    // an output named with a comma and a quote: the table's header reads back as the name
+    let sys = dir.path().join("comma.fll");
+    fs::write(&sys, text.replace("k_p", "k,\"p")).unwrap();
+    let inputs = dir.path().join("in.csv");
+    fs::write(&inputs, "e_v,e_omega\n0.1,0.2\n").unwrap();
+    let o = ok(&["fis", "eval", s(&sys), "--inputs", s(&inputs)]);
+    let mut r = csv::Reader::from_reader(o.stdout.as_slice());
+    let header: Vec<String> = r.headers().unwrap().iter().map(str::to_owned).collect();
+    assert_eq!(header, ["e_v", "e_omega", "k,\"p", "k_i", "k_d"]);
+    assert_eq!(r.records().next().unwrap().unwrap().len(), 5);
+    // a control character in a name is refused, and shown escaped
+    let sys = dir.path().join("esc.fll");
+    fs::write(&sys, text.replace("e_v", "e\u{1b}[2Jv")).unwrap();
+    let o = fractrack(&["fis", "show", s(&sys)]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(e.contains("control characters") && e.contains("\\u{1b}"), "{e}");
+    assert!(!e.contains('\u{1b}'));
+    // a description holding one is shown escaped
+    let sys = dir.path().join("desc.fll");
+    fs::write(
+        &sys,
+        text.replace("Fuzzy-FOPIDF gain scheduler", "Fuzzy\u{1b}]0;title\u{7}"),
+    )
+    .unwrap();
+    let o = ok(&["fis", "show", s(&sys)]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(!out.contains('\u{1b}') && !out.contains('\u{7}'), "{out:?}");
+}

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, bail};
 use fractrack_formats::{Engine, Format, read_path, write};
 use fractrack_fuzzy::{CentroidMode, Defuzzifier, FuzzySystem, Integration, TermKind};
+use fractrack_results::escape::csv_field;
 
 /// `fractrack fis` subcommands.
 #[derive(Debug, clap::Subcommand)]
@@ -59,7 +60,8 @@ pub fn execute(cmd: FisCommand) -> anyhow::Result<()> {
         FisCommand::Eval(args) => eval(&args),
         FisCommand::Show { system } => {
             let engine = read_path(&system)?;
-            super::output::stdout(&show(&engine, &system))
+            // the terminal rule: a description cannot drive the terminal
+            super::output::stdout(&fractrack_formats::escape_controls(&show(&engine, &system)))
         }
         FisCommand::Plot { system, out } => {
             let engine = read_path(&system)?;
@@ -162,10 +164,15 @@ fn eval(args: &EvalArgs) -> anyhow::Result<()> {
 
     // the whole table is computed before anything is printed: a failing command prints
     // nothing on stdout
-    let mut table = names_in.join(",");
+    // a variable's name is a CSV field like any other (one rule: results::escape::csv_field)
+    let mut table = names_in
+        .iter()
+        .map(|n| csv_field(n))
+        .collect::<Vec<_>>()
+        .join(",");
     for n in &names_out {
         table.push(',');
-        table.push_str(n);
+        table.push_str(&csv_field(n));
     }
     table.push('\n');
     let mut line = String::new();

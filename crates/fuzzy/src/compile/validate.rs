@@ -241,8 +241,8 @@ impl Engine {
     }
 }
 
-/// A name usable in rules: not empty, not starting with a digit, without whitespace,
-/// parentheses or `#`.
+/// A name usable in rules: not empty, not starting with a digit, without whitespace, control
+/// characters (which a terminal or a table would take as its own), parentheses or `#`.
 fn check_name(what: String, name: &str) -> Result<(), FuzzyError> {
     let invalid = |reason| FuzzyError::InvalidName {
         what: what.clone(),
@@ -259,9 +259,11 @@ fn check_name(what: String, name: &str) -> Result<(), FuzzyError> {
     }
     if name
         .chars()
-        .any(|c| c.is_whitespace() || c == '(' || c == ')' || c == '#')
+        .any(|c| c.is_whitespace() || c.is_control() || c == '(' || c == ')' || c == '#')
     {
-        return Err(invalid("must not contain whitespace, parentheses or `#`"));
+        return Err(invalid(
+            "must not contain whitespace, control characters, parentheses or `#`",
+        ));
     }
     Ok(())
 }
@@ -346,4 +348,27 @@ fn check_defuzzifier(v: &OutputVariable) -> Result<(), FuzzyError> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod name_tests {
+    use super::check_name;
+
+    #[test]
+    fn names_hold_no_control_character() {
+        assert!(check_name("input".into(), "e_v").is_ok());
+        assert!(check_name("input".into(), "a.b").is_ok());
+        for bad in [
+            "a\u{1b}[31m",
+            "a\0b",
+            "a\rb",
+            "a\u{85}b",
+            "a b",
+            "a#b",
+            "",
+            "1a",
+        ] {
+            assert!(check_name("input".into(), bad).is_err(), "{bad:?}");
+        }
+    }
 }
