@@ -4,7 +4,8 @@
 //! - a TOML string: the `toml` crate's serialisation (`toml::Value::String(s).to_string()`,
 //!   or `toml::to_string` of a table), never `format!` — no rule of this module;
 //! - a TOML (or CSV, or any `#`) comment: [`one_line`], one line whatever the text holds (also a figure's title);
-//! - a CSV field: [`csv_field`], RFC 4180 quoting;
+//! - a CSV field: the `csv` crate's writer, or [`csv_field`] (the same quoting) for a table
+//!   written a field at a time;
 //! - HTML: the report's `escape_html`;
 //! - a terminal: `fractrack_formats::escape_controls`.
 
@@ -32,21 +33,38 @@ pub fn one_line(text: &str) -> String {
     out
 }
 
-/// `field` as one CSV field (RFC 4180, as the `csv` crate reads it): quoted, with its quotes
-/// doubled, when it holds a comma, a quote, a line feed or a carriage return (or begins or
-/// ends with a space), else as it is.
+/// `field` as one CSV field, quoted exactly as the `csv` crate (which writes the study's
+/// tables) quotes it: when it holds a comma, a quote, a line feed or a carriage return (its
+/// quotes doubled), else as it is — so every CSV fractrack writes follows one rule.
 ///
 /// # Example
 /// ```
 /// use fractrack_results::escape::csv_field;
 /// assert_eq!(csv_field("line"), "line");
+/// assert_eq!(csv_field(""), "");
 /// assert_eq!(csv_field("a,\"b\""), "\"a,\"\"b\"\"\"");
 /// ```
 pub fn csv_field(field: &str) -> String {
-    if field.contains([',', '"', '\n', '\r']) || field.starts_with(' ') || field.ends_with(' ') {
-        format!("\"{}\"", field.replace('"', "\"\""))
-    } else {
-        field.to_owned()
+    if field.is_empty() {
+        // (alone on a record, the csv crate writes `""`; as one field of many, nothing)
+        return String::new();
+    }
+    let mut w = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::new());
+    let written = w
+        .write_record([field])
+        .and_then(|()| w.flush().map_err(csv::Error::from))
+        .ok()
+        .and_then(|()| w.into_inner().ok())
+        .and_then(|bytes| String::from_utf8(bytes).ok());
+    match written {
+        Some(mut text) => {
+            text.pop(); // the record's terminator
+            text
+        }
+        // (writing to memory does not fail)
+        None => format!("\"{}\"", field.replace('"', "\"\"")),
     }
 }
 
@@ -64,7 +82,7 @@ mod tests {
         "a,b",
         "<script>alert(1)</script>",
         "\u{1b}[31mred",
-        " padded ",
+        "",
     ];
 
     #[test]
