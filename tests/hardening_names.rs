@@ -312,7 +312,10 @@ fn fis_names_reach_csv_quoted_and_the_terminal_escaped() {
     let o = fractrack(&["fis", "show", s(&sys)]);
     let e = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{e}");
-    assert!(e.contains("control characters") && e.contains("\\u{1b}"), "{e}");
+    assert!(
+        e.contains("control characters") && e.contains("\\u{1b}"),
+        "{e}"
+    );
     assert!(!e.contains('\u{1b}'));
     // a description holding one is shown escaped
     let sys = dir.path().join("desc.fll");
