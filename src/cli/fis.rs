@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, bail};
 use fractrack_formats::{Engine, Format, read_path, write};
 use fractrack_fuzzy::{CentroidMode, Defuzzifier, FuzzySystem, Integration, TermKind};
+use fractrack_results::escape::csv_field;
 
 /// `fractrack fis` subcommands.
 #[derive(Debug, clap::Subcommand)]
@@ -59,7 +60,8 @@ pub fn execute(cmd: FisCommand) -> anyhow::Result<()> {
         FisCommand::Eval(args) => eval(&args),
         FisCommand::Show { system } => {
             let engine = read_path(&system)?;
-            super::output::stdout(&show(&engine, &system))
+            // the terminal rule: a description cannot drive the terminal
+            super::output::stdout(&fractrack_formats::escape_controls(&show(&engine, &system)))
         }
         FisCommand::Plot { system, out } => {
             let engine = read_path(&system)?;
@@ -69,13 +71,22 @@ pub fn execute(cmd: FisCommand) -> anyhow::Result<()> {
             };
             let (_, files) = fractrack_report::write_fuzzy_figures(&engine, None, &out, &opts)
                 .with_context(|| format!("plotting {}", system.display()))?;
+            let mut listed = String::new();
             for f in &files {
-                println!("{}", f.svg.display());
+                listed += &format!("{}\n", f.svg.display());
                 if let Some(png) = &f.png {
-                    println!("{}", png.display());
+                    listed += &format!("{}\n", png.display());
+                }
+                if f.stem != f.name {
+                    // a name unfit for a file (or too long): which file holds its figure
+                    super::output::note(&format!(
+                        "note: figure {} → {}",
+                        fractrack_sim::scenario::toml_text(&toml::Value::String(f.name.clone())),
+                        f.svg.display()
+                    ));
                 }
             }
-            Ok(())
+            super::output::stdout(&listed)
         }
         FisCommand::Convert { input, output } => {
             let engine = read_path(&input)?;
@@ -153,10 +164,15 @@ fn eval(args: &EvalArgs) -> anyhow::Result<()> {
 
     // the whole table is computed before anything is printed: a failing command prints
     // nothing on stdout
-    let mut table = names_in.join(",");
+    // a variable's name is a CSV field like any other (one rule: results::escape::csv_field)
+    let mut table = names_in
+        .iter()
+        .map(|n| csv_field(n))
+        .collect::<Vec<_>>()
+        .join(",");
     for n in &names_out {
         table.push(',');
-        table.push_str(n);
+        table.push_str(&csv_field(n));
     }
     table.push('\n');
     let mut line = String::new();
