@@ -6,7 +6,8 @@
 //! | head -1`: the command's files are written before anything is printed, so it ends quietly,
 //! as `ripgrep` and `fd` do); 1 on any error, a full or closed stdout included, with the
 //! message on stderr; 130 when stopped by Ctrl-C or SIGTERM, which remove the temporaries of
-//! the files being written. No command panics on a closed or full stream.
+//! the files being written (a study stops cleanly on the first: it says how many runs are
+//! recorded and that `--resume` continues; a second stops it at once). No command panics on a closed or full stream.
 
 mod cli;
 
@@ -41,11 +42,8 @@ enum Command {
 
 fn main() -> std::process::ExitCode {
     // Ctrl-C, SIGTERM: the files being written are abandoned (their temporaries removed, the
-    // destinations as they were), exit status 130
-    let _ = ctrlc::set_handler(|| {
-        fractrack_results::writer::remove_temporaries();
-        std::process::exit(130);
-    });
+    // destinations as they were), exit status 130; a study stops cleanly on the first
+    cli::interrupt::install();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Paper(args) => cli::paper::execute(args),
@@ -58,6 +56,10 @@ fn main() -> std::process::ExitCode {
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(err) if cli::output::is_broken_pipe(&err) => std::process::ExitCode::SUCCESS,
+        Err(err) if err.is::<cli::interrupt::Interrupted>() => {
+            cli::output::note(&err.to_string());
+            std::process::ExitCode::from(cli::interrupt::EXIT_STATUS)
+        }
         Err(err) => {
             // backstop: no control character of an input reaches the terminal raw
             let text = fractrack_formats::escape_controls(&fractrack_results::error::chain_text(

@@ -235,9 +235,21 @@ fn three_shards_merge_to_the_unsharded_study_and_threads_do_not_matter() {
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("a shard is missing: run 1 is in none of"),
+        err.contains("shards missing: 1/3") && err.contains("run 1 is in none of"),
         "{err}"
     );
+    // one shard twice: named, with both places, not "missing"
+    let out = fractrack(&[
+        "study",
+        "merge",
+        s(&shards[0]),
+        s(&shards[0]),
+        "--out",
+        s(&t.path().join("bad")),
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("is given twice"), "{err}");
 }
 
 #[test]

@@ -413,3 +413,46 @@ fn resume_never_writes_through_a_planted_link() {
     assert!(!o.status.success(), "resumed into files it did not write");
     assert!(stderr(&o).contains("did not write it"), "{}", stderr(&o));
 }
+
+#[test]
+fn ctrl_c_stops_a_study_cleanly_saying_what_is_recorded_and_how_to_go_on() {
+    let t = setup(STUDY);
+    let d = t.path();
+    let child = study_cmd(d, "out", &[])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // once a few runs are recorded
+    let runs = d.join("out").join("runs.csv");
+    let start = Instant::now();
+    while std::fs::read_to_string(&runs).map_or(0, |t| t.lines().count()) < 4
+        && start.elapsed() < Duration::from_secs(60)
+    {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    signal(child.id(), "-INT");
+    let o = child.wait_with_output().unwrap();
+    no_panic(&o);
+    let e = stderr(&o);
+    if o.status.success() {
+        return; // it ended before the signal came (a fast machine)
+    }
+    assert_eq!(o.status.code(), Some(130), "{e}");
+    let recorded = std::fs::read_to_string(&runs).unwrap().lines().count() - 1;
+    assert!(
+        e.contains(&format!(
+            "interrupted: {recorded} of the 40 runs are recorded in out"
+        )),
+        "{e}"
+    );
+    assert!(
+        e.contains(&format!(
+            "`fractrack study study.toml --out out --resume` runs the other {}",
+            40 - recorded
+        )),
+        "{e}"
+    );
+    assert_eq!(litter(&d.join("out")), Vec::<PathBuf>::new());
+    ok(&study(d, "out", &["--resume"]));
+}

@@ -3,6 +3,7 @@
 pub mod common;
 pub mod fis;
 pub mod frac;
+pub mod interrupt;
 pub mod output;
 pub mod paper;
 pub mod run;

@@ -181,6 +181,7 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
             .shard(shard)
             .resume(args.resume)
             .timeseries(args.timeseries.options(None))
+            .cancel_on(super::interrupt::graceful())
             .observe(&mut bar)
             .execute()
     })?;
@@ -188,7 +189,18 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
         pool.install(|| report(&plan, stats, &out, !args.no_report))?;
     }
     if outcome.termination == StudyTermination::Interrupted {
-        anyhow::bail!("the study was interrupted: `--resume` runs the rest");
+        let (recorded, all) = outcome.recorded;
+        let shard_arg = shard.map_or(String::new(), |s| format!(" --shard {s}"));
+        return Err(super::interrupt::Interrupted(format!(
+            "interrupted: {recorded} of the {all} runs{} are recorded in {}; \
+             `fractrack study {}{shard_arg} --out {} --resume` runs the other {}",
+            shard.map_or(String::new(), |s| format!(" of shard {s}")),
+            out.display(),
+            path.display(),
+            out.display(),
+            all - recorded
+        ))
+        .into());
     }
     report_counts(shard, outcome.counts, &out);
     warn_idle_schedulers(&plan, &out)?;

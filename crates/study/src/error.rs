@@ -249,12 +249,24 @@ pub enum DirectoryError {
         /// `K/N` of `b`
         b_shard: String,
     },
-    /// No shard holds a run.
-    #[error("a shard is missing: run {run} is in none of {have}")]
+    /// No shard holds some runs.
+    #[error("shards missing: {missing} (run {run} is in none of the shards given: {have})")]
     MissingShard {
-        /// the run
+        /// the shards missing, `K/N`, comma-separated
+        missing: String,
+        /// the first run that no shard holds
         run: u64,
         /// the shards given, `DIR (K/N)`, comma-separated
         have: String,
+    },
+    /// One shard given twice.
+    #[error("shard {shard} is given twice: {first} and {second}")]
+    GivenTwice {
+        /// the shard, `K/N`
+        shard: String,
+        /// where it was given first
+        first: String,
+        /// and again
+        second: String,
     },
 }

@@ -215,6 +215,11 @@ impl<'p> Writer<'p> {
         })
     }
 
+    /// How many of the directory's runs are recorded, and how many it has in all.
+    pub fn recorded(&self) -> (u64, u64) {
+        (self.next, self.count)
+    }
+
     /// How many runs are still to be written.
     pub fn pending(&self) -> u64 {
         self.count - self.next

@@ -72,11 +72,39 @@ impl fmt::Display for Shard {
     }
 }
 
+/// How many missing shards an error lists before "…".
+const MISSING_LISTED: usize = 8;
+
+/// The least common multiple of the shards' counts `N`, or `None` beyond `u64`.
+fn period(shards: &[(String, Shard)]) -> Option<u64> {
+    fn gcd(a: u64, b: u64) -> u64 {
+        if b == 0 { a } else { gcd(b, a % b) }
+    }
+    shards
+        .iter()
+        .try_fold(1u64, |l, s| (l / gcd(l, s.1.n)).checked_mul(s.1.n))
+}
+
 /// Checks that `shards` (each with the name it is reported under, e.g. its directory) cover
-/// the runs `0 … total−1` exactly once; the error names the first run missing or covered
-/// twice, and the shards.
+/// the runs `0 … total−1` exactly once. The error names a shard given twice (and both places
+/// it was given), two shards that share a run, or every shard that is missing: as `K/N` when
+/// the shards given all have the same `N`, else as `K/L` for the runs `≡ K mod L`, `L` the
+/// least common multiple of their `N`s.
 pub fn check_cover(shards: &[(String, Shard)], total: u64) -> Result<(), StudyError> {
-    for run in 0..total {
+    for (i, b) in shards.iter().enumerate() {
+        if let Some(a) = shards[..i].iter().find(|a| a.1 == b.1) {
+            return Err(DirectoryError::GivenTwice {
+                shard: b.1.to_string(),
+                first: a.0.clone(),
+                second: b.0.clone(),
+            }
+            .into());
+        }
+    }
+    // which shards hold a run depends only on the run modulo the period: one period suffices
+    let l = period(shards).unwrap_or(total);
+    let mut missing = Vec::new();
+    for run in 0..total.min(l) {
         let mut owner: Option<&(String, Shard)> = None;
         for s in shards {
             if s.1.contains(run) {
@@ -94,18 +122,38 @@ pub fn check_cover(shards: &[(String, Shard)], total: u64) -> Result<(), StudyEr
             }
         }
         if owner.is_none() {
-            let have: Vec<String> = shards
-                .iter()
-                .map(|s| format!("{} ({})", s.0, s.1))
-                .collect();
-            return Err(DirectoryError::MissingShard {
-                run,
-                have: have.join(", "),
-            }
-            .into());
+            missing.push(run);
         }
     }
-    Ok(())
+    if missing.is_empty() {
+        return Ok(());
+    }
+    let n = match shards.first() {
+        Some(first) if shards.iter().all(|s| s.1.n == first.1.n) => first.1.n,
+        _ => l,
+    };
+    let mut listed: Vec<String> = missing
+        .iter()
+        .take(MISSING_LISTED)
+        .map(|k| format!("{k}/{n}"))
+        .collect();
+    if missing.len() > MISSING_LISTED {
+        listed.push(format!("… ({} in all)", missing.len()));
+    }
+    let have: Vec<String> = shards
+        .iter()
+        .map(|s| format!("{} ({})", s.0, s.1))
+        .collect();
+    Err(DirectoryError::MissingShard {
+        missing: listed.join(", "),
+        run: missing[0],
+        have: if have.is_empty() {
+            "none".to_owned()
+        } else {
+            have.join(", ")
+        },
+    }
+    .into())
 }
 
 #[cfg(test)]
@@ -134,8 +182,27 @@ mod tests {
         let e = check_cover(&[sh("a", "0/2"), sh("b", "1/4")], 10).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "a shard is missing: run 3 is in none of a (0/2), b (1/4)"
+            "shards missing: 3/4 (run 3 is in none of the shards given: a (0/2), b (1/4))"
         );
+        // one N: the missing indexes by name
+        let e = check_cover(&[sh("s1", "1/4")], 10).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "shards missing: 0/4, 2/4, 3/4 (run 0 is in none of the shards given: s1 (1/4))"
+        );
+        // a shard given twice is named with both places
+        let e = check_cover(&[sh("s1", "1/2"), sh("again/s1", "1/2")], 10).unwrap_err();
+        assert_eq!(e.to_string(), "shard 1/2 is given twice: s1 and again/s1");
+        // many missing: listed up to a bound
+        let e = check_cover(&[sh("a", "0/20")], 100)
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("shards missing: 1/20, 2/20, "), "{e}");
+        assert!(e.contains("… (19 in all)"), "{e}");
+        // a study of fewer runs than shards: only the shards that hold a run are needed
+        check_cover(&[sh("a", "0/4"), sh("b", "1/4")], 2).unwrap();
+        // a huge study is checked over one period, not run by run
+        check_cover(&[sh("a", "0/2"), sh("b", "1/2")], u64::MAX).unwrap();
         let e = check_cover(&[sh("a", "0/2"), sh("b", "0/4"), sh("c", "1/2")], 10).unwrap_err();
         assert_eq!(
             e.to_string(),

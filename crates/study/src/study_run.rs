@@ -59,6 +59,9 @@ pub struct StudyOutcome<'p> {
     pub termination: StudyTermination,
     /// the whole study's statistics (`None` for a shard or an interrupted study)
     pub stats: Option<StudyStats<'p>>,
+    /// how many of the directory's runs (the shard's, for a shard) are recorded now, and how
+    /// many it has in all
+    pub recorded: (u64, u64),
     /// the exclusive use of the directory
     _lock: DirLock,
 }
@@ -187,6 +190,7 @@ impl<'a> StudyRun<'a> {
                 }
             },
         )?;
+        let recorded = writer.recorded();
         drop(writer);
         if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
             termination = StudyTermination::Interrupted;
@@ -202,6 +206,7 @@ impl<'a> StudyRun<'a> {
             counts,
             termination,
             stats,
+            recorded,
             _lock: lock,
         })
     }
@@ -217,12 +222,17 @@ impl<'a> StudyRun<'a> {
         let (plan, out) = (self.plan, self.dir);
         let lock = DirLock::acquire(out)?;
         // (the directory itself given as a shard is refused by the merge, naming it)
-        let out_path = std::fs::canonicalize(out).ok();
-        let _shard_locks = shards
-            .iter()
-            .filter(|s| std::fs::canonicalize(s).ok() != out_path)
-            .map(|s| DirLock::acquire(s))
-            .collect::<Result<Vec<_>, _>>()?;
+        // (and a shard given twice is locked once, then refused naming both places)
+        let mut seen = vec![std::fs::canonicalize(out).ok()];
+        let mut _shard_locks = Vec::new();
+        for s in shards {
+            let path = std::fs::canonicalize(s).ok();
+            if path.is_some() && seen.contains(&path) {
+                continue;
+            }
+            seen.push(path);
+            _shard_locks.push(DirLock::acquire(s)?);
+        }
         let merged = output::merge(plan, shards, out)?;
         if self.timeseries.format.is_none() {
             // the representative runs in the format the shards' runs were written in
@@ -245,6 +255,7 @@ impl<'a> StudyRun<'a> {
             counts: merged.counts,
             termination: StudyTermination::Finished,
             stats: Some(stats),
+            recorded: (plan.len(), plan.len()),
             _lock: lock,
         })
     }

@@ -199,7 +199,10 @@ fn refusals_name_the_shards() {
     let e = merge(&["a", "other"]);
     assert!(e.contains("other belongs to another study"), "{e}");
     let e = merge(&["a"]);
-    assert!(e.contains("a shard is missing: run 1 is in none of"), "{e}");
+    assert!(
+        e.contains("shards missing: 1/") && e.contains("run 1 is in none of"),
+        "{e}"
+    );
     let e = merge(&["a", "b", "c"]);
     assert!(
         e.contains("shards overlap: run 1 is in both") && e.contains("(shard 1/4)"),
