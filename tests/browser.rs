@@ -11,7 +11,8 @@
 //!
 //! Without `FRACTRACK_BROWSER_REPORT` it checks a report generated from the synthetic
 //! comparison with the paper's scheduler pictures and the animations. The screenshots are kept
-//! in `FRACTRACK_BROWSER_SHOTS` (default: a temporary directory, printed).
+//! in `FRACTRACK_BROWSER_SHOTS` (default: `target/tmp/browser-shots`, cargo's directory for
+//! integration tests' files, replaced at each run; printed).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -149,8 +150,16 @@ fn report_renders_in_headless_chromium() {
         Some(p) => PathBuf::from(p),
         None => sample_report(work.path()),
     };
-    let shots = std::env::var_os("FRACTRACK_BROWSER_SHOTS")
-        .map_or_else(|| work.path().join("shots"), PathBuf::from);
+    // under the build's own directory for test files (cargo's CARGO_TARGET_TMPDIR), never a
+    // fixed path in the system's temporary directory that another user could plant
+    let shots = std::env::var_os("FRACTRACK_BROWSER_SHOTS").map_or_else(
+        || PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("browser-shots"),
+        PathBuf::from,
+    );
+    if std::env::var_os("FRACTRACK_BROWSER_SHOTS").is_none() {
+        // the last run's shots only
+        let _ = std::fs::remove_dir_all(&shots);
+    }
     std::fs::create_dir_all(&shots).unwrap();
     let html = std::fs::read_to_string(&report).unwrap();
 
@@ -254,13 +263,4 @@ fn report_renders_in_headless_chromium() {
         figures.len(),
         shots.display()
     );
-    if std::env::var_os("FRACTRACK_BROWSER_SHOTS").is_none() {
-        // keep them for a look when the directory was temporary
-        let keep = std::env::temp_dir().join("fractrack-browser-shots");
-        let _ = std::fs::create_dir_all(&keep);
-        for e in std::fs::read_dir(&shots).unwrap().flatten() {
-            let _ = std::fs::copy(e.path(), keep.join(e.file_name()));
-        }
-        println!("copied to {}", keep.display());
-    }
 }
