@@ -539,3 +539,18 @@ fn integrator_text(spec: &fractrack_sim::run::IntegratorChoice) -> String {
         ),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    /// The paper report's actuator reference names the simulated robot's wheel and the limits
+    /// profile's τ_max as the simulator defines them (the report crate cannot see them).
+    #[test]
+    fn the_actuator_reference_says_which_figure_of_the_drive_is_which() {
+        let text = fractrack_report::ActuatorReference::pioneer_3dx().source;
+        let r = fractrack_sim::plant::RobotParams::default().wheel_radius;
+        let tau = fractrack_sim::scenario::pioneer_3dx::TORQUE_MAX;
+        assert!(text.contains(&format!("wheel is r = {r} m")), "{text}");
+        assert!(text.contains(&format!("rounded to {tau:.1} N·m")), "{text}");
+        assert!(text.contains("r = 0.0975 m"), "{text}");
+    }
+}

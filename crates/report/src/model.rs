@@ -139,7 +139,11 @@ impl ActuatorReference {
                  23 kg, which would give {alt:.2} N·m. No torque rating of the Pioneer's \
                  gearmotors was found, so no stall torque is assumed; the short-time (stall) \
                  torque is expected to be higher than this figure. The paper's simulation \
-                 has no actuator limit.",
+                 has no actuator limit. Two figures of one drive: this reference describes \
+                 the real robot, so it uses the real wheel (r = {r} m); the simulated robot \
+                 is the paper's model, whose wheel is r = 0.095 m (docs/model.md §9), and \
+                 the limits profile `pioneer-3dx` (docs/realistic.md §1) takes this \
+                 figure rounded to 3.0 N·m as its τ_max.",
                 m = Self::P3DX_MASS,
                 p = Self::P3DX_PAYLOAD,
                 g = Self::P3DX_MAX_GRADE * 100.0,

@@ -167,6 +167,7 @@ impl<'a> StudyRun<'a> {
         F: Fn(&RunSpec) -> RunResult + Sync,
     {
         let plan = self.plan;
+        create_dir(self.dir)?;
         let lock = DirLock::acquire(self.dir)?;
         let format = runs_format(plan, &self.timeseries);
         let mut writer = Writer::open_as(plan, self.dir, self.shard, self.resume, format)?;
@@ -220,6 +221,7 @@ impl<'a> StudyRun<'a> {
     /// refused merge changes nothing.
     pub fn merge(mut self, shards: &[PathBuf]) -> Result<StudyOutcome<'a>, StudyError> {
         let (plan, out) = (self.plan, self.dir);
+        create_dir(out)?;
         let lock = DirLock::acquire(out)?;
         // (the directory itself given as a shard is refused by the merge, naming it)
         // (and a shard given twice is locked once, then refused naming both places)
@@ -269,4 +271,10 @@ impl<'a> StudyRun<'a> {
             finish(self.plan, self.dir, &self.timeseries)
         }
     }
+}
+
+/// Creates `dir` (and its parents) if it is not there.
+fn create_dir(dir: &Path) -> Result<(), StudyError> {
+    std::fs::create_dir_all(dir)
+        .map_err(|source| fractrack_results::writer::WriteError::new(dir, source).into())
 }
