@@ -9,6 +9,11 @@
 //! | `loguniform` | `0 < low < high`      | `exp(ln low + (ln high − ln low)·u)`                   | 1        |
 //! | `choice`     | `values` (non-empty)  | `values[⌊u·len⌋]`                                      | 1        |
 //!
+//! Every draw is finite: a distribution that can draw a non-finite value is refused when the
+//! study file is read ([`Distribution::check_finite`]), e.g. a `uniform` whose `high − low`
+//! overflows, a `normal` whose `sd` is so large that `mean ± 8.6·sd` overflows, a
+//! `loguniform` whose `high` is so near `f64::MAX` that `exp` of its logarithm overflows.
+//!
 //! On an integer scenario key (`sensing.counts_per_rev`, `simulation.output_every`,
 //! `controller.gl_memory`, `simulation.integrator.substeps`, …) a `uniform`, `normal` or
 //! `loguniform` draw is rounded to the nearest integer, halves away from zero
@@ -49,19 +54,68 @@ pub enum Distribution {
     },
 }
 
+/// The largest uniform number the draw generator gives ([`SplitMix64::next_f64`]): `1 − 2⁻⁵³`.
+pub const U_MAX: f64 = 1.0 - 1.0 / (1u64 << 53) as f64;
+
 impl Distribution {
-    /// Draws one value (consuming the table's number of uniforms from `rng`).
-    pub fn draw(&self, rng: &mut SplitMix64) -> toml::Value {
+    /// The draw of a `uniform`, `normal` or `loguniform` from the uniforms `u1` (and `u2`, the
+    /// normal's second); `None` for a `choice`.
+    fn continuous(&self, u1: f64, u2: f64) -> Option<f64> {
         match self {
-            Self::Uniform { low, high } => toml::Value::Float(low + (high - low) * rng.next_f64()),
+            Self::Uniform { low, high } => Some(low + (high - low) * u1),
             Self::Normal { mean, sd } => {
-                let (u1, u2) = (rng.next_f64(), rng.next_f64());
                 let radius = (-2.0 * (1.0 - u1).ln()).sqrt();
-                toml::Value::Float(mean + sd * radius * (core::f64::consts::TAU * u2).cos())
+                Some(mean + sd * radius * (core::f64::consts::TAU * u2).cos())
             }
             Self::LogUniform { low, high } => {
                 let (a, b) = (low.ln(), high.ln());
-                toml::Value::Float((a + (b - a) * rng.next_f64()).exp())
+                Some((a + (b - a) * u1).exp())
+            }
+            Self::Choice { .. } => None,
+        }
+    }
+
+    /// Whether every draw is finite: each draw is monotone in its uniforms, so the draws at
+    /// the generator's extremes (`u = 0` and [`U_MAX`], and `cos(2πu₂) = ±1` for a normal)
+    /// bound them all. The error says which draw is not finite and what to change.
+    pub fn check_finite(&self) -> Result<(), String> {
+        for (u1, u2) in [(0.0, 0.0), (0.0, 0.5), (U_MAX, 0.0), (U_MAX, 0.5)] {
+            let Some(x) = self.continuous(u1, u2) else {
+                return Ok(());
+            };
+            if !x.is_finite() {
+                return Err(match self {
+                    Self::Uniform { .. } => format!(
+                        "high − low overflows: the draws low + (high − low)·u would be {} \
+                         (every run would fail); narrow the range",
+                        fractrack_sim::number(x)
+                    ),
+                    Self::Normal { .. } => format!(
+                        "the draws mean + sd·√(−2 ln(1 − u₁))·cos(2πu₂) reach {} (mean ± \
+                         8.6·sd overflows; every run would fail); lower sd",
+                        fractrack_sim::number(x)
+                    ),
+                    _ => format!(
+                        "the draws exp(U(ln low, ln high)) reach {} (every run would fail); \
+                         lower high",
+                        fractrack_sim::number(x)
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Draws one value (consuming the table's number of uniforms from `rng`).
+    pub fn draw(&self, rng: &mut SplitMix64) -> toml::Value {
+        match self {
+            Self::Uniform { .. } | Self::LogUniform { .. } => {
+                let u = rng.next_f64();
+                toml::Value::Float(self.continuous(u, 0.0).unwrap_or(f64::NAN))
+            }
+            Self::Normal { .. } => {
+                let (u1, u2) = (rng.next_f64(), rng.next_f64());
+                toml::Value::Float(self.continuous(u1, u2).unwrap_or(f64::NAN))
             }
             Self::Choice { values } => {
                 let u = rng.next_f64();
@@ -98,6 +152,34 @@ pub fn to_integer(v: toml::Value) -> toml::Value {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn draws_that_cannot_be_finite_are_refused() {
+        let uniform = |low, high| Distribution::Uniform { low, high };
+        let e = uniform(-1.7e308, 1.7e308).check_finite().unwrap_err();
+        assert!(e.starts_with("high − low overflows"), "{e}");
+        assert!(uniform(-8e307, 8e307).check_finite().is_ok());
+        assert!(uniform(0.9, 1.1).check_finite().is_ok());
+        let normal = |mean, sd| Distribution::Normal { mean, sd };
+        let e = normal(0.0, 1e308).check_finite().unwrap_err();
+        assert!(e.contains("lower sd"), "{e}");
+        assert!(normal(1.79e308, 1e307).check_finite().is_err());
+        assert!(normal(1e308, 1e306).check_finite().is_ok());
+        assert!(normal(0.0, 1e307).check_finite().is_ok());
+        assert!(normal(0.0, 0.0).check_finite().is_ok());
+        let log = |low, high| Distribution::LogUniform { low, high };
+        // exp(ln high) with high ≤ f64::MAX stays finite: a loguniform always draws finite
+        assert!(log(5e-324, f64::MAX).check_finite().is_ok());
+        assert!(log(250.0, 1000.0).check_finite().is_ok());
+        let choice = Distribution::Choice {
+            values: vec![toml::Value::Float(1.0)],
+        };
+        assert!(choice.check_finite().is_ok());
+        // the extremes bound every draw: the largest uniform gives a draw below high
+        let d = uniform(-8e307, 8e307);
+        let top = d.continuous(U_MAX, 0.0).unwrap();
+        assert!(top.is_finite() && top < 8e307, "{top}");
+    }
 
     #[test]
     fn integer_rounding_is_to_nearest_halves_away_from_zero() {

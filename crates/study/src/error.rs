@@ -44,6 +44,36 @@ pub enum StudyError {
         #[source]
         source: Box<SimError>,
     },
+    /// A grid with more cells than a study may have ([`crate::study_file::MAX_CELLS`]),
+    /// counted from the axes' lengths before any cell is built.
+    #[error("{origin}: [grid] has {count} cells ({axes}), more than the {limit} a study may have")]
+    TooManyCells {
+        /// the study file
+        origin: String,
+        /// each grid key with its number of values, `key (n values) × …`
+        axes: String,
+        /// the number of cells (`more than 2⁶⁴` when it does not fit in 64 bits)
+        count: String,
+        /// the limit
+        limit: u64,
+    },
+    /// More runs (cells × replicates) than a study may have ([`crate::study_file::MAX_RUNS`]).
+    #[error(
+        "{origin}: {cells} cells × [study] replicates = {replicates} is {count} runs, more \
+         than the {limit} a study may have"
+    )]
+    TooManyRuns {
+        /// the study file
+        origin: String,
+        /// the number of grid cells
+        cells: u64,
+        /// `[study] replicates`
+        replicates: u64,
+        /// the number of runs (`more than 2⁶⁴` when it does not fit in 64 bits)
+        count: String,
+        /// the limit
+        limit: u64,
+    },
     /// `--shard K/N` is malformed.
     #[error("--shard {value}: {message}")]
     Shard {

@@ -125,6 +125,9 @@ impl Plan {
     /// Checks every cell of `study` (see the module docs) and returns the plan, or the first
     /// mistake, naming its key and value.
     pub fn new(study: StudyFile) -> Result<Self, StudyError> {
+        // counted from the lists' lengths before any cell is built (the file's check, again
+        // for a study made in code)
+        study.check_size()?;
         let origin = study.path.display().to_string();
         let (base, base_seed) = base_table(&study, &origin)?;
         let sets_seed_key = study.grid.iter().any(|g| g.key == SEED_KEY)

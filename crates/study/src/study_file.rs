@@ -41,6 +41,17 @@ pub use fractrack_results::study::{
     CONTROLLER_AXIS, TRAJECTORY_AXIS, Timeseries, is_controller_file,
 };
 
+/// The most grid cells a study may have (the product of the `[grid]` lists' lengths, the
+/// `trajectory` and `controller` axes included): every cell's scenario is built and kept
+/// before the first run, so the count is checked first, from the lengths alone. It bounds
+/// each grid list's length too.
+pub const MAX_CELLS: u64 = 100_000;
+
+/// The most runs a study may have (cells × `[study] replicates`); it bounds `replicates`
+/// too. Runs are made one at a time, so this bounds the run numbers and the tables, not the
+/// memory.
+pub const MAX_RUNS: u64 = 1_000_000_000;
+
 /// One `[grid]` key with its values, in file order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GridKey {
@@ -88,8 +99,9 @@ pub struct StudyFile {
     pub random: Vec<RandomKey>,
 }
 
-/// A key in file order: where it starts, its dotted name, its value.
-type Leaf = (usize, String, toml::Value);
+/// A key in file order: where it starts, its dotted name, its spelling in the file (`a.b`,
+/// `"a.b"`, …: one dotted name may be written several ways), its value.
+type Leaf = (usize, String, String, toml::Value);
 
 impl StudyFile {
     /// Reads and checks a study file; `metric_keys` are the keys `rank_by` may name.
@@ -169,21 +181,53 @@ impl StudyFile {
         if let Some(t) = section("grid")? {
             grid_keys(&mut study, t, &key_err)?;
         }
+        study.check_size()?;
         if let Some(t) = section("random")? {
             random_keys(&mut study, t, &key_err)?;
-        }
-        let total = study.cells().checked_mul(study.replicates);
-        if total.is_none_or(|n| n > u64::MAX / 2) {
-            return Err(key_err(
-                "[study] replicates".to_owned(),
-                &toml::Value::Integer(study.replicates as i64),
-                "cells × replicates is too many runs".to_owned(),
-            ));
         }
         Ok(study)
     }
 
-    /// The number of grid cells (the product of the grid lists' lengths; 1 without a grid).
+    /// Checks the study's size from the grid lists' lengths and `replicates`, with checked
+    /// arithmetic and before any cell is built: at most [`MAX_CELLS`] cells and [`MAX_RUNS`]
+    /// runs; the error names every grid key with its length, and the count.
+    pub fn check_size(&self) -> Result<(), StudyError> {
+        let origin = self.path.display().to_string();
+        let count =
+            |n: Option<u64>| n.map_or_else(|| format!("more than {}", u64::MAX), |n| n.to_string());
+        let cells = self.grid.iter().try_fold(1u64, |n, g| {
+            n.checked_mul(u64::try_from(g.values.len()).ok()?)
+        });
+        if cells.is_none_or(|n| n > MAX_CELLS) {
+            let axes = self
+                .grid
+                .iter()
+                .map(|g| format!("{} ({} values)", g.key, g.values.len()))
+                .collect::<Vec<_>>()
+                .join(" × ");
+            return Err(StudyError::TooManyCells {
+                origin,
+                axes,
+                count: count(cells),
+                limit: MAX_CELLS,
+            });
+        }
+        let cells = cells.unwrap_or(u64::MAX);
+        let runs = cells.checked_mul(self.replicates);
+        if runs.is_none_or(|n| n > MAX_RUNS) {
+            return Err(StudyError::TooManyRuns {
+                origin,
+                cells,
+                replicates: self.replicates,
+                count: count(runs),
+                limit: MAX_RUNS,
+            });
+        }
+        Ok(())
+    }
+
+    /// The number of grid cells (the product of the grid lists' lengths; 1 without a grid;
+    /// saturating, though a checked study has at most [`MAX_CELLS`]).
     pub fn cells(&self) -> u64 {
         self.grid
             .iter()
@@ -333,29 +377,36 @@ fn absolute(dir: &Path, p: &str) -> PathBuf {
 /// itself a leaf (a `[random]` distribution).
 fn collect_leaves(
     t: &toml_edit::Table,
-    prefix: &str,
+    prefix: (&str, &str),
     stop: &dyn Fn(&toml::Table) -> bool,
     out: &mut Vec<Leaf>,
 ) {
     let start = out.len();
     for (k, item) in t.iter() {
-        let name = if prefix.is_empty() {
-            k.to_owned()
+        let written = t
+            .key(k)
+            .map_or_else(|| k.to_owned(), |key| key.display_repr().trim().to_owned());
+        let (name, spelling) = if prefix.0.is_empty() {
+            (k.to_owned(), written)
         } else {
-            format!("{prefix}.{k}")
+            (
+                format!("{}.{k}", prefix.0),
+                format!("{}.{written}", prefix.1),
+            )
         };
         let pos = item_span(t, k, item);
         let Some(v) = item_value(item) else { continue };
+        let here = (name.as_str(), spelling.as_str());
         match &v {
             toml::Value::Table(inner) if !stop(inner) => match item {
-                toml_edit::Item::Table(sub) => collect_leaves(sub, &name, stop, out),
+                toml_edit::Item::Table(sub) => collect_leaves(sub, here, stop, out),
                 toml_edit::Item::Value(toml_edit::Value::InlineTable(sub)) => {
                     let sub = sub.clone().into_table();
-                    collect_leaves(&sub, &name, stop, out)
+                    collect_leaves(&sub, here, stop, out)
                 }
-                _ => out.push((pos, name, v)),
+                _ => out.push((pos, name, spelling, v)),
             },
-            _ => out.push((pos, name, v)),
+            _ => out.push((pos, name, spelling, v)),
         }
     }
     out[start..].sort_by_key(|l| l.0);
@@ -539,9 +590,13 @@ fn study_keys(
                 Some(s) if s >= 0 => study.seed = s as u64,
                 _ => return Err(bad("must be an integer ≥ 0")),
             },
-            "replicates" => match v.as_integer() {
-                Some(r) if r >= 1 => study.replicates = r as u64,
-                _ => return Err(bad("must be an integer ≥ 1")),
+            "replicates" => match v.as_integer().and_then(|r| u64::try_from(r).ok()) {
+                Some(r) if (1..=MAX_RUNS).contains(&r) => study.replicates = r,
+                _ => {
+                    return Err(bad(&format!(
+                        "must be an integer from 1 to {MAX_RUNS} (the most runs a study may have)"
+                    )));
+                }
             },
             "rank_by" => match v.as_str().and_then(Metric::named) {
                 Some(m) => study.rank_by = *m,
@@ -591,10 +646,14 @@ fn grid_keys(
 ) -> Result<(), StudyError> {
     let dir = study.dir.clone();
     let mut leaves = Vec::new();
-    collect_leaves(t, "", &|_| false, &mut leaves);
-    for (_, key, v) in leaves {
+    collect_leaves(t, ("", ""), &|_| false, &mut leaves);
+    let mut spellings: Vec<String> = Vec::new();
+    for (_, key, spelling, v) in leaves {
         let k = format!("[grid] {key}");
         let bad = |m: &str| key_err(k.clone(), &v, m.to_owned());
+        if let Some(i) = study.grid.iter().position(|g| g.key == key) {
+            return Err(bad(&same_key(&spellings[i], &spelling, &key)));
+        }
         let toml::Value::Array(values) = &v else {
             return Err(bad("must be a list of values"));
         };
@@ -602,8 +661,15 @@ fn grid_keys(
             return Err(bad("is an empty list: give at least one value"));
         }
         let values = values.clone();
-        for (i, x) in values.iter().enumerate() {
-            if values[..i].contains(x) {
+        // distinct, in linear time (a list may be long): by the value's TOML text, with
+        // -0.0 the same value as 0.0 (as `==` has it)
+        let mut seen = std::collections::HashSet::with_capacity(values.len());
+        for x in &values {
+            let text = match x {
+                toml::Value::Float(f) if *f == 0.0 => toml_text(&toml::Value::Float(0.0)),
+                other => toml_text(other),
+            };
+            if !seen.insert(text) {
                 return Err(bad(&format!("lists {} twice", toml_text(x))));
             }
         }
@@ -624,8 +690,18 @@ fn grid_keys(
         }
         let values = values.iter().map(|x| written(&dir, &key, x)).collect();
         study.grid.push(GridKey { key, values });
+        spellings.push(spelling);
     }
     Ok(())
+}
+
+/// The message of a key given twice: TOML's dotted `a.b`, quoted `"a.b"`, `[grid.a] b` and
+/// `a = { b = … }` all name the scenario key `a.b`, so they are one key of the study.
+fn same_key(first: &str, second: &str, key: &str) -> String {
+    format!(
+        "{second} and {first} are the same key (the scenario key {key}, however the dots are \
+         written): give it once"
+    )
 }
 
 /// `[random]`: each key a distribution, none an axis or a `[grid]` key.
@@ -637,9 +713,13 @@ fn random_keys(
     let dir = study.dir.clone();
     let mut leaves = Vec::new();
     let is_dist = |t: &toml::Table| t.contains_key("dist");
-    collect_leaves(t, "", &is_dist, &mut leaves);
-    for (_, key, v) in leaves {
+    collect_leaves(t, ("", ""), &is_dist, &mut leaves);
+    let mut spellings: Vec<String> = Vec::new();
+    for (_, key, spelling, v) in leaves {
         let k = format!("[random] {key}");
+        if let Some(i) = study.random.iter().position(|r| r.key == key) {
+            return Err(key_err(k, &v, same_key(&spellings[i], &spelling, &key)));
+        }
         if key == TRAJECTORY_AXIS || key == CONTROLLER_AXIS {
             return Err(key_err(
                 k,
@@ -650,13 +730,15 @@ fn random_keys(
         if study.grid.iter().any(|g| g.key == key) {
             return Err(key_err(k, &v, "is also a [grid] key".to_owned()));
         }
-        let dist = match parse_distribution(&v).map_err(|m| key_err(k.clone(), &v, m))? {
+        let parsed = parse_distribution(&v).and_then(|d| d.check_finite().map(|()| d));
+        let dist = match parsed.map_err(|m| key_err(k.clone(), &v, m))? {
             Distribution::Choice { values } => Distribution::Choice {
                 values: values.iter().map(|x| written(&dir, &key, x)).collect(),
             },
             other => other,
         };
         study.random.push(RandomKey { key, dist });
+        spellings.push(spelling);
     }
     Ok(())
 }
@@ -763,7 +845,7 @@ mod tests {
             ),
             (
                 "[study]\nreplicates = 0\n",
-                "[study] replicates = 0: must be an integer ≥ 1",
+                "[study] replicates = 0: must be an integer from 1 to 1000000000",
             ),
             (
                 "[study]\nrank_by = \"iea\"\n",
@@ -789,6 +871,10 @@ mod tests {
             (
                 "[grid]\n\"robot.mass\" = [1.0, 1.0]\n",
                 "[grid] robot.mass = [1.0, 1.0]: lists 1.0 twice",
+            ),
+            (
+                "[grid]\n\"robot.mass\" = [0.0, 2.0, -0.0]\n",
+                "[grid] robot.mass = [0.0, 2.0, -0.0]: lists -0.0 twice",
             ),
             (
                 "[grid]\ncontroller = [3]\n",
@@ -841,6 +927,133 @@ mod tests {
             assert!(e.contains(want), "{text:?}\n  gave {e}\n  want …{want}…");
             assert!(e.starts_with("/tmp/studies/s.toml: "), "{e}");
         }
+    }
+
+    /// A grid of `axes` keys of `len` values each.
+    fn big_grid(axes: usize, len: usize) -> String {
+        let mut text = String::from("[grid]\n");
+        for a in 0..axes {
+            let values: Vec<String> = (0..len).map(|i| i.to_string()).collect();
+            text += &format!("\"k{a}.x\" = [{}]\n", values.join(", "));
+        }
+        text
+    }
+
+    #[test]
+    fn grids_are_counted_from_their_lengths_before_any_cell_is_built() {
+        // 10¹⁸ cells: refused at once, naming every axis with its length and the count
+        let e = err(&big_grid(6, 1000));
+        assert!(
+            e.contains(
+                "[grid] has 1000000000000000000 cells (k0.x (1000 values) × k1.x (1000 values) \
+                 × k2.x (1000 values) × k3.x (1000 values) × k4.x (1000 values) × k5.x (1000 \
+                 values)), more than the 100000 a study may have"
+            ),
+            "{e}"
+        );
+        // 10²¹ cells do not fit in 64 bits: still the grid that is blamed, not `replicates`
+        let e = err(&big_grid(7, 1000));
+        assert!(
+            e.contains("[grid] has more than 18446744073709551615 cells (k0.x (1000 values)"),
+            "{e}"
+        );
+        assert!(!e.contains("replicates"), "{e}");
+        // the limit itself is a study; one more cell is not
+        assert_eq!(
+            parse(&big_grid(1, MAX_CELLS as usize)).unwrap().cells(),
+            MAX_CELLS
+        );
+        let e = err(&big_grid(1, MAX_CELLS as usize + 1));
+        assert!(
+            e.contains("[grid] has 100001 cells (k0.x (100001 values))"),
+            "{e}"
+        );
+        // cells × replicates beyond the run limit names both and the count
+        let text = format!("[study]\nreplicates = {MAX_RUNS}\n{}", big_grid(1, 2));
+        let e = err(&text);
+        assert!(
+            e.contains(
+                "2 cells × [study] replicates = 1000000000 is 2000000000 runs, more than the \
+                 1000000000 a study may have"
+            ),
+            "{e}"
+        );
+        let e = err(&format!("[study]\nreplicates = {}\n", MAX_RUNS + 1));
+        assert!(
+            e.contains("[study] replicates = 1000000001: must be an integer from 1 to 1000000000"),
+            "{e}"
+        );
+        assert_eq!(
+            parse("[study]\nreplicates = 1000000000\n").unwrap().runs(),
+            MAX_RUNS
+        );
+    }
+
+    #[test]
+    fn a_key_written_twice_with_other_dots_is_refused_naming_both_spellings() {
+        for (text, want) in [
+            (
+                "[grid]\n\"robot.mass\" = [1.0]\nrobot.mass = [2.0]\n",
+                "[grid] robot.mass = [2.0]: robot.mass and \"robot.mass\" are the same key (the \
+                 scenario key robot.mass",
+            ),
+            (
+                "[grid]\nrobot.mass = [1.0]\n\"robot.mass\" = [2.0]\n",
+                "\"robot.mass\" and robot.mass are the same key",
+            ),
+            (
+                "[grid]\n\"robot.mass\" = [1.0]\nrobot = { mass = [2.0] }\n",
+                "robot.mass and \"robot.mass\" are the same key",
+            ),
+            (
+                "[grid]\n\"robot.mass\" = [1.0]\n[grid.robot]\nmass = [2.0]\n",
+                "robot.mass and \"robot.mass\" are the same key",
+            ),
+            (
+                "[random]\n\"robot.mass\" = { dist = \"uniform\", low = 1.0, high = 2.0 }\n\
+                 robot.mass = { dist = \"uniform\", low = 3.0, high = 4.0 }\n",
+                "[random] robot.mass = { dist = \"uniform\", low = 3.0, high = 4.0 }: robot.mass \
+                 and \"robot.mass\" are the same key",
+            ),
+            (
+                "[grid]\nrobot.mass = [1.0]\n[random]\n\"robot.mass\" = { dist = \"uniform\", \
+                 low = 3.0, high = 4.0 }\n",
+                "is also a [grid] key",
+            ),
+        ] {
+            let e = err(text);
+            assert!(e.contains(want), "{text:?}\n  gave {e}\n  want …{want}…");
+        }
+        // one spelling per key: the written study.toml reads back as the same study
+        let s = parse(
+            "[grid]\nrobot.mass = [1.0, 2.0]\n\"controller.torque_limit\" = [3.0]\n\
+             [random]\nrobot.initial.y = { dist = \"normal\", mean = 0.0, sd = 0.1 }\n",
+        )
+        .unwrap();
+        let again = parse(&s.filled_toml()).unwrap();
+        assert_eq!(again, s);
+        assert!(s.same_study(&s.filled_toml(), Path::new("/tmp/studies/study.toml")));
+    }
+
+    #[test]
+    fn a_distribution_whose_draws_cannot_be_finite_is_refused() {
+        for (dist, want) in [
+            (
+                "{ dist = \"uniform\", low = -1.7e308, high = 1.7e308 }",
+                "high − low overflows: the draws low + (high − low)·u would be",
+            ),
+            (
+                "{ dist = \"normal\", mean = 0.0, sd = 1e308 }",
+                "mean ± 8.6·sd overflows",
+            ),
+        ] {
+            let e = err(&format!("[random]\n\"robot.mass\" = {dist}\n"));
+            assert!(e.contains("[random] robot.mass = {"), "{e}");
+            assert!(e.contains(want), "{dist}: {e}");
+        }
+        // a loguniform's draws stay within [low, high], however wide
+        let wide = "{ dist = \"loguniform\", low = 5e-324, high = 1.7976931348623157e308 }";
+        assert!(parse(&format!("[random]\n\"robot.mass\" = {wide}\n")).is_ok());
     }
 
     #[test]
