@@ -38,6 +38,16 @@
 
 use cmaes::{CMAESOptions, DVector, TerminationReason};
 
+/// The largest population `λ` a tuning may ask for: CMA-ES keeps `λ` points of the search
+/// space per generation and its weights per point, so `λ` is memory; a thousand is far beyond
+/// the default `4 + ⌊3 ln n⌋` of these 3–8 dimensions and the large populations that help on
+/// multimodal problems.
+pub const MAX_POPULATION: usize = 1_000;
+
+/// The largest budget of objective evaluations per controller a tuning may ask for: each
+/// evaluation simulates every training scenario, so a million is days of CPU.
+pub const MAX_BUDGET: usize = 1_000_000;
+
 use crate::error::TuneError;
 use fractrack_study::FileError;
 
@@ -82,6 +92,25 @@ impl OptimiserOptions {
                 "population",
                 self.population.to_string(),
                 "must be at least 2",
+            ));
+        }
+        if self.population > MAX_POPULATION {
+            return Err(bad(
+                "population",
+                self.population.to_string(),
+                &format!(
+                    "must be at most {MAX_POPULATION} (the largest population a tuning may use)"
+                ),
+            ));
+        }
+        if self.budget > MAX_BUDGET {
+            return Err(bad(
+                "budget",
+                self.budget.to_string(),
+                &format!(
+                    "must be at most {MAX_BUDGET} (the most objective evaluations per controller \
+                     a tuning may use)"
+                ),
             ));
         }
         if self.budget < self.population {

@@ -134,6 +134,7 @@ impl TuneFile {
             .into_iter()
             .map(|p| Space::with_bounds(p, &bounds, &origin))
             .collect::<Result<_, _>>()?;
+        bounds_used(&file.spaces, &bounds, &key_err)?;
         Ok(file)
     }
 
@@ -202,6 +203,39 @@ fn sections(
         }
     }
     Ok((tune, common, bounds))
+}
+
+/// Every `[bounds]` key bounds a parameter of some tuned controller: a bound of a parameter
+/// only other controllers have (`kp_max` when only `pid` is tuned) would be ignored, so it is
+/// an error naming the key, the controllers tuned and those that have it.
+fn bounds_used(spaces: &[Space], bounds: &[Bound], key_err: &KeyErr<'_>) -> Result<(), TuneError> {
+    for (key, [low, high]) in bounds {
+        if spaces
+            .iter()
+            .any(|s| s.parameters.iter().any(|q| q.key == key.as_str()))
+        {
+            continue;
+        }
+        let names = |presets: &mut dyn Iterator<Item = Preset>| {
+            presets.map(Preset::name).collect::<Vec<_>>().join(", ")
+        };
+        let tuned = names(&mut spaces.iter().map(|s| s.preset));
+        let having = names(&mut ALL_PRESETS.into_iter().filter(|&p| {
+            Space::of(p)
+                .parameters
+                .iter()
+                .any(|q| q.key == key.as_str())
+        }));
+        return Err(key_err(
+            format!("[bounds] {key}"),
+            &toml::Value::Array(vec![toml::Value::Float(*low), toml::Value::Float(*high)]),
+            format!(
+                "no tuned controller has {key} (tuned: {tuned}; {key} is a parameter of \
+                 {having}): the bound would be ignored"
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// `[tune]`'s keys into `file`; the controllers to tune (every preset by default).
@@ -324,6 +358,27 @@ mod tests {
     }
 
     #[test]
+    fn the_largest_sizes_are_accepted_and_bounds_of_a_tuned_parameter_kept() {
+        use crate::optimise::{MAX_BUDGET, MAX_POPULATION};
+        let f = parse(&format!(
+            "[tune]\npopulation = {MAX_POPULATION}\nbudget = {MAX_BUDGET}\n"
+        ))
+        .unwrap();
+        assert_eq!(
+            (f.optimiser.population, f.optimiser.budget),
+            (MAX_POPULATION, MAX_BUDGET)
+        );
+        // kp_max bounds the fuzzy controller, not pid; kx every controller
+        let f = parse(
+            "[tune]\ncontrollers = [\"pid\", \"fuzzy-pid\"]\n[bounds]\nkp_max = [1.0, 50.0]\n\
+             kx = [0.5, 2.0]\n",
+        )
+        .unwrap();
+        assert_eq!(f.spaces[1].parameters[0].high, 50.0);
+        assert!(f.spaces[0].parameters.iter().any(|q| q.key == "kx"));
+    }
+
+    #[test]
     fn mistakes_name_key_and_value() {
         for (text, want) in [
             ("[tune]\nbudget = 0\n", "[tune] budget = 0"),
@@ -342,6 +397,29 @@ mod tests {
             ("[bounds]\nkp = [1.0]\n", "[bounds] kp = [1.0]"),
             ("[bounds]\nzz = [1.0, 2.0]\n", "[bounds] zz"),
             ("[tune]\nseed = -2\n", "[tune] seed = -2"),
+            (
+                "[tune]\npopulation = 1000000000000\nbudget = 1000000000000\n",
+                "[tune] population = 1000000000000: must be at most 1000",
+            ),
+            (
+                "[tune]\npopulation = 100000000\n",
+                "[tune] population = 100000000: must be at most 1000",
+            ),
+            (
+                "[tune]\nbudget = 1000001\n",
+                "[tune] budget = 1000001: must be at most 1000000",
+            ),
+            (
+                "[tune]\ncontrollers = [\"pid\", \"fopid\"]\n[bounds]\nkp_max = [1.0, 50.0]\n",
+                "[bounds] kp_max = [1.0, 50.0]: no tuned controller has kp_max (tuned: pid, \
+                 fopid; kp_max is a parameter of fuzzy-pid, fuzzy-fopidf): the bound would be \
+                 ignored",
+            ),
+            (
+                "[tune]\ncontrollers = [\"pid\", \"fuzzy-pid\"]\n[bounds]\nmu = [0.1, 0.9]\n",
+                "[bounds] mu = [0.1, 0.9]: no tuned controller has mu (tuned: pid, fuzzy-pid; mu \
+                 is a parameter of fopid, fuzzy-fopidf)",
+            ),
         ] {
             let e = parse(text).unwrap_err().to_string();
             assert!(e.contains(want), "{text:?}: {e}");
