@@ -94,14 +94,15 @@ pub enum StudyCommand {
     },
 }
 
-/// The worker threads (`--threads`, at most one per core: said on stderr when clamped).
+/// The worker threads (`--threads`, else `RAYON_NUM_THREADS`, at most one per core: said on
+/// stderr when clamped).
 pub fn pool(threads: Option<usize>) -> anyhow::Result<rayon::ThreadPool> {
     let p = fractrack_study::threads::worker_pool(threads)?;
     if let Some(n) = p.clamped_from {
         super::output::note(&format!(
-            "--threads {n}: this machine has {} cores; running on {} threads (the results do \
-             not depend on the count)",
-            p.threads, p.threads
+            "{} {n}: this machine has {} cores; running on {} threads (the results do not \
+             depend on the count)",
+            p.requested_by, p.threads, p.threads
         ));
     }
     Ok(p.pool)

@@ -19,6 +19,18 @@ pub enum SimError {
         /// what the value must satisfy, e.g. "must be positive and finite"
         requirement: &'static str,
     },
+    /// An integer scenario key (a count, a size) beyond its bound.
+    #[error("{name} = {value}: must be at most {limit} ({why})")]
+    TooLarge {
+        /// the scenario key, e.g. `sensing.counts_per_rev`
+        name: String,
+        /// the value given
+        value: u64,
+        /// the largest value allowed
+        limit: u64,
+        /// why the bound is there
+        why: &'static str,
+    },
     /// A required scenario key is missing.
     #[error("missing key `{name}`: {reason}")]
     MissingKey {

@@ -4,8 +4,12 @@
 //! # Odometry
 //!
 //! Each wheel's encoder reports its spin angle `θ_i` (relative to the platform) quantised to
-//! `N = counts_per_rev` counts per revolution, `c_i = ⌊θ_i N / 2π⌋`. Every control period the
-//! count differences give the wheel rotations `Δθ_i = 2π Δc_i / N` over the period just ended;
+//! `N = counts_per_rev` counts per revolution, `c_i = ⌊θ_i N / 2π⌋`, held in a 64-bit counter
+//! that wraps as a real encoder's does (`c_i mod 2⁶⁴`, two's complement: [`Encoders::count`]).
+//! Every control period the wrapping count differences give the wheel rotations
+//! `Δθ_i = 2π Δc_i / N` over the period just ended (exact while a wheel turns less than
+//! `2⁶³` counts in one period, which `N ≤` [`MAX_COUNTS_PER_REV`] `= 2⁵³` makes `2¹⁰`
+//! revolutions);
 //! with the robot's **nominal** wheel radius `r` and half-track `b` (the `[robot]` section, what
 //! the controller believes)
 //!
@@ -34,6 +38,31 @@ use fractrack_control::{Pose2, Twist};
 use crate::error::SimError;
 use crate::sample::Measurement;
 
+/// The largest `sensing.counts_per_rev`: `2⁵³`, the largest count that an `f64` (the
+/// scale `θ N / 2π`) holds exactly. The count itself wraps ([`Encoders::count`]), so no
+/// resolution and no run length saturates it.
+pub const MAX_COUNTS_PER_REV: u64 = 1 << 53;
+
+/// Checks `sensing.counts_per_rev`: from 1 to [`MAX_COUNTS_PER_REV`]; errors name the key.
+pub fn check_counts_per_rev(n: u64) -> Result<(), SimError> {
+    if n == 0 {
+        return Err(SimError::InvalidParameter {
+            name: "sensing.counts_per_rev".to_owned(),
+            value: 0.0,
+            requirement: "must be at least 1",
+        });
+    }
+    if n > MAX_COUNTS_PER_REV {
+        return Err(SimError::TooLarge {
+            name: "sensing.counts_per_rev".to_owned(),
+            value: n,
+            limit: MAX_COUNTS_PER_REV,
+            why: "2⁵³, the largest count a float holds exactly",
+        });
+    }
+    Ok(())
+}
+
 /// How the controller measures the pose and twist of P0.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum Sensing {
@@ -53,16 +82,10 @@ pub struct Encoders {
 }
 
 impl Encoders {
-    /// `counts_per_rev` counts per wheel revolution (≥ 1) read with the nominal
-    /// `wheel_radius` and `half_track` (m, > 0). Errors name the key.
+    /// `counts_per_rev` counts per wheel revolution (1 to [`MAX_COUNTS_PER_REV`]) read with
+    /// the nominal `wheel_radius` and `half_track` (m, > 0). Errors name the key.
     pub fn new(counts_per_rev: u64, wheel_radius: f64, half_track: f64) -> Result<Self, SimError> {
-        if counts_per_rev == 0 {
-            return Err(SimError::InvalidParameter {
-                name: "sensing.counts_per_rev".to_owned(),
-                value: 0.0,
-                requirement: "must be at least 1",
-            });
-        }
+        check_counts_per_rev(counts_per_rev)?;
         crate::error::positive("robot.wheel_radius", wheel_radius)?;
         crate::error::positive("robot.half_track", half_track)?;
         Ok(Self {
@@ -77,11 +100,25 @@ impl Encoders {
         self.counts_per_rev
     }
 
-    /// The count of a wheel at spin angle `theta` (rad): `⌊θ N / 2π⌋` (saturating; a NaN
-    /// angle counts 0).
+    /// The count of a wheel at spin angle `theta` (rad): `⌊θ N / 2π⌋` in a wrapping 64-bit
+    /// counter (`mod 2⁶⁴`, two's complement), as a real encoder's counter wraps, so that the
+    /// wrapping difference of two counts is the counts turned between them; a NaN angle
+    /// counts 0, an infinite one saturates.
     #[inline]
     pub fn count(&self, theta: f64) -> i64 {
-        libm::floor(theta * self.counts_per_rev as f64 / TAU) as i64
+        /// 2⁶³ and 2⁶⁴
+        const TWO_63: f64 = 9_223_372_036_854_775_808.0;
+        const TWO_64: f64 = 2.0 * TWO_63;
+        let c = libm::floor(theta * self.counts_per_rev as f64 / TAU);
+        if (-TWO_63..TWO_63).contains(&c) || !c.is_finite() {
+            c as i64
+        } else {
+            // |c| ≥ 2⁶³: an integer multiple of 2¹¹, so `%` (exact) and the sum below
+            // (a multiple of 2¹¹ under 2⁶⁴) are exact
+            let r = c % TWO_64;
+            let r = if r < 0.0 { r + TWO_64 } else { r };
+            (r as u64) as i64
+        }
     }
 }
 
@@ -169,6 +206,52 @@ mod tests {
         assert_eq!(e.count(f64::NAN), 0);
         assert!(Encoders::new(0, 0.1, 0.2).is_err());
         assert!(Encoders::new(10, -0.1, 0.2).is_err());
+    }
+
+    #[test]
+    fn counts_per_rev_is_bounded_and_the_count_wraps_instead_of_saturating() {
+        let e = Encoders::new(MAX_COUNTS_PER_REV + 1, 0.1, 0.2)
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "sensing.counts_per_rev = 9007199254740993: must be at most 9007199254740992 (2⁵³, \
+             the largest count a float holds exactly)"
+        );
+        let e = Encoders::new((1 << 63) - 1, 0.1, 0.2)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("sensing.counts_per_rev = 9223372036854775807"),
+            "{e}"
+        );
+        // the largest resolution: after 2¹⁰ turns the count passes 2⁶³ and after 2¹¹ turns 2⁶⁴;
+        // it wraps, and the odometry still measures every step
+        let enc = Encoders::new(MAX_COUNTS_PER_REV, 0.1, 0.2).unwrap();
+        assert_eq!(enc.count(TAU * 1024.0), i64::MIN);
+        assert_eq!(enc.count(TAU * 2048.0), 0);
+        assert_eq!(enc.count(TAU * 2048.0 + TAU / 4.0), 1 << 51);
+        assert_eq!(enc.count(-TAU * 1025.0), i64::MAX - (1 << 53) + 1);
+        let mut odo = Odometry::new(enc, Pose2::new(0.0, 0.0, 0.0), 1e-3);
+        let step = 0.01;
+        let start = TAU * 1023.99;
+        odo.update([start, start]);
+        let mut x = 0.0;
+        for k in 1..=((TAU * 1.03 / step) as usize) {
+            let theta = start + k as f64 * step;
+            let m = odo.update([theta, theta]);
+            let moved = m.pose.x - x;
+            x = m.pose.x;
+            assert!(
+                (moved - 0.1 * step).abs() < 1e-9,
+                "step {k} at θ = {theta}: {moved}"
+            );
+        }
+        // the old saturating count stood still past 2⁶³
+        assert!(
+            (x - 0.1 * step * (TAU * 1.03 / step).floor()).abs() < 1e-6,
+            "{x}"
+        );
     }
 
     /// The arc's end sincos kept for the next arc's start (and handed to the controller) is

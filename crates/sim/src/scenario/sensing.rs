@@ -3,7 +3,8 @@
 //! ```toml
 //! [sensing]
 //! measurement = "odometry"   # "truth" (default) | "odometry"
-//! counts_per_rev = 19150     # encoder counts per wheel revolution (needed by "odometry")
+//! counts_per_rev = 19150     # encoder counts per wheel revolution (needed by "odometry"),
+//!                            # 1 … 2⁵³ (crate::sensing::MAX_COUNTS_PER_REV)
 //! ```
 
 use serde::{Deserialize, Serialize};
@@ -30,8 +31,9 @@ pub enum MeasurementKind {
 pub struct SensingSection {
     /// `truth` (default) or `odometry`
     pub measurement: MeasurementKind,
-    /// encoder counts per wheel revolution (≥ 1), required by `odometry` and unused by
-    /// `truth` (so that a study can switch `measurement` alone)
+    /// encoder counts per wheel revolution (1 to [`crate::sensing::MAX_COUNTS_PER_REV`]),
+    /// required by `odometry` and unused by `truth` (so that a study can switch
+    /// `measurement` alone), checked with either
     #[serde(skip_serializing_if = "Option::is_none")]
     pub counts_per_rev: Option<u64>,
 }
@@ -45,12 +47,8 @@ impl SensingSection {
     /// The sensing of a run, with the odometry's nominal geometry from `robot`. Errors name the
     /// key.
     pub fn build(&self, robot: &RobotParams) -> Result<Sensing, SimError> {
-        if self.counts_per_rev == Some(0) {
-            return Err(SimError::InvalidParameter {
-                name: "sensing.counts_per_rev".to_owned(),
-                value: 0.0,
-                requirement: "must be at least 1",
-            });
+        if let Some(n) = self.counts_per_rev {
+            crate::sensing::check_counts_per_rev(n)?;
         }
         match (self.measurement, self.counts_per_rev) {
             (MeasurementKind::Truth, _) => Ok(Sensing::Truth),
@@ -88,6 +86,21 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("count_per_rev"), "{e}");
+        // near 2⁶³: refused with either measurement, naming the bound
+        for m in ["truth", "odometry"] {
+            let s: SensingSection = toml::from_str(&format!(
+                "measurement = \"{m}\"\ncounts_per_rev = 9223372036854775807\n"
+            ))
+            .unwrap();
+            let e = s.build(&RobotParams::default()).unwrap_err().to_string();
+            assert!(
+                e.starts_with(
+                    "sensing.counts_per_rev = 9223372036854775807: must be at most \
+                     9007199254740992"
+                ),
+                "{e}"
+            );
+        }
         let s: SensingSection = toml::from_str("counts_per_rev = 500\n").unwrap();
         assert_eq!(s.build(&RobotParams::default()).unwrap(), Sensing::Truth);
     }
