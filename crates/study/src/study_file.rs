@@ -24,7 +24,9 @@
 //! ```
 //!
 //! The keys of `[grid]` and `[random]` keep the order of the file (it fixes the run order and
-//! the columns); a dotted key may be quoted (`"robot.mass"`) or not (`robot.mass`). Every
+//! the columns); a dotted key may be quoted (`"robot.mass"`) or not (`robot.mass`), but not
+//! both: one key written twice is an error naming both spellings. The grid's size is counted
+//! from its lists' lengths before anything is built ([`MAX_CELLS`], [`MAX_RUNS`]). Every
 //! mistake is an error naming the key and the value; that a grid or random key is a scenario
 //! key with a value of the right type is checked against the scenario itself when the
 //! study's runs are planned ([`crate::plan::Plan`]).
