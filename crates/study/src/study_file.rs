@@ -312,7 +312,7 @@ impl StudyFile {
                 let values = g.values.iter().map(|v| value(&g.key, v)).collect();
                 out += &format!(
                     "{} = {}\n",
-                    q(&g.key),
+                    key_text(&g.key),
                     toml_text(&toml::Value::Array(values))
                 );
             }
@@ -326,11 +326,32 @@ impl StudyFile {
                     },
                     other => other.clone(),
                 };
-                out += &format!("{} = {}\n", q(&r.key), distribution_toml(&dist));
+                out += &format!("{} = {}\n", key_text(&r.key), distribution_toml(&dist));
             }
         }
         out
     }
+}
+
+/// A grid or random key as `study.toml` writes it: one quoted key, `"robot.mass"` (so that its
+/// dots stay inside the key), a single-line basic string whatever the key holds (`"`, `\\` and
+/// control characters escaped): a multi-line or literal string is not a TOML key.
+fn key_text(key: &str) -> String {
+    let mut out = String::with_capacity(key.len() + 2);
+    out.push('"');
+    for c in key.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            '\r' => out.push_str("\\r"),
+            c if c.is_control() => out.push_str(&format!("\\u{:04X}", u32::from(c))),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
 }
 
 /// Whether `value` of the grid or random key `key` is a file path: a `controller` axis value
@@ -1056,6 +1077,32 @@ mod tests {
         // a loguniform's draws stay within [low, high], however wide
         let wide = "{ dist = \"loguniform\", low = 5e-324, high = 1.7976931348623157e308 }";
         assert!(parse(&format!("[random]\n\"robot.mass\" = {wide}\n")).is_ok());
+    }
+
+    #[test]
+    fn study_toml_reads_back_whatever_a_key_holds() {
+        // found by fuzz/study_read: a quoted key with a line end was written as a multi-line
+        // string, which TOML does not take as a key
+        let crash = "# A gries = \"all\"\n\n[grid]\ntrajectory = [\"lemniscate\"]\n\
+                     \"cont,r@ol\\\\\\rep\\b\\n ler.tlimit\" = [2.0, 5.0]\n";
+        let s = parse(crash).unwrap();
+        let filled = s.filled_toml();
+        let again = parse(&filled).unwrap_or_else(|e| panic!("{e}\n{filled}"));
+        assert_eq!(again, s);
+        for key in [
+            "a\u{7f}b",
+            "tab\there",
+            "quote\"d",
+            "back\\slash",
+            "é.ü",
+            "\u{1b}[0m",
+        ] {
+            let text = format!("[grid]\n{} = [1]\n", key_text(key));
+            let s = parse(&text).unwrap_or_else(|e| panic!("{key:?}: {e}"));
+            assert_eq!(s.grid[0].key, key);
+            assert_eq!(parse(&s.filled_toml()).unwrap(), s, "{key:?}");
+        }
+        assert_eq!(key_text("robot.mass"), "\"robot.mass\"");
     }
 
     #[test]
