@@ -45,8 +45,9 @@ pub use fractrack_results::study::{
 
 /// The most grid cells a study may have (the product of the `[grid]` lists' lengths, the
 /// `trajectory` and `controller` axes included): every cell's scenario is built and kept
-/// before the first run, so the count is checked first, from the lengths alone. It bounds
-/// each grid list's length too.
+/// before the first run (about 10 KB of memory each, measured on a one-key grid over a small
+/// base: 100 000 cells are about 1 GB), so the count is checked first, from the lengths
+/// alone. It bounds each grid list's length too.
 pub const MAX_CELLS: u64 = 100_000;
 
 /// The most runs a study may have (cells × `[study] replicates`); it bounds `replicates`
