@@ -1,7 +1,8 @@
 //! `fractrack paper [--out DIR] [--format csv|parquet] [--output-every K]`: the paper's
 //! comparison (the `fractrack-paper` crate runs it: its docs list what is written), then the
 //! table on stdout once every file is written. A run that diverges does not stop the others:
-//! the command then exits with an error naming it.
+//! the command then exits with an error naming it. The runs go on one worker thread per core
+//! (`RAYON_NUM_THREADS` may ask for fewer; more are clamped to the cores, with a note).
 
 use std::path::PathBuf;
 
@@ -32,7 +33,10 @@ pub fn execute(args: PaperArgs) -> anyhow::Result<()> {
         timeseries: args.timeseries.options(Some(PAPER_FORMAT)),
     };
     let mut bar = Progress::default();
-    let o = fractrack_paper::run(&opts, &mut bar)?;
+    // on a pool bounded by the cores, as a study's (RAYON_NUM_THREADS beyond them is clamped,
+    // with a note): rayon's global pool would start as many threads as the variable says
+    let pool = super::study::pool(None)?;
+    let o = pool.install(|| fractrack_paper::run(&opts, &mut bar))?;
     super::output::stdout(&format!(
         "{}\nreport: {}\nmetrics: {} and {}\nstudy: {} ({}, {}, {})\n",
         report::format_table(&o.comparison),
