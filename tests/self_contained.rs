@@ -217,10 +217,10 @@ fn sections(text: &str) -> BTreeSet<String> {
         let Some(title) = line[hashes..].strip_prefix(' ') else {
             continue;
         };
-        if let Some((number, rest)) = section_number(title.trim_start()) {
-            if rest.is_empty() || rest.starts_with(['.', ' ']) {
-                out.insert(number);
-            }
+        if let Some((number, rest)) = section_number(title.trim_start())
+            && (rest.is_empty() || rest.starts_with(['.', ' ']))
+        {
+            out.insert(number);
         }
     }
     out

@@ -220,10 +220,10 @@ fn plan(args: &ApplyArgs) -> anyhow::Result<Plan> {
         ("--lambda-f", args.lambda_f.is_some()),
     ];
     let name = operator_name(args.operator);
-    if args.operator != OperatorKind::Fopidf {
-        if let Some((opt, _)) = fopidf_only.iter().find(|(_, given)| *given) {
-            bail!("option {opt} applies to --operator fopidf only, not {name}");
-        }
+    if args.operator != OperatorKind::Fopidf
+        && let Some((opt, _)) = fopidf_only.iter().find(|(_, given)| *given)
+    {
+        bail!("option {opt} applies to --operator fopidf only, not {name}");
     }
     let start = if args.bumpless {
         Start::Bumpless

@@ -47,7 +47,7 @@ fn check_markup(html: &str) -> Result<usize, String> {
         if name.is_empty() {
             return Err(format!("bad tag <{tag}>"));
         }
-        if tag.matches('"').count() % 2 != 0 {
+        if !tag.matches('"').count().is_multiple_of(2) {
             return Err(format!("unbalanced quotes in <{tag}>"));
         }
         if tag.ends_with('/') || VOID.contains(&name.as_str()) {

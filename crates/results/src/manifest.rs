@@ -68,12 +68,11 @@ impl Manifest {
                 if !name.is_empty() {
                     m.files.insert(name.to_owned());
                 }
-            } else if let Some(rest) = line.strip_prefix("tmp ") {
-                if let Some((name, pid)) = rest.rsplit_once(' ') {
-                    if let Ok(pid) = pid.parse() {
-                        m.pending.insert(name.to_owned(), pid);
-                    }
-                }
+            } else if let Some(rest) = line.strip_prefix("tmp ")
+                && let Some((name, pid)) = rest.rsplit_once(' ')
+                && let Ok(pid) = pid.parse()
+            {
+                m.pending.insert(name.to_owned(), pid);
             }
             // comments, and lines this version does not know: a manifest only ever grants
             // ownership, so an unreadable line grants none

@@ -190,10 +190,10 @@ fn label_components(path: &str) -> Vec<&str> {
         .split(['/', '\\'])
         .filter(|c| !c.is_empty() && *c != ".")
         .collect();
-    if let Some(last) = parts.last_mut() {
-        if let Some(stem) = last.strip_suffix(".toml").filter(|s| !s.is_empty()) {
-            *last = stem;
-        }
+    if let Some(last) = parts.last_mut()
+        && let Some(stem) = last.strip_suffix(".toml").filter(|s| !s.is_empty())
+    {
+        *last = stem;
     }
     parts
 }

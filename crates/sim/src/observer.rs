@@ -66,7 +66,7 @@ impl ObserverMode {
     pub fn admits(self, k: usize, last: bool) -> bool {
         match self {
             ObserverMode::Always => true,
-            ObserverMode::Every(n) => n <= 1 || k % n == 0 || last,
+            ObserverMode::Every(n) => n <= 1 || k.is_multiple_of(n) || last,
             ObserverMode::Never => false,
         }
     }

@@ -500,14 +500,14 @@ impl<P: Plant> Simulation<P> {
             for obs in observers.iter_mut() {
                 obs.observe(&sample)?;
             }
-            if let Some(e) = sample.e {
-                if e.is_nan() || e > self.divergence_bound {
-                    return Err(SimError::Diverged {
-                        time: t,
-                        error: e,
-                        bound: self.divergence_bound,
-                    });
-                }
+            if let Some(e) = sample.e
+                && (e.is_nan() || e > self.divergence_bound)
+            {
+                return Err(SimError::Diverged {
+                    time: t,
+                    error: e,
+                    bound: self.divergence_bound,
+                });
             }
             if k == n {
                 break;

@@ -105,10 +105,10 @@ impl<'p> StudyStats<'p> {
         if replicate as u64 + 1 == reps {
             self.close_cell();
         }
-        if self.groups.get(&group).is_some_and(|g| g.missing == 0) {
-            if let Some(g) = self.groups.remove(&group) {
-                self.close_group(group, g);
-            }
+        if self.groups.get(&group).is_some_and(|g| g.missing == 0)
+            && let Some(g) = self.groups.remove(&group)
+        {
+            self.close_group(group, g);
         }
         Ok(())
     }

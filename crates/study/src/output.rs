@@ -165,7 +165,7 @@ impl<'p> Writer<'p> {
                 // the warnings of the runs kept (the shard's first `done`)
                 let recorded = |run: u64| {
                     run >= runs_of.k
-                        && (run - runs_of.k) % runs_of.n == 0
+                        && (run - runs_of.k).is_multiple_of(runs_of.n)
                         && (run - runs_of.k) / runs_of.n < done
                 };
                 warnings::keep(&warnings_path, &warnings_header, recorded)?;
@@ -373,13 +373,13 @@ fn keep_recorded(
         done += 1;
     }
     // runs.csv up to the `done`-th row: re-read the positions
-    if done < statuses.len() {
-        if let Some(mut reader) = complete_rows(runs_path, &runs_header)? {
+    if done < statuses.len()
+        && let Some(mut reader) = complete_rows(runs_path, &runs_header)?
+    {
+        keep = reader.position().byte();
+        for _ in 0..done {
+            let _ = reader.read_record(&mut record);
             keep = reader.position().byte();
-            for _ in 0..done {
-                let _ = reader.read_record(&mut record);
-                keep = reader.position().byte();
-            }
         }
     }
     for (p, len) in [(runs_path, keep), (failures_path, keep_f)] {

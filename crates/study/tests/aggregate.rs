@@ -30,7 +30,7 @@ fn record(k: u64) -> RunRecord {
     let mut metrics = vec![None; METRICS.len()];
     if status != Status::Failed {
         metrics[0] = Some(iae);
-        metrics[1] = (k % 5 != 0).then_some(iae * iae);
+        metrics[1] = (!k.is_multiple_of(5)).then_some(iae * iae);
     }
     RunRecord {
         run: k,

@@ -46,7 +46,7 @@ fn fake(spec: &RunSpec) -> RunRecord {
         vec![
             Some(x),
             Some(x * x / 3.0),
-            (spec.run % 4 != 0).then_some(x * 7.0),
+            (!spec.run.is_multiple_of(4)).then_some(x * 7.0),
         ]
     };
     RunRecord {

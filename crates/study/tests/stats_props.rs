@@ -62,9 +62,8 @@ proptest! {
             }
         }
         for (i, j) in (0..p.len()).flat_map(|i| (0..p.len()).map(move |j| (i, j))) {
-            if let (Some(pi), Some(pj), Some(ai), Some(aj)) = (p[i], p[j], a[i], a[j]) {
-                if pi <= pj { prop_assert!(ai <= aj); }
-            }
+            if let (Some(pi), Some(pj), Some(ai), Some(aj)) = (p[i], p[j], a[i], a[j])
+                && pi <= pj { prop_assert!(ai <= aj); }
         }
     }
 

@@ -23,10 +23,10 @@ pub const INTEGER_COLUMNS: [&str; 6] = ["run", "cell", "replicate", "seed", "n",
 
 impl Column {
     fn of(name: &str, cells: Vec<String>) -> Column {
-        if INTEGER_COLUMNS.contains(&name) {
-            if let Some(v) = cells.iter().map(|c| c.parse::<u64>().ok()).collect() {
-                return Column::U64(v);
-            }
+        if INTEGER_COLUMNS.contains(&name)
+            && let Some(v) = cells.iter().map(|c| c.parse::<u64>().ok()).collect()
+        {
+            return Column::U64(v);
         }
         let number = |c: &str| -> Option<f64> {
             if c.is_empty() {

@@ -39,14 +39,14 @@ impl FigureOptions {
                 reason: "must be 400 to 8000 px",
             });
         }
-        if let Some(t) = self.torque_reference {
-            if !(t.is_finite() && t > 0.0) {
-                return Err(ReportError::InvalidOption {
-                    option: "torque_reference",
-                    value: t.to_string(),
-                    reason: "must be a positive torque in N·m",
-                });
-            }
+        if let Some(t) = self.torque_reference
+            && !(t.is_finite() && t > 0.0)
+        {
+            return Err(ReportError::InvalidOption {
+                option: "torque_reference",
+                value: t.to_string(),
+                reason: "must be a positive torque in N·m",
+            });
         }
         if !(120..=8000).contains(&self.panel_height) {
             return Err(ReportError::InvalidOption {

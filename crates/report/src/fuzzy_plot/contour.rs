@@ -63,7 +63,7 @@ pub fn contour_lines(xs: &[f64], ys: &[f64], z: &[f64], level: f64) -> Vec<Vec<(
         let (i, j) = (node % nx, node / nx);
         let (a, (i2, j2)) = (
             v(i, j),
-            if edge % 2 == 0 {
+            if edge.is_multiple_of(2) {
                 (i + 1, j)
             } else {
                 (i, j + 1)

@@ -187,10 +187,10 @@ pub(crate) fn groups(results: &StudyResults) -> Vec<Group> {
         let kinds: Vec<Option<String>> = g.controllers.iter().map(|c| c.kind.clone()).collect();
         let mut ids: Vec<String> = Vec::new();
         for c in &mut g.controllers {
-            if let Some(k) = &c.kind {
-                if kinds.iter().filter(|x| x.as_ref() == Some(k)).count() == 1 {
-                    c.id = k.clone();
-                }
+            if let Some(k) = &c.kind
+                && kinds.iter().filter(|x| x.as_ref() == Some(k)).count() == 1
+            {
+                c.id = k.clone();
             }
             while ids.contains(&c.id) {
                 c.id = format!("{}_", c.id.chars().take(62).collect::<String>());

@@ -26,18 +26,17 @@ pub(super) fn worst_runs(page: &Page<'_>) -> (Worst, Vec<u64>) {
         let mut per = Vec::new();
         for c in &g.controllers {
             let mut beyond = Vec::new();
-            if reps >= WORST_MIN_REPLICATES {
-                if let Some(p95) =
+            if reps >= WORST_MIN_REPLICATES
+                && let Some(p95) =
                     summary_of(results, c.cell, rank_metric).and_then(|r| r.summary.p95)
-                {
-                    beyond = (0..reps)
-                        .map(|r| c.cell as u64 * reps + r)
-                        .filter_map(|k| runs.present(k, rank_metric).map(|v| (k, v)))
-                        .filter(|(_, v)| *v > p95)
-                        .collect();
-                    beyond.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-                    wanted.extend(beyond.iter().take(WORST_LISTED).map(|(k, _)| *k));
-                }
+            {
+                beyond = (0..reps)
+                    .map(|r| c.cell as u64 * reps + r)
+                    .filter_map(|k| runs.present(k, rank_metric).map(|v| (k, v)))
+                    .filter(|(_, v)| *v > p95)
+                    .collect();
+                beyond.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+                wanted.extend(beyond.iter().take(WORST_LISTED).map(|(k, _)| *k));
             }
             per.push(beyond);
         }

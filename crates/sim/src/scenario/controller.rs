@@ -313,12 +313,12 @@ fn read_method(keys: &mut Keys) -> Result<Method, toml::de::Error> {
         .into_iter()
         .find(|m| m.name() == name)
         .ok_or_else(|| Error::unknown_variant(&name, &["soe", "oustaloup", "gl", "gl-short"]))?;
-    if !matches!(method, Method::Oustaloup(_)) {
-        if let Some(key) = keys.gives(&band) {
-            return Err(Error::custom(format!(
-                "`{key}` needs method = \"oustaloup\""
-            )));
-        }
+    if !matches!(method, Method::Oustaloup(_))
+        && let Some(key) = keys.gives(&band)
+    {
+        return Err(Error::custom(format!(
+            "`{key}` needs method = \"oustaloup\""
+        )));
     }
     let memory = keys.get::<usize>("gl_memory")?;
     Ok(match (method, memory) {

@@ -219,19 +219,18 @@ impl Scenario {
                 *p = dir.join(p.as_str()).display().to_string();
             }
         };
-        if let Some(TrajectorySpec::Waypoints { file }) = &mut self.trajectory {
-            if is_path("trajectory.file", file) {
-                fix(file);
-            }
+        if let Some(TrajectorySpec::Waypoints { file }) = &mut self.trajectory
+            && is_path("trajectory.file", file)
+        {
+            fix(file);
         }
         if let ControllerSpec::TwoLoop {
             spec: TwoLoopSpec { fis: Some(f), .. },
             ..
         } = &mut self.controller
+            && is_path("controller.fis", f)
         {
-            if is_path("controller.fis", f) {
-                fix(f);
-            }
+            fix(f);
         }
     }
 
