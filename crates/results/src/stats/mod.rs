@@ -13,4 +13,5 @@ pub mod ranking;
 pub mod special;
 pub mod student_t;
 pub mod summary;
+pub mod verdict;
 pub mod wilcoxon;
