@@ -7,22 +7,22 @@
 //!
 //! A comparison of `better` against `worse` by a metric takes the differences
 //! `d_r = x_worse,r − x_better,r` over the replicates where both runs are `ok` with a finite
-//! value. It **supports** the claim when their mean is positive, its 95 % t-interval lies
-//! above 0 and the Wilcoxon signed-rank p-value, Holm-adjusted over the claim's comparisons
-//! in the case, is below 0.05; it **contradicts** it in the mirror case; otherwise the data
-//! cannot tell them apart. With a single replicate there is no interval and no test: the sign
-//! of the one difference decides, and the report says so. A claim **holds** in a case when
+//! value. The claim's comparisons in the case are one family judged by the one rule of
+//! [`fractrack_results::stats::verdict`] (docs/studies.md §3): a comparison **supports** the
+//! claim when the data supports a positive mean difference, **contradicts** it when the data
+//! supports a negative one, and otherwise cannot tell them apart. Where nothing is drawn —
+//! a case of a single replicate (`fractrack paper`'s trajectories), or identical replicates —
+//! there is no test: the sign of the (deterministic) difference decides, and the report says
+//! so. A claim **holds** in a case when
 //! every comparison supports it, **does not hold** when one contradicts it, and is **not
 //! shown by this data** otherwise.
 
-use fractrack_results::stats::holm::holm;
-use fractrack_results::stats::summary::MeanInterval;
-use fractrack_results::stats::wilcoxon::signed_rank;
+use fractrack_results::stats::verdict::{self, Evidence};
 
 use crate::analysis::join_and;
 use crate::model::{Comparison, PROPOSED_CONTROLLER, controller_label};
 use crate::study_report::groups::Group;
-use crate::study_text::{estimate, p_text, percent, quantity};
+use crate::study_text::{estimate, p_words, percent, quantity};
 use fractrack_results::metric::Metric;
 use fractrack_results::study::RunTable;
 
@@ -63,8 +63,8 @@ impl Verdict {
     }
 }
 
-/// The significance level of the report's statements.
-pub const ALPHA: f64 = 0.05;
+/// The significance level of the report's statements (the one rule's).
+pub use fractrack_results::stats::verdict::ALPHA;
 
 /// How a claim is checked.
 #[derive(Debug, Clone, Copy)]
@@ -264,54 +264,50 @@ pub(crate) fn has_paper_controllers(case: &impl Case) -> bool {
         .all(|k| case.controller(k).is_some())
 }
 
-/// The paired differences `x_worse − x_better` of a metric over the replicates.
+/// The paired values `(x_better, x_worse)` of a metric over the replicates, as the one
+/// rule's [`Evidence`]: `d = x_worse − x_better`.
 pub(crate) struct Paired {
-    /// the differences, in replicate order
-    pub d: Vec<f64>,
-    /// their mean and interval
-    pub interval: MeanInterval,
-    /// two-sided Wilcoxon p-value (unadjusted)
-    pub p: Option<f64>,
+    /// the differences (in replicate order), their interval and p-values
+    pub evidence: Evidence,
 }
 
 impl Paired {
     /// `worse − better` of `metric` for the controllers `better` and `worse` of a case.
     pub(crate) fn of(case: &impl Case, better: usize, worse: usize, metric: &str) -> Self {
-        let d: Vec<f64> = (0..case.replicates())
+        let pairs: Vec<(f64, f64)> = (0..case.replicates())
             .filter_map(|r| {
-                let b = case.value(better, r, metric)?;
-                let w = case.value(worse, r, metric)?;
-                Some(w - b)
+                Some((
+                    case.value(better, r, metric)?,
+                    case.value(worse, r, metric)?,
+                ))
             })
             .collect();
-        let interval = MeanInterval::of(&d);
-        let p = signed_rank(&d).map(|w| w.p);
-        Self { d, interval, p }
+        Self {
+            evidence: Evidence::of(&pairs),
+        }
+    }
+
+    /// The differences, in replicate order.
+    pub(crate) fn d(&self) -> &[f64] {
+        &self.evidence.d
     }
 
     /// The share of the pairs in which `better` is strictly lower.
     pub(crate) fn better_share(&self) -> Option<f64> {
-        (!self.d.is_empty())
-            .then(|| self.d.iter().filter(|x| **x > 0.0).count() as f64 / self.d.len() as f64)
+        let d = self.d();
+        (!d.is_empty()).then(|| d.iter().filter(|x| **x > 0.0).count() as f64 / d.len() as f64)
     }
 }
 
-/// Supports (+1), contradicts (−1) or cannot tell (0), given the adjusted p-value.
-fn direction(p: &Paired, p_adj: Option<f64>) -> i8 {
-    let m = &p.interval;
-    match (p.d.len(), m.mean) {
-        (0, _) | (_, None) => 0,
-        (1, Some(x)) => (x > 0.0) as i8 - (x < 0.0) as i8,
-        (_, Some(x)) => {
-            let significant = p_adj.is_some_and(|p| p < ALPHA);
-            if significant && x > 0.0 && m.low.is_some_and(|l| l > 0.0) {
-                1
-            } else if significant && x < 0.0 && m.high.is_some_and(|h| h < 0.0) {
-                -1
-            } else {
-                0
-            }
-        }
+/// Supports (+1), contradicts (−1) or cannot tell (0): the data supports the difference, or
+/// nothing was drawn (a case of one replicate, `single`, or identical replicates) and the
+/// sign of the difference decides.
+fn direction(p: &Paired, v: &verdict::Verdict, single: bool) -> i8 {
+    use verdict::Verdict as V;
+    match v {
+        V::Supported { .. } | V::Deterministic { .. } => p.evidence.sign(),
+        V::TooFew { .. } if single => p.evidence.sign(),
+        _ => 0,
     }
 }
 
@@ -369,12 +365,19 @@ pub(crate) fn check(claim: &PaperClaim, case: &impl Case) -> ClaimInCase {
         .iter()
         .map(|(b, w, m)| Paired::of(case, b.1, w.1, m))
         .collect();
-    let adjusted = holm(&paired.iter().map(|p| p.p).collect::<Vec<_>>());
+    let single = replicates == 1;
+    let verdicts = verdict::judge(
+        &paired
+            .iter()
+            .map(|p| p.evidence.clone())
+            .collect::<Vec<_>>(),
+    );
     let mut supports = 0;
     let mut contradicts = 0;
+    let mut deterministic = false;
     let mut details = Vec::new();
-    for (((b, _), (w, _), m), (p, adj)) in comparisons.iter().zip(paired.iter().zip(&adjusted)) {
-        let dir = direction(p, *adj);
+    for (((b, _), (w, _), m), (p, v)) in comparisons.iter().zip(paired.iter().zip(&verdicts)) {
+        let dir = direction(p, v, single);
         match dir {
             1 => supports += 1,
             -1 => contradicts += 1,
@@ -387,22 +390,35 @@ pub(crate) fn check(claim: &PaperClaim, case: &impl Case) -> ClaimInCase {
             -1 => "contradicts",
             _ => "cannot tell",
         };
-        let numbers = match (p.d.len(), p.interval.mean) {
-            (0, _) | (_, None) => "no replicate where both ran".to_owned(),
-            (1, Some(x)) => format!("{w} − {b} = {}", quantity(x, unit)),
-            (_, Some(x)) => format!(
-                "{w} − {b} = {}, {}; {b} lower in {} of {} replicates",
-                estimate(x, p.interval.low, p.interval.high, unit),
-                p_text(*adj),
+        let e = &p.evidence;
+        let numbers = match (e.d.len(), e.interval.mean, v) {
+            (0, _, _) | (_, None, _) => "no replicate where both ran".to_owned(),
+            (1, Some(x), _) => format!("{w} − {b} = {}", quantity(x, unit)),
+            (n, _, verdict::Verdict::Deterministic { difference }) => {
+                deterministic = true;
+                format!(
+                    "{w} − {b} = {} in each of {n} replicates: {}",
+                    quantity(*difference, unit),
+                    v.reason()
+                )
+            }
+            (n, Some(x), _) => format!(
+                "{w} − {b} = {}, {}; {b} lower in {} of {n} replicates{}",
+                estimate(x, e.interval.low, e.interval.high, unit),
+                p_words(e, v),
                 percent(p.better_share().unwrap_or(0.0)),
-                p.d.len()
+                match v {
+                    verdict::Verdict::TooFew { .. } | verdict::Verdict::Identical => {
+                        format!(" ({})", v.reason())
+                    }
+                    _ => String::new(),
+                }
             ),
         };
         details.push(format!("{label}: {numbers} — {word}"));
     }
     let n = comparisons.len();
     let rest = n - supports - contradicts;
-    let single = replicates == 1;
     let finding = format!(
         "{supports} of {n} comparisons support the claim, {contradicts} {} it{}{}",
         if contradicts == 1 {
@@ -420,6 +436,10 @@ pub(crate) fn check(claim: &PaperClaim, case: &impl Case) -> ClaimInCase {
         },
         if single {
             " (one replicate: each comparison is the sign of one difference, without a test)"
+        } else if deterministic {
+            " (identical replicates: a deterministic difference decides by its sign, without a \
+             test; 95 % intervals and signed-rank p-values Holm-adjusted over the claim's \
+             comparisons otherwise)"
         } else {
             " (95 % intervals; Wilcoxon p-values Holm-adjusted over the claim's comparisons)"
         }
@@ -695,6 +715,6 @@ mod tests {
             f.details
         );
         let p = Paired::of(&case(&g, &failed, 1), 0, 1, "iae");
-        assert!(p.d.is_empty() && p.better_share().is_none());
+        assert!(p.d().is_empty() && p.better_share().is_none());
     }
 }

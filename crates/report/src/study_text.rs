@@ -1,6 +1,8 @@
 //! How the study report writes numbers in sentences: a minus sign for negatives, estimates
 //! with their interval at the interval's precision, p-values, shares in percent.
 
+use fractrack_results::stats::verdict::{Evidence, Verdict};
+
 use crate::table::format_value;
 
 /// `-` as the minus sign `−`.
@@ -75,6 +77,24 @@ pub(crate) fn p_text(p: Option<f64>) -> String {
     }
 }
 
+/// The p-value a comparison's verdict rests on, in words: `p = 0.002 (Wilcoxon,
+/// Holm-adjusted)`; where the tables carry scipy's normal approximation but the exact value is
+/// known (ties or zeros, n′ ≤ 20), the exact one with scipy's beside it; `no test` where the
+/// verdict made none (identical values or replicates, no pair).
+pub(crate) fn p_words(e: &Evidence, v: &Verdict) -> String {
+    match v.p() {
+        None => "no test".to_owned(),
+        Some(p) if e.approximated() => format!(
+            "{} (exact signed-rank permutation test, Holm-adjusted; scipy's normal approximation \
+             in the tables, unreliable with ties or zeros at n′ = {}, gives {} unadjusted)",
+            p_text(Some(p)),
+            e.n_nonzero,
+            p_text(e.scipy.map(|s| s.p))
+        ),
+        Some(p) => format!("{} (Wilcoxon, Holm-adjusted)", p_text(Some(p))),
+    }
+}
+
 /// A share as a whole percentage, `83 %`.
 pub(crate) fn percent(share: f64) -> String {
     format!("{:.0} %", 100.0 * share)
@@ -101,5 +121,26 @@ mod tests {
         assert_eq!(p_text(None), "no p-value");
         assert_eq!(percent(0.8333), "83 %");
         assert_eq!(quantity(3.0, "N·m"), "3.000 N·m");
+    }
+
+    #[test]
+    fn the_exact_p_value_stands_beside_the_approximation() {
+        use fractrack_results::stats::verdict::judge;
+        let tied = Evidence::of(&[(1.0, 1.5), (2.0, 2.5), (3.0, 3.5), (4.0, 4.5)]);
+        let v = judge(std::slice::from_ref(&tied))[0];
+        assert_eq!(
+            p_words(&tied, &v),
+            "p = 0.125 (exact signed-rank permutation test, Holm-adjusted; scipy's normal \
+             approximation in the tables, unreliable with ties or zeros at n′ = 4, gives p = \
+             0.046 unadjusted)"
+        );
+        let same = Evidence::of(&[(1.0, 2.0); 4]);
+        assert_eq!(
+            p_words(&same, &judge(std::slice::from_ref(&same))[0]),
+            "no test"
+        );
+        let untied = Evidence::of(&[(0.0, 1.0), (0.0, 2.0)]);
+        let v = judge(std::slice::from_ref(&untied))[0];
+        assert_eq!(p_words(&untied, &v), "p = 0.500 (Wilcoxon, Holm-adjusted)");
     }
 }

@@ -9,7 +9,10 @@
 //! - the ranking by `rank_by` with `p_best`, and for every controller but the best one
 //!   sentence a reviewer can act on: how often the best was better, the mean paired
 //!   difference with its 95 % t-interval and the Holm-adjusted Wilcoxon p-value, and whether
-//!   the data supports the difference ([`ALPHA`]: interval excluding 0 and p < 0.05);
+//!   the data supports the difference (the one rule of `fractrack_results::stats::verdict`:
+//!   identical replicates are deterministic, fewer than 6 non-zero differences too few,
+//!   otherwise interval excluding 0 and p < [`ALPHA`], exact where ties make the
+//!   approximation unreliable);
 //! - the distribution of `rank_by` per controller: box plot and ECDF (two or more replicates);
 //! - the torque used against the torque limit, when the group's scenarios set one: peak
 //!   (median, 95 % percentile, largest, share of runs at the limit) and RMS per wheel,
@@ -103,6 +106,14 @@ struct Inline {
 
 fn summary_of<'a>(results: &'a StudyResults, cell: usize, m: &Metric) -> Option<&'a SummaryRow> {
     results.summary_of(cell, m)
+}
+
+/// The finite values of metric `m` in the `ok` runs of `cell`, in replicate order.
+fn cell_values(results: &StudyResults, cell: usize, m: &Metric) -> Vec<f64> {
+    let reps = results.study.replicates;
+    (0..reps)
+        .filter_map(|r| results.runs.present(cell as u64 * reps + r, m))
+        .collect()
 }
 
 fn figure_html(out: &mut String, f: &Inline) {

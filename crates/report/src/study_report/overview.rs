@@ -7,7 +7,9 @@ use fractrack_results::study::Status;
 use fractrack_results::study_dir::ListedRows;
 
 use super::groups::short_value;
-use super::{ALPHA, FAILURES_LISTED, Page};
+use fractrack_results::stats::verdict::{MIN_NONZERO, constant};
+
+use super::{ALPHA, FAILURES_LISTED, Page, cell_values};
 use crate::analysis::join_and;
 use crate::html::{STYLE, escape_html};
 
@@ -95,18 +97,40 @@ pub(super) fn notes(page: &Page<'_>) -> String {
             "<p class=\"note\">How to read: <i>p_best</i> is the share of replicates in which \
              a controller was best (a shared best split evenly). Differences are paired: the \
              same replicate has the same robot, offsets and noise for every controller. A \
-             difference is one <i>this data supports</i> when its 95 % t-interval excludes 0 \
-             and its two-sided Wilcoxon signed-rank p-value, Holm-adjusted within the group, \
-             is below {ALPHA}; otherwise the controllers are <i>not distinguishable</i> with \
-             this data.</p>"
+             difference is one <i>this data supports</i> when at least {MIN_NONZERO} paired \
+             differences are non-zero, its 95 % t-interval excludes 0 and its two-sided \
+             signed-rank p-value, Holm-adjusted within the group, is below {ALPHA}; otherwise \
+             the controllers are <i>not distinguishable</i> with this data. Where the \
+             differences are tied or zero and at most 20 are non-zero, that p-value is the \
+             exact permutation one, which the sentences give beside the normal approximation \
+             of the tables. Identical replicates are not tested: their difference is \
+             deterministic (docs/studies.md §3).</p>"
         );
-        if reps < 6 {
+        let rank_metric = page.rank_metric();
+        let identical = !results.cells.is_empty()
+            && (0..results.cells.len()).all(|cell| {
+                let v = cell_values(results, cell, rank_metric);
+                v.len() as u64 == reps && constant(&v)
+            });
+        if identical {
             let _ = writeln!(
                 out,
-                "<p class=\"note\"><b>{reps} replicates:</b> the smallest two-sided Wilcoxon \
-                 p-value of {reps} paired differences (without ties) is 2/2<sup>{reps}</sup> = {}, not below \
-                 {ALPHA}: no difference can be called supported with this few replicates (6 or \
-                 more are needed).</p>",
+                "<p class=\"note\"><b>The replicates are identical</b> — no uncertainty was \
+                 drawn: every cell has the same {} in each of its {reps} runs (the study draws \
+                 nothing that differs between replicates, e.g. no <code>[random]</code> keys). \
+                 The differences below are deterministic, not statistical findings; the \
+                 tables' intervals have no width and their p-values are not evidence.</p>",
+                escape_html(rank_metric.label)
+            );
+        } else if reps < MIN_NONZERO as u64 {
+            let _ = writeln!(
+                out,
+                "<p class=\"note\"><b>{reps} replicates:</b> the smallest two-sided exact \
+                 signed-rank p-value of {reps} paired differences, tied or not, is \
+                 2/2<sup>{reps}</sup> = {}, not below {ALPHA}: no difference can be called \
+                 supported with this few replicates ({MIN_NONZERO} or more non-zero \
+                 differences are needed). With ties the tables' normal approximation can be \
+                 lower; it is unreliable here.</p>",
                 2.0 / f64::from(1u32 << reps.min(31))
             );
         }

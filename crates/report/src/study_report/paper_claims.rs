@@ -2,6 +2,8 @@
 
 use std::fmt::Write as _;
 
+use fractrack_results::stats::verdict::MIN_NONZERO;
+
 use super::{ALPHA, Group, PAPER_CLAIMS, Page};
 use crate::claims::{ClaimInCase, GroupCase, Verdict, check, has_paper_controllers, tally};
 use crate::html::{claim_row, escape_html, verdict_class};
@@ -67,8 +69,11 @@ pub(super) fn overview(page: &Page<'_>, claims: &Claims) -> String {
                 "(one replicate: the sign of the one difference decides, without a test)".to_owned()
             } else {
                 format!(
-                    "with a 95 % interval excluding 0 and a Wilcoxon p-value, Holm-adjusted over \
-                     the claim's comparisons in the group, below {ALPHA}"
+                    "and the data supports it: at least {MIN_NONZERO} non-zero differences, a \
+                     95 % interval excluding 0 and a signed-rank p-value (exact where ties or \
+                     zeros make the normal approximation unreliable), Holm-adjusted over the \
+                     claim's comparisons in the group, below {ALPHA}; where the replicates are \
+                     identical the deterministic difference decides by its sign, without a test"
                 )
             }
         );

@@ -3,13 +3,14 @@
 use std::fmt::Write as _;
 
 use fractrack_results::metric::Metric;
+use fractrack_results::stats::verdict::{Verdict, judge};
 use fractrack_results::study::{RankingRow, RunTable, StudyResults};
 
-use super::{ALPHA, Group, GroupController, Page, summary_of};
+use super::{Group, GroupController, Page, summary_of};
 use crate::analysis::join_and;
 use crate::claims::{GroupCase, Paired};
 use crate::html::escape_html;
-use crate::study_text::{estimate, p_text, percent, quantity};
+use crate::study_text::{estimate, p_text, p_words, percent, quantity};
 
 /// The section of group `g`.
 pub(super) fn section(page: &Page<'_>, g: &Group) -> String {
@@ -138,14 +139,29 @@ fn group_ranking(
             ))
         }
     );
-    for r in rows.iter().filter(|r| !r.rank.is_best) {
-        let Some(c) = g.controllers.get(r.controller) else {
-            continue;
-        };
+    // the group's controllers against the best: one family of the one rule
+    let case = GroupCase {
+        group: g,
+        runs,
+        replicates: reps,
+    };
+    let others: Vec<(&GroupController, Paired)> = rows
+        .iter()
+        .filter(|r| !r.rank.is_best)
+        .filter_map(|r| g.controllers.get(r.controller))
+        .map(|c| (c, Paired::of(&case, best.cell, c.cell, m.key)))
+        .collect();
+    let verdicts = judge(
+        &others
+            .iter()
+            .map(|(_, p)| p.evidence.clone())
+            .collect::<Vec<_>>(),
+    );
+    for ((c, paired), v) in others.iter().zip(&verdicts) {
         let _ = writeln!(
             out,
             "<li>{}</li>",
-            escape_html(&versus(best, c, r, runs, reps, g, m))
+            escape_html(&versus(best, c, paired, v, reps, g, m))
         );
     }
     out.push_str("</ul>\n");
@@ -162,69 +178,92 @@ fn p_cell(p: Option<f64>) -> String {
     }
 }
 
-/// "B is better than C on G in 83 % of replicates; mean IAE difference …".
+/// "B is better than C on G in 83 % of replicates; mean IAE difference …", in the words of
+/// the comparison's verdict `v` (of the one rule, judged with the group's other comparisons).
 pub(crate) fn versus(
     best: &GroupController,
     c: &GroupController,
-    r: &RankingRow,
-    runs: &RunTable,
+    paired: &Paired,
+    v: &Verdict,
     reps: u64,
     g: &Group,
     m: &Metric,
 ) -> String {
-    let case = GroupCase {
-        group: g,
-        runs,
-        replicates: reps,
-    };
-    let paired = Paired::of(&case, best.cell, c.cell, m.key);
-    let rk = &r.rank;
+    let e = &paired.evidence;
     let on = g.title();
     let (b, o) = (&best.label, &c.label);
-    if paired.d.is_empty() {
+    let Some(diff) = e.interval.mean else {
         return format!(
             "{b} and {o} were never both ok with a value of {} on {on}: no comparison.",
             m.label
         );
-    }
-    let Some(diff) = rk.mean_diff_vs_best else {
-        return format!("{b} and {o}: no paired difference.");
     };
-    if reps == 1 {
-        let word = if diff > 0.0 {
+    // the differences are `o − b`: positive where the best is lower
+    let word = |d: f64| {
+        if d > 0.0 {
             "lower"
-        } else if diff < 0.0 {
+        } else if d < 0.0 {
             "higher"
         } else {
             "the same"
-        };
+        }
+    };
+    if reps == 1 {
         return format!(
-            "{b} has a {word} {} than {o} on {on}: difference ({b} − {o}) {}. One replicate: \
+            "{b} has a {} {} than {o} on {on}: difference ({b} − {o}) {}. One replicate: \
              no interval and no test, so this data cannot say whether the difference is more \
              than chance.",
+            word(diff),
             m.label,
             quantity(-diff, m.unit)
         );
     }
+    let n = e.d.len();
+    match v {
+        Verdict::NoPairs => {
+            return format!(
+                "{b} and {o} were never both ok with a value of {} on {on}: no comparison.",
+                m.label
+            );
+        }
+        Verdict::Identical => {
+            return format!(
+                "{b} and {o} have the same {} on {on} in every one of {n} replicates: no \
+                 difference.",
+                m.label
+            );
+        }
+        Verdict::Deterministic { difference } => {
+            return format!(
+                "{b} has a {} {} than {o} on {on}, by the same {} in each of {n} replicates \
+                 ({b} − {o}): {}.",
+                word(*difference),
+                m.label,
+                quantity(-difference, m.unit),
+                v.reason()
+            );
+        }
+        _ => {}
+    }
     let share = paired.better_share().unwrap_or(0.0);
-    let low = rk.diff_ci95_high.map(|h| -h);
-    let high = rk.diff_ci95_low.map(|l| -l);
-    let supported = rk.wilcoxon_p_holm.is_some_and(|p| p < ALPHA)
-        && (high.is_some_and(|h| h < 0.0) || low.is_some_and(|l| l > 0.0));
-    let verdict = if rk.wilcoxon_p_holm.is_none() && diff == 0.0 {
-        format!("{b} and {o} have the same {} in every replicate", m.label)
-    } else if supported {
-        "a difference this data supports".to_owned()
-    } else {
-        format!("{b} is not distinguishable from {o} with this data")
+    let low = e.interval.high.map(|h| -h);
+    let high = e.interval.low.map(|l| -l);
+    let verdict = match v {
+        Verdict::Supported { .. } => v.reason(),
+        Verdict::TooFew { .. } => {
+            format!(
+                "{b} is not distinguishable from {o} with this data ({})",
+                v.reason()
+            )
+        }
+        _ => format!("{b} is not distinguishable from {o} with this data"),
     };
     format!(
-        "{b} is better than {o} on {on} in {} of {} replicates; mean {} difference ({b} − {o}) \
-         {}, {} (Wilcoxon, Holm-adjusted): {verdict}.",
+        "{b} is better than {o} on {on} in {} of {n} replicates; mean {} difference ({b} − {o}) \
+         {}, {}: {verdict}.",
         percent(share),
-        paired.d.len(),
         m.label,
         estimate(-diff, low, high, m.unit),
-        p_text(rk.wilcoxon_p_holm)
+        p_words(e, v)
     )
 }
