@@ -421,7 +421,7 @@ controller = ["tuned/pid.toml", "other/pid.toml", "fopid"]
     assert!(html.contains("tuned/pid: the commanded torque reaches the 2.000 N·m limit"));
     assert!(html.contains("<td>other/pid</td><td>none</td>"));
     // two replicates cannot reach p < 0.05
-    assert!(html.contains("2 replicates:</b> the smallest two-sided Wilcoxon p-value"));
+    assert!(html.contains("2 replicates:</b> the smallest two-sided exact signed-rank p-value"));
     // two runs of kind pid: not the paper's four controllers, no claims
     assert!(!html.contains("The paper's claims"));
 }
@@ -502,4 +502,61 @@ fn representative_runs_in_parquet_are_drawn_like_csv_ones() {
         drawn[0] == drawn[1],
         "the Parquet runs are drawn differently"
     );
+}
+
+#[test]
+fn identical_replicates_are_called_deterministic_not_supported() {
+    // a new user's study: 4 replicates, nothing drawn (no [random] keys, no noise)
+    let t = tempfile::tempdir().unwrap();
+    fs::write(
+        t.path().join("base.toml"),
+        "[trajectory]\nkind = \"circle\"\n\n[controller]\nkind = \"pid\"\n\n[simulation]\nduration = 0.3\n",
+    )
+    .unwrap();
+    let file = t.path().join("same.toml");
+    fs::write(
+        &file,
+        "[study]\nname = \"same\"\nreplicates = 4\ntimeseries = \"none\"\nbase = \"base.toml\"\n\n\
+         [grid]\ncontroller = [\"pid\", \"fopid\"]\n",
+    )
+    .unwrap();
+    let out = t.path().join("out");
+    ok(&["study", s(&file), "--out", s(&out)]);
+    // the premise: every replicate of a controller has the same IAE
+    let runs = rows(&out.join("runs.csv"));
+    for name in ["pid", "fopid"] {
+        let iae: Vec<&str> = runs
+            .iter()
+            .filter(|r| field(r, "controller") == name)
+            .map(|r| field(r, "iae"))
+            .collect();
+        assert_eq!(iae.len(), 4);
+        assert!(iae.iter().all(|v| *v == iae[0]), "{name}: {iae:?}");
+    }
+    // the tables keep scipy's numbers: a p-value of four tied differences
+    let ranking = rows(&out.join("ranking.csv"));
+    assert!(ranking.iter().any(|r| !field(r, "wilcoxon_p").is_empty()));
+    let html = unescape(&fs::read_to_string(out.join("report.html")).unwrap());
+    assert!(
+        html.contains("<b>The replicates are identical</b> — no uncertainty was drawn"),
+        "the note"
+    );
+    let sentence = html
+        .lines()
+        .find(|l| l.contains("in each of 4 replicates"))
+        .unwrap_or_else(|| panic!("no sentence for the comparison in\n{html}"));
+    assert!(
+        sentence.ends_with(
+            "the replicates are identical — no uncertainty was drawn; the difference is \
+             deterministic, not a statistical finding.</li>"
+        ),
+        "{sentence}"
+    );
+    for claim in [
+        "a difference this data supports",
+        "Holm-adjusted):",
+        "4 replicates:</b>",
+    ] {
+        assert!(!html.contains(claim), "{claim}");
+    }
 }
