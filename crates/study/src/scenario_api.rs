@@ -68,26 +68,17 @@ pub fn load_base(path: &Path) -> Result<(toml::Table, bool), SimError> {
     Ok((to_table(&scenario.to_toml_string()?, &origin)?, fixes_seed))
 }
 
-/// The `[controller]` table of a TOML file, its paths (`fis`) made absolute against the
-/// file's directory and every default filled in.
+/// The `[controller]` table of a controller file as a study uses it: read by the scenario's
+/// one reader of controller files ([`fractrack_sim::scenario::controller_file`], its `fis`
+/// made absolute against the file's directory), with every default filled in.
 pub fn controller_file(path: &Path) -> Result<toml::Value, SimError> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| SimError::ReadScenario {
-        path: path.to_owned(),
-        source,
-    })?;
-    let table = to_table(&text, &origin)?;
-    let Some(controller) = table.get("controller") else {
-        return Err(SimError::MissingKey {
-            name: "controller".to_owned(),
-            reason: "a controller file holds a [controller] table",
-        });
-    };
     let mut only = toml::Table::new();
-    only.insert("controller".to_owned(), controller.clone());
-    let mut scenario = parse(&to_text(&only), &origin)?;
-    let dir = path.parent().unwrap_or(Path::new("/"));
-    scenario.resolve_paths(dir);
+    only.insert(
+        "controller".to_owned(),
+        toml::Value::Table(fractrack_sim::scenario::controller_file(path)?),
+    );
+    let scenario = parse(&to_text(&only), &origin)?;
     let filled = to_table(&scenario.to_toml_string()?, &origin)?;
     filled
         .get("controller")

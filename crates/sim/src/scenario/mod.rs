@@ -72,6 +72,7 @@ mod build;
 mod controller;
 mod disturbances;
 mod kind;
+mod locate;
 mod robot;
 mod sensing;
 mod simulation;
@@ -150,11 +151,11 @@ pub struct Scenario {
 }
 
 /// Whether `value` of the dotted scenario key `key` is a file path (resolved against the
-/// scenario file's directory): `trajectory.file`, and `controller.fis` unless it names the
+/// scenario file's directory): `trajectory.file`, `controller.file`, and `controller.fis` unless it names the
 /// embedded scheduler ([`fractrack_control::builtin::NAME`]).
 pub fn is_path(key: &str, value: &str) -> bool {
     match key {
-        "trajectory.file" => true,
+        "trajectory.file" | "controller.file" => true,
         "controller.fis" => value != fractrack_control::builtin::NAME,
         _ => false,
     }
@@ -162,22 +163,41 @@ pub fn is_path(key: &str, value: &str) -> bool {
 
 impl Scenario {
     /// Parses TOML text; `origin` (a file name) goes into the error message. Relative paths
-    /// (`trajectory.file`, `controller.fis`) are taken relative to the current directory.
+    /// (`trajectory.file`, `controller.fis`, `controller.file`) are taken relative to the
+    /// current directory.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self, SimError> {
-        toml::from_str(text).map_err(|e| {
-            // the parser quotes the line: its control characters escaped, a long line cut
-            // around the error's column
-            let column = e.span().map_or(1, |span| {
-                let before = text.get(..span.start).unwrap_or("");
-                let start = before.rfind('\n').map_or(0, |i| i + 1);
-                before[start..].chars().count() + 1
-            });
-            let message = fractrack_formats::escape_controls(e.to_string().trim_end());
-            SimError::ParseScenario {
-                origin: fractrack_formats::escape_controls(origin),
-                message: fractrack_formats::shorten_lines(&message, column, MAX_ECHO),
+        Self::parse_in(text, origin, None)
+    }
+
+    /// Parses `text` as the scenario file `path` (which is not read): `path` goes into the
+    /// error messages, and relative paths are resolved against its directory and made
+    /// absolute, as [`Scenario::from_file`] does.
+    pub fn from_toml_str_at(text: &str, path: &Path) -> Result<Self, SimError> {
+        let dir = directory_of(path);
+        let mut s = Self::parse_in(text, &path.display().to_string(), Some(&dir))?;
+        s.resolve_paths(&dir);
+        Ok(s)
+    }
+
+    /// Parses `text`, reading a `controller.file` relative to `dir` (the current directory
+    /// without one).
+    fn parse_in(text: &str, origin: &str, dir: Option<&Path>) -> Result<Self, SimError> {
+        let error = match toml::from_str(text) {
+            Ok(s) => return Ok(s),
+            Err(e) => e,
+        };
+        // a `[controller]` with `file` is read as the file's table with the keys beside
+        // `file` over it (without `file`, the scenario's own parse error stands)
+        if let Ok(mut table) = toml::from_str::<toml::Table>(text) {
+            if let Some(merged) = with_controller_file(&table, dir)? {
+                table.insert("controller".to_owned(), toml::Value::Table(merged.table));
+                return Self::from_table(
+                    table,
+                    &format!("{origin} ([controller] over {})", merged.path.display()),
+                );
             }
-        })
+        }
+        Err(locate::parse_error(text, origin, &error))
     }
 
     /// A scenario from a TOML table already read (a study's cell with its draws applied):
@@ -199,16 +219,7 @@ impl Scenario {
             path: path.to_owned(),
             source,
         })?;
-        let mut s = Self::from_toml_str(&text, &path.display().to_string())?;
-        // a bare file name (`wp.toml`) has the empty parent, which `absolute` refuses: it is
-        // the current directory
-        let dir = match path.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d,
-            _ => Path::new("."),
-        };
-        let dir = std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf());
-        s.resolve_paths(&dir);
-        Ok(s)
+        Self::from_toml_str_at(&text, path)
     }
 
     /// Makes the relative file paths of the scenario (the keys [`is_path`] names) relative
@@ -239,6 +250,104 @@ impl Scenario {
     pub fn to_toml_string(&self) -> Result<String, SimError> {
         toml::to_string(self).map_err(|e| SimError::SerializeScenario(e.to_string()))
     }
+}
+
+/// The directory of a scenario file, absolute (a bare file name is in the current
+/// directory).
+fn directory_of(path: &Path) -> std::path::PathBuf {
+    // a bare file name (`wp.toml`) has the empty parent, which `absolute` refuses: it is
+    // the current directory
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf())
+}
+
+/// The key of `[controller]` that names a controller file.
+pub const CONTROLLER_FILE_KEY: &str = "file";
+
+/// A `[controller]` table read from a controller file with the scenario's keys over it.
+struct MergedController {
+    /// the controller file
+    path: std::path::PathBuf,
+    /// the file's keys, then the scenario's beside `file` (replacing the file's)
+    table: toml::Table,
+}
+
+/// The `[controller]` of `scenario` with `file`: the file's table (relative to `dir`, the
+/// current directory without one) with the other keys of the scenario's `[controller]` over
+/// it; `None` without `file`.
+fn with_controller_file(
+    scenario: &toml::Table,
+    dir: Option<&Path>,
+) -> Result<Option<MergedController>, SimError> {
+    let Some(toml::Value::Table(keys)) = scenario.get("controller") else {
+        return Ok(None);
+    };
+    let Some(file) = keys.get(CONTROLLER_FILE_KEY) else {
+        return Ok(None);
+    };
+    let Some(name) = file.as_str() else {
+        return Err(SimError::Build {
+            section: format!("controller.{CONTROLLER_FILE_KEY} = {}", toml_text(file)),
+            message: "must be a string: the path of a file with a [controller] table".to_owned(),
+        });
+    };
+    let path = match dir {
+        Some(dir) if !Path::new(name).is_absolute() => dir.join(name),
+        _ => std::path::PathBuf::from(name),
+    };
+    let mut table = controller_file(&path)?;
+    for (key, value) in keys {
+        if key != CONTROLLER_FILE_KEY {
+            table.insert(key.clone(), value.clone());
+        }
+    }
+    Ok(Some(MergedController { path, table }))
+}
+
+/// The `[controller]` table of a controller file (a table `fractrack tune` writes, such as
+/// `studies/fair/pid.toml`, or any TOML file with a `[controller]`), its keys as the file
+/// gives them, a relative `fis` made absolute against the file's directory. The one reader
+/// of controller files: a scenario's `controller.file` and a study's `controller` axis both
+/// read them here. A controller file's `[controller]` cannot itself name a `file`.
+pub fn controller_file(path: &Path) -> Result<toml::Table, SimError> {
+    let origin = path.display().to_string();
+    let text = read_text(path).map_err(|source| SimError::ReadScenario {
+        path: path.to_owned(),
+        source,
+    })?;
+    let table: toml::Table =
+        toml::from_str(&text).map_err(|e| locate::parse_error(&text, &origin, &e))?;
+    let Some(controller) = table.get("controller") else {
+        return Err(SimError::MissingKey {
+            name: "controller".to_owned(),
+            reason: "a controller file holds a [controller] table",
+        });
+    };
+    let Some(controller) = controller.as_table() else {
+        return Err(SimError::Build {
+            section: format!("{origin}: controller = {}", toml_text(controller)),
+            message: "must be a table".to_owned(),
+        });
+    };
+    let mut controller = controller.clone();
+    if let Some(v) = controller.get(CONTROLLER_FILE_KEY) {
+        return Err(SimError::Build {
+            section: format!(
+                "{origin}: controller.{CONTROLLER_FILE_KEY} = {}",
+                toml_text(v)
+            ),
+            message: "a controller file cannot name another controller file".to_owned(),
+        });
+    }
+    if let Some(toml::Value::String(fis)) = controller.get_mut("fis") {
+        if is_path("controller.fis", fis) && !Path::new(fis.as_str()).is_absolute() {
+            *fis = directory_of(path).join(fis.as_str()).display().to_string();
+        }
+    }
+    Ok(controller)
 }
 
 #[cfg(test)]
@@ -398,6 +507,116 @@ mod tests {
             // the message names the key and quotes the cause once
             assert_eq!(e.to_string(), format!("{key}{cause}"));
         }
+    }
+
+    #[test]
+    fn errors_point_at_the_offending_key_not_its_header() {
+        // each bad key several lines below its table's header: the error names its line
+        let controller = "# a comment\n[trajectory]\nkind = \"circle\"\n\n[controller]\n\
+                          kind = \"pid\"\nkx = 1.5\nky = 20\n# gains\n";
+        for (text, line, key) in [
+            (format!("{controller}kp = \"ten\"\n"), 10, "kp"),
+            (format!("{controller}kq = 1\n"), 10, "kq"),
+            (
+                format!("{controller}ki = 1\n[robot]\ncontact = \"linear\"\n\nmas = 3\n"),
+                14,
+                "mas",
+            ),
+            (
+                "[controller]\nkind = \"fuzzy-pid\"\nfis = \"builtin:fuzzy-fopidf\"\n\nkp = 2\n"
+                    .to_owned(),
+                5,
+                "kp",
+            ),
+            (
+                "[trajectory]\nkind = \"circle\"\nv0 = 0.5\n\nomega0 = \"fast\"\n\
+                 [controller]\nkind = \"pid\"\n"
+                    .to_owned(),
+                5,
+                "omega0",
+            ),
+        ] {
+            let e = parse(&text).unwrap_err().to_string();
+            assert!(
+                e.contains(&format!("at line {line}, column 1")) && e.contains(key),
+                "{key}: {e}"
+            );
+            assert!(e.contains(&format!("{line} | {key}")), "{key}: {e}");
+        }
+        // a missing key has no line of its own: the error stays with its table
+        let e = parse("\n[controller]\nkx = 1\n").unwrap_err().to_string();
+        assert!(e.contains("line 2") && e.contains("`kind`"), "{e}");
+    }
+
+    #[test]
+    fn a_controller_file_with_keys_over_it() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(
+            dir.path().join("pid.toml"),
+            "# tuned\n[controller]\nkind = \"pid\"\nkp = 1.25\nki = 48.0\nkd = 0.5\n",
+        )
+        .unwrap();
+        let scenario = dir.path().join("s.toml");
+        let text =
+            "[trajectory]\nkind = \"circle\"\n[controller]\nfile = \"pid.toml\"\nkd = 0.75\n";
+        let s = Scenario::from_toml_str_at(text, &scenario).unwrap();
+        let (preset, spec) = s.controller.two_loop().unwrap();
+        assert_eq!(preset, fractrack_control::Preset::Pid);
+        let g = spec.gains.unwrap();
+        assert_eq!((g.kp, g.ki, g.kd), (1.25, 48.0, 0.75));
+        // the filled-in scenario holds the keys, not the file
+        let filled = s.to_toml_string().unwrap();
+        assert!(
+            !filled.contains("file") && filled.contains("kd = 0.75"),
+            "{filled}"
+        );
+        assert_eq!(parse(&filled).unwrap(), s);
+        // the same table as the file gives, without overrides
+        let plain =
+            Scenario::from_toml_str_at(&text.replace("kd = 0.75\n", ""), &scenario).unwrap();
+        assert_eq!(
+            plain.controller.two_loop().unwrap().1.gains.unwrap().kd,
+            0.5
+        );
+        assert_eq!(
+            controller_file(&dir.path().join("pid.toml")).unwrap()["kp"],
+            toml::Value::Float(1.25)
+        );
+        // an override that the file's kind does not take is named
+        let e =
+            Scenario::from_toml_str_at(&text.replace("kd = 0.75", "fis = \"x.fll\""), &scenario)
+                .unwrap_err()
+                .to_string();
+        assert!(
+            e.contains("fis = \"x.fll\"") && e.contains("pid.toml"),
+            "{e}"
+        );
+        // a missing file, a file without [controller], a file naming a file, a non-string
+        for (content, needle) in [
+            (None, "cannot read scenario file"),
+            (Some("[robot]\nmass = 3\n"), "missing key `controller`"),
+            (
+                Some("[controller]\nfile = \"other.toml\"\n"),
+                "cannot name another controller file",
+            ),
+        ] {
+            let f = dir.path().join("c.toml");
+            let _ = std::fs::remove_file(&f);
+            if let Some(c) = content {
+                std::fs::write(&f, c).unwrap();
+            }
+            let e = Scenario::from_toml_str_at(&text.replace("pid.toml", "c.toml"), &scenario)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(needle), "{needle}: {e}");
+        }
+        let e = Scenario::from_toml_str_at(&text.replace("\"pid.toml\"", "3"), &scenario)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("controller.file = 3: must be a string"),
+            "{e}"
+        );
     }
 
     #[test]
