@@ -272,11 +272,14 @@ fn cell_values(study: &StudyFile, c: usize) -> Vec<toml::Value> {
 /// without a base, which needs both axes).
 fn base_table(study: &StudyFile, origin: &str) -> Result<(toml::Table, bool), StudyError> {
     Ok(match &study.base {
-        Some(path) => scenario_api::load_base(path).map_err(|source| StudyError::Base {
-            origin: origin.to_owned(),
-            value: toml::Value::String(path.display().to_string()).to_string(),
-            source: Box::new(source),
-        })?,
+        Some(path) => {
+            scenario_api::load_base_with(path, study.grid_index(CONTROLLER_AXIS).is_some())
+                .map_err(|source| StudyError::Base {
+                    origin: origin.to_owned(),
+                    value: toml::Value::String(path.display().to_string()).to_string(),
+                    source: Box::new(source),
+                })?
+        }
         None => {
             for axis in [TRAJECTORY_AXIS, CONTROLLER_AXIS] {
                 if study.grid_index(axis).is_none() {

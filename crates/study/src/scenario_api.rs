@@ -58,14 +58,55 @@ pub fn check_builds(text: &str, origin: &str) -> Result<(), SimError> {
 /// A base scenario file: its filled-in scenario (every path absolute) as a table, and whether
 /// the file itself fixes `disturbances.seed`.
 pub fn load_base(path: &Path) -> Result<(toml::Table, bool), SimError> {
-    let scenario = Scenario::from_file(path)?;
+    load_base_with(path, false)
+}
+
+/// The controller a base scenario without `[controller]` is parsed with when a controller
+/// axis supplies every cell's (it is dropped from the base's table afterwards). Appended to
+/// the file's text, it leaves the line of every other error where it was.
+const AXIS_CONTROLLER: &str = "\n[controller]\nkind = \"open-loop\"\ntorques = [0.0, 0.0]\n";
+
+/// [`load_base`] for a study whose `[grid] controller` axis supplies the controller when
+/// `controller_axis`: a base without `[controller]` is then fine (its table has no
+/// `controller`); without the axis, such a base is an error saying that `[controller]` is
+/// missing and that a controller axis would supply it.
+pub fn load_base_with(path: &Path, controller_axis: bool) -> Result<(toml::Table, bool), SimError> {
     let origin = path.display().to_string();
-    let raw = std::fs::read_to_string(path).map_err(|source| SimError::ReadScenario {
-        path: path.to_owned(),
-        source,
-    })?;
-    let fixes_seed = get_dotted(&to_table(&raw, &origin)?, "disturbances.seed").is_some();
-    Ok((to_table(&scenario.to_toml_string()?, &origin)?, fixes_seed))
+    let raw =
+        fractrack_results::limits::read_text(path).map_err(|source| SimError::ReadScenario {
+            path: path.to_owned(),
+            source,
+        })?;
+    // a text that is not TOML is the scenario parser's to report
+    let raw_table = match to_table(&raw, &origin) {
+        Ok(t) => t,
+        Err(_) => {
+            return Err(Scenario::from_toml_str_at(&raw, path)
+                .err()
+                .unwrap_or_else(|| SimError::ParseScenario {
+                    origin: origin.clone(),
+                    message: "not a TOML table".to_owned(),
+                }));
+        }
+    };
+    let has_controller = raw_table.contains_key("controller");
+    let scenario = match (has_controller, controller_axis) {
+        (true, _) => Scenario::from_toml_str_at(&raw, path)?,
+        (false, true) => Scenario::from_toml_str_at(&format!("{raw}{AXIS_CONTROLLER}"), path)?,
+        (false, false) => {
+            return Err(SimError::MissingKey {
+                name: "controller".to_owned(),
+                reason: "the base scenario has no [controller] table: give it one, or give \
+                         the study a [grid] controller axis, which supplies each cell's",
+            });
+        }
+    };
+    let fixes_seed = get_dotted(&raw_table, "disturbances.seed").is_some();
+    let mut table = to_table(&scenario.to_toml_string()?, &origin)?;
+    if !has_controller {
+        table.remove("controller");
+    }
+    Ok((table, fixes_seed))
 }
 
 /// The `[controller]` table of a controller file as a study uses it: read by the scenario's

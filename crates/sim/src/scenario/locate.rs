@@ -19,9 +19,19 @@ pub(super) fn parse_error(text: &str, origin: &str, e: &toml::de::Error) -> SimE
         .span()
         .and_then(|span| key_span(text, span, e.message()))
         .map(|span| render(text, &span, e.message()));
-    let (message, start) = match located {
-        Some((message, start)) => (message, Some(start)),
-        None => (e.to_string(), e.span().map(|s| s.start)),
+    // a table the document lacks has no line: the message alone (not the document's first
+    // line, which may be a comment)
+    let missing_table = missing_table(text, e.message());
+    let (message, start) = match (located, missing_table) {
+        (Some((message, start)), _) => (message, Some(start)),
+        (None, Some(table)) => (
+            format!(
+                "{}: the scenario has no [{table}] table (required)",
+                e.message()
+            ),
+            None,
+        ),
+        (None, None) => (e.to_string(), e.span().map(|s| s.start)),
     };
     // the parser quotes the line: its control characters escaped, a long line cut around the
     // error's column
@@ -55,6 +65,25 @@ fn key_span(text: &str, span: Range<usize>, message: &str) -> Option<Range<usize
     find_tables(doc.as_item(), &span, &mut tables);
     // the innermost table that gives the key
     named_keys(message).find_map(|name| tables.iter().rev().find_map(|t| t.key_span(name)))
+}
+
+/// The scenario's tables (the top-level keys of [`super::Scenario`]).
+const TABLES: [&str; 7] = [
+    "robot",
+    "trajectory",
+    "controller",
+    "simulation",
+    "disturbances",
+    "limits",
+    "sensing",
+];
+
+/// The table that `message` says is missing (`missing field `controller``) when the
+/// document lacks it: that error has no line of its own.
+fn missing_table<'m>(text: &str, message: &'m str) -> Option<&'m str> {
+    let name = message.strip_prefix("missing field `")?.strip_suffix('`')?;
+    let doc = ImDocument::parse(text).ok()?;
+    (TABLES.contains(&name) && !doc.as_table().contains_key(name)).then_some(name)
 }
 
 /// A table or an inline table, for looking up a key's span.

@@ -546,6 +546,18 @@ mod tests {
         // a missing key has no line of its own: the error stays with its table
         let e = parse("\n[controller]\nkx = 1\n").unwrap_err().to_string();
         assert!(e.contains("line 2") && e.contains("`kind`"), "{e}");
+        // a missing table has no line at all (not line 1, a comment)
+        for text in [
+            "# no controller\n[trajectory]\nkind = \"circle\"\n",
+            "[robot]\nmass = 3\n",
+        ] {
+            let e = parse(text).unwrap_err().to_string();
+            assert_eq!(
+                e,
+                "invalid scenario test.toml: missing field `controller`: the scenario has no \
+             [controller] table (required)"
+            );
+        }
     }
 
     #[test]
