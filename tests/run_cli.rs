@@ -576,3 +576,108 @@ fn a_scenario_named_by_a_bare_file_name_re_runs_from_another_directory() {
         read(&elsewhere.join("out-again").join("timeseries.csv"))
     );
 }
+
+/// A line under the Pioneer 3-DX profile with the controller `controller` (TOML lines).
+fn pioneer_line(controller: &str) -> String {
+    format!(
+        "[trajectory]\nkind = \"line\"\n\n[controller]\n{controller}\n\n[simulation]\n\
+         duration = 8.0\n\n[limits]\nprofile = \"pioneer-3dx\"\n"
+    )
+}
+
+/// `[controller] file = …` runs a tuned table (relative to the scenario file), the keys
+/// beside `file` replacing the table's, and the filled-in scenario holds the keys.
+#[test]
+fn a_tuned_controller_table_runs_with_a_key_over_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    std::fs::create_dir(dir.path().join("tuned")).unwrap();
+    let table = std::fs::read_to_string(root.join("studies/fair/pid.toml")).unwrap();
+    std::fs::write(dir.path().join("tuned/pid.toml"), &table).unwrap();
+    let kp_line = table.lines().find(|l| l.starts_with("kp = ")).unwrap();
+    let scenario = dir.path().join("s.toml");
+    for (keys, kd) in [
+        ("file = \"tuned/pid.toml\"", None),
+        ("file = \"tuned/pid.toml\"\nkd = 0.6", Some("kd = 0.6")),
+    ] {
+        std::fs::write(&scenario, pioneer_line(keys)).unwrap();
+        let out = dir.path().join("out");
+        let o = run(&scenario, &out);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{err}");
+        // the tuned gains track the line: no warning
+        assert!(kd.is_some() || !err.contains("warning"), "{err}");
+        let filled = read(&out.join("scenario.toml"));
+        assert!(
+            filled.contains("kind = \"pid\"") && filled.contains(kp_line),
+            "{filled}"
+        );
+        assert!(!filled.contains("\nfile ="), "{filled}");
+        let table_kd = table.lines().find(|l| l.starts_with("kd = ")).unwrap();
+        assert!(filled.contains(kd.unwrap_or(table_kd)), "{filled}");
+    }
+    // an override the table's kind does not take names the key and the value
+    std::fs::write(
+        &scenario,
+        pioneer_line("file = \"tuned/pid.toml\"\nfis = \"x.fll\""),
+    )
+    .unwrap();
+    let o = run(&scenario, &dir.path().join("bad"));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("fis = \"x.fll\""),
+        "{err}"
+    );
+}
+
+/// The paper's gains under the Pioneer 3-DX profile saturate the drive and lose the line:
+/// `fractrack run` says so on stderr and points at the tuned tables; the outputs are those of
+/// any run (the warning is not in metrics.json).
+#[test]
+fn the_paper_gains_under_the_pioneer_profile_are_warned_about() {
+    let dir = tempfile::tempdir().unwrap();
+    let (out, o, err) = run_text(dir.path(), &pioneer_line("kind = \"pid\""));
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("warning:")
+            && err.contains("the torque limit clipped the wheel torques at")
+            && err.contains("m off the path")
+            && err.contains("studies/fair/")
+            && err.contains("studies/fair/pid.toml"),
+        "{err}"
+    );
+    assert!(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("studies/fair/pid.toml")
+            .is_file()
+    );
+    let json = read(&out.join("metrics.json"));
+    assert!(
+        !json.contains("saturat") && !json.contains("warning"),
+        "{json}"
+    );
+    // an ordinary run (no limits) says nothing
+    let (_, o, err) = run_text(
+        dir.path(),
+        &pioneer_line("kind = \"pid\"").replace("profile = \"pioneer-3dx\"", ""),
+    );
+    assert!(o.status.success() && !err.contains("warning"), "{err}");
+}
+
+/// A bad value several lines below its table's header is reported at its own line.
+#[test]
+fn a_bad_value_is_reported_at_its_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let (out, o, err) = run_text(
+        dir.path(),
+        "# closed loop\n[trajectory]\nkind = \"circle\"\n\n[controller]\nkind = \"pid\"\n\
+         kx = 1.5\nky = 20\n\nkp = \"ten\"\n",
+    );
+    assert!(!o.status.success() && !out.exists(), "{err}");
+    assert!(
+        err.contains("line 10, column 1")
+            && err.contains("10 | kp = \"ten\"")
+            && err.contains("`kp`"),
+        "{err}"
+    );
+}

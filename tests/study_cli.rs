@@ -447,3 +447,48 @@ fn a_merge_on_another_machine_plans_from_the_local_study_file() {
     let err = String::from_utf8_lossy(&refused.stderr);
     assert!(err.contains("another study"), "{err}");
 }
+
+/// A base scenario without `[controller]` under the Pioneer 3-DX profile, the controller axis
+/// giving the paper's gains and a tuned table: `warnings.csv` has the paper run's gain
+/// warnings (and none for the tuned one), the report and stderr say so.
+#[test]
+fn a_study_reports_runs_whose_gains_do_not_suit_the_robot() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    fs::write(
+        dir.path().join("base.toml"),
+        "# no [controller]: the axis gives it\n[trajectory]\nkind = \"line\"\n\
+         [simulation]\nduration = 8.0\n[limits]\nprofile = \"pioneer-3dx\"\n",
+    )
+    .unwrap();
+    let tuned = root.join("studies/fair/pid.toml");
+    let study = dir.path().join("study.toml");
+    fs::write(
+        &study,
+        format!(
+            "[study]\nbase = \"base.toml\"\n[grid]\ncontroller = [\"pid\", {}]\n",
+            toml::Value::String(s(&tuned).to_owned())
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let o = ok(&["study", s(&study), "--out", s(&out)]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(
+        fs::read_to_string(out.join("warnings.csv")).unwrap(),
+        "run,warning\n0,drive_saturated\n0,off_path\n"
+    );
+    assert!(
+        err.contains("1 runs spent most control steps at the torque limit")
+            && err.contains("studies/fair/"),
+        "{err}"
+    );
+    let report = fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        report.contains("Runs whose gains look unsuited to the robot")
+            && report.contains("drive_saturated: run 0")
+            && report.contains("off_path: run 0")
+            && report.contains("more than 50 % of the control steps"),
+        "report"
+    );
+}

@@ -72,6 +72,21 @@ impl StudyObserver for Progress {
     }
 }
 
+/// The warning of a run whose gains look unsuited to its robot
+/// ([`fractrack_sim::gain_check`]): what was seen, and the tuned tables.
+pub fn gain_warning(
+    what: &str,
+    kind: &str,
+    warnings: &[fractrack_sim::gain_check::GainWarning],
+) -> String {
+    let seen: Vec<String> = warnings.iter().map(ToString::to_string).collect();
+    format!(
+        "warning: in {what}, {}; {}",
+        seen.join("; and "),
+        fractrack_sim::gain_check::advice(kind)
+    )
+}
+
 /// The warning for a run whose gain scheduler never fired a rule (`what` names the run).
 pub fn idle_scheduler_warning(what: &str) -> String {
     format!(

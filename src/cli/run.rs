@@ -37,7 +37,7 @@ use fractrack_sim::run::Sample;
 use fractrack_sim::scenario::{BuiltScenario, Scenario};
 use fractrack_sim::study::{METRICS_FILE, Run, SCENARIO_FILE};
 
-use super::common::{TimeseriesArgs, idle_scheduler_warning};
+use super::common::{TimeseriesArgs, gain_warning, idle_scheduler_warning};
 use fractrack_paper::{FIGURE_EVERY, PAPER_SIGNALS, run_data};
 
 /// Options of `fractrack run`.
@@ -118,11 +118,13 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
         files.push(args.out.join(METRICS_FILE).display().to_string());
     }
     files.push(args.out.join(SCENARIO_FILE).display().to_string());
-    let (samples, incomplete, has_metrics, scheduler_idle) = (
+    let kind = out.controller.clone();
+    let (samples, incomplete, has_metrics, scheduler_idle, gain_warnings) = (
         out.samples,
         out.termination.incomplete().map(str::to_owned),
         out.metrics.is_some(),
         out.scheduler_idle,
+        out.gain_warnings(),
     );
     let comparison = report::Comparison {
         setup: report::Setup::new(format!("fractrack run {}", args.scenario.display())),
@@ -147,6 +149,13 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     if scheduler_idle {
         super::output::note(&idle_scheduler_warning(
             &args.scenario.display().to_string(),
+        ));
+    }
+    if !gain_warnings.is_empty() {
+        super::output::note(&gain_warning(
+            &args.scenario.display().to_string(),
+            &kind,
+            &gain_warnings,
         ));
     }
     if let Some(why) = incomplete {

@@ -168,6 +168,14 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
         if r.scheduler_idle {
             super::output::note(&idle_scheduler_warning(&format!("run {k}")));
         }
+        if !r.gain_warnings.is_empty() {
+            super::output::note(&format!(
+                "warning: run {k}: {} (warned when {}); {}",
+                r.gain_warnings.join(", "),
+                fractrack_results::gain_warning::thresholds_text(),
+                fractrack_sim::gain_check::advice("")
+            ));
+        }
         if r.status == Status::Failed {
             anyhow::bail!("run {k} failed: {}", r.message);
         }
@@ -192,6 +200,28 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
     }
     report_counts(shard, outcome.counts, &out);
     warn_idle_schedulers(&plan, &out)?;
+    warn_gains(&out)?;
+    Ok(())
+}
+
+/// The runs of `dir`'s `warnings.csv` whose gains look unsuited to the robot
+/// ([`fractrack_sim::gain_check`]), counted by kind on stderr, with the tuned tables.
+fn warn_gains(dir: &Path) -> anyhow::Result<()> {
+    use fractrack_results::gain_warning::{DRIVE_SATURATED, OFF_PATH, thresholds_text};
+    let (rows, _) = warnings::read(&dir.join(warnings::WARNINGS_CSV))?;
+    let count = |kind: &str| rows.iter().filter(|(_, w)| w == kind).count();
+    let (saturated, off) = (count(DRIVE_SATURATED), count(OFF_PATH));
+    if saturated + off == 0 {
+        return Ok(());
+    }
+    super::output::note(&format!(
+        "warning: {saturated} runs spent most control steps at the torque limit \
+         ({DRIVE_SATURATED}) and {off} ended far off the path ({OFF_PATH}) — warned when {}; \
+         {} lists them; {}",
+        thresholds_text(),
+        dir.join(warnings::WARNINGS_CSV).display(),
+        fractrack_sim::gain_check::advice("")
+    ));
     Ok(())
 }
 

@@ -58,6 +58,7 @@
 pub mod csv_table;
 pub mod error;
 pub mod escape;
+pub mod gain_warning;
 pub mod limits;
 pub mod lock;
 pub mod manifest;

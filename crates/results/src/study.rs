@@ -265,6 +265,10 @@ pub struct StudyResults {
     pub runs: RunTable,
     /// the runs whose gain scheduler never fired a rule (`warnings.csv`), ascending
     pub scheduler_idle: Vec<u64>,
+    /// the runs whose gains look unsuited to the robot (`warnings.csv`'s
+    /// [`crate::gain_warning::DRIVE_SATURATED`] and [`crate::gain_warning::OFF_PATH`] rows),
+    /// ascending, each with its warning kind
+    pub gain_warnings: Vec<(u64, String)>,
 }
 
 impl StudyResults {

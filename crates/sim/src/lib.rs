@@ -68,6 +68,7 @@
 
 pub mod disturbance;
 pub mod error;
+pub mod gain_check;
 pub mod integrate;
 pub mod metrics;
 pub mod observer;

@@ -43,6 +43,7 @@ use std::io::Write;
 use std::path::Path;
 
 use crate::error::SimError;
+use crate::gain_check::{GainCheck, GainWarning};
 use crate::observer::SeriesRecorder;
 use crate::observer::{
     CsvWriter, MetricsObserver, Moded, Observer, ObserverMode, SchedulerActivity,
@@ -105,9 +106,19 @@ pub struct RunOutput {
     /// `true` if the controller has a gain scheduler and none of its rules fired at any
     /// sample ([`SchedulerActivity::idle`]): the run was a fixed-gain run
     pub scheduler_idle: bool,
+    /// the control steps at the torque limit and the path's extent, for the warnings of
+    /// [`RunOutput::gain_warnings`] (not in `metrics.json`)
+    pub gain_check: GainCheck,
 }
 
 impl RunOutput {
+    /// The warnings that the run's gains do not suit its robot ([`crate::gain_check`]):
+    /// most control steps at the torque limit, or a final error large against the path.
+    pub fn gain_warnings(&self) -> Vec<GainWarning> {
+        self.gain_check
+            .warnings(self.metrics.as_ref().map(|m| m.final_error))
+    }
+
     /// The run's entry of `metrics.json` (`None` without a reference).
     pub fn entry(&self) -> Option<RunEntry> {
         Some(RunEntry {
@@ -231,6 +242,7 @@ impl<'a> Run<'a> {
         });
         let mut count = Counter(0);
         let mut activity = SchedulerActivity::default();
+        let mut gain_check = GainCheck::default();
         let (mut timeseries, rest) = match files {
             Some(OutputFiles { timeseries, rest }) => {
                 let signals: &'static [Signal] = if built.is_closed_loop() {
@@ -254,7 +266,7 @@ impl<'a> Run<'a> {
         };
         let result = {
             let mut observers: Vec<&mut dyn Observer> =
-                vec![&mut metrics, &mut count, &mut activity];
+                vec![&mut metrics, &mut count, &mut activity, &mut gain_check];
             if series.mode != ObserverMode::Never {
                 observers.push(&mut series);
             }
@@ -291,6 +303,7 @@ impl<'a> Run<'a> {
             series: series.inner.series,
             samples: count.0,
             scheduler_idle: activity.idle(),
+            gain_check,
         };
         if interrupted {
             // the temporaries are dropped (removed): no file of an interrupted run

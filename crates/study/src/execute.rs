@@ -172,6 +172,7 @@ where
             metrics: Vec::new(),
             message,
             scheduler_idle: false,
+            gain_warnings: Vec::new(),
         }))
     };
     let Some(spec) = plan.run(run) else {

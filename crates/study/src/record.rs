@@ -24,6 +24,10 @@ pub struct RunRecord {
     /// the controller's gain scheduler never fired a rule during the run (its row of
     /// `warnings.csv`, [`crate::warnings`]; `runs.csv` does not hold it)
     pub scheduler_idle: bool,
+    /// the kinds of the run's gain warnings ([`fractrack_sim::gain_check`]: most control steps
+    /// at the torque limit, a final error large against the path), each a row of
+    /// `warnings.csv`
+    pub gain_warnings: Vec<&'static str>,
 }
 
 /// A number as the tables write it.
@@ -103,6 +107,7 @@ pub fn parse_runs_row(plan: &Plan, row: &[String]) -> Result<RunRecord, String> 
             metrics: vec![None; metrics],
             message: String::new(),
             scheduler_idle: false,
+            gain_warnings: Vec::new(),
         },
     );
     if row[..status_at] != expected[..status_at] {
@@ -130,5 +135,6 @@ pub fn parse_runs_row(plan: &Plan, row: &[String]) -> Result<RunRecord, String> 
         metrics,
         message: String::new(),
         scheduler_idle: false,
+        gain_warnings: Vec::new(),
     })
 }

@@ -85,9 +85,13 @@ pub fn collect(
         representative: stats.representative().to_vec(),
         runs,
         scheduler_idle: warned
-            .into_iter()
+            .iter()
             .filter(|(_, w)| w == warnings::SCHEDULER_IDLE)
-            .map(|(k, _)| k)
+            .map(|(k, _)| *k)
+            .collect(),
+        gain_warnings: warned
+            .into_iter()
+            .filter(|(_, w)| w == warnings::DRIVE_SATURATED || w == warnings::OFF_PATH)
             .collect(),
     })
 }

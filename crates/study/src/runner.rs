@@ -41,9 +41,11 @@ pub fn record(spec: &RunSpec, out: Result<RunOutput, String>) -> Option<RunRecor
             metrics: vec![None; METRICS.len()],
             message,
             scheduler_idle: false,
+            gain_warnings: Vec::new(),
         },
         Ok(out) => {
             let values = |m: &Metric| out.metrics.as_ref().and_then(|x| m.of(x));
+            let gain_warnings = out.gain_warnings().iter().map(|w| w.kind()).collect();
             let (status, message) = match out.termination {
                 Termination::Finished => (Status::Ok, String::new()),
                 Termination::Diverged { reason, .. } => (Status::Diverged, reason),
@@ -55,6 +57,7 @@ pub fn record(spec: &RunSpec, out: Result<RunOutput, String>) -> Option<RunRecor
                 metrics: METRICS.iter().map(values).collect(),
                 message,
                 scheduler_idle: out.scheduler_idle,
+                gain_warnings,
             }
         }
     })
@@ -147,6 +150,7 @@ fn unreachable_interrupt(spec: &RunSpec) -> RunRecord {
         metrics: vec![None; METRICS.len()],
         message: "interrupted without a cancel flag".to_owned(),
         scheduler_idle: false,
+        gain_warnings: Vec::new(),
     }
 }
 

@@ -1,7 +1,10 @@
 //! `warnings.csv` (docs/studies.md §2): `run, warning` for every run that ran but deserves a
-//! word — today one warning, [`SCHEDULER_IDLE`]: the controller's fuzzy gain scheduler never
-//! fired a rule during the run, so its gains stayed constant (a fixed-gain run in disguise;
-//! `fractrack run` warns and its `metrics.json` says `"scheduler_idle": true`).
+//! word: [`SCHEDULER_IDLE`], the controller's fuzzy gain scheduler never fired a rule during
+//! the run, so its gains stayed constant (a fixed-gain run in disguise; `fractrack run` warns
+//! and its `metrics.json` says `"scheduler_idle": true`); [`DRIVE_SATURATED`] and
+//! [`OFF_PATH`], the run's gains look unsuited to its robot (most control steps at the
+//! torque limit; a final error large against the path: [`fractrack_sim::gain_check`], whose
+//! warnings `fractrack run` prints). A run has a row per warning, in that order.
 //!
 //! `runs.csv`'s columns are fixed and `failures.csv` holds the runs that are not `ok`, so the
 //! flag lives here, one row per warning, in run order. It is written like `failures.csv`:
@@ -18,6 +21,7 @@ use std::path::Path;
 use crate::error::{DirectoryError, FileError, StudyError};
 use crate::record::RunRecord;
 
+pub use fractrack_results::gain_warning::{DRIVE_SATURATED, OFF_PATH};
 pub use fractrack_results::study::WARNINGS_CSV;
 /// The warning of a run whose gain scheduler never fired (the `metrics.json` key).
 pub const SCHEDULER_IDLE: &str = "scheduler_idle";
@@ -27,6 +31,9 @@ pub fn rows(record: &RunRecord) -> Vec<Vec<String>> {
     let mut rows = Vec::new();
     if record.scheduler_idle {
         rows.push(vec![record.run.to_string(), SCHEDULER_IDLE.to_owned()]);
+    }
+    for kind in &record.gain_warnings {
+        rows.push(vec![record.run.to_string(), (*kind).to_owned()]);
     }
     rows
 }
@@ -110,6 +117,42 @@ mod tests {
     use fractrack_results::study::Status;
 
     #[test]
+    fn a_run_has_a_row_per_warning() {
+        let record = RunRecord {
+            run: 3,
+            status: Status::Ok,
+            metrics: Vec::new(),
+            message: String::new(),
+            scheduler_idle: true,
+            gain_warnings: vec![DRIVE_SATURATED, OFF_PATH],
+        };
+        assert_eq!(
+            rows(&record),
+            [
+                ["3", "scheduler_idle"],
+                ["3", "drive_saturated"],
+                ["3", "off_path"]
+            ]
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join(WARNINGS_CSV);
+        fs::write(
+            &p,
+            "run,warning
+3,drive_saturated
+3,off_path
+5,off_path
+",
+        )
+        .unwrap();
+        keep(&p, "run,warning\n", |run| run < 4).unwrap();
+        assert_eq!(
+            read(&p).unwrap().0,
+            [(3, DRIVE_SATURATED.to_owned()), (3, OFF_PATH.to_owned())]
+        );
+    }
+
+    #[test]
     fn rows_read_back_and_resume_cuts_after_the_recorded_runs() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join(WARNINGS_CSV);
@@ -120,6 +163,7 @@ mod tests {
             metrics: Vec::new(),
             message: String::new(),
             scheduler_idle: true,
+            gain_warnings: Vec::new(),
         };
         let mut text = header.to_owned();
         for run in [1, 4, 7] {

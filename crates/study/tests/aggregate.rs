@@ -38,6 +38,7 @@ fn record(k: u64) -> RunRecord {
         metrics,
         message: String::new(),
         scheduler_idle: false,
+        gain_warnings: Vec::new(),
     }
 }
 

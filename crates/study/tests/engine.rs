@@ -56,6 +56,7 @@ fn fake(spec: &RunSpec) -> RunRecord {
         message,
         // a warning (warnings.csv) every 6th run, failed runs aside
         scheduler_idle: spec.run % 6 == 1 && status != Status::Failed,
+        gain_warnings: Vec::new(),
     }
 }
 

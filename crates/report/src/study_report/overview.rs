@@ -83,6 +83,10 @@ pub(super) fn notes(page: &Page<'_>) -> String {
             idle[..idle.len().min(FAILURES_LISTED)].join(", ")
         );
     }
+    // the runs whose gains look unsuited to the robot (warnings.csv, docs/realistic.md §1.3)
+    if !results.gain_warnings.is_empty() {
+        let _ = writeln!(out, "{}", gain_warnings_note(&results.gain_warnings));
+    }
     if reps == 1 {
         out.push_str(
             "<p class=\"note\"><b>One replicate per cell:</b> there are no intervals and no \
@@ -186,4 +190,54 @@ pub(super) fn failures(listed: &ListedRows) -> String {
     }
 
     out
+}
+
+/// The note on the runs whose gains look unsuited to the robot: how many of each kind, the
+/// first few run numbers, the thresholds and the tuned tables.
+fn gain_warnings_note(warned: &[(u64, String)]) -> String {
+    use fractrack_results::gain_warning::{
+        DRIVE_SATURATED, OFF_PATH, TUNED_TABLES, thresholds_text,
+    };
+    let mut parts = Vec::new();
+    for (kind, what) in [
+        (
+            DRIVE_SATURATED,
+            "spent most control steps at the torque limit",
+        ),
+        (OFF_PATH, "ended far off the path"),
+    ] {
+        let runs: Vec<String> = warned
+            .iter()
+            .filter(|(_, w)| w == kind)
+            .map(|(r, _)| r.to_string())
+            .collect();
+        if runs.is_empty() {
+            continue;
+        }
+        let more = if runs.len() > FAILURES_LISTED {
+            ", …"
+        } else {
+            ""
+        };
+        parts.push(format!(
+            "{} run{} {what} ({kind}: run {}{more})",
+            runs.len(),
+            if runs.len() == 1 { "" } else { "s" },
+            runs[..runs.len().min(FAILURES_LISTED)].join(", ")
+        ));
+    }
+    escape_note(&format!(
+        "{}; all in warnings.csv. A run is warned about when {}. Their controllers' gains may \
+         not suit the robot and its limits (the paper's gains are tuned without limits): \
+         {TUNED_TABLES} holds gains tuned for the Pioneer 3-DX profile.",
+        join_and(&parts.iter().map(String::as_str).collect::<Vec<_>>()),
+        thresholds_text()
+    ))
+}
+
+fn escape_note(text: &str) -> String {
+    format!(
+        "<p class=\"note\"><b>Runs whose gains look unsuited to the robot:</b> {}</p>",
+        escape_html(text)
+    )
 }
