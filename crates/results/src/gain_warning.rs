@@ -8,8 +8,8 @@
 pub const SATURATED_FRACTION: f64 = 0.5;
 
 /// A run whose final position error `e(T)` is more than this fraction of its path's extent
-/// (the diagonal of the bounding box of the reference positions) is warned about:
-/// `warnings.csv` kind [`OFF_PATH`].
+/// (the diagonal of the bounding box of the reference positions over the run), and more
+/// than its initial error `e(0)`, is warned about: `warnings.csv` kind [`OFF_PATH`].
 pub const OFF_PATH_FRACTION: f64 = 0.25;
 
 /// The `warnings.csv` kind of a run most of whose control steps were at the torque limit.
@@ -30,8 +30,8 @@ pub const TUNED_KINDS: [&str; 4] = ["pid", "fopid", "fuzzy-pid", "fuzzy-fopidf"]
 pub fn thresholds_text() -> String {
     format!(
         "the torque limit clipped a wheel at more than {:.0} % of the control steps \
-         ({DRIVE_SATURATED}), or the run ended more than {:.0} % of its path's extent off \
-         the path ({OFF_PATH})",
+         ({DRIVE_SATURATED}), or the run ended further off the path than it started and by \
+         more than {:.0} % of the path's extent ({OFF_PATH})",
         100.0 * SATURATED_FRACTION,
         100.0 * OFF_PATH_FRACTION
     )

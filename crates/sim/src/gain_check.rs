@@ -11,7 +11,8 @@
 //!   control steps `k < n` ([`fractrack_control::InnerOutput::saturated`]).
 //! - **Off the path**: the final position error `e(T)` is more than [`OFF_PATH_FRACTION`] of
 //!   the path's extent, the diagonal of the bounding box of the reference positions over the
-//!   run (a path without extent is not judged).
+//!   run, and more than the initial error `e(0)` (a run still closing an initial offset is
+//!   not judged, nor a path without extent).
 
 use std::fmt;
 
@@ -34,6 +35,8 @@ pub struct GainCheck {
     /// `[x_min, x_max, y_min, y_max]` of the reference positions, m (`None` before the first
     /// sample with a reference)
     pub extent: Option<[f64; 4]>,
+    /// the position error `e(0)` of the first sample with a reference, m
+    pub initial_error: Option<f64>,
 }
 
 impl Observer for GainCheck {
@@ -41,6 +44,9 @@ impl Observer for GainCheck {
         let Some(t) = &s.telemetry else {
             return Ok(());
         };
+        if self.initial_error.is_none() {
+            self.initial_error = s.e;
+        }
         let (x, y) = (t.reference.x, t.reference.y);
         if x.is_finite() && y.is_finite() {
             let b = self.extent.get_or_insert([x, x, y, y]);
@@ -78,7 +84,8 @@ impl GainCheck {
         }
         if let (Some(final_error), Some(extent)) = (final_error, self.path_extent()) {
             // a NaN error (a run that blew up) is off the path too
-            let off = !(final_error <= OFF_PATH_FRACTION * extent);
+            let initial = self.initial_error.unwrap_or(0.0);
+            let off = !(final_error <= OFF_PATH_FRACTION * extent || final_error <= initial);
             if extent > 0.0 && off {
                 out.push(GainWarning::OffPath {
                     final_error,
@@ -132,8 +139,8 @@ impl fmt::Display for GainWarning {
                 extent,
             } => write!(
                 f,
-                "the run ended {final_error:.3} m off the path, more than {:.0} % of the \
-                 path's extent ({extent:.3} m)",
+                "the run ended {final_error:.3} m off the path, more than it started and \
+                 more than {:.0} % of the path's extent ({extent:.3} m)",
                 100.0 * OFF_PATH_FRACTION,
             ),
         }
@@ -167,6 +174,7 @@ mod tests {
             steps,
             saturated,
             extent,
+            initial_error: Some(0.1),
         };
         let square = Some([0.0, 3.0, 0.0, 4.0]); // extent 5 m
         assert_eq!(check(10, 5, square).warnings(Some(1.25)), []);
@@ -181,6 +189,13 @@ mod tests {
             ]
         );
         assert_eq!(check(10, 0, square).warnings(Some(f64::NAN)).len(), 1);
+        // a run still closing a larger initial offset
+        let closing = GainCheck {
+            initial_error: Some(2.0),
+            ..check(10, 0, square)
+        };
+        assert_eq!(closing.warnings(Some(1.9)), []);
+        assert_eq!(closing.warnings(Some(2.1)).len(), 1);
         // no two-loop controller, no path extent
         assert_eq!(check(0, 0, square).warnings(Some(9.0)), []);
         assert_eq!(
