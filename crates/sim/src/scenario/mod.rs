@@ -19,6 +19,8 @@
 //!
 //! [controller]
 //! kind = "fuzzy-fopidf"        # pid | fopid | fuzzy-pid | fuzzy-fopidf | open-loop
+//! # file = "tuned.toml"        # or a controller file's [controller] (relative to this file),
+//! #                            # the keys beside `file` over its keys (controller_file)
 //! # two-loop kinds (docs/control.md; defaults = the paper's): kx = 1.5, ky = 20, kphi = 50,
 //! # tracking_point = "p0" | "com", lambda, mu, lambda_f (the preset's orders), n = 100,
 //! # method = "soe" | "oustaloup" (oustaloup_order = 5, oustaloup_low = 1e-3,
@@ -47,7 +49,7 @@
 //! # [sensing]                  # measurement = "truth" (default) | "odometry" (counts_per_rev)
 //! ```
 //!
-//! Paths (`trajectory.file`, `controller.fis`) are relative to the scenario file's directory
+//! Paths (`trajectory.file`, `controller.fis`, `controller.file`) are relative to the scenario file's directory
 //! and become absolute in the filled-in scenario, so that it re-runs from anywhere. The
 //! fractional operators' memory horizon is the run's length `n · dt`.
 //!
