@@ -36,6 +36,20 @@ pub enum Error {
         /// what is wrong
         message: String,
     },
+    /// A fractional order of a Python call outside (0, 1]: named by its symbol and the
+    /// argument that gave it (the library's [`fractrack_fractional::FracError::InvalidOrder`]
+    /// names the field of the Rust or scenario-file API instead).
+    #[error("{symbol} must be in (0, 1]: got {} (argument `{argument}`)", fractrack_fractional::number(*.value))]
+    Order {
+        /// `λ`, `μ` or `λf`
+        symbol: &'static str,
+        /// the Python argument, e.g. `order`, `lam`, `orders[1]`
+        argument: String,
+        /// the rejected value
+        value: f64,
+        /// raised as `ControlError` (an inner loop's orders) rather than `FracError`
+        control: bool,
+    },
     /// A file of a study directory that cannot be read as a table.
     #[error("{}: {message}", path.display())]
     Table {
@@ -78,6 +92,39 @@ boxed_from!(
 );
 
 impl Error {
+    /// The Python-facing [`Error::Order`] of an order error of the fractional or control
+    /// crate (any other error unchanged): `argument` gives the Python argument of the order
+    /// the library calls `lambda`, `mu` or `lambda_f`.
+    pub fn python_order(self, argument: impl Fn(&str) -> String) -> Self {
+        let (name, value, control) = match &self {
+            Error::Frac(e) => match **e {
+                fractrack_fractional::FracError::InvalidOrder { name, value } => {
+                    (name, value, false)
+                }
+                _ => return self,
+            },
+            Error::Control(e) => match **e {
+                fractrack_control::ControlError::InvalidOrder { name, value } => {
+                    (name, value, true)
+                }
+                _ => return self,
+            },
+            _ => return self,
+        };
+        let symbol = match name {
+            "lambda" => "λ",
+            "mu" => "μ",
+            "lambda_f" => "λf",
+            _ => return self,
+        };
+        Error::Order {
+            symbol,
+            argument: argument(name),
+            value,
+            control,
+        }
+    }
+
     /// An [`Error::Argument`].
     pub fn argument(name: &str, value: impl ToString, message: impl ToString) -> Self {
         Error::Argument {

@@ -54,7 +54,15 @@ pub fn inner_loop(preset: &str, spec: &InnerSpec) -> Result<InnerLoop, Error> {
     if p.is_fuzzy() {
         b = b.scheduler(builtin::scheduler()?);
     }
-    Ok(b.build()?)
+    b.build().map_err(|e| {
+        Error::from(e).python_order(|name| {
+            let i = ["lambda", "mu", "lambda_f"]
+                .iter()
+                .position(|n| *n == name)
+                .unwrap_or(0);
+            format!("orders[{i}]")
+        })
+    })
 }
 
 /// One step: reference and measured (v m/s, ω rad/s) in; wheel torques (τ_r, τ_l) N·m and
@@ -78,6 +86,18 @@ mod tests {
         assert!((r - 10.0 * 0.2).abs() < 1e-12 && r == left);
         assert!((uv - 2.0).abs() < 1e-12 && uw == 0.0);
         assert!(inner_loop("pd", &InnerSpec::default()).is_err());
+        let spec = InnerSpec {
+            orders: Some(FopidfOrders {
+                mu: 1.5,
+                ..FopidfOrders::PAPER
+            }),
+            ..InnerSpec::default()
+        };
+        let e = inner_loop("fopid", &spec).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "μ must be in (0, 1]: got 1.5 (argument `orders[1]`)"
+        );
         assert!(inner_loop("fuzzy-pid", &InnerSpec::default()).is_ok());
     }
 }

@@ -66,7 +66,9 @@ pub fn start(bumpless: bool) -> Start {
 
 /// The operator `spec` applied to `u` sampled every `dt` seconds.
 pub fn apply(u: &[f64], dt: f64, spec: OperatorSpec, method: Method) -> Result<Vec<f64>, Error> {
-    let spec = spec.validated()?;
+    let spec = spec
+        .validated()
+        .map_err(|e| Error::from(e).python_order(|_| "order".to_owned()))?;
     let method = clamp_memory(method, u.len());
     let mut op = FracOperator::new(spec, sampling(dt, u.len())?, method)?;
     Ok(u.iter().map(|&x| op.step(x)).collect())
@@ -82,6 +84,12 @@ pub fn fopidf(
     start: Start,
     method: Method,
 ) -> Result<Vec<f64>, Error> {
+    let orders = orders.validated().map_err(|e| {
+        Error::from(e).python_order(|name| match name {
+            "lambda" => "lam".to_owned(),
+            other => other.to_owned(),
+        })
+    })?;
     let method = clamp_memory(method, e.len());
     let gains = Gains::new(gains.kp, gains.ki, gains.kd)?;
     let mut law = FopidfLaw::new(orders, gains, start, sampling(dt, e.len())?, method)?;
@@ -121,7 +129,48 @@ mod tests {
             Method::Soe,
         )
         .unwrap_err();
-        assert!(e.to_string().contains("1.5"), "{e}");
+        assert_eq!(
+            e.to_string(),
+            "λ must be in (0, 1]: got 1.5 (argument `order`)"
+        );
+        let e = apply(
+            &[1.0],
+            1e-3,
+            OperatorSpec::Filter {
+                order: 0.0,
+                n: 100.0,
+            },
+            Method::Soe,
+        )
+        .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "λf must be in (0, 1]: got 0 (argument `order`)"
+        );
+        let orders = FopidfOrders {
+            mu: f64::NAN,
+            ..FopidfOrders::PAPER
+        };
+        let gains = Gains {
+            kp: 1.0,
+            ki: 1.0,
+            kd: 1.0,
+        };
+        let e = fopidf(&[1.0], 1e-3, orders, gains, Start::Rest, Method::Soe).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "μ must be in (0, 1]: got nan (argument `mu`)"
+        );
+        let orders = FopidfOrders {
+            lambda: 1.5,
+            ..FopidfOrders::PAPER
+        };
+        let e = fopidf(&[1.0], 1e-3, orders, gains, Start::Rest, Method::Soe).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("λ must be in (0, 1]: got 1.5 (argument `lam`)"),
+            "{e}"
+        );
         let e = method("euler", None).unwrap_err();
         assert!(e.to_string().contains("euler"), "{e}");
         assert!(method("gl-short", None).is_err());
