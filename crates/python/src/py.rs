@@ -423,15 +423,19 @@ impl FuzzySystemCore {
 
     /// The system as FLL, FIS or FCL text (`format`: "fll", "fis", "fcl").
     fn to_text(&self, format: &str) -> PyResult<String> {
-        let f = Format::from_extension(format).ok_or_else(|| {
-            to_py(Error::argument(
-                "format",
-                format!("{format:?}"),
-                "expected \"fll\", \"fis\" or \"fcl\"",
-            ))
-        })?;
-        self.inner.to_text(f).map_err(to_py)
+        self.inner.to_text(text_format(format)?).map_err(to_py)
     }
+}
+
+/// The format named "fll", "fis" or "fcl".
+fn text_format(format: &str) -> PyResult<Format> {
+    Format::from_extension(format).ok_or_else(|| {
+        to_py(Error::argument(
+            "format",
+            format!("{format:?}"),
+            "expected \"fll\", \"fis\" or \"fcl\"",
+        ))
+    })
 }
 
 // ---- fractional operators ----------------------------------------------------------------

@@ -69,6 +69,10 @@ def _fopidf(
 
 class FuzzySystemCore:
     def __init__(self, path: _Path, centroid: Optional[str] = None) -> None: ...
+    @staticmethod
+    def from_text(
+        text: str, format: Optional[str] = None, centroid: Optional[str] = None, name: str = "<text>"
+    ) -> "FuzzySystemCore": ...
     @property
     def name(self) -> str: ...
     @property

@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use fractrack_formats::{Format, read_path, write};
+use fractrack_formats::{Format, parse_named, read_path, write};
 use fractrack_fuzzy::{CentroidMode, Engine, FuzzySystem, System};
 use rayon::prelude::*;
 
@@ -27,7 +27,63 @@ pub struct Loaded {
 /// (`centroid`: `exact`, `fuzzylite`, `fuzzylite:R`, `matlab`, `matlab:N`; `None` leaves the
 /// file's choice) and builds it.
 pub fn load(path: &Path, centroid: Option<&str>) -> Result<Loaded, Error> {
-    let mut engine = read_path(path)?;
+    build(read_path(path)?, centroid)
+}
+
+/// Reads a system from `text` in `format` (errors name it `name` and the line), then as
+/// [`load`].
+pub fn parse(
+    text: &str,
+    format: Format,
+    name: &str,
+    centroid: Option<&str>,
+) -> Result<Loaded, Error> {
+    build(parse_named(text, format, name)?, centroid)
+}
+
+/// The format of a system's text from its first keyword: `Engine:` (FLL), `[System]` (FIS),
+/// `FUNCTION_BLOCK` (FCL), after blank lines and comments (`#` FLL, `%` FIS, `//` and `(*`
+/// FCL); `None` when it starts with none of them.
+pub fn sniff(text: &str) -> Option<Format> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut in_block_comment = false;
+    for line in text.lines() {
+        let mut l = line.trim();
+        if in_block_comment {
+            match l.find("*)") {
+                Some(i) => {
+                    in_block_comment = false;
+                    l = l[i + 2..].trim();
+                }
+                None => continue,
+            }
+        }
+        if let Some(rest) = l.strip_prefix("(*") {
+            match rest.find("*)") {
+                Some(i) => l = rest[i + 2..].trim(),
+                None => {
+                    in_block_comment = true;
+                    continue;
+                }
+            }
+        }
+        if l.is_empty() || l.starts_with('#') || l.starts_with('%') || l.starts_with("//") {
+            continue;
+        }
+        return if l.starts_with("Engine:") {
+            Some(Format::Fll)
+        } else if l.starts_with("[System]") {
+            Some(Format::Fis)
+        } else if l.starts_with("FUNCTION_BLOCK") {
+            Some(Format::Fcl)
+        } else {
+            None
+        };
+    }
+    None
+}
+
+fn build(mut engine: Engine, centroid: Option<&str>) -> Result<Loaded, Error> {
     if let Some(c) = centroid {
         let mode: CentroidMode = c
             .parse()
@@ -154,5 +210,36 @@ mod tests {
         assert!(e.to_string().contains("point 1"), "{e}");
         let e = load(&paper(), Some("midpoint")).unwrap_err();
         assert!(e.to_string().contains("centroid"), "{e}");
+    }
+
+    #[test]
+    fn text_equals_the_file_and_its_format_is_sniffed() {
+        let text = std::fs::read_to_string(paper()).unwrap();
+        assert_eq!(sniff(&text), Some(Format::Fll));
+        let from_text = parse(&text, Format::Fll, "<text>", None).unwrap();
+        // (the engines hold NaN defaults: compared as their FLL text)
+        let from_file = load(&paper(), None).unwrap();
+        assert_eq!(
+            from_text.to_text(Format::Fll).unwrap(),
+            from_file.to_text(Format::Fll).unwrap()
+        );
+        let fis = from_text.to_text(Format::Fis).unwrap();
+        assert_eq!(sniff(&fis), Some(Format::Fis));
+        let fcl = from_text.to_text(Format::Fcl).unwrap();
+        assert_eq!(sniff(&fcl), Some(Format::Fcl));
+        assert_eq!(
+            sniff("(* a\n comment *)\n  FUNCTION_BLOCK x"),
+            Some(Format::Fcl)
+        );
+        assert_eq!(sniff("fis/fuzzy-fopidf.fll"), None);
+        assert_eq!(sniff(""), None);
+        let e = parse(
+            "Engine: x\nInputVariable: 1a\n",
+            Format::Fll,
+            "<text>",
+            None,
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("<text>"), "{e}");
     }
 }
