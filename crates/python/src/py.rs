@@ -337,8 +337,8 @@ fn column_to_py<'py>(py: Python<'py>, c: Column) -> PyResult<Bound<'py, PyAny>> 
     })
 }
 
-/// The tables of a study directory: {"runs": [(column, values)], "failures": …, "summary":
-/// … or None, "ranking": … or None}; numbers as numpy arrays (uint64 for run numbers, seeds
+/// The tables of a study directory: {"runs": [(column, values)], "failures": …, "warnings":
+/// …, "summary": … or None, "ranking": … or None}; numbers as numpy arrays (uint64 for run numbers, seeds
 /// and counts, float64 with NaN for "none"), text as lists of str.
 #[pyfunction]
 fn _read_tables<'py>(py: Python<'py>, dir: PathBuf) -> PyResult<Bound<'py, PyDict>> {
@@ -353,6 +353,7 @@ fn _read_tables<'py>(py: Python<'py>, dir: PathBuf) -> PyResult<Bound<'py, PyDic
     };
     d.set_item("runs", conv(t.runs)?)?;
     d.set_item("failures", conv(t.failures)?)?;
+    d.set_item("warnings", conv(t.warnings)?)?;
     d.set_item("summary", t.summary.map(conv).transpose()?)?;
     d.set_item("ranking", t.ranking.map(conv).transpose()?)?;
     Ok(d)
@@ -373,6 +374,33 @@ impl FuzzySystemCore {
     fn new(path: PathBuf, centroid: Option<&str>) -> PyResult<Self> {
         Ok(Self {
             inner: core::fuzzy::load(&path, centroid).map_err(to_py)?,
+        })
+    }
+
+    /// A system from its text: `format` "fll", "fis" or "fcl", or None for the format its
+    /// first keyword names (`Engine:`, `[System]`, `FUNCTION_BLOCK`); errors name the text
+    /// `name` and the line.
+    #[staticmethod]
+    #[pyo3(signature = (text, format=None, centroid=None, name="<text>"))]
+    fn from_text(
+        text: &str,
+        format: Option<&str>,
+        centroid: Option<&str>,
+        name: &str,
+    ) -> PyResult<Self> {
+        let f = match format {
+            Some(f) => text_format(f)?,
+            None => core::fuzzy::sniff(text).ok_or_else(|| {
+                to_py(Error::argument(
+                    "format",
+                    "None",
+                    "the text starts with none of `Engine:` (FLL), `[System]` (FIS), \
+                     `FUNCTION_BLOCK` (FCL): give format=\"fll\", \"fis\" or \"fcl\"",
+                ))
+            })?,
+        };
+        Ok(Self {
+            inner: core::fuzzy::parse(text, f, name, centroid).map_err(to_py)?,
         })
     }
 

@@ -6,7 +6,8 @@ numpy arrays. SI units everywhere: metres, seconds, radians, newton-metres.
 - :func:`run` — one scenario (a path, TOML text or a dict with the scenario file's keys, see
   docs/scenario-file.md) → :class:`RunResult` (``.timeseries``, ``.metrics``, ``.scenario``).
 - :func:`study` / :func:`merge` — a study file (docs/studies.md), whole or one shard, and the
-  merge of shards → :class:`StudyResult` (``.runs``, ``.failures``, ``.summary``, ``.ranking``).
+  merge of shards → :class:`StudyResult` (``.runs``, ``.failures``, ``.warnings``, ``.summary``,
+  ``.ranking``).
 - :mod:`fractrack.fuzzy` — FLL / FIS / FCL systems evaluated on arrays.
 - :mod:`fractrack.frac` — fractional operators and the FOPIDF law on sampled signals.
 - :mod:`fractrack.control` — the inner (dynamic) loop stepped from Python.
@@ -17,13 +18,13 @@ library's message naming the key and the value. Ctrl-C interrupts a run or a stu
 (``KeyboardInterrupt``); the GIL is released while Rust computes.
 """
 
-from __future__ import annotations
-
-import os
-import pathlib
-import tempfile
-from dataclasses import dataclass, field
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+import collections.abc as _abc
+import os as _os
+import pathlib as _pathlib
+import tempfile as _tempfile
+import typing as _t
+from dataclasses import dataclass as _dataclass
+from dataclasses import field as _field
 
 from . import _fractrack
 from ._fractrack import (
@@ -36,7 +37,9 @@ from ._fractrack import (
     StudyError,
     __version__,
 )
-from ._tables import Table, to_pandas, to_polars
+from ._tables import Table
+from ._tables import to_pandas as _to_pandas
+from ._tables import to_polars as _to_polars
 
 __all__ = [
     "ArgumentError",
@@ -50,22 +53,26 @@ __all__ = [
     "StudyResult",
     "Table",
     "__version__",
+    "control",
+    "dask",
+    "frac",
+    "fuzzy",
     "merge",
     "run",
     "study",
 ]
 
-PathLike = Union[str, "os.PathLike[str]"]
+_PathLike = _t.Union[str, "_os.PathLike[str]"]
 
 
-def _source(scenario: Union[PathLike, Mapping[str, Any]]) -> Tuple[str, str]:
+def _source(scenario: _t.Union[_PathLike, _t.Mapping[str, _t.Any]]) -> _t.Tuple[str, str]:
     """("path", path) or ("text", TOML text) of a scenario argument."""
-    if isinstance(scenario, Mapping):
+    if isinstance(scenario, _abc.Mapping):
         return "text", _fractrack._dict_to_toml(dict(scenario))
-    if isinstance(scenario, os.PathLike):
-        return "path", os.fspath(scenario)
+    if isinstance(scenario, _os.PathLike):
+        return "path", _os.fspath(scenario)
     if isinstance(scenario, str):
-        if "\n" not in scenario and ("=" not in scenario or os.path.exists(scenario)):
+        if "\n" not in scenario and ("=" not in scenario or _os.path.exists(scenario)):
             return "path", scenario
         return "text", scenario
     raise ArgumentError(
@@ -73,7 +80,7 @@ def _source(scenario: Union[PathLike, Mapping[str, Any]]) -> Tuple[str, str]:
     )
 
 
-@dataclass(frozen=True)
+@_dataclass(frozen=True)
 class RunResult:
     """What one run gives back.
 
@@ -90,25 +97,25 @@ class RunResult:
         controller: the controller's kind (``"pid"``, …, ``"open-loop"``).
     """
 
-    timeseries: Dict[str, Any]
-    units: Dict[str, str]
-    metrics: Dict[str, Optional[float]]
-    scenario: Dict[str, Any]
+    timeseries: _t.Dict[str, _t.Any]
+    units: _t.Dict[str, str]
+    metrics: _t.Dict[str, _t.Optional[float]]
+    scenario: _t.Dict[str, _t.Any]
     scenario_toml: str
-    incomplete: Optional[str]
-    trajectory: Optional[str]
+    incomplete: _t.Optional[str]
+    trajectory: _t.Optional[str]
     controller: str
 
-    def to_pandas(self) -> Any:
+    def to_pandas(self) -> _t.Any:
         """The time series as a ``pandas.DataFrame`` (needs pandas)."""
-        return to_pandas(self.timeseries)
+        return _to_pandas(self.timeseries)
 
-    def to_polars(self) -> Any:
+    def to_polars(self) -> _t.Any:
         """The time series as a ``polars.DataFrame`` (needs polars)."""
-        return to_polars(self.timeseries)
+        return _to_polars(self.timeseries)
 
 
-def run(scenario: Union[PathLike, Mapping[str, Any]]) -> RunResult:
+def run(scenario: _t.Union[_PathLike, _t.Mapping[str, _t.Any]]) -> RunResult:
     """Runs one scenario.
 
     Args:
@@ -137,7 +144,7 @@ def run(scenario: Union[PathLike, Mapping[str, Any]]) -> RunResult:
     )
 
 
-@dataclass(frozen=True)
+@_dataclass(frozen=True)
 class StudyResult:
     """The tables of a study, or of one shard of it (docs/studies.md §4).
 
@@ -145,6 +152,9 @@ class StudyResult:
         runs: one row per run (run, replicate, seed, the grid and random values, status, the
             13 metrics; NaN for "none").
         failures: one row per run that is not ``ok`` (run, status, message).
+        warnings: one row per warning of a run that ran (run, warning), as ``warnings.csv``:
+            today ``scheduler_idle``, a fuzzy gain scheduler that never fired a rule during
+            the run (its gains stayed at the outputs' defaults: a fixed-gain run in disguise).
         summary: one row per cell and metric (n, mean, sd, median, percentiles, 95 % CI);
             ``None`` for a shard.
         ranking: one row per group and controller (mean rank, p_best, paired differences,
@@ -155,27 +165,29 @@ class StudyResult:
 
     runs: Table
     failures: Table
-    summary: Optional[Table]
-    ranking: Optional[Table]
-    shard: Optional[Tuple[int, int]] = None
-    files: Dict[str, bytes] = field(default_factory=dict, repr=False)
+    warnings: Table
+    summary: _t.Optional[Table]
+    ranking: _t.Optional[Table]
+    shard: _t.Optional[_t.Tuple[int, int]] = None
+    files: _t.Dict[str, bytes] = _field(default_factory=dict, repr=False)
 
 
-_SHARD_FILES = ("study.toml", "runs.csv", "runs.parquet", "failures.csv", "shard.txt")
+_SHARD_FILES = ("study.toml", "runs.csv", "runs.parquet", "failures.csv", "warnings.csv", "shard.txt")
 
 
-def _tables(directory: str, shard: Optional[Tuple[int, int]], keep_files: bool) -> StudyResult:
+def _tables(directory: str, shard: _t.Optional[_t.Tuple[int, int]], keep_files: bool) -> StudyResult:
     t = _fractrack._read_tables(directory)
     conv = lambda x: None if x is None else Table(x)  # noqa: E731
-    files: Dict[str, bytes] = {}
+    files: _t.Dict[str, bytes] = {}
     if keep_files:
         for name in _SHARD_FILES:
-            p = pathlib.Path(directory, name)
+            p = _pathlib.Path(directory, name)
             if p.exists():
                 files[name] = p.read_bytes()
     return StudyResult(
         runs=Table(t["runs"]),
         failures=Table(t["failures"]),
+        warnings=Table(t["warnings"]),
         summary=conv(t["summary"]),
         ranking=conv(t["ranking"]),
         shard=shard,
@@ -183,14 +195,14 @@ def _tables(directory: str, shard: Optional[Tuple[int, int]], keep_files: bool) 
     )
 
 
-def _study_source(study: Union[PathLike, str]) -> Tuple[Optional[str], str]:
+def _study_source(study: _t.Union[_PathLike, str]) -> _t.Tuple[_t.Optional[str], str]:
     """(text or None, origin path) of a study argument."""
-    if isinstance(study, os.PathLike) or (isinstance(study, str) and "\n" not in study):
-        return None, os.path.abspath(os.fspath(study))
-    return study, os.path.abspath("<study>.toml")
+    if isinstance(study, _os.PathLike) or (isinstance(study, str) and "\n" not in study):
+        return None, _os.path.abspath(_os.fspath(study))
+    return study, _os.path.abspath("<study>.toml")
 
 
-def _parse_shard(shard: Union[None, str, Tuple[int, int]]) -> Optional[Tuple[int, int]]:
+def _parse_shard(shard: _t.Union[None, str, _t.Tuple[int, int]]) -> _t.Optional[_t.Tuple[int, int]]:
     if shard is None:
         return None
     if isinstance(shard, str):
@@ -204,9 +216,9 @@ def _parse_shard(shard: Union[None, str, Tuple[int, int]]) -> Optional[Tuple[int
 
 
 def study(
-    study: Union[PathLike, str],
-    shard: Union[None, str, Tuple[int, int]] = None,
-    threads: Optional[int] = None,
+    study: _t.Union[_PathLike, str],
+    shard: _t.Union[None, str, _t.Tuple[int, int]] = None,
+    threads: _t.Optional[int] = None,
 ) -> StudyResult:
     """Runs a study (docs/studies.md), or one shard of it, in parallel threads.
 
@@ -227,12 +239,12 @@ def study(
     """
     text, origin = _study_source(study)
     sh = _parse_shard(shard)
-    with tempfile.TemporaryDirectory(prefix="fractrack-study-") as d:
+    with _tempfile.TemporaryDirectory(prefix="fractrack-study-") as d:
         _fractrack._study(text, origin, d, sh, threads)
         return _tables(d, sh, keep_files=sh is not None)
 
 
-def merge(shards: Sequence[Union[StudyResult, PathLike]]) -> StudyResult:
+def merge(shards: _t.Sequence[_t.Union[StudyResult, _PathLike]]) -> StudyResult:
     """Merges the shards of one study into the tables of the whole study.
 
     Args:
@@ -246,20 +258,20 @@ def merge(shards: Sequence[Union[StudyResult, PathLike]]) -> StudyResult:
     Raises:
         StudyError: shards of another study, overlapping or missing shards.
     """
-    with tempfile.TemporaryDirectory(prefix="fractrack-merge-") as d:
-        dirs: List[str] = []
+    with _tempfile.TemporaryDirectory(prefix="fractrack-merge-") as d:
+        dirs: _t.List[str] = []
         for i, s in enumerate(shards):
             if isinstance(s, StudyResult):
                 if not s.files:
                     raise ArgumentError(f"shards[{i}]: not a shard (study(..., shard=(k, n)))")
-                sd = os.path.join(d, f"shard-{i}")
-                os.makedirs(sd)
+                sd = _os.path.join(d, f"shard-{i}")
+                _os.makedirs(sd)
                 for name, data in s.files.items():
-                    pathlib.Path(sd, name).write_bytes(data)
+                    _pathlib.Path(sd, name).write_bytes(data)
                 dirs.append(sd)
             else:
-                dirs.append(os.fspath(s))
-        out = os.path.join(d, "merged")
+                dirs.append(_os.fspath(s))
+        out = _os.path.join(d, "merged")
         _fractrack._merge(dirs, out)
         return _tables(out, None, keep_files=False)
 

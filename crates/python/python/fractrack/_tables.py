@@ -38,7 +38,7 @@ def to_pandas(columns: Mapping[str, Any]) -> Any:
     try:
         import pandas as pd
     except ImportError as e:  # pragma: no cover - depends on the environment
-        raise ImportError("to_pandas() needs pandas: pip install pandas") from e
+        raise ImportError("to_pandas() needs pandas: pip install 'fractrack[pandas]'") from e
     return pd.DataFrame(dict(columns))
 
 
@@ -46,7 +46,7 @@ def to_polars(columns: Mapping[str, Any]) -> Any:
     try:
         import polars as pl
     except ImportError as e:  # pragma: no cover - depends on the environment
-        raise ImportError("to_polars() needs polars: pip install polars") from e
+        raise ImportError("to_polars() needs polars: pip install 'fractrack[polars]'") from e
     return pl.DataFrame(dict(columns))
 
 

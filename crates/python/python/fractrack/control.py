@@ -3,9 +3,7 @@
 ``τ_l = u_v − u_ω``, with the optional torque limit and conditional-integration anti-windup.
 """
 
-from __future__ import annotations
-
-from typing import Optional, Tuple
+import typing as _t
 
 from . import _fractrack
 
@@ -31,19 +29,19 @@ class InnerLoop:
     def __init__(
         self,
         preset: str,
-        dt: Optional[float] = None,
-        gains: Optional[Tuple[float, float, float]] = None,
-        orders: Optional[Tuple[float, float, float, float]] = None,
+        dt: _t.Optional[float] = None,
+        gains: _t.Optional[_t.Tuple[float, float, float]] = None,
+        orders: _t.Optional[_t.Tuple[float, float, float, float]] = None,
         method: str = "soe",
-        memory: Optional[int] = None,
-        torque_limit: Optional[float] = None,
-        anti_windup: Optional[bool] = None,
+        memory: _t.Optional[int] = None,
+        torque_limit: _t.Optional[float] = None,
+        anti_windup: _t.Optional[bool] = None,
     ) -> None:
         self._core = _fractrack.InnerLoopCore(
             preset, dt, gains, orders, method, memory, torque_limit, anti_windup
         )
 
-    def step(self, v_ref: float, omega_ref: float, v: float, omega: float) -> Tuple[float, float, float, float]:
+    def step(self, v_ref: float, omega_ref: float, v: float, omega: float) -> _t.Tuple[float, float, float, float]:
         """One control step: the velocity reference (m/s, rad/s) and the measured velocity.
 
         Returns:

@@ -11,32 +11,32 @@ The workers need ``fractrack`` installed and the files the study names (its base
 trajectory and FIS files: absolute paths are sent as they are) at the same paths.
 """
 
-from __future__ import annotations
+import os as _os
+import pathlib as _pathlib
+import tempfile as _tempfile
+import typing as _t
 
-import os
-import pathlib
-import tempfile
-from typing import Any, Dict, Optional, Union
-
-from . import StudyResult, _fractrack, _study_source, merge
+from . import StudyResult as _StudyResult
+from . import _fractrack, _study_source
+from . import merge as _merge
 
 __all__ = ["study", "run_shard"]
 
 
-def run_shard(text: str, origin: str, k: int, n: int, threads: Optional[int] = None) -> Dict[str, bytes]:
+def run_shard(text: str, origin: str, k: int, n: int, threads: _t.Optional[int] = None) -> _t.Dict[str, bytes]:
     """Runs shard ``k/n`` of the filled-in study ``text`` on this machine; returns the shard
     directory's files (name → bytes). What each dask task calls."""
-    with tempfile.TemporaryDirectory(prefix="fractrack-shard-") as d:
+    with _tempfile.TemporaryDirectory(prefix="fractrack-shard-") as d:
         _fractrack._study(text, origin, d, (k, n), threads)
-        return {p.name: p.read_bytes() for p in pathlib.Path(d).iterdir() if p.is_file()}
+        return {p.name: p.read_bytes() for p in _pathlib.Path(d).iterdir() if p.is_file()}
 
 
 def study(
-    study: Union[str, "os.PathLike[str]"],
-    client: Any,
-    tasks: Optional[int] = None,
-    threads_per_task: Optional[int] = 1,
-) -> StudyResult:
+    study: _t.Union[str, "_os.PathLike[str]"],
+    client: _t.Any,
+    tasks: _t.Optional[int] = None,
+    threads_per_task: _t.Optional[int] = 1,
+) -> _StudyResult:
     """Runs a study on the dask cluster of ``client`` and merges its shards.
 
     Args:
@@ -61,7 +61,7 @@ def study(
     ]
     parts = client.gather(futures)
     shards = [
-        StudyResult(runs={}, failures={}, summary=None, ranking=None, shard=(k, tasks), files=f)  # type: ignore[arg-type]
+        _StudyResult(runs={}, failures={}, warnings={}, summary=None, ranking=None, shard=(k, tasks), files=f)  # type: ignore[arg-type]
         for k, f in enumerate(parts)
     ]
-    return merge(shards)
+    return _merge(shards)

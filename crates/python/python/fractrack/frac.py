@@ -6,34 +6,32 @@ Methods: ``"soe"`` (sum-of-exponentials history, ~1e-8, the default), ``"oustalo
 ``"gl-short"`` (Grünwald–Letnikov with ``memory`` samples).
 """
 
-from __future__ import annotations
+import typing as _t
 
-from typing import Any, Optional
-
-import numpy as np
+import numpy as _np
 
 from . import _fractrack
 
 __all__ = ["apply", "fopidf"]
 
 
-def _signal(u: Any) -> np.ndarray:
-    a = np.ascontiguousarray(u, dtype=np.float64)
+def _signal(u: _t.Any) -> _np.ndarray:
+    a = _np.ascontiguousarray(u, dtype=_np.float64)
     if a.ndim != 1:
         raise _fractrack.ArgumentError(f"u: a 1-D signal is expected, got shape {a.shape}")
     return a
 
 
 def apply(
-    u: Any,
+    u: _t.Any,
     dt: float,
     operator: str = "integral",
-    order: Optional[float] = None,
+    order: _t.Optional[float] = None,
     method: str = "soe",
-    n: Optional[float] = None,
-    memory: Optional[int] = None,
+    n: _t.Optional[float] = None,
+    memory: _t.Optional[int] = None,
     bumpless: bool = False,
-) -> np.ndarray:
+) -> _np.ndarray:
     """Applies a fractional operator to the samples ``u[k] = u(k·dt)``.
 
     Args:
@@ -58,7 +56,7 @@ def apply(
 
 
 def fopidf(
-    e: Any,
+    e: _t.Any,
     dt: float,
     kp: float = 10.0,
     ki: float = 1.5,
@@ -68,9 +66,9 @@ def fopidf(
     lambda_f: float = 0.75,
     n: float = 100.0,
     method: str = "soe",
-    memory: Optional[int] = None,
+    memory: _t.Optional[int] = None,
     bumpless: bool = False,
-) -> np.ndarray:
+) -> _np.ndarray:
     """The FOPIDF law ``u = K_P e + K_I I^λ[e] + K_D s^μ N/(s^λf + N)[e]`` (docs/control.md §2)
     applied to the error samples ``e`` (defaults: the paper's Table III gains and orders).
 

@@ -11,6 +11,7 @@ use fractrack_study::plan::Plan;
 use fractrack_study::shard::Shard;
 use fractrack_study::study_file::StudyFile;
 use fractrack_study::study_run::{Counts, StudyRun, StudyTermination};
+use fractrack_study::warnings::WARNINGS_CSV;
 
 use super::table::{self, Table};
 use crate::error::Error;
@@ -25,14 +26,16 @@ pub fn plan(text: Option<&str>, origin: &Path) -> Result<Plan, Error> {
     Ok(Plan::new(study)?)
 }
 
-/// The tables of a study directory: `runs`, `failures`, and, for a whole study, `summary`
-/// and `ranking`.
+/// The tables of a study directory: `runs`, `failures`, `warnings`, and, for a whole study,
+/// `summary` and `ranking`.
 #[derive(Debug, Clone)]
 pub struct Tables {
     /// one row per run
     pub runs: Table,
     /// one row per run that is not `ok`
     pub failures: Table,
+    /// one row per warning of a run that ran (`run`, `warning`; docs/studies.md §4)
+    pub warnings: Table,
     /// one row per cell and metric (`None` for a shard)
     pub summary: Option<Table>,
     /// one row per group and controller (`None` for a shard)
@@ -53,6 +56,7 @@ impl Tables {
         Ok(Tables {
             runs: table::read(&dir.join(RUNS_CSV))?,
             failures: table::read(&dir.join(FAILURES_CSV))?,
+            warnings: table::read(&dir.join(WARNINGS_CSV))?,
             summary: opt(SUMMARY_CSV)?,
             ranking: opt(RANKING_CSV)?,
         })
