@@ -136,7 +136,7 @@ def test_fuzzy_broadcasts_and_round_trips(root, tmp_path):
     assert out["k_p"].shape == (7, 5)
     pos = s.evaluate(ev, ew)
     np.testing.assert_array_equal(pos["k_i"], out["k_i"])
-    assert s.evaluate(0.0, 0.0)["k_p"].shape == ()
+    assert isinstance(s.evaluate(0.0, 0.0)["k_p"], float)
     p = tmp_path / "s.fis"
     p.write_text(s.to_fis())
     again = fractrack.fuzzy.load(p).evaluate(e_v=ev, e_omega=ew)
