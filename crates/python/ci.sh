@@ -1,41 +1,71 @@
 #!/usr/bin/env bash
-# CI step of the Python package: a fresh virtual environment, the package and its test
-# dependencies from the package registry, then pytest. Fails on any error, and when pytest
-# collects no test (its exit status 5).
+# CI step of the Python package: the abi3 wheel built once (`maturin build --release`, kept in
+# $CARGO_TARGET_DIR/wheels/ as the artefact), installed into a fresh virtual environment
+# with the test dependencies from the package registry, then pytest against the installed
+# wheel. Fails on any error, and when pytest collects no test (its exit status 5).
 #
-#   bash crates/python/ci.sh          # from anywhere; FRACTRACK_VENV=DIR to reuse a venv
+#   bash crates/python/ci.sh          # from anywhere; FRACTRACK_VENV=DIR to place the venv
 #
-# Measured on the 2-core machine under load, with the release dependencies already built and
-# a warm pip cache: pip installs 2m40s, `maturin develop --release` 94 s (`pip install
-# ./crates/python` took 105 s for the same build, so maturin develop stays), pytest 70 s.
+# Two environments: a build one with maturin only (kept between runs), and the test one,
+# cleared every run, that holds the wheel and what the tests need but no maturin and no
+# editable install: the tests see the package as a user who installs the wheel does.
+#
+# Measured on the 2-core machine under load, cold target directory: the former step
+# (`maturin develop --release`, then pytest on the editable install) took 270 s to build and
+# 70 s of pytest; this one builds the same extension once, as a wheel (see the times it prints).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$root/target}"
 venv="${FRACTRACK_VENV:-$CARGO_TARGET_DIR/python-venv}"
+build_venv="$CARGO_TARGET_DIR/python-build-venv"
+wheels="$CARGO_TARGET_DIR/wheels"
 python="${PYTHON:-python3}"
+t0=$(date +%s)
 
-echo "== python: venv $venv"
-"$python" -m venv "$venv"
+echo "== python: maturin build --release (the abi3 wheel, into $wheels)"
+"$python" -m venv "$build_venv"
+"$build_venv/bin/python" -m pip install --quiet --upgrade pip "maturin>=1.5,<2"
+rm -f "$wheels"/fractrack-*.whl
+start=$(date +%s)
+(cd "$here" && "$build_venv/bin/maturin" build --release --locked --quiet --out "$wheels" \
+    --interpreter "$build_venv/bin/python")
+shopt -s nullglob
+built=("$wheels"/fractrack-*-abi3-*.whl)
+shopt -u nullglob
+if [ "${#built[@]}" -ne 1 ]; then
+    echo "expected one abi3 wheel in $wheels, found: ${built[*]:-none}" >&2
+    exit 1
+fi
+wheel="${built[0]}"
+echo "   $(basename "$wheel") built in $(( $(date +%s) - start )) s"
+
+echo "== python: a fresh venv $venv, the wheel and the test dependencies"
+start=$(date +%s)
+"$python" -m venv --clear "$venv"
 # shellcheck disable=SC1091
 source "$venv/bin/activate"
 python -m pip install --quiet --upgrade pip
-python -m pip install --quiet maturin numpy pytest "dask[distributed]" pandas \
+python -m pip install --quiet "$wheel[pandas]" pytest "dask[distributed]" \
     scikit-fuzzy pyfuzzylite differint control matplotlib
-
-echo "== python: maturin develop --release"
-start=$(date +%s)
-(cd "$here" && maturin develop --release --quiet)
-echo "   built and installed in $(( $(date +%s) - start )) s"
+python -m pip check
+installed=$(cd / && python -c 'import fractrack, os; print(os.path.dirname(fractrack.__file__))')
+case "$installed" in
+    "$venv"/*) echo "   fractrack from $installed" ;;
+    *) echo "fractrack is imported from $installed, not from the wheel in $venv" >&2; exit 1 ;;
+esac
+echo "   installed in $(( $(date +%s) - start )) s"
 
 # the CLI binary the equality test compares with (a release build, as the rest of CI)
 cargo build --release --locked --bin fractrack --manifest-path "$root/Cargo.toml" --quiet
 
-echo "== python: pytest"
+echo "== python: pytest (against the installed wheel)"
+start=$(date +%s)
 set +e
 (cd "$here" && FRACTRACK_REQUIRE_REFERENCES=1 python -m pytest -q tests)
 status=$?
 set -e
+echo "   pytest in $(( $(date +%s) - start )) s; the Python step in $(( $(date +%s) - t0 )) s"
 if [ "$status" -eq 5 ]; then
     echo "pytest collected no test" >&2
     exit 1
