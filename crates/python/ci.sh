@@ -4,15 +4,18 @@
 # with the test dependencies from the package registry, then pytest against the installed
 # wheel. Fails on any error, and when pytest collects no test (its exit status 5).
 #
-#   bash crates/python/ci.sh          # from anywhere; FRACTRACK_VENV=DIR to place the venv
+#   bash crates/python/ci.sh          # from anywhere; FRACTRACK_VENV=DIR to place the test
+#                                     # venv (cleared first)
 #
 # Two environments: a build one with maturin only (kept between runs), and the test one,
 # cleared every run, that holds the wheel and what the tests need but no maturin and no
 # editable install: the tests see the package as a user who installs the wheel does.
 #
-# Measured on the 2-core machine under load, cold target directory: the former step
-# (`maturin develop --release`, then pytest on the editable install) took 270 s to build and
-# 70 s of pytest; this one builds the same extension once, as a wheel (see the times it prints).
+# Measured on the 2-core machine under load, dependencies already built, the extension's
+# crate rebuilt, warm pip cache: the former step (`maturin develop --release` into one venv,
+# pytest on the editable install) 81 s: registry installs ~20 s, build 43 s, pytest 15 s;
+# this one 77 s: wheel 37 s, fresh venv with the wheel and the test packages 27 s, pytest 9 s.
+# From a cold target directory the former step took 594 s (270 s of them the build).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
