@@ -190,14 +190,14 @@ impl Scenario {
         };
         // a `[controller]` with `file` is read as the file's table with the keys beside
         // `file` over it (without `file`, the scenario's own parse error stands)
-        if let Ok(mut table) = toml::from_str::<toml::Table>(text) {
-            if let Some(merged) = with_controller_file(&table, dir)? {
-                table.insert("controller".to_owned(), toml::Value::Table(merged.table));
-                return Self::from_table(
-                    table,
-                    &format!("{origin} ([controller] over {})", merged.path.display()),
-                );
-            }
+        if let Ok(mut table) = toml::from_str::<toml::Table>(text)
+            && let Some(merged) = with_controller_file(&table, dir)?
+        {
+            table.insert("controller".to_owned(), toml::Value::Table(merged.table));
+            return Self::from_table(
+                table,
+                &format!("{origin} ([controller] over {})", merged.path.display()),
+            );
         }
         Err(locate::parse_error(text, origin, &error))
     }
@@ -343,10 +343,11 @@ pub fn controller_file(path: &Path) -> Result<toml::Table, SimError> {
             message: "a controller file cannot name another controller file".to_owned(),
         });
     }
-    if let Some(toml::Value::String(fis)) = controller.get_mut("fis") {
-        if is_path("controller.fis", fis) && !Path::new(fis.as_str()).is_absolute() {
-            *fis = directory_of(path).join(fis.as_str()).display().to_string();
-        }
+    if let Some(toml::Value::String(fis)) = controller.get_mut("fis")
+        && is_path("controller.fis", fis)
+        && !Path::new(fis.as_str()).is_absolute()
+    {
+        *fis = directory_of(path).join(fis.as_str()).display().to_string();
     }
     Ok(controller)
 }
