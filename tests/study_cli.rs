@@ -280,7 +280,29 @@ fn run_k_reproduces_row_k() {
             }
         }
         assert!(dir.join("timeseries.csv").exists() && dir.join("scenario.toml").exists());
+        // the full outputs of `fractrack run`: its figures too
+        let figures: Vec<String> = fs::read_dir(dir.join("figures"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert!(
+            figures.iter().any(|f| f.ends_with("-path.svg"))
+                && figures.iter().any(|f| f.ends_with("-path.png")),
+            "{figures:?}"
+        );
     }
+    // and without them when asked
+    let dir = t.path().join("bare");
+    ok(&[
+        "study",
+        s(&file),
+        "--run",
+        "0",
+        "--out",
+        s(&dir),
+        "--no-figures",
+    ]);
+    assert!(!dir.join("figures").exists());
 }
 
 #[test]

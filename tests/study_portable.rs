@@ -102,7 +102,8 @@ fn tables_are_the_same_in_any_directory_and_name_idle_schedulers() {
     }
     assert_eq!(
         fs::read_to_string(out_a.join("warnings.csv")).unwrap(),
-        "run,warning\n2,scheduler_idle\n3,scheduler_idle\n6,scheduler_idle\n7,scheduler_idle\n"
+        "run,warning\n2,scheduler_idle\n3,scheduler_idle\n4,off_path\n5,off_path\n\
+         6,scheduler_idle\n6,off_path\n7,scheduler_idle\n7,off_path\n"
     );
     let json = |k: u32| fs::read_to_string(out_a.join(format!("runs/{k}/metrics.json"))).unwrap();
     assert!(json(2).contains("\"scheduler_idle\": true"), "{}", json(2));

@@ -27,7 +27,7 @@
 //! error naming the time and what blew up.
 
 use std::fs;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use fractrack_report as report;
@@ -81,43 +81,104 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     let built = scenario
         .build()
         .with_context(|| format!("invalid scenario {}", args.scenario.display()))?;
-    let figures = !args.no_figures && built.has_reference();
-
     let created = !args.out.exists();
     fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create output directory {}", args.out.display()))?;
     fractrack_results::manifest::guard(&args.out, args.force);
-    let mut progress = Progress {
-        bar: indicatif::ProgressBar::new(built.steps() as u64 + 1),
-    };
-    let mut run = Run::of(&built)
-        .observe(&mut progress, ObserverMode::Every(1000))
-        .into_dir(&args.out);
-    if figures {
-        run = run.record(&PAPER_SIGNALS, ObserverMode::Every(FIGURE_EVERY));
-    }
-    let out = match run.execute() {
-        Ok(out) => out,
+    let what = args.scenario.display().to_string();
+    let written = match run_built(
+        &built,
+        &args.out,
+        &format!("fractrack run {what}"),
+        !args.no_figures,
+    ) {
+        Ok(w) => w,
         Err(e) => {
             if created {
                 // leave nothing behind (remove_dir only removes an empty directory)
                 let _ = fs::remove_dir(&args.out);
             }
-            return Err(e).with_context(|| {
-                format!(
-                    "run of {} failed writing into {}",
-                    args.scenario.display(),
-                    args.out.display()
-                )
-            });
+            return Err(e.context(format!(
+                "run of {what} failed writing into {}",
+                args.out.display()
+            )));
         }
     };
-    let format = built.scenario().simulation.timeseries_format;
-    let mut files = vec![args.out.join(format.file_name()).display().to_string()];
-    if out.trajectory.is_some() {
-        files.push(args.out.join(METRICS_FILE).display().to_string());
+    super::output::stdout(&format!(
+        "{}wrote {} ({} samples)\n",
+        written.table,
+        written.files.join(", "),
+        written.samples
+    ))?;
+    written.warn(&what)?;
+    Ok(())
+}
+
+/// What [`run_built`] wrote and found.
+pub struct Written {
+    /// the files (and the figures' directory), as shown
+    pub files: Vec<String>,
+    /// the metrics table `fractrack paper` prints, for this run (empty without a reference)
+    pub table: String,
+    /// how many samples the run took
+    pub samples: usize,
+    /// why the run stopped before its end, if it diverged
+    pub incomplete: Option<String>,
+    has_metrics: bool,
+    scheduler_idle: bool,
+    gain_warnings: Vec<fractrack_sim::gain_check::GainWarning>,
+    kind: String,
+}
+
+impl Written {
+    /// The warnings of the run on stderr (an idle scheduler, gains that do not suit the
+    /// robot), and an error for a diverged run; `what` names the run.
+    pub fn warn(&self, what: &str) -> anyhow::Result<()> {
+        if self.scheduler_idle {
+            super::output::note(&idle_scheduler_warning(what));
+        }
+        if !self.gain_warnings.is_empty() {
+            super::output::note(&gain_warning(what, &self.kind, &self.gain_warnings));
+        }
+        if let Some(why) = &self.incomplete {
+            let written = if self.has_metrics {
+                "the outputs up to there are written, metrics.json marks the run incomplete"
+            } else {
+                "the time series up to there is written"
+            };
+            anyhow::bail!("run of {what} diverged: {why} ({written})");
+        }
+        Ok(())
     }
-    files.push(args.out.join(SCENARIO_FILE).display().to_string());
+}
+
+/// Runs `built` into `out` (which exists and is guarded) with the full outputs of `fractrack
+/// run`: time series, `metrics.json`, `scenario.toml` and, with `figures` and a reference,
+/// `figures/`; `setup` is the command line the figures' report data names. `fractrack run`
+/// and `fractrack study --run K` both run through it.
+pub fn run_built(
+    built: &BuiltScenario,
+    out_dir: &Path,
+    setup: &str,
+    figures: bool,
+) -> anyhow::Result<Written> {
+    let figures = figures && built.has_reference();
+    let mut progress = Progress {
+        bar: indicatif::ProgressBar::new(built.steps() as u64 + 1),
+    };
+    let mut run = Run::of(built)
+        .observe(&mut progress, ObserverMode::Every(1000))
+        .into_dir(out_dir);
+    if figures {
+        run = run.record(&PAPER_SIGNALS, ObserverMode::Every(FIGURE_EVERY));
+    }
+    let out = run.execute()?;
+    let format = built.scenario().simulation.timeseries_format;
+    let mut files = vec![out_dir.join(format.file_name()).display().to_string()];
+    if out.trajectory.is_some() {
+        files.push(out_dir.join(METRICS_FILE).display().to_string());
+    }
+    files.push(out_dir.join(SCENARIO_FILE).display().to_string());
     let kind = out.controller.clone();
     let (samples, incomplete, has_metrics, scheduler_idle, gain_warnings) = (
         out.samples,
@@ -127,12 +188,12 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
         out.gain_warnings(),
     );
     let comparison = report::Comparison {
-        setup: report::Setup::new(format!("fractrack run {}", args.scenario.display())),
-        runs: vec![run_data(&built, out)],
+        setup: report::Setup::new(setup.to_owned()),
+        runs: vec![run_data(built, out)],
     };
     if figures {
-        let dir = args.out.join("figures");
-        write_figures(&comparison, &built, &dir)
+        let dir = out_dir.join("figures");
+        write_figures(&comparison, built, &dir)
             .with_context(|| format!("cannot draw the figures into {}", dir.display()))?;
         files.push(format!("{}{}", dir.display(), std::path::MAIN_SEPARATOR));
     }
@@ -142,34 +203,16 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     } else {
         String::new()
     };
-    super::output::stdout(&format!(
-        "{table}wrote {} ({samples} samples)\n",
-        files.join(", "),
-    ))?;
-    if scheduler_idle {
-        super::output::note(&idle_scheduler_warning(
-            &args.scenario.display().to_string(),
-        ));
-    }
-    if !gain_warnings.is_empty() {
-        super::output::note(&gain_warning(
-            &args.scenario.display().to_string(),
-            &kind,
-            &gain_warnings,
-        ));
-    }
-    if let Some(why) = incomplete {
-        let written = if has_metrics {
-            "the outputs up to there are written, metrics.json marks the run incomplete"
-        } else {
-            "the time series up to there is written"
-        };
-        anyhow::bail!(
-            "run of {} diverged: {why} ({written})",
-            args.scenario.display()
-        );
-    }
-    Ok(())
+    Ok(Written {
+        files,
+        table,
+        samples,
+        incomplete,
+        has_metrics,
+        scheduler_idle,
+        gain_warnings,
+        kind,
+    })
 }
 
 /// The figures of `fractrack paper` for the one run: the torque figures' reference is the

@@ -26,13 +26,12 @@ use fractrack_results::study::Status;
 use fractrack_study::aggregate::StudyStats;
 use fractrack_study::output;
 use fractrack_study::plan::Plan;
-use fractrack_study::runner::run_full;
 use fractrack_study::shard::Shard;
 use fractrack_study::study_file::StudyFile;
 use fractrack_study::study_run::{Counts, StudyRun, StudyTermination};
 use fractrack_study::warnings;
 
-use super::common::{Progress, TimeseriesArgs, idle_scheduler_warning};
+use super::common::{Progress, TimeseriesArgs};
 
 /// Options of `fractrack study`.
 #[derive(Debug, clap::Args)]
@@ -52,9 +51,12 @@ pub struct StudyArgs {
     /// Keep the runs already recorded in the output directory and run the rest.
     #[arg(long)]
     pub resume: bool,
-    /// Re-run run K alone, with the full outputs of `fractrack run`.
+    /// Re-run run K alone, with the full outputs of `fractrack run` (figures included).
     #[arg(long, value_name = "K", conflicts_with_all = ["shard", "resume"])]
     pub run: Option<u64>,
+    /// With `--run K`: do not draw the figures (DIR/figures/).
+    #[arg(long, requires = "run")]
+    pub no_figures: bool,
     /// Worker threads (default: RAYON_NUM_THREADS, else one per core).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
@@ -157,29 +159,30 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
                 plan.len().saturating_sub(1)
             )
         })?;
-        let r = run_full(&spec, &out, &args.timeseries.options(None))?;
+        let built = fractrack_study::runner::build(&spec, &args.timeseries.options(None))
+            .map_err(|message| anyhow::anyhow!("run {k} failed: {message}"))?;
+        let written = super::run::run_built(
+            &built,
+            &out,
+            &format!("fractrack study {} --run {k}", path.display()),
+            !args.no_figures,
+        )?;
         super::output::stdout(&format!(
-            "run {k} (cell {}, replicate {}, seed {}): {} → {}\n",
+            "{}run {k} (cell {}, replicate {}, seed {}): {} → {}\nwrote {}\n",
+            written.table,
             spec.cell,
             spec.replicate,
             spec.seed,
-            r.status.as_str(),
-            out.display()
+            if written.incomplete.is_some() {
+                Status::Diverged
+            } else {
+                Status::Ok
+            }
+            .as_str(),
+            out.display(),
+            written.files.join(", ")
         ))?;
-        if r.scheduler_idle {
-            super::output::note(&idle_scheduler_warning(&format!("run {k}")));
-        }
-        if !r.gain_warnings.is_empty() {
-            super::output::note(&format!(
-                "warning: run {k}: {} (warned when {}); {}",
-                r.gain_warnings.join(", "),
-                fractrack_results::gain_warning::thresholds_text(),
-                fractrack_sim::gain_check::advice("")
-            ));
-        }
-        if r.status == Status::Failed {
-            anyhow::bail!("run {k} failed: {}", r.message);
-        }
+        written.warn(&format!("run {k}"))?;
         return Ok(());
     }
     prepare_report(&out, shard.is_none() && !args.no_report)?;

@@ -565,7 +565,9 @@ pub fn merge<'p>(
         let (rows, _) = warnings::read(&dir.join(warnings::WARNINGS_CSV))?;
         all_warnings.extend(rows.into_iter().filter(|(run, _)| s.shard.contains(*run)));
     }
-    all_warnings.sort();
+    // by run, each run's own in the order its record gave them (a stable sort), as a whole
+    // run writes them
+    all_warnings.sort_by_key(|(run, _)| *run);
     write_line(&mut warnings_out, csv_line(&columns::warnings_header()))?;
     for (run, warning) in all_warnings {
         write_line(&mut warnings_out, csv_line(&[run.to_string(), warning]))?;
