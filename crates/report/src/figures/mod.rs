@@ -40,6 +40,7 @@ mod line;
 mod options;
 mod path;
 mod position;
+mod raster;
 mod render;
 mod spec;
 mod specs;

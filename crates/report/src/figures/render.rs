@@ -8,6 +8,7 @@ use plotters::prelude::*;
 use super::chart::Drawn;
 use super::draw::draw_figure;
 use super::font::ensure_font;
+use super::raster::PngBackend;
 use super::spec::{FigureSpec, figure_size};
 use super::specs::figure_specs;
 use super::{FigureKind, FigureOptions};
@@ -55,13 +56,14 @@ fn render_svg(spec: &FigureSpec, opts: &FigureOptions) -> Result<String, ReportE
     Ok(svg)
 }
 
-/// Draws into an RGB buffer of `(w, h)`, encodes it as PNG in memory and writes it through the
+/// Draws into an RGB buffer of `(w, h)` (the bitmap backend, its text laid out by
+/// `super::raster`), encodes it as PNG in memory and writes it through the
 /// one atomic writer.
 pub(crate) fn write_png(
     path: &Path,
     (w, h): (u32, u32),
     figure: &str,
-    draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Drawn,
+    draw: impl FnOnce(&DrawingArea<PngBackend<'_>, Shift>) -> Drawn,
 ) -> Result<(), ReportError> {
     let plot_err = |message: String| ReportError::Plot {
         figure: figure.to_string(),
@@ -69,7 +71,7 @@ pub(crate) fn write_png(
     };
     let mut rgb = vec![0u8; w as usize * h as usize * 3];
     {
-        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        let root = PngBackend(BitMapBackend::with_buffer(&mut rgb, (w, h))).into_drawing_area();
         draw(&root).map_err(plot_err)?;
         root.present().map_err(|e| plot_err(e.to_string()))?;
     }
