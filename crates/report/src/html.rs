@@ -11,7 +11,7 @@ use crate::figures::RenderedFigure;
 use fractrack_results::metric::{METRICS, Metric};
 
 use crate::model::{Comparison, controller_label};
-use crate::table::{TABLE_COLUMNS, best_controllers, format_cell, format_value};
+use crate::table::{TABLE_COLUMNS, format_cell, format_value, marked_best};
 
 /// Escapes text for HTML element content and attribute values.
 ///
@@ -34,6 +34,41 @@ pub fn escape_html(text: &str) -> String {
     out
 }
 
+/// Text for HTML with Markdown's inline code: each pair of backticks becomes `<code>…</code>`,
+/// everything HTML-escaped; a backtick without a partner stays as it is.
+///
+/// # Example
+/// ```
+/// assert_eq!(
+///     fractrack_report::inline_code("profile `a<b` and ` alone"),
+///     "profile <code>a&lt;b</code> and ` alone"
+/// );
+/// ```
+pub fn inline_code(text: &str) -> String {
+    let parts: Vec<&str> = text.split('`').collect();
+    // parts at odd indexes are inside a pair; an odd count of backticks leaves the last
+    // one unpaired
+    let paired = if parts.len() % 2 == 1 {
+        parts.len()
+    } else {
+        parts.len() - 1
+    };
+    let mut out = String::with_capacity(text.len() + 16);
+    for (i, part) in parts.iter().enumerate() {
+        if i >= paired {
+            out.push('`');
+            out.push_str(&escape_html(part));
+        } else if i % 2 == 1 {
+            out.push_str("<code>");
+            out.push_str(&escape_html(part));
+            out.push_str("</code>");
+        } else {
+            out.push_str(&escape_html(part));
+        }
+    }
+    out
+}
+
 /// An SVG document made fit for inlining in HTML: no XML declaration, no namespace URL
 /// (HTML5 parses inline `<svg>` without it).
 pub(crate) fn inline_svg(svg: &str) -> String {
@@ -51,7 +86,7 @@ text-align:left;vertical-align:top}td.num{text-align:right;font-variant-numeric:
 td.best{font-weight:bold;background:#e8f4e8}.holds{color:#1a7f1a;font-weight:bold}\
 .fails{color:#b22222;font-weight:bold}.undecided{color:#886600;font-weight:bold}\
 figure{margin:1em 0}figure svg{max-width:100%;height:auto}figcaption{font-size:0.9em;color:#555}\
-.note{color:#555;font-size:0.9em}tr.incomplete td{color:#999}";
+.note{color:#555;font-size:0.9em}tr.incomplete td{color:#999}div.wide{overflow-x:auto;max-width:100%}";
 
 /// One row of a claims table (claim, verdict, evidence with its details as a list), the same in
 /// `paper`'s report and the study report.
@@ -88,8 +123,10 @@ pub(crate) fn verdict_class(v: Verdict) -> &'static str {
     }
 }
 
+/// A metrics table, in a container that scrolls sideways when the table is wider than the
+/// page (the all-metrics table is).
 fn metrics_table(out: &mut String, c: &Comparison, columns: &[Metric]) {
-    out.push_str("<table>\n<tr><th>trajectory</th><th>controller</th>");
+    out.push_str("<div class=\"wide\"><table>\n<tr><th>trajectory</th><th>controller</th>");
     for col in columns {
         let _ = write!(
             out,
@@ -102,7 +139,7 @@ fn metrics_table(out: &mut String, c: &Comparison, columns: &[Metric]) {
     for traj in c.trajectories() {
         let best: Vec<Vec<&str>> = columns
             .iter()
-            .map(|col| best_controllers(c, traj, col.key))
+            .map(|col| marked_best(c, traj, col.key))
             .collect();
         for run in c.runs_of(traj) {
             let class = if run.incomplete.is_some() {
@@ -133,7 +170,7 @@ fn metrics_table(out: &mut String, c: &Comparison, columns: &[Metric]) {
             out.push_str("</tr>\n");
         }
     }
-    out.push_str("</table>\n");
+    out.push_str("</table></div>\n");
 }
 
 /// The whole page.
@@ -250,8 +287,8 @@ fn setup_section(c: &Comparison) -> String {
             let _ = writeln!(
                 out,
                 "<tr><th>{}</th><td>{}</td></tr>",
-                escape_html(k),
-                escape_html(v)
+                inline_code(k),
+                inline_code(v)
             );
         }
         out.push_str("</table>\n");
@@ -263,7 +300,7 @@ fn setup_section(c: &Comparison) -> String {
 fn metrics_section(c: &Comparison) -> String {
     let mut out = String::new();
     out.push_str(
-        "<h2>Metrics</h2>\n<p>* and bold: lowest (best) per trajectory; \"never\" ranks last; \
+        "<h2>Metrics</h2>\n<p>* and bold: lowest (best) per trajectory, where there is a difference; \"never\" ranks last; \
          incomplete runs are not ranked.</p>\n",
     );
     metrics_table(&mut out, c, &TABLE_COLUMNS);
@@ -294,7 +331,7 @@ fn torque_section(tf: &TorqueFinding) -> String {
             ", {} N·m stall",
             escape_html(&format_value(s))
         )),
-        escape_html(&tf.actuator.source)
+        inline_code(&tf.actuator.source)
     );
     out.push_str(&torque_table(tf));
     out

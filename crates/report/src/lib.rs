@@ -119,7 +119,7 @@ pub use fuzzy_plot::{
     FuzzyFigure, FuzzyFigureFiles, FuzzyFigureKind, FuzzyPlotOptions, OperatingPoints, Saturation,
     Surface, contour_lines, fuzzy_figures, saturation, surfaces_over, write_fuzzy_figures,
 };
-pub use html::{escape_html, render_html, render_html_with};
+pub use html::{escape_html, inline_code, render_html, render_html_with};
 pub use model::{
     ActuatorReference, Comparison, Metrics, PROPOSED_CONTROLLER, RunData, Series, Setup,
     controller_label,
@@ -128,8 +128,8 @@ pub use pictures::{Pictures, animation_input, operating_points, scheduler_units}
 pub use study_report::STUDY_REPORT_METRICS;
 pub use study_report::{StudyReportFiles, StudyReportOptions, write_study_report};
 pub use table::{
-    TABLE_COLUMNS, best_controllers, format_cell, format_table, format_value, metrics_csv,
-    rank_value, write_metrics_csv,
+    TABLE_COLUMNS, best_controllers, format_cell, format_table, format_value, marked_best,
+    metrics_csv, rank_value, write_metrics_csv,
 };
 
 /// Options of [`write_report_with`].

@@ -59,6 +59,32 @@ pub fn best_controllers<'a>(c: &'a Comparison, trajectory: &'a str, key: &str) -
     }
 }
 
+/// The controllers whose `key` on `trajectory` the tables mark best (`*`, bold): those of
+/// [`best_controllers`], unless they are every run of the trajectory — one run, or all equal —
+/// when there is nothing to compare and nothing is marked.
+///
+/// # Example
+/// ```
+/// # use fractrack_report::*;
+/// let run = |c: &str, iae: f64| RunData {
+///     trajectory: "line".into(), controller: c.into(), series: Series::default(),
+///     metrics: Metrics { iae, ..Metrics::UNAVAILABLE }, incomplete: None };
+/// let one = Comparison { setup: Setup::new("t"), runs: vec![run("pid", 2.0)] };
+/// assert!(marked_best(&one, "line", "iae").is_empty());
+/// let tie = Comparison { setup: Setup::new("t"), runs: vec![run("pid", 1.0), run("fopid", 1.0)] };
+/// assert!(marked_best(&tie, "line", "iae").is_empty());
+/// let two = Comparison { setup: Setup::new("t"), runs: vec![run("pid", 2.0), run("fopid", 1.0)] };
+/// assert_eq!(marked_best(&two, "line", "iae"), vec!["fopid"]);
+/// ```
+pub fn marked_best<'a>(c: &'a Comparison, trajectory: &'a str, key: &str) -> Vec<&'a str> {
+    let best = best_controllers(c, trajectory, key);
+    if best.len() >= c.runs_of(trajectory).count() {
+        Vec::new()
+    } else {
+        best
+    }
+}
+
 /// Formats a value with 4 significant digits (scientific notation outside 1e-3 ≤ |v| < 1e5).
 ///
 /// # Example
@@ -98,7 +124,7 @@ pub fn format_cell(value: Option<f64>, column: &Metric) -> String {
 
 /// The person-readable table: one row per (trajectory, controller), the columns of
 /// [`TABLE_COLUMNS`] with units in the headers, `*` after the best value per trajectory and
-/// column, a `!` after the controller of an incomplete run, and a legend below.
+/// column ([`marked_best`]: none when there is nothing to compare), a `!` after the controller of an incomplete run, and a legend below.
 ///
 /// # Example
 /// ```
@@ -123,7 +149,7 @@ pub fn format_table(c: &Comparison) -> String {
     for traj in c.trajectories() {
         let best: Vec<Vec<&str>> = TABLE_COLUMNS
             .iter()
-            .map(|col| best_controllers(c, traj, col.key))
+            .map(|col| marked_best(c, traj, col.key))
             .collect();
         let mut rows = Vec::new();
         for run in c.runs_of(traj) {
@@ -191,7 +217,7 @@ pub fn format_table(c: &Comparison) -> String {
     out.push_str(&rule);
     out.push('\n');
     out.push_str(
-        "* lowest (best) per trajectory; never = the error does not settle / decay within the run \
+        "* lowest (best) per trajectory, where there is a difference; never = the error does not settle / decay within the run \
          (ranks last)",
     );
     if c.runs.iter().any(|r| r.incomplete.is_some()) {

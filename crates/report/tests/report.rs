@@ -456,3 +456,74 @@ fn a_trajectory_s_figures_are_drawn_in_the_order_of_figure_kind_all() {
     assert_eq!(kinds, in_order);
     assert!(kinds.len() >= 5, "{kinds:?}");
 }
+
+/// The page of `c` as `render_html` writes it, without figures.
+fn page(c: &fractrack_report::Comparison) -> String {
+    let findings = fractrack_report::analyse(c, None);
+    fractrack_report::render_html(c, &findings, &[])
+}
+
+#[test]
+fn setup_values_show_inline_code_not_backticks() {
+    let mut cmp = synthetic::comparison(50);
+    cmp.setup = cmp.setup.with(
+        "controllers",
+        "operators `grunwald<letnikov>`, FIS `fuzzy.fis`",
+    );
+    let html = page(&cmp);
+    assert!(
+        html.contains(
+            "<td>operators <code>grunwald&lt;letnikov&gt;</code>, FIS <code>fuzzy.fis</code></td>"
+        ),
+        "{html}"
+    );
+    // no backtick is left in the setup table
+    let setup = &html[html.find("<h2>Setup</h2>").unwrap()..html.find("<h2>Metrics</h2>").unwrap()];
+    assert!(!setup.contains('`'), "{setup}");
+}
+
+#[test]
+fn metrics_tables_scroll_inside_their_own_container() {
+    let html = page(&synthetic::comparison(50));
+    assert!(html.contains("div.wide{overflow-x:auto"));
+    let tables = html.matches("<div class=\"wide\"><table>").count();
+    assert_eq!(
+        tables, 2,
+        "the table and all metrics, each in a scrolling container"
+    );
+    assert_eq!(
+        html.matches("<div class=\"wide\"><table>").count(),
+        html.matches("</table></div>").count()
+    );
+}
+
+#[test]
+fn nothing_is_marked_best_when_there_is_nothing_to_compare() {
+    let mut one = synthetic::comparison(50);
+    one.runs.retain(|r| r.controller == "pid");
+    let table = format_table(&one);
+    let rows: Vec<&str> = table.lines().filter(|l| l.contains("PID")).collect();
+    assert!(!rows.is_empty());
+    for row in rows {
+        assert!(!row.contains('*'), "{table}");
+    }
+    assert!(!page(&one).contains("best\">"));
+    // all equal: nothing marked either
+    let mut tie = synthetic::comparison(50);
+    let iae = tie.runs[0].metrics.iae;
+    for r in &mut tie.runs {
+        r.metrics.iae = iae;
+    }
+    for traj in ["line", "circle"] {
+        assert!(fractrack_report::marked_best(&tie, traj, "iae").is_empty());
+        assert_eq!(
+            fractrack_report::best_controllers(&tie, traj, "iae").len(),
+            4,
+            "the lowest value is still every controller's"
+        );
+    }
+    // four different values: one marked
+    let four = synthetic::comparison(50);
+    assert_eq!(fractrack_report::marked_best(&four, "line", "iae").len(), 1);
+    assert!(page(&four).contains("class=\"num best\">"));
+}
