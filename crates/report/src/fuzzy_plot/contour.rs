@@ -144,10 +144,113 @@ pub fn contour_lines(xs: &[f64], ys: &[f64], z: &[f64], level: f64) -> Vec<Vec<(
     lines
 }
 
+/// A label's box in pixels, `x0..x1` × `y0..y1`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) struct LabelBox {
+    pub x0: i32,
+    pub y0: i32,
+    pub x1: i32,
+    pub y1: i32,
+}
+
+impl LabelBox {
+    /// The box of a `w` × `h` label around `(x, y)`.
+    pub fn around((x, y): (i32, i32), (w, h): (i32, i32)) -> Self {
+        Self {
+            x0: x - w / 2,
+            y0: y - h / 2,
+            x1: x - w / 2 + w,
+            y1: y - h / 2 + h,
+        }
+    }
+
+    fn intersects(&self, o: &LabelBox) -> bool {
+        self.x0 < o.x1 && o.x0 < self.x1 && self.y0 < o.y1 && o.y0 < self.y1
+    }
+
+    fn inside(&self, area: &LabelBox) -> bool {
+        self.x0 >= area.x0 && self.x1 <= area.x1 && self.y0 >= area.y0 && self.y1 <= area.y1
+    }
+}
+
+/// Where each line's label goes: the index of the first of its candidate positions (pixels)
+/// whose box of the label's size lies inside `area` and overlaps no label placed before it,
+/// labels taken in order; `None` where no candidate is free (that label is left out).
+pub(super) fn place_labels(
+    labels: &[(Vec<(i32, i32)>, (i32, i32))],
+    area: LabelBox,
+) -> Vec<Option<usize>> {
+    let mut placed: Vec<LabelBox> = Vec::new();
+    labels
+        .iter()
+        .map(|(candidates, size)| {
+            let chosen = candidates.iter().position(|c| {
+                let b = LabelBox::around(*c, *size);
+                b.inside(&area) && !placed.iter().any(|p| p.intersects(&b))
+            });
+            if let Some(i) = chosen {
+                placed.push(LabelBox::around(candidates[i], *size));
+            }
+            chosen
+        })
+        .collect()
+}
+
+/// The points along a polyline a label may sit at, best first: its middle, then its
+/// quarters, then its eighths (indexes into the line).
+pub(super) fn label_candidates(len: usize) -> Vec<usize> {
+    let mut out: Vec<usize> = Vec::new();
+    for (num, den) in [(1, 2), (1, 4), (3, 4), (3, 8), (5, 8), (1, 8), (7, 8)] {
+        let i = len * num / den;
+        if i < len && !out.contains(&i) {
+            out.push(i);
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::fuzzy_plot::layout::linspace;
+
+    #[test]
+    fn labels_never_overlap_and_move_along_their_line() {
+        let area = LabelBox {
+            x0: 0,
+            y0: 0,
+            x1: 200,
+            y1: 100,
+        };
+        let size = (30, 15);
+        // three lines whose middles are 5 px apart: the second label moves along its line to
+        // a free spot, the third has none and is left out
+        let labels = vec![
+            (vec![(100, 50), (50, 50)], size),
+            (vec![(105, 52), (150, 52)], size),
+            (vec![(102, 48), (148, 49), (95, 55)], size),
+        ];
+        let placed = place_labels(&labels, area);
+        assert_eq!(placed, vec![Some(0), Some(1), None]);
+        let boxes: Vec<LabelBox> = labels
+            .iter()
+            .zip(&placed)
+            .filter_map(|((c, s), p)| p.map(|i| LabelBox::around(c[i], *s)))
+            .collect();
+        for (i, a) in boxes.iter().enumerate() {
+            assert!(a.inside(&area));
+            for b in &boxes[i + 1..] {
+                assert!(!a.intersects(b), "{a:?} {b:?}");
+            }
+        }
+        // a label that would stick out of the plot is not placed there
+        assert_eq!(
+            place_labels(&[(vec![(5, 50), (60, 50)], size)], area),
+            vec![Some(1)]
+        );
+        assert_eq!(label_candidates(8), vec![4, 2, 6, 3, 5, 1, 7]);
+        assert_eq!(label_candidates(1), vec![0]);
+    }
 
     #[test]
     fn nice_levels() {

@@ -6,8 +6,9 @@ use std::fmt::Write as _;
 use fractrack_fuzzy::Engine;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::contour::{contour_levels, contour_lines};
+use super::contour::{LabelBox, contour_levels, contour_lines, label_candidates, place_labels};
 use super::figure::FuzzyFigureKind;
 use super::layout::{Chart, Drawn, fmt_num, plot_err, system_name, with_unit};
 use super::operating_points::{OperatingPoints, check_inputs, draw_marks, marks_on, pair_order};
@@ -301,12 +302,16 @@ fn band_rects(surface: &Surface, bands: &Bands<'_>) -> Vec<Rectangle<(f64, f64)>
     rects
 }
 
-/// The contour lines at every level, a long line labelled with its level at its middle.
+/// The contour lines at every level, then a long line's level on it: at its middle, else
+/// further along it where the label overlaps no other label ([`place_labels`]); a label with
+/// no free spot is left out.
 fn draw_contours<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
     surface: &Surface,
     levels: &[f64],
 ) -> Drawn {
+    // (the line's candidate points in data coordinates, the level)
+    let mut wanted: Vec<(Vec<(f64, f64)>, f64)> = Vec::new();
     for level in levels {
         for line in contour_lines(&surface.xs, &surface.ys, &surface.z, *level) {
             if line.len() < 2 {
@@ -319,26 +324,63 @@ fn draw_contours<DB: DrawingBackend>(
                 ))
                 .map_err(plot_err)?;
             if line.len() >= 12 {
-                draw_level_label(chart, line[line.len() / 2], *level)?;
+                let at = label_candidates(line.len())
+                    .into_iter()
+                    .map(|i| line[i])
+                    .collect();
+                wanted.push((at, *level));
             }
+        }
+    }
+    let (xr, yr) = chart.plotting_area().get_pixel_range();
+    let area = LabelBox {
+        x0: xr.start,
+        y0: yr.start,
+        x1: xr.end,
+        y1: yr.end,
+    };
+    let boxes: Vec<(Vec<(i32, i32)>, (i32, i32))> = wanted
+        .iter()
+        .map(|(at, level)| {
+            let px = at.iter().map(|p| chart.backend_coord(p)).collect();
+            let (w, h) = level_label_box(&fmt_num(*level));
+            (px, (w + 2 * LABEL_CLEARANCE, h + 2 * LABEL_CLEARANCE))
+        })
+        .collect();
+    for ((at, level), chosen) in wanted.iter().zip(place_labels(&boxes, area)) {
+        if let Some(i) = chosen {
+            draw_level_label(chart, at[i], *level)?;
         }
     }
     Ok(())
 }
 
-/// A contour's level at `p`, on a white patch.
+/// The free pixels kept around each level's label, so no two labels touch.
+const LABEL_CLEARANCE: i32 = 3;
+
+/// The size in pixels of the white patch under a level's label `text` (a digit of the 11 px
+/// label is under 6 px wide).
+fn level_label_box(text: &str) -> (i32, i32) {
+    (6 * text.chars().count() as i32 + 4, 15)
+}
+
+/// A contour's level centred at `p`, on a white patch of [`level_label_box`].
 fn draw_level_label<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
     p: (f64, f64),
     level: f64,
 ) -> Drawn {
     let text = fmt_num(level);
-    let w = 7 * text.chars().count() as i32;
+    let (w, h) = level_label_box(&text);
+    let centred = text_style(11).pos(Pos::new(HPos::Center, VPos::Center));
     chart
         .draw_series(std::iter::once(
             EmptyElement::at(p)
-                + Rectangle::new([(-w / 2 - 2, -8), (w / 2 + 2, 7)], WHITE.mix(0.75).filled())
-                + Text::new(text, (-w / 2, -7), text_style(11)),
+                + Rectangle::new(
+                    [(-w / 2, -h / 2 - 1), (w - w / 2, h - h / 2 - 1)],
+                    WHITE.mix(0.75).filled(),
+                )
+                + Text::new(text, (0, 0), centred),
         ))
         .map_err(plot_err)?;
     Ok(())
