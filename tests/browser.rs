@@ -1,6 +1,7 @@
 //! The report in a real browser: headless Chromium loads `report.html`, no console message or
-//! uncaught error may appear, every animation must advance when played, and every figure must
-//! render to a non-blank screenshot.
+//! uncaught error may appear, every animation must start on its own and advance (and stay
+//! still when reduced motion is asked for), its magnified view must follow the robots, and
+//! every figure must render to a non-blank screenshot.
 //!
 //! Ignored by default (it needs Chromium: `apt-get install chromium`, or `CHROMIUM=path`):
 //!
@@ -86,7 +87,8 @@ fn ink(png_path: &Path) -> (f64, usize) {
     (inked as f64 / n.max(1) as f64, colours.len())
 }
 
-/// Every top-level `<svg …>…</svg>` of a page with its width and height attributes.
+/// Every top-level `<svg …>…</svg>` of a page with its width and height attributes, but the
+/// animations' magnified views (drawn by their script only, checked in the DOM).
 fn svgs(html: &str) -> Vec<(String, u32, u32)> {
     let mut out = Vec::new();
     let mut rest = html;
@@ -96,6 +98,10 @@ fn svgs(html: &str) -> Vec<(String, u32, u32)> {
             break;
         };
         let svg = &rest[..end + 6];
+        if svg.starts_with("<svg class=\"zoom\"") {
+            rest = &rest[end + 6..];
+            continue;
+        }
         let attr = |name: &str| -> Option<u32> {
             let head = &svg[..svg.find('>')?];
             let k = head.find(&format!(" {name}=\""))? + name.len() + 3;
@@ -114,6 +120,24 @@ fn svgs(html: &str) -> Vec<(String, u32, u32)> {
         rest = &rest[end + 6..];
     }
     out
+}
+
+/// Every animation's (shown frame, frames) in a dumped DOM.
+fn animation_frames(dom: &str) -> Vec<(usize, usize)> {
+    let mut frames = Vec::new();
+    for part in dom.split("class=\"ftanim\"").skip(1) {
+        let head = &part[..part.find('>').unwrap_or(part.len())];
+        let get = |k: &str| -> usize {
+            let i = head
+                .find(&format!("{k}=\""))
+                .unwrap_or_else(|| panic!("no {k}"))
+                + k.len()
+                + 2;
+            head[i..].split('"').next().unwrap().parse().unwrap()
+        };
+        frames.push((get("data-frame"), get("data-frames")));
+    }
+    frames
 }
 
 /// A synthetic report with the scheduler's pictures and the animations.
@@ -163,9 +187,13 @@ fn report_renders_in_headless_chromium() {
     std::fs::create_dir_all(&shots).unwrap();
     let html = std::fs::read_to_string(&report).unwrap();
 
-    // 1. load, play every animation for 4 s of virtual time, dump the DOM
-    let url = format!("{}?autoplay", file_url(&report));
-    let (dom, log) = run_chromium(&url, &["--virtual-time-budget=4000", "--dump-dom"]);
+    // 1. load, the animations start on their own: after 4 s of virtual time every one has
+    //    advanced, and its magnified view follows the robots (its view box moved from the
+    //    markup's, its scale bar labelled)
+    let (dom, log) = run_chromium(
+        &file_url(&report),
+        &["--virtual-time-budget=4000", "--dump-dom"],
+    );
     let console = console_messages(&log);
     assert!(
         console.is_empty(),
@@ -174,27 +202,51 @@ fn report_renders_in_headless_chromium() {
     );
     assert!(dom.contains("</html>"), "no DOM dumped; log:\n{log}");
     let anims = html.matches("class=\"ftanim\"").count();
-    let mut frames = Vec::new();
-    for part in dom.split("class=\"ftanim\"").skip(1) {
-        let head = &part[..part.find('>').unwrap_or(part.len())];
-        let get = |k: &str| -> usize {
-            let i = head
-                .find(&format!("{k}=\""))
-                .unwrap_or_else(|| panic!("no {k}"))
-                + k.len()
-                + 2;
-            head[i..].split('"').next().unwrap().parse().unwrap()
-        };
-        frames.push((get("data-frame"), get("data-frames")));
-    }
+    let frames = animation_frames(&dom);
     assert_eq!(frames.len(), anims, "every animation is in the DOM");
     for (k, (frame, total)) in frames.iter().enumerate() {
         assert!(
             *frame > 0 && frame < total,
-            "animation {k} did not advance: frame {frame} of {total}"
+            "animation {k} did not start on its own: frame {frame} of {total}"
         );
     }
     println!("animations after 4 s of virtual time: {frames:?} (frame, frames)");
+    let zooms: Vec<&str> = dom
+        .split("<svg class=\"zoom\" viewBox=\"")
+        .skip(1)
+        .map(|p| p.split('"').next().unwrap_or(""))
+        .collect();
+    assert_eq!(zooms.len(), anims, "one magnified view per animation");
+    for (k, vb) in zooms.iter().enumerate() {
+        assert_ne!(*vb, "-5 -5 10 10", "magnified view {k} did not move");
+    }
+    let bars: Vec<&str> = dom
+        .split("class=\"zbartext\"")
+        .skip(1)
+        .filter_map(|p| p.split_once('>')?.1.split("</text>").next())
+        .collect();
+    assert_eq!(bars.len(), anims);
+    assert!(
+        bars.iter().all(|b| b.ends_with(" mm") || b.ends_with(" m")),
+        "every magnified view's scale bar is labelled: {bars:?}"
+    );
+
+    // 1b. a reader who asks for reduced motion gets still animations (until play is pressed)
+    let (dom, log) = run_chromium(
+        &file_url(&report),
+        &[
+            "--force-prefers-reduced-motion",
+            "--virtual-time-budget=2000",
+            "--dump-dom",
+        ],
+    );
+    assert!(console_messages(&log).is_empty(), "{log}");
+    let still = animation_frames(&dom);
+    assert_eq!(still.len(), anims);
+    assert!(
+        still.iter().all(|(frame, _)| *frame == 0),
+        "with reduced motion the animations must not play on their own: {still:?}"
+    );
 
     // 2. the page's first screen
     let top = shots.join("report-top.png");

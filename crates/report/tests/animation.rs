@@ -176,3 +176,35 @@ fn decimation_follows_the_frame_options() {
     let e = animation(&short, &AnimationOptions::default()).unwrap_err();
     assert!(e.to_string().contains("line/pid"), "{e}");
 }
+
+#[test]
+fn a_magnified_view_follows_the_robots_and_the_speed_can_be_chosen() {
+    let c = synthetic::comparison(400);
+    for a in animate_all(&c, &AnimationOptions::default()) {
+        let h = &a.html;
+        // one magnified view, a dot and a trail per controller, a scale bar
+        assert_eq!(h.matches("<svg class=\"zoom\"").count(), 1, "{}", a.trajectory);
+        assert_eq!(h.matches("class=\"zdot\"").count(), 4);
+        assert_eq!(h.matches("class=\"ztrail\"").count(), 4);
+        assert_eq!(h.matches("class=\"trail\"").count(), 4);
+        assert!(h.contains("class=\"zbar\"") && h.contains("class=\"zbartext\""));
+        assert!(h.contains("true distances"));
+        // slow motion to fast
+        for s in ["0.1", "0.25", "1", "10"] {
+            assert!(h.contains(&format!("<option value=\"{s}\"")), "{s}×");
+        }
+        // plays on load unless reduced motion is asked for
+        assert!(h.contains("prefers-reduced-motion: reduce"));
+    }
+    // the fixed part (markup, script, both views) stays within the bound's fixed share
+    let two = AnimationOptions {
+        max_frames: 2,
+        ..Default::default()
+    };
+    for a in animate_all(&c, &two) {
+        assert_eq!(a.frames, 2);
+        let bound = animation_size_bound(4, 2);
+        assert!(a.html.len() <= bound, "{} > {bound}", a.html.len());
+        println!("{}: {} of {bound} bytes", a.trajectory, a.html.len());
+    }
+}

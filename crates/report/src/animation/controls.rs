@@ -35,14 +35,16 @@ pub(super) fn legend(controllers: &[String]) -> String {
     h
 }
 
-/// Play/pause, the time slider over `frames` frames, the speed choice and the time.
+/// Play/pause, the time slider over `frames` frames, the speed choice (0.1× to 10× real
+/// time) and the time.
 pub(super) fn controls(frames: usize) -> String {
     format!(
         "<div style=\"display:flex;gap:8px;align-items:center\">\
          <button type=\"button\" class=\"play\">play</button>\
          <input type=\"range\" class=\"slider\" min=\"0\" max=\"{last}\" value=\"0\" \
          style=\"flex:1\" aria-label=\"time\">\
-         <select class=\"speed\" aria-label=\"speed\"><option value=\"0.5\">0.5×</option>\
+         <select class=\"speed\" aria-label=\"speed\"><option value=\"0.1\">0.1×</option>\
+         <option value=\"0.25\">0.25×</option><option value=\"0.5\">0.5×</option>\
          <option value=\"1\" selected>1×</option><option value=\"2\">2×</option>\
          <option value=\"5\">5×</option><option value=\"10\">10×</option></select>\
          <span class=\"time\" style=\"font-variant-numeric:tabular-nums;min-width:7em\">\

@@ -9,8 +9,11 @@
 //! path travelled so far and the robot: its footprint, a `2b × 2b` square centred on the axle
 //! midpoint P0 (the tracked point, `b` the half track), the two wheels as `2r × r/2` bars at
 //! `±b` on the axle (`r` the wheel radius), and a heading wedge at the front. Each controller
-//! has its colour from [`crate::palette`]. Below: play/pause, a time slider, a speed choice
-//! (0.5× to 10× real time) and the time.
+//! has its colour from [`crate::palette`]. Beside it, a magnified view that follows the
+//! robots (`zoom`): the plane around their centroid, zoomed until their spread fills about two
+//! thirds of it, so the millimetres between the controllers show, with a scale bar of the true
+//! length. Below: play/pause, a time slider, a speed choice (0.1× to 10× real time) and the
+//! time.
 //!
 //! # Frames and size
 //!
@@ -26,15 +29,18 @@
 //! # Script
 //!
 //! The script only sets attributes of elements already in the markup (no element is created,
-//! nothing is fetched). A page opened with `?autoplay` in its address plays every animation
-//! from the start; each animation's root element carries the shown frame index in
-//! `data-frame` (for a headless browser check).
+//! nothing is fetched). Every animation plays once on load, unless the reader's system asks
+//! for reduced motion (`prefers-reduced-motion: reduce`), when it waits for play; a page
+//! opened with `?autoplay` in its address plays in any case. Playback follows the clock (at
+//! 4× the frame of 4 × the time elapsed). Each animation's root element carries the shown
+//! frame index in `data-frame` (for a headless browser check).
 
 mod controls;
 mod frames;
 mod scene;
 mod script;
 mod view;
+mod zoom;
 
 use std::fmt::Write as _;
 
@@ -45,6 +51,7 @@ use frames::{Frames, finite_samples};
 use scene::scene;
 use script::script;
 use view::View;
+use zoom::{INSET_PX, zoom_inset};
 
 /// The robot's dimensions that set its drawn footprint.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -208,14 +215,19 @@ pub fn animation(
     let _ = writeln!(
         h,
         "<div class=\"ftanim\" id=\"{id}\" data-frame=\"0\" data-frames=\"{frames}\" \
-         style=\"max-width:{w}px;font:14px sans-serif\">",
+         style=\"max-width:{w}px;font:14px sans-serif\">\n\
+         <div style=\"display:flex;flex-wrap:wrap;gap:8px;align-items:flex-start\">\
+         <div style=\"flex:1 1 320px;max-width:{d}px\">",
         frames = frames.count,
-        w = opts.width
+        w = opts.width + INSET_PX + 10,
+        d = opts.width
     );
     h.push_str(&view.svg_open(traj, runs.len(), opts.width));
     h.push_str(&view.grid());
     h.push_str(&scene(&reference, &controllers, input.robot));
-    h.push_str("</svg>\n");
+    h.push_str("</svg></div>\n");
+    h.push_str(&zoom_inset(&controllers));
+    h.push_str("</div>\n");
     h.push_str(&legend(&controllers));
     h.push_str(&controls(frames.count));
     h.push_str(&script(&id, &frames));

@@ -18,7 +18,7 @@ pub(super) fn scene(
     let mut h = String::new();
     h.push_str("<g transform=\"scale(1,-1)\">\n");
     h.push_str(&reference_path(reference));
-    h.push_str(&trails(controllers));
+    h.push_str(&trails(controllers, "trail"));
     h.push_str(&robots(controllers, bm, rm));
     h.push_str(&reference_point(bm));
     h.push_str("</g>\n");
@@ -41,8 +41,9 @@ fn reference_path(reference: &[(f64, [f64; 2])]) -> String {
     h
 }
 
-/// Every controller's trail, empty until the script fills it, in its colour and line style.
-fn trails(controllers: &[String]) -> String {
+/// Every controller's trail (elements of class `class`), empty until the script fills it, in
+/// its colour and line style; the drawing's and the magnified view's.
+pub(super) fn trails(controllers: &[String], class: &str) -> String {
     let mut h = String::new();
     for (i, name) in controllers.iter().enumerate() {
         let style = palette::series_style(name, i);
@@ -53,7 +54,7 @@ fn trails(controllers: &[String]) -> String {
             .map_or(String::new(), |d| format!(" stroke-dasharray=\"{d}\""));
         let _ = writeln!(
             h,
-            "<polyline class=\"trail\" fill=\"none\" stroke=\"{c}\" stroke-width=\"{w}\"{dash} \
+            "<polyline class=\"{class}\" fill=\"none\" stroke=\"{c}\" stroke-width=\"{w}\"{dash} \
              vector-effect=\"non-scaling-stroke\" points=\"\"/>",
             w = style.width
         );
