@@ -248,6 +248,41 @@ fn report_renders_in_headless_chromium() {
         "with reduced motion the animations must not play on their own: {still:?}"
     );
 
+    // 1c. with every folded section open, the page fits a 1280 px window (wide tables scroll
+    //     inside their own container): a copy with a probe that records the page's width
+    let probe = work.path().join("probe.html");
+    std::fs::write(
+        &probe,
+        html.replacen(
+            "</body>",
+            "<script>document.querySelectorAll('details').forEach(function(d){d.open=true;});\
+             window.addEventListener('load',function(){document.body.setAttribute('data-width',\
+             document.documentElement.scrollWidth+' '+document.documentElement.clientWidth);});\
+             </script></body>",
+            1,
+        ),
+    )
+    .unwrap();
+    let (dom, _) = run_chromium(
+        &file_url(&probe),
+        &[
+            "--window-size=1280,900",
+            "--virtual-time-budget=1000",
+            "--dump-dom",
+        ],
+    );
+    let widths = dom
+        .split("data-width=\"")
+        .nth(1)
+        .and_then(|p| p.split('"').next())
+        .expect("the probe ran");
+    let (scroll, client) = widths.split_once(' ').unwrap();
+    let (scroll, client): (u32, u32) = (scroll.parse().unwrap(), client.parse().unwrap());
+    assert!(
+        scroll <= client,
+        "the page is {scroll} px wide in a {client} px window"
+    );
+
     // 2. the page's first screen
     let top = shots.join("report-top.png");
     let (_, log) = run_chromium(

@@ -183,7 +183,12 @@ fn a_magnified_view_follows_the_robots_and_the_speed_can_be_chosen() {
     for a in animate_all(&c, &AnimationOptions::default()) {
         let h = &a.html;
         // one magnified view, a dot and a trail per controller, a scale bar
-        assert_eq!(h.matches("<svg class=\"zoom\"").count(), 1, "{}", a.trajectory);
+        assert_eq!(
+            h.matches("<svg class=\"zoom\"").count(),
+            1,
+            "{}",
+            a.trajectory
+        );
         assert_eq!(h.matches("class=\"zdot\"").count(), 4);
         assert_eq!(h.matches("class=\"ztrail\"").count(), 4);
         assert_eq!(h.matches("class=\"trail\"").count(), 4);
