@@ -72,10 +72,11 @@ fn report_has_every_run_and_is_self_contained() {
     // the user's text is escaped
     assert!(html.contains("a &amp; b &lt;script&gt;alert(1)&lt;/script&gt;"));
     assert!(html.contains("note &lt;script&gt;"));
-    // figures are inline SVG with real text
+    // figures are inline SVG with real text; each animation has its drawing and its
+    // magnified view
     assert_eq!(
         html.matches("<svg").count(),
-        files.figures.len() + files.animations.len()
+        files.figures.len() + 2 * files.animations.len()
     );
     assert!(html.contains("<text"));
     // the claims section and the actuator comparison are there
