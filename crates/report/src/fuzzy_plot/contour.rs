@@ -173,13 +173,13 @@ impl LabelBox {
     }
 }
 
+/// A label to place: its candidate centres (pixels, best first) and its box's size.
+pub(super) type LabelRequest = (Vec<(i32, i32)>, (i32, i32));
+
 /// Where each line's label goes: the index of the first of its candidate positions (pixels)
 /// whose box of the label's size lies inside `area` and overlaps no label placed before it,
 /// labels taken in order; `None` where no candidate is free (that label is left out).
-pub(super) fn place_labels(
-    labels: &[(Vec<(i32, i32)>, (i32, i32))],
-    area: LabelBox,
-) -> Vec<Option<usize>> {
+pub(super) fn place_labels(labels: &[LabelRequest], area: LabelBox) -> Vec<Option<usize>> {
     let mut placed: Vec<LabelBox> = Vec::new();
     labels
         .iter()

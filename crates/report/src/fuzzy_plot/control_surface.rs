@@ -8,7 +8,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::contour::{LabelBox, contour_levels, contour_lines, label_candidates, place_labels};
+use super::contour::{
+    LabelBox, LabelRequest, contour_levels, contour_lines, label_candidates, place_labels,
+};
 use super::figure::FuzzyFigureKind;
 use super::layout::{Chart, Drawn, fmt_num, plot_err, system_name, with_unit};
 use super::operating_points::{OperatingPoints, check_inputs, draw_marks, marks_on, pair_order};
@@ -339,7 +341,7 @@ fn draw_contours<DB: DrawingBackend>(
         x1: xr.end,
         y1: yr.end,
     };
-    let boxes: Vec<(Vec<(i32, i32)>, (i32, i32))> = wanted
+    let boxes: Vec<LabelRequest> = wanted
         .iter()
         .map(|(at, level)| {
             let px = at.iter().map(|p| chart.backend_coord(p)).collect();
