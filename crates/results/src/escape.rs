@@ -2,7 +2,9 @@
 //! another program reads back:
 //!
 //! - a TOML string: the `toml` crate's serialisation (`toml::Value::String(s).to_string()`,
-//!   or `toml::to_string` of a table), never `format!` — no rule of this module;
+//!   or `toml::to_string` of a table), never `format!`; where it must stay on one line (a key,
+//!   a value quoted in an error message: the serialiser writes a multi-line `"""` string for
+//!   text with a line break), [`toml_one_line`];
 //! - a TOML (or CSV, or any `#`) comment: [`one_line`], one line whatever the text holds (also a figure's title);
 //! - a CSV field: the `csv` crate's writer, or [`csv_field`] (the same quoting) for a table
 //!   written a field at a time;
@@ -30,6 +32,27 @@ pub fn one_line(text: &str) -> String {
             out.push(c);
         }
     }
+    out
+}
+
+/// `text` as a one-line TOML basic string, quotes included: `\\`, `\"`, `\n`, `\t`, `\r` and
+/// `\uXXXX` for the other control characters, everything else as it is. It reads back as
+/// `text` both as a value and as a quoted key (a multi-line or literal string is not a key).
+pub fn toml_one_line(text: &str) -> String {
+    let mut out = String::with_capacity(text.len() + 2);
+    out.push('"');
+    for c in text.chars() {
+        match c {
+            '\\' => out.push_str("\\\\"),
+            '"' => out.push_str("\\\""),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            '\r' => out.push_str("\\r"),
+            c if c.is_control() => out.push_str(&format!("\\u{:04X}", u32::from(c))),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
     out
 }
 
@@ -112,5 +135,26 @@ mod tests {
             .map(str::to_owned)
             .collect();
         assert_eq!(back, HOSTILE);
+    }
+
+    #[test]
+    fn a_toml_string_on_one_line_reads_back_as_value_and_key() {
+        for text in [
+            "plain",
+            "a.b",
+            "two\nlines",
+            "q\"uote\\",
+            "tab\tcr\r",
+            "esc\u{1b}[31m",
+            "\u{7f}",
+            "é ≤ 1",
+        ] {
+            let quoted = toml_one_line(text);
+            assert!(!quoted.contains('\n'), "{quoted}");
+            let doc: toml::Table =
+                toml::from_str(&format!("v = {quoted}\n{quoted} = 1\n")).unwrap();
+            assert_eq!(doc["v"].as_str(), Some(text));
+            assert_eq!(doc[text].as_integer(), Some(1));
+        }
     }
 }

@@ -344,24 +344,10 @@ impl StudyFile {
 }
 
 /// A grid or random key as `study.toml` writes it: one quoted key, `"robot.mass"` (so that its
-/// dots stay inside the key), a single-line basic string whatever the key holds (`"`, `\\` and
-/// control characters escaped): a multi-line or literal string is not a TOML key.
+/// dots stay inside the key), on one line whatever the key holds
+/// ([`fractrack_results::escape::toml_one_line`]).
 fn key_text(key: &str) -> String {
-    let mut out = String::with_capacity(key.len() + 2);
-    out.push('"');
-    for c in key.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            '\n' => out.push_str("\\n"),
-            '\t' => out.push_str("\\t"),
-            '\r' => out.push_str("\\r"),
-            c if c.is_control() => out.push_str(&format!("\\u{:04X}", u32::from(c))),
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
+    fractrack_results::escape::toml_one_line(key)
 }
 
 /// Whether `value` of the grid or random key `key` is a file path: a `controller` axis value

@@ -260,7 +260,9 @@ pub fn toml_text(v: &toml::Value) -> String {
                 v.to_string()
             }
         }
-        toml::Value::String(s) if s.chars().any(char::is_control) => one_line_string(s),
+        toml::Value::String(s) if s.chars().any(char::is_control) => {
+            fractrack_results::escape::toml_one_line(s)
+        }
         toml::Value::Array(items) => {
             let items: Vec<String> = items.iter().map(toml_text).collect();
             format!("[{}]", items.join(", "))
@@ -284,27 +286,6 @@ pub fn toml_text(v: &toml::Value) -> String {
         }
         other => other.to_string(),
     }
-}
-
-/// A string holding control characters as a one-line TOML basic string: `\\`, `\"`, `\n`,
-/// `\t`, `\r` and `\uXXXX` for the other controls (TOML's own serialiser would write a
-/// multi-line `"""` string, and an error message would span lines).
-fn one_line_string(s: &str) -> String {
-    let mut out = String::with_capacity(s.len() + 2);
-    out.push('"');
-    for c in s.chars() {
-        match c {
-            '\\' => out.push_str("\\\\"),
-            '"' => out.push_str("\\\""),
-            '\n' => out.push_str("\\n"),
-            '\t' => out.push_str("\\t"),
-            '\r' => out.push_str("\\r"),
-            c if c.is_control() => out.push_str(&format!("\\u{:04X}", u32::from(c))),
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
 }
 
 #[cfg(test)]
