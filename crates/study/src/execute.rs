@@ -18,6 +18,7 @@ use std::sync::{Condvar, Mutex, mpsc};
 use crate::error::StudyError;
 use crate::output::Writer;
 use crate::plan::{Plan, RunSpec};
+pub use crate::record::Counts;
 use crate::record::RunRecord;
 use fractrack_results::study::Status;
 
@@ -36,28 +37,6 @@ pub enum StudyTermination {
     /// a cancel flag stopped it: the runs written form a prefix of the pending ones (the
     /// interrupted runs are not recorded), so `--resume` continues it
     Interrupted,
-}
-
-/// How many runs ended how.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct Counts {
-    /// `ok`
-    pub ok: u64,
-    /// `diverged`
-    pub diverged: u64,
-    /// `failed`
-    pub failed: u64,
-}
-
-impl Counts {
-    /// Counts one run that ended `s`.
-    pub fn add(&mut self, s: Status) {
-        match s {
-            Status::Ok => self.ok += 1,
-            Status::Diverged => self.diverged += 1,
-            Status::Failed => self.failed += 1,
-        }
-    }
 }
 
 struct Progress {

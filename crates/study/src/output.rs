@@ -467,7 +467,7 @@ pub fn read_study_toml(dir: &Path) -> Result<String, StudyError> {
 /// statistics.
 pub struct Merged<'p> {
     /// how many of the study's runs were ok, diverged, failed
-    pub counts: crate::execute::Counts,
+    pub counts: crate::record::Counts,
     /// the format the shards' time series were written in (Parquet when they hold
     /// `runs.parquet`)
     pub format: TimeseriesFormat,
@@ -609,8 +609,8 @@ fn merge_rows(
     shards: &mut [ShardDir],
     runs_out: &mut AtomicFile,
     failures_out: &mut AtomicFile,
-) -> Result<crate::execute::Counts, StudyError> {
-    let mut counts = crate::execute::Counts::default();
+) -> Result<crate::record::Counts, StudyError> {
+    let mut counts = crate::record::Counts::default();
     write_line(runs_out, csv_line(&columns::runs_header(plan.study())))?;
     write_line(failures_out, csv_line(&columns::failures_header()))?;
     let mut record = csv::StringRecord::new();

@@ -9,6 +9,28 @@ use crate::plan::{Plan, RunSpec};
 use fractrack_results::metric::METRICS;
 use fractrack_results::study::Status;
 
+/// How many runs ended how.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Counts {
+    /// `ok`
+    pub ok: u64,
+    /// `diverged`
+    pub diverged: u64,
+    /// `failed`
+    pub failed: u64,
+}
+
+impl Counts {
+    /// Counts one run that ended `s`.
+    pub fn add(&mut self, s: Status) {
+        match s {
+            Status::Ok => self.ok += 1,
+            Status::Diverged => self.diverged += 1,
+            Status::Failed => self.failed += 1,
+        }
+    }
+}
+
 /// What a run gave: its status, its metrics (in the order of the metric keys; `None` =
 /// "never" or not computed) and, unless `ok`, why.
 #[derive(Debug, Clone, PartialEq)]
