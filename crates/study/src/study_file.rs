@@ -33,7 +33,6 @@
 
 use std::path::{Path, PathBuf};
 
-use fractrack_sim::number;
 use fractrack_sim::scenario::toml_text;
 
 use crate::distribution::Distribution;
@@ -472,87 +471,6 @@ fn plain(v: &toml_edit::Value) -> toml::Value {
     }
 }
 
-/// Parses `{ dist = …, … }`; the error message names what is wrong.
-fn parse_distribution(v: &toml::Value) -> Result<Distribution, String> {
-    let Some(t) = v.as_table() else {
-        return Err(
-            "must be a table { dist = \"uniform\" | \"normal\" | \"loguniform\" | \"choice\", … }"
-                .to_owned(),
-        );
-    };
-    let dist = match t.get("dist") {
-        Some(toml::Value::String(s)) => s.as_str(),
-        Some(other) => return Err(format!("dist = {}: must be a string", toml_text(other))),
-        None => return Err("missing `dist`".to_owned()),
-    };
-    let allowed: &[&str] = match dist {
-        "uniform" | "loguniform" => &["dist", "low", "high"],
-        "normal" => &["dist", "mean", "sd"],
-        "choice" => &["dist", "values"],
-        other => {
-            return Err(format!(
-                "unknown dist \"{other}\" (expected uniform, normal, loguniform, choice)"
-            ));
-        }
-    };
-    if let Some(k) = t.keys().find(|k| !allowed.contains(&k.as_str())) {
-        return Err(format!(
-            "unknown key `{k}` for dist \"{dist}\" (expected {})",
-            allowed[1..].join(", ")
-        ));
-    }
-    let parameter = |k: &str| -> Result<f64, String> {
-        let x = match t.get(k) {
-            Some(toml::Value::Float(x)) => *x,
-            Some(toml::Value::Integer(i)) => *i as f64,
-            Some(other) => return Err(format!("{k} = {}: must be a number", toml_text(other))),
-            None => return Err(format!("missing `{k}` for dist \"{dist}\"")),
-        };
-        if x.is_finite() {
-            Ok(x)
-        } else {
-            Err(format!("{k} = {}: must be finite", number(x)))
-        }
-    };
-    match dist {
-        "uniform" | "loguniform" => {
-            let (low, high) = (parameter("low")?, parameter("high")?);
-            if low >= high {
-                return Err(format!(
-                    "low = {} ≥ high = {}: need low < high",
-                    number(low),
-                    number(high)
-                ));
-            }
-            if dist == "loguniform" {
-                if low <= 0.0 {
-                    return Err(format!("low = {}: a loguniform needs 0 < low", number(low)));
-                }
-                Ok(Distribution::LogUniform { low, high })
-            } else {
-                Ok(Distribution::Uniform { low, high })
-            }
-        }
-        "normal" => {
-            let (mean, sd) = (parameter("mean")?, parameter("sd")?);
-            if sd < 0.0 {
-                return Err(format!("sd = {}: must be ≥ 0", number(sd)));
-            }
-            Ok(Distribution::Normal { mean, sd })
-        }
-        _ => match t.get("values") {
-            Some(toml::Value::Array(values)) if !values.is_empty() => Ok(Distribution::Choice {
-                values: values.clone(),
-            }),
-            Some(other) => Err(format!(
-                "values = {}: must be a non-empty list",
-                toml_text(other)
-            )),
-            None => Err("missing `values` for dist \"choice\"".to_owned()),
-        },
-    }
-}
-
 /// A distribution as the inline TOML table of the study file.
 pub(crate) fn distribution_toml(d: &Distribution) -> String {
     let f = |x: f64| toml_text(&toml::Value::Float(x));
@@ -750,7 +668,7 @@ fn random_keys(
         if study.grid.iter().any(|g| g.key == key) {
             return Err(key_err(k, &v, "is also a [grid] key".to_owned()));
         }
-        let parsed = parse_distribution(&v).and_then(|d| d.check_finite().map(|()| d));
+        let parsed = Distribution::from_toml(&v).and_then(|d| d.check_finite().map(|()| d));
         let dist = match parsed.map_err(|m| key_err(k.clone(), &v, m))? {
             Distribution::Choice { values } => Distribution::Choice {
                 values: values.iter().map(|x| written(&dir, &key, x)).collect(),
