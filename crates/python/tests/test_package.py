@@ -86,8 +86,9 @@ def test_study_result_has_the_warnings_table(tmp_path):
     merged = fractrack.merge(parts)
     assert merged.warnings["warning"] == r.warnings["warning"]
     assert list(merged.warnings["run"]) == [0, 1]
-    # a study without warnings has the header alone
-    quiet = fractrack.study(study.read_text().replace('base = "base.toml"\n', '[grid]\ntrajectory = ["line"]\ncontroller = ["pid"]\n"simulation.duration" = [0.1]\n'))
+    # a study without warnings has the header alone (1 s: a run of 0.1 s on the line ends
+    # further off than it started, by more than a quarter of its short path: off_path)
+    quiet = fractrack.study(study.read_text().replace('base = "base.toml"\n', '[grid]\ntrajectory = ["line"]\ncontroller = ["pid"]\n"simulation.duration" = [1.0]\n'))
     assert quiet.warnings.rows == 0 and list(quiet.warnings) == ["run", "warning"]
 
 
