@@ -65,17 +65,21 @@ impl Manifest {
         let mut m = Manifest::default();
         for line in text.lines() {
             if let Some(name) = line.strip_prefix("file ") {
-                if !name.is_empty() {
+                if one_component(name) {
                     m.files.insert(name.to_owned());
                 }
             } else if let Some(rest) = line.strip_prefix("tmp ")
                 && let Some((name, pid)) = rest.rsplit_once(' ')
                 && let Ok(pid) = pid.parse()
+                && destination_of(name).is_some()
+                && one_component(name)
             {
                 m.pending.insert(name.to_owned(), pid);
             }
-            // comments, and lines this version does not know: a manifest only ever grants
-            // ownership, so an unreadable line grants none
+            // comments, lines this version does not know, and names that are not one plain
+            // file name of this directory (`../x`, `/etc/x`: a planted manifest): a manifest
+            // only ever grants ownership of the directory's own files, so such a line grants
+            // none, and no temporary is removed but a `.NAME.RANDOM.tmp` of the directory
         }
         m
     }
@@ -93,6 +97,15 @@ impl Manifest {
         }
         s
     }
+}
+
+/// A name the manifest may list: one plain component of its own directory (not empty, not
+/// `.` or `..`, no separator, no NUL).
+fn one_component(name: &str) -> bool {
+    !name.is_empty()
+        && name != "."
+        && name != ".."
+        && !name.contains(['/', '\\', '\0'])
 }
 
 /// A file name fits on a manifest line: no line break (a name with one is never recorded,
@@ -498,5 +511,33 @@ mod tests {
         std::os::unix::fs::symlink(&victim, &link).unwrap();
         let err = reopen(&link, Reopen::Append).unwrap_err().to_string();
         assert!(err.contains("symbolic link"), "{err}");
+    }
+
+    #[test]
+    fn a_planted_manifest_reaches_no_file_outside_its_directory() {
+        let outside = tempfile::tempdir().unwrap();
+        let victim = outside.path().join("victim");
+        std::fs::write(&victim, b"keep").unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let sub = dir.path().join("d");
+        std::fs::create_dir(&sub).unwrap();
+        std::fs::write(dir.path().join("sibling"), b"keep").unwrap();
+        let dead = u32::MAX - 2;
+        let text = format!(
+            "tmp {} {dead}\ntmp ../sibling {dead}\ntmp ../.sibling.abc123.tmp {dead}\n\
+             tmp victim {dead}\nfile ../sibling\nfile {}\n",
+            victim.display(),
+            victim.display()
+        );
+        std::fs::write(sub.join(MANIFEST_FILE), &text).unwrap();
+        std::fs::write(sub.join("victim"), b"not a temporary").unwrap();
+        guard(&sub, false);
+        assert_eq!(std::fs::read(&victim).unwrap(), b"keep");
+        assert_eq!(std::fs::read(dir.path().join("sibling")).unwrap(), b"keep");
+        assert_eq!(std::fs::read(sub.join("victim")).unwrap(), b"not a temporary");
+        // and the names it listed grant nothing
+        let parsed = Manifest::parse(&text);
+        assert!(parsed.files.is_empty() && parsed.pending.is_empty(), "{parsed:?}");
+        assert!(crate::writer::write_file(&sub.join("victim"), b"x").is_err());
     }
 }
