@@ -175,6 +175,44 @@ fn a_directory_held_by_a_live_process_is_refused_before_anything_is_written() {
         [fractrack_results::lock::LOCK_FILE],
         "nothing written"
     );
+    // and every other command that writes into a directory: run, study --run K, tune
+    write(d, "a.toml", BASE);
+    write(
+        d,
+        "tune.toml",
+        "[tune]\ncontrollers = [\"pid\"]\nbudget = 8\nseed = 3\ntraining = [\"a.toml\"]\n\
+         held_out = [\"a.toml\"]\n",
+    );
+    for args in [
+        &["run", "a.toml", "--out", "held", "--no-figures"][..],
+        &[
+            "study",
+            "study.toml",
+            "--run",
+            "0",
+            "--out",
+            "held",
+            "--no-figures",
+        ][..],
+        &["tune", "tune.toml", "--out", "held"][..],
+    ] {
+        let o = bin().current_dir(d).args(args).output().unwrap();
+        no_panic(&o);
+        assert!(!o.status.success(), "{args:?} wrote into a held directory");
+        let e = stderr(&o);
+        assert!(
+            e.contains("is in use by another fractrack process")
+                && e.contains(&format!("(pid {})", std::process::id())),
+            "{args:?}: {e}"
+        );
+    }
+    let mut left: Vec<_> = common::names(&d.join("held"));
+    left.retain(|n| n != fractrack_results::manifest::MANIFEST_FILE);
+    assert_eq!(
+        left,
+        [fractrack_results::lock::LOCK_FILE],
+        "nothing written"
+    );
     drop(lock);
     ok(&study(d, "held", &[]));
 }

@@ -1,6 +1,9 @@
 //! What several subcommands share: the time-series options, the progress bar of a study's
 //! runs, the warning of a scheduler that never fired.
 
+use std::fs;
+use std::path::Path;
+
 use fractrack_results::signal::TimeseriesFormat;
 use fractrack_sim::scenario::Scenario;
 use fractrack_study::record::RunRecord;
@@ -94,4 +97,23 @@ pub fn idle_scheduler_warning(what: &str) -> String {
          output's default (or the fallback gains), so this was a fixed-gain run; metrics.json \
          flags it with \"scheduler_idle\": true"
     )
+}
+
+/// Removes `dir`, which this command created, if nothing but fractrack's own bookkeeping
+/// (its manifest, its lock file) is in it.
+pub fn remove_fresh_dir(dir: &Path) {
+    let bookkeeping = [
+        fractrack_results::manifest::MANIFEST_FILE,
+        fractrack_results::lock::LOCK_FILE,
+    ];
+    let Ok(entries) = fs::read_dir(dir) else {
+        return;
+    };
+    let names: Vec<_> = entries.flatten().map(|e| e.file_name()).collect();
+    if names.iter().all(|n| bookkeeping.iter().any(|b| n == *b)) {
+        for n in names {
+            let _ = fs::remove_file(dir.join(n));
+        }
+        let _ = fs::remove_dir(dir);
+    }
 }

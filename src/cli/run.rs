@@ -85,6 +85,8 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create output directory {}", args.out.display()))?;
     fractrack_results::manifest::guard(&args.out, args.force);
+    // one writer of the directory at a time (a study running there is refused the same way)
+    let lock = fractrack_results::lock::DirLock::acquire(&args.out)?;
     let what = args.scenario.display().to_string();
     let written = match run_built(
         &built,
@@ -94,9 +96,10 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     ) {
         Ok(w) => w,
         Err(e) => {
+            drop(lock);
             if created {
-                // leave nothing behind (remove_dir only removes an empty directory)
-                let _ = fs::remove_dir(&args.out);
+                // leave nothing behind
+                super::common::remove_fresh_dir(&args.out);
             }
             return Err(e.context(format!(
                 "run of {what} failed writing into {}",

@@ -138,7 +138,7 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
             prepare_report(&out, !no_report).and_then(|()| merge(&merging, &args.timeseries));
         if merged.is_err() && fresh {
             // a refused merge changes nothing: not even the directory it would have made
-            remove_fresh_dir(&out);
+            super::common::remove_fresh_dir(&out);
         }
         return merged;
     }
@@ -153,6 +153,8 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
     fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     fractrack_results::manifest::guard(&out, args.force);
     if let Some(k) = args.run {
+        // one writer of the directory at a time, as for the whole study
+        let _lock = fractrack_results::lock::DirLock::acquire(&out)?;
         let spec = plan.run(k).with_context(|| {
             format!(
                 "--run {k}: the study has runs 0 … {}",
@@ -292,25 +294,6 @@ fn warn_idle_schedulers(plan: &Plan, dir: &Path) -> anyhow::Result<()> {
         dir.join(warnings::WARNINGS_CSV).display()
     ));
     Ok(())
-}
-
-/// Removes `dir`, which this command created, if nothing but fractrack's own bookkeeping
-/// (its manifest, its lock file) is in it.
-fn remove_fresh_dir(dir: &Path) {
-    let bookkeeping = [
-        fractrack_results::manifest::MANIFEST_FILE,
-        fractrack_results::lock::LOCK_FILE,
-    ];
-    let Ok(entries) = fs::read_dir(dir) else {
-        return;
-    };
-    let names: Vec<_> = entries.flatten().map(|e| e.file_name()).collect();
-    if names.iter().all(|n| bookkeeping.iter().any(|b| n == *b)) {
-        for n in names {
-            let _ = fs::remove_file(dir.join(n));
-        }
-        let _ = fs::remove_dir(dir);
-    }
 }
 
 /// Before any run: a report that fractrack did not write is in the way (an error naming it,

@@ -34,6 +34,8 @@ pub fn execute(args: TuneArgs) -> anyhow::Result<()> {
     fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     fractrack_results::manifest::guard(&args.out, args.force);
+    // one writer of the directory at a time (a study running there is refused the same way)
+    let _lock = fractrack_results::lock::DirLock::acquire(&args.out)?;
     // every output can be written, before any evaluation
     fractrack_tune::output::check_destinations(&args.out, &file)?;
     let pool = super::study::pool(args.threads)?;

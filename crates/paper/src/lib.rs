@@ -163,6 +163,9 @@ pub fn run(
     let jobs = jobs(&plan, args)?;
     let study_dir = args.out.join(STUDY_DIR);
     prepare_outputs(args, &jobs, &study_dir)?;
+    // one writer of the output directory at a time (its study directory has a lock of its own)
+    let _lock = fractrack_results::lock::DirLock::acquire(&args.out)
+        .map_err(fractrack_study::StudyError::from)?;
 
     // The report is drawn as the runs finish: once a trajectory's last run is done, its
     // figures and animation are drawn on the pool (they start as soon as a worker has no run

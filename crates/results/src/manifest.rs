@@ -102,10 +102,7 @@ impl Manifest {
 /// A name the manifest may list: one plain component of its own directory (not empty, not
 /// `.` or `..`, no separator, no NUL).
 fn one_component(name: &str) -> bool {
-    !name.is_empty()
-        && name != "."
-        && name != ".."
-        && !name.contains(['/', '\\', '\0'])
+    !name.is_empty() && name != "." && name != ".." && !name.contains(['/', '\\', '\0'])
 }
 
 /// A file name fits on a manifest line: no line break (a name with one is never recorded,
@@ -534,10 +531,16 @@ mod tests {
         guard(&sub, false);
         assert_eq!(std::fs::read(&victim).unwrap(), b"keep");
         assert_eq!(std::fs::read(dir.path().join("sibling")).unwrap(), b"keep");
-        assert_eq!(std::fs::read(sub.join("victim")).unwrap(), b"not a temporary");
+        assert_eq!(
+            std::fs::read(sub.join("victim")).unwrap(),
+            b"not a temporary"
+        );
         // and the names it listed grant nothing
         let parsed = Manifest::parse(&text);
-        assert!(parsed.files.is_empty() && parsed.pending.is_empty(), "{parsed:?}");
+        assert!(
+            parsed.files.is_empty() && parsed.pending.is_empty(),
+            "{parsed:?}"
+        );
         assert!(crate::writer::write_file(&sub.join("victim"), b"x").is_err());
     }
 }
