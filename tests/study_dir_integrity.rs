@@ -441,6 +441,42 @@ fn resume_never_writes_through_a_planted_link() {
         std::fs::write(&p, saved).unwrap();
         ok(&study(d, "out", &["--resume"]));
     }
+    // a link is not even read through (its target's bytes never reach a message), whatever
+    // the target holds
+    let victim = write(d, "victim.csv", "VICTIM-contents\n");
+    for file in ["runs.csv", "failures.csv", "warnings.csv"] {
+        let p = d.join("out").join(file);
+        let saved = std::fs::read(&p).unwrap();
+        std::fs::remove_file(&p).unwrap();
+        std::os::unix::fs::symlink(&victim, &p).unwrap();
+        let o = study(d, "out", &["--resume"]);
+        let e = stderr(&o);
+        assert!(!o.status.success(), "{file}: resumed through the link: {e}");
+        assert!(
+            e.contains("symbolic link") && e.contains(file),
+            "{file}: {e}"
+        );
+        assert!(!e.contains("VICTIM"), "{file}: {e}");
+        assert_eq!(
+            std::fs::read_to_string(&victim).unwrap(),
+            "VICTIM-contents\n"
+        );
+        std::fs::remove_file(&p).unwrap();
+        std::fs::write(&p, saved).unwrap();
+    }
+    // a table that is not the study's own is refused, not silently started over
+    let runs = d.join("out").join("runs.csv");
+    let saved = std::fs::read(&runs).unwrap();
+    std::fs::write(&runs, "GARBAGE\n").unwrap();
+    let o = study(d, "out", &["--resume"]);
+    assert!(!o.status.success(), "started over on a garbage runs.csv");
+    assert!(
+        stderr(&o).contains("is not this study's header"),
+        "{}",
+        stderr(&o)
+    );
+    std::fs::write(&runs, saved).unwrap();
+    ok(&study(d, "out", &["--resume"]));
     // files the manifest does not list are not fractrack's to append to or cut
     std::fs::remove_file(
         d.join("out")

@@ -22,7 +22,9 @@ use std::io::{BufWriter, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 use fractrack_results::signal::TimeseriesFormat;
-use fractrack_results::writer::{AtomicFile, Reopen, WriteError, reopen, write_file};
+use fractrack_results::writer::{
+    AtomicFile, Reopen, WriteError, open_no_follow, reopen, write_file,
+};
 
 use crate::aggregate::StudyStats;
 use crate::columns;
@@ -278,7 +280,7 @@ impl<'p> Writer<'p> {
 
 /// The length of the text up to and including its last `\n`.
 fn complete_lines(path: &Path) -> Result<u64, StudyError> {
-    let mut f = File::open(path).map_err(io(path))?;
+    let mut f = open_no_follow(path).map_err(io(path))?;
     let len = f.metadata().map_err(io(path))?.len();
     let mut end = len;
     let mut buf = vec![0u8; 64 * 1024];
@@ -296,21 +298,43 @@ fn complete_lines(path: &Path) -> Result<u64, StudyError> {
 }
 
 /// A reader of the complete lines of a CSV file (up to its last `\n`), past its header;
-/// `None` if the header is not `header`.
+/// `None` when not even the header is complete (the study was stopped as it started). A
+/// complete first line that is not `header` is an error: `--resume` continues only a study's
+/// own table, never silently starts over on something else.
 fn complete_rows(
     path: &Path,
     header: &[String],
 ) -> Result<Option<csv::Reader<std::io::Take<File>>>, StudyError> {
     let limit = complete_lines(path)?;
-    let file = File::open(path).map_err(io(path))?;
+    if limit == 0 {
+        return Ok(None);
+    }
+    let file = open_no_follow(path).map_err(io(path))?;
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
         .flexible(true)
         .from_reader(file.take(limit));
-    let same = reader
+    let found: Option<Vec<String>> = reader
         .headers()
-        .is_ok_and(|h| h.iter().eq(header.iter().map(String::as_str)));
-    Ok(same.then_some(reader))
+        .ok()
+        .map(|h| h.iter().map(str::to_owned).collect());
+    if found.as_deref() == Some(header) {
+        return Ok(Some(reader));
+    }
+    Err(DirectoryError::Table {
+        path: path.to_owned(),
+        message: format!(
+            "its first line {} is not this study's header: --resume continues only the \
+             study's own table (run without --resume to start the study again)",
+            found.map_or_else(|| "(unreadable)".to_owned(), |f| quoted(&f.join(",")))
+        ),
+    }
+    .into())
+}
+
+/// `text` quoted for a message, its control characters escaped.
+fn quoted(text: &str) -> String {
+    format!("{:?}", text.chars().take(200).collect::<String>())
 }
 
 /// Keeps the recorded prefix of `runs` in `runs.csv` and `failures.csv`, truncating both
@@ -395,7 +419,7 @@ fn keep_recorded(
 /// `ranking.csv`; returns the statistics (with each cell's representative run).
 pub fn finalize<'p>(plan: &'p Plan, dir: &Path) -> Result<StudyStats<'p>, StudyError> {
     let runs_path = dir.join(RUNS_CSV);
-    let file = File::open(&runs_path).map_err(io(&runs_path))?;
+    let file = open_no_follow(&runs_path).map_err(io(&runs_path))?;
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
         .from_reader(std::io::BufReader::new(file));

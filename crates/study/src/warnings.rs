@@ -12,7 +12,7 @@
 //! never lacks its warning), cut back to the recorded runs on `--resume`, and merged in run
 //! order by `study merge` — a whole, a resumed and a merged study write the same bytes.
 
-use std::fs::{self, File};
+use std::fs;
 
 use fractrack_results::writer::{Reopen, WriteError, reopen};
 use std::io::Read;
@@ -53,7 +53,7 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> StudyError + '_ {
 /// warning` is an error naming the file and line.
 pub fn read(path: &Path) -> Result<(Vec<(u64, String)>, u64), StudyError> {
     let mut text = String::new();
-    match File::open(path) {
+    match fractrack_results::writer::open_no_follow(path) {
         Ok(mut f) => {
             f.read_to_string(&mut text).map_err(io(path))?;
         }
