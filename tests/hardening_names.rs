@@ -291,6 +291,56 @@ fn the_study_report_tells_controller_files_apart_by_their_paths() {
     );
 }
 
+/// Every file below `dir`, recursively.
+fn all_files(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    for e in fs::read_dir(dir).unwrap().flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            out.extend(all_files(&p));
+        } else {
+            out.push(p);
+        }
+    }
+    out
+}
+
+#[test]
+fn control_characters_of_a_path_never_reach_the_report_or_its_figures_raw() {
+    // XML 1.0 allows no ESC: a raw one makes the SVGs unreadable and the page invalid
+    let dir = tempfile::tempdir().unwrap();
+    let proj = dir.path().join("p");
+    study_of_files(&proj, ["ctl/esc\u{1b}[31m.toml", "b/pid.toml"]);
+    // (the study file in TOML's own escape: Rust's debug quoting is not TOML)
+    let study = proj.join("study.toml");
+    fs::write(
+        &study,
+        "[study]\nname = \"labels\"\nbase = \"base.toml\"\n[grid]\n\
+         controller = [\"ctl/esc\\u001b[31m.toml\", \"b/pid.toml\"]\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    ok(&["study", s(&study), "--out", s(&out)]);
+    let mut checked = 0;
+    for f in all_files(&out) {
+        let name = f.to_string_lossy().into_owned();
+        if name.ends_with(".html") || name.ends_with(".svg") {
+            let bytes = fs::read(&f).unwrap();
+            let bad = bytes
+                .iter()
+                .position(|&b| b < 0x20 && !matches!(b, b'\t' | b'\n' | b'\r'));
+            assert!(bad.is_none(), "{name}: control byte at {bad:?}");
+            checked += 1;
+        }
+    }
+    assert!(checked > 2, "{checked} pages and figures");
+    let html = fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        html.contains("esc\\u{1b}[31m"),
+        "the label shows its ESC written out"
+    );
+}
+
 #[test]
 fn fis_names_reach_csv_quoted_and_the_terminal_escaped() {
     let dir = tempfile::tempdir().unwrap();

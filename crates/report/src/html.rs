@@ -28,6 +28,10 @@ pub fn escape_html(text: &str) -> String {
             '>' => out.push_str("&gt;"),
             '"' => out.push_str("&quot;"),
             '\'' => out.push_str("&#39;"),
+            // XML 1.0 allows no other control character (a page and its SVGs stay well-formed)
+            c if c.is_control() && !matches!(c, '\t' | '\n' | '\r') => {
+                out.extend(c.escape_unicode())
+            }
             c => out.push(c),
         }
     }

@@ -8,7 +8,8 @@
 //! - a TOML (or CSV, or any `#`) comment: [`one_line`], one line whatever the text holds (also a figure's title);
 //! - a CSV field: the `csv` crate's writer, or [`csv_field`] (the same quoting) for a table
 //!   written a field at a time;
-//! - HTML: the report's `escape_html`;
+//! - HTML and SVG: the report's `escape_html`, and for text a figure draws, [`visible`] (XML
+//!   1.0 allows no control character but tab and line ends, so they are written as `\u{1b}`);
 //! - a terminal: `fractrack_formats::escape_controls`.
 
 use std::fmt::Write as _;
@@ -28,6 +29,20 @@ pub fn one_line(text: &str) -> String {
     for c in text.chars() {
         if c.is_control() {
             let _ = write!(out, "{}", c.escape_unicode());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// `text` with every control character written out as `\u{…}` (tab and line ends too):
+/// what a label or title that a figure draws, or that markup holds, shows of a user's text.
+pub fn visible(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if c.is_control() {
+            out.extend(c.escape_unicode());
         } else {
             out.push(c);
         }
@@ -156,5 +171,11 @@ mod tests {
             assert_eq!(doc["v"].as_str(), Some(text));
             assert_eq!(doc[text].as_integer(), Some(1));
         }
+    }
+
+    #[test]
+    fn visible_text_holds_no_control_character() {
+        assert_eq!(visible("a\u{1b}[31mb\nc"), "a\\u{1b}[31mb\\u{a}c");
+        assert_eq!(visible("pid ≤ 3"), "pid ≤ 3");
     }
 }

@@ -67,7 +67,7 @@ impl Group {
     /// What the report calls the group: the trajectory alone when that is the only key that
     /// varies (or none does), else `key = value, …`.
     pub(crate) fn title(&self) -> String {
-        match self.keys.as_slice() {
+        fractrack_results::escape::visible(&match self.keys.as_slice() {
             [] => self.trajectory.clone(),
             [(k, v)] if k == TRAJECTORY_AXIS => v.clone(),
             keys => keys
@@ -75,7 +75,7 @@ impl Group {
                 .map(|(k, v)| format!("{k} = {v}"))
                 .collect::<Vec<_>>()
                 .join(", "),
-        }
+        })
     }
 
     /// A file-safe name, unique in the study: `g<index>` and the group's values, derived by
@@ -130,11 +130,11 @@ fn controller_labels(controllers: &[GroupController]) -> Vec<(String, String)> {
     fractrack_results::name::shortest_unique_suffixes(&paths)
         .into_iter()
         .map(|name| {
-            let label = if name.contains('/') {
-                name.clone()
+            let label = fractrack_results::escape::visible(if name.contains('/') {
+                &name
             } else {
-                controller_label(&name).to_owned()
-            };
+                controller_label(&name)
+            });
             (label, name)
         })
         .collect()
