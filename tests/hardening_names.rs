@@ -378,3 +378,28 @@ fn fis_names_reach_csv_quoted_and_the_terminal_escaped() {
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(!out.contains('\u{1b}') && !out.contains('\u{7}'), "{out:?}");
 }
+
+#[test]
+fn a_path_holding_line_breaks_or_tabs_stays_on_its_line_of_the_terminal() {
+    let dir = tempfile::tempdir().unwrap();
+    // a study file that exists, whose error names it, and a scenario that does not
+    let study = dir.path().join("n\nl\t.toml");
+    fs::write(&study, "[study]\nname = \"a/b\"\n").unwrap();
+    let scenario = dir.path().join("x\ny\u{1b}[31m.toml");
+    for args in [
+        vec!["study", s(&study)],
+        vec!["run", s(&scenario), "--out", s(&dir.path().join("o"))],
+    ] {
+        let o = fractrack(&args);
+        assert!(!o.status.success());
+        let e = stderr(&o);
+        assert!(
+            !e.contains("n\nl")
+                && !e.contains("x\ny")
+                && !e.contains('\t')
+                && !e.contains('\u{1b}'),
+            "{e:?}"
+        );
+        assert!(e.contains("\\u{a}"), "{e:?}");
+    }
+}

@@ -117,3 +117,39 @@ pub fn remove_fresh_dir(dir: &Path) {
         let _ = fs::remove_dir(dir);
     }
 }
+
+/// `path` as one word of a POSIX shell command line, so that a command the user is told to
+/// run can be pasted as it is: as it is when it holds only characters no shell treats
+/// specially, else in single quotes (a `'` inside written `'\''`). Control characters are
+/// written out ([`fractrack_results::escape::visible`]), so the line stays one line.
+pub fn shell_word(path: &Path) -> String {
+    let text = fractrack_results::escape::visible(&path.display().to_string());
+    let plain = !text.is_empty()
+        && text
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "/._-+,:@%=".contains(c));
+    if plain {
+        text
+    } else {
+        format!("'{}'", text.replace('\'', "'\\''"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_path_is_one_shell_word() {
+        assert_eq!(
+            shell_word(Path::new("studies/fair.toml")),
+            "studies/fair.toml"
+        );
+        assert_eq!(
+            shell_word(Path::new("it's a b.toml")),
+            "'it'\\''s a b.toml'"
+        );
+        assert_eq!(shell_word(Path::new("$(rm -rf x)")), "'$(rm -rf x)'");
+        assert_eq!(shell_word(Path::new("")), "''");
+    }
+}

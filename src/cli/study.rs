@@ -209,9 +209,9 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
             "interrupted: {recorded} of the {all} runs{} are recorded in {}; \
              `fractrack study {}{shard_arg} --out {} --resume` runs the other {}",
             shard.map_or(String::new(), |s| format!(" of shard {s}")),
-            out.display(),
-            path.display(),
-            out.display(),
+            fractrack_results::escape::shown(&out),
+            super::common::shell_word(&path),
+            super::common::shell_word(&out),
             all - recorded
         ))
         .into());

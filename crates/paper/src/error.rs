@@ -37,7 +37,7 @@ pub enum PaperError {
     #[error("no paper runs")]
     NoRuns,
     /// A directory could not be created.
-    #[error("cannot create {}", path.display())]
+    #[error("cannot create {}", fractrack_results::escape::shown(path))]
     CreateDir {
         /// the directory
         path: PathBuf,
@@ -46,7 +46,10 @@ pub enum PaperError {
         source: std::io::Error,
     },
     /// The report could not be written.
-    #[error("cannot write the report under {}", dir.display())]
+    #[error(
+        "cannot write the report under {}",
+        fractrack_results::escape::shown(dir)
+    )]
     Report {
         /// the output directory
         dir: PathBuf,

@@ -51,7 +51,7 @@ pub enum Error {
         control: bool,
     },
     /// A file of a study directory that cannot be read as a table.
-    #[error("{}: {message}", path.display())]
+    #[error("{}: {message}", fractrack_results::escape::shown(path))]
     Table {
         /// the file
         path: PathBuf,

@@ -68,7 +68,7 @@ impl Row<'_> {
 impl CsvTable<std::fs::File> {
     /// Opens the table at `path` (named in errors as the path is written) and reads its header.
     pub fn open(path: &Path) -> Result<Self, InputCsvError> {
-        let file = path.display().to_string();
+        let file = crate::escape::shown(path);
         let inner = std::fs::File::open(path).map_err(|e| InputCsvError {
             file: file.clone(),
             line: None,

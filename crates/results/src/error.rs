@@ -17,7 +17,7 @@ pub enum ResultsError {
     #[error(transparent)]
     InputCsv(#[from] InputCsvError),
     /// A file of a study directory could not be opened or read.
-    #[error("I/O error on {}: {source}", path.display())]
+    #[error("I/O error on {}: {source}", crate::escape::shown(path))]
     Read {
         /// the file
         path: std::path::PathBuf,
@@ -26,7 +26,7 @@ pub enum ResultsError {
         source: std::io::Error,
     },
     /// A table or time series of a study directory is malformed.
-    #[error("reading {}: {message}", path.display())]
+    #[error("reading {}: {message}", crate::escape::shown(path))]
     Table {
         /// the file
         path: std::path::PathBuf,

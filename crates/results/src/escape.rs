@@ -50,6 +50,12 @@ pub fn visible(text: &str) -> String {
     out
 }
 
+/// A path as a message shows it: [`visible`] of its display form, so that a file name holding a
+/// line break or an escape sequence stays on its line of the terminal.
+pub fn shown(path: &std::path::Path) -> String {
+    visible(&path.display().to_string())
+}
+
 /// `text` as a one-line TOML basic string, quotes included: `\\`, `\"`, `\n`, `\t`, `\r` and
 /// `\uXXXX` for the other control characters, everything else as it is. It reads back as
 /// `text` both as a value and as a quoted key (a multi-line or literal string is not a key).

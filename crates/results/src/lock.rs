@@ -26,7 +26,7 @@ pub enum LockError {
     /// Another process holds the directory.
     #[error(
         "{} is in use by another fractrack process{}: wait for it to end, or choose another directory",
-        dir.display(),
+        crate::escape::shown(dir),
         holder.map_or(String::new(), |p| format!(" (pid {p})"))
     )]
     Held {
@@ -36,7 +36,7 @@ pub enum LockError {
         holder: Option<u32>,
     },
     /// The lock file could not be created, opened or locked.
-    #[error("cannot lock {}: {source}", path.display())]
+    #[error("cannot lock {}: {source}", crate::escape::shown(path))]
     Io {
         /// the lock file
         path: PathBuf,

@@ -17,9 +17,12 @@ pub struct WriteError {
 
 fn describe(path: &Path, source: &io::Error) -> String {
     if source.kind() == io::ErrorKind::IsADirectory {
-        format!("cannot write {0}: {0} is a directory", path.display())
+        format!(
+            "cannot write {0}: {0} is a directory",
+            crate::escape::shown(path)
+        )
     } else {
-        format!("cannot write {}: {source}", path.display())
+        format!("cannot write {}: {source}", crate::escape::shown(path))
     }
 }
 

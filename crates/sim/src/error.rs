@@ -40,7 +40,10 @@ pub enum SimError {
         reason: &'static str,
     },
     /// The scenario file could not be read.
-    #[error("cannot read scenario file {}: {source}", path.display())]
+    #[error(
+        "cannot read scenario file {}: {source}",
+        fractrack_results::escape::shown(path)
+    )]
     ReadScenario {
         /// the file
         path: PathBuf,
@@ -115,7 +118,10 @@ pub enum SimError {
         source: fractrack_fuzzy::FuzzyError,
     },
     /// A file a scenario names (`trajectory.file`) could not be read.
-    #[error("{key}: cannot read {}: {source}", path.display())]
+    #[error(
+        "{key}: cannot read {}: {source}",
+        fractrack_results::escape::shown(path)
+    )]
     ReadFile {
         /// the scenario key, e.g. `trajectory.file`
         key: &'static str,

@@ -131,7 +131,7 @@ pub enum StudyError {
 #[non_exhaustive]
 pub enum FileError {
     /// The file could not be read.
-    #[error("cannot read {}: {source}", path.display())]
+    #[error("cannot read {}: {source}", fractrack_results::escape::shown(path))]
     Read {
         /// the file
         path: PathBuf,
@@ -177,13 +177,19 @@ pub enum FileError {
 #[non_exhaustive]
 pub enum DirectoryError {
     /// `--resume` on a directory of another study.
-    #[error("--resume: {} holds another study (its study.toml differs)", dir.display())]
+    #[error(
+        "--resume: {} holds another study (its study.toml differs)",
+        fractrack_results::escape::shown(dir)
+    )]
     ResumeOtherStudy {
         /// the directory
         dir: PathBuf,
     },
     /// `--resume` on a directory written for another shard.
-    #[error("--resume: {} was written for shard {recorded}, not {given}", dir.display())]
+    #[error(
+        "--resume: {} was written for shard {recorded}, not {given}",
+        fractrack_results::escape::shown(dir)
+    )]
     ResumeOtherShard {
         /// the directory
         dir: PathBuf,
@@ -207,7 +213,7 @@ pub enum DirectoryError {
         run: u64,
     },
     /// A table of a study directory that is not the study's or is malformed.
-    #[error("{}: {message}", path.display())]
+    #[error("{}: {message}", fractrack_results::escape::shown(path))]
     Table {
         /// the file
         path: PathBuf,
@@ -215,7 +221,10 @@ pub enum DirectoryError {
         message: String,
     },
     /// A shard of another study than the first shard's.
-    #[error("{shard} belongs to another study (its study.toml differs from {})", first.display())]
+    #[error(
+        "{shard} belongs to another study (its study.toml differs from {})",
+        fractrack_results::escape::shown(first)
+    )]
     OtherStudy {
         /// the shard directory, as named
         shard: String,
@@ -226,8 +235,8 @@ pub enum DirectoryError {
     #[error(
         "{} holds {parquet} and {} does not: the shards were run with different time-series \
          formats (--format)",
-        with.display(),
-        without.display()
+        fractrack_results::escape::shown(with),
+        fractrack_results::escape::shown(without)
     )]
     MixedFormats {
         /// the runs table's Parquet file name
@@ -238,7 +247,7 @@ pub enum DirectoryError {
         without: PathBuf,
     },
     /// `--out` is one of the shards.
-    #[error("--out {} is one of the shards", out.display())]
+    #[error("--out {} is one of the shards", fractrack_results::escape::shown(out))]
     OutIsShard {
         /// the output directory
         out: PathBuf,

@@ -128,7 +128,7 @@ impl Plan {
         // counted from the lists' lengths before any cell is built (the file's check, again
         // for a study made in code)
         study.check_size()?;
-        let origin = study.path.display().to_string();
+        let origin = fractrack_results::escape::shown(&study.path);
         let (base, base_seed) = base_table(&study, &origin)?;
         let sets_seed_key = study.grid.iter().any(|g| g.key == SEED_KEY)
             || study.random.iter().any(|r| r.key == SEED_KEY);

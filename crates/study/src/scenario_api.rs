@@ -71,7 +71,7 @@ const AXIS_CONTROLLER: &str = "\n[controller]\nkind = \"open-loop\"\ntorques = [
 /// `controller`); without the axis, such a base is an error saying that `[controller]` is
 /// missing and that a controller axis would supply it.
 pub fn load_base_with(path: &Path, controller_axis: bool) -> Result<(toml::Table, bool), SimError> {
-    let origin = path.display().to_string();
+    let origin = fractrack_results::escape::shown(path);
     let raw =
         fractrack_results::limits::read_text(path).map_err(|source| SimError::ReadScenario {
             path: path.to_owned(),
@@ -113,7 +113,7 @@ pub fn load_base_with(path: &Path, controller_axis: bool) -> Result<(toml::Table
 /// one reader of controller files ([`fractrack_sim::scenario::controller_file`], its `fis`
 /// made absolute against the file's directory), with every default filled in.
 pub fn controller_file(path: &Path) -> Result<toml::Value, SimError> {
-    let origin = path.display().to_string();
+    let origin = fractrack_results::escape::shown(path);
     let mut only = toml::Table::new();
     only.insert(
         "controller".to_owned(),

@@ -123,7 +123,7 @@ impl StudyFile {
     /// (its stem) and the directory relative paths start from.
     pub fn parse(text: &str, path: &Path) -> Result<Self, StudyError> {
         let path = std::path::absolute(path).unwrap_or_else(|_| path.to_owned());
-        let origin = path.display().to_string();
+        let origin = fractrack_results::escape::shown(&path);
         let dir = path.parent().unwrap_or(Path::new("/")).to_owned();
         let doc = toml_edit::ImDocument::parse(text).map_err(|e| {
             StudyError::from(FileError::Toml {
@@ -203,7 +203,7 @@ impl StudyFile {
     /// arithmetic and before any cell is built: at most [`MAX_CELLS`] cells and [`MAX_RUNS`]
     /// runs; the error names every grid key with its length, and the count.
     pub fn check_size(&self) -> Result<(), StudyError> {
-        let origin = self.path.display().to_string();
+        let origin = fractrack_results::escape::shown(&self.path);
         let count =
             |n: Option<u64>| n.map_or_else(|| format!("more than {}", u64::MAX), |n| n.to_string());
         let cells = self.grid.iter().try_fold(1u64, |n, g| {

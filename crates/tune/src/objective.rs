@@ -71,7 +71,7 @@ impl NamedScenario {
                 trajectory.insert("kind".to_owned(), entry.into());
             } else {
                 return Err(TuneError::from(FileError::Key {
-                    origin: dir.display().to_string(),
+                    origin: fractrack_results::escape::shown(dir),
                     key: "scenario".to_owned(),
                     value: format!("\"{entry}\""),
                     message: format!(

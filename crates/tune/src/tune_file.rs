@@ -85,7 +85,7 @@ impl TuneFile {
     /// paths start from.
     pub fn parse(text: &str, path: &Path) -> Result<Self, TuneError> {
         let path = std::path::absolute(path).unwrap_or_else(|_| path.to_owned());
-        let origin = path.display().to_string();
+        let origin = fractrack_results::escape::shown(&path);
         let dir = path.parent().unwrap_or(Path::new("/")).to_owned();
         let doc: toml::Table = toml::from_str(text).map_err(|e| {
             TuneError::from(FileError::Toml {

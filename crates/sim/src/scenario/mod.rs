@@ -176,7 +176,7 @@ impl Scenario {
     /// absolute, as [`Scenario::from_file`] does.
     pub fn from_toml_str_at(text: &str, path: &Path) -> Result<Self, SimError> {
         let dir = directory_of(path);
-        let mut s = Self::parse_in(text, &path.display().to_string(), Some(&dir))?;
+        let mut s = Self::parse_in(text, &fractrack_results::escape::shown(path), Some(&dir))?;
         s.resolve_paths(&dir);
         Ok(s)
     }
@@ -314,7 +314,7 @@ fn with_controller_file(
 /// of controller files: a scenario's `controller.file` and a study's `controller` axis both
 /// read them here. A controller file's `[controller]` cannot itself name a `file`.
 pub fn controller_file(path: &Path) -> Result<toml::Table, SimError> {
-    let origin = path.display().to_string();
+    let origin = fractrack_results::escape::shown(path);
     let text = read_text(path).map_err(|source| SimError::ReadScenario {
         path: path.to_owned(),
         source,
