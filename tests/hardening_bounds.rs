@@ -314,3 +314,34 @@ fn a_bound_for_a_parameter_no_tuned_controller_has_is_refused() {
         "{e}"
     );
 }
+
+#[test]
+fn a_choice_is_checked_as_a_grid_value_is_before_any_run() {
+    // a value of the key's type but out of its range: refused up front, as in [grid], not a
+    // failed run later
+    let dir = tempfile::tempdir().unwrap();
+    for (key, values, want) in [
+        (
+            "robot.mass",
+            "[-5.0, 1.0]",
+            "robot.mass = -5: must be positive and finite",
+        ),
+        (
+            "sensing.counts_per_rev",
+            "[9223372036854775807]",
+            "sensing.counts_per_rev",
+        ),
+    ] {
+        let file = study(
+            dir.path(),
+            "",
+            &format!("[random]\n\"{key}\" = {{ dist = \"choice\", values = {values} }}\n"),
+        );
+        let e = refused(&file, &dir.path().join("out"));
+        assert!(
+            e.contains(&format!("[random] {key} = {{ dist = \"choice\"")),
+            "{e}"
+        );
+        assert!(e.contains(want), "{e}");
+    }
+}

@@ -445,6 +445,13 @@ fn check_random(
                 Ok(t)
             };
             let t = with(&v)?;
+            if matches!(r.dist, Distribution::Choice { .. }) {
+                // a choice's values are values of the key, checked as a grid value is: the
+                // cell's scenario with it must build (a range refused at the start, not a
+                // failed run later)
+                scenario_api::check_builds(&scenario_api::to_text(&t), &cell_origin)
+                    .map_err(|e| bad(e.to_string()))?;
+            }
             let parsed = scenario_api::parse(&scenario_api::to_text(&t), &cell_origin);
             with_random = match parsed {
                 Ok(_) => {
