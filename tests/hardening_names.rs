@@ -187,7 +187,13 @@ fn tune_checks_its_outputs_before_any_evaluation() {
             let o = fractrack(&["tune", s(&file), "--out", s(&out), "--threads", "1"]);
             let e = stderr(&o);
             assert_eq!(o.status.code(), Some(1), "{e}");
-            assert!(e.contains("pid.toml"), "{e}");
+            // refused naming the first file it cannot create there: the directory's lock file
+            // (taken first), or an output
+            assert!(
+                e.contains("pid.toml")
+                    || e.contains("cannot lock") && e.contains(".fractrack-lock"),
+                "{e}"
+            );
             assert!(!e.contains("J = "), "tuned before finding out: {e}");
         }
         fs::set_permissions(&out, fs::Permissions::from_mode(0o755)).unwrap();
