@@ -28,12 +28,16 @@ duration = 0.5
 dt = 0.001
 "#;
 
-/// The names in `dir`, sorted, but for the manifest of fractrack's own files there.
+/// The names in `dir`, sorted, but for fractrack's bookkeeping there: the manifest of its own
+/// files and the directory's lock file.
 fn names(dir: &Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n != fractrack_results::manifest::MANIFEST_FILE)
+        .filter(|n| {
+            n != fractrack_results::manifest::MANIFEST_FILE
+                && n != fractrack_results::lock::LOCK_FILE
+        })
         .collect();
     names.sort();
     names

@@ -96,10 +96,12 @@ pub fn names(dir: &Path) -> Vec<String> {
     v
 }
 
-/// [`names`] but for the manifest.
+/// [`names`] but for fractrack's bookkeeping: the manifest and the directory's lock file.
 pub fn names_but_manifest(dir: &Path) -> Vec<String> {
     let mut v = names(dir);
-    v.retain(|n| n != fractrack_results::manifest::MANIFEST_FILE);
+    v.retain(|n| {
+        n != fractrack_results::manifest::MANIFEST_FILE && n != fractrack_results::lock::LOCK_FILE
+    });
     v
 }
 
