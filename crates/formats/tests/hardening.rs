@@ -77,3 +77,17 @@ fn an_unclosed_quote_is_an_error_not_part_of_a_name() {
     let fis = FIS.replacen("MF2='N':'trimf'", "MF2='N:'trimf'", 1);
     err(&fis, Format::Fis);
 }
+
+#[test]
+fn a_fis_name_that_the_writer_must_change_is_written_as_it_reads_back() {
+    // fuzz/fis_round_trip's input: a rule block whose name began with a quote was written with
+    // a leading space that the reader trims, so writing what was read changed the text again
+    let text = std::str::from_utf8(include_bytes!("data/fuzz-fis-round-trip-block-name.fis"))
+        .unwrap()
+        .to_owned();
+    let engine = parse_named(&text, Format::Fis, "t.fis").unwrap();
+    let once = fractrack_formats::write(&engine, Format::Fis).unwrap();
+    let again = parse_named(&once, Format::Fis, "t.fis").unwrap();
+    assert_eq!(fractrack_formats::write(&again, Format::Fis).unwrap(), once);
+    assert!(once.contains("# RuleBlock \u{0}mamdani\n"), "{once}");
+}

@@ -107,8 +107,13 @@ fn antecedent_codes(
     }
 }
 
+/// A name as a FIS line holds it: line breaks, quotes and comment marks become spaces, and the
+/// ends are trimmed as the reader trims them (so that writing what was read is a fixed point:
+/// a block named `'x` was written `  x` and read back as `x`).
 fn one_line(s: &str) -> String {
     s.replace(['\n', '\r', '\'', '#', '%'], " ")
+        .trim()
+        .to_string()
 }
 
 /// Writes an engine as a MATLAB FIS file (with fuzzylite's extensions for what MATLAB lacks).
