@@ -160,22 +160,7 @@ fn a_directory_held_by_a_live_process_is_refused_before_anything_is_written() {
     let d = t.path();
     std::fs::create_dir(d.join("held")).unwrap();
     let lock = fractrack_results::lock::DirLock::acquire(&d.join("held")).unwrap();
-    let o = study(d, "held", &[]);
-    assert!(!o.status.success());
-    let e = stderr(&o);
-    assert!(
-        e.contains("is in use by another fractrack process")
-            && e.contains(&format!("(pid {})", std::process::id())),
-        "{e}"
-    );
-    let mut left: Vec<_> = common::names(&d.join("held"));
-    left.retain(|n| n != fractrack_results::manifest::MANIFEST_FILE);
-    assert_eq!(
-        left,
-        [fractrack_results::lock::LOCK_FILE],
-        "nothing written"
-    );
-    // and every other command that writes into a directory: run, study --run K, tune
+    // a study, and every other command that writes into a directory: run, study --run K, tune
     write(d, "a.toml", BASE);
     write(
         d,
@@ -184,6 +169,7 @@ fn a_directory_held_by_a_live_process_is_refused_before_anything_is_written() {
          held_out = [\"a.toml\"]\n",
     );
     for args in [
+        &["study", "study.toml", "--out", "held", "--no-report"][..],
         &["run", "a.toml", "--out", "held", "--no-figures"][..],
         &[
             "study",

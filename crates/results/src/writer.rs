@@ -228,52 +228,14 @@ pub fn reopen(path: &Path, how: Reopen) -> Result<std::fs::File, WriteError> {
         Reopen::Append => options.append(true),
         Reopen::ReadWrite => options.read(true).write(true),
     };
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::OpenOptionsExt;
-        options.custom_flags(libc::O_NOFOLLOW);
-    }
-    let file = options.open(path).map_err(|e| err(link_refused(e)))?;
-    if !file.metadata().map_err(err)?.is_file() {
-        return Err(err(io::Error::new(
-            io::ErrorKind::InvalidInput,
-            "it is not a plain file",
-        )));
-    }
-    Ok(file)
+    crate::plain_file::open(path, &mut options).map_err(err)
 }
 
 /// Opens `path` for reading without following a symbolic link (a link planted under its name
 /// is refused, "it is a symbolic link"), and only if it is a plain file: how a command reads
 /// back the files of a directory it writes in place (a study's tables on `--resume`).
 pub fn open_no_follow(path: &Path) -> io::Result<std::fs::File> {
-    let mut options = std::fs::OpenOptions::new();
-    options.read(true);
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::OpenOptionsExt;
-        options.custom_flags(libc::O_NOFOLLOW);
-    }
-    let file = options.open(path).map_err(link_refused)?;
-    if !file.metadata()?.is_file() {
-        return Err(io::Error::new(
-            io::ErrorKind::InvalidInput,
-            "it is not a plain file",
-        ));
-    }
-    Ok(file)
-}
-
-/// `ELOOP` of an `O_NOFOLLOW` open, said as what it means.
-fn link_refused(e: io::Error) -> io::Error {
-    #[cfg(unix)]
-    if e.raw_os_error() == Some(libc::ELOOP) {
-        return io::Error::new(
-            io::ErrorKind::InvalidInput,
-            "it is a symbolic link (fractrack never writes through one, nor reads its own files through one)",
-        );
-    }
-    e
+    crate::plain_file::open(path, std::fs::OpenOptions::new().read(true))
 }
 
 /// Writes `bytes` to `dest` atomically.

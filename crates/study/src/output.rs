@@ -326,15 +326,18 @@ fn complete_rows(
         message: format!(
             "its first line {} is not this study's header: --resume continues only the \
              study's own table (run without --resume to start the study again)",
-            found.map_or_else(|| "(unreadable)".to_owned(), |f| quoted(&f.join(",")))
+            found.map_or_else(
+                || "(unreadable)".to_owned(),
+                |f| format!(
+                    "\"{}\"",
+                    fractrack_results::escape::visible(
+                        &f.join(",").chars().take(200).collect::<String>()
+                    )
+                )
+            )
         ),
     }
     .into())
-}
-
-/// `text` quoted for a message, its control characters escaped.
-fn quoted(text: &str) -> String {
-    format!("{:?}", text.chars().take(200).collect::<String>())
 }
 
 /// Keeps the recorded prefix of `runs` in `runs.csv` and `failures.csv`, truncating both

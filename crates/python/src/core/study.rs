@@ -73,11 +73,6 @@ pub fn run(
     shard: Option<Shard>,
     cancel: &AtomicBool,
 ) -> Result<Counts, Error> {
-    // the study's lock file is made in `dir`, which must exist first
-    std::fs::create_dir_all(dir).map_err(|source| Error::Io {
-        what: format!("cannot create {}", dir.display()),
-        source,
-    })?;
     let outcome = StudyRun::new(plan, dir)
         .shard(shard)
         .tables_only()
