@@ -139,7 +139,7 @@ pub use margins::{
     DelayMargin, GainCrossover, MAX_CROSSINGS, Margins, Measured, Peak, PhaseCrossover,
 };
 pub use num_complex::Complex64;
-pub use quasi_poly::QuasiPoly;
+pub use quasi_poly::{QuasiPoly, Reduced};
 pub use refine::OMEGA_REL_TOL;
 pub use response::{ResponsePoint, nearest_branch_deg, principal_deg};
 pub use stability::{Method, NyquistCount, Stability, stability_of};

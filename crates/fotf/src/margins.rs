@@ -28,7 +28,7 @@ use crate::grid::LogGrid;
 use crate::refine::{OMEGA_REL_TOL, brent_log, golden_max_log};
 use fractrack_fractional::number;
 
-use crate::response::{nearest_branch_deg, principal_deg};
+use crate::response::{MAX_WALK_STEPS, PhaseStep, nearest_branch_deg, principal_deg};
 use crate::system::Fotf;
 
 /// The largest number of gain or of phase crossovers listed (a long dead time crosses −180°
@@ -39,6 +39,11 @@ pub const MAX_CROSSINGS: usize = 100_000;
 /// at again: a change of more than 90° across `ω (1 ± 4e-12)` is a jump (a pole or zero of `L`
 /// on the imaginary axis), not a crossing.
 const JUMP_PROBE: f64 = 4e-12;
+
+/// The tolerance (degrees) of the check that a refined phase crossover is one: `∠L(jω_p) =
+/// −180° (mod 360°)` by direct evaluation, to this plus the phase's change over
+/// `4 ω_p` [`OMEGA_REL_TOL`] (the refinement's resolution); a candidate that fails is dropped.
+const CROSSING_CHECK_DEG: f64 = 1e-8;
 
 /// A quantity that exists within the grid, or the reason it does not.
 #[derive(Debug, Clone, PartialEq)]
@@ -265,13 +270,15 @@ enum Stopped {
     Cap(f64, f64),
     /// `ω·L` beyond [`MAX_RESOLVABLE_OMEGA_L`]
     Unresolvable(f64, f64),
+    /// the walk of the phase over a grid interval needed more than [`MAX_WALK_STEPS`] steps
+    Unfollowed(f64, f64),
 }
 
 impl Fotf {
     /// The margins and peaks of this system taken as an open loop `L`, over `grid`.
     pub fn margins(&self, grid: &LogGrid) -> Margins {
         let (num, den) = (self.num(), self.den());
-        let delay = self.common_delay().map_or(0.0, f64::abs);
+        let delay = self.factored_delay().abs();
         let mut gain_crossovers = Vec::new();
         let mut phase_crossovers = Vec::new();
         // every Brent solve started, kept or rejected, counts toward MAX_CROSSINGS
@@ -288,6 +295,8 @@ impl Fotf {
         let (mut overflow_s, mut overflow_t) = (Overflow::default(), Overflow::default());
         let (mut finite_points, mut unit_points) = (0usize, 0usize);
         let mut previous: Option<(f64, f64)> = None; // (ω, phase °)
+        // the phase crossovers of the interval being walked (one buffer, reused)
+        let mut pending: Vec<PhaseCrossover> = Vec::new();
         // the last grid point where |L| is not 1 within rounding: (ω, sign, phase °)
         let mut last_side: Option<(f64, f64, f64)> = None;
         let last = grid.len() - 1;
@@ -306,14 +315,60 @@ impl Fotf {
                 overflow_t.mark(omega, i == last);
             }
             let excess = unit_excess(n, d);
+            // the phase, walked from the last point in steps proved not to hide a turn, and the
+            // phase crossovers inside each step (kept only if this point has a value)
+            pending.clear();
+            let mut pending_candidates = 0usize;
+            let mut pending_stop: Option<Stopped> = None;
             let phase = match previous {
                 None => principal_deg((n / d).arg().to_degrees()),
-                Some((w0, p0)) => self.phase_deg_near(omega, w0, p0),
+                Some((w0, p0)) if stopped.is_none() && omega * delay > MAX_RESOLVABLE_OMEGA_L => {
+                    pending_stop = Some(Stopped::Unresolvable(omega, omega * delay));
+                    self.phase_deg_near(omega, w0, p0)
+                }
+                Some((w0, p0)) => {
+                    let search = stopped.is_none();
+                    let walk = self.walk_phase(w0, p0, omega, |step| {
+                        if !search || pending_stop.is_some() {
+                            return;
+                        }
+                        // every integer k in (min, max] of the turns over the step, in the
+                        // order the phase passes them, so that ω increases
+                        let (t0, t1) = (turns(step.phase0_deg), turns(step.phase1_deg));
+                        let (lo, hi) = (t0.min(t1).floor(), t0.max(t1).floor());
+                        let count = hi - lo;
+                        // counted before any is solved: a count beyond the cap is not looped
+                        // over (NaN: no count, no loop)
+                        let left = MAX_CROSSINGS - (phase_candidates + pending_candidates);
+                        if count > left as f64 {
+                            pending_stop = Some(Stopped::Cap(w0, omega));
+                            return;
+                        }
+                        // count ≤ MAX_CROSSINGS: an exact small integer
+                        for j in 0..count as usize {
+                            let j = j as f64;
+                            let k = if t1 >= t0 { lo + 1.0 + j } else { hi - j };
+                            pending_candidates += 1;
+                            if let Some(c) = self.phase_crossover_in(step, k) {
+                                pending.push(c);
+                            }
+                        }
+                    });
+                    if search && !walk.followed && pending_stop.is_none() {
+                        pending_stop = Some(Stopped::Unfollowed(w0, omega));
+                    }
+                    walk.phase_deg
+                }
             };
             if !phase.is_finite() || excess.is_nan() {
                 // L has no value here (N = D = 0, or D = 0 exactly: a pole on the grid): the
                 // next interval reaches over this point
                 continue;
+            }
+            phase_candidates += pending_candidates;
+            phase_crossovers.append(&mut pending);
+            if stopped.is_none() {
+                stopped = pending_stop;
             }
             finite_points += 1;
             // gain crossovers: |L| − 1 changes sign between the last two points where it has
@@ -346,33 +401,6 @@ impl Fotf {
                 }
                 last_side = Some((omega, excess, phase));
             }
-            if let Some((w0, p0)) = previous
-                && stopped.is_none()
-            {
-                if omega * delay > MAX_RESOLVABLE_OMEGA_L {
-                    stopped = Some(Stopped::Unresolvable(omega, omega * delay));
-                } else {
-                    // phase crossovers: every integer k in (min, max] of the turns, in the
-                    // order the phase passes them, so that ω increases
-                    let (t0, t1) = (turns(p0), turns(phase));
-                    let (lo, hi) = (t0.min(t1).floor(), t0.max(t1).floor());
-                    let count = hi - lo;
-                    // counted before any is solved: a count beyond the cap is not looped over
-                    if count > (MAX_CROSSINGS - phase_candidates) as f64 {
-                        stopped = Some(Stopped::Cap(w0, omega));
-                    } else {
-                        // count ≤ MAX_CROSSINGS: an exact small integer
-                        for j in 0..count as usize {
-                            let j = j as f64;
-                            let k = if t1 >= t0 { lo + 1.0 + j } else { hi - j };
-                            phase_candidates += 1;
-                            if let Some(c) = self.phase_crossover_in(w0, p0, omega, phase, k) {
-                                phase_crossovers.push(c);
-                            }
-                        }
-                    }
-                }
-            }
             previous = Some((omega, phase));
         }
         let ms = self.peak(grid, &best_s, PeakOf::Sensitivity, &overflow_s);
@@ -392,6 +420,13 @@ impl Fotf {
                     number(w),
                     number(std::f64::consts::TAU / delay)
                 ),
+                Stopped::Unfollowed(a, b) => format!(
+                    "the phase turns too fast to follow within [{}, {}] rad/s (more than \
+                     {MAX_WALK_STEPS} proved steps in one grid interval: terms whose dead times \
+                     differ by much?)",
+                    number(a),
+                    number(b)
+                ),
             };
             // the peaks need the phase too (where L comes near −1): not known where the dead
             // time's phase is not
@@ -400,7 +435,7 @@ impl Fotf {
                     Measured::Missing(reason.clone()),
                     Measured::Missing(reason.clone()),
                 ),
-                Stopped::Cap(..) => (ms, mt),
+                Stopped::Cap(..) | Stopped::Unfollowed(..) => (ms, mt),
             };
             return Margins {
                 gain_crossovers,
@@ -478,24 +513,20 @@ impl Fotf {
         }
     }
 
-    /// The crossover of `∠L = −180° + 360° k` inside `[w0, w1]` (phases `p0`, `p1` continued),
+    /// The crossover of `∠L = −180° + 360° k` inside one step of the walk of the phase
+    /// (over which the phase is continuous and given exactly by [`Fotf::phase_in_step`]),
     /// refined by Brent's method; `None` when it is a jump of the delay-free phase (a pole or
-    /// zero of `L` on the imaginary axis) rather than a crossing.
-    fn phase_crossover_in(
-        &self,
-        w0: f64,
-        p0: f64,
-        w1: f64,
-        p1: f64,
-        k: f64,
-    ) -> Option<PhaseCrossover> {
+    /// zero of `L` on the imaginary axis) rather than a crossing, or when the exact phase
+    /// `∠L(jω_p)` there is not `−180° (mod 360°)` to within [`CROSSING_CHECK_DEG`] plus the
+    /// phase's change over 4 refinement tolerances ([`OMEGA_REL_TOL`]) in ω.
+    fn phase_crossover_in(&self, step: &PhaseStep, k: f64) -> Option<PhaseCrossover> {
         let target = -180.0 + 360.0 * k;
         let wp = brent_log(
-            |w| self.phase_deg_near(w, w0, p0) - target,
-            w0,
-            w1,
-            p0 - target,
-            p1 - target,
+            |w| self.phase_in_step(step, w) - target,
+            step.omega0,
+            step.omega1,
+            step.phase0_deg - target,
+            step.phase1_deg - target,
             OMEGA_REL_TOL,
         );
         // a pole or zero of L on the axis makes the delay-free phase jump by 180°: a jump over
@@ -507,7 +538,13 @@ impl Fotf {
         if (above - below).abs() > 90.0 {
             return None;
         }
-        let l = self.at_omega(wp);
+        // the crossing condition, by direct evaluation of the exact response
+        let (l, dlog) = self.at_omega_with_log_derivative(wp);
+        let off = principal_deg(l.arg().to_degrees() + 180.0);
+        let allowed = CROSSING_CHECK_DEG + 4.0 * OMEGA_REL_TOL * wp * dlog.im.abs().to_degrees();
+        if !(off.abs() <= allowed) {
+            return None;
+        }
         Some(PhaseCrossover {
             omega: wp,
             phase_deg: target,

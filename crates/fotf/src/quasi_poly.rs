@@ -6,6 +6,21 @@ use num_complex::Complex64;
 
 use crate::term::Term;
 
+/// A sum's reduced value at `s = jω` and what a step in `ln ω` from there needs
+/// ([`QuasiPoly::reduced_at_omega`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Reduced {
+    /// `P_r(jω) = Σ_k t_k`, the sum with its smallest dead time factored out
+    pub value: Complex64,
+    /// `dP_r/d ln ω = Σ_k t_k (α_k − jΔL_k ω)`, exact
+    pub slope: Complex64,
+    /// `Σ_k |t_k|`, the scale of the rounding of `value`
+    pub size: f64,
+    /// `Σ_k |t_k| (|α_k| + ΔL_k ω)²`: the second-order remainder of a step `δ` is at least
+    /// this times `δ²/2` ([`QuasiPoly::reduced_remainder`])
+    pub curvature: f64,
+}
+
 /// A sum of [`Term`]s in canonical form: no zero coefficient, no two terms with the same order
 /// and dead time, sorted by decreasing order then increasing dead time, no `−0` order or dead
 /// time.
@@ -120,6 +135,71 @@ impl QuasiPoly {
             sum += value;
         }
         sum
+    }
+
+    /// The smallest dead time of the terms, s (0 for the zero sum).
+    pub fn min_delay(&self) -> f64 {
+        self.terms
+            .iter()
+            .map(|t| t.delay)
+            .reduce(f64::min)
+            .unwrap_or(0.0)
+    }
+
+    /// The value at `s = jω` with the smallest dead time `L_min` ([`min_delay`](Self::min_delay))
+    /// factored out, `P_r(jω) = P(jω) e^(jωL_min) = Σ_k t_k`, `t_k = c_k (jω)^α_k
+    /// e^(−jωΔL_k)`, `ΔL_k = L_k − L_min`, with what a step in `ln ω` needs
+    /// ([`Reduced`], [`reduced_remainder`](Self::reduced_remainder)). No allocation.
+    pub fn reduced_at_omega(&self, omega: f64) -> Reduced {
+        let base = self.min_delay();
+        let ln_omega = omega.ln();
+        let mut out = Reduced::default();
+        for (t, r) in self.terms.iter().zip(&self.rotated) {
+            let magnitude = if t.order == 0.0 {
+                1.0
+            } else {
+                (t.order * ln_omega).exp()
+            };
+            let mut value = r * magnitude;
+            let relative = t.delay - base;
+            if relative != 0.0 {
+                let (sin, cos) = (omega * relative).sin_cos();
+                value *= Complex64::new(cos, -sin);
+            }
+            out.value += value;
+            out.slope += value * Complex64::new(t.order, -relative * omega);
+            let size = t.coef.abs() * magnitude;
+            let speed = t.order.abs() + relative * omega;
+            out.size += size;
+            out.curvature += size * speed * speed;
+        }
+        out
+    }
+
+    /// A bound on the second-order remainder of the reduced value over a step in `ln ω`:
+    /// for `|u| ≤ δ`, `|P_r(jω e^u) − P_r(jω) − u dP_r/d ln ω| ≤ Σ_k |t_k| ((e^(r_k) − 1 − r_k)
+    /// + ΔL_k ω (e^δ − 1 − δ))` with `r_k = |α_k| δ + ΔL_k ω (e^δ − 1)`. Each term is
+    /// multiplied by `e^(z_k(u))`, `z_k(u) = α_k u − jΔL_k ω (e^u − 1)`, whose slope at 0 is
+    /// `z_k' = α_k − jΔL_k ω`; `e^z − 1 − z'u = (e^z − 1 − z) + (z − z'u)`, `|e^z − 1 − z| ≤
+    /// e^|z| − 1 − |z|` with `|z| ≤ r_k`, and `|z − z'u| = ΔL_k ω |e^u − 1 − u|`. No allocation.
+    pub fn reduced_remainder(&self, omega: f64, delta: f64) -> f64 {
+        let base = self.min_delay();
+        let ln_omega = omega.ln();
+        let grow = delta.exp_m1();
+        let bend = grow - delta;
+        self.terms
+            .iter()
+            .map(|t| {
+                let magnitude = if t.order == 0.0 {
+                    1.0
+                } else {
+                    (t.order * ln_omega).exp()
+                };
+                let relative = t.delay - base;
+                let r = t.order.abs() * delta + relative * omega * grow;
+                t.coef.abs() * magnitude * ((r.exp_m1() - r).max(0.0) + relative * omega * bend)
+            })
+            .sum()
     }
 
     /// The value at `s = jω`, `ω > 0`, exactly.

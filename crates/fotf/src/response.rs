@@ -4,6 +4,7 @@
 use num_complex::Complex64;
 
 use crate::grid::LogGrid;
+use crate::quasi_poly::Reduced;
 use crate::system::Fotf;
 
 /// One point of a frequency response.
@@ -36,81 +37,193 @@ pub fn nearest_branch_deg(deg: f64, near: f64) -> f64 {
     deg + 360.0 * ((near - deg) / 360.0).round()
 }
 
-/// A change of the delay-free phase between two frequencies larger than this (degrees) is
-/// not trusted to the nearest branch: the interval is split at its log-midpoint and the branch
-/// continued through the halves (a lightly damped resonance turns the phase by up to 180° per
-/// pole pair between two grid points).
-pub const SUBDIVIDE_DEG: f64 = 60.0;
+/// The largest number of steps of one walk of the phase ([`Fotf::walk_phase`]); beyond it the
+/// rest of the interval is taken to the nearest branch at once, and the walk says it was not
+/// followed (a sum of dead times that differ by `ΔL` turns its phase every `2π/ΔL` rad/s: a
+/// step is at most a fraction of that).
+pub const MAX_WALK_STEPS: usize = 20_000;
 
-/// A swing that the nearest branch cannot see (a double resonance turns the phase by 360°
-/// between two grid points, which wraps to nothing) shows in the exact phase slope: the
-/// interval is split too when `|d∠/d ln ω|` at either end, times the interval's width in
-/// `ln ω`, exceeds this (degrees).
-pub const SUBDIVIDE_SLOPE_DEG: f64 = 5.0;
+/// The smallest step of the walk, in `ln ω`: where no step this wide can be proved (a zero of
+/// `N` or `D` on the imaginary axis, or within rounding of it) one is taken anyway to the
+/// nearest branch — the ±180° jump of the phase at a pole or zero of `L` on the axis.
+pub const MIN_WALK_STEP: f64 = 1e-13;
 
-/// How many times an interval is at most halved (in `ln ω`) by [`Fotf::phase_deg_near`]: a
-/// change still above [`SUBDIVIDE_DEG`] after that many halvings is a genuine jump (a pole or
-/// zero of `L` on the imaginary axis, ±180°) and is taken to the nearest branch.
-pub const SUBDIVIDE_DEPTH: u32 = 40;
+/// A side's value within `ROUNDING_GUARD` times the sum of its terms' moduli of zero is
+/// within rounding of a zero on the axis: no step from there is proved (it takes
+/// [`MIN_WALK_STEP`]).
+const ROUNDING_GUARD: f64 = 64.0 * f64::EPSILON;
+
+/// One step of a walk of the phase ([`Fotf::walk_phase`]) from `omega0` to `omega1`. When
+/// `certified`, `N` and `D` (each with its smallest dead time factored out) stay within half
+/// their modulus of their values at `omega0` over the whole step, so each one's argument moves
+/// by less than 30° and the reduced phase by less than 60°: the nearest branch to
+/// `reduced_deg` gives the continued phase at any frequency inside
+/// ([`Fotf::phase_in_step`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhaseStep {
+    /// where the step starts, rad/s
+    pub omega0: f64,
+    /// the continued phase there, degrees
+    pub phase0_deg: f64,
+    /// where it ends, rad/s
+    pub omega1: f64,
+    /// the continued phase there, degrees
+    pub phase1_deg: f64,
+    /// the reduced phase `∠(N_r/D_r)` at `omega0`, degrees (the phase plus `ω₀ L_f`, see
+    /// [`Fotf::factored_delay`])
+    pub reduced0_deg: f64,
+    /// whether the step's bound held (otherwise: a jump at a zero on the axis, or the walk's
+    /// step budget spent)
+    pub certified: bool,
+}
+
+/// The end of a walk of the phase.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Walk {
+    /// the continued phase at the walk's end, degrees
+    pub phase_deg: f64,
+    /// false when [`MAX_WALK_STEPS`] were spent before the end (the rest taken to the nearest
+    /// branch at once: not followed)
+    pub followed: bool,
+}
 
 impl Fotf {
-    /// The delay-free part's principal phase (degrees) at `omega` and its slope
-    /// `d∠/d ln ω` (degrees per unit of `ln ω`), exact.
-    fn delay_free_phase_and_slope(&self, omega: f64) -> (f64, f64) {
-        let without = self.common_delay().is_some();
-        let (n, dn) = self.num().at_omega_with_derivative(omega, without);
-        let (d, dd) = self.den().at_omega_with_derivative(omega, without);
-        let slope = (dn / n - dd / d).im * omega;
-        ((n / d).arg().to_degrees(), slope.to_degrees())
+    /// The dead time factored out of the phase, `L_f = L_min(N) − L_min(D)` (s), each side's
+    /// smallest dead time ([`QuasiPoly::min_delay`](crate::QuasiPoly::min_delay)): the phase is
+    /// `∠(N_r/D_r) − ω L_f` with `N_r`, `D_r` the sides with those factored out. For a system
+    /// `G₀ e^(−Ls)` it is `L` ([`common_delay`](Self::common_delay)).
+    pub fn factored_delay(&self) -> f64 {
+        self.num().min_delay() - self.den().min_delay()
     }
 
-    /// The delay-free phase (degrees) at `omega`, continued from `near_phase` (slope
-    /// `near_slope`, degrees per unit `ln ω`) known at `near_omega`: the nearest branch, the
-    /// interval split at its log-midpoint (at most [`SUBDIVIDE_DEPTH`] times) while the change
-    /// exceeds [`SUBDIVIDE_DEG`] or a slope times the width exceeds [`SUBDIVIDE_SLOPE_DEG`].
-    fn delay_free_phase_near(
+    /// The reduced phase `∠(N_r(jω)/D_r(jω))` at `omega`, principal, degrees.
+    fn reduced_principal_deg(&self, omega: f64) -> f64 {
+        let n = self.num().reduced_at_omega(omega).value;
+        let d = self.den().reduced_at_omega(omega).value;
+        (n / d).arg().to_degrees()
+    }
+
+    /// The continued phase (degrees) at `omega` inside `step` (between its ends): the reduced
+    /// phase's branch nearest the step's start, minus `ω L_f`. Exact for a certified step.
+    pub fn phase_in_step(&self, step: &PhaseStep, omega: f64) -> f64 {
+        nearest_branch_deg(self.reduced_principal_deg(omega), step.reduced0_deg)
+            - (omega * self.factored_delay()).to_degrees()
+    }
+
+    /// Walks the phase of `G(jω)` from `from_phase` (degrees) at `from` to `to` (either side,
+    /// rad/s) in steps that are proved not to hide a turn, calling `on_step` for each.
+    ///
+    /// The phase is `∠N_r − ∠D_r − ω L_f` ([`factored_delay`](Self::factored_delay)): the
+    /// factored dead time is exact, however fast it turns. From `ω`, a step to `ω e^δ` moves
+    /// `N_r` by at most `B_N(δ) = Σ_k |t_k| (e^(|α_k| δ + ΔL_k ω (e^δ − 1)) − 1)`
+    /// ([`QuasiPoly::reduced_step_bound`](crate::QuasiPoly::reduced_step_bound), `ΔL_k` a
+    /// term's dead time past the side's smallest); the step is the whole rest of the way when
+    /// `B_N ≤ |N_r|/2` and `B_D ≤ |D_r|/2` hold for it, otherwise the first-order estimate
+    /// `|F|/(2 Σ_k |t_k| (|α_k| + ΔL_k ω))`, halved until both hold. Each side then stays in
+    /// the disc of radius `|F|/2` about its start, its argument within 30°: the reduced phase
+    /// moves by less than 60° and the nearest branch at the step's end is exact. A
+    /// lightly damped resonance, and a sum of terms with different dead times whose phase
+    /// winds between grid points, are followed without sampling; a step below
+    /// [`MIN_WALK_STEP`] (a zero on the axis: a jump) and the rest after [`MAX_WALK_STEPS`]
+    /// are taken to the nearest branch. No allocation.
+    pub fn walk_phase(
         &self,
-        omega: f64,
-        near_omega: f64,
-        near_phase: f64,
-        near_slope: f64,
-        depth: u32,
-    ) -> (f64, f64) {
-        let (principal, slope) = self.delay_free_phase_and_slope(omega);
-        let direct = nearest_branch_deg(principal, near_phase);
-        let width = (omega / near_omega).ln().abs();
-        let steep = near_slope.abs().max(slope.abs()) * width > SUBDIVIDE_SLOPE_DEG;
-        if !(steep || (direct - near_phase).abs() > SUBDIVIDE_DEG) || depth == 0 {
-            return (direct, slope);
+        from: f64,
+        from_phase: f64,
+        to: f64,
+        mut on_step: impl FnMut(&PhaseStep),
+    ) -> Walk {
+        let (num, den) = (self.num(), self.den());
+        let lf = self.factored_delay();
+        let full = |omega: f64, reduced: f64| reduced - (omega * lf).to_degrees();
+        let mut omega = from;
+        let mut reduced = from_phase + (from * lf).to_degrees();
+        let mut followed = true;
+        let mut steps = 0usize;
+        let (mut n, mut d) = (num.reduced_at_omega(omega), den.reduced_at_omega(omega));
+        while omega != to {
+            let rest = (to / omega).ln();
+            let (half_n, half_d) = (0.5 * n.value.norm(), 0.5 * d.value.norm());
+            // |F(ω e^u) − F(ω)| ≤ |dF/d ln ω| δ + remainder(δ) ≤ |F|/2 on both sides
+            let fits = |delta: f64| {
+                n.slope.norm() * delta + num.reduced_remainder(omega, delta) <= half_n
+                    && d.slope.norm() * delta + den.reduced_remainder(omega, delta) <= half_d
+            };
+            // a value within rounding of zero proves nothing
+            let provable = half_n > ROUNDING_GUARD * n.size && half_d > ROUNDING_GUARD * d.size;
+            steps += 1;
+            let (delta, certified) = if !(n.value.is_finite()
+                && d.value.is_finite()
+                && reduced.is_finite())
+            {
+                // no value here (an overflow, N = D = 0): nothing to follow
+                (rest.abs(), false)
+            } else if steps > MAX_WALK_STEPS {
+                followed = false;
+                (rest.abs(), false)
+            } else if !provable {
+                (MIN_WALK_STEP.min(rest.abs()), false)
+            } else if fits(rest.abs()) {
+                (rest.abs(), true)
+            } else {
+                // the remainder is at least curvature · δ²/2: no step beyond the root of
+                // |dF| δ + curvature δ²/2 = |F|/2 passes
+                let largest = |half: f64, r: &Reduced| {
+                    let b = r.slope.norm();
+                    half / (0.5 * b + (0.25 * b * b + 0.5 * r.curvature * half).sqrt())
+                };
+                let mut delta = rest.abs().min(largest(half_n, &n)).min(largest(half_d, &d));
+                let mut halvings = 0;
+                while !fits(delta) && halvings < 60 {
+                    delta *= 0.5;
+                    halvings += 1;
+                }
+                if delta >= MIN_WALK_STEP && fits(delta) {
+                    (delta, true)
+                } else {
+                    (MIN_WALK_STEP.min(rest.abs()), false)
+                }
+            };
+            let mut next = if delta >= rest.abs() {
+                to
+            } else {
+                omega * delta.copysign(rest).exp()
+            };
+            if next == omega || !next.is_finite() {
+                next = to;
+            }
+            let (n_next, d_next) = (num.reduced_at_omega(next), den.reduced_at_omega(next));
+            let reduced_next = nearest_branch_deg((n_next.value / d_next.value).arg().to_degrees(), reduced);
+            on_step(&PhaseStep {
+                omega0: omega,
+                phase0_deg: full(omega, reduced),
+                omega1: next,
+                phase1_deg: full(next, reduced_next),
+                reduced0_deg: reduced,
+                certified,
+            });
+            omega = next;
+            reduced = reduced_next;
+            (n, d) = (n_next, d_next);
+            if !followed {
+                break;
+            }
         }
-        let mid = (omega * near_omega).sqrt();
-        if !(direct.is_finite() && mid > omega.min(near_omega) && mid < omega.max(near_omega)) {
-            return (direct, slope);
+        Walk {
+            phase_deg: full(omega, reduced),
+            followed,
         }
-        let (at_mid, mid_slope) =
-            self.delay_free_phase_near(mid, near_omega, near_phase, near_slope, depth - 1);
-        if !at_mid.is_finite() {
-            return (direct, slope);
-        }
-        self.delay_free_phase_near(omega, mid, at_mid, mid_slope, depth - 1)
     }
 
     /// The phase of `G(jω)` in degrees, continued from the phase `near_phase` (degrees) known
-    /// at a nearby frequency `near_omega`. For a system `G₀ e^(−Ls)` the dead time contributes
-    /// exactly `−ωL`, and only `G₀`'s phase is continued, so that a large change of `ωL`
-    /// between the two frequencies is never mistaken for a wrap. `G₀`'s phase takes the
-    /// nearest branch, except that a change of more than [`SUBDIVIDE_DEG`], or an exact phase
-    /// slope at either end steep enough to hide a turn ([`SUBDIVIDE_SLOPE_DEG`]), splits the
-    /// interval at its log-midpoint and continues through the halves (bounded depth): a swing
-    /// of 180° or more at a resonance between the two frequencies is followed, not wrapped
-    /// away. This is the one continuation of the response, the margins and their refinements.
+    /// at a nearby frequency `near_omega`, by [`walk_phase`](Self::walk_phase): the factored
+    /// dead time contributes exactly `−ωL_f`, so a large change of `ωL` between the two
+    /// frequencies is never mistaken for a wrap, and the rest is followed in steps proved not
+    /// to hide a turn. This is the one continuation of the response, the margins and their
+    /// refinements.
     pub fn phase_deg_near(&self, omega: f64, near_omega: f64, near_phase: f64) -> f64 {
-        let delay = self.common_delay().unwrap_or(0.0);
-        let g0_near = near_phase + (near_omega * delay).to_degrees();
-        let (_, near_slope) = self.delay_free_phase_and_slope(near_omega);
-        self.delay_free_phase_near(omega, near_omega, g0_near, near_slope, SUBDIVIDE_DEPTH)
-            .0
-            - (omega * delay).to_degrees()
+        self.walk_phase(near_omega, near_phase, omega, |_| {})
+            .phase_deg
     }
 
     /// The response at every point of `grid`, the phase unwrapped continuously from its

@@ -179,7 +179,6 @@ proptest! {
 /// saved case was moved here so that the suite stays reproducible; run it with
 /// `cargo test -p fractrack-fotf --test analysis_properties -- --ignored`.
 #[test]
-#[ignore = "known fault: a phase crossover of a quasi-polynomial with mixed dead times is not one"]
 fn every_phase_crossover_of_mixed_dead_times_is_one() {
     let num = vec![
         Term::delayed(2.2408138403537663, 2.718417369457588, 1.46773487584226),
