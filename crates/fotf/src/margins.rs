@@ -542,7 +542,8 @@ impl Fotf {
         let (l, dlog) = self.at_omega_with_log_derivative(wp);
         let off = principal_deg(l.arg().to_degrees() + 180.0);
         let allowed = CROSSING_CHECK_DEG + 4.0 * OMEGA_REL_TOL * wp * dlog.im.abs().to_degrees();
-        if !(off.abs() <= allowed) {
+        // (a NaN is no crossover either)
+        if off.is_nan() || off.abs() > allowed {
             return None;
         }
         Some(PhaseCrossover {

@@ -177,11 +177,13 @@ impl QuasiPoly {
     }
 
     /// A bound on the second-order remainder of the reduced value over a step in `ln ω`:
-    /// for `|u| ≤ δ`, `|P_r(jω e^u) − P_r(jω) − u dP_r/d ln ω| ≤ Σ_k |t_k| ((e^(r_k) − 1 − r_k)
-    /// + ΔL_k ω (e^δ − 1 − δ))` with `r_k = |α_k| δ + ΔL_k ω (e^δ − 1)`. Each term is
-    /// multiplied by `e^(z_k(u))`, `z_k(u) = α_k u − jΔL_k ω (e^u − 1)`, whose slope at 0 is
-    /// `z_k' = α_k − jΔL_k ω`; `e^z − 1 − z'u = (e^z − 1 − z) + (z − z'u)`, `|e^z − 1 − z| ≤
-    /// e^|z| − 1 − |z|` with `|z| ≤ r_k`, and `|z − z'u| = ΔL_k ω |e^u − 1 − u|`. No allocation.
+    /// for `|u| ≤ δ`, `|P_r(jω e^u) − P_r(jω) − u dP_r/d ln ω| ≤ Σ_k |t_k| (e^(r_k) − 1 − r_k +
+    /// ΔL_k ω (e^δ − 1 − δ))` with `r_k = |α_k| δ + ΔL_k ω (e^δ − 1)`.
+    ///
+    /// Each term is multiplied by `e^(z_k(u))`, `z_k(u) = α_k u − jΔL_k ω (e^u − 1)`, whose
+    /// slope at 0 is `z_k' = α_k − jΔL_k ω`; `e^z − 1 − z'u = (e^z − 1 − z) + (z − z'u)`, where
+    /// `|e^z − 1 − z| ≤ e^(|z|) − 1 − |z|` with `|z| ≤ r_k`, and the second part has modulus
+    /// `ΔL_k ω |e^u − 1 − u| ≤ ΔL_k ω (e^δ − 1 − δ)`. No allocation.
     pub fn reduced_remainder(&self, omega: f64, delta: f64) -> f64 {
         let base = self.min_delay();
         let ln_omega = omega.ln();

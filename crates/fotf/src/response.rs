@@ -152,38 +152,36 @@ impl Fotf {
             // a value within rounding of zero proves nothing
             let provable = half_n > ROUNDING_GUARD * n.size && half_d > ROUNDING_GUARD * d.size;
             steps += 1;
-            let (delta, certified) = if !(n.value.is_finite()
-                && d.value.is_finite()
-                && reduced.is_finite())
-            {
-                // no value here (an overflow, N = D = 0): nothing to follow
-                (rest.abs(), false)
-            } else if steps > MAX_WALK_STEPS {
-                followed = false;
-                (rest.abs(), false)
-            } else if !provable {
-                (MIN_WALK_STEP.min(rest.abs()), false)
-            } else if fits(rest.abs()) {
-                (rest.abs(), true)
-            } else {
-                // the remainder is at least curvature · δ²/2: no step beyond the root of
-                // |dF| δ + curvature δ²/2 = |F|/2 passes
-                let largest = |half: f64, r: &Reduced| {
-                    let b = r.slope.norm();
-                    half / (0.5 * b + (0.25 * b * b + 0.5 * r.curvature * half).sqrt())
-                };
-                let mut delta = rest.abs().min(largest(half_n, &n)).min(largest(half_d, &d));
-                let mut halvings = 0;
-                while !fits(delta) && halvings < 60 {
-                    delta *= 0.5;
-                    halvings += 1;
-                }
-                if delta >= MIN_WALK_STEP && fits(delta) {
-                    (delta, true)
-                } else {
+            let (delta, certified) =
+                if !(n.value.is_finite() && d.value.is_finite() && reduced.is_finite()) {
+                    // no value here (an overflow, N = D = 0): nothing to follow
+                    (rest.abs(), false)
+                } else if steps > MAX_WALK_STEPS {
+                    followed = false;
+                    (rest.abs(), false)
+                } else if !provable {
                     (MIN_WALK_STEP.min(rest.abs()), false)
-                }
-            };
+                } else if fits(rest.abs()) {
+                    (rest.abs(), true)
+                } else {
+                    // the remainder is at least curvature · δ²/2: no step beyond the root of
+                    // |dF| δ + curvature δ²/2 = |F|/2 passes
+                    let largest = |half: f64, r: &Reduced| {
+                        let b = r.slope.norm();
+                        half / (0.5 * b + (0.25 * b * b + 0.5 * r.curvature * half).sqrt())
+                    };
+                    let mut delta = rest.abs().min(largest(half_n, &n)).min(largest(half_d, &d));
+                    let mut halvings = 0;
+                    while !fits(delta) && halvings < 60 {
+                        delta *= 0.5;
+                        halvings += 1;
+                    }
+                    if delta >= MIN_WALK_STEP && fits(delta) {
+                        (delta, true)
+                    } else {
+                        (MIN_WALK_STEP.min(rest.abs()), false)
+                    }
+                };
             let mut next = if delta >= rest.abs() {
                 to
             } else {
@@ -193,7 +191,8 @@ impl Fotf {
                 next = to;
             }
             let (n_next, d_next) = (num.reduced_at_omega(next), den.reduced_at_omega(next));
-            let reduced_next = nearest_branch_deg((n_next.value / d_next.value).arg().to_degrees(), reduced);
+            let reduced_next =
+                nearest_branch_deg((n_next.value / d_next.value).arg().to_degrees(), reduced);
             on_step(&PhaseStep {
                 omega0: omega,
                 phase0_deg: full(omega, reduced),
