@@ -1,15 +1,19 @@
 //! Stability margins and sensitivity peaks of an open loop `L(jω)` on a [`LogGrid`].
 //!
-//! One pass over the grid evaluates `L = N/D` at every point, continues its phase
-//! ([`Fotf::phase_deg_near`], the dead time's `−ωL` exact) and finds, in every grid interval:
+//! One pass over the grid evaluates `L = N/D` at every point, walks its phase from the last
+//! point ([`Fotf::walk_phase`]: the factored dead time's `−ωL_f` exact, the rest in steps
+//! proved not to hide a turn) and finds, in every grid interval:
 //!
 //! - each **gain crossover** `|L(jω_c)| = 1`: a sign change of `ln|L|`, refined by Brent's
 //!   method to 1e-12 relative in ω; its phase margin `PM = 180° + ∠L(jω_c)` wrapped into
 //!   `(−180°, 180°]` and its phase slope `d∠L/dω` (exact, from the log-derivative);
 //! - each **phase crossover** `∠L(jω_p) = −180° + 360° k`: every integer `k` that the continued
-//!   phase passes over the interval (a dead time passes many at high frequency), each refined
-//!   by Brent's method on the phase continued from the interval's left end; its gain margin
-//!   `GM = −20 log10 |L(jω_p)|`;
+//!   phase passes over each proved step of the walk (a dead time passes many at high
+//!   frequency; a sum of terms with different dead times may wind several times between two
+//!   grid points), each refined by Brent's method inside its step, where the phase is
+//!   continuous and exact ([`Fotf::phase_in_step`]), then checked by direct evaluation
+//!   (`∠L(jω_p) ≡ −180°` to `1e-8°` plus the phase's change over 4·10⁻¹² relative in ω; a
+//!   candidate that fails is dropped); its gain margin `GM = −20 log10 |L(jω_p)|`;
 //! - the grid maxima of `|S| = |D/(D+N)|` and `|T| = |N/(D+N)|` (`S = 1/(1+L)`,
 //!   `T = L/(1+L)`, computed from `N` and `D` so that a pole of `L` on the axis is no
 //!   trouble), each refined by a golden-section search over the two grid intervals around the

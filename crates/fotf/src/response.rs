@@ -1,5 +1,13 @@
-//! The frequency response on a grid: magnitude, the phase continuous in ω, and the branch of
-//! the phase at any frequency between two grid points (for refining crossings).
+//! The frequency response on a grid: magnitude, the phase continuous in ω, and the walk of the
+//! phase between two frequencies in steps proved not to hide a turn ([`Fotf::walk_phase`]),
+//! which gives the branch at any frequency between two grid points (for refining crossings).
+//!
+//! The phase of `L = N/D` is `∠N_r − ∠D_r − ω L_f`, each side with its smallest dead time
+//! factored out (`L_f` their difference, exact however fast it turns). A step from `ω` to
+//! `ω e^δ` is proved when each side `F` stays within `|F|/2` of its start — then its argument
+//! moves by less than 30° and the phase's nearest branch at the end is exact — by the bound
+//! `|F(ω e^u) − F(ω)| ≤ |dF/d ln ω| δ + R(δ)` for `|u| ≤ δ`, the remainder `R` from the terms
+//! ([`QuasiPoly::reduced_remainder`](crate::QuasiPoly::reduced_remainder)).
 
 use num_complex::Complex64;
 

@@ -87,6 +87,30 @@ fn a_double_resonance_between_grid_points_keeps_its_phase_turn() {
     );
 }
 
+/// The same with a damping ratio of 10⁻⁶ (the former subdivision by halving saw no turn
+/// below about 10⁻⁴): the walk of the phase in proved steps follows the 360° turn, and the
+/// phase crossover at `ω_n = 1.005` has `GM = −20 log10 (10 / (c² ω_n²))`, `c = 2ζω_n`.
+#[test]
+fn a_double_resonance_of_damping_one_in_a_million_keeps_its_phase_turn() {
+    let g = sys("10/(s^2+0.00000201s+1.010025)/(s^2+0.00000201s+1.010025)");
+    let grid = LogGrid::default();
+    let end = g.response(&grid).last().unwrap().phase_deg;
+    assert!((end + 360.0).abs() < 1e-3, "{end}");
+    let m = g.margins(&grid);
+    let gm = m
+        .gain_margin
+        .value()
+        .expect("a phase crossover at the resonance");
+    assert!((gm.omega - 1.005).abs() < 1e-9, "{}", gm.omega);
+    let c: f64 = 0.000_002_01;
+    let want = -20.0 * (10.0 / (c * c * 1.010_025)).log10();
+    assert!(
+        (gm.gain_margin_db - want).abs() < 0.01,
+        "{} vs {want}",
+        gm.gain_margin_db
+    );
+}
+
 /// Finding 6: `|L|` below 1 everywhere but within rounding of 1 at low frequency has no gain
 /// crossover; `|L| ≡ 1` has none either (with its reason), and no −0.0 is reported.
 #[test]
