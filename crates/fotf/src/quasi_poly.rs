@@ -16,9 +16,24 @@ pub struct Reduced {
     pub slope: Complex64,
     /// `Σ_k |t_k|`, the scale of the rounding of `value`
     pub size: f64,
-    /// `Σ_k |t_k| (|α_k| + ΔL_k ω)²`: the second-order remainder of a step `δ` is at least
-    /// this times `δ²/2` ([`QuasiPoly::reduced_remainder`])
+    /// `Σ_k |t_k| c_k²`, `c_k = |α_k| + ΔL_k ω`: the second-order remainder of a step `δ` is
+    /// at least this times `δ²/2` ([`QuasiPoly::reduced_remainder`])
     pub curvature: f64,
+    /// `max_k c_k`
+    pub max_speed: f64,
+    /// `Σ_k |t_k| ΔL_k ω`
+    pub delay_speed: f64,
+}
+
+impl Reduced {
+    /// A bound on [`QuasiPoly::reduced_remainder`] from these sums alone, with no term
+    /// evaluated again: with `g = e^δ − 1 ≥ δ`, `r_k ≤ c_k g`, `e^r − 1 − r ≤ (r²/2) e^r` and
+    /// `e^δ − 1 − δ ≤ (δ²/2) e^δ`, the remainder is at most
+    /// `(g²/2) (e^(g max_k c_k) Σ_k |t_k| c_k² + e^δ Σ_k |t_k| ΔL_k ω)`.
+    pub fn remainder_bound(&self, delta: f64) -> f64 {
+        let g = delta.exp_m1();
+        0.5 * g * g * ((g * self.max_speed).exp() * self.curvature + delta.exp() * self.delay_speed)
+    }
 }
 
 /// A sum of [`Term`]s in canonical form: no zero coefficient, no two terms with the same order
@@ -172,6 +187,8 @@ impl QuasiPoly {
             let speed = t.order.abs() + relative * omega;
             out.size += size;
             out.curvature += size * speed * speed;
+            out.max_speed = out.max_speed.max(speed);
+            out.delay_speed += size * relative * omega;
         }
         out
     }

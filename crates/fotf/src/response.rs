@@ -12,7 +12,7 @@
 use num_complex::Complex64;
 
 use crate::grid::LogGrid;
-use crate::quasi_poly::Reduced;
+use crate::quasi_poly::{QuasiPoly, Reduced};
 use crate::system::Fotf;
 
 /// One point of a frequency response.
@@ -153,10 +153,14 @@ impl Fotf {
             let rest = (to / omega).ln();
             let (half_n, half_d) = (0.5 * n.value.norm(), 0.5 * d.value.norm());
             // |F(ω e^u) − F(ω)| ≤ |dF/d ln ω| δ + remainder(δ) ≤ |F|/2 on both sides
-            let fits = |delta: f64| {
-                n.slope.norm() * delta + num.reduced_remainder(omega, delta) <= half_n
-                    && d.slope.norm() * delta + den.reduced_remainder(omega, delta) <= half_d
+            // (the remainder's cheap bound from the sums first, the terms' own if it fails)
+            let side_fits = |side: &QuasiPoly, r: &Reduced, half: f64, delta: f64| {
+                let linear = r.slope.norm() * delta;
+                linear + r.remainder_bound(delta) <= half
+                    || linear + side.reduced_remainder(omega, delta) <= half
             };
+            let fits =
+                |delta: f64| side_fits(num, &n, half_n, delta) && side_fits(den, &d, half_d, delta);
             // a value within rounding of zero proves nothing
             let provable = half_n > ROUNDING_GUARD * n.size && half_d > ROUNDING_GUARD * d.size;
             steps += 1;
