@@ -304,20 +304,47 @@ fn bad(key: &'static str, value: f64, expected: &'static str) -> TrackerError {
     }
 }
 
-fn positive(key: &'static str, value: f64) -> Result<(), TrackerError> {
-    if value > 0.0 && value.is_finite() {
-        Ok(())
-    } else {
-        Err(bad(key, value, "must be > 0 and finite"))
+/// The range a real parameter must lie in, with the words of its error.
+#[derive(Debug, Clone, Copy)]
+enum Range {
+    /// `> 0` and finite
+    Positive,
+    /// `≥ 0` and finite
+    NonNegative,
+    /// `≤ 0` and finite
+    NonPositive,
+    /// `< 0` and finite
+    Negative,
+    /// in `[0, π]`
+    ZeroToPi,
+}
+
+impl Range {
+    /// `Ok` when `value` is in the range, else the error naming `key` and `value`.
+    fn check(self, key: &'static str, value: f64) -> Result<(), TrackerError> {
+        let (ok, expected) = match self {
+            Range::Positive => (value > 0.0 && value.is_finite(), "must be > 0 and finite"),
+            Range::NonNegative => (value >= 0.0 && value.is_finite(), "must be ≥ 0 and finite"),
+            Range::NonPositive => (value <= 0.0 && value.is_finite(), "must be ≤ 0 and finite"),
+            Range::Negative => (value < 0.0 && value.is_finite(), "must be < 0 and finite"),
+            Range::ZeroToPi => (
+                (0.0..=core::f64::consts::PI).contains(&value),
+                "must be in [0, π]",
+            ),
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(bad(key, value, expected))
+        }
     }
 }
 
-fn non_negative(key: &'static str, value: f64) -> Result<(), TrackerError> {
-    if value >= 0.0 && value.is_finite() {
-        Ok(())
-    } else {
-        Err(bad(key, value, "must be ≥ 0 and finite"))
-    }
+/// Every `(key, value, range)` of `table` in order; the first out of its range is the error.
+fn check_all(table: &[(&'static str, f64, Range)]) -> Result<(), TrackerError> {
+    table
+        .iter()
+        .try_for_each(|&(key, value, range)| range.check(key, value))
 }
 
 /// The largest `cost_power` accepted (a larger power overflows the cost of any trajectory
@@ -339,7 +366,7 @@ fn weight_and_power(
     power_key: &'static str,
     power: u32,
 ) -> Result<(), TrackerError> {
-    non_negative(weight_key, weight)?;
+    Range::NonNegative.check(weight_key, weight)?;
     if (1..=MAX_COST_POWER).contains(&power) {
         Ok(())
     } else {
@@ -381,7 +408,7 @@ impl MppiParams {
                  per control period",
             ));
         }
-        positive("model_dt", self.model_dt)?;
+        Range::Positive.check("model_dt", self.model_dt)?;
         if self.model_dt + 1e-6 < period {
             return Err(bad(
                 "model_dt",
@@ -389,20 +416,18 @@ impl MppiParams {
                 "must not be below the control period tracker.period (Nav2: set it equal)",
             ));
         }
-        positive("temperature", self.temperature)?;
-        non_negative("gamma", self.gamma)?;
-        positive("vx_std", self.vx_std)?;
-        non_negative("wz_std", self.wz_std)?;
-        positive("vx_max", self.vx_max)?;
-        if !(self.vx_min <= 0.0 && self.vx_min.is_finite()) {
-            return Err(bad("vx_min", self.vx_min, "must be ≤ 0 and finite"));
-        }
-        positive("wz_max", self.wz_max)?;
-        positive("ax_max", self.ax_max)?;
-        if !(self.ax_min < 0.0 && self.ax_min.is_finite()) {
-            return Err(bad("ax_min", self.ax_min, "must be < 0 and finite"));
-        }
-        positive("az_max", self.az_max)?;
+        check_all(&[
+            ("temperature", self.temperature, Range::Positive),
+            ("gamma", self.gamma, Range::NonNegative),
+            ("vx_std", self.vx_std, Range::Positive),
+            ("wz_std", self.wz_std, Range::NonNegative),
+            ("vx_max", self.vx_max, Range::Positive),
+            ("vx_min", self.vx_min, Range::NonPositive),
+            ("wz_max", self.wz_max, Range::Positive),
+            ("ax_max", self.ax_max, Range::Positive),
+            ("ax_min", self.ax_min, Range::Negative),
+            ("az_max", self.az_max, Range::Positive),
+        ])?;
         let c = &self.constraint_critic;
         weight_and_power(
             "ConstraintCritic.cost_weight",
@@ -410,54 +435,60 @@ impl MppiParams {
             "ConstraintCritic.cost_power",
             c.cost_power,
         )?;
-        for (prefix, c) in [
-            ("GoalCritic", &self.goal_critic),
-            ("GoalAngleCritic", &self.goal_angle_critic),
-            ("PreferForwardCritic", &self.prefer_forward_critic),
-        ] {
-            let (w, p, t) = match prefix {
-                "GoalCritic" => (
-                    "GoalCritic.cost_weight",
-                    "GoalCritic.cost_power",
-                    "GoalCritic.threshold_to_consider",
-                ),
-                "GoalAngleCritic" => (
-                    "GoalAngleCritic.cost_weight",
-                    "GoalAngleCritic.cost_power",
-                    "GoalAngleCritic.threshold_to_consider",
-                ),
-                _ => (
-                    "PreferForwardCritic.cost_weight",
-                    "PreferForwardCritic.cost_power",
-                    "PreferForwardCritic.threshold_to_consider",
-                ),
-            };
-            weight_and_power(w, c.cost_weight, p, c.cost_power)?;
-            non_negative(t, c.threshold_to_consider)?;
+        // (weight key, power key, threshold key, weight, power, threshold), in order
+        let (goal, angle, forward) = (
+            &self.goal_critic,
+            &self.goal_angle_critic,
+            &self.prefer_forward_critic,
+        );
+        let (follow, align) = (&self.path_follow_critic, &self.path_align_critic);
+        let critics: [(&'static str, &'static str, &'static str, f64, u32, f64); 5] = [
+            (
+                "GoalCritic.cost_weight",
+                "GoalCritic.cost_power",
+                "GoalCritic.threshold_to_consider",
+                goal.cost_weight,
+                goal.cost_power,
+                goal.threshold_to_consider,
+            ),
+            (
+                "GoalAngleCritic.cost_weight",
+                "GoalAngleCritic.cost_power",
+                "GoalAngleCritic.threshold_to_consider",
+                angle.cost_weight,
+                angle.cost_power,
+                angle.threshold_to_consider,
+            ),
+            (
+                "PreferForwardCritic.cost_weight",
+                "PreferForwardCritic.cost_power",
+                "PreferForwardCritic.threshold_to_consider",
+                forward.cost_weight,
+                forward.cost_power,
+                forward.threshold_to_consider,
+            ),
+            (
+                "PathFollowCritic.cost_weight",
+                "PathFollowCritic.cost_power",
+                "PathFollowCritic.threshold_to_consider",
+                follow.cost_weight,
+                follow.cost_power,
+                follow.threshold_to_consider,
+            ),
+            (
+                "PathAlignCritic.cost_weight",
+                "PathAlignCritic.cost_power",
+                "PathAlignCritic.threshold_to_consider",
+                align.cost_weight,
+                align.cost_power,
+                align.threshold_to_consider,
+            ),
+        ];
+        for (w, p, t, weight, power, threshold) in critics {
+            weight_and_power(w, weight, p, power)?;
+            Range::NonNegative.check(t, threshold)?;
         }
-        let f = &self.path_follow_critic;
-        weight_and_power(
-            "PathFollowCritic.cost_weight",
-            f.cost_weight,
-            "PathFollowCritic.cost_power",
-            f.cost_power,
-        )?;
-        non_negative(
-            "PathFollowCritic.threshold_to_consider",
-            f.threshold_to_consider,
-        )?;
-        let a = &self.path_align_critic;
-        weight_and_power(
-            "PathAlignCritic.cost_weight",
-            a.cost_weight,
-            "PathAlignCritic.cost_power",
-            a.cost_power,
-        )?;
-        non_negative(
-            "PathAlignCritic.threshold_to_consider",
-            a.threshold_to_consider,
-        )?;
-        if a.trajectory_point_step == 0 {
+        if align.trajectory_point_step == 0 {
             return Err(bad(
                 "PathAlignCritic.trajectory_point_step",
                 0.0,
@@ -471,17 +502,18 @@ impl MppiParams {
             "PathAngleCritic.cost_power",
             g.cost_power,
         )?;
-        non_negative(
-            "PathAngleCritic.threshold_to_consider",
-            g.threshold_to_consider,
-        )?;
-        if !(g.max_angle_to_furthest >= 0.0 && g.max_angle_to_furthest <= core::f64::consts::PI) {
-            return Err(bad(
+        check_all(&[
+            (
+                "PathAngleCritic.threshold_to_consider",
+                g.threshold_to_consider,
+                Range::NonNegative,
+            ),
+            (
                 "PathAngleCritic.max_angle_to_furthest",
                 g.max_angle_to_furthest,
-                "must be in [0, π]",
-            ));
-        }
+                Range::ZeroToPi,
+            ),
+        ])?;
         if g.mode > 1 {
             return Err(bad(
                 "PathAngleCritic.mode",
