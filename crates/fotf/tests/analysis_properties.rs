@@ -172,12 +172,14 @@ proptest! {
     }
 }
 
-/// A known fault, found by the proptest above on 24 December 2026 and not yet mended: with
-/// terms of different dead times in the numerator (a quasi-polynomial, whose phase oscillates
-/// with period 2π/1.47 ≈ 4.3 rad/s while the grid steps by ~10 rad/s at ω ≈ 400), a phase
-/// crossover is reported at ω ≈ 416.14 where the phase is −91.7°, not −180°. The proptest's
-/// saved case was moved here so that the suite stays reproducible; run it with
-/// `cargo test -p fractrack-fotf --test analysis_properties -- --ignored`.
+/// A fault found by the proptest above on 24 December 2026, now mended: with terms of
+/// different dead times in the numerator (a quasi-polynomial, whose phase oscillates with
+/// period 2π/1.47 ≈ 4.3 rad/s while the grid steps by ~10 rad/s at ω ≈ 400), a phase
+/// crossover was reported at ω ≈ 416.14 where the phase is −91.7°, not −180°: the former
+/// continuation by halving was off by 360° over tiny ranges of ω and Brent converged onto
+/// such an edge. The phase is now walked in proved steps (docs/frequency-analysis.md §1) and
+/// every crossover checked by direct evaluation; this loop has 117 crossovers, as a dense scan
+/// counts.
 #[test]
 fn every_phase_crossover_of_mixed_dead_times_is_one() {
     let num = vec![
@@ -197,4 +199,5 @@ fn every_phase_crossover_of_mixed_dead_times_is_one() {
             c.omega
         );
     }
+    assert_eq!(m.phase_crossovers.len(), 117);
 }
