@@ -33,6 +33,15 @@ pub enum ResultsError {
         /// what is wrong
         message: String,
     },
+    /// A run's `run.mcap` is not a complete run file of fractrack's
+    /// ([`crate::mcap_read`]).
+    #[error("reading {}: {problem}", crate::escape::shown(path))]
+    Mcap {
+        /// the file
+        path: std::path::PathBuf,
+        /// what is wrong
+        problem: String,
+    },
     /// A metric key is unknown.
     #[error(transparent)]
     UnknownMetric(#[from] UnknownMetric),

@@ -18,7 +18,10 @@
 //!
 //! - [`study`]: a study's results as plain data ([`study::StudyResults`]: settings, cells,
 //!   summary and ranking rows, representative runs, every run's status), what the study crate
-//!   hands the report; [`study_dir`] reads a study directory's time series and listed rows.
+//!   hands the report; [`study_dir`] reads a study directory's time series (CSV, Parquet or
+//!   MCAP: [`mcap_read`]) and listed rows.
+//! - [`mcap_layout`]: where each time-series column is in a run's `run.mcap` — the one
+//!   column ↔ (channel, field) table the simulator's MCAP writer and [`mcap_read`] share.
 //!
 //! # Files
 //!
@@ -62,6 +65,8 @@ pub mod gain_warning;
 pub mod limits;
 pub mod lock;
 pub mod manifest;
+pub mod mcap_layout;
+pub mod mcap_read;
 pub mod metric;
 pub mod metrics_json;
 pub mod name;

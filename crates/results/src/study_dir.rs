@@ -1,5 +1,5 @@
-//! Reading a study directory back: a run's time series (`runs/K/timeseries.csv` or
-//! `timeseries.parquet`, the signals a report draws) and the rows of `runs.csv` and
+//! Reading a study directory back: a run's time series (`runs/K/timeseries.csv`,
+//! `timeseries.parquet` or `run.mcap`, the signals a report draws) and the rows of `runs.csv` and
 //! `failures.csv` a report lists (streamed, keeping only those rows).
 
 use std::collections::BTreeMap;
@@ -22,14 +22,18 @@ fn csv_error(path: &Path, message: impl std::fmt::Display) -> ResultsError {
 const FIGURE_SIGNALS: [Signal; 11] = REPORT_SIGNALS;
 
 /// Reads the report's signals ([`REPORT_SIGNALS`]) of `dir/runs/K/timeseries.csv`, or of its
-/// `timeseries.parquet`; `Ok(None)` if the run has neither.
+/// `timeseries.parquet`, or of its `run.mcap` ([`crate::mcap_read`]), the first of them the
+/// run has; `Ok(None)` if it has none.
 pub fn read_series(dir: &Path, run: u64) -> Result<Option<Series>, ResultsError> {
     let run_dir = dir.join("runs").join(run.to_string());
     let path = run_dir.join(TimeseriesFormat::Csv.file_name());
     let file = match File::open(&path) {
         Ok(f) => f,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            return read_parquet(&run_dir.join(TimeseriesFormat::Parquet.file_name()));
+            return match read_parquet(&run_dir.join(TimeseriesFormat::Parquet.file_name()))? {
+                Some(series) => Ok(Some(series)),
+                None => read_run_mcap(&run_dir.join(TimeseriesFormat::Mcap.file_name())),
+            };
         }
         Err(e) => return Err(ResultsError::read(&path, e)),
     };
@@ -130,6 +134,14 @@ fn read_parquet(path: &Path) -> Result<Option<Series>, ResultsError> {
         series = series.with(s, v);
     }
     Ok(Some(series))
+}
+
+/// The report's signals of a `run.mcap`; `Ok(None)` if there is no such file.
+fn read_run_mcap(path: &Path) -> Result<Option<Series>, ResultsError> {
+    if !path.exists() {
+        return Ok(None);
+    }
+    crate::mcap_read::read_mcap(path, &FIGURE_SIGNALS).map(Some)
 }
 
 /// The rows of `runs.csv` of the runs `wanted` (ascending), as text, and the messages of
