@@ -11,7 +11,9 @@
 //! messages' `f64`s, so they equal `timeseries.csv`'s bit for bit.
 //!
 //! Nothing in the file is trusted: a file that is not MCAP, is truncated (no footer or
-//! summary), has a chunk index pointing outside the file, a chunk whose CRC does not match,
+//! summary), has a chunk index pointing outside the file, a chunk larger than
+//! [`MAX_CHUNK_BYTES`] or whose CRC does not match (checked before any record of the chunk is
+//! read, so a damaged length cannot make it allocate),
 //! a message that does not decode as its channel's type, channels of different lengths,
 //! sequence numbers that skip, or a `t` that is not its log time is an error naming the file
 //! and what is wrong — never a panic.
@@ -124,23 +126,35 @@ pub fn read_mcap_bytes(bytes: &[u8], wanted: &[Signal]) -> Result<Series, String
     let mut chunks: Vec<&mcap::records::ChunkIndex> = summary.chunk_indexes.iter().collect();
     chunks.sort_by_key(|c| c.chunk_start_offset);
     for index in chunks {
-        let end = index
-            .chunk_start_offset
-            .checked_add(index.chunk_length)
-            .filter(|&end| end <= bytes.len() as u64 && index.chunk_length >= 9);
-        if end.is_none() {
-            return Err(format!(
-                "a chunk index points outside the file (offset {}, length {}, file {} bytes)",
-                index.chunk_start_offset,
-                index.chunk_length,
-                bytes.len()
-            ));
-        }
-        let messages = summary
-            .stream_chunk(bytes, index)
-            .map_err(|e| format!("the chunk at offset {}: {e}", index.chunk_start_offset))?;
-        for m in messages {
-            let m = m.map_err(|e| format!("the chunk at offset {}: {e}", index.chunk_start_offset))?;
+        let at = |e: &dyn std::fmt::Display| {
+            format!("the chunk at offset {}: {e}", index.chunk_start_offset)
+        };
+        let content = chunk_content(bytes, index).map_err(|e| at(&e))?;
+        let mut rest: &[u8] = &content;
+        while let Some((opcode, body, after)) = next_record(rest).map_err(|e| at(&e))? {
+            rest = after;
+            if opcode != mcap::records::op::MESSAGE {
+                continue;
+            }
+            let Some(header) = message_header(body) else {
+                return Err(at(&format_args!(
+                    "a message record of {} bytes, shorter than its header",
+                    body.len()
+                )));
+            };
+            let Some(channel) = summary.channels.get(&header.channel_id) else {
+                return Err(at(&format_args!(
+                    "a message on channel {}, which the summary does not list",
+                    header.channel_id
+                )));
+            };
+            let m = mcap::Message {
+                channel: std::sync::Arc::clone(channel),
+                sequence: header.sequence,
+                log_time: header.log_time,
+                publish_time: header.publish_time,
+                data: std::borrow::Cow::Borrowed(body.get(MESSAGE_HEADER_LEN..).unwrap_or(&[])),
+            };
             if m.channel.id == signals_channel.id {
                 take_signals(&mut signals, &m)?;
             } else if let Some(slot) = slots.get_mut(&m.channel.id) {
@@ -202,6 +216,110 @@ pub fn read_mcap_bytes(bytes: &[u8], wanted: &[Signal]) -> Result<Series, String
         series = series.with(*c, values);
     }
     Ok(series)
+}
+
+/// The largest chunk read, uncompressed, bytes (64 MiB; the writer's chunks hold about
+/// 1 MiB): a chunk header claiming more is refused before anything is allocated for it.
+pub const MAX_CHUNK_BYTES: u64 = 64 << 20;
+
+/// The bytes of a message record before its data: channel id (u16), sequence (u32), log
+/// and publish times (u64 each), little-endian.
+const MESSAGE_HEADER_LEN: usize = 22;
+
+/// The header of a message record's `body`, or `None` if it is too short.
+fn message_header(body: &[u8]) -> Option<mcap::records::MessageHeader> {
+    let u16_at = |i: usize| body.get(i..i + 2)?.try_into().ok().map(u16::from_le_bytes);
+    let u32_at = |i: usize| body.get(i..i + 4)?.try_into().ok().map(u32::from_le_bytes);
+    let u64_at = |i: usize| body.get(i..i + 8)?.try_into().ok().map(u64::from_le_bytes);
+    Some(mcap::records::MessageHeader {
+        channel_id: u16_at(0)?,
+        sequence: u32_at(2)?,
+        log_time: u64_at(6)?,
+        publish_time: u64_at(14)?,
+    })
+}
+
+/// The first record of `bytes` (an opcode, a u64 length, the body) and what follows it;
+/// `None` at the end.
+fn next_record(bytes: &[u8]) -> Result<Option<(u8, &[u8], &[u8])>, String> {
+    let Some((&opcode, rest)) = bytes.split_first() else {
+        return Ok(None);
+    };
+    let Some((len, rest)) = rest.split_first_chunk::<8>() else {
+        return Err(format!("a record of opcode {opcode:#04x} is cut short"));
+    };
+    let len = u64::from_le_bytes(*len);
+    match usize::try_from(len).ok().filter(|&n| n <= rest.len()) {
+        Some(n) => {
+            let (body, after) = rest.split_at(n);
+            Ok(Some((opcode, body, after)))
+        }
+        None => Err(format!(
+            "a record of opcode {opcode:#04x} claims {len} bytes, of {} left",
+            rest.len()
+        )),
+    }
+}
+
+/// The uncompressed records of the chunk `index` points at: its bounds checked against the
+/// file, its header's against the index and [`MAX_CHUNK_BYTES`], decompressed into at most
+/// the size it declares, and its CRC checked before a record of it is read.
+fn chunk_content(bytes: &[u8], index: &mcap::records::ChunkIndex) -> Result<Vec<u8>, String> {
+    // an opcode byte and a u64 record length before the chunk's body
+    const RECORD_PREFIX: u64 = 9;
+    let start = index.chunk_start_offset.checked_add(RECORD_PREFIX);
+    let end = index.chunk_start_offset.checked_add(index.chunk_length);
+    let body = match (start, end) {
+        (Some(start), Some(end)) if start <= end => usize::try_from(start)
+            .ok()
+            .zip(usize::try_from(end).ok())
+            .and_then(|(a, b)| bytes.get(a..b)),
+        _ => None,
+    };
+    let Some(body) = body else {
+        return Err(format!(
+            "its index points outside the file (length {}, file {} bytes)",
+            index.chunk_length,
+            bytes.len()
+        ));
+    };
+    let (header, data) = match mcap::parse_record(mcap::records::op::CHUNK, body) {
+        Ok(mcap::records::Record::Chunk { header, data }) => (header, data),
+        Ok(_) => return Err("its index points at a record that is not a chunk".to_owned()),
+        Err(e) => return Err(e.to_string()),
+    };
+    if header.uncompressed_size > MAX_CHUNK_BYTES {
+        return Err(format!(
+            "it claims {} bytes uncompressed, more than the {MAX_CHUNK_BYTES} read",
+            header.uncompressed_size
+        ));
+    }
+    if header.uncompressed_size != index.uncompressed_size
+        || header.compression != index.compression
+    {
+        return Err(format!(
+            "its header ({} bytes uncompressed, compression `{}`) is not what the summary's \
+             index says ({} bytes, `{}`)",
+            header.uncompressed_size, header.compression, index.uncompressed_size, index.compression
+        ));
+    }
+    // at most MAX_CHUNK_BYTES, checked above
+    let size = usize::try_from(header.uncompressed_size).unwrap_or(0);
+    let content = match header.compression.as_str() {
+        "" => data.into_owned(),
+        "zstd" => zstd::bulk::decompress(&data, size).map_err(|e| format!("zstd: {e}"))?,
+        other => return Err(format!("compression `{other}`: only zstd is read")),
+    };
+    if content.len() != size {
+        return Err(format!(
+            "it holds {} bytes uncompressed, not the {size} its header says",
+            content.len()
+        ));
+    }
+    if header.uncompressed_crc != 0 && crc32fast::hash(&content) != header.uncompressed_crc {
+        return Err("its CRC does not match its content (the file is damaged)".to_owned());
+    }
+    Ok(content)
 }
 
 /// The ROS 2 type of the messages on `name`, one of the channels carrying columns.

@@ -63,25 +63,9 @@ use crate::scenario::BuiltScenario;
 use crate::scenario::MeasurementKind;
 use crate::signal::value;
 
-/// The topics of a run's MCAP file.
-pub mod topic {
-    /// the controller's measurement
-    pub const ODOM: &str = "/odom";
-    /// the true pose and twist
-    pub const GROUND_TRUTH: &str = "/ground_truth/odom";
-    /// `odom` → `base_link`
-    pub const TF: &str = "/tf";
-    /// the outer loop's command
-    pub const CMD_VEL: &str = "/cmd_vel";
-    /// the wheels
-    pub const JOINT_STATES: &str = "/joint_states";
-    /// the reference pose
-    pub const REFERENCE: &str = "/reference";
-    /// the reference path, once
-    pub const PLAN: &str = "/plan";
-    /// the other time-series columns
-    pub const SIGNALS: &str = "/fractrack/signals";
-}
+// The topics, the column ↔ (channel, field) table and the stamps are the results layer's,
+// shared with the reader of run.mcap (fractrack_results::mcap_read).
+pub use fractrack_results::mcap_layout::{signal_columns, stamp_nanoseconds, topic};
 
 /// The world frame of a run.
 pub const FRAME_ODOM: &str = "odom";
@@ -100,41 +84,6 @@ pub const PROFILE: &str = "ros2";
 /// The zstd level of the chunks (zstd's fastest standard level: the file is written once per
 /// run and the messages' zeros and repeated labels compress well at any level).
 pub const ZSTD_LEVEL: u32 = 1;
-
-/// The columns another channel carries exactly (the tracked point's `x, y` too when it is P0:
-/// [`signal_columns`]).
-const CARRIED_ELSEWHERE: [Signal; 11] = [
-    signal::X_D,
-    signal::Y_D,
-    signal::V,
-    signal::OMEGA,
-    signal::ETA_DOT,
-    signal::V_REF,
-    signal::OMEGA_REF,
-    signal::TAU_R,
-    signal::TAU_L,
-    signal::THETA_DOT_R,
-    signal::THETA_DOT_L,
-];
-
-/// The columns of `/fractrack/signals` for a run whose time series has `series` columns:
-/// those no other channel carries exactly. `x, y` are carried by `/ground_truth/odom` when
-/// the tracked point is P0 (`tracks_p0`), and are here otherwise (the centre of mass).
-pub fn signal_columns(series: &[Signal], tracks_p0: bool) -> Vec<Signal> {
-    series
-        .iter()
-        .filter(|s| !CARRIED_ELSEWHERE.contains(s))
-        .filter(|s| !(tracks_p0 && (**s == signal::X || **s == signal::Y)))
-        .copied()
-        .collect()
-}
-
-/// The log time of a sample at `t` seconds: `round(t · 10⁹)` ns (0 for a time that is not
-/// finite or negative, which a sample's `t = k·dt` never is).
-pub fn stamp_nanoseconds(t: f64) -> u64 {
-    // `as` saturates, and maps NaN to 0
-    (t * 1e9).round() as u64
-}
 
 /// The largest run duration a ROS 2 stamp holds (`int32` seconds), s.
 const MAX_STAMP_SECONDS: f64 = i32::MAX as f64;
