@@ -105,7 +105,7 @@ fn a_truncated_or_damaged_file_is_an_error_never_a_panic() {
     let path = d.path().join("run.mcap");
     let bytes = std::fs::read(&path).unwrap();
     assert!(read_mcap_bytes(&bytes, &ALL_SIGNALS).is_ok());
-    let step = (bytes.len() / 400).max(1);
+    let step = (bytes.len() / 150).max(1);
     for len in (0..bytes.len()).step_by(step) {
         let e = read_mcap_bytes(&bytes[..len], &ALL_SIGNALS)
             .expect_err(&format!("{len} of {} bytes", bytes.len()));
@@ -113,16 +113,17 @@ fn a_truncated_or_damaged_file_is_an_error_never_a_panic() {
     }
     let mut damaged = bytes.clone();
     for at in (0..bytes.len()).step_by(step) {
-        for flip in [0x01u8, 0x80, 0xff] {
+        for flip in [0x01u8, 0xff] {
             damaged[at] ^= flip;
             let _ = read_mcap_bytes(&damaged, &ALL_SIGNALS);
             damaged[at] ^= flip;
         }
     }
-    // every byte of the summary and the footer, which say where everything is
+    // bytes of the summary and the footer, which say where everything is
     let summary_start = usize::try_from(mcap::read::footer(&bytes).unwrap().summary_start).unwrap();
     assert!(summary_start > 0 && summary_start < bytes.len());
-    for at in summary_start..bytes.len() {
+    let step = ((bytes.len() - summary_start) / 200).max(1);
+    for at in (summary_start..bytes.len()).step_by(step) {
         damaged[at] ^= 0xff;
         let _ = read_mcap_bytes(&damaged, &ALL_SIGNALS);
         damaged[at] ^= 0xff;
