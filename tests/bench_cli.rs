@@ -124,3 +124,63 @@ fn an_unknown_name_is_refused_before_anything_is_written() {
     );
     assert!(!out.exists());
 }
+
+/// `--format mcap`: each run is a `run.mcap` (and no `timeseries.csv`) holding every value of
+/// the run's CSV time series, bit for bit, read back by the results layer's reader; the files
+/// are byte-identical on 1 and 2 threads.
+#[test]
+fn bench_runs_in_mcap_read_back_as_their_csv() {
+    use fractrack_results::mcap_read::read_mcap;
+    use fractrack_results::signal::TRACKER_SIGNALS;
+    let dir = tempfile::tempdir().unwrap();
+    let (csv, m1, m2) = (
+        dir.path().join("csv"),
+        dir.path().join("m1"),
+        dir.path().join("m2"),
+    );
+    bench(&csv, "1", &["--no-timing"]);
+    bench(&m1, "1", &["--no-timing", "--format", "mcap"]);
+    bench(&m2, "2", &["--no-timing", "--format", "mcap"]);
+    assert_eq!(read(&csv.join("summary.csv")), read(&m1.join("summary.csv")));
+    for c in ["pure-pursuit", "comp_L0.3"] {
+        let run = Path::new("runs/s_curve/legged").join(c);
+        let file = m1.join(&run).join("run.mcap");
+        assert_eq!(read(&file), read(&m2.join(&run).join("run.mcap")), "{c}");
+        assert!(!m1.join(&run).join("timeseries.csv").exists(), "{c}");
+        for f in ["metrics.json", "scenario.toml"] {
+            assert_eq!(read(&csv.join(&run).join(f)), read(&m1.join(&run).join(f)));
+        }
+        let got = read_mcap(&file, &TRACKER_SIGNALS).unwrap();
+        let text = String::from_utf8(read(&csv.join(&run).join("timeseries.csv"))).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let names: Vec<&str> = got.columns().map(|(s, _)| s.name).collect();
+        assert_eq!(names, header, "{c}: the columns and their order");
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(got.len(), rows.len(), "{c}");
+        assert!(rows.len() > 100, "{c}: {} rows", rows.len());
+        for (j, (sig, values)) in got.columns().enumerate() {
+            for (k, (a, row)) in values.iter().zip(&rows).enumerate() {
+                assert!(
+                    a.to_bits() == row[j].to_bits(),
+                    "{c} row {k} {}: mcap {a:e}, csv {:e}",
+                    sig.name,
+                    row[j]
+                );
+            }
+        }
+        // what Foxglove and rosbag2 look for
+        let bytes = read(&file);
+        let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+        let mut topics: Vec<&str> = summary.channels.values().map(|c| c.topic.as_str()).collect();
+        topics.sort_unstable();
+        assert_eq!(
+            topics,
+            ["/cmd_vel", "/fractrack/signals", "/odom", "/plan", "/tf"]
+        );
+        assert_eq!(summary.attachment_indexes.len(), 1);
+        assert_eq!(summary.metadata_indexes.len(), 1);
+    }
+}

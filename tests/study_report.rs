@@ -463,45 +463,88 @@ controller = ["pid", "fopid"]
     assert!(!html.contains("NaN"));
 }
 
+/// A two-controller study of three replicates in `dir`, its scenario's `timeseries_format`
+/// `format` (none: the default, CSV), run with `extra` arguments; its output directory.
+fn formatted_study(dir: &Path, format: Option<&str>, extra: &[&str]) -> PathBuf {
+    fs::create_dir_all(dir).unwrap();
+    let key = format.map_or(String::new(), |f| format!("timeseries_format = \"{f}\"\n"));
+    let base = BASE.replace(
+        "[simulation]\nduration = 0.3\n",
+        &format!("[simulation]\nduration = 0.3\n{key}"),
+    );
+    fs::write(dir.join("base.toml"), base).unwrap();
+    let file = dir.join("study.toml");
+    fs::write(
+        &file,
+        "[study]\nname = \"fmt\"\nreplicates = 3\ntimeseries = \"representative\"\n\
+         base = \"base.toml\"\n\n[grid]\ncontroller = [\"pid\", \"fuzzy-pid\"]\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let mut args = vec!["study", s(&file), "--out", s(&out)];
+    args.extend_from_slice(extra);
+    ok(&args);
+    out
+}
+
+/// The representative runs' directories of a study's output.
+fn representative_dirs(out: &Path) -> Vec<PathBuf> {
+    let mut dirs: Vec<PathBuf> = fs::read_dir(out.join("runs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    dirs.sort();
+    assert_eq!(dirs.len(), 2, "one representative run per controller");
+    dirs
+}
+
 #[test]
-fn representative_runs_in_parquet_are_drawn_like_csv_ones() {
+fn representative_runs_in_parquet_and_mcap_are_drawn_like_csv_ones() {
     let t = tempfile::tempdir().unwrap();
     let mut drawn = Vec::new();
-    for format in ["csv", "parquet"] {
-        let dir = t.path().join(format);
-        fs::create_dir_all(&dir).unwrap();
-        let base = BASE.replace(
-            "[simulation]\nduration = 0.3\n",
-            &format!("[simulation]\nduration = 0.3\ntimeseries_format = \"{format}\"\n"),
-        );
-        fs::write(dir.join("base.toml"), base).unwrap();
-        let file = dir.join("study.toml");
-        fs::write(
-            &file,
-            "[study]\nname = \"fmt\"\nreplicates = 3\ntimeseries = \"representative\"\n\
-             base = \"base.toml\"\n\n[grid]\ncontroller = [\"pid\", \"fuzzy-pid\"]\n",
-        )
-        .unwrap();
-        let out = dir.join("out");
-        ok(&["study", s(&file), "--out", s(&out)]);
-        let rep = fs::read_dir(out.join("runs"))
-            .unwrap()
-            .map(|e| e.unwrap().path())
-            .next()
-            .unwrap();
-        assert!(
-            rep.join(format!("timeseries.{format}")).is_file(),
-            "{}",
-            rep.display()
-        );
+    for (format, file) in [
+        ("csv", "timeseries.csv"),
+        ("parquet", "timeseries.parquet"),
+        ("mcap", "run.mcap"),
+    ] {
+        let out = formatted_study(&t.path().join(format), Some(format), &[]);
+        for rep in representative_dirs(&out) {
+            assert!(rep.join(file).is_file(), "{}", rep.display());
+        }
+        let html = fs::read_to_string(out.join("report.html")).unwrap();
+        assert!(!html.contains("Without a time series"), "{format}");
+        assert!(!html.contains("No time series of these runs"), "{format}");
         let svg = fs::read(out.join("figures/g0/circle-path.svg")).unwrap();
-        drawn.push(svg);
+        drawn.push((format, svg));
     }
-    // the same samples, read from either format: the same figure
-    assert!(
-        drawn[0] == drawn[1],
-        "the Parquet runs are drawn differently"
-    );
+    // the same samples, read from any format: the same figure
+    for (format, svg) in &drawn[1..] {
+        assert!(*svg == drawn[0].1, "the {format} runs are drawn differently");
+    }
+}
+
+/// `fractrack study … --format mcap`: the representative runs are `run.mcap` files (and
+/// nothing else), and the report draws them as it draws the CSV runs of the same study.
+#[test]
+fn a_study_run_with_format_mcap_reports_its_representative_runs() {
+    let t = tempfile::tempdir().unwrap();
+    let csv = formatted_study(&t.path().join("csv"), None, &[]);
+    let mcap = formatted_study(&t.path().join("mcap"), None, &["--format", "mcap"]);
+    for rep in representative_dirs(&mcap) {
+        assert!(rep.join("run.mcap").is_file(), "{}", rep.display());
+        assert!(!rep.join("timeseries.csv").exists(), "{}", rep.display());
+        let scenario = fs::read_to_string(rep.join("scenario.toml")).unwrap();
+        assert!(scenario.contains("timeseries_format = \"mcap\""), "{scenario}");
+    }
+    let html = fs::read_to_string(mcap.join("report.html")).unwrap();
+    assert!(!html.contains("Without a time series"), "{html}");
+    for fig in ["circle-path.svg", "circle-error.svg", "circle-torque.svg"] {
+        assert!(
+            fs::read(csv.join("figures/g0").join(fig)).unwrap()
+                == fs::read(mcap.join("figures/g0").join(fig)).unwrap(),
+            "{fig} differs between the CSV and the MCAP runs"
+        );
+    }
 }
 
 #[test]

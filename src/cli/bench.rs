@@ -1,4 +1,4 @@
-//! `fractrack bench nav2 [--out DIR] [--format csv|parquet]` (docs/trackers.md §5): Nav2's
+//! `fractrack bench nav2 [--out DIR] [--format csv|parquet|mcap]` (docs/trackers.md §5): Nav2's
 //! closed-loop tracker benchmark — both paths, the four plants, every tracker at its defaults
 //! and RPP in Nav2's six configurations — its summary table on stdout, and in `DIR` the
 //! summary, each run's files, the figures, the per-step compute times and a report that puts
@@ -23,8 +23,8 @@ pub struct Nav2Args {
     /// Output directory.
     #[arg(long, default_value = "bench-nav2")]
     pub out: PathBuf,
-    /// The runs' time-series format: csv (timeseries.csv) or parquet (timeseries.parquet); mcap
-    /// is not written by the benchmark.
+    /// The runs' time-series format: csv (timeseries.csv), parquet (timeseries.parquet) or
+    /// mcap (run.mcap: ROS 2 messages for Foxglove, PlotJuggler, ros2 bag play).
     #[arg(long, default_value = "csv")]
     pub format: TimeseriesFormat,
     /// Only this path (swath, s_curve); repeat for more. Default: both.
@@ -66,14 +66,6 @@ pub fn execute(cmd: BenchCommand) -> anyhow::Result<()> {
     };
     // every name and the format checked before anything is written
     opts.selection.runs()?;
-    if !matches!(
-        opts.format,
-        TimeseriesFormat::Csv | TimeseriesFormat::Parquet
-    ) {
-        anyhow::bail!(fractrack_bench::BenchError::Format {
-            value: opts.format.name()
-        });
-    }
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create output directory {}", args.out.display()))?;
     fractrack_results::manifest::guard(&args.out, args.force);

@@ -15,12 +15,6 @@ pub enum BenchError {
         /// the names there are
         known: String,
     },
-    /// a time-series format the benchmark does not write
-    #[error("--format `{value}`: the benchmark writes its runs as `csv` or `parquet`")]
-    Format {
-        /// the format asked for
-        value: &'static str,
-    },
     /// a run's scenario that does not build (a tracker's defaults out of range, …)
     #[error("run {path}/{plant}/{controller}: {source}")]
     Run {

@@ -118,14 +118,6 @@ fn timing_runs(results: &[RunResult]) -> Vec<&RunResult> {
 pub fn nav2(opts: &BenchOptions, out: &Path) -> Result<BenchOutcome, BenchError> {
     let start = Instant::now();
     let runs = opts.selection.runs()?;
-    if !matches!(
-        opts.format,
-        TimeseriesFormat::Csv | TimeseriesFormat::Parquet
-    ) {
-        return Err(BenchError::Format {
-            value: opts.format.name(),
-        });
-    }
     std::fs::create_dir_all(out).map_err(|source| BenchError::Io {
         path: out.to_owned(),
         source,

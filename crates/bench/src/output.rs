@@ -5,7 +5,7 @@
 //! DIR/timing.csv                         each tracker's per-step compute time (timing)
 //! DIR/report.md                          the report (report)
 //! DIR/figures/<path>-<plant>-{path,cte}.{svg,png}
-//! DIR/runs/<path>/<plant>/<controller>/  timeseries.csv (or .parquet), metrics.json,
+//! DIR/runs/<path>/<plant>/<controller>/  timeseries.csv (or .parquet, or run.mcap), metrics.json,
 //!                                        scenario.toml (`fractrack run` it to reproduce the run)
 //! ```
 //!
@@ -21,6 +21,7 @@ use fractrack_results::parquet::{SCHEMA_NAME, TableWriter, signal_columns};
 use fractrack_results::path_metric::{summary_csv, summary_row};
 use fractrack_results::signal::{self, Series, TRACKER_SIGNALS, TimeseriesFormat};
 use fractrack_results::writer::write_file;
+use fractrack_sim::mcap_tracker::write_tracker_mcap;
 use fractrack_sim::study::{METRICS_FILE, SCENARIO_FILE};
 use fractrack_sim::tracking::output::{metrics_text, series_csv};
 
@@ -77,25 +78,31 @@ fn parquet_bytes(series: &Series) -> std::io::Result<Vec<u8>> {
 pub fn write_run(r: &RunResult, dir: &Path, format: TimeseriesFormat) -> Result<(), BenchError> {
     std::fs::create_dir_all(dir).map_err(io(dir))?;
     let ts = dir.join(format.file_name());
-    let bytes = match format {
-        TimeseriesFormat::Csv => series_csv(&r.output.series).into_bytes(),
-        TimeseriesFormat::Parquet => parquet_bytes(&r.output.series).map_err(io(&ts))?,
-        other => {
-            return Err(BenchError::Format {
-                value: other.name(),
-            });
-        }
-    };
-    write_file(&ts, &bytes)?;
-    let m = dir.join(METRICS_FILE);
-    write_file(&m, metrics_text(&r.built, &r.output).as_bytes())?;
-    let s = dir.join(SCENARIO_FILE);
-    let toml = r.built.filled_toml().map_err(|source| BenchError::Run {
+    let failed = |source| BenchError::Run {
         path: r.run.path.to_owned(),
         plant: r.run.plant.name().to_owned(),
         controller: r.run.controller.name.clone(),
         source: Box::new(source),
-    })?;
+    };
+    let toml = r.built.filled_toml().map_err(failed)?;
+    let metrics = metrics_text(&r.built, &r.output);
+    let bytes = match format {
+        TimeseriesFormat::Csv => series_csv(&r.output.series).into_bytes(),
+        TimeseriesFormat::Parquet => parquet_bytes(&r.output.series).map_err(io(&ts))?,
+        TimeseriesFormat::Mcap => write_tracker_mcap(
+            std::io::Cursor::new(Vec::new()),
+            &r.built,
+            &r.output.series,
+            &toml,
+            &metrics,
+        )
+        .map_err(failed)?
+        .into_inner(),
+    };
+    write_file(&ts, &bytes)?;
+    let m = dir.join(METRICS_FILE);
+    write_file(&m, metrics.as_bytes())?;
+    let s = dir.join(SCENARIO_FILE);
     write_file(&s, toml.as_bytes())?;
     Ok(())
 }

@@ -18,6 +18,18 @@
 //! | `tau_l`, `tau_r` | `/joint_states` | `effort[0]`, `effort[1]` |
 //! | `theta_dot_l`, `theta_dot_r` | `/joint_states` | `velocity[0]`, `velocity[1]` |
 //! | everything else | `/fractrack/signals` | the entry labelled with the column's name |
+//!
+//! A tracker run on the lagged unicycle (`fractrack bench nav2 --format mcap`, its time
+//! series `t,x,y,yaw,v,w,cmd_v,cmd_w,cte`) has no plant beyond its pose and measured twist:
+//! its file holds `/odom`, `/tf`, `/cmd_vel`, `/plan` (the tracker's polyline) and
+//! `/fractrack/signals` ([`TRACKER_CARRIED`]):
+//!
+//! | column | topic | field |
+//! |---|---|---|
+//! | `x`, `y` | `/odom` | `pose.pose.position.x`, `.y` |
+//! | `v`, `w` (measured) | `/odom` | `twist.twist.linear.x`, `angular.z` |
+//! | `cmd_v`, `cmd_w` | `/cmd_vel` | `twist.linear.x`, `twist.angular.z` |
+//! | `t`, `yaw`, `cte` | `/fractrack/signals` | by label |
 
 use fractrack_ros2msg::geometry_msgs::{PoseStamped, TwistStamped};
 use fractrack_ros2msg::nav_msgs::Odometry;
@@ -48,6 +60,14 @@ pub mod topic {
 /// A field of a standard message that carries a time-series column exactly.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Field {
+    /// `/odom` `pose.pose.position.x` (a tracker run's position), m
+    OdomX,
+    /// `/odom` `pose.pose.position.y`, m
+    OdomY,
+    /// `/odom` `twist.twist.linear.x` (a tracker run's measured speed), m/s
+    OdomV,
+    /// `/odom` `twist.twist.angular.z` (a tracker run's measured yaw rate), rad/s
+    OdomOmega,
     /// `/ground_truth/odom` `pose.pose.position.x`, m
     TruthX,
     /// `/ground_truth/odom` `pose.pose.position.y`, m
@@ -79,7 +99,7 @@ pub enum Field {
 /// A message holding [`Field`]s, decoded.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Carrier {
-    /// `/ground_truth/odom`
+    /// `/ground_truth/odom` or `/odom`
     Odometry(Odometry),
     /// `/reference`
     Pose(PoseStamped),
@@ -93,6 +113,7 @@ impl Field {
     /// The topic of the message holding it.
     pub const fn topic(self) -> &'static str {
         match self {
+            Self::OdomX | Self::OdomY | Self::OdomV | Self::OdomOmega => topic::ODOM,
             Self::TruthX | Self::TruthY | Self::TruthV | Self::TruthLateral | Self::TruthOmega => {
                 topic::GROUND_TRUTH
             }
@@ -107,7 +128,10 @@ impl Field {
     /// The field's path in its message, as ROS 2 tools name it.
     pub const fn path(self) -> &'static str {
         match self {
-            Self::TruthX => "pose.pose.position.x",
+            Self::OdomX | Self::TruthX => "pose.pose.position.x",
+            Self::OdomY => "pose.pose.position.y",
+            Self::OdomV => "twist.twist.linear.x",
+            Self::OdomOmega => "twist.twist.angular.z",
             Self::TruthY => "pose.pose.position.y",
             Self::TruthV => "twist.twist.linear.x",
             Self::TruthLateral => "twist.twist.linear.y",
@@ -127,7 +151,10 @@ impl Field {
     /// is a joint state with fewer than two entries in the array.
     pub fn of(self, message: &Carrier) -> Option<f64> {
         match (self, message) {
-            (Self::TruthX, Carrier::Odometry(o)) => Some(o.pose.pose.position.x),
+            (Self::OdomX | Self::TruthX, Carrier::Odometry(o)) => Some(o.pose.pose.position.x),
+            (Self::OdomY, Carrier::Odometry(o)) => Some(o.pose.pose.position.y),
+            (Self::OdomV, Carrier::Odometry(o)) => Some(o.twist.twist.linear.x),
+            (Self::OdomOmega, Carrier::Odometry(o)) => Some(o.twist.twist.angular.z),
             (Self::TruthY, Carrier::Odometry(o)) => Some(o.pose.pose.position.y),
             (Self::TruthV, Carrier::Odometry(o)) => Some(o.twist.twist.linear.x),
             (Self::TruthLateral, Carrier::Odometry(o)) => Some(o.twist.twist.linear.y),
@@ -191,21 +218,83 @@ pub const CARRIED: [Carried; 13] = [
     carried(signal::THETA_DOT_R, Field::VelocityRight),
 ];
 
-/// The field carrying `column` in a run whose tracked point is P0 (`tracks_p0`) or not;
-/// `None` when the column is in `/fractrack/signals`.
-pub fn carrier_of(column: &Signal, tracks_p0: bool) -> Option<Field> {
-    CARRIED
-        .iter()
-        .find(|c| c.signal == *column && (tracks_p0 || !c.only_p0))
-        .map(|c| c.field)
+/// The columns of a tracker run the standard messages carry exactly (the second table of
+/// the [module docs](self)).
+pub const TRACKER_CARRIED: [Carried; 6] = [
+    carried(signal::X, Field::OdomX),
+    carried(signal::Y, Field::OdomY),
+    carried(signal::V_MEASURED, Field::OdomV),
+    carried(signal::W_MEASURED, Field::OdomOmega),
+    carried(signal::CMD_V, Field::CommandV),
+    carried(signal::CMD_W, Field::CommandOmega),
+];
+
+/// What kind of run a file holds, which fixes its columns and where they are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RunKind {
+    /// the full robot under a controller (the file has `/ground_truth/odom` and `/cmd_vel`)
+    ClosedLoop,
+    /// the full robot under fixed torques (`/ground_truth/odom`, no `/cmd_vel`)
+    OpenLoop,
+    /// a tracker on the lagged unicycle (`/cmd_vel`, no `/ground_truth/odom`)
+    Tracker,
 }
 
-/// The columns of `/fractrack/signals` for a run whose time series has `series` columns:
-/// those no standard message carries exactly ([`carrier_of`]), in the series' order.
+impl RunKind {
+    /// The kind of a file with (`truth`) or without `/ground_truth/odom` and with (`command`)
+    /// or without `/cmd_vel`; `None` for a file with neither.
+    pub fn of_channels(truth: bool, command: bool) -> Option<Self> {
+        match (truth, command) {
+            (true, true) => Some(Self::ClosedLoop),
+            (true, false) => Some(Self::OpenLoop),
+            (false, true) => Some(Self::Tracker),
+            (false, false) => None,
+        }
+    }
+
+    /// The run's time-series columns, in order.
+    pub fn columns(self) -> &'static [Signal] {
+        match self {
+            Self::ClosedLoop => &signal::CLOSED_LOOP_SIGNALS,
+            Self::OpenLoop => &signal::OPEN_LOOP_SIGNALS,
+            Self::Tracker => &signal::TRACKER_SIGNALS,
+        }
+    }
+
+    /// The columns its standard messages carry exactly.
+    pub fn carried(self) -> &'static [Carried] {
+        match self {
+            Self::ClosedLoop | Self::OpenLoop => &CARRIED,
+            Self::Tracker => &TRACKER_CARRIED,
+        }
+    }
+
+    /// The field carrying `column` in a run of this kind whose tracked point is P0
+    /// (`tracks_p0`) or not; `None` when the column is in `/fractrack/signals`.
+    pub fn carrier_of(self, column: &Signal, tracks_p0: bool) -> Option<Field> {
+        self.carried()
+            .iter()
+            .find(|c| c.signal == *column && (tracks_p0 || !c.only_p0))
+            .map(|c| c.field)
+    }
+
+    /// The columns of `/fractrack/signals` of a run of this kind: those no standard message
+    /// carries exactly ([`Self::carrier_of`]), in the run's column order.
+    pub fn signal_columns(self, tracks_p0: bool) -> Vec<Signal> {
+        self.columns()
+            .iter()
+            .filter(|s| self.carrier_of(s, tracks_p0).is_none())
+            .copied()
+            .collect()
+    }
+}
+
+/// The columns of `/fractrack/signals` for a run of the full robot whose time series has
+/// `series` columns: those no standard message carries exactly, in the series' order.
 pub fn signal_columns(series: &[Signal], tracks_p0: bool) -> Vec<Signal> {
     series
         .iter()
-        .filter(|s| carrier_of(s, tracks_p0).is_none())
+        .filter(|s| RunKind::ClosedLoop.carrier_of(s, tracks_p0).is_none())
         .copied()
         .collect()
 }
@@ -218,13 +307,17 @@ pub fn stamp_nanoseconds(t: f64) -> u64 {
     (t * 1e9).round() as u64
 }
 
-/// The time-series columns of a run: closed loop (the file has `/cmd_vel`) or open loop.
-pub fn run_columns(closed_loop: bool) -> &'static [Signal] {
-    if closed_loop {
-        &signal::CLOSED_LOOP_SIGNALS
-    } else {
-        &signal::OPEN_LOOP_SIGNALS
-    }
+/// The QoS rosbag2 records for a channel (`offered_qos_profiles`, in rosbag2's YAML with the
+/// numeric policies every version reads): reliable, keep last `depth`, volatile or transient
+/// local (the plan, sent once), durations unspecified.
+pub fn offered_qos(transient_local: bool) -> String {
+    let (depth, durability) = if transient_local { (1, 1) } else { (10, 2) };
+    format!(
+        "- history: 1\n  depth: {depth}\n  reliability: 1\n  durability: {durability}\n  \
+         deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n    sec: 0\n    nsec: 0\n  \
+         liveliness: 1\n  liveliness_lease_duration:\n    sec: 0\n    nsec: 0\n  \
+         avoid_ros_namespace_conventions: false"
+    )
 }
 
 #[cfg(test)]
@@ -249,6 +342,28 @@ mod tests {
             names(&signal_columns(&signal::OPEN_LOOP_SIGNALS, true)),
             "t,x_com,y_com,phi,sigma_r,sigma_l"
         );
+        assert_eq!(
+            names(&RunKind::ClosedLoop.signal_columns(true)),
+            names(&signal_columns(&signal::CLOSED_LOOP_SIGNALS, true))
+        );
+        assert_eq!(names(&RunKind::Tracker.signal_columns(true)), "t,yaw,cte");
+    }
+
+    #[test]
+    fn the_kind_of_a_run_is_told_by_its_channels() {
+        assert_eq!(RunKind::of_channels(true, true), Some(RunKind::ClosedLoop));
+        assert_eq!(RunKind::of_channels(true, false), Some(RunKind::OpenLoop));
+        assert_eq!(RunKind::of_channels(false, true), Some(RunKind::Tracker));
+        assert_eq!(RunKind::of_channels(false, false), None);
+        for c in TRACKER_CARRIED {
+            assert!(signal::TRACKER_SIGNALS.contains(&c.signal), "{c:?}");
+        }
+    }
+
+    #[test]
+    fn the_qos_is_rosbag2s_yaml() {
+        assert!(offered_qos(false).contains("depth: 10\n  reliability: 1\n  durability: 2"));
+        assert!(offered_qos(true).contains("depth: 1\n  reliability: 1\n  durability: 1"));
     }
 
     #[test]

@@ -28,14 +28,16 @@ use fractrack_ros2msg::std_msgs::Float64MultiArray;
 use fractrack_ros2msg::{Message, decode_cdr};
 
 use crate::error::ResultsError;
-use crate::mcap_layout::{Carrier, Field, carrier_of, run_columns, stamp_nanoseconds, topic};
+use crate::mcap_layout::{Carrier, Field, RunKind, stamp_nanoseconds, topic};
 use crate::signal::{Series, Signal, T};
 
 /// The message encoding of every channel of a run's file.
 const CDR: &str = "cdr";
 
 /// The columns `wanted` that the run of `path` has (all of them when `wanted` holds every
-/// signal), in the run's column order, read from its `run.mcap`.
+/// signal), in the run's column order, read from its `run.mcap` — a run of the full robot
+/// (closed or open loop) or a tracker run on the lagged unicycle
+/// ([`RunKind`](crate::mcap_layout::RunKind), told by the file's channels).
 ///
 /// # Errors
 /// [`ResultsError::Read`] if the file cannot be read, [`ResultsError::Mcap`] naming the file
@@ -89,8 +91,18 @@ pub fn read_mcap_bytes(bytes: &[u8], wanted: &[Signal]) -> Result<Series, String
         ));
     };
     check_channel(signals_channel, Float64MultiArray::TYPE_NAME)?;
-    let closed = channel(topic::CMD_VEL).is_some();
-    let columns: Vec<Signal> = run_columns(closed)
+    let Some(kind) = RunKind::of_channels(
+        channel(topic::GROUND_TRUTH).is_some(),
+        channel(topic::CMD_VEL).is_some(),
+    ) else {
+        return Err(format!(
+            "neither {} nor {}: not a run file of fractrack's",
+            topic::GROUND_TRUTH,
+            topic::CMD_VEL
+        ));
+    };
+    let columns: Vec<Signal> = kind
+        .columns()
         .iter()
         .filter(|s| wanted.contains(s))
         .copied()
@@ -99,7 +111,7 @@ pub fn read_mcap_bytes(bytes: &[u8], wanted: &[Signal]) -> Result<Series, String
     // the labels of /fractrack/signals say which, once read)
     let mut slots: BTreeMap<u16, Slot> = BTreeMap::new();
     for c in &columns {
-        let Some(field) = carrier_of(c, true) else {
+        let Some(field) = kind.carrier_of(c, true) else {
             continue;
         };
         let Some(ch) = channel(field.topic()) else {
@@ -194,7 +206,7 @@ pub fn read_mcap_bytes(bytes: &[u8], wanted: &[Signal]) -> Result<Series, String
     let tracks_p0 = !labels.iter().any(|l| l == crate::signal::X.name);
     let mut series = Series::new(&[]);
     for c in &columns {
-        let values = match carrier_of(c, tracks_p0) {
+        let values = match kind.carrier_of(c, tracks_p0) {
             Some(field) => slots
                 .values_mut()
                 .flat_map(|s| s.fields.iter_mut())
@@ -325,7 +337,7 @@ fn chunk_content(bytes: &[u8], index: &mcap::records::ChunkIndex) -> Result<Vec<
 /// The ROS 2 type of the messages on `name`, one of the channels carrying columns.
 fn type_name(name: &str) -> &'static str {
     match name {
-        topic::GROUND_TRUTH => Odometry::TYPE_NAME,
+        topic::GROUND_TRUTH | topic::ODOM => Odometry::TYPE_NAME,
         topic::REFERENCE => PoseStamped::TYPE_NAME,
         topic::CMD_VEL => TwistStamped::TYPE_NAME,
         topic::JOINT_STATES => JointState::TYPE_NAME,
@@ -430,7 +442,7 @@ fn take_signals(s: &mut Signals, m: &mcap::Message<'_>) -> Result<(), String> {
 fn take_fields(slot: &mut Slot, m: &mcap::Message<'_>) -> Result<(), String> {
     check_sequence(m, slot.count)?;
     let message = match slot.topic {
-        topic::GROUND_TRUTH => Carrier::Odometry(decode(m, slot.count)?),
+        topic::GROUND_TRUTH | topic::ODOM => Carrier::Odometry(decode(m, slot.count)?),
         topic::REFERENCE => Carrier::Pose(decode(m, slot.count)?),
         topic::CMD_VEL => Carrier::Twist(decode(m, slot.count)?),
         _ => Carrier::Joints(decode(m, slot.count)?),

@@ -125,18 +125,8 @@ fn twist(v: f64, lateral: f64, omega: f64) -> Twist {
     }
 }
 
-/// The QoS rosbag2 records for a channel (`offered_qos_profiles`, in rosbag2's YAML with the
-/// numeric policies every version reads): reliable, keep last `depth`, volatile or transient
-/// local (the plan, sent once), durations unspecified.
-fn qos(transient_local: bool) -> String {
-    let (depth, durability) = if transient_local { (1, 1) } else { (10, 2) };
-    format!(
-        "- history: 1\n  depth: {depth}\n  reliability: 1\n  durability: {durability}\n  \
-         deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n    sec: 0\n    nsec: 0\n  \
-         liveliness: 1\n  liveliness_lease_duration:\n    sec: 0\n    nsec: 0\n  \
-         avoid_ros_namespace_conventions: false"
-    )
-}
+// The QoS rosbag2 records for a channel, shared with the tracker runs' files.
+use fractrack_results::mcap_layout::offered_qos as qos;
 
 /// The channel ids of a run's file.
 #[derive(Debug, Clone, Copy)]

@@ -156,3 +156,36 @@ fn a_damaged_chunk_is_an_error_naming_the_chunk() {
         "{e}"
     );
 }
+
+/// A study directory's run with only a `run.mcap` is read as its CSV twin would be (the
+/// report's signals); a truncated one is an error naming the file, not a missing run.
+#[test]
+fn a_study_directory_run_is_read_from_its_mcap() {
+    use fractrack_results::study_dir::read_series;
+    let csv = run(CIRCLE, TimeseriesFormat::Csv);
+    let mcap = run(CIRCLE, TimeseriesFormat::Mcap);
+    let study = tempfile::tempdir().unwrap();
+    let runs = study.path().join("runs");
+    for (k, from) in [(0, csv.path()), (1, mcap.path())] {
+        let to = runs.join(k.to_string());
+        std::fs::create_dir_all(&to).unwrap();
+        for f in ["timeseries.csv", "run.mcap"] {
+            if from.join(f).is_file() {
+                std::fs::copy(from.join(f), to.join(f)).unwrap();
+            }
+        }
+    }
+    let from_csv = read_series(study.path(), 0).unwrap().unwrap();
+    let from_mcap = read_series(study.path(), 1).unwrap().unwrap();
+    assert_same(&from_mcap, &from_csv);
+    assert_eq!(from_mcap.columns().count(), REPORT_SIGNALS.len());
+    assert!(read_series(study.path(), 2).unwrap().is_none());
+    let file = runs.join("1").join("run.mcap");
+    let bytes = std::fs::read(&file).unwrap();
+    std::fs::write(&file, &bytes[..bytes.len() - 100]).unwrap();
+    let e = read_series(study.path(), 1).unwrap_err().to_string();
+    assert!(
+        e.contains(&file.display().to_string()) && e.contains("not a complete MCAP file"),
+        "{e}"
+    );
+}
