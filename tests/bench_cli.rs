@@ -141,7 +141,10 @@ fn bench_runs_in_mcap_read_back_as_their_csv() {
     bench(&csv, "1", &["--no-timing"]);
     bench(&m1, "1", &["--no-timing", "--format", "mcap"]);
     bench(&m2, "2", &["--no-timing", "--format", "mcap"]);
-    assert_eq!(read(&csv.join("summary.csv")), read(&m1.join("summary.csv")));
+    assert_eq!(
+        read(&csv.join("summary.csv")),
+        read(&m1.join("summary.csv"))
+    );
     for c in ["pure-pursuit", "comp_L0.3"] {
         let run = Path::new("runs/s_curve/legged").join(c);
         let file = m1.join(&run).join("run.mcap");
@@ -174,7 +177,11 @@ fn bench_runs_in_mcap_read_back_as_their_csv() {
         // what Foxglove and rosbag2 look for
         let bytes = read(&file);
         let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
-        let mut topics: Vec<&str> = summary.channels.values().map(|c| c.topic.as_str()).collect();
+        let mut topics: Vec<&str> = summary
+            .channels
+            .values()
+            .map(|c| c.topic.as_str())
+            .collect();
         topics.sort_unstable();
         assert_eq!(
             topics,

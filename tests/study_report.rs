@@ -519,7 +519,10 @@ fn representative_runs_in_parquet_and_mcap_are_drawn_like_csv_ones() {
     }
     // the same samples, read from any format: the same figure
     for (format, svg) in &drawn[1..] {
-        assert!(*svg == drawn[0].1, "the {format} runs are drawn differently");
+        assert!(
+            *svg == drawn[0].1,
+            "the {format} runs are drawn differently"
+        );
     }
 }
 
@@ -534,7 +537,10 @@ fn a_study_run_with_format_mcap_reports_its_representative_runs() {
         assert!(rep.join("run.mcap").is_file(), "{}", rep.display());
         assert!(!rep.join("timeseries.csv").exists(), "{}", rep.display());
         let scenario = fs::read_to_string(rep.join("scenario.toml")).unwrap();
-        assert!(scenario.contains("timeseries_format = \"mcap\""), "{scenario}");
+        assert!(
+            scenario.contains("timeseries_format = \"mcap\""),
+            "{scenario}"
+        );
     }
     let html = fs::read_to_string(mcap.join("report.html")).unwrap();
     assert!(!html.contains("Without a time series"), "{html}");

@@ -99,8 +99,8 @@ pub enum Field {
 /// A message holding [`Field`]s, decoded.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Carrier {
-    /// `/ground_truth/odom` or `/odom`
-    Odometry(Odometry),
+    /// `/ground_truth/odom` or `/odom` (boxed: an odometry holds two covariance matrices)
+    Odometry(Box<Odometry>),
     /// `/reference`
     Pose(PoseStamped),
     /// `/cmd_vel`
@@ -370,11 +370,7 @@ mod tests {
     fn every_carried_column_is_a_closed_loop_column_once() {
         for (i, c) in CARRIED.iter().enumerate() {
             assert!(signal::CLOSED_LOOP_SIGNALS.contains(&c.signal), "{:?}", c);
-            assert!(
-                CARRIED[..i].iter().all(|d| d.signal != c.signal),
-                "{:?}",
-                c
-            );
+            assert!(CARRIED[..i].iter().all(|d| d.signal != c.signal), "{:?}", c);
             assert!(c.field.path().contains('.') || c.field.path().contains('['));
         }
     }
@@ -384,7 +380,7 @@ mod tests {
         let mut o = Odometry::default();
         o.pose.pose.position.x = 1.5;
         o.twist.twist.angular.z = -0.25;
-        let o = Carrier::Odometry(o);
+        let o = Carrier::Odometry(Box::new(o));
         assert_eq!(Field::TruthX.of(&o), Some(1.5));
         assert_eq!(Field::TruthOmega.of(&o), Some(-0.25));
         assert_eq!(Field::CommandV.of(&o), None);

@@ -73,9 +73,11 @@ pub fn read_mcap_bytes(bytes: &[u8], wanted: &[Signal]) -> Result<Series, String
     let summary = match mcap::Summary::read(bytes) {
         Ok(Some(s)) => s,
         Ok(None) => {
-            return Err("the file has no summary section (a run's file always ends with one: \
+            return Err(
+                "the file has no summary section (a run's file always ends with one: \
                         was it written to the end?)"
-                .to_owned());
+                    .to_owned(),
+            );
         }
         Err(e) => {
             return Err(format!(
@@ -190,7 +192,10 @@ pub fn read_mcap_bytes(bytes: &[u8], wanted: &[Signal]) -> Result<Series, String
         }
     }
     let Some(labels) = signals.labels else {
-        return Err(format!("no message on {}: the run has no samples", topic::SIGNALS));
+        return Err(format!(
+            "no message on {}: the run has no samples",
+            topic::SIGNALS
+        ));
     };
     for slot in slots.values() {
         if slot.count != signals.count {
@@ -251,9 +256,12 @@ fn message_header(body: &[u8]) -> Option<mcap::records::MessageHeader> {
     })
 }
 
+/// A record of a chunk: its opcode, its body, and the bytes after it.
+type Record<'a> = (u8, &'a [u8], &'a [u8]);
+
 /// The first record of `bytes` (an opcode, a u64 length, the body) and what follows it;
 /// `None` at the end.
-fn next_record(bytes: &[u8]) -> Result<Option<(u8, &[u8], &[u8])>, String> {
+fn next_record(bytes: &[u8]) -> Result<Option<Record<'_>>, String> {
     let Some((&opcode, rest)) = bytes.split_first() else {
         return Ok(None);
     };
@@ -312,7 +320,10 @@ fn chunk_content(bytes: &[u8], index: &mcap::records::ChunkIndex) -> Result<Vec<
         return Err(format!(
             "its header ({} bytes uncompressed, compression `{}`) is not what the summary's \
              index says ({} bytes, `{}`)",
-            header.uncompressed_size, header.compression, index.uncompressed_size, index.compression
+            header.uncompressed_size,
+            header.compression,
+            index.uncompressed_size,
+            index.compression
         ));
     }
     // at most MAX_CHUNK_BYTES, checked above
@@ -442,7 +453,7 @@ fn take_signals(s: &mut Signals, m: &mcap::Message<'_>) -> Result<(), String> {
 fn take_fields(slot: &mut Slot, m: &mcap::Message<'_>) -> Result<(), String> {
     check_sequence(m, slot.count)?;
     let message = match slot.topic {
-        topic::GROUND_TRUTH | topic::ODOM => Carrier::Odometry(decode(m, slot.count)?),
+        topic::GROUND_TRUTH | topic::ODOM => Carrier::Odometry(Box::new(decode(m, slot.count)?)),
         topic::REFERENCE => Carrier::Pose(decode(m, slot.count)?),
         topic::CMD_VEL => Carrier::Twist(decode(m, slot.count)?),
         _ => Carrier::Joints(decode(m, slot.count)?),

@@ -28,8 +28,7 @@ use fractrack_results::mcap_layout::{RunKind, offered_qos, stamp_nanoseconds, to
 use fractrack_results::signal::{self, Series, Signal};
 use fractrack_ros2msg::builtin_interfaces::Time;
 use fractrack_ros2msg::geometry_msgs::{
-    Point, Pose, PoseStamped, Quaternion, Transform, TransformStamped, Twist, TwistStamped,
-    Vector3,
+    Point, Pose, PoseStamped, Quaternion, Transform, TransformStamped, Twist, TwistStamped, Vector3,
 };
 use fractrack_ros2msg::nav_msgs::{Odometry, Path};
 use fractrack_ros2msg::std_msgs::{Float64MultiArray, Header, MultiArrayDimension};
@@ -119,7 +118,7 @@ pub fn write_tracker_mcap<W: Write + Seek>(
     let labelled = kind.signal_columns(true);
     let labelled_values: Vec<&[f64]> = labelled
         .iter()
-        .map(|s| column(s))
+        .map(column)
         .collect::<Result<_, _>>()?;
 
     let options = mcap::WriteOptions::new()
