@@ -141,3 +141,53 @@ fn paper_writes_every_run_as_mcap() {
     assert_eq!(files, 20);
     assert!(out.join("report.html").is_file());
 }
+
+/// `fractrack run --format mcap` of a lagged-unicycle scenario: `run.mcap` (docs/interop.md
+/// §1.6) instead of `timeseries.csv`, every value of the CSV run's time series read back bit
+/// for bit, the same `metrics.json`; its filled-in scenario says mcap and re-runs to the same
+/// bytes; a run in CSV into the same directory removes the MCAP file.
+#[test]
+fn a_tracker_run_writes_run_mcap_holding_its_csv_values() {
+    use fractrack_results::mcap_read::read_mcap;
+    use fractrack_results::signal::TRACKER_SIGNALS;
+    let t = tempfile::tempdir().unwrap();
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios/trackers/s-curve-lyapunov-legged.toml");
+    let (csv, out) = (t.path().join("csv"), t.path().join("mcap"));
+    ok(&["run", s(&scenario), "--out", s(&csv)]);
+    ok(&["run", s(&scenario), "--format", "mcap", "--out", s(&out)]);
+    assert!(!out.join("timeseries.csv").exists());
+    assert_eq!(
+        fs::read(csv.join("metrics.json")).unwrap(),
+        fs::read(out.join("metrics.json")).unwrap()
+    );
+    let bytes = fs::read(out.join("run.mcap")).unwrap();
+    assert_eq!(
+        topics(&bytes),
+        ["/cmd_vel", "/fractrack/signals", "/odom", "/plan", "/tf"]
+    );
+    let got = read_mcap(&out.join("run.mcap"), &TRACKER_SIGNALS).unwrap();
+    let text = fs::read_to_string(csv.join("timeseries.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(
+        got.columns().map(|(c, _)| c.name).collect::<Vec<_>>(),
+        header
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(got.len(), rows.len());
+    for (j, (sig, values)) in got.columns().enumerate() {
+        for (k, v) in values.iter().enumerate() {
+            assert!(v.to_bits() == rows[k][j].to_bits(), "row {k} {}", sig.name);
+        }
+    }
+    let filled = fs::read_to_string(out.join("scenario.toml")).unwrap();
+    assert!(filled.contains("timeseries_format = \"mcap\""), "{filled}");
+    let again = t.path().join("again");
+    ok(&["run", s(&out.join("scenario.toml")), "--out", s(&again)]);
+    assert!(fs::read(again.join("run.mcap")).unwrap() == bytes);
+    ok(&["run", s(&scenario), "--format", "csv", "--out", s(&out)]);
+    assert!(out.join("timeseries.csv").is_file() && !out.join("run.mcap").exists());
+}

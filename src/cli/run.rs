@@ -33,6 +33,7 @@ use std::sync::atomic::AtomicBool;
 
 use anyhow::Context;
 use fractrack_report as report;
+use fractrack_results::signal::TimeseriesFormat;
 use fractrack_sim::SimError;
 use fractrack_sim::observer::{Observer, ObserverMode};
 use fractrack_sim::run::{ControlPolicy, Sample};
@@ -133,7 +134,8 @@ pub fn execute_with(
 }
 
 /// `fractrack run` of a lagged-unicycle scenario (docs/trackers.md §6): its tracker run,
-/// validated before anything is written, into `timeseries.csv`, `metrics.json` (the §3
+/// validated before anything is written, into `timeseries.csv` (or `run.mcap` with
+/// `--format mcap`, docs/interop.md §1.6), `metrics.json` (the §3
 /// metrics as top-level keys) and `scenario.toml`; the summary row on stdout. A run that a
 /// tracker fault ended writes what it computed and exits with the fault and its time.
 fn run_tracker(args: &RunArgs, scenario: &Scenario) -> anyhow::Result<()> {
@@ -146,8 +148,19 @@ fn run_tracker(args: &RunArgs, scenario: &Scenario) -> anyhow::Result<()> {
     fractrack_results::manifest::guard(&args.out, args.force);
     let lock = fractrack_results::lock::DirLock::acquire(&args.out)?;
     let what = args.scenario.display().to_string();
+    let mcap = scenario.simulation.timeseries_format == TimeseriesFormat::Mcap;
     let result = built.execute().and_then(|out| {
-        fractrack_sim::tracking::output::write_run(&built, &out, &args.out).map(|f| (out, f))
+        if mcap {
+            fractrack_sim::mcap_tracker::write_run_mcap(&built, &out, &args.out)
+        } else {
+            fractrack_sim::tracking::output::write_run(&built, &out, &args.out).and_then(|f| {
+                // an earlier run.mcap of fractrack's goes, as a run in another format does
+                let earlier = args.out.join(TimeseriesFormat::Mcap.file_name());
+                fractrack_results::manifest::remove_if_ours(&earlier)?;
+                Ok(f)
+            })
+        }
+        .map(|f| (out, f))
     });
     drop(lock);
     let (out, files) = match result {

@@ -116,10 +116,7 @@ pub fn write_tracker_mcap<W: Write + Seek>(
     let (v, w) = (column(&signal::V_MEASURED)?, column(&signal::W_MEASURED)?);
     let (cmd_v, cmd_w) = (column(&signal::CMD_V)?, column(&signal::CMD_W)?);
     let labelled = kind.signal_columns(true);
-    let labelled_values: Vec<&[f64]> = labelled
-        .iter()
-        .map(column)
-        .collect::<Result<_, _>>()?;
+    let labelled_values: Vec<&[f64]> = labelled.iter().map(column).collect::<Result<_, _>>()?;
 
     let options = mcap::WriteOptions::new()
         .profile(PROFILE)
@@ -276,4 +273,38 @@ pub fn write_tracker_mcap<W: Write + Seek>(
     })?;
     mcap.finish()?;
     Ok(mcap.into_inner())
+}
+
+/// Writes a tracker run's three files into `dir` (which exists) as `fractrack run` of a
+/// lagged-unicycle scenario with `timeseries_format = "mcap"` does: `run.mcap` ([module
+/// docs](self)), `metrics.json` and `scenario.toml` (the same two files as with CSV), each
+/// through the one atomic writer; an earlier `timeseries.csv` of fractrack's is removed. The
+/// files written.
+///
+/// # Errors
+/// The scenario's TOML, the file's encoding or the output's I/O error.
+pub fn write_run_mcap(
+    built: &TrackerScenario,
+    out: &crate::tracking::path_run::PathRunOutput,
+    dir: &std::path::Path,
+) -> Result<Vec<std::path::PathBuf>, SimError> {
+    use crate::study::{METRICS_FILE, SCENARIO_FILE, TIMESERIES_FILE};
+    use fractrack_results::signal::TimeseriesFormat;
+    use fractrack_results::writer::AtomicFile;
+    let toml = built.filled_toml()?;
+    let metrics = crate::tracking::output::metrics_text(built, out);
+    let mut written = Vec::new();
+    let path = dir.join(TimeseriesFormat::Mcap.file_name());
+    let file = AtomicFile::create(&path)?;
+    write_tracker_mcap(file, built, &out.series, &toml, &metrics)?.commit()?;
+    written.push(path);
+    for (name, text) in [(METRICS_FILE, metrics), (SCENARIO_FILE, toml)] {
+        let path = dir.join(name);
+        let mut f = AtomicFile::create(&path)?;
+        f.write_all(text.as_bytes())?;
+        f.commit()?;
+        written.push(path);
+    }
+    fractrack_results::manifest::remove_if_ours(&dir.join(TIMESERIES_FILE))?;
+    Ok(written)
 }
