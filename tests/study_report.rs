@@ -553,6 +553,50 @@ fn a_study_run_with_format_mcap_reports_its_representative_runs() {
     }
 }
 
+/// A study whose scenario says `timeseries_format = "mcap"`, run in two shards and merged:
+/// the representative runs are re-run as `run.mcap` (not CSV), byte for byte the whole
+/// study's, and the report is the whole study's.
+#[test]
+fn merged_shards_of_an_mcap_study_write_its_representative_runs_as_mcap() {
+    let t = tempfile::tempdir().unwrap();
+    let whole = formatted_study(&t.path().join("whole"), Some("mcap"), &[]);
+    let file = t.path().join("whole/study.toml");
+    let shards: Vec<PathBuf> = (0..2).map(|k| t.path().join(format!("s{k}"))).collect();
+    for (k, d) in shards.iter().enumerate() {
+        ok(&[
+            "study",
+            s(&file),
+            "--shard",
+            &format!("{k}/2"),
+            "--out",
+            s(d),
+        ]);
+    }
+    let merged = t.path().join("merged");
+    ok(&[
+        "study",
+        "merge",
+        s(&shards[0]),
+        s(&shards[1]),
+        "--out",
+        s(&merged),
+    ]);
+    for rep in representative_dirs(&whole) {
+        let name = rep.file_name().unwrap();
+        let twin = merged.join("runs").join(name);
+        assert!(!twin.join("timeseries.csv").exists(), "{}", twin.display());
+        assert!(
+            fs::read(rep.join("run.mcap")).unwrap() == fs::read(twin.join("run.mcap")).unwrap(),
+            "{}",
+            twin.display()
+        );
+    }
+    assert!(
+        report_tree(&merged) == report_tree(&whole),
+        "merged report differs"
+    );
+}
+
 #[test]
 fn identical_replicates_are_called_deterministic_not_supported() {
     // a new user's study: 4 replicates, nothing drawn (no [random] keys, no noise)

@@ -496,7 +496,7 @@ pub struct Merged<'p> {
     /// how many of the study's runs were ok, diverged, failed
     pub counts: crate::record::Counts,
     /// the format the shards' time series were written in (Parquet when they hold
-    /// `runs.parquet`)
+    /// `runs.parquet`, else MCAP when the plan's scenarios say `"mcap"`, else CSV)
     pub format: TimeseriesFormat,
     /// the whole study's statistics, as [`finalize`] writes them
     pub stats: StudyStats<'p>,
@@ -613,10 +613,16 @@ pub fn merge<'p>(
     }
     Ok(Merged {
         counts,
+        // without runs.parquet the shards' runs were not Parquet; which of CSV and MCAP is
+        // not recorded, so the plan's own format decides (MCAP when its scenarios say so), as
+        // for the whole study run without --format
         format: if parquet {
             TimeseriesFormat::Parquet
         } else {
-            TimeseriesFormat::Csv
+            match runs_format(plan, &TimeseriesOptions::default()) {
+                TimeseriesFormat::Mcap => TimeseriesFormat::Mcap,
+                _ => TimeseriesFormat::Csv,
+            }
         },
         stats: finalize(plan, out)?,
     })

@@ -54,15 +54,21 @@ const FORMAT_KEY: &str = "simulation.timeseries_format";
 /// The time-series format of a study, in which `runs.parquet` is written besides `runs.csv`
 /// when it is Parquet: `--format` when given (`ts.format`), else Parquet when a cell's
 /// scenario says `simulation.timeseries_format = "parquet"` (the base scenario's, or a grid
-/// key's), else CSV. It is the format the study's time series are written in.
+/// key's), else MCAP when one says `"mcap"`, else CSV. It is the format the study's time
+/// series are written in (a study whose cells mix formats writes each run in its own; this
+/// names the one its tables follow).
 pub fn runs_format(plan: &Plan, ts: &TimeseriesOptions) -> TimeseriesFormat {
     ts.format.unwrap_or_else(|| {
-        let parquet = plan.cells().iter().any(|c| {
-            get_dotted(&c.scenario, FORMAT_KEY).and_then(toml::Value::as_str)
-                == Some(TimeseriesFormat::Parquet.name())
-        });
-        if parquet {
+        let says = |format: TimeseriesFormat| {
+            plan.cells().iter().any(|c| {
+                get_dotted(&c.scenario, FORMAT_KEY).and_then(toml::Value::as_str)
+                    == Some(format.name())
+            })
+        };
+        if says(TimeseriesFormat::Parquet) {
             TimeseriesFormat::Parquet
+        } else if says(TimeseriesFormat::Mcap) {
+            TimeseriesFormat::Mcap
         } else {
             TimeseriesFormat::Csv
         }
