@@ -7,14 +7,20 @@
 //! channels that carry a wanted column are decoded (CDR, [`fractrack_ros2msg::decode_cdr`]).
 //! Where each column is comes from the one table the writer uses too
 //! ([`crate::mcap_layout`]): `/fractrack/signals` by label, the rest from
-//! `/ground_truth/odom`, `/reference`, `/cmd_vel` and `/joint_states`. The values are the
-//! messages' `f64`s, so they equal `timeseries.csv`'s bit for bit.
+//! `/ground_truth/odom`, `/reference`, `/cmd_vel` and `/joint_states` (a tracker run's from
+//! `/odom` and `/cmd_vel`). The values are the messages' `f64`s, so they equal
+//! `timeseries.csv`'s bit for bit.
+//!
+//! The chunks are read by this module rather than by the `mcap` crate's chunk reader, which
+//! sizes its buffer by whatever a record inside a chunk claims (a damaged length aborted the
+//! process on an allocation of exabytes): a chunk is decompressed into at most the size its
+//! header declares, its CRC checked, and its records split with every length checked against
+//! what is left.
 //!
 //! Nothing in the file is trusted: a file that is not MCAP, is truncated (no footer or
 //! summary), has a chunk index pointing outside the file, a chunk larger than
 //! [`MAX_CHUNK_BYTES`] or whose CRC does not match (checked before any record of the chunk is
-//! read, so a damaged length cannot make it allocate),
-//! a message that does not decode as its channel's type, channels of different lengths,
+//! read, so a damaged length cannot make it allocate), a message that does not decode as its channel's type, channels of different lengths,
 //! sequence numbers that skip, or a `t` that is not its log time is an error naming the file
 //! and what is wrong — never a panic.
 
