@@ -3,6 +3,8 @@
 # only the loopback (nothing leaves the machine):
 #
 #   bash benches/ros2_nodes.sh [REPEATS]          # default 5; needs `unshare -rn` (root)
+#   bash benches/ros2_nodes.sh REPEATS SCENARIO NODE_CONFIG   # another scenario and node, e.g.
+#     studies/ros2/rpp-circle.toml studies/ros2/rpp-node.toml (a tracker in the node)
 #
 # For each repeat, in one run: `fractrack run` of a 5 s closed-loop scenario (5 001 control
 # periods) in process, then the same scenario as `fractrack sim-node --lockstep` with
@@ -33,20 +35,22 @@ kind = "fuzzy-fopidf"
 [limits]
 profile = "pioneer-3dx"
 TOML
+sc="$work/sc.toml"; node="$work/node.toml"
+if [ $# -ge 3 ]; then sc="$(realpath "$2")"; node="$(realpath "$3")"; fi
 unshare -rn sh -c 'ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo && exec "$0" "$@"' \
   bash -c '
-exe=$1; work=$2; repeats=$3
+exe=$1; work=$2; repeats=$3; sc=$4; node=$5
 now() { date +%s.%N; }
 for i in $(seq 1 "$repeats"); do
   rm -rf "$work/a" "$work/b"
-  t0=$(now); "$exe" run "$work/sc.toml" --out "$work/a" --no-figures > /dev/null; t1=$(now)
-  "$exe" node "$work/node.toml" 2> "$work/node.err" & np=$!
-  t2=$(now); "$exe" sim-node "$work/sc.toml" --out "$work/b" --lockstep --no-figures > /dev/null 2>&1; t3=$(now)
+  t0=$(now); "$exe" run "$sc" --out "$work/a" --no-figures > /dev/null; t1=$(now)
+  "$exe" node "$node" 2> "$work/node.err" & np=$!
+  t2=$(now); "$exe" sim-node "$sc" --out "$work/b" --lockstep --no-figures > /dev/null 2>&1; t3=$(now)
   kill -INT $np; wait $np
   diff -r "$work/a" "$work/b" > /dev/null && same=identical || same=DIFFERENT
   lat=$(grep -o "median [0-9.]* µs (10–90 %: [0-9.–]* µs)" "$work/node.err" || echo "n/a")
   echo "repeat $i: in-process $(awk "BEGIN{print $t1-$t0}") s, lockstep $(awk "BEGIN{print $t3-$t2}") s ($same); node latency $lat"
-done' bash "$exe" "$work" "$repeats" | tee "$work/out.txt"
+done' bash "$exe" "$work" "$repeats" "$sc" "$node" | tee "$work/out.txt"
 python3 - "$work/out.txt" <<'PY'
 import re, statistics, sys
 rows = [l for l in open(sys.argv[1]) if l.startswith("repeat")]

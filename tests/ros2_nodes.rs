@@ -26,8 +26,12 @@ const NETNS: &str = "ip link set lo up && ip link set lo multicast on && \
 
 type Case = fn(&Path) -> Result<(), String>;
 
-const CASES: [(&str, Case); 3] = [
+const CASES: [(&str, Case); 4] = [
     ("lockstep_run_equals_fractrack_run", lockstep_equals_run),
+    (
+        "tracker_lockstep_run_equals_fractrack_run",
+        tracker_lockstep_equals_run,
+    ),
     (
         "malformed_stale_and_vanished_peer",
         malformed_stale_vanished,
@@ -191,9 +195,41 @@ fn files(dir: &Path) -> Result<Vec<(PathBuf, Vec<u8>)>, String> {
 /// writes: time series, metrics, filled-in scenario and figures.
 fn lockstep_equals_run(dir: &Path) -> Result<(), String> {
     let (sc, node_cfg) = write_inputs(dir)?;
+    lockstep_compare(dir, &sc, &node_cfg, "501 of 501 periods commanded")
+}
+
+/// A tracker scenario: Regulated Pure Pursuit at 20 Hz over the PID inner loop on the circle,
+/// 3 s (61 tracker periods of 50 control steps), with command limits.
+const TRACKER_SCENARIO: &str = "[trajectory]\nkind = \"circle\"\n\n[controller]\nkind = \"pid\"\n\n\
+[tracker]\nkind = \"rpp\"\nperiod = 0.05\n\n\
+[limits]\nv_max = 0.6\nomega_max = 2.0\na_max = 2.5\nalpha_max = 3.2\n\n\
+[simulation]\ndt = 0.001\nduration = 3.0\nprotocol = \"duration\"\n";
+
+/// The node's configuration for it: the scenario's `[tracker]` and `[limits]`.
+const TRACKER_NODE: &str = "[tracker]\nkind = \"rpp\"\nperiod = 0.05\n\
+[limits]\nv_max = 0.6\nomega_max = 2.0\na_max = 2.5\nalpha_max = 3.2\n";
+
+/// The tracker scenario as two processes writes the bytes `fractrack run` writes.
+fn tracker_lockstep_equals_run(dir: &Path) -> Result<(), String> {
+    let sc = dir.join("tracker.toml");
+    let node = dir.join("tracker_node.toml");
+    std::fs::write(&sc, TRACKER_SCENARIO).map_err(|e| e.to_string())?;
+    std::fs::write(&node, TRACKER_NODE).map_err(|e| e.to_string())?;
+    lockstep_compare(dir, &sc, &node, "61 of 61 periods commanded")
+}
+
+/// Runs `sc` in process and as `sim-node --lockstep` with `node` on `node_cfg`; the two
+/// output directories must hold the same files, byte for byte, and the simulated robot must
+/// say `commanded` (every period's command came from the node).
+fn lockstep_compare(
+    dir: &Path,
+    sc: &Path,
+    node_cfg: &Path,
+    commanded: &str,
+) -> Result<(), String> {
     let run = fractrack()
         .args(["run"])
-        .arg(&sc)
+        .arg(sc)
         .arg("--out")
         .arg(dir.join("run"))
         .output()
@@ -204,11 +240,11 @@ fn lockstep_equals_run(dir: &Path) -> Result<(), String> {
             String::from_utf8_lossy(&run.stderr)
         ));
     }
-    let mut node = spawn(fractrack().arg("node").arg(&node_cfg))?;
+    let mut node = spawn(fractrack().arg("node").arg(node_cfg))?;
     let mut sim = spawn(
         fractrack()
             .arg("sim-node")
-            .arg(&sc)
+            .arg(sc)
             .arg("--out")
             .arg(dir.join("nodes"))
             .arg("--lockstep"),
@@ -223,7 +259,7 @@ fn lockstep_equals_run(dir: &Path) -> Result<(), String> {
     if !node_status.success() {
         return Err(format!("node after SIGINT: {node_status}: {node_err}"));
     }
-    if !sim_err.contains("501 of 501 periods commanded") {
+    if !sim_err.contains(commanded) {
         return Err(format!("sim-node did not get every command: {sim_err}"));
     }
     let (a, b) = (files(&dir.join("run"))?, files(&dir.join("nodes"))?);

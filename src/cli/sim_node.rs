@@ -40,6 +40,7 @@ pub fn execute(args: SimNodeArgs) -> anyhow::Result<()> {
     };
     super::run::execute_with(args.run, |built, out, setup, figures| {
         let robot = SimRobot::of(built)?;
+        let periods = robot.periods();
         let (io, cmd) = SimIo::new(options.domain, options.network)?;
         let mut policy = RemotePolicy::new(robot, &io, cmd, &options)?;
         let mut broadcaster = Broadcaster::new(&io, options.notes);
@@ -56,8 +57,7 @@ pub fn execute(args: SimNodeArgs) -> anyhow::Result<()> {
         )?;
         notes(&format!(
             "sim-node: {} of {} periods commanded by /cmd_vel",
-            policy.commanded,
-            built.steps() + 1
+            policy.commanded, periods
         ));
         Ok(written)
     })

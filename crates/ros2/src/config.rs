@@ -15,16 +15,34 @@
 //! [sensing]                       # a scenario's [sensing]: "truth" (the pose of /odom)
 //! ```
 //!
-//! `[tracker]` (an outer law other than the Lyapunov law) is read as a scenario's would be;
-//! this build has the Lyapunov law only, and a `[tracker]` is refused with that reason.
-//! Every table and key is optional except `[controller]`'s `kind`; an unknown key is an error
-//! naming it.
+//! With a `[tracker]` (docs/trackers.md §4) the node runs that tracker instead of the Lyapunov
+//! law: the table is read as a scenario's (the same parser and checks: `tracker.period`,
+//! `tracker.speed`, the kind's keys; an unknown kind or a bad parameter is an error naming the
+//! key and the value), the command limits apply at the tracker's period, which is the node's
+//! control period (a `control_period` given as well must equal `tracker.period`), and
+//! `[controller]` is optional (its inner loop is the robot's). A top-level `seed` (default 0,
+//! as a scenario's `[disturbances] seed`) seeds a sampling tracker (MPPI).
+//!
+//! ```toml
+//! seed = 0                        # optional: the sampling trackers' seed
+//! [tracker]                       # a scenario's [tracker]
+//! kind = "rpp"
+//! period = 0.05                   # s: the node publishes /cmd_vel every 0.05 s
+//! ```
+//!
+//! Every table and key is optional except `[controller]`'s `kind` without a `[tracker]`; an
+//! unknown key is an error naming it.
 
 use std::path::{Path, PathBuf};
 
 use fractrack_control::{CommandLimits, KinematicGains, TrackingPoint};
+use fractrack_sim::SimError;
 use fractrack_sim::plant::RobotParams;
-use fractrack_sim::scenario::{ControllerSpec, LimitsSection, MeasurementKind, SensingSection};
+use fractrack_sim::scenario::{
+    ControllerSpec, DisturbancesSection, LimitsSection, MeasurementKind, Scenario, SensingSection,
+    TrackerKind, TrackerSection,
+};
+use fractrack_trackers::{AnyTracker, Tracker};
 use serde::Deserialize;
 
 use crate::diff_drive::{DEFAULT_CMD_VEL_TIMEOUT, DiffDriveParams};
@@ -38,24 +56,50 @@ pub const DEFAULT_CONTROL_PERIOD: f64 = 0.001;
 struct File {
     control_period: Option<f64>,
     diff_drive: Option<String>,
-    tracker: Option<toml::Table>,
-    controller: ControllerSpec,
+    seed: Option<u64>,
+    tracker: Option<TrackerSection>,
+    controller: Option<ControllerSpec>,
     #[serde(default)]
     limits: LimitsSection,
     #[serde(default)]
     sensing: SensingSection,
 }
 
+/// The outer law a node runs.
+#[derive(Debug, Clone)]
+pub enum LawSpec {
+    /// the paper's Lyapunov law of `[controller]` on a timed reference
+    Lyapunov {
+        /// the kinematic gains
+        gains: KinematicGains,
+        /// the tracked point
+        tracking_point: TrackingPoint,
+    },
+    /// a tracker of `[tracker]` on a path, built (and so validated) once
+    Tracker {
+        /// the tracker, never stepped (the node steps a copy)
+        tracker: AnyTracker,
+    },
+}
+
+impl LawSpec {
+    /// The law's name (`lyapunov`, or the tracker's kind).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Lyapunov { .. } => "lyapunov",
+            Self::Tracker { tracker } => tracker.kind(),
+        }
+    }
+}
+
 /// The controller node's configuration, validated.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct NodeConfig {
-    /// the kinematic gains of the Lyapunov law
-    pub gains: KinematicGains,
-    /// the tracked point
-    pub tracking_point: TrackingPoint,
+    /// the outer law
+    pub law: LawSpec,
     /// the command limits: `[limits]`, each bound overridden by the diff_drive file's
     pub limits: CommandLimits,
-    /// the control period, s
+    /// the control period, s (a tracker's: `tracker.period`)
     pub control_period: f64,
     /// an `/odom` older than this (s) gives zero commands (`cmd_vel_timeout`)
     pub cmd_vel_timeout: f64,
@@ -83,22 +127,6 @@ impl NodeConfig {
         };
         let file: File =
             toml::from_str(text).map_err(|e| cfg(e.to_string().trim_end().to_owned()))?;
-        if let Some(t) = &file.tracker {
-            let kind = t
-                .get("kind")
-                .map_or("(no kind)".to_owned(), |k| k.to_string());
-            return Err(cfg(format!(
-                "[tracker] kind = {kind}: this build's node runs the Lyapunov law of [controller] \
-                 only (leave [tracker] out)"
-            )));
-        }
-        let Some((_, spec)) = file.controller.two_loop() else {
-            return Err(cfg(format!(
-                "controller.kind = \"{}\": the node runs a closed loop's outer law; give a \
-                 two-loop kind (pid, fopid, fuzzy-pid, fuzzy-fopidf, anfis-fopidf)",
-                file.controller.name()
-            )));
-        };
         file.limits.validate().map_err(|e| cfg(e.to_string()))?;
         if file.sensing.measurement == MeasurementKind::Odometry {
             return Err(cfg(
@@ -108,10 +136,29 @@ impl NodeConfig {
                     .to_owned(),
             ));
         }
-        let control_period = file.control_period.unwrap_or(DEFAULT_CONTROL_PERIOD);
+        let control_period = match &file.tracker {
+            None => file.control_period.unwrap_or(DEFAULT_CONTROL_PERIOD),
+            Some(t) => match file.control_period {
+                Some(c) if c != t.period => {
+                    return Err(cfg(format!(
+                        "control_period = {c} with tracker.period = {}: a tracker's node \
+                         publishes every tracker.period (leave control_period out)",
+                        t.period
+                    )));
+                }
+                _ => t.period,
+            },
+        };
         if !(control_period > 0.0 && control_period.is_finite()) {
             return Err(Ros2Error::Parameter {
-                name: format!("{origin}: control_period"),
+                name: format!(
+                    "{origin}: {}",
+                    if file.tracker.is_some() {
+                        "tracker.period"
+                    } else {
+                        "control_period"
+                    }
+                ),
                 value: control_period,
                 requirement: "must be positive and finite (s)",
             });
@@ -131,10 +178,31 @@ impl NodeConfig {
                 Some((path, d))
             }
         };
+        let law = match &file.tracker {
+            Some(section) => tracker_law(&file, section, limits, origin)?,
+            None => {
+                let Some(controller) = &file.controller else {
+                    return Err(cfg("missing table [controller] (the Lyapunov law's gains), \
+                         or give a [tracker]"
+                        .to_owned()));
+                };
+                let Some((_, spec)) = controller.two_loop() else {
+                    return Err(cfg(format!(
+                        "controller.kind = \"{}\": the node runs a closed loop's outer law; give a \
+                         two-loop kind (pid, fopid, fuzzy-pid, fuzzy-fopidf, anfis-fopidf)",
+                        controller.name()
+                    )));
+                };
+                LawSpec::Lyapunov {
+                    gains: spec.kinematic,
+                    tracking_point: spec.tracking_point(&RobotParams::default()),
+                }
+            }
+        };
         Ok(Self {
-            gains: spec.kinematic,
-            tracking_point: spec.tracking_point(&RobotParams::default()),
+            law,
             limits,
+
             control_period,
             cmd_vel_timeout,
             diff_drive,
@@ -142,8 +210,65 @@ impl NodeConfig {
     }
 }
 
+/// The tracker of `section`, checked and built as a scenario's (`Scenario::tracker_context`,
+/// `TrackerParams::build`: the errors name the key and the value), with the node's `limits`
+/// (the diff_drive file's over `[limits]`) and the file's `seed`.
+fn tracker_law(
+    file: &File,
+    section: &TrackerSection,
+    limits: CommandLimits,
+    origin: &str,
+) -> Result<LawSpec, Ros2Error> {
+    let sim = |e: SimError| Ros2Error::Config {
+        origin: origin.to_owned(),
+        message: e.to_string(),
+    };
+    let scenario = Scenario {
+        robot: Default::default(),
+        trajectory: None,
+        controller: file.controller.clone(),
+        tracker: None,
+        simulation: Default::default(),
+        disturbances: DisturbancesSection {
+            seed: file.seed.unwrap_or(0),
+            ..Default::default()
+        },
+        limits: file.limits.clone(),
+        sensing: file.sensing.clone(),
+    };
+    let mut ctx = scenario.tracker_context(section, None).map_err(sim)?;
+    ctx.limits = limits;
+    // the limiter the node builds at the tracker's period, checked here
+    fractrack_control::CommandLimiter::new(limits, section.period).map_err(|source| {
+        sim(SimError::Control {
+            section: "limits".to_owned(),
+            source,
+        })
+    })?;
+    let tracker = match &section.kind {
+        TrackerKind::Tracker(p) => p.build(&ctx).map_err(|source| {
+            sim(SimError::Tracker {
+                section: "tracker".to_owned(),
+                source,
+            })
+        })?,
+        TrackerKind::OpenLoop { commands } => {
+            return Err(Ros2Error::Config {
+                origin: origin.to_owned(),
+                message: format!(
+                    "tracker.kind = \"open-loop\" (commands = {commands:?}): a command file is \
+                     not a law of the measured pose; give a tracker kind ({})",
+                    fractrack_trackers::TrackerParams::KINDS.join(", ")
+                ),
+            });
+        }
+    };
+    Ok(LawSpec::Tracker { tracker })
+}
+
 #[cfg(test)]
 mod tests {
+
     use super::*;
 
     #[test]
@@ -156,7 +281,10 @@ mod tests {
         .unwrap();
         let text = "diff_drive = \"dd.yaml\"\ncontrol_period = 0.01\n[controller]\nkind = \"pid\"\nkx = 2.0\n[limits]\nv_max = 1.0\nomega_max = 3.0\n";
         let c = NodeConfig::from_toml(text, "node.toml", dir.path()).unwrap();
-        assert_eq!(c.gains.kx, 2.0);
+        let LawSpec::Lyapunov { gains, .. } = c.law else {
+            panic!("the Lyapunov law");
+        };
+        assert_eq!(gains.kx, 2.0);
         assert_eq!(c.limits.v_max, Some(0.8)); // the file's over [limits]
         assert_eq!(c.limits.omega_max, Some(3.0));
         assert_eq!(c.cmd_vel_timeout, 0.2);
@@ -168,8 +296,16 @@ mod tests {
         let d = Path::new(".");
         let e = NodeConfig::from_toml("[controller]\nkind = \"pid\"\nky = -1.0\n", "n.toml", d);
         // a non-positive gain is the scenario parser's or the law's error
-        if let Ok(c) = e {
-            assert!(crate::outer::Lyapunov::new(c.gains, c.tracking_point).is_err());
+        if let Ok(NodeConfig {
+            law:
+                LawSpec::Lyapunov {
+                    gains,
+                    tracking_point,
+                },
+            ..
+        }) = e
+        {
+            assert!(crate::outer::Lyapunov::new(gains, tracking_point).is_err());
         }
         let e = NodeConfig::from_toml("bogus = 1\n[controller]\nkind = \"pid\"\n", "n.toml", d)
             .unwrap_err()
@@ -183,14 +319,6 @@ mod tests {
         .unwrap_err()
         .to_string();
         assert!(e.contains("control_period = 0"), "{e}");
-        let e = NodeConfig::from_toml(
-            "[tracker]\nkind = \"pure-pursuit\"\n[controller]\nkind = \"pid\"\n",
-            "n.toml",
-            d,
-        )
-        .unwrap_err()
-        .to_string();
-        assert!(e.contains("tracker") && e.contains("pure-pursuit"), "{e}");
         let e = NodeConfig::from_toml(
             "diff_drive = \"missing.yaml\"\n[controller]\nkind = \"pid\"\n",
             "n.toml",
@@ -207,6 +335,77 @@ mod tests {
         .unwrap_err()
         .to_string();
         assert!(e.contains("limits.v_max"), "{e}");
+    }
+}
+
+#[cfg(test)]
+mod trackers {
+    use super::*;
+
+    /// A `[tracker]` is read as a scenario's: its kind and keys, its period as the node's,
+    /// the diff_drive file's limits over `[limits]`; `[controller]` may be left out.
+    #[test]
+    fn a_tracker_as_a_scenario_gives_it() {
+        let d = Path::new(".");
+        let c = NodeConfig::from_toml(
+            "seed = 3\n[tracker]\nkind = \"rpp\"\nperiod = 0.1\nlookahead_dist = 0.8\n\
+             [limits]\nv_max = 0.4\n",
+            "n.toml",
+            d,
+        )
+        .unwrap();
+        assert_eq!(c.law.name(), "rpp");
+        assert_eq!(c.control_period, 0.1);
+        assert_eq!(c.limits.v_max, Some(0.4));
+        let c = NodeConfig::from_toml(
+            "control_period = 0.05\n[tracker]\nkind = \"pure-pursuit\"\n[controller]\nkind = \"pid\"\n",
+            "n.toml",
+            d,
+        )
+        .unwrap();
+        assert_eq!((c.law.name(), c.control_period), ("pure-pursuit", 0.05));
+    }
+
+    /// An unknown kind, a bad parameter, a bad period, a control_period that is not the
+    /// tracker's, open-loop commands: each error names the key and the value.
+    #[test]
+    fn tracker_errors_name_the_key_and_value() {
+        let d = Path::new(".");
+        for (text, needles) in [
+            (
+                "[tracker]\nkind = \"pp\"\n",
+                &["unknown tracker kind `pp`", "pure-pursuit"][..],
+            ),
+            (
+                "[tracker]\nkind = \"pure-pursuit\"\nlookahead_dist = -1.0\n",
+                &["lookahead_dist", "-1"][..],
+            ),
+            (
+                "[tracker]\nkind = \"pure-pursuit\"\nlookahed = 1.0\n",
+                &["lookahed"][..],
+            ),
+            (
+                "[tracker]\nkind = \"lqr\"\nperiod = 0.0\n",
+                &["tracker.period", "0"][..],
+            ),
+            (
+                "control_period = 0.001\n[tracker]\nkind = \"lqr\"\n",
+                &["control_period = 0.001", "tracker.period = 0.05"][..],
+            ),
+            (
+                "[tracker]\nkind = \"open-loop\"\ncommands = \"c.csv\"\n",
+                &["open-loop", "c.csv"][..],
+            ),
+            ("[limits]\nv_max = 1.0\n", &["[controller]"][..]),
+        ] {
+            let e = NodeConfig::from_toml(text, "n.toml", d)
+                .unwrap_err()
+                .to_string();
+            for n in needles {
+                assert!(e.contains(n), "{n}: {e}");
+            }
+            assert!(e.starts_with("n.toml"), "{e}");
+        }
     }
 }
 
@@ -230,5 +429,17 @@ mod shipped {
             (d.wheel_radius, d.wheel_separation),
             (Some(0.095), Some(0.48))
         );
+    }
+
+    /// The shipped tracker CONFIG: RPP at 20 Hz with the Pioneer's limits.
+    #[test]
+    fn the_shipped_rpp_node() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../studies/ros2/rpp-node.toml");
+        let c = NodeConfig::from_file(&path).unwrap();
+        assert_eq!((c.law.name(), c.control_period), ("rpp", 0.05));
+        let profile = fractrack_sim::scenario::ActuatorProfile::Pioneer3dx
+            .limits()
+            .commands();
+        assert_eq!(c.limits, profile);
     }
 }

@@ -16,6 +16,18 @@
 //! [`crate::side_channel`], the node waits for the ones stamped as the `/odom` and uses
 //! their heading and reference: it then computes exactly what the in-process run computes.
 //!
+//! # A tracker
+//!
+//! With a `[tracker]` ([`crate::config`]) the node runs that tracker ([`TrackerLaw`]) on the
+//! path of `/plan` (a `nav_msgs/msg/Path`, Nav2's: the poses' positions and headings, the goal
+//! its last pose, the time-indexed trackers' `t = 0` at its header's stamp), every
+//! `tracker.period`, the limits at that period. In lockstep with fractrack's simulated robot
+//! it takes the path and the goal from [`crate::plan::EXACT_PATH_TOPIC`] and `t_k` from the
+//! exact values, so that it computes the in-process tracker's commands bit for bit. A
+//! tracker's fault (`TrackerFault`) gives a zero command (the tracker back at rest) and is
+//! said on stderr (the first at once, then the count every 10 s while it grows); the node
+//! keeps running.
+//!
 //! # Robustness
 //!
 //! - `/odom` older than `cmd_vel_timeout` (by the clock the node follows), or none yet, or no
@@ -38,11 +50,12 @@ use fractrack_ros2msg::std_msgs::{Float64MultiArray, Header};
 use fractrack_ros2msg::{Message, decode_cdr, encode_cdr_into};
 use rustdds::mio1::{Events, Interest, Poll, Token};
 
-use crate::config::NodeConfig;
+use crate::config::{LawSpec, NodeConfig};
 use crate::error::Ros2Error;
 use crate::health::{Dropped, Liveness, Notes};
-use crate::outer::{Lyapunov, NodeLaw};
-use crate::plan::{TimedPath, time_of, unwrap_near, yaw_of};
+use crate::outer::{Lyapunov, NoCommand, NodeLaw, TrackerLaw};
+use crate::plan::{EXACT_PATH_TOPIC, TimedPath, TrackerPlan, time_of, unwrap_near, yaw_of};
+use fractrack_trackers::TrackerFault;
 use crate::side_channel::{self, Exact};
 use crate::transport::{self, Network, Profile, RawMessage, Transport};
 
@@ -112,6 +125,8 @@ pub struct Core {
     next_tick: Option<Instant>,
     /// commands sent, and zero commands among them
     pub sent: (u64, u64),
+    /// the tracker's faults (each answered with zero), and the last one with its time `t`
+    pub faults: (u64, Option<(f64, TrackerFault)>),
 }
 
 /// What [`Core::next`] decided: a command stamped `stamp_ns`.
@@ -126,11 +141,21 @@ pub struct Decision {
 impl Core {
     /// The node's logic for `config`.
     pub fn new(config: &NodeConfig) -> Result<Self, Ros2Error> {
-        let law = NodeLaw::new(
-            Box::new(Lyapunov::new(config.gains, config.tracking_point)?),
-            config.limits,
-            config.control_period,
-        )?;
+        let law = match &config.law {
+            LawSpec::Lyapunov {
+                gains,
+                tracking_point,
+            } => NodeLaw::new(
+                Box::new(Lyapunov::new(*gains, *tracking_point)?),
+                config.limits,
+                config.control_period,
+            )?,
+            LawSpec::Tracker { tracker } => NodeLaw::tracker(
+                TrackerLaw::new(tracker.clone()),
+                config.limits,
+                config.control_period,
+            )?,
+        };
         Ok(Self {
             law,
             period_ns: crate::plan::stamp_ns(config.control_period).max(1),
@@ -149,6 +174,7 @@ impl Core {
             next_zero_ns: i64::MIN,
             next_tick: None,
             sent: (0, 0),
+            faults: (0, None),
         })
     }
 
@@ -181,7 +207,17 @@ impl Core {
         self.exact.push_back(e);
     }
 
-    /// A plan arrived; whether it differs from the one followed.
+    /// Whether the law is a tracker (it takes a [`TrackerPlan`], not a [`TimedPath`]).
+    pub fn is_tracker(&self) -> bool {
+        self.law.is_tracker()
+    }
+
+    /// A tracker's plan arrived; whether it is followed from now on.
+    pub fn tracker_plan(&mut self, p: TrackerPlan) -> bool {
+        self.law.set_plan(p)
+    }
+
+    /// A timed plan arrived (the Lyapunov law's); whether it differs from the one followed.
     pub fn plan(&mut self, p: TimedPath) -> bool {
         let new = self.plan.as_ref() != Some(&p);
         self.plan = Some(p);
@@ -210,14 +246,37 @@ impl Core {
         phi
     }
 
-    fn command(&mut self, o: &OdomIn, phi: f64, reference: Option<Reference>) -> Twist {
+    /// The command for `o` with the heading `phi` at `at_ns` (the clock the node follows),
+    /// with the period's exact values if any: the reference law's on the exact reference or
+    /// the plan's at `at_ns`; a tracker's at the exact `t_k` or `at_ns` since its plan's
+    /// stamp. Zero without a reference or a path, or on a tracker's fault (counted).
+    fn command(&mut self, o: &OdomIn, phi: f64, at_ns: i64, exact: Option<&Exact>) -> Twist {
+        let pose = Pose2::new(o.x, o.y, phi);
+        let twist = Twist::new(o.v, o.omega);
+        if self.law.is_tracker() {
+            let t0_ns = self
+                .law
+                .tracker_law()
+                .and_then(|l| l.plan())
+                .map_or(0, |p| p.t0_ns);
+            let t = exact.map_or_else(|| at_ns.saturating_sub(t0_ns) as f64 * 1e-9, |e| e.t);
+            return match self.law.step_tracker(t, &pose, &twist) {
+                Ok(u) => u,
+                Err(NoCommand::NoInput) => self.zero(),
+                Err(NoCommand::Fault(f)) => {
+                    self.faults.0 += 1;
+                    self.faults.1 = Some((t, f));
+                    self.zero()
+                }
+            };
+        }
+        let reference = match exact {
+            Some(e) => Some(e.reference),
+            None => self.plan.as_ref().map(|p| p.sample_ns(at_ns)),
+        };
         match reference {
             None => self.zero(),
-            Some(r) => {
-                let pose = Pose2::new(o.x, o.y, phi);
-                self.law
-                    .step(&pose, libm::sincos(phi), &Twist::new(o.v, o.omega), &r)
-            }
+            Some(r) => self.law.step(&pose, libm::sincos(phi), &twist, &r),
         }
     }
 
@@ -263,16 +322,25 @@ impl Core {
                     if self.exact_seen && exact.is_none() {
                         return None; // its exact values are on their way
                     }
+                    if self.exact_seen
+                        && self.law.is_tracker()
+                        && !self
+                            .law
+                            .tracker_law()
+                            .and_then(|l| l.plan())
+                            .is_some_and(|p| p.exact)
+                    {
+                        return None; // the exact path is on its way
+                    }
                     self.odom_repeated = false;
                     let twist = match exact {
                         Some(e) => {
                             self.phi = Some(e.phi);
-                            self.command(&o, e.phi, Some(e.reference))
+                            self.command(&o, e.phi, o.stamp_ns, Some(&e))
                         }
                         None => {
                             let phi = self.heading(&o);
-                            let r = self.plan.as_ref().map(|p| p.sample_ns(o.stamp_ns));
-                            self.command(&o, phi, r)
+                            self.command(&o, phi, o.stamp_ns, None)
                         }
                     };
                     self.next_zero_ns = clock.saturating_add(self.period_ns);
@@ -312,8 +380,7 @@ impl Core {
         let twist = match self.odom {
             Some((o, at)) if now.duration_since(at) <= self.timeout => {
                 let phi = self.heading(&o);
-                let r = self.plan.as_ref().map(|p| p.sample_ns(wall_ns));
-                self.command(&o, phi, r)
+                self.command(&o, phi, wall_ns, None)
             }
             _ => self.zero(),
         };
@@ -382,6 +449,8 @@ pub struct NodeSummary {
     pub zero_commands: u64,
     /// malformed messages dropped, per topic
     pub dropped: Vec<(&'static str, u64)>,
+    /// the tracker's faults, each answered with a zero command
+    pub faults: u64,
 }
 
 /// The topics the node reads.
@@ -403,13 +472,24 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
         Float64MultiArray::TYPE_NAME,
         Profile::Default,
     )?;
+    let mut exact_plan_r = t.reader(
+        EXACT_PATH_TOPIC,
+        Float64MultiArray::TYPE_NAME,
+        Profile::Latched,
+    )?;
     let cmd_w = t.writer(CMD_VEL, TwistStamped::TYPE_NAME, Profile::Default)?;
     let mut poll = Poll::new().map_err(|e| Ros2Error::Dds {
         what: "the event poll".to_owned(),
         message: e.to_string(),
     })?;
-    for (i, r) in [&mut odom_r, &mut plan_r, &mut clock_r, &mut exact_r]
-        .into_iter()
+    for (i, r) in [
+        &mut odom_r,
+        &mut plan_r,
+        &mut clock_r,
+        &mut exact_r,
+        &mut exact_plan_r,
+    ]
+    .into_iter()
         .enumerate()
     {
         poll.registry()
@@ -431,7 +511,15 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
             Network::All => "all interfaces",
         }
     ));
-    let mut dropped = Dropped::new(&[ODOM, PLAN, CLOCK, side_channel::TOPIC]);
+    let mut dropped = Dropped::new(&[
+        ODOM,
+        PLAN,
+        CLOCK,
+        side_channel::TOPIC,
+        EXACT_PATH_TOPIC,
+    ]);
+    let mut faults_said = 0;
+    let mut next_fault_note = Instant::now();
     let mut odom_alive = Liveness::new(ODOM, core.timeout().max(Duration::from_secs(1)));
     let mut events = Events::with_capacity(16);
     let mut inbox = Vec::new();
@@ -469,10 +557,15 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
         }
         transport::take_all(&mut plan_r, PLAN, &mut inbox)?;
         for m in inbox.drain(..) {
-            match decode_cdr::<Path>(&m.0)
-                .map_err(|e| e.to_string())
-                .and_then(|p| TimedPath::from_message(&p))
-            {
+            let path = decode_cdr::<Path>(&m.0).map_err(|e| e.to_string());
+            if core.is_tracker() {
+                match path.and_then(|p| TrackerPlan::from_message(&p)) {
+                    Ok(p) => tracker_plan(&mut core, p, notes),
+                    Err(e) => dropped.count(PLAN, e, notes),
+                }
+                continue;
+            }
+            match path.and_then(|p| TimedPath::from_message(&p)) {
                 Ok(p) => {
                     let (a, b) = p.span();
                     if core.plan(p) {
@@ -480,6 +573,19 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
                     }
                 }
                 Err(e) => dropped.count(PLAN, e, notes),
+            }
+        }
+        transport::take_all(&mut exact_plan_r, EXACT_PATH_TOPIC, &mut inbox)?;
+        for m in inbox.drain(..) {
+            if !core.is_tracker() {
+                continue; // the Lyapunov law follows a timed reference
+            }
+            match decode_cdr::<Float64MultiArray>(&m.0)
+                .map_err(|e| e.to_string())
+                .and_then(|a| TrackerPlan::from_exact(&a))
+            {
+                Ok(p) => tracker_plan(&mut core, p, notes),
+                Err(e) => dropped.count(EXACT_PATH_TOPIC, e, notes),
             }
         }
         transport::take_all(&mut exact_r, side_channel::TOPIC, &mut inbox)?;
@@ -512,6 +618,20 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
             }
         }
         send_due(&mut core, now, &cmd_w, &mut msg, &mut out, notes);
+        if core.faults.0 > faults_said && (faults_said == 0 || now >= next_fault_note) {
+            if let Some((t, f)) = core.faults.1 {
+                notes(&format!(
+                    "node: the {} tracker faulted at t = {t} s: {f}; sent a zero command \
+                     ({} faults so far, each answered with zero; the count is said every {} s \
+                     while it grows)",
+                    core.law_name(),
+                    core.faults.0,
+                    crate::health::REPORT_EVERY.as_secs()
+                ));
+            }
+            faults_said = core.faults.0;
+            next_fault_note = now + crate::health::REPORT_EVERY;
+        }
         odom_alive.check(now, "publishing zero commands", notes);
         dropped.report(now, notes);
     }
@@ -525,6 +645,7 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
         commands: core.sent.0,
         zero_commands: core.sent.1,
         dropped: dropped.per_topic().to_vec(),
+        faults: core.faults.0,
         latency_us: at(0.5).map(|median| Latency {
             median,
             p10: at(0.1).unwrap_or(median),
@@ -532,6 +653,21 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
             count: latencies.len(),
         }),
     })
+}
+
+/// Hands a tracker's plan to `core`, saying when it is followed.
+fn tracker_plan(core: &mut Core, p: TrackerPlan, notes: Notes) {
+    let (n, length, exact) = (p.path.len(), p.path.length(), p.exact);
+    if core.tracker_plan(p) {
+        notes(&format!(
+            "node: a path of {n} poses, {length} m long{}",
+            if exact {
+                " (exact, from the simulated robot)"
+            } else {
+                ""
+            }
+        ));
+    }
 }
 
 fn send_due(
@@ -575,8 +711,10 @@ mod tests {
 
     fn config() -> NodeConfig {
         NodeConfig {
-            gains: KinematicGains::PAPER,
-            tracking_point: TrackingPoint::AxleMidpoint,
+            law: LawSpec::Lyapunov {
+                gains: KinematicGains::PAPER,
+                tracking_point: TrackingPoint::AxleMidpoint,
+            },
             limits: CommandLimits::default(),
             control_period: 0.01,
             cmd_vel_timeout: 0.5,

@@ -22,7 +22,11 @@ use fractrack_control::trajectory::{Reference, Trajectory};
 use fractrack_ros2msg::builtin_interfaces::Time;
 use fractrack_ros2msg::geometry_msgs::{Point, Pose, PoseStamped, Quaternion};
 use fractrack_ros2msg::nav_msgs::Path;
-use fractrack_ros2msg::std_msgs::Header;
+use fractrack_ros2msg::std_msgs::{
+    Float64MultiArray, Header, MultiArrayDimension, MultiArrayLayout,
+};
+use fractrack_control::Pose2;
+use fractrack_trackers::Path as TrackerPath;
 
 /// The time between two poses of the published plan, s.
 pub const PLAN_STEP: f64 = 0.05;
@@ -206,6 +210,159 @@ impl TimedPath {
     }
 }
 
+/// The side channel of a tracker's path: the poses exactly (the headings unwrapped as given,
+/// which a quaternion does not carry bit for bit) and the goal, which the simulated robot
+/// publishes once, transient local, beside `/plan`.
+///
+/// A `std_msgs/msg/Float64MultiArray` of `n + 1` rows of 3 (`dim[0]` label `goal_then_poses`,
+/// size `n + 1`, stride `3 (n + 1)`; `dim[1]` label `x_y_phi`, size 3, stride 3): row 0 the
+/// goal, rows `1 ..= n` the path's poses, each `(x m, y m, φ rad)`.
+pub const EXACT_PATH_TOPIC: &str = "/fractrack/plan";
+
+const EXACT_ROWS: &str = "goal_then_poses";
+const EXACT_COLUMNS: &str = "x_y_phi";
+
+/// A tracker's path as the node follows it: the polyline, the goal, and the time its plan
+/// was made (the time-indexed trackers' `t = 0`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackerPlan {
+    /// the path
+    pub path: TrackerPath,
+    /// the goal pose, m, m, rad
+    pub goal: Pose2,
+    /// the plan's stamp, ns (the time-indexed reference starts at the first pose then)
+    pub t0_ns: i64,
+    /// whether it came from the exact side channel ([`EXACT_PATH_TOPIC`])
+    pub exact: bool,
+}
+
+impl TrackerPlan {
+    /// The plan of a `nav_msgs/msg/Path` (Nav2's: the poses' stamps are not used): the poses'
+    /// positions and the quaternions' yaws, the goal its last pose, `t = 0` at its header's
+    /// stamp. The error says what is wrong (fewer than two poses, a repeated or non-finite
+    /// one).
+    pub fn from_message(m: &Path) -> Result<Self, String> {
+        let poses: Vec<Pose2> = m
+            .poses
+            .iter()
+            .map(|p| {
+                Pose2::new(
+                    p.pose.position.x,
+                    p.pose.position.y,
+                    yaw_of(&p.pose.orientation),
+                )
+            })
+            .collect();
+        let path = TrackerPath::new(poses).map_err(|e| e.to_string())?;
+        Ok(Self {
+            goal: path.last(),
+            path,
+            t0_ns: m.header.stamp.nanoseconds(),
+            exact: false,
+        })
+    }
+
+    /// The plan of the exact side channel (`t = 0` at 0 of the simulated clock).
+    pub fn from_exact(m: &Float64MultiArray) -> Result<Self, String> {
+        let dims: Vec<(&str, u32)> = m
+            .layout
+            .dim
+            .iter()
+            .map(|d| (d.label.as_str(), d.size))
+            .collect();
+        let rows = match dims.as_slice() {
+            [(EXACT_ROWS, rows), (EXACT_COLUMNS, 3)] => *rows as usize,
+            _ => {
+                return Err(format!(
+                    "the dimensions {dims:?} are not [({EXACT_ROWS:?}, n + 1), ({EXACT_COLUMNS:?}, 3)]"
+                ));
+            }
+        };
+        if m.data.len() != 3 * rows || rows < 3 {
+            return Err(format!(
+                "{} values for {rows} rows of 3 (a goal and two or more poses)",
+                m.data.len()
+            ));
+        }
+        let mut rows = m.data.chunks_exact(3).map(|r| match r {
+            [x, y, phi] => Pose2::new(*x, *y, *phi),
+            _ => Pose2::default(), // chunks_exact(3) gives rows of 3
+        });
+        let goal = rows.next().unwrap_or_default();
+        if !(goal.x.is_finite() && goal.y.is_finite() && goal.phi.is_finite()) {
+            return Err(format!("the goal ({}, {}, {}) is not finite", goal.x, goal.y, goal.phi));
+        }
+        let path = TrackerPath::new(rows.collect()).map_err(|e| e.to_string())?;
+        Ok(Self {
+            path,
+            goal,
+            t0_ns: 0,
+            exact: true,
+        })
+    }
+
+    /// The exact side channel's message of `path` and `goal`.
+    pub fn exact_message(path: &TrackerPath, goal: Pose2) -> Float64MultiArray {
+        let rows = path.len() + 1;
+        let mut data = Vec::with_capacity(3 * rows);
+        data.extend([goal.x, goal.y, goal.phi]);
+        for p in path.poses() {
+            data.extend([p.x, p.y, p.phi]);
+        }
+        let size = u32::try_from(rows).unwrap_or(u32::MAX);
+        Float64MultiArray {
+            layout: MultiArrayLayout {
+                dim: vec![
+                    MultiArrayDimension {
+                        label: EXACT_ROWS.to_owned(),
+                        size,
+                        stride: size.saturating_mul(3),
+                    },
+                    MultiArrayDimension {
+                        label: EXACT_COLUMNS.to_owned(),
+                        size: 3,
+                        stride: 3,
+                    },
+                ],
+                data_offset: 0,
+            },
+            data,
+        }
+    }
+}
+
+/// A tracker's path as a `nav_msgs/msg/Path` in frame [`ODOM_FRAME`], stamped 0: each pose's
+/// orientation its heading, each pose stamped with the time the time-indexed reference
+/// reaches it at `speed` (m/s, `s_i / v_d`), so that the path is a timed one as well.
+pub fn polyline_of(path: &TrackerPath, speed: f64) -> Path {
+    let poses = path
+        .poses()
+        .iter()
+        .zip(path.arc_lengths())
+        .map(|(p, s)| PoseStamped {
+            header: Header {
+                stamp: time_of(stamp_ns(s / speed)),
+                frame_id: ODOM_FRAME.to_owned(),
+            },
+            pose: Pose {
+                position: Point {
+                    x: p.x,
+                    y: p.y,
+                    z: 0.0,
+                },
+                orientation: Quaternion::from_yaw(p.phi),
+            },
+        })
+        .collect();
+    Path {
+        header: Header {
+            stamp: time_of(0),
+            frame_id: ODOM_FRAME.to_owned(),
+        },
+        poses,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -273,5 +430,36 @@ mod tests {
                 .unwrap_err()
                 .contains("two or more")
         );
+    }
+
+    /// A tracker's path through the exact side channel comes back bit for bit; through
+    /// `/plan` the positions are exact and the headings within 1e-15 rad.
+    #[test]
+    fn tracker_paths_both_ways() {
+        let poses: Vec<Pose2> = (0..40)
+            .map(|i| {
+                let a = i as f64 * 0.2;
+                Pose2::new(a.cos(), a.sin(), a + std::f64::consts::FRAC_PI_2)
+            })
+            .collect();
+        let path = TrackerPath::new(poses).unwrap();
+        let goal = Pose2::new(1.0, 2.0, 3.0);
+        let exact = TrackerPlan::from_exact(&TrackerPlan::exact_message(&path, goal)).unwrap();
+        assert_eq!((&exact.path, exact.goal, exact.exact), (&path, goal, true));
+        let m = polyline_of(&path, 0.5);
+        let p = TrackerPlan::from_message(&m).unwrap();
+        assert_eq!(p.goal.x, path.last().x);
+        for (a, b) in p.path.poses().iter().zip(path.poses()) {
+            assert_eq!((a.x, a.y), (b.x, b.y));
+            assert!((crate::plan::unwrap_near(a.phi, b.phi) - b.phi).abs() < 1e-15);
+        }
+        // its stamps are the time-indexed reference's, so it is a timed path too
+        assert!(TimedPath::from_message(&m).is_ok());
+        let mut bad = TrackerPlan::exact_message(&path, goal);
+        bad.data.pop();
+        assert!(TrackerPlan::from_exact(&bad).unwrap_err().contains("values"));
+        let mut short = m.clone();
+        short.poses.truncate(1);
+        assert!(TrackerPlan::from_message(&short).is_err());
     }
 }

@@ -19,6 +19,19 @@
 //!   policy uses the latest command, or zero when there is none or it is older than
 //!   `cmd_vel_timeout` of simulated time.
 //!
+//! # A tracker scenario
+//!
+//! With a `[tracker]` on the full robot the node runs the tracker and the robot node the
+//! inner loop of `[controller]`, as `diff_drive_controller` and the hardware would: the
+//! policy publishes the period's messages and takes a command only every tracker period
+//! (every `round(T_c / dt)` control steps, the in-process run's), holds it in between
+//! (zero-order hold) and hands it to the inner loop every `dt`. `/plan` is the tracker's path
+//! ([`crate::plan::polyline_of`]) and [`crate::plan::EXACT_PATH_TOPIC`] the same path exactly,
+//! with its goal; the telemetry is the in-process run's (the path's time-indexed reference,
+//! the error to it, the held command as `v_ref, ω_ref`), so that a lockstep run is `fractrack
+//! run`'s bit for bit. A tracker's fault ends the in-process run failed; across the nodes the
+//! controller node answers it with a zero command and the run goes on.
+//!
 //! The run's telemetry — the tracking error `(e_x, e_y, e_φ)` — is the geometry of the
 //! measured pose and the reference (docs/control.md §1, eq. 7), which the policy computes as
 //! the in-process controller does; `(v_ref, ω_ref)` are the node's.
@@ -27,7 +40,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use fractrack_control::trajectory::{AnyTrajectory, Trajectory};
-use fractrack_control::{ControlOutput, InnerLoop, TrackingError, TrackingPoint, Twist};
+use fractrack_control::{ControlOutput, InnerLoop, Pose2, TrackingError, TrackingPoint, Twist};
+use fractrack_trackers::Path as TrackerPath;
+use fractrack_trackers::lyapunov::trajectory_reference;
 use fractrack_ros2msg::geometry_msgs::{
     Point, Pose, PoseWithCovariance, Quaternion, Transform, TransformStamped, TwistStamped,
     TwistWithCovariance, Vector3,
@@ -47,7 +62,9 @@ use rustdds::mio1::{Events, Interest, Poll, Token};
 use crate::error::Ros2Error;
 use crate::health::{Dropped, Notes, REPORT_EVERY};
 use crate::node::BASE_FRAME;
-use crate::plan::{ODOM_FRAME, path_of, stamp_ns, time_of};
+use crate::plan::{
+    EXACT_PATH_TOPIC, ODOM_FRAME, TrackerPlan, path_of, polyline_of, stamp_ns, time_of,
+};
 use crate::side_channel::{self, Exact};
 use crate::transport::{self, Network, Profile, RawMessage, Transport, Writer};
 
@@ -57,33 +74,77 @@ pub const RESEND_EVERY: Duration = Duration::from_millis(100);
 /// The wheels' joint names.
 pub const JOINTS: [&str; 2] = ["left_wheel_joint", "right_wheel_joint"];
 
-/// What the robot node takes from a built scenario: its inner loop, the tracked point and
-/// the trajectory.
+/// What commands the robot node's inner loop.
+#[derive(Debug, Clone)]
+enum Outer {
+    /// the Lyapunov law on the tracked point and the trajectory, every control step
+    Law {
+        point: TrackingPoint,
+        trajectory: AnyTrajectory,
+    },
+    /// a tracker on its path, every `every` control steps
+    Tracker {
+        path: TrackerPath,
+        goal: Pose2,
+        speed: f64,
+        every: usize,
+    },
+}
+
+/// What the robot node takes from a built scenario: its inner loop and what commands it (the
+/// tracked point and the trajectory, or a tracker's path and period).
 #[derive(Debug, Clone)]
 pub struct SimRobot {
     inner: InnerLoop,
-    point: TrackingPoint,
-    trajectory: AnyTrajectory,
+    outer: Outer,
     duration: f64,
+    steps: usize,
 }
 
 impl SimRobot {
-    /// The robot of `built`, which must be a closed-loop scenario.
+    /// The robot of `built`, which must be a closed-loop scenario or a `[tracker]` over an
+    /// inner loop.
     pub fn of(built: &BuiltScenario) -> Result<Self, Ros2Error> {
+        if let Some(tp) = built.tracker_policy() {
+            return Ok(Self {
+                inner: tp.inner().clone(),
+                outer: Outer::Tracker {
+                    path: tp.path().clone(),
+                    goal: tp.goal(),
+                    speed: tp.speed(),
+                    every: tp.every().max(1),
+                },
+                duration: built.steps() as f64 * built.dt(),
+                steps: built.steps(),
+            });
+        }
         let Some(cl) = built.closed_loop() else {
             return Err(Ros2Error::Scenario(format!(
                 "controller.kind = \"{}\": the simulated robot node runs a closed loop's inner \
-                 loop and takes its outer law's commands from /cmd_vel; give a two-loop kind",
+                 loop and takes its outer law's commands from /cmd_vel; give a two-loop kind \
+                 (or a [tracker] over one)",
                 built.controller_name()
             )));
         };
         let cl = cl?;
         Ok(Self {
             inner: cl.controller().inner().clone(),
-            point: cl.controller().tracking_point(),
-            trajectory: cl.trajectory().clone(),
+            outer: Outer::Law {
+                point: cl.controller().tracking_point(),
+                trajectory: cl.trajectory().clone(),
+            },
             duration: built.steps() as f64 * built.dt(),
+            steps: built.steps(),
         })
+    }
+
+    /// The periods a run asks `/cmd_vel` for: every control step's (`steps + 1`), or every
+    /// tracker period's.
+    pub fn periods(&self) -> usize {
+        match &self.outer {
+            Outer::Law { .. } => self.steps + 1,
+            Outer::Tracker { every, .. } => self.steps / every + 1,
+        }
     }
 }
 
@@ -112,6 +173,7 @@ pub struct SimIo {
     tf: Writer,
     joints: Writer,
     plan: Writer,
+    exact_plan: Writer,
 }
 
 impl SimIo {
@@ -130,6 +192,11 @@ impl SimIo {
             tf: t.writer("/tf", TfMessage::TYPE_NAME, Profile::Default)?,
             joints: t.writer("/joint_states", JointState::TYPE_NAME, Profile::Default)?,
             plan: t.writer("/plan", Path::TYPE_NAME, Profile::Latched)?,
+            exact_plan: t.writer(
+                EXACT_PATH_TOPIC,
+                Float64MultiArray::TYPE_NAME,
+                Profile::Latched,
+            )?,
             _transport: t,
         };
         Ok((io, cmd))
@@ -170,6 +237,10 @@ pub struct RemotePolicy<'a> {
     odom: Odometry,
     /// periods whose command came from the node (the rest were zero: none yet, or stale)
     pub commanded: u64,
+    /// control steps taken (a tracker's period is every `every` of them)
+    k: usize,
+    /// a tracker's command, held over its period
+    held: Twist,
 }
 
 impl<'a> RemotePolicy<'a> {
@@ -191,13 +262,33 @@ impl<'a> RemotePolicy<'a> {
                 message: e.to_string(),
             })?;
         let mut buf = Vec::new();
-        send(
-            &io.plan,
-            "/plan",
-            &path_of(&robot.trajectory, robot.duration),
-            &mut buf,
-            options.notes,
-        );
+        match &robot.outer {
+            Outer::Law { trajectory, .. } => send(
+                &io.plan,
+                "/plan",
+                &path_of(trajectory, robot.duration),
+                &mut buf,
+                options.notes,
+            ),
+            Outer::Tracker {
+                path, goal, speed, ..
+            } => {
+                send(
+                    &io.plan,
+                    "/plan",
+                    &polyline_of(path, *speed),
+                    &mut buf,
+                    options.notes,
+                );
+                send(
+                    &io.exact_plan,
+                    EXACT_PATH_TOPIC,
+                    &TrackerPlan::exact_message(path, *goal),
+                    &mut buf,
+                    options.notes,
+                );
+            }
+        }
         Ok(Self {
             robot,
             io,
@@ -218,6 +309,8 @@ impl<'a> RemotePolicy<'a> {
                 twist: TwistWithCovariance::default(),
             },
             commanded: 0,
+            k: 0,
+            held: Twist::default(),
         })
     }
 
@@ -367,28 +460,47 @@ impl ControlPolicy for RemotePolicy<'_> {
         measured: &Measurement,
         sin_cos_phi: Option<(f64, f64)>,
     ) -> Command {
-        let reference = self.robot.trajectory.sample(t);
-        let ns = stamp_ns(t);
-        let exact = Exact {
-            t,
-            phi: measured.pose.phi,
-            reference,
+        let (reference, due, tracking) = match &self.robot.outer {
+            Outer::Law { trajectory, point } => (trajectory.sample(t), true, *point),
+            Outer::Tracker {
+                path, speed, every, ..
+            } => (
+                trajectory_reference(&path.reference_at(t, *speed)),
+                self.k.is_multiple_of(*every),
+                TrackingPoint::AxleMidpoint,
+            ),
         };
-        self.publish(ns, measured, &exact);
-        let commanded = if self.options.lockstep {
-            self.command_for(ns, measured, &exact)
-        } else {
-            self.command_at(t, ns)
+        self.k += 1;
+        if due {
+            let ns = stamp_ns(t);
+            let exact = Exact {
+                t,
+                phi: measured.pose.phi,
+                reference,
+            };
+            self.publish(ns, measured, &exact);
+            self.held = if self.options.lockstep {
+                self.command_for(ns, measured, &exact)
+            } else {
+                self.command_at(t, ns)
+            };
+        }
+        let commanded = self.held;
+        let error = match &self.robot.outer {
+            Outer::Law { point, .. } => {
+                let sc = sin_cos_phi.unwrap_or_else(|| libm::sincos(measured.pose.phi));
+                let tracked = point.from_p0_with(&measured.pose, sc);
+                TrackingError::of_with(&tracked, sc, &reference)
+            }
+            // the in-process tracker's: the error of P0 to the time-indexed reference
+            Outer::Tracker { .. } => TrackingError::of(&measured.pose, &reference),
         };
-        let sc = sin_cos_phi.unwrap_or_else(|| libm::sincos(measured.pose.phi));
-        let tracked = self.robot.point.from_p0_with(&measured.pose, sc);
-        let error = TrackingError::of_with(&tracked, sc, &reference);
         let inner = self.robot.inner.step(&commanded, &measured.twist);
         Command {
             torques: inner.torques,
             telemetry: Some(Telemetry {
                 reference,
-                tracking: self.robot.point,
+                tracking,
                 control: Some(ControlOutput {
                     error,
                     reference: commanded,
@@ -401,6 +513,8 @@ impl ControlPolicy for RemotePolicy<'_> {
     fn reset(&mut self) {
         self.robot.inner.reset();
         self.latest = None;
+        self.k = 0;
+        self.held = Twist::default();
     }
 }
 

@@ -197,6 +197,15 @@ impl BuiltScenario {
         })
     }
 
+    /// The tracker over the inner loop, as built (never stepped), when the scenario has a
+    /// `[tracker]` (for callers that run its parts elsewhere, e.g. the ROS 2 robot node).
+    pub fn tracker_policy(&self) -> Option<&crate::tracking::TrackerPolicy> {
+        match &self.prototype {
+            Prototype::Tracker(t) => Some(t),
+            Prototype::OpenLoop(_) | Prototype::ClosedLoop(_) => None,
+        }
+    }
+
     /// A fresh closed-loop controller (`None` for open loop), for callers that step it
     /// themselves (benchmarks, custom executors).
     pub fn closed_loop(

@@ -69,6 +69,31 @@ impl TrackerPolicy {
             fault: None,
         }
     }
+
+    /// The path followed (what a tracker elsewhere, e.g. a ROS 2 node, is handed).
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The goal pose, m, m, rad.
+    pub fn goal(&self) -> Pose2 {
+        self.goal
+    }
+
+    /// The time-indexed reference's speed `v_d`, m/s.
+    pub fn speed(&self) -> f64 {
+        self.speed
+    }
+
+    /// The inner loop, as built (never stepped).
+    pub fn inner(&self) -> &InnerLoop {
+        &self.inner
+    }
+
+    /// The tracker's period in control steps, `round(T_c / dt) ≥ 1`.
+    pub fn every(&self) -> usize {
+        self.every
+    }
 }
 
 impl ControlPolicy for TrackerPolicy {
