@@ -221,12 +221,7 @@ fn tracker_lockstep_equals_run(dir: &Path) -> Result<(), String> {
 /// Runs `sc` in process and as `sim-node --lockstep` with `node` on `node_cfg`; the two
 /// output directories must hold the same files, byte for byte, and the simulated robot must
 /// say `commanded` (every period's command came from the node).
-fn lockstep_compare(
-    dir: &Path,
-    sc: &Path,
-    node_cfg: &Path,
-    commanded: &str,
-) -> Result<(), String> {
+fn lockstep_compare(dir: &Path, sc: &Path, node_cfg: &Path, commanded: &str) -> Result<(), String> {
     let run = fractrack()
         .args(["run"])
         .arg(sc)

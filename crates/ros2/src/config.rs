@@ -182,9 +182,11 @@ impl NodeConfig {
             Some(section) => tracker_law(&file, section, limits, origin)?,
             None => {
                 let Some(controller) = &file.controller else {
-                    return Err(cfg("missing table [controller] (the Lyapunov law's gains), \
+                    return Err(cfg(
+                        "missing table [controller] (the Lyapunov law's gains), \
                          or give a [tracker]"
-                        .to_owned()));
+                            .to_owned(),
+                    ));
                 };
                 let Some((_, spec)) = controller.two_loop() else {
                     return Err(cfg(format!(
@@ -233,8 +235,8 @@ fn tracker_law(
             seed: file.seed.unwrap_or(0),
             ..Default::default()
         },
-        limits: file.limits.clone(),
-        sensing: file.sensing.clone(),
+        limits: file.limits,
+        sensing: file.sensing,
     };
     let mut ctx = scenario.tracker_context(section, None).map_err(sim)?;
     ctx.limits = limits;

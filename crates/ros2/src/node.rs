@@ -41,7 +41,6 @@ use std::collections::VecDeque;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
-use fractrack_control::trajectory::Reference;
 use fractrack_control::{Pose2, Twist};
 use fractrack_ros2msg::geometry_msgs::{self, TwistStamped, Vector3};
 use fractrack_ros2msg::nav_msgs::{Odometry, Path};
@@ -55,9 +54,9 @@ use crate::error::Ros2Error;
 use crate::health::{Dropped, Liveness, Notes};
 use crate::outer::{Lyapunov, NoCommand, NodeLaw, TrackerLaw};
 use crate::plan::{EXACT_PATH_TOPIC, TimedPath, TrackerPlan, time_of, unwrap_near, yaw_of};
-use fractrack_trackers::TrackerFault;
 use crate::side_channel::{self, Exact};
 use crate::transport::{self, Network, Profile, RawMessage, Transport};
+use fractrack_trackers::TrackerFault;
 
 /// The body frame the commands are in.
 pub const BASE_FRAME: &str = "base_link";
@@ -490,7 +489,7 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
         &mut exact_plan_r,
     ]
     .into_iter()
-        .enumerate()
+    .enumerate()
     {
         poll.registry()
             .register(r, Token(i), Interest::READABLE)
@@ -511,13 +510,7 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
             Network::All => "all interfaces",
         }
     ));
-    let mut dropped = Dropped::new(&[
-        ODOM,
-        PLAN,
-        CLOCK,
-        side_channel::TOPIC,
-        EXACT_PATH_TOPIC,
-    ]);
+    let mut dropped = Dropped::new(&[ODOM, PLAN, CLOCK, side_channel::TOPIC, EXACT_PATH_TOPIC]);
     let mut faults_said = 0;
     let mut next_fault_note = Instant::now();
     let mut odom_alive = Liveness::new(ODOM, core.timeout().max(Duration::from_secs(1)));
@@ -707,6 +700,7 @@ fn send_due(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use fractrack_control::trajectory::Reference;
     use fractrack_control::{CommandLimits, KinematicGains, TrackingPoint};
 
     fn config() -> NodeConfig {

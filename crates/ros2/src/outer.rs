@@ -299,7 +299,12 @@ impl NodeLaw {
     /// The limited command of a tracker at `t` (s since its plan's `t = 0`) for the measured
     /// pose and twist; a reference law gives [`NoCommand::NoInput`] here.
     #[inline]
-    pub fn step_tracker(&mut self, t: f64, pose: &Pose2, twist: &Twist) -> Result<Twist, NoCommand> {
+    pub fn step_tracker(
+        &mut self,
+        t: f64,
+        pose: &Pose2,
+        twist: &Twist,
+    ) -> Result<Twist, NoCommand> {
         let raw = match &mut self.law {
             Law::Tracker(law) => match law.command(t, pose, twist) {
                 None => return Err(NoCommand::NoInput),

@@ -18,6 +18,7 @@
 //! with fractrack's simulated robot the node has the exact reference of
 //! [`crate::side_channel`] instead; the path is then what a viewer draws.
 
+use fractrack_control::Pose2;
 use fractrack_control::trajectory::{Reference, Trajectory};
 use fractrack_ros2msg::builtin_interfaces::Time;
 use fractrack_ros2msg::geometry_msgs::{Point, Pose, PoseStamped, Quaternion};
@@ -25,7 +26,6 @@ use fractrack_ros2msg::nav_msgs::Path;
 use fractrack_ros2msg::std_msgs::{
     Float64MultiArray, Header, MultiArrayDimension, MultiArrayLayout,
 };
-use fractrack_control::Pose2;
 use fractrack_trackers::Path as TrackerPath;
 
 /// The time between two poses of the published plan, s.
@@ -290,7 +290,10 @@ impl TrackerPlan {
         });
         let goal = rows.next().unwrap_or_default();
         if !(goal.x.is_finite() && goal.y.is_finite() && goal.phi.is_finite()) {
-            return Err(format!("the goal ({}, {}, {}) is not finite", goal.x, goal.y, goal.phi));
+            return Err(format!(
+                "the goal ({}, {}, {}) is not finite",
+                goal.x, goal.y, goal.phi
+            ));
         }
         let path = TrackerPath::new(rows.collect()).map_err(|e| e.to_string())?;
         Ok(Self {
@@ -457,7 +460,11 @@ mod tests {
         assert!(TimedPath::from_message(&m).is_ok());
         let mut bad = TrackerPlan::exact_message(&path, goal);
         bad.data.pop();
-        assert!(TrackerPlan::from_exact(&bad).unwrap_err().contains("values"));
+        assert!(
+            TrackerPlan::from_exact(&bad)
+                .unwrap_err()
+                .contains("values")
+        );
         let mut short = m.clone();
         short.poses.truncate(1);
         assert!(TrackerPlan::from_message(&short).is_err());

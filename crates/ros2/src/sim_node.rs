@@ -41,8 +41,6 @@ use std::time::{Duration, Instant};
 
 use fractrack_control::trajectory::{AnyTrajectory, Trajectory};
 use fractrack_control::{ControlOutput, InnerLoop, Pose2, TrackingError, TrackingPoint, Twist};
-use fractrack_trackers::Path as TrackerPath;
-use fractrack_trackers::lyapunov::trajectory_reference;
 use fractrack_ros2msg::geometry_msgs::{
     Point, Pose, PoseWithCovariance, Quaternion, Transform, TransformStamped, TwistStamped,
     TwistWithCovariance, Vector3,
@@ -57,6 +55,8 @@ use fractrack_sim::SimError;
 use fractrack_sim::observer::Observer;
 use fractrack_sim::run::{Command, ControlPolicy, Measurement, Sample, Telemetry};
 use fractrack_sim::scenario::BuiltScenario;
+use fractrack_trackers::Path as TrackerPath;
+use fractrack_trackers::lyapunov::trajectory_reference;
 use rustdds::mio1::{Events, Interest, Poll, Token};
 
 use crate::error::Ros2Error;
