@@ -1,4 +1,4 @@
-//! `fractrack node CONFIG`: the outer law as a ROS 2 node (docs/interop.md §2): subscribes
+//! `fractrack node CONFIG`: the outer law (the paper's Lyapunov law, or any tracker) as a ROS 2 node (docs/interop.md §2): subscribes
 //! `/odom` and `/plan`, publishes `/cmd_vel` every control period, until SIGINT or SIGTERM,
 //! then exits 0 (a second signal stops at once, exit status 130).
 //!
@@ -32,8 +32,9 @@ impl From<NetworkArg> for Network {
 /// Options of `fractrack node`.
 #[derive(Debug, clap::Args)]
 pub struct NodeArgs {
-    /// The node's configuration (TOML: a scenario's [controller], [limits], [sensing];
-    /// `control_period`; `diff_drive = "FILE.yaml"`, a diff_drive_controller parameter file).
+    /// The node's configuration (TOML: a scenario's [tracker] (any tracker kind; without one
+    /// the Lyapunov law of [controller]), [controller], [limits], [sensing]; `control_period`;
+    /// `diff_drive = "FILE.yaml"`, a diff_drive_controller parameter file; `seed`).
     pub config: PathBuf,
     /// The interfaces DDS uses: loopback (127.0.0.1 only) or all.
     #[arg(long, value_enum, default_value = "loopback")]
@@ -62,8 +63,9 @@ pub fn execute(args: NodeArgs) -> anyhow::Result<()> {
         ));
     }
     super::output::note(&format!(
-        "node: stopped after {} commands ({} of them zero); {dropped} malformed messages dropped",
-        summary.commands, summary.zero_commands
+        "node: stopped after {} commands ({} of them zero); {dropped} malformed messages dropped; \
+         {} tracker faults",
+        summary.commands, summary.zero_commands, summary.faults
     ));
     Ok(())
 }
