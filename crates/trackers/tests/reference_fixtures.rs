@@ -85,7 +85,7 @@ mod mpc {
     }
 
     /// u_0 to 1e-6 (both sides stop at an interior-point tolerance, 1e-8 here and 1e-10 in the
-    /// fixture; observed: 5.6e-8 at most, in `lateral_and_heading_offset`),
+    /// fixture; observed: 3.4e-8 at most, in `short_horizon_other_weights`),
     /// the references to 1e-12.
     #[test]
     fn mpc_commands_match_cvxpy_and_clarabel() {

@@ -2,8 +2,9 @@
 //! structure, and every period its values (`q`, `A`, `b`; `P` is constant) are overwritten in
 //! place with Clarabel's data updating before it solves again.
 //!
-//! Settings: gap (absolute and relative) and feasibility tolerances 1e-8, no presolve (which
-//! would forbid data updates), no zero dropping, silent. Only `Solved` counts: any other status
+//! Settings ([`settings`]): gap (absolute and relative) and feasibility tolerances 1e-8, no
+//! presolve (which would forbid data updates), no zero dropping, silent; for speed, no
+//! iterative refinement, no equilibration and a step fraction of 0.999. Only `Solved` counts: any other status
 //! (`PrimalInfeasible`, `AlmostSolved`, `MaxIterations`, …) is a
 //! [`TrackerFault::Solver`] naming it.
 
@@ -42,7 +43,19 @@ fn csc(c: &Csc) -> CscMatrix<f64> {
     )
 }
 
-/// The settings the MPC solves with (module docs).
+/// Clarabel's largest step to the boundary of the cone, as a fraction of the step that
+/// reaches it (Clarabel's default 0.99; docs/trackers/mpc.md, "The solver").
+pub const MAX_STEP_FRACTION: f64 = 0.999;
+
+/// The settings the MPC solves with (module docs; docs/trackers/mpc.md, "The solver").
+///
+/// Besides the tolerances, three of Clarabel's defaults are changed for speed, each measured
+/// (benches/README.md, "Trackers: mpc"): no iterative refinement of the KKT solves (the
+/// interior-point iterations correct an inexact Newton direction themselves, and termination
+/// is decided on the residuals of the unregularised problem, so `Solved` still means 1e-8),
+/// no equilibration (it would be computed once, on the placeholder values of [`Qp::new`]:
+/// the measured iterations drop from 8 to 7), and a step fraction of [`MAX_STEP_FRACTION`]
+/// (7 to 6 iterations).
 pub fn settings() -> DefaultSettings<f64> {
     DefaultSettings {
         verbose: false,
@@ -51,6 +64,9 @@ pub fn settings() -> DefaultSettings<f64> {
         tol_gap_abs: TOLERANCE,
         tol_gap_rel: TOLERANCE,
         tol_feas: TOLERANCE,
+        iterative_refinement_enable: false,
+        equilibrate_enable: false,
+        max_step_fraction: MAX_STEP_FRACTION,
         ..DefaultSettings::default()
     }
 }
