@@ -7,7 +7,9 @@
 //! `[t_k, t_{k+1}]` with the torques held (zero-order hold): the commanded ones plus any torque
 //! noise, clipped by the drive's limit at the true wheel speeds when the run has one
 //! ([`Simulation::with_drive`], docs/realistic.md §1). A non-finite state stops the run
-//! with an error naming the time and the state entry.
+//! with an error naming the time and the state entry. A policy may end the run before `n`
+//! ([`ControlPolicy::finished`]: the path protocol of a tracker, docs/trackers.md §3): its
+//! sample is then the last one.
 //!
 //! # Example
 //! ```
@@ -61,6 +63,32 @@ pub trait ControlPolicy {
     ) -> Command {
         let _ = sin_cos_phi;
         self.update(t, measured)
+    }
+    /// [`ControlPolicy::update_with_heading`] with, besides, the true pose of P0 at `t_k`
+    /// (`truth`, m, m, rad): what the path protocol's goal check and metrics use
+    /// ([`crate::tracking::TrackerPolicy`]; docs/realistic.md §1: the metrics always use the
+    /// true pose). What the executor calls; by default `truth` is ignored.
+    fn update_sensed(
+        &mut self,
+        t: f64,
+        measured: &Measurement,
+        sin_cos_phi: Option<(f64, f64)>,
+        truth: &Pose2,
+    ) -> Command {
+        let _ = truth;
+        self.update_with_heading(t, measured, sin_cos_phi)
+    }
+    /// Whether the run ends at the sample just computed: the executor marks it the last one
+    /// (observers see `last`), applies no step after it and finishes (the path protocol: the
+    /// goal reached and settled, or its period limit). By default never: the run lasts its
+    /// `n` steps.
+    fn finished(&self) -> bool {
+        false
+    }
+    /// The path metrics (docs/trackers.md §3) of the run so far, for a policy that runs the
+    /// path protocol; by default none.
+    fn path_metrics(&self) -> Option<fractrack_results::path_metric::PathMetrics> {
+        None
     }
     /// Back to the state after construction.
     fn reset(&mut self) {}
@@ -479,8 +507,9 @@ impl<P: Plant> Simulation<P> {
                 Some(o) => o.heading_sin_cos().filter(|_| same(sensed.pose.phi)),
             };
             let Command { torques, telemetry } =
-                controller.update_with_heading(t, &measured, known);
-            let applied = if k < n {
+                controller.update_sensed(t, &measured, known, &outputs.pose);
+            let last = k == n || controller.finished();
+            let applied = if !last {
                 let nz = noise.torque();
                 let (r, l) = (torques.right + nz[0], torques.left + nz[1]);
                 match &self.drive {
@@ -496,7 +525,7 @@ impl<P: Plant> Simulation<P> {
             let mut sample = Sample {
                 k,
                 t,
-                last: k == n,
+                last,
                 outputs,
                 measured,
                 torques,
@@ -523,8 +552,18 @@ impl<P: Plant> Simulation<P> {
                     bound: self.divergence_bound,
                 });
             }
-            if k == n {
-                break;
+            if last {
+                return Ok((
+                    RunSummary {
+                        steps: k,
+                        final_time: t,
+                        dopri5: match stepper {
+                            Stepper::Dopri5(d) => Some(d.stats()),
+                            Stepper::Rk4(_) => None,
+                        },
+                    },
+                    y,
+                ));
             }
             let t1 = (k + 1) as f64 * self.dt;
             if let (Stepper::Rk4(1), None) = (&stepper, &force) {

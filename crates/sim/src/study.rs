@@ -13,7 +13,8 @@
 //!   removed: it does not describe this run);
 //! - `DIR/metrics.json`: `{"runs": [{"trajectory", "controller", "metrics", "incomplete"?}]}`
 //!   ([`metrics_json`]) — only for a run with a reference (closed loop, or open loop with a
-//!   `[trajectory]`);
+//!   `[trajectory]`); a tracker's run under the path protocol adds the path metrics of
+//!   docs/trackers.md §3 as top-level keys ([`metrics_json_with_path`]);
 //! - `DIR/scenario.toml`: the scenario with every default filled in, which re-runs to
 //!   byte-identical outputs.
 //!
@@ -58,6 +59,7 @@ use crate::trajectory_table::TrajectoryTables;
 use fractrack_control::Preset;
 use fractrack_results::metric::Metrics;
 use fractrack_results::metrics_json::{RunEntry, metrics_json};
+use fractrack_results::path_metric::{PathMetrics, metrics_json_with_path};
 use fractrack_results::signal::{
     CLOSED_LOOP_SIGNALS, OPEN_LOOP_SIGNALS, Series, Signal, TimeseriesFormat,
 };
@@ -112,6 +114,9 @@ pub struct RunOutput {
     /// the control steps at the torque limit and the path's extent, for the warnings of
     /// [`RunOutput::gain_warnings`] (not in `metrics.json`)
     pub gain_check: GainCheck,
+    /// the path metrics (docs/trackers.md §3) of a tracker run under the path protocol
+    /// (top-level keys of `metrics.json`)
+    pub path: Option<PathMetrics>,
 }
 
 impl RunOutput {
@@ -285,6 +290,7 @@ impl<'a> Run<'a> {
             }
             None => (None, None),
         };
+        let path;
         let result = {
             let mut observers: Vec<&mut dyn Observer> =
                 vec![&mut metrics, &mut count, &mut activity, &mut gain_check];
@@ -300,10 +306,17 @@ impl<'a> Run<'a> {
             if let Some(c) = &mut cancel {
                 observers.push(c);
             }
-            match self.policy.take() {
-                Some(policy) => built.simulation.run(policy, &mut observers),
-                None => built.run_with(&mut observers, self.tables),
-            }
+            let mut own;
+            let policy: &mut dyn ControlPolicy = match self.policy.take() {
+                Some(policy) => policy,
+                None => {
+                    own = built.controller_with(self.tables)?;
+                    own.as_mut()
+                }
+            };
+            let result = built.simulation.run(policy, &mut observers);
+            path = policy.path_metrics();
+            result
         };
         let termination = match result {
             Ok(_) => Termination::Finished,
@@ -328,6 +341,7 @@ impl<'a> Run<'a> {
             samples: count.0,
             scheduler_idle: activity.idle(),
             gain_check,
+            path,
         };
         if interrupted {
             // the temporaries are dropped (removed): no file of an interrupted run
@@ -345,7 +359,11 @@ impl<'a> Run<'a> {
             let entry = out.entry();
             let (metrics_file, metrics_text) = match (entry, metrics_file) {
                 (Some(entry), Some(mut f)) => {
-                    let text = metrics_json(std::slice::from_ref(&entry));
+                    let runs = std::slice::from_ref(&entry);
+                    let text = match &out.path {
+                        Some(p) => metrics_json_with_path(runs, p),
+                        None => metrics_json(runs),
+                    };
                     f.write_all(text.as_bytes())?;
                     (Some(f), Some(text))
                 }

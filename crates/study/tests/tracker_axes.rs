@@ -25,7 +25,7 @@ fn tracker_keys_are_grid_and_random_axes() {
     for i in 0..p.len() {
         let s = p.run(i).unwrap().parse().unwrap();
         let t = s.tracker.as_ref().unwrap();
-        assert_eq!(t.period, 0.01);
+        assert_eq!(t.period, Some(0.01));
         let TrackerKind::Tracker(TrackerParams::Lyapunov(g)) = &t.kind else {
             panic!("{t:?}")
         };

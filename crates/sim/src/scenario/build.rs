@@ -10,7 +10,7 @@ use crate::error::{SimError, finite, positive};
 use crate::observer::Observer;
 use crate::plant::{AnyPlant, NoSlipPlant, RobotParams, SlipPlant};
 use crate::run::{ClosedLoop, ControlPolicy, OpenLoop, RunSummary, Simulation};
-use crate::tracking::max_periods;
+use crate::tracking::{PathProtocol, max_periods};
 use crate::trajectory_table::{TrajectoryTable, TrajectoryTables};
 
 /// What a built scenario makes a fresh controller from, for every run. The closed loop keeps
@@ -267,14 +267,11 @@ impl Scenario {
                 message: "only with a [tracker]".to_owned(),
             });
         }
-        if let (Some(_), Some(ProtocolName::Path)) = (&self.tracker, self.simulation.protocol) {
-            return Err(SimError::Build {
-                section: "simulation.protocol = \"path\"".to_owned(),
-                message: "the goal-and-settle protocol runs on the lagged unicycle; on the full \
-                          robot a tracker runs for simulation.duration (protocol = \"duration\")"
-                    .to_owned(),
-            });
-        }
+        // with a tracker, the path protocol unless the file asks for a duration
+        let protocol = self
+            .tracker
+            .as_ref()
+            .map(|_| self.simulation.protocol.unwrap_or(ProtocolName::Path));
         let init = self.robot.initial;
         finite("robot.initial.x", init.x)?;
         finite("robot.initial.y", init.y)?;
@@ -310,8 +307,18 @@ impl Scenario {
         }
         let sim = &self.simulation;
         positive("simulation.dt", sim.dt)?;
+        // the path protocol's longest run (tracking limit and settling) at the tracker's period
+        let path_protocol = match (&tracked, &self.tracker, protocol) {
+            (Some(p), Some(t), Some(ProtocolName::Path)) => Some(PathProtocol::new(
+                p.path.length(),
+                t.period_on_full_robot(sim.dt),
+            )),
+            _ => None,
+        };
         let tracked_duration = match (&tracked, &self.tracker) {
-            (Some(p), Some(t)) => Some(max_periods(p.path.length()) as f64 * t.period),
+            (Some(p), Some(t)) => {
+                Some(max_periods(p.path.length()) as f64 * t.period_on_full_robot(sim.dt))
+            }
             _ => None,
         };
         let duration = match (sim.duration, &trajectory) {
@@ -355,7 +362,20 @@ impl Scenario {
                 requirement: "must be at least 1",
             });
         }
-        let steps = n as usize;
+        let mut steps = n as usize;
+        if let (Some(pp), Some(t)) = (path_protocol, &self.tracker) {
+            // the executor runs until the policy ends the run: at most the protocol's periods
+            let every = libm::round(t.period_on_full_robot(sim.dt) / sim.dt).max(1.0);
+            let most = pp.periods() as f64 * every;
+            if most > MAX_STEPS as f64 {
+                return Err(SimError::InvalidParameter {
+                    name: "tracker.period".to_owned(),
+                    value: t.period_on_full_robot(sim.dt),
+                    requirement: "gives a path protocol of more than 1e9 steps of simulation.dt",
+                });
+            }
+            steps = most as usize;
+        }
         if !sim.allow_expensive {
             check_work_budget(steps, &self.simulation.integrator, controller)?;
         }
@@ -424,23 +444,24 @@ impl Scenario {
                         });
                     }
                 };
-                let ratio = t.period / sim.dt;
+                let ratio = ctx.period / sim.dt;
                 let every = libm::round(ratio);
                 if !(every >= 1.0 && (ratio - every).abs() <= 1e-9 * ratio) {
                     return Err(SimError::InvalidParameter {
                         name: "tracker.period".to_owned(),
-                        value: t.period,
+                        value: ctx.period,
                         requirement: "must be a whole multiple of simulation.dt",
                     });
                 }
-                let limiter = fractrack_control::CommandLimiter::new(ctx.limits, t.period)
+                let limiter = fractrack_control::CommandLimiter::new(ctx.limits, ctx.period)
                     .map_err(|source| SimError::Control {
                         section: "limits".to_owned(),
                         source,
                     })?;
                 let two = two_loop_controller(*preset, spec, &params, sim.dt, steps, &limits)?;
                 let history = fractrack_trackers::Tracker::history_capacity(&tracker).max(16);
-                Prototype::Tracker(Box::new(crate::tracking::TrackerPolicy::new(
+                let start_heading = tp.start.phi;
+                let policy = crate::tracking::TrackerPolicy::new(
                     tracker,
                     tp.path,
                     tp.goal,
@@ -449,7 +470,11 @@ impl Scenario {
                     limiter,
                     every as usize,
                     history,
-                )))
+                );
+                Prototype::Tracker(Box::new(match path_protocol {
+                    Some(pp) => policy.with_path_protocol(pp, ctx.period, start_heading),
+                    None => policy,
+                }))
             }
             (c, tr, _, _) => match (c, tr) {
                 (ControllerSpec::OpenLoop(OpenLoopSpec { torques }), tr) => {
@@ -475,6 +500,10 @@ impl Scenario {
         };
         let mut filled = self.clone();
         filled.simulation.duration = Some(duration);
+        if let Some(t) = &mut filled.tracker {
+            t.period = Some(t.period_on_full_robot(sim.dt));
+            filled.simulation.protocol = protocol;
+        }
         Ok(BuiltScenario {
             simulation,
             controller: controller.clone(),

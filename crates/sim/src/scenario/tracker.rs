@@ -5,7 +5,8 @@
 //! ```toml
 //! [tracker]
 //! kind = "lyapunov"     # a kind of fractrack_trackers::TrackerParams, or "open-loop"
-//! period = 0.05         # s, the tracker's control period (default 0.05, Nav2's 20 Hz)
+//! period = 0.05         # s, the tracker's control period (default 0.05, Nav2's 20 Hz;
+//!                       # lyapunov on the full robot: simulation.dt, every step)
 //! speed = 0.5           # m/s, v_d of the time-indexed trackers (default 0.5)
 //! kx = 1.5              # the kind's own keys (lyapunov: kx, ky, kphi)
 //! # open-loop: commands = "cmd.csv" (columns t,v,w; relative to the scenario file)
@@ -45,13 +46,32 @@ pub enum TrackerKind {
 pub struct TrackerSection {
     /// the kind and its keys
     pub kind: TrackerKind,
-    /// the tracker's control period `T_c`, s (> 0; default 0.05)
-    pub period: f64,
+    /// the tracker's control period `T_c`, s (> 0); `None`: the default, [`DEFAULT_PERIOD`],
+    /// but `simulation.dt` for the paper's law (`lyapunov`) on the full robot (every step
+    /// `dt`, docs/trackers.md §1) — [`TrackerSection::period`]
+    pub period: Option<f64>,
     /// the time-indexed trackers' reference speed `v_d`, m/s (> 0; default 0.5)
     pub speed: f64,
 }
 
 impl TrackerSection {
+    /// The control period `T_c`, s: the one given, else [`DEFAULT_PERIOD`] (what the lagged
+    /// unicycle uses).
+    pub fn period(&self) -> f64 {
+        self.period.unwrap_or(DEFAULT_PERIOD)
+    }
+
+    /// The control period on the full robot, whose executor steps every `dt` (s): the one
+    /// given, else `dt` for the paper's law (`lyapunov`: every step) and [`DEFAULT_PERIOD`]
+    /// for the others.
+    pub fn period_on_full_robot(&self, dt: f64) -> f64 {
+        match (&self.kind, self.period) {
+            (_, Some(p)) => p,
+            (TrackerKind::Tracker(fractrack_trackers::TrackerParams::Lyapunov(_)), None) => dt,
+            (_, None) => DEFAULT_PERIOD,
+        }
+    }
+
     /// The kind's name as scenario files spell it.
     pub fn name(&self) -> &'static str {
         match &self.kind {
@@ -63,7 +83,9 @@ impl TrackerSection {
 
 #[derive(Serialize)]
 struct Common<'a, K: Serialize> {
-    period: f64,
+    /// absent: the plant's default (kept so, so that a filled-in file keeps its meaning)
+    #[serde(skip_serializing_if = "Option::is_none")]
+    period: Option<f64>,
     speed: f64,
     #[serde(flatten)]
     keys: &'a K,
@@ -105,6 +127,7 @@ impl<'de> Deserialize<'de> for TrackerSection {
         use serde::de::Error;
         let err = |e: String| D::Error::custom(format!("[tracker]: {e}"));
         let (kind, mut keys) = split(d)?;
+        let has_period = keys.contains_key("period");
         let mut number = |key: &str, default: f64| -> Result<f64, D::Error> {
             match keys.remove(key) {
                 None => Ok(default),
@@ -116,7 +139,11 @@ impl<'de> Deserialize<'de> for TrackerSection {
                 ))),
             }
         };
-        let period = number("period", DEFAULT_PERIOD)?;
+        // absent: the default of the plant it runs on (TrackerSection::period_on_full_robot)
+        let period = match has_period {
+            true => Some(number("period", DEFAULT_PERIOD)?),
+            false => None,
+        };
         let speed = number("speed", DEFAULT_SPEED)?;
         let kind = if kind == OPEN_LOOP {
             let commands = match keys.remove("commands") {
@@ -180,7 +207,7 @@ mod tests {
     #[test]
     fn keys_defaults_and_round_trip() {
         let t = parse("[tracker]\nkind = \"lyapunov\"\nky = 10\n").unwrap();
-        assert_eq!((t.period, t.speed), (0.05, 0.5));
+        assert_eq!((t.period(), t.speed), (0.05, 0.5));
         assert_eq!(
             t.kind,
             TrackerKind::Tracker(TrackerParams::Lyapunov(LyapunovParams {
@@ -189,8 +216,10 @@ mod tests {
             }))
         );
         let text = toml::to_string(&Holder { tracker: t.clone() }).unwrap();
+        // no period given: none written (the plant's default, dt for lyapunov on the full
+        // robot, stays the default when the filled-in file is read back)
         assert!(
-            text.starts_with("[tracker]\nkind = \"lyapunov\"\nperiod = 0.05\n"),
+            text.starts_with("[tracker]\nkind = \"lyapunov\"\nspeed = 0.5\n"),
             "{text}"
         );
         assert_eq!(parse(&text).unwrap(), t);

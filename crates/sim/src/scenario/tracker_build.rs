@@ -78,17 +78,24 @@ impl Scenario {
     }
 
     /// The tracker's context and its period and speed checked (the error names
-    /// `tracker.period` or `tracker.speed`).
+    /// `tracker.period` or `tracker.speed`): on the lagged unicycle (`response` given) or on
+    /// the full robot (`None`: its default period, [`TrackerSection::period_on_full_robot`]).
     pub fn tracker_context(
         &self,
         tracker: &TrackerSection,
         response: Option<ResponseParams>,
     ) -> Result<TrackerContext, SimError> {
-        positive("tracker.period", tracker.period)?;
+        // the lagged unicycle's (with a response) at the default 0.05 s; the full robot's
+        // paper law by default every dt
+        let period = match response {
+            Some(_) => tracker.period(),
+            None => tracker.period_on_full_robot(self.simulation.dt),
+        };
+        positive("tracker.period", period)?;
         positive("tracker.speed", tracker.speed)?;
         self.limits.validate()?;
         Ok(TrackerContext {
-            period: tracker.period,
+            period,
             speed: tracker.speed,
             limits: self.limits.commands(),
             response,
@@ -169,6 +176,9 @@ impl Scenario {
         let protocol_name = self.simulation.protocol.unwrap_or(default_protocol);
         let mut filled = self.clone();
         filled.simulation.protocol = Some(protocol_name);
+        if let Some(t) = &mut filled.tracker {
+            t.period = Some(ctx.period);
+        }
         let protocol = match protocol_name {
             ProtocolName::Path => Protocol::Path {
                 max_periods: max_periods(tracked.path.length()),

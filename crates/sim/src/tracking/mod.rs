@@ -9,12 +9,14 @@
 //! every `dt`.
 
 pub mod commands;
+pub mod goal;
 pub mod output;
 pub mod path_metrics;
 pub mod path_run;
 pub mod policy;
 
 pub use commands::CommandTable;
+pub use goal::GoalCheck;
 pub use path_metrics::PathMetricsAccumulator;
 pub use path_run::{Driver, PathRun, PathRunOutput, Protocol, max_periods};
-pub use policy::TrackerPolicy;
+pub use policy::{PathProtocol, TrackerPolicy};

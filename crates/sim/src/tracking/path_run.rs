@@ -1,8 +1,9 @@
 //! One tracker run on the lagged unicycle (docs/trackers.md §2, §3, §6).
 //!
 //! For `k = 0, 1, …` (`t_k = k · T_c`, a product): the state at `t_k` is looked at — under
-//! [`Protocol::Path`], if the goal is reached (position within 0.25 m, once within it latched,
-//! and heading within 0.25 rad of the goal pose) the tracking phase ends here, unsampled —
+//! [`Protocol::Path`], if the goal is reached ([`super::goal`]: position within 0.25 m, once
+//! within it latched, and heading within 0.25 rad of the goal pose, once the progress along
+//! the path has come within 1 m of its end) the tracking phase ends here, unsampled —
 //! then the local window and the signed cross-track error are updated, the driver gives the
 //! command (a tracker from what the robot measures, or the command file's row), the command
 //! limits clip it (at the period `T_c`), the row `t, x, y, yaw, v, w, cmd_v, cmd_w, cte` is
@@ -30,10 +31,9 @@ use super::path_metrics::PathMetricsAccumulator;
 use crate::error::SimError;
 use crate::plant::{LaggedState, LaggedUnicycle};
 
-/// The goal's position tolerance, m (Nav2's `SimpleGoalChecker` default).
-pub const GOAL_XY_TOLERANCE: f64 = 0.25;
-/// The goal's heading tolerance, rad (Nav2's `SimpleGoalChecker` default).
-pub const GOAL_YAW_TOLERANCE: f64 = 0.25;
+use super::goal::GoalCheck;
+pub use super::goal::{GOAL_XY_TOLERANCE, GOAL_YAW_TOLERANCE};
+
 /// How long the plant settles after the goal, s.
 pub const SETTLE_TIME: f64 = 2.0;
 
@@ -196,7 +196,7 @@ impl PathRun {
             Protocol::Duration { periods } => (periods, false),
         };
         let mut series = Series::new(&TRACKER_SIGNALS);
-        let mut latched = false;
+        let mut goal = GoalCheck::new(self.goal, self.path.length());
         let mut reached: Option<f64> = None;
         let mut fault = None;
         let mut last_command = Twist::default();
@@ -219,9 +219,7 @@ impl PathRun {
             let t = k as f64 * period;
             let pose = state.pose;
             if is_path {
-                let d = libm::hypot(pose.x - self.goal.x, pose.y - self.goal.y);
-                latched |= d <= GOAL_XY_TOLERANCE;
-                if latched && wrap_angle(self.goal.phi - pose.phi).abs() <= GOAL_YAW_TOLERANCE {
+                if goal.reached(&pose) {
                     reached = Some(t);
                     break;
                 }
@@ -230,7 +228,9 @@ impl PathRun {
                 }
             }
             let w = window.update(&self.path, pose.x, pose.y);
-            let cte = cross.update(&self.path, pose.x, pose.y).cte;
+            let closest = cross.update(&self.path, pose.x, pose.y);
+            goal.note(&self.path, &closest);
+            let cte = closest.cte;
             let raw = match &mut driver {
                 Driver::OpenLoop(c) => Ok(c.at(t)),
                 Driver::Tracker(tr) => tr.command(&TrackerInput {
