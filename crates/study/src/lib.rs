@@ -26,6 +26,7 @@
 
 pub mod aggregate;
 pub mod columns;
+pub mod combined;
 pub mod distribution;
 pub mod error;
 pub mod execute;

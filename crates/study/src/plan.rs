@@ -300,30 +300,70 @@ fn base_table(study: &StudyFile, origin: &str) -> Result<(toml::Table, bool), St
 
 /// The controller axis's tables, read once: a kind as `{ kind }`, a file as its
 /// `[controller]` table.
-fn controller_tables(study: &StudyFile, origin: &str) -> Result<Vec<toml::Value>, StudyError> {
+fn controller_tables(study: &StudyFile, origin: &str) -> Result<Vec<AxisEntry>, StudyError> {
     Ok(match study.grid_index(CONTROLLER_AXIS) {
         None => Vec::new(),
         Some(j) => study.grid[j]
             .values
             .iter()
             .map(|v| {
-                let s = v.as_str().unwrap_or_default();
-                if is_controller_file(s) {
-                    let file = study.resolve(CONTROLLER_AXIS, v);
-                    let file = std::path::Path::new(file.as_str().unwrap_or_default());
-                    scenario_api::controller_file(file).map_err(|source| StudyError::Scenario {
-                        origin: origin.to_owned(),
-                        what: format!("[grid] controller = {}", toml_text(v)),
-                        source: Box::new(source),
-                    })
-                } else {
-                    let mut t = toml::Table::new();
-                    t.insert("kind".to_owned(), v.clone());
-                    Ok(toml::Value::Table(t))
+                let blame = |source: SimError| StudyError::Scenario {
+                    origin: origin.to_owned(),
+                    what: format!("[grid] controller = {}", toml_text(v)),
+                    source: Box::new(source),
+                };
+                let resolved = study.resolve(CONTROLLER_AXIS, v);
+                if let Some(t) = resolved.as_table() {
+                    let tracker = t
+                        .get(crate::combined::TRACKER_KEY)
+                        .and_then(toml::Value::as_str)
+                        .map(crate::combined::tracker_table)
+                        .transpose()
+                        .map_err(blame)?;
+                    let controller = t
+                        .get(crate::combined::CONTROLLER_KEY)
+                        .and_then(toml::Value::as_str)
+                        .map(|c| controller_table(c, origin, v))
+                        .transpose()?;
+                    return Ok(AxisEntry {
+                        controller,
+                        tracker,
+                    });
                 }
+                let s = v.as_str().unwrap_or_default();
+                Ok(AxisEntry {
+                    controller: Some(controller_table(resolved.as_str().unwrap_or(s), origin, v)?),
+                    tracker: None,
+                })
             })
-            .collect::<Result<_, _>>()?,
+            .collect::<Result<_, StudyError>>()?,
     })
+}
+
+/// What one entry of the controller axis puts into a cell: its `[controller]` table (none: the
+/// cell has none, a lagged unicycle) and, for a combined entry, its `[tracker]` table.
+#[derive(Debug, Clone)]
+struct AxisEntry {
+    controller: Option<toml::Value>,
+    tracker: Option<toml::Value>,
+}
+
+/// A controller value's table: a kind as `{ kind }`, a file (its path absolute) as its
+/// `[controller]` table.
+fn controller_table(s: &str, origin: &str, v: &toml::Value) -> Result<toml::Value, StudyError> {
+    if is_controller_file(s) {
+        scenario_api::controller_file(std::path::Path::new(s)).map_err(|source| {
+            StudyError::Scenario {
+                origin: origin.to_owned(),
+                what: format!("[grid] controller = {}", toml_text(v)),
+                source: Box::new(source),
+            }
+        })
+    } else {
+        let mut t = toml::Table::new();
+        t.insert("kind".to_owned(), toml::Value::String(s.to_owned()));
+        Ok(toml::Value::Table(t))
+    }
 }
 
 /// Cell `c`'s scenario table: the base, the axes, then the other grid keys, each checked by
@@ -333,7 +373,7 @@ fn cell_table(
     c: usize,
     values: &[toml::Value],
     base: &toml::Table,
-    controllers: &[toml::Value],
+    controllers: &[AxisEntry],
     origin: &str,
 ) -> Result<toml::Table, StudyError> {
     let here = describe(study, values);
@@ -362,7 +402,15 @@ fn cell_table(
             remove_dotted(&mut table, "robot.initial");
         } else if g.key == CONTROLLER_AXIS {
             let j = g.values.iter().position(|x| x == v).unwrap_or(0);
-            table.insert(CONTROLLER_AXIS.to_owned(), controllers[j].clone());
+            if let Some(entry) = controllers.get(j) {
+                match &entry.controller {
+                    Some(c) => table.insert(CONTROLLER_AXIS.to_owned(), c.clone()),
+                    None => table.remove(CONTROLLER_AXIS),
+                };
+                if let Some(t) = &entry.tracker {
+                    table.insert(crate::combined::TRACKER_KEY.to_owned(), t.clone());
+                }
+            }
         }
     }
     let axes: Vec<String> = study

@@ -69,6 +69,8 @@ pub fn value_text(v: &toml::Value) -> String {
         toml::Value::Float(x) => float_text(*x),
         toml::Value::Integer(i) => i.to_string(),
         toml::Value::Boolean(b) => b.to_string(),
+        // a combined entry of the controller axis: its label (crate::combined)
+        toml::Value::Table(t) => crate::combined::label(t),
         other => other.to_string(),
     }
 }

@@ -280,6 +280,9 @@ impl StudyFile {
     /// A grid or random value of `key` as the runs use it: a file path absolute (against
     /// [`StudyFile::dir`]), any other value as it is.
     pub fn resolve(&self, key: &str, value: &toml::Value) -> toml::Value {
+        if let (CONTROLLER_AXIS, Some(t)) = (key, value.as_table()) {
+            return crate::combined::map_paths(t, |p| absolute(&self.dir, p).display().to_string());
+        }
         match value.as_str() {
             Some(s) if is_path_value(key, s) => {
                 toml::Value::String(absolute(&self.dir, s).display().to_string())
@@ -374,6 +377,9 @@ fn written_path(dir: &Path, p: &str) -> String {
 
 /// A grid or random value of `key` as the study keeps it ([`written_path`] for a path).
 fn written(dir: &Path, key: &str, value: &toml::Value) -> toml::Value {
+    if let (CONTROLLER_AXIS, Some(t)) = (key, value.as_table()) {
+        return crate::combined::map_paths(t, |p| written_path(dir, p));
+    }
     match value.as_str() {
         Some(s) if is_path_value(key, s) => toml::Value::String(written_path(dir, s)),
         _ => value.clone(),
@@ -613,12 +619,18 @@ fn grid_keys(
         }
         if key == TRAJECTORY_AXIS || key == CONTROLLER_AXIS {
             for x in &values {
+                // a combined entry: a tracker over an inner loop (crate::combined)
+                if let (CONTROLLER_AXIS, Some(t)) = (key.as_str(), x.as_table()) {
+                    crate::combined::check_entry(t)
+                        .map_err(|m| bad(&format!("{}: {m}", toml_text(x))))?;
+                    continue;
+                }
                 if x.as_str().is_none() {
                     return Err(bad(&format!(
                         "{}: a {key} value is a string (a kind{})",
                         toml_text(x),
                         if key == CONTROLLER_AXIS {
-                            " or a path to a TOML file"
+                            " or a path to a TOML file, or a combined entry { tracker, controller }"
                         } else {
                             " or a path to a waypoint CSV file"
                         }
