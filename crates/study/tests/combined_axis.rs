@@ -73,3 +73,60 @@ fn a_bad_entry_is_named() {
     let e = study(dir.path(), "controller = [{ controller = \"pid\" }]\n").unwrap_err();
     assert!(e.contains("needs `tracker`"), "{e}");
 }
+
+/// The files of a study directory (not its subdirectories), sorted by name.
+fn files(dir: &std::path::Path) -> Vec<(String, String)> {
+    let mut out: Vec<(String, String)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file())
+        .map(|p| {
+            (
+                p.file_name().unwrap().to_string_lossy().into_owned(),
+                std::fs::read_to_string(&p).unwrap(),
+            )
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+#[test]
+fn a_small_tracker_study_does_not_depend_on_the_thread_count() {
+    // two combined entries on a short line (3 s of the paper's line sampled as the path),
+    // two replicates of the start: real runs under the path protocol
+    let dir = tempfile::tempdir().unwrap();
+    let text = "[study]\nreplicates = 2\ntimeseries = \"none\"\n[grid]\ntrajectory = [\"line\"]\n\
+                \"simulation.duration\" = [3.0]\n\
+                controller = [{ tracker = \"pure-pursuit\", controller = \"pid\" }, \
+                { tracker = \"lqr\", controller = \"pid\" }]\n\
+                [random]\n\"robot.initial.y\" = { dist = \"uniform\", low = -0.05, high = 0.05 }\n";
+    let path = dir.path().join("s.toml");
+    let plan = Plan::new(StudyFile::parse(text, &path).unwrap()).unwrap();
+    let mut seen = Vec::new();
+    for threads in [1, 2] {
+        let out = dir.path().join(format!("out-{threads}"));
+        std::fs::create_dir_all(&out).unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            fractrack_study::study_run::StudyRun::new(&plan, &out)
+                .tables_only()
+                .execute()
+                .unwrap()
+        });
+        seen.push(files(&out));
+    }
+    assert_eq!(seen[0], seen[1]);
+    let runs = &seen[0].iter().find(|(n, _)| n == "runs.csv").unwrap().1;
+    assert_eq!(runs.lines().count(), 1 + 4, "{runs}");
+    assert!(
+        runs.contains("pure-pursuit+pid") && runs.contains("lqr+pid"),
+        "{runs}"
+    );
+    assert!(runs.lines().skip(1).all(|l| l.contains(",ok,")), "{runs}");
+    let ranking = &seen[0].iter().find(|(n, _)| n == "ranking.csv").unwrap().1;
+    assert_eq!(ranking.lines().count(), 1 + 2, "{ranking}");
+}
