@@ -40,11 +40,22 @@ pub fn execute(args: TuneArgs) -> anyhow::Result<()> {
     fractrack_tune::output::check_destinations(&args.out, &file)?;
     let pool = super::study::pool(args.threads)?;
     let started = Instant::now();
+    let command = format!(
+        "fractrack tune {} --out {}",
+        args.file.display(),
+        args.out.display()
+    );
+    let mut early_write = Ok(());
     let tuned = pool.install(|| {
         fractrack_tune::tune(&file, |t| {
+            // each table as soon as it is done (a long tuning leaves the finished ones)
+            if early_write.is_ok() {
+                early_write =
+                    fractrack_tune::output::write_table(&args.out, &file, t, Some(&command));
+            }
             super::output::note(&format!(
                 "{}: J = {:.6} m on training, {:.6} m held out ({} evaluations, {}; {:.1} s)",
-                t.preset.name(),
+                t.name,
                 mean(&t.training),
                 mean(&t.held_out),
                 t.minimum.evaluations,
@@ -53,9 +64,10 @@ pub fn execute(args: TuneArgs) -> anyhow::Result<()> {
             ));
         })
     })?;
-    fractrack_tune::output::write(&args.out, &file, &tuned)?;
+    early_write?;
+    fractrack_tune::output::write_as(&args.out, &file, &tuned, Some(&command))?;
     super::output::stdout(&format!(
-        "tuned {} controllers in {:.1} s → {}\n",
+        "tuned {} candidates in {:.1} s → {}\n",
         tuned.len(),
         started.elapsed().as_secs_f64(),
         args.out.display()

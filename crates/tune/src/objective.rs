@@ -35,6 +35,10 @@ pub const NO_TORQUE_LIMIT: &str = "failed: w_effort > 0 needs a torque limit";
 /// The trajectories a tuning file may name by kind.
 pub const TRAJECTORY_NAMES: [&str; 5] = ["line", "l-shape", "sinusoid", "circle", "lemniscate"];
 
+/// Nav2's benchmark paths (docs/trackers.md §3), which a tuning file may name by kind for its
+/// tracker candidates (a time-indexed controller has no reference on them).
+pub const BENCHMARK_PATHS: [&str; 2] = ["swath", "s_curve"];
+
 /// One scenario the objective runs: its name and its table (everything but `[controller]`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct NamedScenario {
@@ -48,7 +52,8 @@ impl NamedScenario {
     /// The scenario `entry` names, on `base` (a filled-in scenario table, or empty): a
     /// trajectory kind (`line`, …: the `[trajectory]` table becomes `{ kind = … }`, and the
     /// duration and initial pose go back to the defaults, as a study's trajectory axis does),
-    /// a waypoint file `*.csv` (`kind = "waypoints"`, relative to `dir`), or a scenario file
+    /// a benchmark path (`swath`, `s_curve`: trackers only), a waypoint file `*.csv`
+    /// (`kind = "waypoints"`, relative to `dir`), or a scenario file
     /// `*.toml` (relative to `dir`, used whole without `base`).
     pub fn resolve(entry: &str, base: &toml::Table, dir: &Path) -> Result<Self, TuneError> {
         let scenario_err = |source| TuneError::Scenario {
@@ -67,7 +72,7 @@ impl NamedScenario {
                     "file".to_owned(),
                     absolute(dir, entry).display().to_string().into(),
                 );
-            } else if TRAJECTORY_NAMES.contains(&entry) {
+            } else if TRAJECTORY_NAMES.contains(&entry) || BENCHMARK_PATHS.contains(&entry) {
                 trajectory.insert("kind".to_owned(), entry.into());
             } else {
                 return Err(TuneError::from(FileError::Key {
@@ -75,9 +80,10 @@ impl NamedScenario {
                     key: "scenario".to_owned(),
                     value: format!("\"{entry}\""),
                     message: format!(
-                        "expected a trajectory ({}), a waypoint file *.csv or a scenario file \
-                         *.toml",
-                        TRAJECTORY_NAMES.join(", ")
+                        "expected a trajectory ({}), a benchmark path ({}, for trackers), a \
+                         waypoint file *.csv or a scenario file *.toml",
+                        TRAJECTORY_NAMES.join(", "),
+                        BENCHMARK_PATHS.join(", ")
                     ),
                 }));
             }

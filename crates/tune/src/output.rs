@@ -3,12 +3,18 @@
 //! - `DIR/<controller>.toml`: the tuned `[controller]` table (kind, the shared keys, the tuned
 //!   parameters), with comments saying where it came from; a scenario takes it as its
 //!   `[controller]`, a study's `controller` axis takes the file's path;
+//! - `DIR/<tracker>.toml` for each tracker candidate: the tuned `[tracker]` table (kind,
+//!   `period`, `speed`, the fixed and the tuned keys), with comments naming the command, the
+//!   inner loop it was tuned over and its training and held-out `J`; a scenario takes it as
+//!   its `[tracker]`;
 //! - `DIR/convergence.csv`: `controller,generation,evaluations,best_j,generation_best_j` (m),
 //!   one row per CMA-ES generation;
 //! - `DIR/convergence.svg`: the best `J` against evaluations, one line per controller;
 //! - `DIR/scores.csv`: `controller,parameters,set,scenario,score,mean_error,effort,status`:
 //!   each training and held-out scenario's score, for the tuned (`parameters = tuned`) and the
-//!   paper's (`paper`) parameters, and each set's mean (`scenario = mean`);
+//!   paper's (`paper`) parameters, and each set's mean (`scenario = mean`); a tracker's rows
+//!   say `default` for its starting parameters (the kind's defaults), and its `mean_error` is
+//!   the run's `rms_cte` (m), its `effort` empty;
 //! - `DIR/summary.csv`: `controller,budget,population,seed,evaluations,generations,stop,
 //!   j_training,j_held_out,j_training_paper,j_held_out_paper`, then the tuned values as
 //!   `key=value` pairs in the last column, `parameters`.
@@ -21,10 +27,10 @@ use fractrack_results::escape::{csv_field, one_line};
 use fractrack_results::writer::{AtomicFile, write_file};
 use plotters::prelude::*;
 
-use crate::Tuned;
 use crate::error::TuneError;
 use crate::objective::{RunScore, mean};
 use crate::tune_file::TuneFile;
+use crate::{Section, Tuned};
 
 /// Shortest text that reads back to the same `f64`.
 fn num(v: f64) -> String {
@@ -41,6 +47,11 @@ pub fn destinations(dir: &Path, file: &TuneFile) -> Vec<PathBuf> {
         .spaces
         .iter()
         .map(|s| dir.join(format!("{}.toml", s.preset.name())))
+        .chain(
+            file.trackers
+                .iter()
+                .map(|s| dir.join(format!("{}.toml", s.kind))),
+        )
         .collect();
     for name in [
         "convergence.csv",
@@ -64,14 +75,17 @@ pub fn check_destinations(dir: &Path, file: &TuneFile) -> Result<(), TuneError> 
     Ok(())
 }
 
-/// The text of `DIR/<controller>.toml`.
+/// The text of `DIR/<controller>.toml` (or `DIR/<tracker>.toml`: [`tracker_toml`]).
 pub fn controller_toml(t: &Tuned, file: &TuneFile) -> String {
+    if t.section == Section::Tracker {
+        return tracker_toml(t, file, None);
+    }
     let mut s = String::new();
     let _ = writeln!(
         s,
         "# {} tuned by `fractrack tune` ({}): CMA-ES, seed {}, {} of {} evaluations \
          (population {}), stopped by: {}",
-        t.preset.name(),
+        t.name,
         one_line(&file.name),
         file.optimiser.seed,
         t.minimum.evaluations,
@@ -89,6 +103,67 @@ pub fn controller_toml(t: &Tuned, file: &TuneFile) -> String {
     );
     let mut doc = toml::Table::new();
     doc.insert("controller".to_owned(), toml::Value::Table(t.table.clone()));
+    s.push_str(&toml::to_string(&doc).unwrap_or_default());
+    s
+}
+
+/// The text of `DIR/<tracker>.toml`: the command that produced it (`command`, else
+/// `fractrack tune <file name>`), the optimiser's line, the inner loop, the objective and the
+/// training and held-out `J`, then the `[tracker]` table.
+pub fn tracker_toml(t: &Tuned, file: &TuneFile, command: Option<&str>) -> String {
+    let mut s = String::new();
+    let file_name = file
+        .path
+        .file_name()
+        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    let command = command.map_or_else(|| format!("fractrack tune {file_name}"), str::to_owned);
+    let _ = writeln!(s, "# produced by: {}", one_line(&command));
+    let _ = writeln!(
+        s,
+        "# {} tuned by `fractrack tune` ({}): CMA-ES, seed {}, {} of {} evaluations \
+         (population {}), stopped by: {}",
+        t.name,
+        one_line(&file.name),
+        file.optimiser.seed,
+        t.minimum.evaluations,
+        file.optimiser.budget,
+        file.optimiser.population,
+        one_line(&t.minimum.stop)
+    );
+    match &file.inner_path {
+        Some(p) => {
+            let shown = p.strip_prefix(file.dir()).unwrap_or(p);
+            let _ = writeln!(
+                s,
+                "# over the inner loop {} (held fixed; relative to the tuning file)",
+                one_line(&shown.display().to_string())
+            );
+        }
+        None => {
+            let _ = writeln!(s, "# on the lagged unicycle (no inner loop)");
+        }
+    }
+    let _ = writeln!(
+        s,
+        "# J = mean over the scenarios of rms_cte (m) under the path protocol; a run that \
+         misses its goal scores 1 m + min(rms_cte, 1 m), a failed one 2 m"
+    );
+    let _ = writeln!(
+        s,
+        "# J on the training scenarios ({}): {} m; on the held-out ({}): {} m",
+        one_line(&file.training.join(", ")),
+        num(mean(&t.training)),
+        one_line(&file.held_out.join(", ")),
+        num(mean(&t.held_out))
+    );
+    let _ = writeln!(
+        s,
+        "# the kind's defaults: {} m on the training scenarios, {} m held out",
+        num(mean(&t.start_training)),
+        num(mean(&t.start_held_out))
+    );
+    let mut doc = toml::Table::new();
+    doc.insert("tracker".to_owned(), toml::Value::Table(t.table.clone()));
     s.push_str(&toml::to_string(&doc).unwrap_or_default());
     s
 }
@@ -114,8 +189,34 @@ fn score_rows(out: &mut String, controller: &str, parameters: &str, set: &str, r
     }
 }
 
+/// Writes one candidate's table, `DIR/<name>.toml`, as [`write_as`] does: the CLI writes each
+/// as soon as its tuning is done, so that a long tuning leaves the finished tables behind.
+pub fn write_table(
+    dir: &Path,
+    file: &TuneFile,
+    t: &Tuned,
+    command: Option<&str>,
+) -> Result<(), TuneError> {
+    let text = match t.section {
+        Section::Controller => controller_toml(t, file),
+        Section::Tracker => tracker_toml(t, file, command),
+    };
+    write_file(&dir.join(format!("{}.toml", t.name)), text.as_bytes())?;
+    Ok(())
+}
+
 /// Writes every file into `dir` (which must exist).
 pub fn write(dir: &Path, file: &TuneFile, tuned: &[Tuned]) -> Result<(), TuneError> {
+    write_as(dir, file, tuned, None)
+}
+
+/// [`write`], the tracker tables' header naming `command` as the command that produced them.
+pub fn write_as(
+    dir: &Path,
+    file: &TuneFile,
+    tuned: &[Tuned],
+    command: Option<&str>,
+) -> Result<(), TuneError> {
     let mut conv = String::from("controller,generation,evaluations,best_j,generation_best_j\n");
     let mut scores =
         String::from("controller,parameters,set,scenario,score,mean_error,effort,status\n");
@@ -124,11 +225,12 @@ pub fn write(dir: &Path, file: &TuneFile, tuned: &[Tuned]) -> Result<(), TuneErr
          j_training_paper,j_held_out_paper,parameters\n",
     );
     for t in tuned {
-        let name = t.preset.name();
-        write_file(
-            &dir.join(format!("{name}.toml")),
-            controller_toml(t, file).as_bytes(),
-        )?;
+        let name = t.name;
+        write_table(dir, file, t, command)?;
+        let start = match t.section {
+            Section::Controller => "paper",
+            Section::Tracker => "default",
+        };
         for (g, p) in t.minimum.history.iter().enumerate() {
             let _ = writeln!(
                 conv,
@@ -141,14 +243,13 @@ pub fn write(dir: &Path, file: &TuneFile, tuned: &[Tuned]) -> Result<(), TuneErr
         }
         score_rows(&mut scores, name, "tuned", "training", &t.training);
         score_rows(&mut scores, name, "tuned", "held-out", &t.held_out);
-        score_rows(&mut scores, name, "paper", "training", &t.start_training);
-        score_rows(&mut scores, name, "paper", "held-out", &t.start_held_out);
+        score_rows(&mut scores, name, start, "training", &t.start_training);
+        score_rows(&mut scores, name, start, "held-out", &t.start_held_out);
         let params: Vec<String> = t
-            .space
-            .parameters
+            .keys
             .iter()
             .zip(&t.values)
-            .map(|(q, v)| format!("{}={v}", q.key))
+            .map(|(k, v)| format!("{k}={v}"))
             .collect();
         let _ = writeln!(
             summary,
@@ -221,7 +322,7 @@ pub fn convergence_svg(file: &TuneFile, tuned: &[Tuned]) -> Result<String, TuneE
             .draw()
             .map_err(|e| fig_err(e.to_string()))?;
         for (i, t) in tuned.iter().enumerate() {
-            let color = controller_color(t.preset.name(), i);
+            let color = controller_color(t.name, i);
             let line: Vec<(f64, f64)> = t
                 .minimum
                 .history
@@ -232,11 +333,7 @@ pub fn convergence_svg(file: &TuneFile, tuned: &[Tuned]) -> Result<String, TuneE
             chart
                 .draw_series(LineSeries::new(line, color.stroke_width(2)))
                 .map_err(|e| fig_err(e.to_string()))?
-                .label(format!(
-                    "{} (J = {:.4} m)",
-                    t.preset.name(),
-                    t.minimum.value
-                ))
+                .label(format!("{} (J = {:.4} m)", t.name, t.minimum.value))
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
                 });

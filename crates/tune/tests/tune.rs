@@ -42,7 +42,7 @@ fn equal_budgets_and_deterministic_retuning() {
     let a = run(2);
     // the same budget for both: two generations of 8 (a third would exceed 20)
     for t in &a {
-        assert_eq!(t.minimum.evaluations, 16, "{}", t.preset);
+        assert_eq!(t.minimum.evaluations, 16, "{}", t.name);
         assert_eq!(t.minimum.history.len(), 2);
         assert!(t.minimum.value <= crate_mean(&t.start_training) + 1e-15);
         assert_eq!(t.minimum.value, crate_mean(&t.training));
