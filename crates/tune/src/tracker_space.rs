@@ -368,10 +368,8 @@ impl TrackerSpace {
         for (q, &v) in self.parameters.iter().zip(x) {
             if q.slot.index.is_some() {
                 let first = q.slot.path.first().copied().unwrap_or_default();
-                if !t.contains_key(first) {
-                    if let Some(d) = self.defaults.get(first) {
-                        t.insert(first.to_owned(), d.clone());
-                    }
+                if let (false, Some(d)) = (t.contains_key(first), self.defaults.get(first)) {
+                    t.insert(first.to_owned(), d.clone());
                 }
             }
             // every slot is placed: the arrays are the kind's defaults (checked by `of`)
