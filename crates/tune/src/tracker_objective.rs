@@ -23,6 +23,7 @@
 
 use fractrack_results::path_metric::PathMetrics;
 use fractrack_sim::scenario::{PlantModel, Scenario};
+use fractrack_sim::study::Run;
 use fractrack_study::scenario_api;
 
 use crate::error::TuneError;
@@ -112,8 +113,18 @@ fn metrics(scenario: &Scenario) -> Result<PathMetrics, String> {
 
 /// The path metrics of a tracker run on the full robot, through the one executor.
 fn full_robot_metrics(scenario: &Scenario) -> Result<PathMetrics, String> {
-    let _ = scenario;
-    Err("failed: the path protocol on the full robot is not in this build".to_owned())
+    let built = scenario.build().map_err(|e| format!("failed: {e}"))?;
+    let out = Run::of(&built)
+        .execute()
+        .map_err(|e| format!("failed: {e}"))?;
+    if let Some(reason) = out.termination.incomplete() {
+        return Err(format!("diverged: {reason}"));
+    }
+    out.path.ok_or_else(|| {
+        "failed: the run has no path metrics (a tracker under simulation.protocol = \
+         \"duration\"?)"
+            .to_owned()
+    })
 }
 
 fn run(name: &str, scenario: &Scenario) -> RunScore {

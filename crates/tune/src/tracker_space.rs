@@ -273,14 +273,20 @@ fn defaults_of(kind: &str) -> Option<toml::Table> {
     }
 }
 
-/// The keys every tracker's `[tracker]` has, with the scenario's defaults: `period` (0.05 s)
-/// and `speed` (0.5 m/s), as the scenario fills them in.
+/// The keys every tracker's `[tracker]` has, with the scenario's defaults for a tracker
+/// other than the paper's law: `period` (0.05 s) and `speed` (0.5 m/s).
 pub fn shared_defaults() -> toml::Table {
-    let all = defaults_of("pure-pursuit").unwrap_or_default();
-    ["period", "speed"]
-        .iter()
-        .filter_map(|k| all.get(*k).map(|v| ((*k).to_owned(), v.clone())))
-        .collect()
+    let mut t = toml::Table::new();
+    t.insert(
+        "kind".to_owned(),
+        toml::Value::String("pure-pursuit".to_owned()),
+    );
+    let mut out = toml::Table::new();
+    if let Ok(section) = toml::Value::Table(t).try_into::<TrackerSection>() {
+        out.insert("period".to_owned(), toml::Value::Float(section.period()));
+        out.insert("speed".to_owned(), toml::Value::Float(section.speed));
+    }
+    out
 }
 
 impl TrackerSpace {

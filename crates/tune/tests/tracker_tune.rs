@@ -61,7 +61,7 @@ fn reads_back(dir: &Path, file: &TuneFile, tuned: &[fractrack_tune::Tuned], base
         let s = fractrack_sim::scenario::Scenario::from_toml_str(&scenario, "test").unwrap();
         let tracker = s.tracker.as_ref().unwrap();
         assert_eq!(tracker.name(), t.name);
-        assert_eq!(tracker.period, 0.05);
+        assert_eq!(tracker.period, Some(0.05));
     }
     let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
     assert_eq!(summary.lines().count(), 1 + tuned.len(), "{summary}");
@@ -96,6 +96,31 @@ fn lagged_unicycle_tuning_is_deterministic_and_reads_back() {
         &file,
         &a,
         "[robot]\nmodel = \"lagged-unicycle\"\n",
+    );
+}
+
+#[test]
+fn full_robot_tuning_over_the_inner_loop_is_deterministic_and_reads_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = setup(dir.path(), "\"pure-pursuit\"", true, 16);
+    let a = tune_with(&file, 2);
+    let t = &a[0];
+    assert_eq!(t.minimum.evaluations, 16);
+    assert!(t.minimum.value <= fractrack_tune::objective::mean(&t.start_training) + 1e-15);
+    assert_eq!(t.start_training[0].status, "ok", "{:?}", t.start_training);
+    let text = |t: &[fractrack_tune::Tuned]| format!("{t:?}");
+    assert_eq!(text(&a), text(&tune_with(&file, 1)), "1 vs 2 threads");
+    reads_back(
+        dir.path(),
+        &file,
+        &a,
+        "[controller]\nkind = \"pid\"\nkp = 1.27\nki = 48.2\nkd = 0.669\n\
+         [limits]\nprofile = \"pioneer-3dx\"\n",
+    );
+    let header = std::fs::read_to_string(dir.path().join("out/pure-pursuit.toml")).unwrap();
+    assert!(
+        header.contains("# over the inner loop pid.toml"),
+        "{header}"
     );
 }
 
