@@ -138,15 +138,18 @@ impl NodeConfig {
         }
         let control_period = match &file.tracker {
             None => file.control_period.unwrap_or(DEFAULT_CONTROL_PERIOD),
-            Some(t) => match file.control_period {
-                Some(c) if c != t.period => {
+            Some(t) => match (t.period, file.control_period) {
+                (Some(p), Some(c)) if c != p => {
                     return Err(cfg(format!(
-                        "control_period = {c} with tracker.period = {}: a tracker's node \
-                         publishes every tracker.period (leave control_period out)",
-                        t.period
+                        "control_period = {c} with tracker.period = {p}: a tracker's node \
+                         publishes every tracker.period (leave control_period out)"
                     )));
                 }
-                _ => t.period,
+                (Some(p), _) => p,
+                // no tracker.period: the node's control_period, else the tracker's default
+                // (the paper's law every control period, the others every 0.05 s)
+                (None, Some(c)) => c,
+                (None, None) => t.period_on_full_robot(DEFAULT_CONTROL_PERIOD),
             },
         };
         if !(control_period > 0.0 && control_period.is_finite()) {
@@ -179,7 +182,14 @@ impl NodeConfig {
             }
         };
         let law = match &file.tracker {
-            Some(section) => tracker_law(&file, section, limits, origin)?,
+            Some(section) => {
+                // the tracker built at the node's period, resolved above
+                let section = TrackerSection {
+                    period: Some(control_period),
+                    ..section.clone()
+                };
+                tracker_law(&file, &section, limits, origin)?
+            }
             None => {
                 let Some(controller) = &file.controller else {
                     return Err(cfg(
@@ -241,7 +251,7 @@ fn tracker_law(
     let mut ctx = scenario.tracker_context(section, None).map_err(sim)?;
     ctx.limits = limits;
     // the limiter the node builds at the tracker's period, checked here
-    fractrack_control::CommandLimiter::new(limits, section.period).map_err(|source| {
+    fractrack_control::CommandLimiter::new(limits, section.period()).map_err(|source| {
         sim(SimError::Control {
             section: "limits".to_owned(),
             source,
