@@ -12,8 +12,8 @@
 //! - Lockstep: the plant advances one period only once the command stamped `t_k` has
 //!   arrived; the run is then the in-process run's number for number (the node computes
 //!   the law and the limits on the exact values, the policy the same inner loop on the same
-//!   references). While it waits it sends the period's messages again every
-//!   [`RESEND_EVERY`] (a controller that starts later, or a message lost before discovery)
+//!   references). While it waits it sends the period's messages again after
+//!   [`RESEND_FIRST`], then at doubling intervals up to every [`RESEND_EVERY`] (a controller that starts later, or a message lost before discovery)
 //!   and says every [`crate::health::REPORT_EVERY`] that it waits.
 //! - Real time: the period `t_k` starts at `t_k` of the wall clock after the start; the
 //!   policy uses the latest command, or zero when there is none or it is older than
@@ -51,8 +51,16 @@ use crate::plan::{ODOM_FRAME, path_of, stamp_ns, time_of};
 use crate::side_channel::{self, Exact};
 use crate::transport::{self, Network, Profile, RawMessage, Transport, Writer};
 
-/// How often a lockstep robot that waits for its command sends the period's messages again.
+/// How often, at most, a lockstep robot that waits for its command sends the period's
+/// messages again.
 pub const RESEND_EVERY: Duration = Duration::from_millis(100);
+
+/// The first wait before a lockstep robot sends a period's messages again; each later wait
+/// is twice the one before, up to [`RESEND_EVERY`]. The first `/odom` of a run usually goes
+/// out before the controller's reader is matched and is lost: resent after 10, 30, 70 ms …
+/// instead of after 100 ms, the run starts sooner, while a period whose answer is only late
+/// (a loaded machine: a period rarely takes more than a few ms) is seldom sent twice.
+pub const RESEND_FIRST: Duration = Duration::from_millis(10);
 
 /// The wheels' joint names.
 pub const JOINTS: [&str; 2] = ["left_wheel_joint", "right_wheel_joint"];
@@ -296,6 +304,7 @@ impl<'a> RemotePolicy<'a> {
     /// meanwhile); zero once the stop flag is set.
     fn command_for(&mut self, ns: i64, measured: &Measurement, exact: &Exact) -> Twist {
         let t0 = Instant::now();
+        let mut resend_after = RESEND_FIRST;
         let mut resent = t0;
         let mut said = t0;
         loop {
@@ -308,8 +317,9 @@ impl<'a> RemotePolicy<'a> {
                 return Twist::default();
             }
             let now = Instant::now();
-            if now.duration_since(resent) >= RESEND_EVERY {
+            if now.duration_since(resent) >= resend_after {
                 resent = now;
+                resend_after = (resend_after * 2).min(RESEND_EVERY);
                 self.publish(ns, measured, exact);
             }
             if now.duration_since(said) >= REPORT_EVERY {
@@ -321,7 +331,8 @@ impl<'a> RemotePolicy<'a> {
                     exact.t
                 ));
             }
-            self.wait(transport::IDLE_POLL);
+            let next_resend = (resent + resend_after).saturating_duration_since(now);
+            self.wait(next_resend.min(transport::IDLE_POLL));
         }
     }
 
