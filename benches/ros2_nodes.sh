@@ -3,10 +3,12 @@
 # only the loopback (nothing leaves the machine):
 #
 #   bash benches/ros2_nodes.sh [REPEATS]          # default 5; needs `unshare -rn` (root)
+#   bash benches/ros2_nodes.sh REPEATS SCENARIO NODE_CONFIG   # another scenario and node, e.g.
+#     studies/ros2/rpp-circle.toml studies/ros2/rpp-node.toml (a tracker in the node)
 #   FRACTRACK_BEFORE=/path/to/old/fractrack bash benches/ros2_nodes.sh 5   # and a baseline
 #
 # For each repeat, in one run: `fractrack run` of a 5 s closed-loop scenario (5 001 control
-# periods) in process, then the same scenario as `fractrack sim-node --lockstep` with
+# periods; or SCENARIO with NODE_CONFIG) in process, then the same scenario as `fractrack sim-node --lockstep` with
 # `fractrack node` (two processes), the wall time of each; the node's own latency, /odom
 # taken → /cmd_vel written, which it reports on exit; and the floor, a UDP round trip between
 # two processes over 127.0.0.1 (tools/udp_rtt.rs, compiled with `rustc -O`, 5 001 round trips
@@ -39,15 +41,17 @@ kind = "fuzzy-fopidf"
 [limits]
 profile = "pioneer-3dx"
 TOML
+sc="$work/sc.toml"; node="$work/node.toml"; periods=5001
+if [ $# -ge 3 ]; then sc="$(realpath "$2")"; node="$(realpath "$3")"; periods=""; fi
 unshare -rn sh -c 'ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo && exec "$0" "$@"' \
   bash -c '
-exe=$1; work=$2; repeats=$3; before=$4
+exe=$1; work=$2; repeats=$3; before=$4; sc=$5; node=$6
 now() { date +%s.%N; }
 # lockstep BINARY OUT: the two nodes of BINARY; prints "SECONDS SAME LATENCY"
 lockstep() {
   rm -rf "$2"
-  "$1" node "$work/node.toml" 2> "$work/node.err" & np=$!
-  t2=$(now); "$1" sim-node "$work/sc.toml" --out "$2" --lockstep --no-figures > /dev/null 2>&1; t3=$(now)
+  "$1" node "$node" 2> "$work/node.err" & np=$!
+  t2=$(now); "$1" sim-node "$sc" --out "$2" --lockstep --no-figures > /dev/null 2>&1; t3=$(now)
   kill -INT $np; wait $np
   diff -r "$work/a" "$2" > /dev/null && same=identical || same=DIFFERENT
   lat=$(grep -o "median [0-9.]* µs (10–90 %: [0-9.–]* µs)" "$work/node.err" || echo "n/a")
@@ -55,7 +59,7 @@ lockstep() {
 }
 for i in $(seq 1 "$repeats"); do
   rm -rf "$work/a"
-  t0=$(now); "$exe" run "$work/sc.toml" --out "$work/a" --no-figures > /dev/null; t1=$(now)
+  t0=$(now); "$exe" run "$sc" --out "$work/a" --no-figures > /dev/null; t1=$(now)
   line="repeat $i: in-process $(awk "BEGIN{print $t1-$t0}") s, lockstep $(lockstep "$exe" "$work/b")"
   if [ -n "$before" ]; then line="$line; before: lockstep $(lockstep "$before" "$work/c")"; fi
   "$work/udp_rtt" echo 127.0.0.1:47000 & ep=$!
@@ -63,8 +67,8 @@ for i in $(seq 1 "$repeats"); do
   line="$line; $("$work/udp_rtt" ping 127.0.0.1:47000 5001 200)"
   wait $ep
   echo "$line"
-done' bash "$exe" "$work" "$repeats" "$before" | tee "$work/out.txt"
-python3 - "$work/out.txt" <<'PY'
+done' bash "$exe" "$work" "$repeats" "$before" "$sc" "$node" | tee "$work/out.txt"
+python3 - "$work/out.txt" "$periods" <<'PY'
 import re, statistics, sys
 rows = [l for l in open(sys.argv[1]) if l.startswith("repeat")]
 def col(pattern):
@@ -77,13 +81,16 @@ b = col(r"lockstep ([0-9.]+) s \(")
 show("in-process", a, "s")
 show("lockstep  ", b, "s")
 show("ratio lockstep / in-process", [y / x for x, y in zip(a, b)], "×", ".1f")
-show("lockstep per control period", [y / 5001 * 1e6 for y in b], "µs", ".0f")
+periods = int(sys.argv[2]) if sys.argv[2:] and sys.argv[2] else None
+if periods:
+    show("lockstep per control period", [y / periods * 1e6 for y in b], "µs", ".0f")
 show("node latency median of medians", col(r"lockstep [0-9.]+ s \([a-zA-Z]+\); node latency median ([0-9.]+) µs"), "µs", ".1f")
 c = col(r"before: lockstep ([0-9.]+)")
 if c:
     show("before: lockstep", c, "s")
     show("before: ratio lockstep / in-process", [y / x for x, y in zip(a, c)], "×", ".1f")
-    show("before: lockstep per control period", [y / 5001 * 1e6 for y in c], "µs", ".0f")
+    if periods:
+        show("before: lockstep per control period", [y / periods * 1e6 for y in c], "µs", ".0f")
     show("before: node latency median of medians", col(r"before: lockstep [0-9.]+ s \([a-zA-Z]+\); node latency median ([0-9.]+) µs"), "µs", ".1f")
     show("speed-up before / after", [y / x for x, y in zip(b, c)], "×", ".1f")
 show("UDP round trip (floor)", col(r"udp rtt: median ([0-9.]+)"), "µs", ".1f")
