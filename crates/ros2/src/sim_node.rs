@@ -13,7 +13,8 @@
 //!   arrived; the run is then the in-process run's number for number (the node computes
 //!   the law and the limits on the exact values, the policy the same inner loop on the same
 //!   references). While it waits it sends the period's messages again after
-//!   [`RESEND_FIRST`], then at doubling intervals up to every [`RESEND_EVERY`] (a controller that starts later, or a message lost before discovery)
+//!   [`RESEND_FIRST`], then at doubling intervals up to every [`RESEND_EVERY`] (a
+//!   controller that starts later, or a message lost before discovery)
 //!   and says every [`crate::health::REPORT_EVERY`] that it waits.
 //! - Real time: the period `t_k` starts at `t_k` of the wall clock after the start; the
 //!   policy uses the latest command, or zero when there is none or it is older than
