@@ -53,4 +53,36 @@ pub enum Ros2MsgError {
         /// the encoder's message
         message: String,
     },
+    /// A [`CdrTemplate`](crate::template::CdrTemplate)'s value or stamp is not in exactly
+    /// one place of the message's encoding.
+    #[error(
+        "{type_name} template: the sentinel of {field} is found {found} times in the CDR (it must be exactly once)"
+    )]
+    TemplateField {
+        /// the ROS 2 type of the template
+        type_name: &'static str,
+        /// `value i` (the i-th value slot, from 0) or `stamp`
+        field: String,
+        /// how often its sentinel occurs
+        found: usize,
+    },
+    /// A [`CdrTemplate`](crate::template::CdrTemplate) does not give back the encoder's bytes
+    /// for other values: the message's layout depends on a value.
+    #[error(
+        "{type_name} template: filled with other values it differs from the CDR encoder's bytes (the layout depends on a value)"
+    )]
+    TemplateLayout {
+        /// the ROS 2 type of the template
+        type_name: &'static str,
+    },
+    /// A [`CdrTemplate`](crate::template::CdrTemplate) was given a wrong number of values.
+    #[error("{type_name} template: takes {expected} values, given {given}")]
+    SlotCount {
+        /// the ROS 2 type of the template
+        type_name: &'static str,
+        /// the template's number of value slots
+        expected: usize,
+        /// the number of values given
+        given: usize,
+    },
 }

@@ -22,6 +22,11 @@
 //! An `Odometry` is 4 + 720 bytes whatever its values (its two frame names `odom` and
 //! `base_link` included).
 //!
+//! A writer that sends one message shape again and again fills a [`CdrTemplate`] instead:
+//! the message's bytes built once by the encoder, with the stamp and the changing `float64`
+//! fields written in place at their offsets — the same bytes, without serde or an
+//! allocation per message ([`template`]).
+//!
 //! # The messages
 //!
 //! | package | types |
@@ -73,11 +78,13 @@ pub mod nav_msgs;
 pub mod rosgraph_msgs;
 pub mod sensor_msgs;
 pub mod std_msgs;
+pub mod template;
 pub mod tf2_msgs;
 
 pub use cdr::{decode_cdr, encode_cdr, encode_cdr_into};
 pub use error::Ros2MsgError;
 pub use fixed_array::COVARIANCE_LEN;
+pub use template::CdrTemplate;
 
 /// A ROS 2 message type: its names, its schema, and (through serde) its CDR encoding.
 pub trait Message: serde::Serialize + serde::de::DeserializeOwned {
