@@ -48,13 +48,16 @@ use fractrack_control::trajectory::{AnyTrajectory, Trajectory};
 use fractrack_results::signal::{self, Signal};
 use fractrack_ros2msg::builtin_interfaces::Time;
 use fractrack_ros2msg::geometry_msgs::{
-    Point, Pose, PoseStamped, Quaternion, Transform, TransformStamped, Twist, TwistStamped, Vector3,
+    Point, Pose, PoseStamped, PoseWithCovariance, Quaternion, Transform, TransformStamped, Twist,
+    TwistStamped, TwistWithCovariance, Vector3,
 };
 use fractrack_ros2msg::nav_msgs::{Odometry, Path};
 use fractrack_ros2msg::sensor_msgs::JointState;
-use fractrack_ros2msg::std_msgs::{Float64MultiArray, Header, MultiArrayDimension};
+use fractrack_ros2msg::std_msgs::{
+    Float64MultiArray, Header, MultiArrayDimension, MultiArrayLayout,
+};
 use fractrack_ros2msg::tf2_msgs::TfMessage;
-use fractrack_ros2msg::{Message, encode_cdr_into};
+use fractrack_ros2msg::{CdrTemplate, Message, encode_cdr_into};
 
 use crate::error::SimError;
 use crate::observer::Observer;
@@ -161,21 +164,6 @@ fn pose(x: f64, y: f64, yaw: f64) -> Pose {
     }
 }
 
-fn twist(v: f64, lateral: f64, omega: f64) -> Twist {
-    Twist {
-        linear: Vector3 {
-            x: v,
-            y: lateral,
-            z: 0.0,
-        },
-        angular: Vector3 {
-            x: 0.0,
-            y: 0.0,
-            z: omega,
-        },
-    }
-}
-
 /// The QoS rosbag2 records for a channel (`offered_qos_profiles`, in rosbag2's YAML with the
 /// numeric policies every version reads): reliable, keep last `depth`, volatile or transient
 /// local (the plan, sent once), durations unspecified.
@@ -201,16 +189,168 @@ struct Channels {
     signals: u16,
 }
 
-/// The messages of one sample, kept between samples so that their strings and vectors are
-/// allocated once.
-struct Messages {
-    odom: Odometry,
-    truth: Odometry,
-    tf: TfMessage,
-    cmd: TwistStamped,
-    joints: JointState,
-    reference: PoseStamped,
-    signals: Float64MultiArray,
+/// The CDR of each channel's message as a template built once by the serde encoder, with the
+/// stamp and the `float64` fields that change patched in at each sample
+/// ([`fractrack_ros2msg::template`]): the same bytes as encoding the message, without serde
+/// or an allocation per message.
+#[derive(Debug)]
+struct Templates {
+    /// `/odom`: [`odometry`]'s 13 values
+    odom: CdrTemplate,
+    /// `/ground_truth/odom`, likewise
+    truth: CdrTemplate,
+    /// `/tf`: [`transform`]'s 7 values
+    tf: CdrTemplate,
+    /// `/cmd_vel`: [`twist_stamped`]'s 6 values
+    cmd: CdrTemplate,
+    /// `/joint_states`: [`joint_state`]'s 6 values
+    joints: CdrTemplate,
+    /// `/reference`: [`pose_stamped`]'s 7 values
+    reference: CdrTemplate,
+    /// `/fractrack/signals`: one value per column, made at the first sample (which fixes the
+    /// columns)
+    signals: Option<CdrTemplate>,
+}
+
+/// The value at `i` of a template's values (0 beyond them: a template's `make` is only ever
+/// called with all of its values).
+fn at(values: &[f64], i: usize) -> f64 {
+    values.get(i).copied().unwrap_or_default()
+}
+
+/// A pose from 7 values from `i`: position `x, y, z`, orientation `x, y, z, w`.
+fn pose_at(values: &[f64], i: usize) -> Pose {
+    Pose {
+        position: Point {
+            x: at(values, i),
+            y: at(values, i + 1),
+            z: at(values, i + 2),
+        },
+        orientation: Quaternion {
+            x: at(values, i + 3),
+            y: at(values, i + 4),
+            z: at(values, i + 5),
+            w: at(values, i + 6),
+        },
+    }
+}
+
+/// A twist from 6 values from `i`: linear `x, y, z`, angular `x, y, z`.
+fn twist_at(values: &[f64], i: usize) -> Twist {
+    let v3 = |j: usize| Vector3 {
+        x: at(values, j),
+        y: at(values, j + 1),
+        z: at(values, j + 2),
+    };
+    Twist {
+        linear: v3(i),
+        angular: v3(i + 3),
+    }
+}
+
+/// The values of [`pose_at`] for a planar pose `(x, y, φ)`.
+fn pose_values(x: f64, y: f64, yaw: f64) -> [f64; 7] {
+    let q = Quaternion::from_yaw(yaw);
+    [x, y, 0.0, q.x, q.y, q.z, q.w]
+}
+
+/// `/odom` and `/ground_truth/odom`: frame `odom`, child `base_link`, the pose (values 0–6)
+/// and the twist (7–12), zero covariances.
+fn odometry(stamp: Time, values: &[f64]) -> Odometry {
+    Odometry {
+        header: Header {
+            stamp,
+            frame_id: FRAME_ODOM.to_owned(),
+        },
+        child_frame_id: FRAME_BASE.to_owned(),
+        pose: PoseWithCovariance {
+            pose: pose_at(values, 0),
+            ..PoseWithCovariance::default()
+        },
+        twist: TwistWithCovariance {
+            twist: twist_at(values, 7),
+            ..TwistWithCovariance::default()
+        },
+    }
+}
+
+/// `/tf`: one transform `odom` → `base_link`, translation and rotation as [`pose_at`]'s.
+fn transform(stamp: Time, values: &[f64]) -> TfMessage {
+    let p = pose_at(values, 0);
+    TfMessage {
+        transforms: vec![TransformStamped {
+            header: Header {
+                stamp,
+                frame_id: FRAME_ODOM.to_owned(),
+            },
+            child_frame_id: FRAME_BASE.to_owned(),
+            transform: Transform {
+                translation: Vector3 {
+                    x: p.position.x,
+                    y: p.position.y,
+                    z: p.position.z,
+                },
+                rotation: p.orientation,
+            },
+        }],
+    }
+}
+
+/// `/cmd_vel`: frame `base_link`, the twist of [`twist_at`].
+fn twist_stamped(stamp: Time, values: &[f64]) -> TwistStamped {
+    TwistStamped {
+        header: Header {
+            stamp,
+            frame_id: FRAME_BASE.to_owned(),
+        },
+        twist: twist_at(values, 0),
+    }
+}
+
+/// `/joint_states`: [`JOINT_NAMES`], positions (values 0, 1), velocities (2, 3), efforts
+/// (4, 5), left then right.
+fn joint_state(stamp: Time, values: &[f64]) -> JointState {
+    let pair = |i: usize| vec![at(values, i), at(values, i + 1)];
+    JointState {
+        header: Header {
+            stamp,
+            frame_id: String::new(),
+        },
+        name: JOINT_NAMES.iter().map(|s| (*s).to_owned()).collect(),
+        position: pair(0),
+        velocity: pair(2),
+        effort: pair(4),
+    }
+}
+
+/// `/reference`: frame `odom`, the pose of [`pose_at`].
+fn pose_stamped(stamp: Time, values: &[f64]) -> PoseStamped {
+    PoseStamped {
+        header: Header {
+            stamp,
+            frame_id: FRAME_ODOM.to_owned(),
+        },
+        pose: pose_at(values, 0),
+    }
+}
+
+/// `/fractrack/signals`: one dimension per column (`label` its name, size 1, stride 1), the
+/// values in the columns' order.
+fn signals_array(columns: &[Signal], values: &[f64]) -> Float64MultiArray {
+    Float64MultiArray {
+        layout: MultiArrayLayout {
+            dim: columns
+                .iter()
+                .map(|c| MultiArrayDimension {
+                    label: c.name.to_owned(),
+                    size: 1,
+                    stride: 1,
+                })
+                .collect(),
+            data_offset: 0,
+        },
+        data: values.to_vec(),
+    }
 }
 
 /// Writes a run as MCAP ([module docs](self)): one message per channel per sample it is
@@ -224,9 +364,9 @@ pub struct McapWriter<W: Write + Seek> {
     /// the columns of `/fractrack/signals`, fixed at the first sample (whose tracked point
     /// says whether `x, y` are P0's)
     columns: Option<Vec<Signal>>,
-    messages: Box<Messages>,
-    /// the CDR of the message being written
-    buf: Vec<u8>,
+    templates: Box<Templates>,
+    /// the values of `/fractrack/signals` at the sample being written
+    signal_values: Vec<f64>,
     /// samples written (each channel's next sequence number)
     samples: u32,
     /// the log time of the last sample written, ns
@@ -349,45 +489,20 @@ impl<W: Write + Seek> McapWriter<W> {
             Float64MultiArray::SCHEMA,
             &volatile,
         )?;
-        let mut buf = Vec::with_capacity(1024);
         if let (Some(plan), Some(trajectory)) = (plan, trajectory) {
             let path = plan_path(trajectory, built.dt(), built.steps());
-            put(&mut mcap, &mut buf, 0, plan, 0, &path)?;
+            let mut buf = Vec::new();
+            encode_cdr_into(&path, &mut buf)?;
+            put(&mut mcap, 0, plan, 0, &buf)?;
         }
-        let messages = Box::new(Messages {
-            odom: Odometry {
-                header: header(FRAME_ODOM),
-                child_frame_id: FRAME_BASE.to_owned(),
-                ..Odometry::default()
-            },
-            truth: Odometry {
-                header: header(FRAME_ODOM),
-                child_frame_id: FRAME_BASE.to_owned(),
-                ..Odometry::default()
-            },
-            tf: TfMessage {
-                transforms: vec![TransformStamped {
-                    header: header(FRAME_ODOM),
-                    child_frame_id: FRAME_BASE.to_owned(),
-                    transform: Transform::default(),
-                }],
-            },
-            cmd: TwistStamped {
-                header: header(FRAME_BASE),
-                twist: Twist::default(),
-            },
-            joints: JointState {
-                header: header(""),
-                name: JOINT_NAMES.iter().map(|s| (*s).to_owned()).collect(),
-                position: vec![0.0; 2],
-                velocity: vec![0.0; 2],
-                effort: vec![0.0; 2],
-            },
-            reference: PoseStamped {
-                header: header(FRAME_ODOM),
-                pose: Pose::default(),
-            },
-            signals: Float64MultiArray::default(),
+        let templates = Box::new(Templates {
+            odom: CdrTemplate::new(13, odometry)?,
+            truth: CdrTemplate::new(13, odometry)?,
+            tf: CdrTemplate::new(7, transform)?,
+            cmd: CdrTemplate::new(6, twist_stamped)?,
+            joints: CdrTemplate::new(6, joint_state)?,
+            reference: CdrTemplate::new(7, pose_stamped)?,
+            signals: None,
         });
         Ok(Self {
             mcap,
@@ -406,8 +521,8 @@ impl<W: Write + Seek> McapWriter<W> {
                 &signal::OPEN_LOOP_SIGNALS
             },
             columns: None,
-            messages,
-            buf,
+            templates,
+            signal_values: Vec::new(),
             samples: 0,
             last_ns: 0,
             measures_truth: built.scenario().sensing.measurement == MeasurementKind::Truth,
@@ -435,28 +550,22 @@ impl<W: Write + Seek> McapWriter<W> {
         Ok(self.mcap.into_inner())
     }
 
-    /// Fixes the columns of `/fractrack/signals` and the array's layout at the first sample.
-    fn fix_columns(&mut self, s: &Sample) {
+    /// Fixes the columns of `/fractrack/signals` and its template at the first sample.
+    fn fix_columns(&mut self, s: &Sample) -> Result<(), SimError> {
         if self.columns.is_some() {
-            return;
+            return Ok(());
         }
         let tracks_p0 = !matches!(
             s.telemetry.as_ref().map(|t| t.tracking),
             Some(TrackingPoint::CenterOfMass { .. })
         );
         let columns = signal_columns(self.series, tracks_p0);
-        let layout = &mut self.messages.signals.layout;
-        layout.dim = columns
-            .iter()
-            .map(|c| MultiArrayDimension {
-                label: c.name.to_owned(),
-                size: 1,
-                stride: 1,
-            })
-            .collect();
-        layout.data_offset = 0;
-        self.messages.signals.data = vec![0.0; columns.len()];
+        self.templates.signals = Some(CdrTemplate::new(columns.len(), |_, values| {
+            signals_array(&columns, values)
+        })?);
+        self.signal_values = Vec::with_capacity(columns.len());
         self.columns = Some(columns);
+        Ok(())
     }
 }
 
@@ -505,16 +614,14 @@ fn plan_path(trajectory: &AnyTrajectory, dt: f64, steps: usize) -> Path {
     }
 }
 
-/// Writes `message` on `channel` at `ns` with its CDR encoded in `buf`.
-fn put<W: Write + Seek, T: Message>(
+/// Writes the message of CDR `bytes` on `channel` at `ns`.
+fn put<W: Write + Seek>(
     mcap: &mut mcap::Writer<W>,
-    buf: &mut Vec<u8>,
     sequence: u32,
     channel: u16,
     ns: u64,
-    message: &T,
+    bytes: &[u8],
 ) -> Result<(), SimError> {
-    encode_cdr_into(message, buf)?;
     mcap.write_to_known_channel(
         &mcap::records::MessageHeader {
             channel_id: channel,
@@ -522,94 +629,126 @@ fn put<W: Write + Seek, T: Message>(
             log_time: ns,
             publish_time: ns,
         },
-        buf,
+        bytes,
     )?;
     Ok(())
 }
 
 impl<W: Write + Seek> Observer for McapWriter<W> {
     fn observe(&mut self, s: &Sample) -> Result<(), SimError> {
-        self.fix_columns(s);
+        self.fix_columns(s)?;
         let ns = stamp_nanoseconds(s.t);
         let time = stamp(ns);
         let Self {
             mcap,
             channels: ch,
             columns,
-            messages: m,
-            buf,
+            templates: tpl,
+            signal_values,
             samples,
             measures_truth,
             ..
         } = self;
-
+        let seq = *samples;
+        // one message per channel, in a fixed order
         let measured = s.measured;
-        m.odom.header.stamp = time;
-        m.odom.pose.pose = pose(measured.pose.x, measured.pose.y, measured.pose.phi);
+        let pose = pose_values(measured.pose.x, measured.pose.y, measured.pose.phi);
         let lateral = if *measures_truth {
             s.outputs.slip.eta_dot
         } else {
             0.0
         };
-        m.odom.twist.twist = twist(measured.twist.v, lateral, measured.twist.omega);
+        let [px, py, pz, qx, qy, qz, qw] = pose;
+        let odom = [
+            px,
+            py,
+            pz,
+            qx,
+            qy,
+            qz,
+            qw,
+            measured.twist.v,
+            lateral,
+            0.0,
+            0.0,
+            0.0,
+            measured.twist.omega,
+        ];
+        put(mcap, seq, ch.odom, ns, tpl.odom.fill(time, &odom)?)?;
 
         let truth = &s.outputs;
-        m.truth.header.stamp = time;
-        m.truth.pose.pose = pose(truth.pose.x, truth.pose.y, truth.pose.phi);
-        m.truth.twist.twist = twist(truth.twist.v, truth.slip.eta_dot, truth.twist.omega);
+        let [tx, ty, tz, tqx, tqy, tqz, tqw] =
+            pose_values(truth.pose.x, truth.pose.y, truth.pose.phi);
+        let truth_values = [
+            tx,
+            ty,
+            tz,
+            tqx,
+            tqy,
+            tqz,
+            tqw,
+            truth.twist.v,
+            truth.slip.eta_dot,
+            0.0,
+            0.0,
+            0.0,
+            truth.twist.omega,
+        ];
+        put(
+            mcap,
+            seq,
+            ch.truth,
+            ns,
+            tpl.truth.fill(time, &truth_values)?,
+        )?;
 
-        if let Some(tf) = m.tf.transforms.first_mut() {
-            tf.header.stamp = time;
-            let p = m.odom.pose.pose;
-            tf.transform = Transform {
-                translation: Vector3 {
-                    x: p.position.x,
-                    y: p.position.y,
-                    z: p.position.z,
-                },
-                rotation: p.orientation,
-            };
+        put(mcap, seq, ch.tf, ns, tpl.tf.fill(time, &pose)?)?;
+
+        if let Some(cmd) = ch.cmd {
+            let twist = [
+                value(&signal::V_REF, s),
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                value(&signal::OMEGA_REF, s),
+            ];
+            put(mcap, seq, cmd, ns, tpl.cmd.fill(time, &twist)?)?;
         }
 
-        m.cmd.header.stamp = time;
-        m.cmd.twist = twist(value(&signal::V_REF, s), 0.0, value(&signal::OMEGA_REF, s));
-
-        m.joints.header.stamp = time;
         // left, right (JOINT_NAMES); the plant's arrays are (right, left)
         let [angle_r, angle_l] = truth.wheel_angles;
         let [rate_r, rate_l] = truth.wheel_speeds;
-        m.joints.position.clear();
-        m.joints.position.extend([angle_l, angle_r]);
-        m.joints.velocity.clear();
-        m.joints.velocity.extend([rate_l, rate_r]);
-        m.joints.effort.clear();
-        m.joints.effort.extend([s.torques.left, s.torques.right]);
+        let joints = [
+            angle_l,
+            angle_r,
+            rate_l,
+            rate_r,
+            s.torques.left,
+            s.torques.right,
+        ];
+        put(mcap, seq, ch.joints, ns, tpl.joints.fill(time, &joints)?)?;
 
-        m.reference.header.stamp = time;
-        m.reference.pose = pose(
-            value(&signal::X_D, s),
-            value(&signal::Y_D, s),
-            value(&signal::PHI_D, s),
-        );
-
-        m.signals.data.clear();
-        m.signals
-            .data
-            .extend(columns.iter().flatten().map(|c| value(c, s)));
-
-        // one message per channel, in a fixed order
-        let seq = *samples;
-        put(mcap, buf, seq, ch.odom, ns, &m.odom)?;
-        put(mcap, buf, seq, ch.truth, ns, &m.truth)?;
-        put(mcap, buf, seq, ch.tf, ns, &m.tf)?;
-        if let Some(cmd) = ch.cmd {
-            put(mcap, buf, seq, cmd, ns, &m.cmd)?;
-        }
-        put(mcap, buf, seq, ch.joints, ns, &m.joints)?;
         if let Some(reference) = ch.reference {
-            put(mcap, buf, seq, reference, ns, &m.reference)?;
+            let pose = pose_values(
+                value(&signal::X_D, s),
+                value(&signal::Y_D, s),
+                value(&signal::PHI_D, s),
+            );
+            put(mcap, seq, reference, ns, tpl.reference.fill(time, &pose)?)?;
         }
-        put(mcap, buf, seq, ch.signals, ns, &m.signals)?;
+
+        signal_values.clear();
+        signal_values.extend(columns.iter().flatten().map(|c| value(c, s)));
+        if let Some(signals) = tpl.signals.as_mut() {
+            put(
+                mcap,
+                seq,
+                ch.signals,
+                ns,
+                signals.fill(time, signal_values)?,
+            )?;
+        }
         *samples = samples.saturating_add(1);
         self.last_ns = ns;
         Ok(())

@@ -1,6 +1,7 @@
 //! `run.mcap` read back with Foxglove's `mcap` reader: the profile, schemas, channels,
 //! message counts, summary and chunk indexes, metadata and attachment; every value equal, bit
-//! for bit, to `timeseries.csv` of the same run; two runs byte-identical; an interrupted run
+//! for bit, to `timeseries.csv` of the same run; every message's bytes the serde encoder's
+//! of it; two runs byte-identical; an interrupted run
 //! leaves no file.
 
 use std::collections::BTreeMap;
@@ -9,12 +10,12 @@ use std::sync::atomic::AtomicBool;
 
 use fractrack_results::signal::TimeseriesFormat;
 use fractrack_ros2msg::Message;
-use fractrack_ros2msg::decode_cdr;
 use fractrack_ros2msg::geometry_msgs::{PoseStamped, TwistStamped};
 use fractrack_ros2msg::nav_msgs::{Odometry, Path as RosPath};
 use fractrack_ros2msg::sensor_msgs::JointState;
 use fractrack_ros2msg::std_msgs::Float64MultiArray;
 use fractrack_ros2msg::tf2_msgs::TfMessage;
+use fractrack_ros2msg::{decode_cdr, encode_cdr};
 use fractrack_sim::mcap_writer::{self, PLAN_SPACING, topic};
 use fractrack_sim::scenario::Scenario;
 use fractrack_sim::study::Run;
@@ -81,6 +82,19 @@ struct Decoded {
     labels: Vec<String>,
 }
 
+/// The message in `data`, whose bytes are exactly the serde encoder's of it (the writer's
+/// CDR templates give back what encoding the message would).
+fn exact<T: Message>(data: &[u8]) -> T {
+    let message: T = decode_cdr(data).unwrap();
+    assert_eq!(
+        encode_cdr(&message).unwrap(),
+        data,
+        "{} differs from its encoding",
+        T::TYPE_NAME
+    );
+    message
+}
+
 fn decode(bytes: &[u8]) -> Decoded {
     let mut d = Decoded::default();
     let mut sequence: BTreeMap<String, u32> = BTreeMap::new();
@@ -92,7 +106,7 @@ fn decode(bytes: &[u8]) -> Decoded {
         *d.counts.entry(topic.clone()).or_default() += 1;
         if topic == topic::PLAN {
             assert_eq!(m.log_time, 0);
-            d.plan = Some(decode_cdr(&m.data).unwrap());
+            d.plan = Some(exact(&m.data));
             continue;
         }
         // each channel's sequence numbers count its messages; the messages of a sample
@@ -112,7 +126,7 @@ fn decode(bytes: &[u8]) -> Decoded {
         let stamp_ns = |h: &fractrack_ros2msg::std_msgs::Header| h.stamp.nanoseconds() as u64;
         match topic.as_str() {
             topic::ODOM => {
-                let o: Odometry = decode_cdr(&m.data).unwrap();
+                let o: Odometry = exact(&m.data);
                 assert_eq!(stamp_ns(&o.header), m.log_time);
                 assert_eq!(
                     (&*o.header.frame_id, &*o.child_frame_id),
@@ -121,7 +135,7 @@ fn decode(bytes: &[u8]) -> Decoded {
                 d.odom.push(o);
             }
             topic::GROUND_TRUTH => {
-                let o: Odometry = decode_cdr(&m.data).unwrap();
+                let o: Odometry = exact(&m.data);
                 assert_eq!(stamp_ns(&o.header), m.log_time);
                 v.insert("gt_x".into(), o.pose.pose.position.x);
                 v.insert("gt_y".into(), o.pose.pose.position.y);
@@ -130,15 +144,15 @@ fn decode(bytes: &[u8]) -> Decoded {
                 v.insert("omega".into(), o.twist.twist.angular.z);
                 d.truth.push(o);
             }
-            topic::TF => d.tf.push(decode_cdr(&m.data).unwrap()),
+            topic::TF => d.tf.push(exact(&m.data)),
             topic::CMD_VEL => {
-                let c: TwistStamped = decode_cdr(&m.data).unwrap();
+                let c: TwistStamped = exact(&m.data);
                 assert_eq!(stamp_ns(&c.header), m.log_time);
                 v.insert("v_ref".into(), c.twist.linear.x);
                 v.insert("omega_ref".into(), c.twist.angular.z);
             }
             topic::JOINT_STATES => {
-                let j: JointState = decode_cdr(&m.data).unwrap();
+                let j: JointState = exact(&m.data);
                 assert_eq!(stamp_ns(&j.header), m.log_time);
                 assert_eq!(j.name, ["left_wheel_joint", "right_wheel_joint"]);
                 v.insert("tau_l".into(), j.effort[0]);
@@ -148,14 +162,14 @@ fn decode(bytes: &[u8]) -> Decoded {
                 d.joints.push(j);
             }
             topic::REFERENCE => {
-                let r: PoseStamped = decode_cdr(&m.data).unwrap();
+                let r: PoseStamped = exact(&m.data);
                 assert_eq!(stamp_ns(&r.header), m.log_time);
                 assert_eq!(r.header.frame_id, "odom");
                 v.insert("x_d".into(), r.pose.position.x);
                 v.insert("y_d".into(), r.pose.position.y);
             }
             topic::SIGNALS => {
-                let a: Float64MultiArray = decode_cdr(&m.data).unwrap();
+                let a: Float64MultiArray = exact(&m.data);
                 assert_eq!(a.layout.dim.len(), a.data.len());
                 if d.labels.is_empty() {
                     d.labels = a.layout.dim.iter().map(|l| l.label.clone()).collect();
