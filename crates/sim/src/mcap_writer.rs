@@ -100,9 +100,17 @@ pub const METADATA_NAME: &str = "fractrack";
 pub const METRICS_ATTACHMENT: &str = "metrics.json";
 /// The MCAP profile.
 pub const PROFILE: &str = "ros2";
-/// The zstd level of the chunks (zstd's fastest standard level: the file is written once per
-/// run and the messages' zeros and repeated labels compress well at any level).
-pub const ZSTD_LEVEL: u32 = 1;
+/// The zstd level of the chunks: −3, one of zstd's "fast" levels (still zstd, which every
+/// reader decodes: the level is the writer's choice only). On the records of a 50 s run
+/// (125 MB of CDR and message records) it costs about half the CPU time of level 1 for a file
+/// 4.6 % larger (benches/README.md, "MCAP against Parquet"): the messages' zeros, frame names
+/// and labels are long repeats that the fast levels find as well.
+pub const ZSTD_LEVEL: i32 = -3;
+
+/// [`ZSTD_LEVEL`] as the `mcap` crate takes it: its `compression_level` is a `u32` that it
+/// casts to zstd's `i32` (`as i32`), so a negative level goes through as its two's-complement
+/// bits (`-3i32 as u32 as i32 == -3`).
+const MCAP_ZSTD_LEVEL: u32 = ZSTD_LEVEL as u32;
 
 /// The columns another channel carries exactly (the tracked point's `x, y` too when it is P0:
 /// [`signal_columns`]).
@@ -406,7 +414,7 @@ impl<W: Write + Seek> McapWriter<W> {
             .profile(PROFILE)
             .library(format!("fractrack {}", env!("CARGO_PKG_VERSION")))
             .compression(Some(mcap::Compression::Zstd))
-            .compression_level(ZSTD_LEVEL)
+            .compression_level(MCAP_ZSTD_LEVEL)
             // one thread: the same bytes whatever the machine (and runs go in parallel anyway)
             .compression_threads(0)
             .chunk_size(Some(mcap::WriteOptions::DEFAULT_CHUNK_SIZE));
