@@ -37,7 +37,7 @@ use fractrack_ros2msg::{Message, encode_cdr_into};
 
 use crate::error::SimError;
 use crate::mcap_writer::{
-    FRAME_BASE, FRAME_ODOM, METADATA_NAME, METRICS_ATTACHMENT, PROFILE, ZSTD_LEVEL,
+    FRAME_BASE, FRAME_ODOM, MCAP_ZSTD_LEVEL, METADATA_NAME, METRICS_ATTACHMENT, PROFILE,
 };
 use crate::scenario::TrackerScenario;
 
@@ -122,7 +122,7 @@ pub fn write_tracker_mcap<W: Write + Seek>(
         .profile(PROFILE)
         .library(format!("fractrack {}", env!("CARGO_PKG_VERSION")))
         .compression(Some(mcap::Compression::Zstd))
-        .compression_level(ZSTD_LEVEL)
+        .compression_level(MCAP_ZSTD_LEVEL)
         // one thread: the same bytes whatever the machine
         .compression_threads(0)
         .chunk_size(Some(mcap::WriteOptions::DEFAULT_CHUNK_SIZE));
