@@ -138,19 +138,23 @@ impl NodeConfig {
         }
         let control_period = match &file.tracker {
             None => file.control_period.unwrap_or(DEFAULT_CONTROL_PERIOD),
-            Some(t) => match (t.period, file.control_period) {
-                (Some(p), Some(c)) if c != p => {
-                    return Err(cfg(format!(
-                        "control_period = {c} with tracker.period = {p}: a tracker's node \
-                         publishes every tracker.period (leave control_period out)"
-                    )));
+            Some(t) => {
+                // the tracker's period: the one given, else its default (the paper's law every
+                // control period of the node, the others every 0.05 s); a control_period given
+                // as well must equal it
+                let p = t
+                    .period
+                    .unwrap_or(t.period_on_full_robot(DEFAULT_CONTROL_PERIOD));
+                match file.control_period {
+                    Some(c) if c != p => {
+                        return Err(cfg(format!(
+                            "control_period = {c} with tracker.period = {p}: a tracker's node \
+                             publishes every tracker.period (leave control_period out)"
+                        )));
+                    }
+                    _ => p,
                 }
-                (Some(p), _) => p,
-                // no tracker.period: the node's control_period, else the tracker's default
-                // (the paper's law every control period, the others every 0.05 s)
-                (None, Some(c)) => c,
-                (None, None) => t.period_on_full_robot(DEFAULT_CONTROL_PERIOD),
-            },
+            }
         };
         if !(control_period > 0.0 && control_period.is_finite()) {
             return Err(Ros2Error::Parameter {
