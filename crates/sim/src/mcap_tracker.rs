@@ -36,9 +36,7 @@ use fractrack_ros2msg::tf2_msgs::TfMessage;
 use fractrack_ros2msg::{Message, encode_cdr_into};
 
 use crate::error::SimError;
-use crate::mcap_writer::{
-    FRAME_BASE, FRAME_ODOM, MCAP_ZSTD_LEVEL, METADATA_NAME, METRICS_ATTACHMENT, PROFILE,
-};
+use crate::mcap_writer::{FRAME_BASE, FRAME_ODOM, METRICS_ATTACHMENT, run_metadata, write_options};
 use crate::scenario::TrackerScenario;
 
 fn header(frame: &str, ns: u64) -> Header {
@@ -118,23 +116,8 @@ pub fn write_tracker_mcap<W: Write + Seek>(
     let labelled = kind.signal_columns(true);
     let labelled_values: Vec<&[f64]> = labelled.iter().map(column).collect::<Result<_, _>>()?;
 
-    let options = mcap::WriteOptions::new()
-        .profile(PROFILE)
-        .library(format!("fractrack {}", env!("CARGO_PKG_VERSION")))
-        .compression(Some(mcap::Compression::Zstd))
-        .compression_level(MCAP_ZSTD_LEVEL)
-        // one thread: the same bytes whatever the machine
-        .compression_threads(0)
-        .chunk_size(Some(mcap::WriteOptions::DEFAULT_CHUNK_SIZE));
-    let mut mcap = options.create(out)?;
-    mcap.write_metadata(&mcap::records::Metadata {
-        name: METADATA_NAME.to_owned(),
-        metadata: BTreeMap::from([
-            ("scenario".to_owned(), scenario_toml.to_owned()),
-            ("version".to_owned(), env!("CARGO_PKG_VERSION").to_owned()),
-            ("seed".to_owned(), built.run.seed.to_string()),
-        ]),
-    })?;
+    let mut mcap = write_options().create(out)?;
+    mcap.write_metadata(&run_metadata(scenario_toml, built.run.seed))?;
     let volatile = BTreeMap::from([("offered_qos_profiles".to_owned(), offered_qos(false))]);
     let latched = BTreeMap::from([("offered_qos_profiles".to_owned(), offered_qos(true))]);
     let mut channel = |name: &str, type_name: &str, schema: &str, meta: &BTreeMap<_, _>| {

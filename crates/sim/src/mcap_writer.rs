@@ -96,6 +96,32 @@ pub const ZSTD_LEVEL: i32 = -3;
 /// bits (`-3i32 as u32 as i32 == -3`).
 pub(crate) const MCAP_ZSTD_LEVEL: u32 = ZSTD_LEVEL as u32;
 
+/// The writer's options, the same for every run's file: the `ros2` profile, zstd chunks of
+/// the crate's default size at [`ZSTD_LEVEL`], compressed on the writing thread (the same bytes
+/// whatever the machine; runs go in parallel anyway).
+pub(crate) fn write_options() -> mcap::WriteOptions {
+    mcap::WriteOptions::new()
+        .profile(PROFILE)
+        .library(format!("fractrack {}", env!("CARGO_PKG_VERSION")))
+        .compression(Some(mcap::Compression::Zstd))
+        .compression_level(MCAP_ZSTD_LEVEL)
+        .compression_threads(0)
+        .chunk_size(Some(mcap::WriteOptions::DEFAULT_CHUNK_SIZE))
+}
+
+/// The metadata record [`METADATA_NAME`]: the filled-in scenario's TOML text, the version and
+/// the seed.
+pub(crate) fn run_metadata(scenario_toml: &str, seed: u64) -> mcap::records::Metadata {
+    mcap::records::Metadata {
+        name: METADATA_NAME.to_owned(),
+        metadata: BTreeMap::from([
+            ("scenario".to_owned(), scenario_toml.to_owned()),
+            ("version".to_owned(), env!("CARGO_PKG_VERSION").to_owned()),
+            ("seed".to_owned(), seed.to_string()),
+        ]),
+    }
+}
+
 /// The largest run duration a ROS 2 stamp holds (`int32` seconds), s.
 const MAX_STAMP_SECONDS: f64 = i32::MAX as f64;
 
@@ -349,27 +375,12 @@ impl<W: Write + Seek> McapWriter<W> {
                               (a ROS 2 time stamp holds int32 seconds)",
             });
         }
-        let options = mcap::WriteOptions::new()
-            .profile(PROFILE)
-            .library(format!("fractrack {}", env!("CARGO_PKG_VERSION")))
-            .compression(Some(mcap::Compression::Zstd))
-            .compression_level(MCAP_ZSTD_LEVEL)
-            // one thread: the same bytes whatever the machine (and runs go in parallel anyway)
-            .compression_threads(0)
-            .chunk_size(Some(mcap::WriteOptions::DEFAULT_CHUNK_SIZE));
-        let mut mcap = options.create(out)?;
+        let mut mcap = write_options().create(out)?;
         // first, outside any chunk (a metadata record closes the chunk being written)
-        mcap.write_metadata(&mcap::records::Metadata {
-            name: METADATA_NAME.to_owned(),
-            metadata: BTreeMap::from([
-                ("scenario".to_owned(), scenario_toml.to_owned()),
-                ("version".to_owned(), env!("CARGO_PKG_VERSION").to_owned()),
-                (
-                    "seed".to_owned(),
-                    built.scenario().disturbances.seed.to_string(),
-                ),
-            ]),
-        })?;
+        mcap.write_metadata(&run_metadata(
+            scenario_toml,
+            built.scenario().disturbances.seed,
+        ))?;
         let closed = built.is_closed_loop();
         let trajectory = built.trajectory();
         let volatile = BTreeMap::from([("offered_qos_profiles".to_owned(), qos(false))]);
