@@ -92,7 +92,9 @@ def test_a_tracker_on_the_full_robot_runs_as_the_cli_runs_it(tmp_path, root):
         "trajectory": {"kind": "circle"},
         "controller": {"kind": "pid"},
         "tracker": {"kind": "pure-pursuit"},
-        "simulation": {"duration": 1.0, "output_every": 10},
+        # the duration protocol: a tracker's default is now the path protocol (stop at the
+        # goal, then settle 2 s), which would run this circle to its end
+        "simulation": {"duration": 1.0, "output_every": 10, "protocol": "duration"},
     }
     r = fractrack.run(s)
     assert "tau_r" in r.timeseries and len(r.timeseries["t"]) == 101
