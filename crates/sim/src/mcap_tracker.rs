@@ -24,7 +24,7 @@ use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
 
-use fractrack_results::mcap_layout::{RunKind, offered_qos, stamp_nanoseconds, topic};
+use fractrack_results::mcap_layout::{RunKind, stamp_nanoseconds, topic};
 use fractrack_results::signal::{self, Series, Signal};
 use fractrack_ros2msg::builtin_interfaces::Time;
 use fractrack_ros2msg::geometry_msgs::{
@@ -36,7 +36,10 @@ use fractrack_ros2msg::tf2_msgs::TfMessage;
 use fractrack_ros2msg::{Message, encode_cdr_into};
 
 use crate::error::SimError;
-use crate::mcap_writer::{FRAME_BASE, FRAME_ODOM, METRICS_ATTACHMENT, run_metadata, write_options};
+use crate::mcap_writer::{
+    FRAME_BASE, FRAME_ODOM, METRICS_ATTACHMENT, add_ros2_channel, qos_metadata, run_metadata,
+    write_options,
+};
 use crate::scenario::TrackerScenario;
 
 fn header(frame: &str, ns: u64) -> Header {
@@ -118,11 +121,9 @@ pub fn write_tracker_mcap<W: Write + Seek>(
 
     let mut mcap = write_options().create(out)?;
     mcap.write_metadata(&run_metadata(scenario_toml, built.run.seed))?;
-    let volatile = BTreeMap::from([("offered_qos_profiles".to_owned(), offered_qos(false))]);
-    let latched = BTreeMap::from([("offered_qos_profiles".to_owned(), offered_qos(true))]);
+    let (volatile, latched) = (qos_metadata(false), qos_metadata(true));
     let mut channel = |name: &str, type_name: &str, schema: &str, meta: &BTreeMap<_, _>| {
-        let schema = mcap.add_schema(type_name, "ros2msg", schema.as_bytes())?;
-        mcap.add_channel(schema, name, "cdr", meta)
+        add_ros2_channel(&mut mcap, name, type_name, schema, meta)
     };
     let odom_ch = channel(
         topic::ODOM,

@@ -122,6 +122,25 @@ pub(crate) fn run_metadata(scenario_toml: &str, seed: u64) -> mcap::records::Met
     }
 }
 
+/// A channel's metadata: the QoS rosbag2 records for it (`offered_qos_profiles`), volatile or
+/// transient local (`latched`: the plan, sent once).
+pub(crate) fn qos_metadata(latched: bool) -> BTreeMap<String, String> {
+    BTreeMap::from([("offered_qos_profiles".to_owned(), qos(latched))])
+}
+
+/// Adds the `ros2msg` schema `type_name` (its full definition `schema`) and a `cdr` channel on
+/// `topic` with `meta`, returning the channel's id.
+pub(crate) fn add_ros2_channel<W: Write + Seek>(
+    mcap: &mut mcap::Writer<W>,
+    topic: &str,
+    type_name: &str,
+    schema: &str,
+    meta: &BTreeMap<String, String>,
+) -> Result<u16, mcap::McapError> {
+    let schema = mcap.add_schema(type_name, "ros2msg", schema.as_bytes())?;
+    mcap.add_channel(schema, topic, "cdr", meta)
+}
+
 /// The largest run duration a ROS 2 stamp holds (`int32` seconds), s.
 const MAX_STAMP_SECONDS: f64 = i32::MAX as f64;
 
@@ -383,11 +402,9 @@ impl<W: Write + Seek> McapWriter<W> {
         ))?;
         let closed = built.is_closed_loop();
         let trajectory = built.trajectory();
-        let volatile = BTreeMap::from([("offered_qos_profiles".to_owned(), qos(false))]);
-        let latched = BTreeMap::from([("offered_qos_profiles".to_owned(), qos(true))]);
+        let (volatile, latched) = (qos_metadata(false), qos_metadata(true));
         let mut channel = |topic: &str, name: &str, schema: &str, meta: &BTreeMap<_, _>| {
-            let schema = mcap.add_schema(name, "ros2msg", schema.as_bytes())?;
-            mcap.add_channel(schema, topic, "cdr", meta)
+            add_ros2_channel(&mut mcap, topic, name, schema, meta)
         };
         let odom = channel(
             topic::ODOM,
