@@ -16,6 +16,8 @@
 //!   intervals, ranks, the Wilcoxon signed-rank test as scipy computes it, Holm's adjustment),
 //!   pure functions of the values they are given.
 //!
+//! - [`study_metric`]: the metric columns of a study's tables: the 13 run metrics, then the
+//!   nine path metrics for a study of tracker runs, and the keys `rank_by` may name.
 //! - [`study`]: a study's results as plain data ([`study::StudyResults`]: settings, cells,
 //!   summary and ranking rows, representative runs, every run's status), what the study crate
 //!   hands the report; [`study_dir`] reads a study directory's time series (CSV, Parquet or
@@ -76,6 +78,7 @@ mod plain_file;
 pub mod signal;
 pub mod stats;
 pub mod study;
+pub mod study_metric;
 pub mod study_dir;
 pub mod temporaries;
 pub mod write_error;

@@ -161,6 +161,19 @@ impl Metric {
     pub fn none_text(&self) -> &'static str {
         self.none.text()
     }
+    /// A study column for a path metric ([`crate::study_metric`]): the path metric's key,
+    /// label and unit; it has no value in [`Metrics`] (`of` gives `None`, `set` does
+    /// nothing): its values come from a run's [`crate::path_metric::PathMetrics`].
+    pub(crate) const fn path_column(p: &crate::path_metric::PathMetric) -> Metric {
+        Metric {
+            key: p.key,
+            label: p.label,
+            unit: p.unit,
+            none: NoValue::NotAvailable,
+            get: |_| None,
+            set: |_, _| {},
+        }
+    }
 }
 
 impl PartialEq for Metric {

@@ -10,7 +10,8 @@
 
 use std::path::PathBuf;
 
-use crate::metric::{METRICS, Metric};
+use crate::metric::Metric;
+use crate::study_metric::{self, STUDY_METRICS};
 use crate::stats::ranking::RankRow;
 use crate::stats::summary::Summary;
 
@@ -90,7 +91,7 @@ impl Timeseries {
 pub struct SummaryRow {
     /// the cell
     pub cell: usize,
-    /// the metric's index in [`METRICS`]
+    /// the metric's index in [`STUDY_METRICS`] (the study's metric columns)
     pub metric: usize,
     /// runs of the cell whose status is not `ok`
     pub n_failed: usize,
@@ -107,6 +108,9 @@ pub struct RankingRow {
     pub controller: usize,
     /// the statistics
     pub rank: RankRow,
+    /// in a study of tracker runs, the share of the group's replicates in which this
+    /// controller's run is `ok` and reached its goal (`success` = 1); `None` otherwise
+    pub success_rate: Option<f64>,
 }
 
 /// One `[grid]` key: its name and its values as the tables write them.
@@ -202,13 +206,14 @@ impl RunTable {
         }
     }
 
-    /// Appends the next run: its status and its metrics in the order of [`METRICS`].
+    /// Appends the next run: its status and its metrics in the order of [`STUDY_METRICS`]
+    /// (the 13 run metrics, then the path metrics of a tracker study; a metric past the end
+    /// of `metrics` is "no value").
     pub fn push(&mut self, status: Status, metrics: &[Option<f64>]) {
         self.status.push(status);
         for m in &self.kept {
-            let i = METRICS.iter().position(|x| x == m).unwrap_or(0);
-            self.values
-                .push(metrics.get(i).copied().flatten().unwrap_or(f64::NAN));
+            let v = study_metric::index(m).and_then(|i| metrics.get(i).copied().flatten());
+            self.values.push(v.unwrap_or(f64::NAN));
         }
     }
 
@@ -254,7 +259,7 @@ pub struct StudyResults {
     /// the controller axis's values as the tables write them (a kind or a file path), or the
     /// base scenario's controller kind without a controller axis
     pub controller_names: Vec<String>,
-    /// `summary.csv`'s rows, cells in order, metrics in [`METRICS`]' order
+    /// `summary.csv`'s rows, cells in order, metrics in [`STUDY_METRICS`]' order
     pub summary: Vec<SummaryRow>,
     /// `ranking.csv`'s rows, groups in run order, controllers in the grid's order
     pub ranking: Vec<RankingRow>,
@@ -279,7 +284,7 @@ impl StudyResults {
 
     /// The `summary.csv` row of `cell` and `metric`, if any.
     pub fn summary_of(&self, cell: usize, metric: &Metric) -> Option<&SummaryRow> {
-        let m = METRICS.iter().position(|x| x == metric)?;
+        let m = STUDY_METRICS.iter().position(|x| x == metric)?;
         self.summary
             .iter()
             .find(|r| r.cell == cell && r.metric == m)
@@ -289,7 +294,7 @@ impl StudyResults {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::metric::{IAE, RISE_TIME};
+    use crate::metric::{IAE, METRICS, RISE_TIME};
 
     #[test]
     fn statuses_read_back() {
@@ -315,5 +320,20 @@ mod tests {
         assert_eq!(t.present(2, &IAE), None);
         assert_eq!(t.present(0, &crate::metric::ISE), None);
         assert_eq!(t.status(7), Status::Failed);
+    }
+
+    #[test]
+    fn a_run_table_keeps_a_path_metric_after_the_run_metrics() {
+        let rms = *study_metric::named("rms_cte").unwrap();
+        let mut t = RunTable::new(&[IAE, rms]);
+        let mut m = vec![None; STUDY_METRICS.len()];
+        m[0] = Some(0.5);
+        m[13] = Some(0.02);
+        t.push(Status::Ok, &m);
+        // a record of 13 metrics (a study without trackers): the path metric has no value
+        t.push(Status::Ok, &m[..METRICS.len()]);
+        assert_eq!(t.present(0, &rms), Some(0.02));
+        assert_eq!(t.present(1, &rms), None);
+        assert_eq!(t.present(1, &IAE), Some(0.5));
     }
 }
