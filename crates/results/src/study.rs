@@ -11,9 +11,9 @@
 use std::path::PathBuf;
 
 use crate::metric::Metric;
-use crate::study_metric::{self, STUDY_METRICS};
 use crate::stats::ranking::RankRow;
 use crate::stats::summary::Summary;
+use crate::study_metric::{self, STUDY_METRICS};
 
 /// The runs table of a study directory: one row per run, in run order.
 pub const RUNS_CSV: &str = "runs.csv";

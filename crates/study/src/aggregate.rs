@@ -14,10 +14,10 @@ use std::collections::BTreeMap;
 use crate::plan::Plan;
 use crate::record::{RunRecord, opt_text, value_text};
 use crate::study_file::CONTROLLER_AXIS;
-use fractrack_results::metric::METRICS;
 use fractrack_results::stats::ranking::rank_group;
 use fractrack_results::stats::summary::SummaryAccumulator;
 use fractrack_results::study::{RankingRow, Status, SummaryRow};
+use fractrack_results::study_metric;
 
 /// The open cell: its index, one accumulator per metric, and its `(run, rank_by value)`s.
 struct OpenCell {
@@ -28,6 +28,9 @@ struct OpenCell {
 
 struct OpenGroup {
     values: Vec<Vec<Option<f64>>>,
+    /// per controller, the replicates whose run is `ok` and reached its goal (tracker
+    /// studies)
+    successes: Vec<u64>,
     missing: u64,
 }
 
@@ -36,6 +39,8 @@ pub struct StudyStats<'p> {
     plan: &'p Plan,
     metrics: usize,
     rank_by: usize,
+    /// `success`'s index in the records of a tracker study
+    success: Option<usize>,
     next: u64,
     cell: Option<OpenCell>,
     groups: BTreeMap<usize, OpenGroup>,
@@ -45,16 +50,20 @@ pub struct StudyStats<'p> {
 }
 
 impl<'p> StudyStats<'p> {
-    /// For the runs of `plan` (the records' metrics in the order of [`METRICS`]).
+    /// For the runs of `plan` (the records' metrics in the order of
+    /// [`Plan::metric_columns`]).
     pub fn new(plan: &'p Plan) -> Self {
-        let rank_by = METRICS
+        let columns = plan.metric_columns();
+        let rank_by = columns
             .iter()
             .position(|m| *m == plan.study().rank_by)
             .unwrap_or(0);
+        let success = columns.iter().position(|m| *m == study_metric::SUCCESS);
         Self {
             plan,
-            metrics: METRICS.len(),
+            metrics: columns.len(),
             rank_by,
+            success,
             next: 0,
             cell: None,
             groups: BTreeMap::new(),
@@ -85,12 +94,17 @@ impl<'p> StudyStats<'p> {
         for (m, a) in open.metrics.iter_mut().enumerate() {
             a.push(ok, r.metrics.get(m).copied().flatten());
         }
+        // in a tracker study, a run that did not reach its goal ranks after every run that
+        // did, as a non-finite value does (docs/studies.md §3)
+        let succeeded = self
+            .success
+            .map(|i| ok && r.metrics.get(i).copied().flatten() == Some(1.0));
         let value = r
             .metrics
             .get(self.rank_by)
             .copied()
             .flatten()
-            .filter(|v| ok && v.is_finite());
+            .filter(|v| ok && v.is_finite() && succeeded != Some(false));
         if let Some(v) = value {
             open.rank_values.push((r.run, v));
         }
@@ -98,9 +112,13 @@ impl<'p> StudyStats<'p> {
         let per_group = self.controllers();
         let g = self.groups.entry(group).or_insert_with(|| OpenGroup {
             values: vec![vec![None; reps as usize]; per_group],
+            successes: vec![0; per_group],
             missing: per_group as u64 * reps,
         });
         g.values[controller][replicate] = value;
+        if succeeded == Some(true) {
+            g.successes[controller] += 1;
+        }
         g.missing -= 1;
         if replicate as u64 + 1 == reps {
             self.close_cell();
@@ -146,11 +164,16 @@ impl<'p> StudyStats<'p> {
     fn close_group(&mut self, group: usize, g: OpenGroup) {
         let names = self.controller_names();
         let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        let reps = self.plan.study().replicates as f64;
         for (controller, rank) in rank_group(&names, &g.values).into_iter().enumerate() {
+            let success_rate = self
+                .success
+                .map(|_| g.successes.get(controller).copied().unwrap_or(0) as f64 / reps);
             self.ranking.push(RankingRow {
                 group,
                 controller,
                 rank,
+                success_rate,
             });
         }
     }
@@ -203,7 +226,8 @@ impl<'p> StudyStats<'p> {
             .map(value_text)
             .collect();
         out.push(
-            METRICS
+            self.plan
+                .metric_columns()
                 .get(row.metric)
                 .map_or(String::new(), |m| m.key.to_owned()),
         );
@@ -254,6 +278,9 @@ impl<'p> StudyStats<'p> {
             r.wilcoxon_p_holm,
         ] {
             out.push(opt_text(v));
+        }
+        if self.plan.has_path_metrics() {
+            out.push(opt_text(row.success_rate));
         }
         out
     }

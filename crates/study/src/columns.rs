@@ -1,8 +1,8 @@
 //! The columns of the tables a study writes (docs/studies.md §2), one definition each: the
 //! header of every file is made here, and so is its documentation.
 
+use crate::plan::Plan;
 use crate::study_file::{CONTROLLER_AXIS, StudyFile};
-use fractrack_results::metric::METRICS;
 #[cfg(test)]
 use fractrack_results::study::Status;
 
@@ -141,6 +141,12 @@ pub const RANKING_STATS: [Column; 7] = [
     },
 ];
 
+/// `ranking.csv`'s last column in a study of tracker runs.
+pub const RANKING_SUCCESS_RATE: Column = Column {
+    name: "success_rate",
+    doc: "share of the group's replicates in which the entry's run is ok and reached its goal (tracker studies only)",
+};
+
 /// The header of the `controller` column of `ranking.csv`.
 pub const RANKING_CONTROLLER: Column = Column {
     name: "controller",
@@ -151,13 +157,15 @@ fn names(cols: &[Column]) -> impl Iterator<Item = String> + '_ {
     cols.iter().map(|c| c.name.to_owned())
 }
 
-/// `runs.csv`: `run, replicate, seed, <grid keys>, <random keys>, status, <metrics>`.
-pub fn runs_header(study: &StudyFile) -> Vec<String> {
+/// `runs.csv`: `run, replicate, seed, <grid keys>, <random keys>, status, <metrics>`, the
+/// metrics those of [`Plan::metric_columns`] (the path metrics last in a tracker study).
+pub fn runs_header(plan: &Plan) -> Vec<String> {
+    let study = plan.study();
     names(&RUNS_LEADING)
         .chain(study.grid.iter().map(|g| g.key.clone()))
         .chain(study.random.iter().map(|r| r.key.clone()))
         .chain(std::iter::once(RUNS_STATUS.name.to_owned()))
-        .chain(METRICS.iter().map(|m| m.key.to_owned()))
+        .chain(plan.metric_columns().iter().map(|m| m.key.to_owned()))
         .collect()
 }
 
@@ -183,15 +191,20 @@ pub fn summary_header(study: &StudyFile) -> Vec<String> {
 }
 
 /// `ranking.csv`: `<grid keys except controller>, controller, mean_rank, p_best,
-/// mean_diff_vs_best, diff_ci95_low, diff_ci95_high, wilcoxon_p, wilcoxon_p_holm`.
-pub fn ranking_header(study: &StudyFile) -> Vec<String> {
-    study
+/// mean_diff_vs_best, diff_ci95_low, diff_ci95_high, wilcoxon_p, wilcoxon_p_holm`, and
+/// `success_rate` in a study of tracker runs.
+pub fn ranking_header(plan: &Plan) -> Vec<String> {
+    plan.study()
         .grid
         .iter()
         .filter(|g| g.key != CONTROLLER_AXIS)
         .map(|g| g.key.clone())
         .chain(std::iter::once(RANKING_CONTROLLER.name.to_owned()))
         .chain(names(&RANKING_STATS))
+        .chain(
+            plan.has_path_metrics()
+                .then(|| RANKING_SUCCESS_RATE.name.to_owned()),
+        )
         .collect()
 }
 
@@ -208,8 +221,10 @@ mod tests {
             Path::new("/tmp/s.toml"),
         )
         .unwrap();
+        let p = Plan::new(s.clone()).unwrap();
+        assert!(!p.has_path_metrics());
         assert_eq!(
-            runs_header(&s).join(","),
+            runs_header(&p).join(","),
             format!(
                 "run,replicate,seed,trajectory,controller,controller.torque_limit,robot.mass,status,{}",
                 fractrack_results::metric::metric_keys().replace(", ", ",")
@@ -220,7 +235,7 @@ mod tests {
             "trajectory,controller,controller.torque_limit,metric,n,n_failed,mean,sd,median,p05,p95,ci95_low,ci95_high"
         );
         assert_eq!(
-            ranking_header(&s).join(","),
+            ranking_header(&p).join(","),
             "trajectory,controller.torque_limit,controller,mean_rank,p_best,mean_diff_vs_best,diff_ci95_low,diff_ci95_high,wilcoxon_p,wilcoxon_p_holm"
         );
         assert_eq!(failures_header().join(","), "run,status,message");

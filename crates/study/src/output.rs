@@ -35,7 +35,6 @@ use crate::record::{RunRecord, failures_row, parse_runs_row, runs_row};
 use crate::shard::{Shard, check_cover};
 use crate::timeseries_options::TimeseriesOptions;
 use crate::warnings;
-use fractrack_results::metric::METRICS;
 use fractrack_results::study::Status;
 
 /// The filled-in study.
@@ -130,7 +129,7 @@ impl<'p> Writer<'p> {
         let failures_path = dir.join(FAILURES_CSV);
         let warnings_path = dir.join(warnings::WARNINGS_CSV);
         let warnings_header = csv_line(&columns::warnings_header());
-        let runs_header = csv_line(&columns::runs_header(plan.study()));
+        let runs_header = csv_line(&columns::runs_header(plan));
         let failures_header = csv_line(&columns::failures_header());
         let runs_of = shard.unwrap_or(Shard::WHOLE);
         let count = runs_of.count(plan.len());
@@ -245,9 +244,10 @@ impl<'p> Writer<'p> {
         }
         let mut padded;
         let mut record = record;
-        if record.metrics.len() != METRICS.len() {
+        let columns = self.plan.metric_columns().len();
+        if record.metrics.len() != columns {
             padded = record.clone();
-            padded.metrics.resize(METRICS.len(), None);
+            padded.metrics.resize(columns, None);
             record = &padded;
         }
         let spec = self
@@ -353,7 +353,7 @@ fn keep_recorded(
         return Ok(None);
     }
     // runs.csv: the complete rows that are the shard's runs in order
-    let runs_header = columns::runs_header(plan.study());
+    let runs_header = columns::runs_header(plan);
     let Some(mut reader) = complete_rows(runs_path, &runs_header)? else {
         return Ok(None);
     };
@@ -432,7 +432,7 @@ pub fn finalize<'p>(plan: &'p Plan, dir: &Path) -> Result<StudyStats<'p>, StudyE
             message,
         })
     };
-    let want = columns::runs_header(plan.study());
+    let want = columns::runs_header(plan);
     let header: Vec<String> = reader
         .headers()
         .map_err(|e| bad(e.to_string()))?
@@ -468,7 +468,7 @@ pub fn finalize<'p>(plan: &'p Plan, dir: &Path) -> Result<StudyStats<'p>, StudyE
         summary += &csv_line(&stats.summary_text(row));
     }
     write_atomic(&dir.join(SUMMARY_CSV), &summary)?;
-    let mut ranking = csv_line(&columns::ranking_header(plan.study()));
+    let mut ranking = csv_line(&columns::ranking_header(plan));
     for row in stats.ranking() {
         ranking += &csv_line(&stats.ranking_text(&row));
     }
@@ -644,7 +644,7 @@ fn merge_rows(
     failures_out: &mut AtomicFile,
 ) -> Result<crate::record::Counts, StudyError> {
     let mut counts = crate::record::Counts::default();
-    write_line(runs_out, csv_line(&columns::runs_header(plan.study())))?;
+    write_line(runs_out, csv_line(&columns::runs_header(plan)))?;
     write_line(failures_out, csv_line(&columns::failures_header()))?;
     let mut record = csv::StringRecord::new();
     for run in 0..plan.len() {

@@ -20,7 +20,8 @@
 //!   anything else (controller names, file paths, or a key mixing text and numbers) → UTF-8
 //!   text holding exactly what `runs.csv` holds;
 //! - `status`: UTF-8 text (`ok`, `diverged`, `failed`);
-//! - the 13 metrics: optional `DOUBLE`, null where `runs.csv` is empty ("never", or a failed
+//! - the 13 metrics (and, in a study of tracker runs, the nine path metrics after them;
+//!   `success` 1 or 0): optional `DOUBLE`, null where `runs.csv` is empty ("never", or a failed
 //!   run's).
 //!
 //! Units and meanings are in the file's key–value metadata (`unit.<column>`,
@@ -29,7 +30,6 @@
 use std::fs::File;
 use std::path::Path;
 
-use fractrack_results::metric::METRICS;
 use fractrack_results::parquet::{Column, ColumnType, TableWriter, Value};
 use fractrack_results::signal::TimeseriesFormat;
 use fractrack_results::writer::{AtomicFile, WriteError};
@@ -136,7 +136,7 @@ pub fn runs_columns(plan: &Plan) -> Vec<Column> {
         unit: "1".to_owned(),
         meaning: RUNS_STATUS.doc.to_owned(),
     });
-    cols.extend(METRICS.iter().map(|metric| {
+    cols.extend(plan.metric_columns().iter().map(|metric| {
         let k = metric.key;
         let m = Some(metric);
         Column {
@@ -151,7 +151,7 @@ pub fn runs_columns(plan: &Plan) -> Vec<Column> {
     debug_assert!(
         cols.iter()
             .map(|c| c.name.as_str())
-            .eq(columns::runs_header(study).iter().map(String::as_str))
+            .eq(columns::runs_header(plan).iter().map(String::as_str))
     );
     cols
 }

@@ -26,6 +26,8 @@
 //!   …) is an integer key: its draws are rounded to the nearest integer, halves away from zero
 //!   ([`to_integer`]), and the rounded value is the run's (and `runs.csv`'s).
 
+use fractrack_results::metric::Metric;
+use fractrack_results::study_metric;
 use fractrack_sim::SimError;
 use fractrack_sim::scenario::{Scenario, toml_text};
 
@@ -94,6 +96,16 @@ pub struct Plan {
     /// per `[random]` key: whether the scenario key is an integer (its draws are rounded,
     /// [`to_integer`])
     integer: Vec<bool>,
+    /// whether the study's runs are tracker runs: some cell's scenario has a `[tracker]`
+    /// table, so the tables carry the path metrics ([`Plan::metric_columns`])
+    path_metrics: bool,
+}
+
+/// Whether a cell's scenario runs a tracker (it has a `[tracker]` table: on the full robot
+/// under the path protocol by default, or on the lagged unicycle), so that its runs have the
+/// path metrics.
+fn runs_a_tracker(scenario: &toml::Table) -> bool {
+    scenario.contains_key("tracker")
 }
 
 /// `key = value, …` of a cell.
@@ -155,17 +167,42 @@ impl Plan {
                 scenario: table,
             });
         }
+        let path_metrics = cells.iter().any(|c| runs_a_tracker(&c.scenario));
+        if study_metric::is_path(&study.rank_by) && !path_metrics {
+            return Err(FileError::Key {
+                origin,
+                key: "[study] rank_by".to_owned(),
+                value: format!("{:?}", study.rank_by.key),
+                message: "a path metric ranks only a study of tracker runs (no cell has a \
+                          [tracker] table)"
+                    .to_owned(),
+            }
+            .into());
+        }
         Ok(Self {
             study,
             cells,
             set_seed,
             integer: integer.into_iter().map(|b| b == Some(true)).collect(),
+            path_metrics,
         })
     }
 
     /// The study file.
     pub fn study(&self) -> &StudyFile {
         &self.study
+    }
+
+    /// The metric columns of the study's tables, in order: the 13 run metrics and, in a
+    /// study of tracker runs, the nine path metrics after them
+    /// ([`fractrack_results::study_metric`]).
+    pub fn metric_columns(&self) -> &'static [Metric] {
+        study_metric::study_metrics(self.path_metrics)
+    }
+
+    /// Whether the study's runs are tracker runs, whose tables carry the path metrics.
+    pub fn has_path_metrics(&self) -> bool {
+        self.path_metrics
     }
 
     /// `key = value, …` of a cell's grid values ("no grid" without a grid), as error

@@ -6,7 +6,6 @@
 //! value, strings without quotes.
 
 use crate::plan::{Plan, RunSpec};
-use fractrack_results::metric::METRICS;
 use fractrack_results::study::Status;
 
 /// How many runs ended how.
@@ -31,15 +30,17 @@ impl Counts {
     }
 }
 
-/// What a run gave: its status, its metrics (in the order of the metric keys; `None` =
-/// "never" or not computed) and, unless `ok`, why.
+/// What a run gave: its status, its metrics (in the order of
+/// [`fractrack_results::study_metric::STUDY_METRICS`]: the 13 run metrics, then a tracker
+/// run's nine path metrics; `None` = "never" or not computed) and, unless `ok`, why. The
+/// study's writer pads or cuts them to the study's columns ([`Plan::metric_columns`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunRecord {
     /// the run's number
     pub run: u64,
     /// ok, diverged or failed
     pub status: Status,
-    /// the metrics, one per metric key (all `None` for a failed run)
+    /// the metrics, one per metric column (all `None` for a failed run)
     pub metrics: Vec<Option<f64>>,
     /// the divergence or error message (empty for `ok`)
     pub message: String,
@@ -102,9 +103,10 @@ pub fn failures_row(record: &RunRecord) -> Option<Vec<String>> {
 
 /// Reads a `runs.csv` row back, checking it against the plan (its replicate, seed, grid and
 /// random values must be the plan's: a row of another study is refused); the message (which
-/// `runs.csv` does not hold) is left empty. The metric columns are those of [`METRICS`].
+/// `runs.csv` does not hold) is left empty. The metric columns are the plan's
+/// ([`Plan::metric_columns`]).
 pub fn parse_runs_row(plan: &Plan, row: &[String]) -> Result<RunRecord, String> {
-    let metrics = METRICS.len();
+    let metrics = plan.metric_columns().len();
     let run: u64 = row
         .first()
         .and_then(|r| r.parse().ok())

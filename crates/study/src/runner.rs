@@ -6,6 +6,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use fractrack_results::metric::{METRICS, Metric};
+use fractrack_results::study_metric;
 use std::sync::atomic::AtomicBool;
 
 use fractrack_sim::SimError;
@@ -51,10 +52,14 @@ pub fn record(spec: &RunSpec, out: Result<RunOutput, String>) -> Option<RunRecor
                 Termination::Diverged { reason, .. } => (Status::Diverged, reason),
                 Termination::Interrupted { .. } => return None,
             };
+            let mut metrics: Vec<Option<f64>> = METRICS.iter().map(values).collect();
+            if let Some(path) = &out.path {
+                metrics.extend(study_metric::path_values(Some(path)));
+            }
             RunRecord {
                 run: spec.run,
                 status,
-                metrics: METRICS.iter().map(values).collect(),
+                metrics,
                 message,
                 scheduler_idle: out.scheduler_idle,
                 gain_warnings,

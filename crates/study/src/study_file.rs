@@ -5,7 +5,7 @@
 //! name = "mass-robustness"       # default: the file's stem
 //! seed = 7                       # master seed, an integer ≥ 0; default 0
 //! replicates = 100               # ≥ 1; default 1
-//! rank_by = "iae"                # a metric key; default "iae"
+//! rank_by = "iae"                # a metric key (a path metric in a tracker study); default "iae"
 //! timeseries = "none"            # none | representative | all; default representative
 //! base = "base.toml"             # a scenario file, relative to the study file; optional
 //! dir = "data"                  # what relative paths start from; default: the file's directory
@@ -37,11 +37,12 @@ use fractrack_sim::scenario::toml_text;
 
 use crate::distribution::Distribution;
 use crate::error::{FileError, StudyError};
-use fractrack_results::metric::{self, Metric, metric_keys};
+use fractrack_results::metric::{self, Metric};
 use fractrack_results::name::check_component;
 pub use fractrack_results::study::{
     CONTROLLER_AXIS, TRAJECTORY_AXIS, Timeseries, is_controller_file,
 };
+use fractrack_results::study_metric;
 
 /// The most grid cells a study may have (the product of the `[grid]` lists' lengths, the
 /// `trajectory` and `controller` axes included): every cell's scenario is built and kept
@@ -542,12 +543,13 @@ fn study_keys(
                     )));
                 }
             },
-            "rank_by" => match v.as_str().and_then(Metric::named) {
+            "rank_by" => match v.as_str().and_then(study_metric::rank_metric) {
                 Some(m) => study.rank_by = *m,
                 None => {
                     return Err(bad(&format!(
-                        "must be a metric key (one of {})",
-                        metric_keys()
+                        "must be a metric key (one of {}; the path metrics only in a study \
+                         of tracker runs; success is a rate, not a rank key)",
+                        study_metric::rank_keys()
                     )));
                 }
             },
@@ -800,6 +802,15 @@ mod tests {
             (
                 "[study]\nrank_by = \"iea\"\n",
                 "[study] rank_by = \"iea\": must be a metric key (one of iae, ise, itae,",
+            ),
+            (
+                "[study]\nrank_by = \"foo\"\n",
+                "peak_torque, rms_cte, max_cte, time, final_xy_error, final_yaw_error, \
+                 start_overshoot, goal_overshoot, goal_rotation_reversals; the path metrics",
+            ),
+            (
+                "[study]\nrank_by = \"success\"\n",
+                "success is a rate, not a rank key",
             ),
             (
                 "[study]\ntimeseries = \"some\"\n",

@@ -27,9 +27,26 @@ fn tracker_error(section: &str) -> impl FnOnce(fractrack_trackers::TrackerError)
     move |source| SimError::Tracker { section, source }
 }
 
+/// The start of a benchmark path's run: the path's own start pose `s` composed with the
+/// offset `o` of `[robot.initial]` (a rigid transform in the start pose's frame): position
+/// `(s.x + cos s.φ · o.x − sin s.φ · o.y, s.y + sin s.φ · o.x + cos s.φ · o.y)`, heading
+/// `wrap(s.φ + o.φ)`. No offset gives the path's start (swath heading π/2); a study's
+/// `[random] robot.initial.*` draws so perturb the start of the path, wherever it is.
+pub fn start_with_offset(s: Pose2, o: Pose2) -> Pose2 {
+    if o == Pose2::default() {
+        return s;
+    }
+    let (sin, cos) = s.phi.sin_cos();
+    Pose2::new(
+        s.x + cos * o.x - sin * o.y,
+        s.y + sin * o.x + cos * o.y,
+        fractrack_control::wrap_angle(s.phi + o.phi),
+    )
+}
+
 impl Scenario {
-    /// The tracker's path: a benchmark path (`s_curve`, `swath`: its own start pose unless
-    /// `[robot.initial]` gives one other than the origin), a waypoint file's polyline, or
+    /// The tracker's path: a benchmark path (`s_curve`, `swath`: its own start pose composed
+    /// with `[robot.initial]` as an offset, [`start_with_offset`]), a waypoint file's polyline, or
     /// today's trajectory over `simulation.duration` (default its own) sampled every 0.05 m of
     /// arc length, the robot starting at `[robot.initial]`. The goal is the path's last pose (swath's: turned by π/2).
     pub(super) fn tracker_path(&self) -> Result<TrackedPath, SimError> {
@@ -43,11 +60,7 @@ impl Scenario {
         finite("robot.initial.phi", init.phi)?;
         if let Some(b) = spec.benchmark_path() {
             let b = b?;
-            let start = if init == Pose2::default() {
-                b.start
-            } else {
-                init
-            };
+            let start = start_with_offset(b.start, init);
             return Ok(TrackedPath {
                 name: b.name,
                 path: b.path,
@@ -315,5 +328,46 @@ impl TrackerScenario {
             self.tracker_name(),
             metrics,
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use core::f64::consts::FRAC_PI_2;
+
+    fn start_of(text: &str) -> Pose2 {
+        Scenario::from_toml_str(text)
+            .unwrap()
+            .tracker_path()
+            .unwrap()
+            .start
+    }
+
+    #[test]
+    fn a_benchmark_path_starts_at_its_own_start_composed_with_the_offset() {
+        let swath = "[trajectory]\nkind = \"swath\"\n[tracker]\nkind = \"pure-pursuit\"\n\
+                     [controller]\nkind = \"pid\"\n";
+        // no offset: the path's start, heading π/2
+        assert_eq!(start_of(swath), Pose2::new(0.0, 0.0, FRAC_PI_2));
+        // an offset of 2 cm ahead and 1 cm left of the start, turned by 0.1 rad: in the
+        // start's frame (heading π/2), ahead is +y and left is −x
+        let s = start_of(&format!(
+            "{swath}[robot.initial]\nx = 0.02\ny = 0.01\nphi = 0.1\n"
+        ));
+        assert!(
+            (s.x - -0.01).abs() < 1e-15 && (s.y - 0.02).abs() < 1e-15,
+            "{s:?}"
+        );
+        assert!((s.phi - (FRAC_PI_2 + 0.1)).abs() < 1e-15);
+        // s_curve starts at the origin heading 0: the offset is the start
+        let s_curve = swath.replace("swath", "s_curve");
+        let s = start_of(&format!(
+            "{s_curve}[robot.initial]\nx = 0.02\ny = -0.03\nphi = -0.05\n"
+        ));
+        assert_eq!(s, Pose2::new(0.02, -0.03, -0.05));
+        // the heading wraps to (−π, π]
+        let s = start_of(&format!("{swath}[robot.initial]\nphi = 3.0\n"));
+        assert!((s.phi - (FRAC_PI_2 + 3.0 - 2.0 * core::f64::consts::PI)).abs() < 1e-12);
     }
 }
