@@ -337,7 +337,7 @@ mod tests {
     use core::f64::consts::FRAC_PI_2;
 
     fn start_of(text: &str) -> Pose2 {
-        Scenario::from_toml_str(text)
+        Scenario::from_toml_str(text, "test")
             .unwrap()
             .tracker_path()
             .unwrap()
