@@ -161,6 +161,28 @@ pub fn execute_cmd(args: StudyArgs) -> anyhow::Result<()> {
                 plan.len().saturating_sub(1)
             )
         })?;
+        if spec
+            .parse()
+            .is_ok_and(|s| fractrack_study::scenario_api::is_lagged(&s))
+        {
+            // a lagged-unicycle run: its tracker run, the files `fractrack run` writes for it
+            let r = fractrack_study::runner::run_full(&spec, &out, &args.timeseries.options(None))?;
+            if r.status == Status::Failed {
+                anyhow::bail!("run {k} failed: {}", r.message);
+            }
+            super::output::stdout(&format!(
+                "run {k} (cell {}, replicate {}, seed {}): {} → {}\n",
+                spec.cell,
+                spec.replicate,
+                spec.seed,
+                r.status.as_str(),
+                out.display()
+            ))?;
+            if r.status != Status::Ok {
+                anyhow::bail!("run {k} stopped: {}", r.message);
+            }
+            return Ok(());
+        }
         let built = fractrack_study::runner::build(&spec, &args.timeseries.options(None))
             .map_err(|message| anyhow::anyhow!("run {k} failed: {message}"))?;
         let written = super::run::run_built(

@@ -18,6 +18,9 @@ use fractrack_sim::trajectory_table::TrajectoryTables;
 use crate::aggregate::StudyStats;
 use crate::error::StudyError;
 use crate::plan::{Plan, RunSpec};
+use crate::scenario_api;
+
+mod lagged;
 use crate::record::RunRecord;
 use crate::study_file::Timeseries;
 pub use crate::timeseries_options::TimeseriesOptions;
@@ -93,9 +96,17 @@ pub fn run_record(
     cx: RunContext<'_>,
     ts: &TimeseriesOptions,
 ) -> Result<Option<RunRecord>, StudyError> {
-    let built = match build(spec, ts) {
+    let mut scenario = match spec.parse() {
+        Ok(s) => s,
+        Err(e) => return Ok(record(spec, Err(e.to_string()))),
+    };
+    ts.apply(&mut scenario);
+    if scenario_api::is_lagged(&scenario) {
+        return lagged::run_record(spec, &scenario, dir, cx);
+    }
+    let built = match scenario.build() {
         Ok(b) => b,
-        Err(message) => return Ok(record(spec, Err(message))),
+        Err(e) => return Ok(record(spec, Err(e.to_string()))),
     };
     let mut run = Run::of(&built);
     if let Some(tables) = cx.tables {

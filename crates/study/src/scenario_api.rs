@@ -50,9 +50,22 @@ fn without_excerpt(message: &str) -> String {
     }
 }
 
-/// Parses and builds scenario text (every check the scenario makes before a run).
+/// Parses and builds scenario text (every check the scenario makes before a run): a
+/// lagged-unicycle scenario as its tracker run ([`Scenario::build_tracker_run`], what
+/// `fractrack run` builds for it), any other through [`Scenario::build`].
 pub fn check_builds(text: &str, origin: &str) -> Result<(), SimError> {
-    parse(text, origin)?.build().map(drop)
+    let s = parse(text, origin)?;
+    if is_lagged(&s) {
+        s.build_tracker_run().map(drop)
+    } else {
+        s.build().map(drop)
+    }
+}
+
+/// Whether a scenario's robot is the lagged unicycle, whose runs are tracker runs without the
+/// torque executor (docs/trackers.md §2).
+pub fn is_lagged(s: &Scenario) -> bool {
+    s.robot.model == fractrack_sim::scenario::PlantModel::LaggedUnicycle
 }
 
 /// A base scenario file: its filled-in scenario (every path absolute) as a table, and whether

@@ -265,3 +265,56 @@ fn a_tiny_tracker_study_is_the_same_on_1_and_2_threads_and_sharded() {
             == 9
     );
 }
+
+#[test]
+fn lagged_unicycle_cells_run_as_fractrack_run_runs_them() {
+    let t = tempfile::tempdir().unwrap();
+    fs::write(
+        t.path().join("lagged.toml"),
+        "[robot]\nmodel = \"lagged-unicycle\"\n[robot.response]\npreset = \"d0.25_tau0.20\"\n\
+         [trajectory]\nkind = \"s_curve\"\n[tracker]\nkind = \"pure-pursuit\"\n\
+         [disturbances]\nseed = 4\n",
+    )
+    .unwrap();
+    let p = plan(
+        t.path(),
+        "[study]\nreplicates = 2\nrank_by = \"rms_cte\"\ntimeseries = \"none\"\n\
+         base = \"lagged.toml\"\n\
+         [grid]\ncontroller = [{ tracker = \"pure-pursuit\" }, { tracker = \"rpp\" }]\n\
+         [random]\n\"robot.initial.y\" = { dist = \"uniform\", low = -0.05, high = 0.05 }\n",
+    )
+    .unwrap();
+    assert!(p.has_path_metrics());
+    let d = t.path().join("out");
+    run_real(&p, &d, 2, None);
+    let runs = text(&d, "runs.csv");
+    assert_eq!(runs.lines().count(), 1 + 4);
+    for line in runs.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let status = f.len() - 1 - STUDY_METRICS.len();
+        assert_eq!(f[status], "ok", "{line}");
+        // no run metrics on the lagged unicycle; the path metrics all there
+        assert!(
+            f[status + 1..status + 14].iter().all(|v| v.is_empty()),
+            "{line}"
+        );
+        assert!(f[status + 14..].iter().all(|v| !v.is_empty()), "{line}");
+        assert_eq!(f[status + 14 + 3], "1", "success: {line}");
+    }
+    // run 3 alone with its files: metrics.json holds the row's path metrics
+    let one = t.path().join("run3");
+    let rec = fractrack_study::runner::run_full(
+        &p.run(3).unwrap(),
+        &one,
+        &fractrack_study::runner::TimeseriesOptions::default(),
+    )
+    .unwrap();
+    let json = fractrack_results::path_metric::read_path_metrics(&text(&one, "metrics.json"))
+        .unwrap()
+        .unwrap();
+    assert_eq!(rec.metrics[13], Some(json.rms_cte));
+    let row3: Vec<&str> = runs.lines().nth(4).unwrap().split(',').collect();
+    let rms: f64 = row3[row3.len() - 9].parse().unwrap();
+    assert_eq!(rms, json.rms_cte);
+    assert!(one.join("timeseries.csv").is_file() && one.join("scenario.toml").is_file());
+}
