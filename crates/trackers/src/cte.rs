@@ -128,8 +128,14 @@ impl CrossTrack {
             y: f64::NAN,
         };
         let mut best_d2 = f64::INFINITY;
-        let starts = poses.iter().zip(poses.iter().skip(1)).zip(s).enumerate();
-        for (i, ((a, b), &si)) in starts.skip(from) {
+        // the segments from `from` on, sliced first so that reaching them costs nothing (an
+        // iterator's `skip` over a zip walks every element before them)
+        let poses_from = poses.get(from..).unwrap_or(&[]);
+        let s_rest = s.get(from..).unwrap_or(&[]);
+        for (k, (pair, &si)) in poses_from.windows(2).zip(s_rest).enumerate() {
+            let i = from + k;
+            // `windows(2)` gives slices of exactly two poses
+            let (a, b) = (&pair[0], &pair[1]);
             if si - s_from > self.search_distance + LENGTH_SLACK {
                 break;
             }
@@ -162,6 +168,85 @@ mod tests {
     use core::f64::consts::PI;
     use fractrack_control::Pose2;
     use proptest::prelude::*;
+
+    /// The search as first written (an iterator skipped to the last segment), kept as the
+    /// oracle of the sliced one: the same samples bit for bit.
+    fn update_as_before(c: &mut CrossTrack, path: &Path, x: f64, y: f64) -> CrossTrackSample {
+        let poses = path.poses();
+        let s = path.arc_lengths();
+        let segments = poses.len().saturating_sub(1);
+        let from = c.last.min(segments.saturating_sub(1));
+        if !(x.is_finite() && y.is_finite()) {
+            return CrossTrackSample {
+                cte: f64::NAN,
+                segment: from,
+                x: f64::NAN,
+                y: f64::NAN,
+            };
+        }
+        let s_from = s.get(from).copied().unwrap_or(0.0);
+        let mut best = CrossTrackSample {
+            cte: f64::INFINITY,
+            segment: from,
+            x: f64::NAN,
+            y: f64::NAN,
+        };
+        let mut best_d2 = f64::INFINITY;
+        let starts = poses.iter().zip(poses.iter().skip(1)).zip(s).enumerate();
+        for (i, ((a, b), &si)) in starts.skip(from) {
+            if si - s_from > c.search_distance + LENGTH_SLACK {
+                break;
+            }
+            let (dx, dy) = (b.x - a.x, b.y - a.y);
+            let (rx, ry) = (x - a.x, y - a.y);
+            let tau = ((rx * dx + ry * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+            let (qx, qy) = (a.x + tau * dx, a.y + tau * dy);
+            let d2 = (x - qx) * (x - qx) + (y - qy) * (y - qy);
+            if d2 < best_d2 {
+                best_d2 = d2;
+                let side = if dx * ry - dy * rx < 0.0 { -1.0 } else { 1.0 };
+                best = CrossTrackSample {
+                    cte: side * libm::sqrt(d2),
+                    segment: i,
+                    x: qx,
+                    y: qy,
+                };
+            }
+        }
+        c.last = best.segment;
+        best
+    }
+
+    proptest! {
+        #[test]
+        fn the_sliced_search_gives_the_samples_of_the_first_one(
+            turns in proptest::collection::vec(-0.3f64..0.3, 2..200),
+            walk in proptest::collection::vec((-0.2f64..0.3, -0.2f64..0.2), 1..300),
+        ) {
+            // a wiggly path at 0.05 m spacing, and a robot walking along it
+            let mut poses = Vec::with_capacity(turns.len());
+            let (mut x, mut y, mut phi) = (0.0, 0.0, 0.0);
+            for t in &turns {
+                poses.push(Pose2::new(x, y, phi));
+                phi += t;
+                x += 0.05 * libm::cos(phi);
+                y += 0.05 * libm::sin(phi);
+            }
+            let path = Path::new(poses).unwrap();
+            let (mut a, mut b) = (CrossTrack::new(), CrossTrack::new());
+            let (mut px, mut py) = (0.0, 0.0);
+            for (dx, dy) in walk {
+                px += dx;
+                py += dy;
+                let got = a.update(&path, px, py);
+                let want = update_as_before(&mut b, &path, px, py);
+                prop_assert_eq!(got.segment, want.segment);
+                for (g, w) in [(got.cte, want.cte), (got.x, want.x), (got.y, want.y)] {
+                    prop_assert_eq!(g.to_bits(), w.to_bits());
+                }
+            }
+        }
+    }
 
     #[test]
     fn on_a_straight_line_the_error_is_y() {

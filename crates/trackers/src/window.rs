@@ -116,8 +116,12 @@ impl LocalWindow {
         let mut best = from;
         if x.is_finite() && y.is_finite() {
             let mut best_d2 = f64::INFINITY;
-            let candidates = poses.iter().zip(s).enumerate();
-            for (i, (p, &si)) in candidates.skip(from).take(last_candidate + 1 - from) {
+            // the candidates from `from` on, sliced first so that reaching them costs nothing
+            // (an iterator's `skip` over a zip walks every element before them)
+            let poses_from = poses.get(from..=last_candidate).unwrap_or(&[]);
+            let s_from_on = s.get(from..).unwrap_or(&[]);
+            for (k, (p, &si)) in poses_from.iter().zip(s_from_on).enumerate() {
+                let i = from + k;
                 if si - s_from > self.search_distance + LENGTH_SLACK {
                     break;
                 }
@@ -145,6 +149,63 @@ mod tests {
     use core::f64::consts::PI;
     use fractrack_control::Pose2;
     use proptest::prelude::*;
+
+    /// The search as first written (an iterator skipped to the last closest pose), kept as
+    /// the oracle of the sliced one: the same windows.
+    fn update_as_before(w: &mut LocalWindow, path: &Path, x: f64, y: f64) -> Window {
+        let poses = path.poses();
+        let s = path.arc_lengths();
+        let last_candidate = poses.len().saturating_sub(2);
+        let from = w.last.min(last_candidate);
+        let s_from = s.get(from).copied().unwrap_or(0.0);
+        let mut best = from;
+        if x.is_finite() && y.is_finite() {
+            let mut best_d2 = f64::INFINITY;
+            let candidates = poses.iter().zip(s).enumerate();
+            for (i, (p, &si)) in candidates.skip(from).take(last_candidate + 1 - from) {
+                if si - s_from > w.search_distance + LENGTH_SLACK {
+                    break;
+                }
+                let d2 = (p.x - x) * (p.x - x) + (p.y - y) * (p.y - y);
+                if d2 < best_d2 {
+                    best_d2 = d2;
+                    best = i;
+                }
+            }
+        }
+        w.last = best;
+        let s_best = s.get(best).copied().unwrap_or(0.0);
+        let within = s.get(best..).map_or(1, |rest| {
+            rest.partition_point(|&si| si - s_best <= w.cut_length + LENGTH_SLACK)
+        });
+        let end = (best + within.saturating_sub(1).max(1)).min(poses.len().saturating_sub(1));
+        Window { start: best, end }
+    }
+
+    proptest! {
+        #[test]
+        fn the_sliced_search_gives_the_windows_of_the_first_one(
+            turns in proptest::collection::vec(-0.3f64..0.3, 2..200),
+            walk in proptest::collection::vec((-0.2f64..0.3, -0.2f64..0.2), 1..300),
+        ) {
+            let mut poses = Vec::with_capacity(turns.len());
+            let (mut x, mut y, mut phi) = (0.0, 0.0, 0.0);
+            for t in &turns {
+                poses.push(Pose2::new(x, y, phi));
+                phi += t;
+                x += 0.05 * libm::cos(phi);
+                y += 0.05 * libm::sin(phi);
+            }
+            let path = Path::new(poses).unwrap();
+            let (mut a, mut b) = (LocalWindow::new(), LocalWindow::new());
+            let (mut px, mut py) = (0.0, 0.0);
+            for (dx, dy) in walk {
+                px += dx;
+                py += dy;
+                prop_assert_eq!(a.update(&path, px, py), update_as_before(&mut b, &path, px, py));
+            }
+        }
+    }
 
     fn line(n: usize, spacing: f64) -> Path {
         Path::new(
