@@ -140,6 +140,10 @@ impl Tracker for AnyTracker {
         dispatch!(self, t => t.history_capacity())
     }
 
+    fn uses_window(&self) -> bool {
+        dispatch!(self, t => t.uses_window())
+    }
+
     fn kind(&self) -> &'static str {
         dispatch!(self, t => t.kind())
     }

@@ -126,6 +126,11 @@ impl Tracker for Lyapunov {
 
     fn reset(&mut self) {}
 
+    /// The law reads the time-indexed reference only.
+    fn uses_window(&self) -> bool {
+        false
+    }
+
     fn kind(&self) -> &'static str {
         "lyapunov"
     }
@@ -179,6 +184,24 @@ mod tests {
         let u = t.command(&input).unwrap();
         assert!((u.v - 0.5).abs() < 1e-15, "{u:?}");
         assert!((u.omega - r.kappa * 0.5).abs() < 1e-12, "{u:?}");
+        // it does not read the window (the executor skips its search): any window, off the
+        // reference too, gives the same command bit for bit
+        assert!(!t.uses_window());
+        for pose in [r.pose, Pose2::new(0.3, 0.2, 0.4)] {
+            let base = t.command(&TrackerInput { pose, ..input }).unwrap();
+            for (start, end) in [(0, 1), (57, 90), (n - 1, n)] {
+                let w = TrackerInput {
+                    pose,
+                    window: Window { start, end },
+                    ..input
+                };
+                let u = t.command(&w).unwrap();
+                assert_eq!(
+                    (u.v.to_bits(), u.omega.to_bits()),
+                    (base.v.to_bits(), base.omega.to_bits())
+                );
+            }
+        }
         // the chord's heading change over its length: close to the circle's curvature 1
         assert!((r.kappa - 1.0).abs() < 1e-4, "{}", r.kappa);
         assert_eq!(t.kind(), "lyapunov");

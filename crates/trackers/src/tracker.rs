@@ -77,6 +77,14 @@ pub trait Tracker {
         2
     }
 
+    /// Whether the tracker reads [`TrackerInput::window`]. One that does not (a time-indexed
+    /// law that reads only the reference at `t`) lets the executor skip the window's search
+    /// at each of its steps — the paper's law runs every `dt` on the full robot — and is
+    /// handed an empty window instead; its commands are the same. By default `true`.
+    fn uses_window(&self) -> bool {
+        true
+    }
+
     /// The tracker's `kind` as scenario files spell it (`pure-pursuit`, `rpp`, `lqr`, `mpc`,
     /// `mppi`, `lyapunov`).
     fn kind(&self) -> &'static str;

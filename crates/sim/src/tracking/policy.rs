@@ -29,6 +29,7 @@ use fractrack_results::path_metric::PathMetrics;
 use fractrack_trackers::lyapunov::trajectory_reference;
 use fractrack_trackers::{
     AnyTracker, CommandHistory, CrossTrack, LocalWindow, Path, Tracker, TrackerFault, TrackerInput,
+    Window,
 };
 
 use super::goal::GoalCheck;
@@ -192,7 +193,14 @@ impl TrackerPolicy {
     /// limits, held; a fault is kept.
     fn track(&mut self, t: f64, measured: &Measurement) {
         let pose = measured.pose;
-        let window = self.window.update(&self.path, pose.x, pose.y);
+        // a tracker that does not read the window (the paper's law, every dt) is spared its
+        // search ([`Tracker::uses_window`]): its commands are the same
+        let window = if self.tracker.uses_window() {
+            self.window.update(&self.path, pose.x, pose.y)
+        } else {
+            // the path's first segment: a valid window (a path has at least two poses)
+            Window { start: 0, end: 1 }
+        };
         let input = TrackerInput {
             t,
             pose,
