@@ -526,3 +526,44 @@ fn a_study_reports_runs_whose_gains_do_not_suit_the_robot() {
         "report"
     );
 }
+
+#[test]
+fn a_lagged_unicycle_study_ranks_by_rms_cte_and_run_k_writes_fractrack_runs_files() {
+    let t = tempfile::tempdir().unwrap();
+    fs::write(
+        t.path().join("lagged.toml"),
+        "[robot]\nmodel = \"lagged-unicycle\"\n[robot.response]\npreset = \"legged\"\n\
+         [trajectory]\nkind = \"s_curve\"\n[tracker]\nkind = \"pure-pursuit\"\n\
+         [disturbances]\nseed = 2\n",
+    )
+    .unwrap();
+    let file = t.path().join("lagged-study.toml");
+    fs::write(
+        &file,
+        "[study]\nreplicates = 2\nrank_by = \"rms_cte\"\ntimeseries = \"none\"\n\
+         base = \"lagged.toml\"\n\
+         [grid]\ncontroller = [{ tracker = \"pure-pursuit\" }, { tracker = \"lqr\" }]\n\
+         [random]\n\"robot.initial.y\" = { dist = \"uniform\", low = -0.05, high = 0.05 }\n",
+    )
+    .unwrap();
+    let out = t.path().join("out");
+    ok(&["study", s(&file), "--out", s(&out)]);
+    let ranking = fs::read_to_string(out.join("ranking.csv")).unwrap();
+    assert!(
+        ranking.lines().next().unwrap().ends_with(",success_rate"),
+        "{ranking}"
+    );
+    assert!(out.join("report.html").is_file());
+    let runs = fs::read_to_string(out.join("runs.csv")).unwrap();
+    let header: Vec<&str> = runs.lines().next().unwrap().split(',').collect();
+    let at = header.iter().position(|h| *h == "rms_cte").unwrap();
+    let dir = t.path().join("run1");
+    ok(&["study", s(&file), "--run", "1", "--out", s(&dir)]);
+    let json = fs::read_to_string(dir.join("metrics.json")).unwrap();
+    let pm = fractrack_results::path_metric::read_path_metrics(&json)
+        .unwrap()
+        .unwrap();
+    let row: Vec<&str> = runs.lines().nth(2).unwrap().split(',').collect();
+    assert_eq!(row[at].parse::<f64>().unwrap(), pm.rms_cte);
+    assert!(dir.join("timeseries.csv").is_file() && dir.join("scenario.toml").is_file());
+}
