@@ -116,8 +116,7 @@ impl LocalWindow {
         let mut best = from;
         if x.is_finite() && y.is_finite() {
             let mut best_d2 = f64::INFINITY;
-            // the candidates from `from` on, sliced first so that reaching them costs nothing
-            // (an iterator's `skip` over a zip walks every element before them)
+            // the candidates from `from` on, sliced first (as the cross-track search is)
             let poses_from = poses.get(from..=last_candidate).unwrap_or(&[]);
             let s_from_on = s.get(from..).unwrap_or(&[]);
             for (k, (p, &si)) in poses_from.iter().zip(s_from_on).enumerate() {
