@@ -300,10 +300,42 @@ fn a_waypoint_file_is_followed_as_its_polyline() {
                 file = \"wp.csv\"\n[tracker]\nkind = \"lyapunov\"\n";
     let s = Scenario::from_toml_str_at(text, &dir.path().join("s.toml")).unwrap();
     let built = s.build_tracker_run().unwrap();
-    // the three waypoints, not the spline through them
-    let poses = built.run.path.poses();
-    assert_eq!(poses.len(), 3);
-    assert_eq!((poses[2].x, poses[2].y), (2.0, 2.0));
-    assert_eq!(built.run.path.length(), 4.0);
-    assert_eq!(built.run.goal, built.run.path.last());
+    // the three waypoints' polyline, not the spline through them, with a pose every 0.05 m
+    // (40 on each 2 m segment, then the last)
+    let path = &built.run.path;
+    let poses = path.poses();
+    assert_eq!(poses.len(), 81);
+    assert_eq!((poses[40].x, poses[40].y), (2.0, 0.0));
+    assert_eq!(poses[40].phi, std::f64::consts::FRAC_PI_2);
+    assert_eq!((poses[80].x, poses[80].y), (2.0, 2.0));
+    assert!((path.length() - 4.0).abs() < 1e-12);
+    assert_eq!(built.run.goal, path.last());
+}
+
+/// The warehouse path of `studies/fair` (its segments 1.13–1.5 m long, each longer than the
+/// 1.0 m the benchmark's searches look ahead): before its polyline had a pose every 0.05 m,
+/// the local window and the goal check's progress never left the first segment and no run
+/// reached the goal (issue 19). Every tracker on the ideal plant now does, long before the
+/// period limit (107 s).
+#[test]
+fn every_tracker_reaches_the_goal_of_a_waypoint_path_with_long_segments() {
+    let dir = tempfile::tempdir().unwrap();
+    let warehouse = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../studies/fair/warehouse.csv");
+    std::fs::copy(warehouse, dir.path().join("wp.csv")).unwrap();
+    for kind in ["lyapunov", "pure-pursuit", "rpp", "lqr", "mpc", "mppi"] {
+        let text = format!(
+            "[robot]\nmodel = \"lagged-unicycle\"\n[robot.initial]\ny = 0.2\n\
+             [trajectory]\nkind = \"waypoints\"\nfile = \"wp.csv\"\n\
+             [tracker]\nkind = \"{kind}\"\n[disturbances]\nseed = 3\n"
+        );
+        let s = Scenario::from_toml_str_at(&text, &dir.path().join("s.toml")).unwrap();
+        let built = s.build_tracker_run().unwrap();
+        let out = built.execute().unwrap();
+        let m = out.metrics.unwrap();
+        assert!(m.success && m.time < 60.0, "{kind}: {m:?}");
+        assert!(
+            m.final_xy_error <= 0.25 && m.final_yaw_error <= 0.25,
+            "{kind}: {m:?}"
+        );
+    }
 }

@@ -26,10 +26,19 @@
 //! does not integrate exactly) every pose lies within 9.1e-13 m of its exact station (the
 //! module's tests assert 1e-11 m).
 //!
-//! **A waypoint polyline** ([`polyline`], [`waypoint_polyline`] for a waypoint trajectory of
-//! either interpolation): the points in order, repeated successive points dropped (a timed
-//! file may stand still), each pose heading along its segment, the last along the last
-//! segment.
+//! **A waypoint polyline** ([`polyline`]): the points in order, repeated successive points
+//! dropped (a timed file may stand still), each pose heading along its segment, the last along
+//! the last segment.
+//!
+//! **A waypoint file's path** ([`waypoint_polyline`], for a waypoint trajectory of either
+//! interpolation) is that polyline with each segment of length `L` cut into `n = ⌈L/s − 1e-9⌉`
+//! (at least 1) equal pieces, `s` = 0.05 m ([`polyline_at_spacing`]): the same polyline — its
+//! corners are poses, the new poses lie on its segments and head along them — with a pose at
+//! most `s` (to 1e-9 relative) from the next. The benchmark's searches (the local window's
+//! closest pose, the cross-track error's closest segment, and so the goal check's progress)
+//! look 1.0 m of path length ahead of the last match, which assumes poses far closer than
+//! that: on a waypoint file's bare polyline, whose segments are often longer than 1 m, they
+//! could never leave the first segment (no run of a tracker reached the goal).
 
 use alloc::vec::Vec;
 
@@ -296,11 +305,73 @@ pub fn polyline(points: &[(f64, f64)]) -> Result<Path, TrackerError> {
     Path::new(poses)
 }
 
-/// The waypoints' polyline of a waypoint trajectory (either interpolation) as a path
-/// ([`polyline`]), `None` for the other trajectories.
+/// The polyline through `points` (m, [`polyline`]) with each segment of length `L` cut into
+/// `n = ⌈L/spacing − 1e-9⌉` (at least 1) equal pieces (module docs): the poses
+/// `p_i + (k/n)(p_{i+1} − p_i)`, `k = 0 … n − 1`, heading along the segment, then the last
+/// point.
 ///
 /// # Errors
-/// As [`polyline`].
+/// As [`polyline`]; a spacing that is not > 0 and finite; more than [`MAX_PATH_POSES`] poses.
+///
+/// # Example
+/// ```
+/// use fractrack_trackers::path_sampling::polyline_at_spacing;
+/// let p = polyline_at_spacing(&[(0.0, 0.0), (1.0, 0.0), (1.0, 0.12)], 0.05).unwrap();
+/// assert_eq!(p.len(), 20 + 3 + 1); // 1 m in 20 pieces, 0.12 m in 3
+/// assert!((p.length() - 1.12).abs() < 1e-12);
+/// assert_eq!(p.poses()[20].phi, core::f64::consts::FRAC_PI_2); // the corner heads on
+/// ```
+pub fn polyline_at_spacing(points: &[(f64, f64)], spacing: f64) -> Result<Path, TrackerError> {
+    let spacing = positive("spacing", spacing)?;
+    let corners = polyline(points)?;
+    let corners = corners.poses();
+    let pieces = |a: &Pose2, b: &Pose2| {
+        let n = libm::ceil(libm::hypot(b.x - a.x, b.y - a.y) / spacing - 1e-9);
+        if n.is_finite() {
+            n.max(1.0)
+        } else {
+            f64::INFINITY
+        }
+    };
+    let segments = || {
+        corners.windows(2).filter_map(|w| match w {
+            [a, b] => Some((a, b)),
+            _ => None,
+        })
+    };
+    let total = segments().map(|(a, b)| pieces(a, b)).sum::<f64>() + 1.0;
+    if total > MAX_PATH_POSES as f64 {
+        return Err(TrackerError::Parameter {
+            key: "trajectory",
+            value: total,
+            expected: "must be at most 1e6 path spacings long (poses of the waypoints' polyline)",
+        });
+    }
+    // at most 1e6: the casts are exact
+    let mut poses = Vec::with_capacity(total as usize);
+    for (a, b) in segments() {
+        let n = pieces(a, b) as usize;
+        for k in 0..n {
+            let f = k as f64 / n as f64;
+            poses.push(Pose2::new(
+                a.x + f * (b.x - a.x),
+                a.y + f * (b.y - a.y),
+                a.phi,
+            ));
+        }
+    }
+    if let Some(last) = corners.last() {
+        poses.push(*last);
+    }
+    Path::new(poses)
+}
+
+/// The path of a waypoint trajectory (either interpolation): its waypoints' polyline with a
+/// pose every at most [`SAMPLING_SPACING`] ([`polyline_at_spacing`], module docs), `None` for
+/// the other trajectories.
+///
+/// # Errors
+/// As [`polyline_at_spacing`].
 ///
 /// # Example
 /// ```
@@ -308,15 +379,16 @@ pub fn polyline(points: &[(f64, f64)]) -> Result<Path, TrackerError> {
 /// use fractrack_trackers::path_sampling::waypoint_polyline;
 /// let w = Waypoints::from_csv("t,x,y\n0,0,0\n1,1,0\n2,1,1\n").unwrap();
 /// let p = waypoint_polyline(&AnyTrajectory::Waypoints(w)).unwrap().unwrap();
-/// assert_eq!(p.length(), 2.0);
+/// assert!((p.length() - 2.0).abs() < 1e-12);
+/// assert_eq!(p.len(), 41);
 /// ```
 pub fn waypoint_polyline(trajectory: &AnyTrajectory) -> Option<Result<Path, TrackerError>> {
     match trajectory {
         AnyTrajectory::Waypoints(w) => {
             let points: Vec<(f64, f64)> = w.positions().collect();
-            Some(polyline(&points))
+            Some(polyline_at_spacing(&points, SAMPLING_SPACING))
         }
-        AnyTrajectory::WaypointPath(w) => Some(polyline(w.points())),
+        AnyTrajectory::WaypointPath(w) => Some(polyline_at_spacing(w.points(), SAMPLING_SPACING)),
         _ => None,
     }
 }
@@ -447,5 +519,95 @@ mod tests {
             polyline(&[(0.0, 0.0), (f64::INFINITY, 1.0)]),
             Err(TrackerError::NonFinitePose { index: 1, .. })
         ));
+    }
+
+    /// The distance from `(x, y)` to the polyline through `poses`, over every segment.
+    fn distance_to(poses: &[Pose2], x: f64, y: f64) -> f64 {
+        poses
+            .windows(2)
+            .map(|w| {
+                let (a, b) = (w[0], w[1]);
+                let (dx, dy) = (b.x - a.x, b.y - a.y);
+                let tau = (((x - a.x) * dx + (y - a.y) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+                (x - a.x - tau * dx).hypot(y - a.y - tau * dy)
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn the_spaced_polyline_is_the_polyline_with_poses_at_most_the_spacing_apart(
+            steps in proptest::collection::vec((-3.0f64..3.0, -3.0f64..3.0), 1..12),
+            probes in proptest::collection::vec((-10.0f64..10.0, -10.0f64..10.0), 1..20),
+        ) {
+            let mut points = vec![(0.0, 0.0)];
+            for (dx, dy) in steps {
+                let &(x, y) = points.last().unwrap();
+                points.push((x + dx, y + dy));
+            }
+            let Ok(bare) = polyline(&points) else {
+                return Ok(()); // all the steps were zero
+            };
+            let spaced = polyline_at_spacing(&points, SAMPLING_SPACING).unwrap();
+            // the same length, the same ends, every corner a pose
+            proptest::prop_assert!((spaced.length() - bare.length()).abs() <= 1e-12 * (1.0 + bare.length()));
+            proptest::prop_assert_eq!(spaced.first(), bare.first());
+            proptest::prop_assert_eq!(spaced.last(), bare.last());
+            for c in bare.poses() {
+                proptest::prop_assert!(spaced.poses().iter().any(|p| p.x == c.x && p.y == c.y && p.phi == c.phi));
+            }
+            // no piece longer than the spacing, each pose heading along its piece
+            for w in spaced.poses().windows(2) {
+                let l = (w[1].x - w[0].x).hypot(w[1].y - w[0].y);
+                proptest::prop_assert!(l > 0.0 && l <= SAMPLING_SPACING * (1.0 + 1e-9), "{}", l);
+                let heading = (w[1].y - w[0].y).atan2(w[1].x - w[0].x);
+                proptest::prop_assert!(fractrack_control::wrap_angle(heading - w[0].phi).abs() < 1e-9);
+            }
+            // the same set of points: the distance to either is the same
+            for (x, y) in probes {
+                let (d0, d1) = (distance_to(bare.poses(), x, y), distance_to(spaced.poses(), x, y));
+                proptest::prop_assert!((d0 - d1).abs() < 1e-12, "{} {}", d0, d1);
+            }
+        }
+    }
+
+    #[test]
+    fn a_waypoint_file_becomes_a_path_its_searches_can_walk() {
+        // the warehouse path of studies/fair (segments 1.13–1.5 m, all longer than the 1.0 m
+        // the local window and the cross-track error search ahead)
+        let points = [
+            (0.0, 0.2),
+            (1.5, 0.2),
+            (2.6, 0.9),
+            (2.8, 2.2),
+            (1.6, 3.0),
+            (0.2, 2.6),
+            (-0.4, 1.4),
+            (0.4, 0.6),
+            (1.8, 0.4),
+        ];
+        let bare = polyline(&points).unwrap();
+        let spaced = polyline_at_spacing(&points, SAMPLING_SPACING).unwrap();
+        // a robot driving along the polyline: on the bare one the searches never leave the
+        // first segment and pose; on the spaced one they follow it to the end
+        let walk = |path: &Path| {
+            let (mut window, mut cross) = (crate::LocalWindow::new(), crate::CrossTrack::new());
+            let n = 2000;
+            let (mut last, mut worst) = ((0, 0), 0.0f64);
+            for k in 0..=n {
+                let q = bare.point_at(bare.length() * k as f64 / n as f64).pose;
+                let w = window.update(path, q.x, q.y);
+                let c = cross.update(path, q.x, q.y);
+                last = (w.start, c.segment);
+                worst = worst.max(c.cte.abs());
+            }
+            (last, worst)
+        };
+        let (last, worst) = walk(&bare);
+        assert_eq!(last, (0, 0));
+        assert!(worst > 1.0, "{worst}");
+        let (last, worst) = walk(&spaced);
+        assert_eq!(last, (spaced.len() - 2, spaced.len() - 2));
+        assert!(worst < 1e-12, "{worst}");
     }
 }
