@@ -10,7 +10,9 @@
 //!    max_lookahead_dist)` with `use_velocity_scaled_lookahead_dist` (`v` the tracking speed);
 //!    the lookahead point `(x_L, y_L)` and `κ = 2 y_L / (x_L² + y_L²)` (crate::lookahead).
 //! 3. **Rotate to the goal heading** (`use_rotate_to_heading`) once the measured position has
-//!    come within `xy_goal_tolerance` of the goal (and from then on: Nav2's stateful
+//!    come within `xy_goal_tolerance` of the goal while the local path reaches the path's last
+//!    pose (as Nav2's carrot can be the goal only then; a path passing near its own goal
+//!    earlier does not stop the robot there), and from then on (Nav2's stateful
 //!    `SimpleGoalChecker`): `v = 0` and `ω` turns by `wrap(φ_goal − φ_tracking)`
 //!    ([`regulation::rotate_to_heading`]).
 //! 4. **Rotate to the path** (`use_rotate_to_heading`) when the lookahead point's bearing
@@ -421,9 +423,13 @@ impl Tracker for Rpp {
             track_twist.omega
         };
 
-        // 3. the goal's position reached (stateful, on the measured pose)
+        // 3. the goal's position reached (stateful, on the measured pose), once the local
+        // path reaches the path's last pose: a path that passes near its own goal earlier
+        // (a closed or nearly closed one, the warehouse path of studies/fair 0.16 m from it
+        // at its first corner) does not stop the robot there
         let goal = input.goal;
-        if self.params.use_rotate_to_heading && !self.reached_xy {
+        let goal_in_view = input.window.end + 1 >= input.path.len();
+        if self.params.use_rotate_to_heading && !self.reached_xy && goal_in_view {
             let d = libm::hypot(input.pose.x - goal.x, input.pose.y - goal.y);
             self.reached_xy = d <= self.params.xy_goal_tolerance;
         }
