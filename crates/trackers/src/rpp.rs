@@ -425,8 +425,8 @@ impl Tracker for Rpp {
 
         // 3. the goal's position reached (stateful, on the measured pose), once the local
         // path reaches the path's last pose: a path that passes near its own goal earlier
-        // (a closed or nearly closed one, the warehouse path of studies/fair 0.16 m from it
-        // at its first corner) does not stop the robot there
+        // (a closed or nearly closed one: the warehouse path of studies/fair passes 8 mm from it
+        // just after its first corner) does not stop the robot there
         let goal = input.goal;
         let goal_in_view = input.window.end + 1 >= input.path.len();
         if self.params.use_rotate_to_heading && !self.reached_xy && goal_in_view {
