@@ -572,6 +572,14 @@ impl<P: Plant> Simulation<P> {
                 heading = plant.heading_sin_cos(&y);
                 continue;
             }
+            // substeps without an external force: the plant's own substeps, the same bits as
+            // the generic stages below (Plant::rk4_substeps)
+            if let (Stepper::Rk4(m), None) = (&stepper, &force) {
+                plant.rk4_substeps(t, t1 - t, *m, &mut y, heading, applied);
+                check_finite(&y, t1)?;
+                heading = plant.heading_sin_cos(&y);
+                continue;
+            }
             let mut f = |tt: f64, s: &P::State, d: &mut P::State| match &force {
                 None => plant.rhs(tt, s, applied, d),
                 Some(fe) => plant.rhs_with_wrench(tt, s, applied, &fe.at(tt), d),

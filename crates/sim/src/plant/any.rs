@@ -218,6 +218,26 @@ impl Plant for AnyPlant {
         }
     }
 
+    /// The model's own substeps (the variant matched once per control step).
+    #[inline]
+    fn rk4_substeps(
+        &self,
+        t: f64,
+        h: f64,
+        m: usize,
+        state: &mut AnyState,
+        heading: (f64, f64),
+        torques: WheelTorques,
+    ) {
+        match (self, state) {
+            (AnyPlant::Slip(p), AnyState::Slip(x)) => p.rk4_substeps(t, h, m, x, heading, torques),
+            (AnyPlant::NoSlip(p), AnyState::NoSlip(x)) => {
+                p.rk4_substeps(t, h, m, x, heading, torques)
+            }
+            (_, x) => x.as_mut_slice().fill(f64::NAN),
+        }
+    }
+
     fn outputs(&self, state: &AnyState) -> super::PlantOutputs {
         match (self, state) {
             (AnyPlant::Slip(p), AnyState::Slip(x)) => p.outputs(x),

@@ -210,4 +210,32 @@ pub trait Plant {
             state,
         );
     }
+
+    /// `m ≥ 1` classical RK4 steps of `h / m` seconds each from `t` under constant `torques`
+    /// (the executor's `substeps`), given `heading = ` [`Plant::heading_sin_cos`] of `state`:
+    /// bit for bit [`Rk4::step`](crate::integrate::Rk4::step) of [`Plant::rhs`] at
+    /// `t + j h / m`, `j = 0 … m − 1` (the default). A plant may evaluate the same stages
+    /// faster without changing a bit (the slip model takes the first stage's heading from
+    /// `heading` and computes on its arrays, not through the generic stage buffers).
+    /// Allocation-free.
+    fn rk4_substeps(
+        &self,
+        t: f64,
+        h: f64,
+        m: usize,
+        state: &mut Self::State,
+        heading: (f64, f64),
+        torques: WheelTorques,
+    ) {
+        let _ = heading;
+        let hs = h / m as f64;
+        for j in 0..m {
+            crate::integrate::Rk4::step(
+                &mut |tt, s: &Self::State, d: &mut Self::State| self.rhs(tt, s, torques, d),
+                t + j as f64 * hs,
+                hs,
+                state,
+            );
+        }
+    }
 }

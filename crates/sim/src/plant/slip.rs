@@ -452,6 +452,42 @@ impl Plant for SlipPlant {
         state.0 = next;
     }
 
+    /// [`Rk4::step`](crate::integrate::Rk4::step) of [`Plant::rhs`], `m` times, bit for bit:
+    /// the same stages (`libm::sincos` of each stage's heading, the first stage's from
+    /// `heading`, which is that value) and the same combination, on the state's array.
+    #[inline]
+    fn rk4_substeps(
+        &self,
+        _t: f64,
+        h: f64,
+        m: usize,
+        state: &mut SlipState,
+        heading: (f64, f64),
+        torques: WheelTorques,
+    ) {
+        let hs = h / m as f64;
+        let half = 0.5 * hs;
+        let h6 = hs / 6.0;
+        for j in 0..m {
+            let y = &state.0;
+            let first = if j == 0 {
+                heading
+            } else {
+                libm::sincos(y[SlipState::PHI])
+            };
+            let k1 = self.rhs_with(y, first, torques);
+            let y2 = axpy(y, half, &k1);
+            let k2 = self.rhs_with(&y2, libm::sincos(y2[SlipState::PHI]), torques);
+            let y3 = axpy(y, half, &k2);
+            let k3 = self.rhs_with(&y3, libm::sincos(y3[SlipState::PHI]), torques);
+            let y4 = axpy(y, hs, &k3);
+            let k4 = self.rhs_with(&y4, libm::sincos(y4[SlipState::PHI]), torques);
+            let next: [f64; 14] =
+                core::array::from_fn(|i| y[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+            state.0 = next;
+        }
+    }
+
     fn heading_sin_cos(&self, state: &SlipState) -> (f64, f64) {
         libm::sincos(state.phi())
     }
@@ -605,6 +641,52 @@ mod tests {
                     assert!(
                         (a.0[i] - b.0[i]).abs() <= 1e-13 * scale,
                         "{law:?} h {h} spin {spin} {i}: {} vs {}",
+                        a.0[i],
+                        b.0[i]
+                    );
+                }
+            }
+        }
+    }
+
+    /// The slip model's substeps are the generic RK4 step of its right-hand side, repeated,
+    /// bit for bit (what the executor ran before them), for every contact law, fast turns
+    /// and 1 to 4 substeps.
+    #[test]
+    fn substeps_are_the_generic_steps_bit_for_bit() {
+        use crate::integrate::Rk4;
+        let s0 = SlipState::from_parts(
+            [0.3, -0.1, 2.7, 0.001, 0.001, 0.2, 0.21, 2.0, 2.1],
+            [0.003, 0.31, 0.29, 3.2, 3.0],
+        );
+        for law in super::super::ContactLaw::ALL {
+            let p = SlipPlant::new(RobotParams {
+                contact: law,
+                ..RobotParams::default()
+            })
+            .unwrap();
+            let tau = WheelTorques::new(0.3, -0.2);
+            for (m, spin) in [(1, 0.0), (2, 0.0), (2, 10.0), (3, 40.0), (4, 4.0)] {
+                let dt = 1e-3;
+                let mut s = s0;
+                s.0[10] += spin * 0.24; // ω = spin rad/s
+                s.0[11] -= spin * 0.24;
+                let (mut a, mut b) = (s, s);
+                for k in 0..50 {
+                    let (t, t1) = (k as f64 * dt, (k + 1) as f64 * dt);
+                    let h = (t1 - t) / m as f64;
+                    for j in 0..m {
+                        let mut f = |tt, x: &SlipState, d: &mut SlipState| p.rhs(tt, x, tau, d);
+                        Rk4::step(&mut f, t + j as f64 * h, h, &mut a);
+                    }
+                    let heading = p.heading_sin_cos(&b);
+                    p.rk4_substeps(t, t1 - t, m, &mut b, heading, tau);
+                }
+                for i in 0..14 {
+                    assert_eq!(
+                        a.0[i].to_bits(),
+                        b.0[i].to_bits(),
+                        "{law:?} m {m} spin {spin} {i}: {} vs {}",
                         a.0[i],
                         b.0[i]
                     );
