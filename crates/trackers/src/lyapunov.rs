@@ -87,6 +87,8 @@ pub fn trajectory_reference(r: &TimedReference) -> Reference {
 pub struct Lyapunov {
     law: KinematicController,
     speed: f64,
+    /// the segment of the last reference: where the next one's search starts
+    segment: usize,
 }
 
 impl Lyapunov {
@@ -113,18 +115,25 @@ impl Lyapunov {
         Ok(Self {
             law,
             speed: ctx.speed,
+            segment: 0,
         })
     }
 }
 
 impl Tracker for Lyapunov {
     fn command(&mut self, input: &TrackerInput<'_>) -> Result<Twist, TrackerFault> {
-        let r = input.path.reference_at(input.t, self.speed);
+        // the reference of Path::reference_at, its search started from the last one's segment
+        let r = input
+            .path
+            .reference_at_from(input.t, self.speed, self.segment);
+        self.segment = r.segment;
         let out = self.law.step(&input.pose, &trajectory_reference(&r));
         finite_command(out.reference)
     }
 
-    fn reset(&mut self) {}
+    fn reset(&mut self) {
+        self.segment = 0;
+    }
 
     /// The law reads the time-indexed reference only.
     fn uses_window(&self) -> bool {

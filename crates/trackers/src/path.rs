@@ -175,7 +175,35 @@ impl Path {
     /// The point at arc length `s` (module docs): interpolated on its segment, the first pose
     /// before the start, the last pose from the end on. A NaN `s` gives the first pose.
     pub fn point_at(&self, s: f64) -> PathPoint {
-        let i = self.segment_at(s);
+        self.point_on(self.segment_at(s), s)
+    }
+
+    /// [`Path::segment_at`] found from `hint`, a segment no further than `s`'s (e.g. the
+    /// answer for an earlier, smaller `s`): walked forward from it (constant time on average
+    /// for an `s` that grows in small steps), by binary search when `hint` lies past `s` (or
+    /// `s` is NaN). The same segment as [`Path::segment_at`]: the arc lengths do not decrease.
+    pub fn segment_from(&self, s: f64, hint: usize) -> usize {
+        let last_segment = self.poses.len() - 2;
+        match self.s.get(hint) {
+            Some(&sh) if hint <= last_segment && sh <= s => {
+                let mut i = hint;
+                while i < last_segment && self.s.get(i + 1).is_some_and(|&si| si <= s) {
+                    i += 1;
+                }
+                i
+            }
+            _ => self.segment_at(s),
+        }
+    }
+
+    /// [`Path::point_at`] with its segment found from `hint` ([`Path::segment_from`]): the
+    /// same point.
+    pub fn point_at_from(&self, s: f64, hint: usize) -> PathPoint {
+        self.point_on(self.segment_from(s, hint), s)
+    }
+
+    /// The point at arc length `s` on segment `i` (`segment_at(s)`, so `i ≤ n − 2`).
+    fn point_on(&self, i: usize, s: f64) -> PathPoint {
         let (p0, p1) = (self.poses[i], self.poses[i + 1]);
         let (s0, s1) = (self.s[i], self.s[i + 1]);
         let (u0, u1) = (self.unwrapped[i], self.unwrapped[i + 1]);
@@ -213,8 +241,18 @@ impl Path {
     /// assert_eq!((end.pose.x, end.v, end.kappa, end.past_end), (1.0, 0.0, 0.0, true));
     /// ```
     pub fn reference_at(&self, t: f64, v_d: f64) -> TimedReference {
-        let s = v_d * t;
-        let p = self.point_at(s);
+        self.reference_on(v_d * t, v_d, self.segment_at(v_d * t))
+    }
+
+    /// [`Path::reference_at`] with its segment found from `hint` ([`Path::segment_from`];
+    /// e.g. the previous reference's `segment` when `t` grows): the same reference.
+    pub fn reference_at_from(&self, t: f64, v_d: f64, hint: usize) -> TimedReference {
+        self.reference_on(v_d * t, v_d, self.segment_from(v_d * t, hint))
+    }
+
+    /// The reference at arc length `s` on its segment `i`.
+    fn reference_on(&self, s: f64, v_d: f64, i: usize) -> TimedReference {
+        let p = self.point_on(i, s);
         if s >= self.length() {
             TimedReference {
                 pose: p.pose,
@@ -238,6 +276,32 @@ impl Path {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The hinted searches give the segment, point and reference of the binary search bit
+    /// for bit, from every hint, over growing and shrinking arc lengths and NaN.
+    #[test]
+    fn hinted_searches_are_the_binary_search() {
+        let p = square();
+        let n = p.poses().len();
+        let mut hint = 0;
+        for k in -20..=500 {
+            let s = k as f64 * 0.0071;
+            let i = p.segment_from(s, hint);
+            assert_eq!(i, p.segment_at(s), "s {s} hint {hint}");
+            hint = i;
+            for h in 0..n + 2 {
+                assert_eq!(p.segment_from(s, h), p.segment_at(s), "s {s} hint {h}");
+                assert_eq!(p.point_at_from(s, h), p.point_at(s));
+                assert_eq!(
+                    p.reference_at_from(s / 0.5, 0.5, h),
+                    p.reference_at(s / 0.5, 0.5)
+                );
+            }
+        }
+        for h in 0..n {
+            assert_eq!(p.segment_from(f64::NAN, h), p.segment_at(f64::NAN));
+        }
+    }
     use alloc::vec;
     use core::f64::consts::PI;
 

@@ -125,6 +125,8 @@ pub struct TrackerPolicy {
     window: LocalWindow,
     fault: Option<(f64, TrackerFault)>,
     protocol: Option<ProtocolState>,
+    /// the segment of the last telemetry reference: where the next one's search starts
+    reference_segment: usize,
 }
 
 impl TrackerPolicy {
@@ -157,6 +159,7 @@ impl TrackerPolicy {
             window: LocalWindow::new(),
             fault: None,
             protocol: None,
+            reference_segment: 0,
         }
     }
 
@@ -305,7 +308,13 @@ impl ControlPolicy for TrackerPolicy {
         _sin_cos_phi: Option<(f64, f64)>,
         truth: &Pose2,
     ) -> Command {
-        let reference = trajectory_reference(&self.path.reference_at(t, self.speed));
+        // the time grows every dt: the search starts from the last reference's segment (the
+        // same reference as `Path::reference_at`, without its binary search)
+        let timed = self
+            .path
+            .reference_at_from(t, self.speed, self.reference_segment);
+        self.reference_segment = timed.segment;
+        let reference = trajectory_reference(&timed);
         let error = TrackingError::of(&measured.pose, &reference);
         if let Some(p) = self.protocol.as_mut() {
             p.truth = *truth;
@@ -366,6 +375,7 @@ impl ControlPolicy for TrackerPolicy {
         self.history.clear();
         self.window.reset();
         self.fault = None;
+        self.reference_segment = 0;
         if let Some(p) = self.protocol.as_mut() {
             p.goal.reset();
             p.cross.reset();
