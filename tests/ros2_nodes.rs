@@ -26,11 +26,19 @@ const NETNS: &str = "ip link set lo up && ip link set lo multicast on && \
 
 type Case = fn(&Path) -> Result<(), String>;
 
-const CASES: [(&str, Case); 4] = [
+const CASES: [(&str, Case); 6] = [
     ("lockstep_run_equals_fractrack_run", lockstep_equals_run),
     (
         "tracker_lockstep_run_equals_fractrack_run",
         tracker_lockstep_equals_run,
+    ),
+    (
+        "path_protocol_lockstep_run_equals_fractrack_run",
+        path_protocol_lockstep_equals_run,
+    ),
+    (
+        "lagged_unicycle_lockstep_run_equals_fractrack_run",
+        lagged_lockstep_equals_run,
     ),
     (
         "malformed_stale_and_vanished_peer",
@@ -195,7 +203,7 @@ fn files(dir: &Path) -> Result<Vec<(PathBuf, Vec<u8>)>, String> {
 /// writes: time series, metrics, filled-in scenario and figures.
 fn lockstep_equals_run(dir: &Path) -> Result<(), String> {
     let (sc, node_cfg) = write_inputs(dir)?;
-    lockstep_compare(dir, &sc, &node_cfg, "501 of 501 periods commanded")
+    lockstep_compare(dir, &sc, &node_cfg, "501 of 501 periods commanded").map(drop)
 }
 
 /// A tracker scenario: Regulated Pure Pursuit at 20 Hz over the PID inner loop on the circle,
@@ -215,13 +223,110 @@ fn tracker_lockstep_equals_run(dir: &Path) -> Result<(), String> {
     let node = dir.join("tracker_node.toml");
     std::fs::write(&sc, TRACKER_SCENARIO).map_err(|e| e.to_string())?;
     std::fs::write(&node, TRACKER_NODE).map_err(|e| e.to_string())?;
-    lockstep_compare(dir, &sc, &node, "61 of 61 periods commanded")
+    lockstep_compare(dir, &sc, &node, "61 of 61 periods commanded").map(drop)
+}
+
+/// A tracker scenario under the path protocol (the default with a tracker): RPP at 20 Hz over
+/// the PID inner loop on a 2 m line, to the goal and 2 s of settling.
+const PATH_SCENARIO: &str = "[trajectory]\nkind = \"line\"\n\n[controller]\nkind = \"pid\"\n\n\
+[tracker]\nkind = \"rpp\"\nperiod = 0.05\n\n\
+[limits]\nv_max = 0.6\nomega_max = 2.0\na_max = 2.5\nalpha_max = 3.2\n\n\
+[simulation]\ndt = 0.001\nduration = 4.0\n";
+
+/// The path protocol as two processes writes the bytes `fractrack run` writes (the path
+/// metrics in `metrics.json` included); the run ends where the in-process run ends, at the
+/// goal and 2 s of settling (40 periods that ask for no command), long before its limit.
+fn path_protocol_lockstep_equals_run(dir: &Path) -> Result<(), String> {
+    let sc = dir.join("path.toml");
+    let node = dir.join("tracker_node.toml");
+    std::fs::write(&sc, PATH_SCENARIO).map_err(|e| e.to_string())?;
+    std::fs::write(&node, TRACKER_NODE).map_err(|e| e.to_string())?;
+    let asked = lockstep_compare_asked(dir, &sc, &node)?;
+    path_run_checks(dir, asked, 40)
+}
+
+/// The lagged unicycle (Nav2's benchmark plant, `legged`: delay, lag, deadbands, noise) on
+/// `s_curve` under RPP at 20 Hz, the path protocol.
+const LAGGED_SCENARIO: &str = "[robot]\nmodel = \"lagged-unicycle\"\n\
+[robot.response]\npreset = \"legged\"\n\n\
+[trajectory]\nkind = \"s_curve\"\n\n\
+[tracker]\nkind = \"rpp\"\nperiod = 0.05\n\n\
+[limits]\nv_max = 0.6\nomega_max = 2.0\na_max = 2.5\nalpha_max = 3.2\n\n\
+[disturbances]\nseed = 7\n";
+
+/// The lagged unicycle as two processes writes the bytes `fractrack run` writes.
+fn lagged_lockstep_equals_run(dir: &Path) -> Result<(), String> {
+    let sc = dir.join("lagged.toml");
+    let node = dir.join("tracker_node.toml");
+    std::fs::write(&sc, LAGGED_SCENARIO).map_err(|e| e.to_string())?;
+    std::fs::write(&node, TRACKER_NODE).map_err(|e| e.to_string())?;
+    let asked = lockstep_compare_asked(dir, &sc, &node)?;
+    path_run_checks(dir, asked, 40)
+}
+
+/// A path-protocol run's files: the metrics say it succeeded, and the time series has a row
+/// per period that asked for a command plus `settle` settling rows (the lagged unicycle), or
+/// a closed-loop row per control step to the end of the settling (the full robot).
+fn path_run_checks(dir: &Path, asked: u64, settle: u64) -> Result<(), String> {
+    let metrics =
+        std::fs::read_to_string(dir.join("run").join("metrics.json")).map_err(|e| e.to_string())?;
+    if !metrics.contains("\"success\": true") {
+        return Err(format!("the run did not reach its goal: {metrics}"));
+    }
+    if !metrics.contains("\"rms_cte\"") {
+        return Err(format!("no path metrics: {metrics}"));
+    }
+    let series = std::fs::read_to_string(dir.join("run").join("timeseries.csv"))
+        .map_err(|e| e.to_string())?;
+    let rows = series.lines().count() as u64 - 1;
+    let lagged = series.starts_with("t,x,y,yaw,v,w,cmd_v,cmd_w,cte");
+    // the full robot: one row per 1 ms step over the tracking periods, the goal's and the
+    // settling ones but the last (50 steps each), and the last sample
+    let expected = if lagged {
+        asked + settle
+    } else {
+        (asked + settle) * 50 + 1
+    };
+    if rows != expected {
+        return Err(format!(
+            "{rows} rows for {asked} commanded periods and {settle} settling ones (expected \
+             {expected})"
+        ));
+    }
+    Ok(())
+}
+
+/// [`lockstep_compare`] for a run whose length the protocol decides: every period that asked
+/// for a command got one; returns how many did.
+fn lockstep_compare_asked(dir: &Path, sc: &Path, node_cfg: &Path) -> Result<u64, String> {
+    let err = lockstep_compare(dir, sc, node_cfg, "periods commanded by /cmd_vel")?;
+    let line = err
+        .lines()
+        .find(|l| l.contains("periods commanded by /cmd_vel"))
+        .ok_or("no count of the periods commanded")?;
+    let words: Vec<&str> = line.split_whitespace().collect();
+    let n = |i: usize| -> Result<u64, String> {
+        words
+            .get(i)
+            .and_then(|w| w.parse().ok())
+            .ok_or_else(|| format!("cannot read the counts in {line:?}"))
+    };
+    let (commanded, asked) = (n(1)?, n(3)?);
+    if commanded != asked || asked == 0 {
+        return Err(format!("not every period was commanded: {line}"));
+    }
+    Ok(asked)
 }
 
 /// Runs `sc` in process and as `sim-node --lockstep` with `node` on `node_cfg`; the two
 /// output directories must hold the same files, byte for byte, and the simulated robot must
-/// say `commanded` (every period's command came from the node).
-fn lockstep_compare(dir: &Path, sc: &Path, node_cfg: &Path, commanded: &str) -> Result<(), String> {
+/// say `commanded` (every period's command came from the node). Returns its stderr.
+fn lockstep_compare(
+    dir: &Path,
+    sc: &Path,
+    node_cfg: &Path,
+    commanded: &str,
+) -> Result<String, String> {
     let run = fractrack()
         .args(["run"])
         .arg(sc)
@@ -270,7 +375,7 @@ fn lockstep_compare(dir: &Path, sc: &Path, node_cfg: &Path, commanded: &str) -> 
     if !a.iter().any(|(p, _)| p.ends_with("timeseries.csv")) {
         return Err("no timeseries.csv".into());
     }
-    Ok(())
+    Ok(sim_err)
 }
 
 fn odometry(stamp_ns: i64) -> Odometry {

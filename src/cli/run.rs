@@ -37,8 +37,9 @@ use fractrack_results::signal::TimeseriesFormat;
 use fractrack_sim::SimError;
 use fractrack_sim::observer::{Observer, ObserverMode};
 use fractrack_sim::run::{ControlPolicy, Sample};
-use fractrack_sim::scenario::{BuiltScenario, Scenario};
+use fractrack_sim::scenario::{BuiltScenario, Scenario, TrackerScenario};
 use fractrack_sim::study::{METRICS_FILE, Run, SCENARIO_FILE};
+use fractrack_sim::tracking::PathRunOutput;
 
 use super::common::{TimeseriesArgs, gain_warning, idle_scheduler_warning};
 use fractrack_paper::{FIGURE_EVERY, PAPER_SIGNALS, run_data};
@@ -79,20 +80,23 @@ impl Observer for Progress {
 }
 
 pub fn execute(args: RunArgs) -> anyhow::Result<()> {
-    execute_with(args, run_built)
+    execute_with(args, run_built, |built| Ok(built.execute()?))
 }
 
 /// `fractrack run` with the run itself done by `body` (`run_built`, or the ROS 2 simulated
-/// robot's run with its hooks): the scenario read and built, the directory guarded and
-/// locked, the outputs reported as `fractrack run` reports them.
+/// robot's run with its hooks), a lagged-unicycle scenario's by `tracker_body`
+/// (`TrackerScenario::execute`, or the simulated robot's remote run): the scenario read and
+/// built, the directory guarded and locked, the outputs written and reported as `fractrack
+/// run` does.
 pub fn execute_with(
     args: RunArgs,
     body: impl FnOnce(&BuiltScenario, &Path, &str, bool) -> anyhow::Result<Written>,
+    tracker_body: impl FnOnce(&TrackerScenario) -> anyhow::Result<PathRunOutput>,
 ) -> anyhow::Result<()> {
     let mut scenario = Scenario::from_file(&args.scenario)?;
     args.timeseries.apply(&mut scenario, None);
     if scenario.robot.model == fractrack_sim::scenario::PlantModel::LaggedUnicycle {
-        return run_tracker(&args, &scenario);
+        return run_tracker(&args, &scenario, tracker_body);
     }
     let built = scenario
         .build()
@@ -137,8 +141,13 @@ pub fn execute_with(
 /// validated before anything is written, into `timeseries.csv` (or `run.mcap` with
 /// `--format mcap`, docs/interop.md §1.6), `metrics.json` (the §3
 /// metrics as top-level keys) and `scenario.toml`; the summary row on stdout. A run that a
-/// tracker fault ended writes what it computed and exits with the fault and its time.
-fn run_tracker(args: &RunArgs, scenario: &Scenario) -> anyhow::Result<()> {
+/// tracker fault ended writes what it computed and exits with the fault and its time. The
+/// run itself is `body`'s.
+fn run_tracker(
+    args: &RunArgs,
+    scenario: &Scenario,
+    body: impl FnOnce(&TrackerScenario) -> anyhow::Result<PathRunOutput>,
+) -> anyhow::Result<()> {
     let built = scenario
         .build_tracker_run()
         .with_context(|| format!("invalid scenario {}", args.scenario.display()))?;
@@ -149,7 +158,7 @@ fn run_tracker(args: &RunArgs, scenario: &Scenario) -> anyhow::Result<()> {
     let lock = fractrack_results::lock::DirLock::acquire(&args.out)?;
     let what = args.scenario.display().to_string();
     let mcap = scenario.simulation.timeseries_format == TimeseriesFormat::Mcap;
-    let result = built.execute().and_then(|out| {
+    let result = body(&built).and_then(|out| {
         if mcap {
             fractrack_sim::mcap_tracker::write_run_mcap(&built, &out, &args.out)
         } else {
@@ -161,6 +170,7 @@ fn run_tracker(args: &RunArgs, scenario: &Scenario) -> anyhow::Result<()> {
             })
         }
         .map(|f| (out, f))
+        .map_err(anyhow::Error::new)
     });
     drop(lock);
     let (out, files) = match result {
@@ -169,7 +179,7 @@ fn run_tracker(args: &RunArgs, scenario: &Scenario) -> anyhow::Result<()> {
             if created {
                 super::common::remove_fresh_dir(&args.out);
             }
-            return Err(anyhow::Error::new(e).context(format!(
+            return Err(e.context(format!(
                 "run of {what} failed writing into {}",
                 args.out.display()
             )));

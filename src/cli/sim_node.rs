@@ -1,13 +1,20 @@
-//! `fractrack sim-node SCENARIO --out DIR [--lockstep]`: the scenario's plant and inner loop
-//! as a ROS 2 node (docs/interop.md §2): subscribes `/cmd_vel`, publishes `/odom`, `/tf`,
-//! `/joint_states`, `/clock`, `/plan` (transient local) and `/fractrack/signals`; when the
-//! scenario's duration is reached it writes DIR as `fractrack run SCENARIO --out DIR` does
-//! (with `--lockstep`, the same bytes) and exits 0. SIGINT or SIGTERM end it with nothing
-//! written (exit status 130).
+//! `fractrack sim-node SCENARIO --out DIR [--lockstep]`: the scenario's plant (the full robot
+//! with its inner loop, or the lagged unicycle) as a ROS 2 node (docs/interop.md §2):
+//! subscribes `/cmd_vel`, publishes `/odom`, `/tf`, `/joint_states` (the full robot's wheels),
+//! `/clock`, `/plan` (transient local) and `/fractrack/signals`; when the run ends as
+//! `fractrack run` would end it (the scenario's duration, or under the path protocol the goal
+//! reached and settled, or the period limit) it writes DIR as `fractrack run SCENARIO --out
+//! DIR` does (with `--lockstep`, the same bytes) and exits 0. SIGINT or SIGTERM end it with
+//! nothing written (exit status 130).
 
 use fractrack_ros2::diff_drive::DEFAULT_CMD_VEL_TIMEOUT;
-use fractrack_ros2::sim_node::{Broadcaster, RemotePolicy, SimIo, SimOptions, SimRobot};
+use fractrack_ros2::sim_node::{
+    Broadcaster, LaggedRobot, RemotePolicy, SimIo, SimOptions, SimRobot,
+};
 use fractrack_ros2::transport::domain_from_env;
+use fractrack_sim::SimError;
+use fractrack_sim::scenario::{BuiltScenario, TrackerScenario};
+use std::path::Path;
 
 use super::node::NetworkArg;
 use super::run::{Hooks, RunArgs, run_built_with};
@@ -38,9 +45,8 @@ pub fn execute(args: SimNodeArgs) -> anyhow::Result<()> {
         stop,
         notes: &notes,
     };
-    super::run::execute_with(args.run, |built, out, setup, figures| {
+    let full = |built: &BuiltScenario, out: &Path, setup: &str, figures: bool| {
         let robot = SimRobot::of(built)?;
-        let periods = robot.periods();
         let (io, cmd) = SimIo::new(options.domain, options.network)?;
         let mut policy = RemotePolicy::new(robot, &io, cmd, &options)?;
         let mut broadcaster = Broadcaster::new(&io, options.notes);
@@ -55,10 +61,31 @@ pub fn execute(args: SimNodeArgs) -> anyhow::Result<()> {
                 cancel: Some(options.stop),
             },
         )?;
-        notes(&format!(
-            "sim-node: {} of {} periods commanded by /cmd_vel",
-            policy.commanded, periods
-        ));
+        notes(&commanded(&policy));
         Ok(written)
-    })
+    };
+    let lagged = |built: &TrackerScenario| {
+        let robot = SimRobot::of_lagged(built)?;
+        let (io, cmd) = SimIo::new(options.domain, options.network)?;
+        let policy = RemotePolicy::new(robot, &io, cmd, &options)?;
+        let mut robot = LaggedRobot::new(policy, Broadcaster::new(&io, options.notes));
+        let out = built.run.run_remote(&mut robot).map_err(|e| match e {
+            SimError::Interrupted { time } => anyhow::Error::new(super::interrupt::Interrupted(
+                format!("interrupted at t = {time} s: nothing is written"),
+            )),
+            e => e.into(),
+        })?;
+        notes(&commanded(robot.policy()));
+        Ok(out)
+    };
+    super::run::execute_with(args.run, full, lagged)
+}
+
+/// What the robot says at the end: how many of the periods that asked `/cmd_vel` for a
+/// command got one.
+fn commanded(policy: &RemotePolicy) -> String {
+    format!(
+        "sim-node: {} of {} periods commanded by /cmd_vel",
+        policy.commanded, policy.asked
+    )
 }

@@ -33,6 +33,22 @@
 //! run`'s bit for bit. A tracker's fault ends the in-process run failed; across the nodes the
 //! controller node answers it with a zero command and the run goes on.
 //!
+//! Under the path protocol (docs/trackers.md §3) the policy runs the protocol itself, the one
+//! definition of it ([`ProtocolRun`], the in-process policy's), on the true pose: it asks for
+//! a command only at the instants of the tracking phase; at the goal's instant the command
+//! becomes `(0, 0)`, and at it and the settling instants it publishes the period's messages
+//! without asking; the run ends ([`ControlPolicy::finished`]) where the in-process one does,
+//! with its path metrics ([`ControlPolicy::path_metrics`]).
+//!
+//! # The lagged unicycle
+//!
+//! A lagged-unicycle scenario (`[robot] model = "lagged-unicycle"`) runs as its in-process
+//! run does ([`PathRun`](fractrack_sim::tracking::PathRun)), with [`LaggedRobot`] giving the commands
+//! ([`PathRun::run_remote`](fractrack_sim::tracking::PathRun::run_remote)): each period it publishes the state (the pose, the measured
+//! velocities the in-process tracker sees, the exact values, `/tf`) and takes the node's
+//! command, which goes into the plant's commands in flight. The protocol, rows and metrics
+//! are the run's own, so a lockstep run is `fractrack run`'s bit for bit.
+//!
 //! The run's telemetry — the tracking error `(e_x, e_y, e_φ)` — is the geometry of the
 //! measured pose and the reference (docs/control.md §1, eq. 7), which the policy computes as
 //! the in-process controller does; `(v_ref, ω_ref)` are the node's.
@@ -40,8 +56,12 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
+use fractrack_control::trajectory::Reference;
 use fractrack_control::trajectory::{AnyTrajectory, Trajectory};
-use fractrack_control::{ControlOutput, InnerLoop, Pose2, TrackingError, TrackingPoint, Twist};
+use fractrack_control::{
+    ControlOutput, InnerLoop, Pose2, TrackingError, TrackingPoint, Twist, WheelTorques,
+};
+
 use fractrack_ros2msg::geometry_msgs::{
     Point, Pose, PoseWithCovariance, Quaternion, Transform, TransformStamped, TwistStamped,
     TwistWithCovariance, Vector3,
@@ -54,8 +74,11 @@ use fractrack_ros2msg::tf2_msgs::TfMessage;
 use fractrack_ros2msg::{Message, decode_cdr, encode_cdr_into};
 use fractrack_sim::SimError;
 use fractrack_sim::observer::Observer;
+use fractrack_sim::plant::LaggedState;
 use fractrack_sim::run::{Command, ControlPolicy, Measurement, Sample, Telemetry};
-use fractrack_sim::scenario::BuiltScenario;
+use fractrack_sim::scenario::{BuiltScenario, TrackerScenario};
+use fractrack_sim::tracking::protocol::Action;
+use fractrack_sim::tracking::{Driver, PathMetrics, ProtocolRun, RemoteDriver};
 use fractrack_trackers::Path as TrackerPath;
 use fractrack_trackers::lyapunov::trajectory_reference;
 use rustdds::mio1::{Events, Interest, Poll, Token};
@@ -101,13 +124,16 @@ enum Outer {
 }
 
 /// What the robot node takes from a built scenario: its inner loop and what commands it (the
-/// tracked point and the trajectory, or a tracker's path and period).
+/// tracked point and the trajectory, or a tracker's path and period), with the path
+/// protocol's state when the scenario runs it.
 #[derive(Debug, Clone)]
 pub struct SimRobot {
-    inner: InnerLoop,
+    /// the full robot's inner loop; none on the lagged unicycle (it takes `(v, ω)` itself)
+    inner: Option<InnerLoop>,
     outer: Outer,
     duration: f64,
-    steps: usize,
+    /// the full robot's path protocol (the lagged unicycle's is its run's own)
+    protocol: Option<ProtocolRun>,
 }
 
 impl SimRobot {
@@ -116,7 +142,7 @@ impl SimRobot {
     pub fn of(built: &BuiltScenario) -> Result<Self, Ros2Error> {
         if let Some(tp) = built.tracker_policy() {
             return Ok(Self {
-                inner: tp.inner().clone(),
+                inner: Some(tp.inner().clone()),
                 outer: Outer::Tracker {
                     path: tp.path().clone(),
                     goal: tp.goal(),
@@ -124,7 +150,7 @@ impl SimRobot {
                     every: tp.every().max(1),
                 },
                 duration: built.steps() as f64 * built.dt(),
-                steps: built.steps(),
+                protocol: tp.protocol().cloned(),
             });
         }
         let Some(cl) = built.closed_loop() else {
@@ -137,23 +163,43 @@ impl SimRobot {
         };
         let cl = cl?;
         Ok(Self {
-            inner: cl.controller().inner().clone(),
+            inner: Some(cl.controller().inner().clone()),
             outer: Outer::Law {
                 point: cl.controller().tracking_point(),
                 trajectory: cl.trajectory().clone(),
             },
             duration: built.steps() as f64 * built.dt(),
-            steps: built.steps(),
+            protocol: None,
         })
     }
 
-    /// The periods a run asks `/cmd_vel` for: every control step's (`steps + 1`), or every
-    /// tracker period's.
-    pub fn periods(&self) -> usize {
-        match &self.outer {
-            Outer::Law { .. } => self.steps + 1,
-            Outer::Tracker { every, .. } => self.steps / every + 1,
-        }
+    /// The robot of a lagged-unicycle scenario (`[robot] model = "lagged-unicycle"`), which
+    /// must be driven by a tracker: the node's command is the plant's `(v, ω)` every
+    /// `tracker.period` (the run's protocol, rows and metrics are [`PathRun`](fractrack_sim::tracking::PathRun)'s).
+    pub fn of_lagged(built: &TrackerScenario) -> Result<Self, Ros2Error> {
+        let run = &built.run;
+        let speed = match (&run.driver, &built.scenario().tracker) {
+            (Driver::Tracker(_), Some(t)) => t.speed,
+            _ => {
+                return Err(Ros2Error::Scenario(format!(
+                    "tracker.kind = \"{}\": the simulated robot node takes its commands from \
+                     /cmd_vel; give a tracker kind ({}), which the controller node runs",
+                    run.driver.kind(),
+                    fractrack_trackers::TrackerParams::KINDS.join(", ")
+                )));
+            }
+        };
+        Ok(Self {
+            inner: None,
+            outer: Outer::Tracker {
+                path: run.path.clone(),
+                goal: run.goal,
+                speed,
+                every: 1,
+            },
+            duration: 0.0,
+            protocol: None,
+        })
     }
 }
 
@@ -246,6 +292,9 @@ pub struct RemotePolicy<'a> {
     odom: Odometry,
     /// periods whose command came from the node (the rest were zero: none yet, or stale)
     pub commanded: u64,
+    /// periods that asked the node for a command (under the path protocol, not the goal's
+    /// period nor the settling ones)
+    pub asked: u64,
     /// control steps taken (a tracker's period is every `every` of them)
     k: usize,
     /// a tracker's command, held over its period
@@ -318,6 +367,7 @@ impl<'a> RemotePolicy<'a> {
                 twist: TwistWithCovariance::default(),
             },
             commanded: 0,
+            asked: 0,
             k: 0,
             held: Twist::default(),
         })
@@ -461,9 +511,50 @@ impl<'a> RemotePolicy<'a> {
     }
 }
 
+impl RemotePolicy<'_> {
+    /// The period `t`'s messages, and the node's command for it (waited for in lockstep);
+    /// with `ask = false` (a period that takes no command: at the goal, settling) only the
+    /// messages.
+    fn exchange(
+        &mut self,
+        t: f64,
+        measured: &Measurement,
+        reference: Reference,
+        ask: bool,
+    ) -> Option<Twist> {
+        let ns = stamp_ns(t);
+        let exact = Exact {
+            t,
+            phi: measured.pose.phi,
+            reference,
+        };
+        self.publish(ns, measured, &exact);
+        if !ask {
+            return None;
+        }
+        self.asked += 1;
+        Some(if self.options.lockstep {
+            self.command_for(ns, measured, &exact)
+        } else {
+            self.command_at(t, ns)
+        })
+    }
+
+    /// The time-indexed reference of a tracker's path at `t` (the telemetry's, and the exact
+    /// values'), or the trajectory's.
+    fn reference_at(&self, t: f64) -> Reference {
+        match &self.robot.outer {
+            Outer::Law { trajectory, .. } => trajectory.sample(t),
+            Outer::Tracker { path, speed, .. } => {
+                trajectory_reference(&path.reference_at(t, *speed))
+            }
+        }
+    }
+}
+
 impl ControlPolicy for RemotePolicy<'_> {
     fn update(&mut self, t: f64, measured: &Measurement) -> Command {
-        self.update_with_heading(t, measured, None)
+        self.update_sensed(t, measured, None, &measured.pose)
     }
 
     fn update_with_heading(
@@ -472,6 +563,23 @@ impl ControlPolicy for RemotePolicy<'_> {
         measured: &Measurement,
         sin_cos_phi: Option<(f64, f64)>,
     ) -> Command {
+        self.update_sensed(t, measured, sin_cos_phi, &measured.pose)
+    }
+
+    /// A tracker under the path protocol asks the node for a command only at the instants
+    /// of its tracking phase ([`ProtocolRun::instant`], on the true pose, as the in-process
+    /// policy does); at the goal's instant and the settling ones the robot publishes the
+    /// period's messages all the same and holds `(0, 0)`.
+    fn update_sensed(
+        &mut self,
+        t: f64,
+        measured: &Measurement,
+        sin_cos_phi: Option<(f64, f64)>,
+        truth: &Pose2,
+    ) -> Command {
+        if let Some(p) = self.robot.protocol.as_mut() {
+            p.see(t, truth);
+        }
         let (reference, due, tracking) = match &self.robot.outer {
             Outer::Law { trajectory, point } => (trajectory.sample(t), true, *point),
             Outer::Tracker {
@@ -482,20 +590,24 @@ impl ControlPolicy for RemotePolicy<'_> {
                 TrackingPoint::AxleMidpoint,
             ),
         };
+        let j = self.k / self.every();
         self.k += 1;
         if due {
-            let ns = stamp_ns(t);
-            let exact = Exact {
-                t,
-                phi: measured.pose.phi,
-                reference,
+            let instant = match (self.robot.protocol.as_mut(), &self.robot.outer) {
+                (Some(p), Outer::Tracker { path, .. }) => p.instant(path, t, j),
+                _ => Action::Track,
             };
-            self.publish(ns, measured, &exact);
-            self.held = if self.options.lockstep {
-                self.command_for(ns, measured, &exact)
-            } else {
-                self.command_at(t, ns)
-            };
+            let ask = instant == Action::Track;
+            if let Some(u) = self.exchange(t, measured, reference, ask) {
+                self.held = u;
+                if let (Some(p), Outer::Tracker { path, .. }) =
+                    (self.robot.protocol.as_mut(), &self.robot.outer)
+                {
+                    p.tracked(path, u);
+                }
+            } else if instant == Action::Stop {
+                self.held = Twist::default();
+            }
         }
         let commanded = self.held;
         let error = match &self.robot.outer {
@@ -507,7 +619,12 @@ impl ControlPolicy for RemotePolicy<'_> {
             // the in-process tracker's: the error of P0 to the time-indexed reference
             Outer::Tracker { .. } => TrackingError::of(&measured.pose, &reference),
         };
-        let inner = self.robot.inner.step(&commanded, &measured.twist);
+        // the full robot's inner loop (a lagged robot is not run by the executor: zero
+        // torques there, never reached)
+        let Some(inner_loop) = self.robot.inner.as_mut() else {
+            return WheelTorques::default().into();
+        };
+        let inner = inner_loop.step(&commanded, &measured.twist);
         Command {
             torques: inner.torques,
             telemetry: Some(Telemetry {
@@ -522,11 +639,90 @@ impl ControlPolicy for RemotePolicy<'_> {
         }
     }
 
+    fn finished(&self) -> bool {
+        self.robot
+            .protocol
+            .as_ref()
+            .is_some_and(ProtocolRun::finished)
+    }
+
+    /// The path protocol's metrics: a tracker's fault is the node's (a zero command), so the
+    /// run goes on and none is noted here.
+    fn path_metrics(&self) -> Option<PathMetrics> {
+        Some(self.robot.protocol.as_ref()?.metrics(None))
+    }
+
     fn reset(&mut self) {
-        self.robot.inner.reset();
+        if let Some(l) = self.robot.inner.as_mut() {
+            l.reset();
+        }
+        if let Some(p) = self.robot.protocol.as_mut() {
+            p.reset();
+        }
         self.latest = None;
         self.k = 0;
         self.held = Twist::default();
+    }
+}
+
+impl RemotePolicy<'_> {
+    /// The tracker's period in control steps (1 for the paper's law every step).
+    fn every(&self) -> usize {
+        match &self.robot.outer {
+            Outer::Law { .. } => 1,
+            Outer::Tracker { every, .. } => *every,
+        }
+    }
+}
+
+/// The lagged unicycle as the robot node: a [`RemoteDriver`] of its [`PathRun`](fractrack_sim::tracking::PathRun)
+/// ([`PathRun::run_remote`](fractrack_sim::tracking::PathRun::run_remote)). Each period it publishes `/clock`, `/odom` (the true pose and
+/// the measured twist `(v_m, ω_m)`, which the in-process tracker sees), the exact values and
+/// `/tf`, and takes the node's command, the plant's `(v, ω)` for the period; at the goal and
+/// while it settles it publishes the same and takes none. It has no wheels: no
+/// `/joint_states`.
+pub struct LaggedRobot<'a> {
+    policy: RemotePolicy<'a>,
+    broadcaster: Broadcaster<'a>,
+}
+
+impl<'a> LaggedRobot<'a> {
+    /// The robot of `policy` (built from [`SimRobot::of_lagged`]), its `/tf` through
+    /// `broadcaster`.
+    pub fn new(policy: RemotePolicy<'a>, broadcaster: Broadcaster<'a>) -> Self {
+        Self {
+            policy,
+            broadcaster,
+        }
+    }
+
+    /// The policy (its counts of periods asked and commanded).
+    pub fn policy(&self) -> &RemotePolicy<'a> {
+        &self.policy
+    }
+
+    fn period(&mut self, t: f64, state: &LaggedState, ask: bool) -> Option<Twist> {
+        let measured = Measurement {
+            pose: state.pose,
+            twist: state.measured,
+        };
+        let reference = self.policy.reference_at(t);
+        self.broadcaster.pose(t, &state.pose);
+        self.policy.exchange(t, &measured, reference, ask)
+    }
+}
+
+impl RemoteDriver for LaggedRobot<'_> {
+    fn command(&mut self, t: f64, state: &LaggedState) -> Option<Twist> {
+        let u = self.period(t, state, true);
+        if self.policy.options.stop.load(Ordering::SeqCst) {
+            return None;
+        }
+        u
+    }
+
+    fn observe(&mut self, t: f64, state: &LaggedState) {
+        let _ = self.period(t, state, false);
     }
 }
 
@@ -589,7 +785,15 @@ impl Observer for Broadcaster<'_> {
             &mut self.buf,
             self.notes,
         );
-        let p = sample.measured.pose;
+        self.pose(sample.t, &sample.measured.pose);
+        Ok(())
+    }
+}
+
+impl Broadcaster<'_> {
+    /// Publishes `/tf` of the pose `p` (m, m, rad) at `t` (s).
+    pub fn pose(&mut self, t: f64, p: &Pose2) {
+        let ns = stamp_ns(t);
         for tr in &mut self.tf.transforms {
             tr.header.stamp = time_of(ns);
             tr.transform = Transform {
@@ -602,6 +806,5 @@ impl Observer for Broadcaster<'_> {
             };
         }
         send(&self.io.tf, "/tf", &self.tf, &mut self.buf, self.notes);
-        Ok(())
     }
 }

@@ -14,9 +14,13 @@ pub mod output;
 pub mod path_metrics;
 pub mod path_run;
 pub mod policy;
+pub mod protocol;
 
 pub use commands::CommandTable;
+/// The §3 metrics of a run (the results layer's), as a policy reports them.
+pub use fractrack_results::path_metric::PathMetrics;
 pub use goal::GoalCheck;
 pub use path_metrics::PathMetricsAccumulator;
-pub use path_run::{Driver, PathRun, PathRunOutput, Protocol, max_periods};
-pub use policy::{PathProtocol, TrackerPolicy};
+pub use path_run::{Driver, PathRun, PathRunOutput, Protocol, RemoteDriver, max_periods};
+pub use policy::TrackerPolicy;
+pub use protocol::{PathProtocol, ProtocolRun};

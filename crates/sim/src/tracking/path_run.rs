@@ -67,6 +67,29 @@ impl Driver {
     }
 }
 
+/// A controller elsewhere that gives a run its commands (the ROS 2 robot node's: it sends the
+/// state as `/odom` and takes `/cmd_vel`), instead of the run's own [`Driver`]
+/// ([`PathRun::run_remote`]). The protocol, the rows and the metrics stay the run's.
+pub trait RemoteDriver {
+    /// The command applied over `[t, t + T_c]` for the state at `t` (s): the controller's,
+    /// after its own command limits (the run applies none). `None` ends the run as
+    /// interrupted ([`SimError::Interrupted`]: a stop flag).
+    fn command(&mut self, t: f64, state: &LaggedState) -> Option<Twist>;
+    /// A state that takes no command (at the goal, and after each settling period), at `t`
+    /// (s): a robot node publishes it all the same. By default nothing.
+    fn observe(&mut self, t: f64, state: &LaggedState) {
+        let _ = (t, state);
+    }
+}
+
+/// A period's command as given: the driver's (to be limited), a remote's (limited there), or a
+/// tracker's fault.
+enum Given {
+    Raw(Twist),
+    Limited(Twist),
+    Fault(TrackerFault),
+}
+
 /// How long a run lasts.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Protocol {
@@ -165,6 +188,21 @@ impl PathRun {
     /// Runs it (module docs). The errors are those of a run that cannot be set up (a limit or
     /// period out of range: checked when the scenario is built, so not expected here).
     pub fn run(&self) -> Result<PathRunOutput, SimError> {
+        self.run_with(None)
+    }
+
+    /// Runs it with the commands of `remote` instead of its own driver's (and without its
+    /// command limits: the remote's are applied there): the same protocol, rows and
+    /// metrics, so that a remote that computes the driver's commands gives the same run bit
+    /// for bit. A remote's `None` ends it with [`SimError::Interrupted`].
+    pub fn run_remote(&self, remote: &mut dyn RemoteDriver) -> Result<PathRunOutput, SimError> {
+        self.run_with(Some(remote))
+    }
+
+    fn run_with(
+        &self,
+        mut remote: Option<&mut dyn RemoteDriver>,
+    ) -> Result<PathRunOutput, SimError> {
         let period = self.period;
         let mut limiter =
             CommandLimiter::new(self.limits, period).map_err(|e| SimError::Control {
@@ -221,32 +259,42 @@ impl PathRun {
             if is_path {
                 if goal.reached(&pose) {
                     reached = Some(t);
+                    if let Some(r) = remote.as_deref_mut() {
+                        r.observe(t, &state);
+                    }
                     break;
                 }
                 if k >= limit {
                     break;
                 }
             }
-            let w = window.update(&self.path, pose.x, pose.y);
             let closest = cross.update(&self.path, pose.x, pose.y);
             goal.note(&self.path, &closest);
             let cte = closest.cte;
-            let raw = match &mut driver {
-                Driver::OpenLoop(c) => Ok(c.at(t)),
-                Driver::Tracker(tr) => tr.command(&TrackerInput {
+            let raw = match (&mut driver, remote.as_deref_mut()) {
+                (_, Some(r)) => match r.command(t, &state) {
+                    Some(u) => Given::Limited(u),
+                    None => return Err(SimError::Interrupted { time: t }),
+                },
+                (Driver::OpenLoop(c), None) => Given::Raw(c.at(t)),
+                (Driver::Tracker(tr), None) => match tr.command(&TrackerInput {
                     t,
                     pose,
                     twist: state.measured,
                     path: &self.path,
-                    window: w,
+                    window: window.update(&self.path, pose.x, pose.y),
                     goal: self.goal,
                     last_command,
                     in_flight: &history,
-                }),
+                }) {
+                    Ok(u) => Given::Raw(u),
+                    Err(f) => Given::Fault(f),
+                },
             };
             let u = match raw {
-                Ok(u) => limiter.limit(&u),
-                Err(f) => {
+                Given::Raw(u) => limiter.limit(&u),
+                Given::Limited(u) => u,
+                Given::Fault(f) => {
                     fault = Some((t, f));
                     break;
                 }
@@ -270,6 +318,9 @@ impl PathRun {
                 plant.step(&mut state, &history, t, period);
                 let t1 = t0 + (j + 1) as f64 * period;
                 let cte = cross.update(&self.path, state.pose.x, state.pose.y).cte;
+                if let Some(r) = remote.as_deref_mut() {
+                    r.observe(t1, &state);
+                }
                 row(&mut series, t1, &state, Twist::default(), cte);
                 acc.sample(state.pose, cte, Twist::default());
             }

@@ -6,12 +6,12 @@
 //!
 //! Under the path protocol ([`PathProtocol`], the default with a tracker) the policy also runs
 //! the benchmark's protocol at the tracker's instants `t = j · T_c`, on the robot's true pose
-//! (the tracker itself sees the measured one): if the goal is reached ([`GoalCheck`]) the
-//! tracking phase ends there, unsampled; the command is then `(0, 0)` (not rate-limited, as on
+//! (the tracker itself sees the measured one; [`super::protocol`]): if the goal is reached
+//! ([`super::GoalCheck`]) the tracking phase ends there, unsampled; the command is then `(0, 0)` (not rate-limited, as on
 //! the lagged unicycle), which the inner loop holds, and the robot settles for 2 s, sampled
 //! at each of its periods; at most [`PathProtocol::limit`] periods of tracking. Each sample
 //! (the true pose, its signed cross-track error, the command after the limits) goes to the
-//! one accumulator of the §3 metrics ([`PathMetricsAccumulator`]); the run ends
+//! one accumulator of the §3 metrics ([`super::PathMetricsAccumulator`]); the run ends
 //! ([`ControlPolicy::finished`]) after the last settling sample, or at the period limit.
 //!
 //! The telemetry's reference is the path's time-indexed reference point ([`Path::reference_at`]
@@ -28,86 +28,12 @@ use fractrack_control::{
 use fractrack_results::path_metric::PathMetrics;
 use fractrack_trackers::lyapunov::trajectory_reference;
 use fractrack_trackers::{
-    AnyTracker, CommandHistory, CrossTrack, LocalWindow, Path, Tracker, TrackerFault, TrackerInput,
-    Window,
+    AnyTracker, CommandHistory, LocalWindow, Path, Tracker, TrackerFault, TrackerInput, Window,
 };
 
-use super::goal::GoalCheck;
-use super::path_metrics::PathMetricsAccumulator;
-use super::path_run::{SETTLE_TIME, max_periods};
+use super::protocol::{Action, ProtocolRun};
+pub use super::protocol::{BENCHMARK_PERIOD, PathProtocol};
 use crate::run::{Command, ControlPolicy, Measurement, Telemetry};
-
-/// The period of the benchmark's limit, s: its `floor(4 · length / 0.5 / 0.05) + 400` counts
-/// periods of Nav2's 20 Hz.
-pub const BENCHMARK_PERIOD: f64 = 0.05;
-
-/// The path protocol's timing, in periods of the tracker.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct PathProtocol {
-    /// the limit on the tracking phase, periods
-    pub limit: usize,
-    /// the settling periods after the goal
-    pub settle: usize,
-}
-
-impl PathProtocol {
-    /// The protocol of a path `length` m long for a tracker of period `period` (s): the
-    /// benchmark's limit [`max_periods`] as a time (at its 0.05 s), in the tracker's periods
-    /// (rounded up; the same count at 0.05 s), and [`SETTLE_TIME`] in them (at least 1).
-    pub fn new(length: f64, period: f64) -> Self {
-        let time = max_periods(length) as f64 * BENCHMARK_PERIOD;
-        let limit = libm::ceil(time / period - 1e-9);
-        let settle = libm::round(SETTLE_TIME / period).max(1.0);
-        let count = |x: f64| {
-            if x.is_finite() && x >= 1.0 {
-                x.min(1e9) as usize
-            } else {
-                1
-            }
-        };
-        Self {
-            limit: count(limit),
-            settle: count(settle),
-        }
-    }
-
-    /// The control periods of the longest run: tracking, then settling.
-    pub fn periods(&self) -> usize {
-        self.limit.saturating_add(self.settle)
-    }
-}
-
-/// Where a run of the path protocol is.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Phase {
-    Tracking,
-    /// the goal reached at `since` (s); `periods` settled so far
-    Settling {
-        since: f64,
-        periods: usize,
-    },
-    /// over: the time of the tracking phase (s) and whether the goal was reached
-    Done {
-        time: f64,
-        success: bool,
-    },
-}
-
-/// The path protocol's state in a run.
-#[derive(Debug, Clone)]
-struct ProtocolState {
-    timing: PathProtocol,
-    period: f64,
-    goal: GoalCheck,
-    cross: CrossTrack,
-    metrics: PathMetricsAccumulator,
-    initial: PathMetricsAccumulator,
-    phase: Phase,
-    /// the true pose at the last sample the policy saw
-    truth: Pose2,
-    /// the time of the last sample the policy saw, s
-    t: f64,
-}
 
 /// A tracker over an inner loop (module docs).
 #[derive(Debug, Clone)]
@@ -124,7 +50,7 @@ pub struct TrackerPolicy {
     history: CommandHistory,
     window: LocalWindow,
     fault: Option<(f64, TrackerFault)>,
-    protocol: Option<ProtocolState>,
+    protocol: Option<ProtocolRun>,
 }
 
 impl TrackerPolicy {
@@ -169,24 +95,25 @@ impl TrackerPolicy {
         period: f64,
         start_heading: f64,
     ) -> Self {
-        let metrics = PathMetricsAccumulator::new(self.path.first().phi, start_heading, self.goal);
-        self.protocol = Some(ProtocolState {
+        self.protocol = Some(ProtocolRun::new(
+            &self.path,
+            self.goal,
             timing,
             period,
-            goal: GoalCheck::new(self.goal, self.path.length()),
-            cross: CrossTrack::new(),
-            metrics,
-            initial: metrics,
-            phase: Phase::Tracking,
-            truth: Pose2::default(),
-            t: 0.0,
-        });
+            start_heading,
+        ));
         self
     }
 
     /// The path protocol's timing, if it runs one.
     pub fn path_protocol(&self) -> Option<PathProtocol> {
-        self.protocol.as_ref().map(|p| p.timing)
+        self.protocol.as_ref().map(ProtocolRun::timing)
+    }
+
+    /// The path protocol's state as built (never stepped), if it runs one: what a tracker
+    /// elsewhere runs the same protocol with.
+    pub fn protocol(&self) -> Option<&ProtocolRun> {
+        self.protocol.as_ref()
     }
 
     /// One step of the tracker at `t` (s) from what the robot measures: the command after the
@@ -225,45 +152,17 @@ impl TrackerPolicy {
         let Some(p) = self.protocol.as_mut() else {
             return;
         };
-        let truth = p.truth;
-        match p.phase {
-            Phase::Done { .. } => {}
-            Phase::Settling { since, periods } => {
-                let periods = periods + 1;
-                let cte = p.cross.update(&self.path, truth.x, truth.y).cte;
-                p.metrics.sample(truth, cte, Twist::default());
-                p.phase = if periods >= p.timing.settle {
-                    Phase::Done {
-                        time: since,
-                        success: true,
-                    }
-                } else {
-                    Phase::Settling { since, periods }
-                };
-            }
-            Phase::Tracking => {
-                if p.goal.reached(&truth) {
-                    p.phase = Phase::Settling {
-                        since: t,
-                        periods: 0,
-                    };
-                    self.held = Twist::default();
-                } else if period_index >= p.timing.limit {
-                    p.phase = Phase::Done {
-                        time: p.timing.limit as f64 * p.period,
-                        success: false,
-                    };
-                } else {
-                    self.track(t, measured);
-                    if self.fault.is_none()
-                        && let Some(p) = self.protocol.as_mut()
-                    {
-                        let closest = p.cross.update(&self.path, truth.x, truth.y);
-                        p.goal.note(&self.path, &closest);
-                        p.metrics.sample(truth, closest.cte, self.held);
-                    }
+        match p.instant(&self.path, t, period_index) {
+            Action::Track => {
+                self.track(t, measured);
+                if self.fault.is_none()
+                    && let Some(p) = self.protocol.as_mut()
+                {
+                    p.tracked(&self.path, self.held);
                 }
             }
+            Action::Stop => self.held = Twist::default(),
+            Action::Hold => {}
         }
     }
 
@@ -308,8 +207,7 @@ impl ControlPolicy for TrackerPolicy {
         let reference = trajectory_reference(&self.path.reference_at(t, self.speed));
         let error = TrackingError::of(&measured.pose, &reference);
         if let Some(p) = self.protocol.as_mut() {
-            p.truth = *truth;
-            p.t = t;
+            p.see(t, truth);
         }
         if self.fault.is_none() && self.k.is_multiple_of(self.every) {
             let j = self.k / self.every;
@@ -341,20 +239,12 @@ impl ControlPolicy for TrackerPolicy {
     }
 
     fn finished(&self) -> bool {
-        self.protocol
-            .as_ref()
-            .is_some_and(|p| matches!(p.phase, Phase::Done { .. }))
+        self.protocol.as_ref().is_some_and(ProtocolRun::finished)
     }
 
     fn path_metrics(&self) -> Option<PathMetrics> {
         let p = self.protocol.as_ref()?;
-        let (time, success) = match (p.phase, self.fault) {
-            (Phase::Done { time, success }, _) => (time, success),
-            (Phase::Settling { since, .. }, _) => (since, true),
-            (Phase::Tracking, Some((t, _))) => (t, false),
-            (Phase::Tracking, None) => (p.t, false),
-        };
-        Some(p.metrics.finish(p.truth, time, success))
+        Some(p.metrics(self.fault.map(|(t, _)| t)))
     }
 
     fn reset(&mut self) {
@@ -367,12 +257,7 @@ impl ControlPolicy for TrackerPolicy {
         self.window.reset();
         self.fault = None;
         if let Some(p) = self.protocol.as_mut() {
-            p.goal.reset();
-            p.cross.reset();
-            p.metrics = p.initial;
-            p.phase = Phase::Tracking;
-            p.truth = Pose2::default();
-            p.t = 0.0;
+            p.reset();
         }
     }
 
