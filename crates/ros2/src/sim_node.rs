@@ -43,10 +43,13 @@
 //! # The lagged unicycle
 //!
 //! A lagged-unicycle scenario (`[robot] model = "lagged-unicycle"`) runs as its in-process
-//! run does ([`PathRun`](fractrack_sim::tracking::PathRun)), with [`LaggedRobot`] giving the commands
-//! ([`PathRun::run_remote`](fractrack_sim::tracking::PathRun::run_remote)): each period it publishes the state (the pose, the measured
+//! run does ([`PathRun`]), with [`LaggedRobot`] giving the commands
+//! ([`PathRun::run_remote`]): each period it publishes the state (the pose, the measured
 //! velocities the in-process tracker sees, the exact values, `/tf`) and takes the node's
-//! command, which goes into the plant's commands in flight. The protocol, rows and metrics
+//! command, which goes into the plant's commands in flight.
+//!
+//! [`PathRun`]: fractrack_sim::tracking::PathRun
+//! [`PathRun::run_remote`]: fractrack_sim::tracking::PathRun::run_remote The protocol, rows and metrics
 //! are the run's own, so a lockstep run is `fractrack run`'s bit for bit.
 //!
 //! The run's telemetry — the tracking error `(e_x, e_y, e_φ)` — is the geometry of the
@@ -175,7 +178,8 @@ impl SimRobot {
 
     /// The robot of a lagged-unicycle scenario (`[robot] model = "lagged-unicycle"`), which
     /// must be driven by a tracker: the node's command is the plant's `(v, ω)` every
-    /// `tracker.period` (the run's protocol, rows and metrics are [`PathRun`](fractrack_sim::tracking::PathRun)'s).
+    /// `tracker.period` (the run's protocol, rows and metrics are its
+    /// [`fractrack_sim::tracking::PathRun`]'s).
     pub fn of_lagged(built: &TrackerScenario) -> Result<Self, Ros2Error> {
         let run = &built.run;
         let speed = match (&run.driver, &built.scenario().tracker) {
@@ -675,12 +679,12 @@ impl RemotePolicy<'_> {
     }
 }
 
-/// The lagged unicycle as the robot node: a [`RemoteDriver`] of its [`PathRun`](fractrack_sim::tracking::PathRun)
-/// ([`PathRun::run_remote`](fractrack_sim::tracking::PathRun::run_remote)). Each period it publishes `/clock`, `/odom` (the true pose and
-/// the measured twist `(v_m, ω_m)`, which the in-process tracker sees), the exact values and
-/// `/tf`, and takes the node's command, the plant's `(v, ω)` for the period; at the goal and
-/// while it settles it publishes the same and takes none. It has no wheels: no
-/// `/joint_states`.
+/// The lagged unicycle as the robot node: a [`RemoteDriver`] of its
+/// [`fractrack_sim::tracking::PathRun`] (`PathRun::run_remote`). Each period it publishes
+/// `/clock`, `/odom` (the true pose and the measured twist `(v_m, ω_m)`, which the in-process
+/// tracker sees), the exact values and `/tf`, and takes the node's command, the plant's `(v,
+/// ω)` for the period; at the goal and while it settles it publishes the same and takes none.
+/// It has no wheels: no `/joint_states`.
 pub struct LaggedRobot<'a> {
     policy: RemotePolicy<'a>,
     broadcaster: Broadcaster<'a>,

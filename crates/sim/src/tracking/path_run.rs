@@ -479,6 +479,99 @@ mod tests {
         assert!(!m.success && m.time == 0.0);
     }
 
+    /// A remote that runs the run's own tracker and limits on what it is handed (the state,
+    /// its own window, commands in flight and last command), as a controller node does.
+    struct Mirror {
+        tracker: AnyTracker,
+        path: Path,
+        goal: Pose2,
+        limiter: CommandLimiter,
+        window: LocalWindow,
+        history: CommandHistory,
+        last: Twist,
+        asked: usize,
+        observed: usize,
+        stop_after: Option<usize>,
+    }
+
+    impl RemoteDriver for Mirror {
+        fn command(&mut self, t: f64, state: &LaggedState) -> Option<Twist> {
+            if self.stop_after == Some(self.asked) {
+                return None;
+            }
+            self.asked += 1;
+            let window = self.window.update(&self.path, state.pose.x, state.pose.y);
+            let raw = self
+                .tracker
+                .command(&TrackerInput {
+                    t,
+                    pose: state.pose,
+                    twist: state.measured,
+                    path: &self.path,
+                    window,
+                    goal: self.goal,
+                    last_command: self.last,
+                    in_flight: &self.history,
+                })
+                .unwrap_or_default();
+            let u = self.limiter.limit(&raw);
+            self.history.push(t, u);
+            self.last = u;
+            Some(u)
+        }
+
+        fn observe(&mut self, _t: f64, _state: &LaggedState) {
+            self.observed += 1;
+        }
+    }
+
+    fn mirror(run: &PathRun, stop_after: Option<usize>) -> Mirror {
+        let Driver::Tracker(t) = &run.driver else {
+            panic!("a tracker run")
+        };
+        Mirror {
+            tracker: (**t).clone(),
+            path: run.path.clone(),
+            goal: run.goal,
+            limiter: CommandLimiter::new(run.limits, run.period).unwrap(),
+            window: LocalWindow::new(),
+            history: CommandHistory::with_capacity(64),
+            last: Twist::default(),
+            asked: 0,
+            observed: 0,
+            stop_after,
+        }
+    }
+
+    #[test]
+    fn a_remote_that_computes_the_driver_s_commands_gives_the_same_run() {
+        // delay, lag, deadbands, noise: the remote's commands go through the same plant
+        let run = lyapunov_run(straight(3.0), ResponsePreset::Legged.params());
+        let own = run.run().unwrap();
+        let mut remote = mirror(&run, None);
+        let theirs = run.run_remote(&mut remote).unwrap();
+        assert_eq!(own.series, theirs.series);
+        assert_eq!(own.metrics, theirs.metrics);
+        assert_eq!(own.state, theirs.state);
+        let m = theirs.metrics.unwrap();
+        assert!(m.success, "{m:?}");
+        // asked at every tracking row; observed at the goal and after each of the 40
+        // settling periods
+        assert_eq!(remote.asked + 40, theirs.series.len());
+        assert_eq!(remote.observed, 41);
+    }
+
+    #[test]
+    fn a_remote_that_stops_interrupts_the_run() {
+        let run = lyapunov_run(straight(3.0), ResponsePreset::Ideal.params());
+        let mut remote = mirror(&run, Some(3));
+        let e = run.run_remote(&mut remote).unwrap_err();
+        assert!(
+            matches!(e, SimError::Interrupted { time } if (time - 0.15).abs() < 1e-12),
+            "{e:?}"
+        );
+    }
+
     #[test]
     fn open_loop_commands_for_a_duration() {
         let c = CommandTable::from_text("t,v,w\n0,0.5,0\n1,0,0\n", "cmd.csv").unwrap();

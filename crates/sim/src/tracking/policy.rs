@@ -7,8 +7,8 @@
 //! Under the path protocol ([`PathProtocol`], the default with a tracker) the policy also runs
 //! the benchmark's protocol at the tracker's instants `t = j · T_c`, on the robot's true pose
 //! (the tracker itself sees the measured one; [`super::protocol`]): if the goal is reached
-//! ([`super::GoalCheck`]) the tracking phase ends there, unsampled; the command is then `(0, 0)` (not rate-limited, as on
-//! the lagged unicycle), which the inner loop holds, and the robot settles for 2 s, sampled
+//! ([`super::GoalCheck`]) the tracking phase ends there, unsampled; the command is then `(0,
+//! 0)` (not rate-limited, as on the lagged unicycle), which the inner loop holds, and the robot settles for 2 s, sampled
 //! at each of its periods; at most [`PathProtocol::limit`] periods of tracking. Each sample
 //! (the true pose, its signed cross-track error, the command after the limits) goes to the
 //! one accumulator of the §3 metrics ([`super::PathMetricsAccumulator`]); the run ends
