@@ -487,6 +487,20 @@ impl<'a> RemotePolicy<'a> {
     /// Real time: waits until `t` of the wall clock after the start; the latest command if it
     /// is fresh, else zero.
     fn command_at(&mut self, t: f64, ns: i64) -> Twist {
+        self.pace(t, ns);
+        let timeout = stamp_ns(self.options.cmd_vel_timeout);
+        match self.latest {
+            Some((s, twist)) if ns.saturating_sub(s) <= timeout && s <= ns => {
+                self.commanded += 1;
+                twist
+            }
+            _ => Twist::default(),
+        }
+    }
+
+    /// Real time: waits until `t` of the wall clock after the start (or the stop flag),
+    /// keeping the newest command stamped at or before `ns`.
+    fn pace(&mut self, t: f64, ns: i64) {
         let start = *self.start.get_or_insert_with(Instant::now);
         let due = start + Duration::from_secs_f64(t.max(0.0));
         loop {
@@ -503,14 +517,6 @@ impl<'a> RemotePolicy<'a> {
                 break;
             }
             self.wait((due - now).min(transport::IDLE_POLL));
-        }
-        let timeout = stamp_ns(self.options.cmd_vel_timeout);
-        match self.latest {
-            Some((s, twist)) if ns.saturating_sub(s) <= timeout && s <= ns => {
-                self.commanded += 1;
-                twist
-            }
-            _ => Twist::default(),
         }
     }
 }
@@ -534,6 +540,10 @@ impl RemotePolicy<'_> {
         };
         self.publish(ns, measured, &exact);
         if !ask {
+            // in real time the period still takes its wall-clock time
+            if !self.options.lockstep {
+                self.pace(t, ns);
+            }
             return None;
         }
         self.asked += 1;
