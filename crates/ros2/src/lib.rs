@@ -3,8 +3,10 @@
 //! `fractrack node CONFIG` runs the outer law ([`outer`]) as a node ([`node`]): `/odom` and
 //! `/plan` in, `/cmd_vel` out, every control period, with the command limits of a
 //! `diff_drive_controller` parameter file ([`diff_drive`], [`config`]). `fractrack sim-node
-//! SCENARIO` runs a scenario's plant and inner loop as the robot ([`sim_node`]): `/cmd_vel`
-//! in; `/odom`, `/tf`, `/joint_states`, `/clock`, `/plan` out.
+//! SCENARIO` runs a scenario's plant and inner loop as the robot ([`sim_node`]), or its lagged
+//! unicycle (Nav2's benchmark plant, which takes the command directly), under the scenario's
+//! protocol (a duration, or a tracker's path protocol): `/cmd_vel` in; `/odom`, `/tf`,
+//! `/joint_states`, `/clock`, `/plan` out.
 //!
 //! # The split of the closed loop
 //!
