@@ -30,6 +30,16 @@
 //! period = 0.05                   # s: the node publishes /cmd_vel every 0.05 s
 //! ```
 //!
+//! For a tracker that models the plant's response (MPC with `delay_aware`, RPP's latency
+//! compensation) driving the lagged unicycle, `[robot.response]` is the scenario's (the same
+//! keys and checks): the tracker is then built as the scenario's is; without it, with the
+//! ideal plant.
+//!
+//! ```toml
+//! [robot.response]                # a lagged-unicycle scenario's [robot.response]
+//! preset = "legged"
+//! ```
+//!
 //! Every table and key is optional except `[controller]`'s `kind` without a `[tracker]`; an
 //! unknown key is an error naming it.
 
@@ -39,8 +49,8 @@ use fractrack_control::{CommandLimits, KinematicGains, TrackingPoint};
 use fractrack_sim::SimError;
 use fractrack_sim::plant::RobotParams;
 use fractrack_sim::scenario::{
-    ControllerSpec, DisturbancesSection, LimitsSection, MeasurementKind, Scenario, SensingSection,
-    TrackerKind, TrackerSection,
+    ControllerSpec, DisturbancesSection, LimitsSection, MeasurementKind, ResponseSection, Scenario,
+    SensingSection, TrackerKind, TrackerSection,
 };
 use fractrack_trackers::{AnyTracker, Tracker};
 use serde::Deserialize;
@@ -57,12 +67,21 @@ struct File {
     control_period: Option<f64>,
     diff_drive: Option<String>,
     seed: Option<u64>,
+    robot: Option<RobotTable>,
     tracker: Option<TrackerSection>,
     controller: Option<ControllerSpec>,
     #[serde(default)]
     limits: LimitsSection,
     #[serde(default)]
     sensing: SensingSection,
+}
+
+/// `[robot]` of a node's configuration: only the lagged unicycle's `[robot.response]`, which
+/// a tracker that models the plant's response is built with (as the scenario's is).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RobotTable {
+    response: Option<ResponseSection>,
 }
 
 /// The outer law a node runs.
@@ -252,7 +271,13 @@ fn tracker_law(
         limits: file.limits,
         sensing: file.sensing,
     };
-    let mut ctx = scenario.tracker_context(section, None).map_err(sim)?;
+    // the plant's response, if given: what a tracker that models it (MPC with delay_aware,
+    // RPP's latency compensation) predicts with, as on the lagged unicycle in process
+    let response = match file.robot.as_ref().and_then(|r| r.response.as_ref()) {
+        Some(r) => Some(r.build().map_err(sim)?),
+        None => None,
+    };
+    let mut ctx = scenario.tracker_context(section, response).map_err(sim)?;
     ctx.limits = limits;
     // the limiter the node builds at the tracker's period, checked here
     fractrack_control::CommandLimiter::new(limits, section.period()).map_err(|source| {
@@ -360,6 +385,52 @@ mod trackers {
 
     /// A `[tracker]` is read as a scenario's: its kind and keys, its period as the node's,
     /// the diff_drive file's limits over `[limits]`; `[controller]` may be left out.
+    #[test]
+    fn a_tracker_that_models_the_plant_takes_robot_response() {
+        let d = Path::new(".");
+        let text = "[tracker]\nkind = \"rpp\"\nperiod = 0.05\n\
+                    [tracker.latency_compensation]\nenabled = true\n";
+        let model = |c: &NodeConfig| match &c.law {
+            LawSpec::Tracker {
+                tracker: AnyTracker::Rpp(r),
+            } => *r.model(),
+            _ => panic!("an RPP node"),
+        };
+        // without [robot.response]: the ideal plant; with it, the scenario's (noise aside)
+        let ideal = NodeConfig::from_toml(text, "n.toml", d).unwrap();
+        assert_eq!(model(&ideal).linear.delay, 0.0);
+        let legged = NodeConfig::from_toml(
+            &format!("{text}[robot.response]\npreset = \"legged\"\n"),
+            "n.toml",
+            d,
+        )
+        .unwrap();
+        let m = model(&legged);
+        let want = fractrack_trackers::ResponsePreset::Legged.params();
+        assert_eq!(
+            (m.linear.delay, m.angular.time_constant, m.angular.gain),
+            (
+                want.linear.delay,
+                want.angular.time_constant,
+                want.angular.gain
+            )
+        );
+        assert!(m.linear.delay > 0.0);
+        // a bad key or value names it
+        let e = NodeConfig::from_toml(
+            &format!("{text}[robot.response]\npreset = \"legged\"\nlinear_delay = -1.0\n"),
+            "n.toml",
+            d,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("linear_delay") && e.contains("-1"), "{e}");
+        let e = NodeConfig::from_toml(&format!("{text}[robot]\nmodel = \"slip\"\n"), "n.toml", d)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("model"), "{e}");
+    }
+
     #[test]
     fn a_tracker_as_a_scenario_gives_it() {
         let d = Path::new(".");
