@@ -72,6 +72,7 @@ pub mod error;
 pub mod gain_check;
 pub mod integrate;
 pub mod linear;
+pub mod mcap_file;
 pub mod mcap_tracker;
 pub mod mcap_writer;
 pub mod metrics;

@@ -20,9 +20,8 @@
 //! ([`fractrack_results::mcap_layout::TRACKER_CARRIED`]), which its reader
 //! ([`fractrack_results::mcap_read`]) follows back: every value is the time series' `f64`.
 
-use std::borrow::Cow;
 use std::collections::BTreeMap;
-use std::io::{Seek, Write};
+use std::io::Write;
 
 use fractrack_results::mcap_layout::{RunKind, stamp_nanoseconds, topic};
 use fractrack_results::signal::{self, Series, Signal};
@@ -36,9 +35,10 @@ use fractrack_ros2msg::tf2_msgs::TfMessage;
 use fractrack_ros2msg::{Message, encode_cdr_into};
 
 use crate::error::SimError;
+use crate::mcap_file::McapFile;
 use crate::mcap_writer::{
-    FRAME_BASE, FRAME_ODOM, METRICS_ATTACHMENT, add_ros2_channel, qos_metadata, run_metadata,
-    write_options,
+    FRAME_BASE, FRAME_ODOM, METRICS_ATTACHMENT, METRICS_MEDIA_TYPE, add_ros2_channel, create,
+    qos_metadata, run_metadata,
 };
 use crate::scenario::TrackerScenario;
 
@@ -84,7 +84,7 @@ const MAX_STAMP_SECONDS: f64 = i32::MAX as f64;
 /// # Errors
 /// A series without one of the tracker columns, a run longer than 2³¹ s, or the output's I/O
 /// error.
-pub fn write_tracker_mcap<W: Write + Seek>(
+pub fn write_tracker_mcap<W: Write>(
     out: W,
     built: &TrackerScenario,
     series: &Series,
@@ -119,7 +119,7 @@ pub fn write_tracker_mcap<W: Write + Seek>(
     let labelled = kind.signal_columns(true);
     let labelled_values: Vec<&[f64]> = labelled.iter().map(column).collect::<Result<_, _>>()?;
 
-    let mut mcap = write_options().create(out)?;
+    let mut mcap = create(out)?;
     mcap.write_metadata(&run_metadata(scenario_toml, built.run.seed))?;
     let (volatile, latched) = (qos_metadata(false), qos_metadata(true));
     let mut channel = |name: &str, type_name: &str, schema: &str, meta: &BTreeMap<_, _>| {
@@ -152,22 +152,14 @@ pub fn write_tracker_mcap<W: Write + Seek>(
     )?;
 
     let mut buf = Vec::with_capacity(1024);
-    let mut put = |mcap: &mut mcap::Writer<W>,
+    let mut put = |mcap: &mut McapFile<W>,
                    channel: u16,
                    sequence: u32,
                    ns: u64,
                    message: &dyn Fn(&mut Vec<u8>) -> Result<(), SimError>|
      -> Result<(), SimError> {
         message(&mut buf)?;
-        mcap.write_to_known_channel(
-            &mcap::records::MessageHeader {
-                channel_id: channel,
-                sequence,
-                log_time: ns,
-                publish_time: ns,
-            },
-            &buf,
-        )?;
+        mcap.write_message(channel, sequence, ns, ns, &buf)?;
         Ok(())
     };
     let plan = Path {
@@ -248,15 +240,14 @@ pub fn write_tracker_mcap<W: Write + Seek>(
         })?;
         last_ns = ns;
     }
-    mcap.attach(&mcap::Attachment {
-        log_time: last_ns,
-        create_time: last_ns,
-        name: METRICS_ATTACHMENT.to_owned(),
-        media_type: "application/json".to_owned(),
-        data: Cow::Borrowed(metrics_json.as_bytes()),
-    })?;
-    mcap.finish()?;
-    Ok(mcap.into_inner())
+    mcap.attach(
+        METRICS_ATTACHMENT,
+        METRICS_MEDIA_TYPE,
+        last_ns,
+        last_ns,
+        metrics_json.as_bytes(),
+    )?;
+    Ok(mcap.finish()?)
 }
 
 /// Writes a tracker run's three files into `dir` (which exists) as `fractrack run` of a

@@ -41,7 +41,7 @@
 //! give back the same `f64`), in `/fractrack/signals`.
 
 use std::collections::BTreeMap;
-use std::io::{Seek, Write};
+use std::io::Write;
 
 use fractrack_control::TrackingPoint;
 use fractrack_control::trajectory::{AnyTrajectory, Trajectory};
@@ -60,6 +60,7 @@ use fractrack_ros2msg::tf2_msgs::TfMessage;
 use fractrack_ros2msg::{CdrTemplate, Message, encode_cdr_into};
 
 use crate::error::SimError;
+use crate::mcap_file::McapFile;
 use crate::observer::Observer;
 use crate::sample::Sample;
 use crate::scenario::BuiltScenario;
@@ -82,6 +83,8 @@ pub const PLAN_SPACING: f64 = 0.05;
 pub const METADATA_NAME: &str = "fractrack";
 /// The name of the attachment holding the run's `metrics.json`.
 pub const METRICS_ATTACHMENT: &str = "metrics.json";
+/// The media type of [`METRICS_ATTACHMENT`].
+pub const METRICS_MEDIA_TYPE: &str = "application/json";
 /// The MCAP profile.
 pub const PROFILE: &str = "ros2";
 /// The zstd level of the chunks: −3, one of zstd's "fast" levels (still zstd, which every
@@ -91,22 +94,16 @@ pub const PROFILE: &str = "ros2";
 /// and labels are long repeats that the fast levels find as well.
 pub const ZSTD_LEVEL: i32 = -3;
 
-/// [`ZSTD_LEVEL`] as the `mcap` crate takes it: its `compression_level` is a `u32` that it
-/// casts to zstd's `i32` (`as i32`), so a negative level goes through as its two's-complement
-/// bits (`-3i32 as u32 as i32 == -3`).
-pub(crate) const MCAP_ZSTD_LEVEL: u32 = ZSTD_LEVEL as u32;
-
-/// The writer's options, the same for every run's file: the `ros2` profile, zstd chunks of
-/// the crate's default size at [`ZSTD_LEVEL`], compressed on the writing thread (the same bytes
-/// whatever the machine; runs go in parallel anyway).
-pub(crate) fn write_options() -> mcap::WriteOptions {
-    mcap::WriteOptions::new()
-        .profile(PROFILE)
-        .library(format!("fractrack {}", env!("CARGO_PKG_VERSION")))
-        .compression(Some(mcap::Compression::Zstd))
-        .compression_level(MCAP_ZSTD_LEVEL)
-        .compression_threads(0)
-        .chunk_size(Some(mcap::WriteOptions::DEFAULT_CHUNK_SIZE))
+/// A run's file on `out` ([`McapFile`]): the `ros2` profile, this library, zstd chunks of
+/// [`CHUNK_SIZE`](crate::mcap_file::CHUNK_SIZE) at [`ZSTD_LEVEL`], compressed on the writing
+/// thread (the same bytes whatever the machine; runs go in parallel anyway).
+pub(crate) fn create<W: Write>(out: W) -> Result<McapFile<W>, mcap::McapError> {
+    McapFile::new(
+        out,
+        PROFILE,
+        &format!("fractrack {}", env!("CARGO_PKG_VERSION")),
+        ZSTD_LEVEL,
+    )
 }
 
 /// The metadata record [`METADATA_NAME`]: the filled-in scenario's TOML text, the version and
@@ -130,8 +127,8 @@ pub(crate) fn qos_metadata(latched: bool) -> BTreeMap<String, String> {
 
 /// Adds the `ros2msg` schema `type_name` (its full definition `schema`) and a `cdr` channel on
 /// `topic` with `meta`, returning the channel's id.
-pub(crate) fn add_ros2_channel<W: Write + Seek>(
-    mcap: &mut mcap::Writer<W>,
+pub(crate) fn add_ros2_channel<W: Write>(
+    mcap: &mut McapFile<W>,
     topic: &str,
     type_name: &str,
     schema: &str,
@@ -348,8 +345,8 @@ fn signals_array(columns: &[Signal], values: &[f64]) -> Float64MultiArray {
 /// Writes a run as MCAP ([module docs](self)): one message per channel per sample it is
 /// handed (decimate with [`ObserverMode::Every`](crate::observer::ObserverMode::Every)).
 /// [`McapWriter::into_inner`] attaches `metrics.json` and writes the summary.
-pub struct McapWriter<W: Write + Seek> {
-    mcap: mcap::Writer<W>,
+pub struct McapWriter<W: Write> {
+    mcap: McapFile<W>,
     channels: Channels,
     /// the run's time-series columns (closed or open loop)
     series: &'static [Signal],
@@ -368,7 +365,7 @@ pub struct McapWriter<W: Write + Seek> {
     measures_truth: bool,
 }
 
-impl<W: Write + Seek> std::fmt::Debug for McapWriter<W> {
+impl<W: Write> std::fmt::Debug for McapWriter<W> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("McapWriter")
             .field("channels", &self.channels)
@@ -377,7 +374,7 @@ impl<W: Write + Seek> std::fmt::Debug for McapWriter<W> {
     }
 }
 
-impl<W: Write + Seek> McapWriter<W> {
+impl<W: Write> McapWriter<W> {
     /// A writer of a run of `built` into `out`: the header, schemas, channels, the metadata
     /// record and `/plan` are written now. `scenario_toml` is the filled-in scenario (the
     /// metadata's `scenario`).
@@ -394,7 +391,7 @@ impl<W: Write + Seek> McapWriter<W> {
                               (a ROS 2 time stamp holds int32 seconds)",
             });
         }
-        let mut mcap = write_options().create(out)?;
+        let mut mcap = create(out)?;
         // first, outside any chunk (a metadata record closes the chunk being written)
         mcap.write_metadata(&run_metadata(
             scenario_toml,
@@ -513,16 +510,15 @@ impl<W: Write + Seek> McapWriter<W> {
     /// chunk, the summary and the footer, and hands back the underlying writer.
     pub fn into_inner(mut self, metrics_json: Option<&str>) -> Result<W, SimError> {
         if let Some(text) = metrics_json {
-            self.mcap.attach(&mcap::Attachment {
-                log_time: self.last_ns,
-                create_time: self.last_ns,
-                name: METRICS_ATTACHMENT.to_owned(),
-                media_type: "application/json".to_owned(),
-                data: std::borrow::Cow::Borrowed(text.as_bytes()),
-            })?;
+            self.mcap.attach(
+                METRICS_ATTACHMENT,
+                METRICS_MEDIA_TYPE,
+                self.last_ns,
+                self.last_ns,
+                text.as_bytes(),
+            )?;
         }
-        self.mcap.finish()?;
-        Ok(self.mcap.into_inner())
+        Ok(self.mcap.finish()?)
     }
 
     /// Fixes the columns of `/fractrack/signals` and its template at the first sample.
@@ -590,26 +586,18 @@ fn plan_path(trajectory: &AnyTrajectory, dt: f64, steps: usize) -> Path {
 }
 
 /// Writes the message of CDR `bytes` on `channel` at `ns`.
-fn put<W: Write + Seek>(
-    mcap: &mut mcap::Writer<W>,
+fn put<W: Write>(
+    mcap: &mut McapFile<W>,
     sequence: u32,
     channel: u16,
     ns: u64,
     bytes: &[u8],
 ) -> Result<(), SimError> {
-    mcap.write_to_known_channel(
-        &mcap::records::MessageHeader {
-            channel_id: channel,
-            sequence,
-            log_time: ns,
-            publish_time: ns,
-        },
-        bytes,
-    )?;
+    mcap.write_message(channel, sequence, ns, ns, bytes)?;
     Ok(())
 }
 
-impl<W: Write + Seek> Observer for McapWriter<W> {
+impl<W: Write> Observer for McapWriter<W> {
     fn observe(&mut self, s: &Sample) -> Result<(), SimError> {
         self.fix_columns(s)?;
         let ns = stamp_nanoseconds(s.t);
