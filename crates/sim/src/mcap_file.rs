@@ -546,3 +546,290 @@ fn schema_body(id: u16, schema: &SchemaContent, buf: &mut Vec<u8>) -> Result<(),
     buf.extend_from_slice(&schema.data);
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mcap::records::Record;
+    use proptest::prelude::*;
+    use std::borrow::Cow;
+
+    /// What a file is made of, written the same way through both writers.
+    #[derive(Debug, Clone)]
+    struct Plan {
+        /// (channel index into the plan's three channels, log time ns, data)
+        messages: Vec<(usize, u64, Vec<u8>)>,
+        metadata_first: bool,
+        attachment: Option<Vec<u8>>,
+    }
+
+    const LEVEL: i32 = -3;
+
+    fn meta(name: &str) -> Metadata {
+        Metadata {
+            name: name.to_owned(),
+            metadata: BTreeMap::from([("k".to_owned(), "v".to_owned())]),
+        }
+    }
+
+    fn channel_meta() -> BTreeMap<String, String> {
+        BTreeMap::from([("offered_qos_profiles".to_owned(), "- depth: 1".to_owned())])
+    }
+
+    /// Two schemas (one added twice), three channels.
+    const SCHEMAS: [(&str, &[u8]); 3] = [("a/msg/A", b"float64 x"), ("b/msg/B", b"int32 y"), ("a/msg/A", b"float64 x")];
+
+    fn ours(plan: &Plan) -> Vec<u8> {
+        let mut f = McapFile::new(Vec::new(), "ros2", "lib", LEVEL).unwrap();
+        if plan.metadata_first {
+            f.write_metadata(&meta("first")).unwrap();
+        }
+        let s: Vec<u16> = SCHEMAS
+            .iter()
+            .map(|(n, d)| f.add_schema(n, "ros2msg", d).unwrap())
+            .collect();
+        let c: Vec<u16> = ["/a", "/b", "/c"]
+            .iter()
+            .zip(&s)
+            .map(|(t, &s)| f.add_channel(s, t, "cdr", &channel_meta()).unwrap())
+            .collect();
+        for (i, (ch, t, data)) in plan.messages.iter().enumerate() {
+            f.write_message(c[*ch], i as u32, *t, t + 1, data).unwrap();
+        }
+        f.write_metadata(&meta("last")).unwrap();
+        if let Some(a) = &plan.attachment {
+            f.attach("a.json", "application/json", 5, 6, a).unwrap();
+        }
+        f.finish().unwrap()
+    }
+
+    /// The same through the `mcap` crate's writer, on one thread at the same level.
+    fn crates(plan: &Plan) -> Vec<u8> {
+        let mut w = mcap::WriteOptions::new()
+            .profile("ros2")
+            .library("lib")
+            .compression(Some(mcap::Compression::Zstd))
+            .compression_level(LEVEL as u32)
+            .compression_threads(0)
+            .chunk_size(Some(CHUNK_SIZE as u64))
+            .create(Cursor::new(Vec::new()))
+            .unwrap();
+        if plan.metadata_first {
+            w.write_metadata(&meta("first")).unwrap();
+        }
+        let s: Vec<u16> = SCHEMAS
+            .iter()
+            .map(|(n, d)| w.add_schema(n, "ros2msg", d).unwrap())
+            .collect();
+        let c: Vec<u16> = ["/a", "/b", "/c"]
+            .iter()
+            .zip(&s)
+            .map(|(t, &s)| w.add_channel(s, t, "cdr", &channel_meta()).unwrap())
+            .collect();
+        for (i, (ch, t, data)) in plan.messages.iter().enumerate() {
+            w.write_to_known_channel(
+                &mcap::records::MessageHeader {
+                    channel_id: c[*ch],
+                    sequence: i as u32,
+                    log_time: *t,
+                    publish_time: t + 1,
+                },
+                data,
+            )
+            .unwrap();
+        }
+        w.write_metadata(&meta("last")).unwrap();
+        if let Some(a) = &plan.attachment {
+            w.attach(&mcap::Attachment {
+                log_time: 5,
+                create_time: 6,
+                name: "a.json".to_owned(),
+                media_type: "application/json".to_owned(),
+                data: Cow::Borrowed(a),
+            })
+            .unwrap();
+        }
+        w.finish().unwrap();
+        w.into_inner().into_inner()
+    }
+
+    /// The records of the data section before the DataEnd, each chunk's compressed frame
+    /// replaced by its decompressed records and its compressed size by 0 (what differs between
+    /// two zstd encoders of the same bytes).
+    fn data_records(bytes: &[u8]) -> Vec<(String, Vec<u8>)> {
+        let mut out = Vec::new();
+        for r in mcap::read::LinearReader::new(bytes).unwrap() {
+            match r.unwrap() {
+                Record::Chunk { mut header, data } => {
+                    let plain = zstd::decode_all(&*data).unwrap();
+                    assert_eq!(plain.len() as u64, header.uncompressed_size);
+                    assert_eq!(crc32fast::hash(&plain), header.uncompressed_crc);
+                    header.compressed_size = 0;
+                    out.push((format!("{header:?}"), plain));
+                }
+                // the summary follows, its offsets shifted by the compressed sizes: summary()
+                Record::DataEnd(_) => break,
+                other => out.push((format!("{other:?}"), Vec::new())),
+            }
+        }
+        out
+    }
+
+    /// The summary with the offsets that depend on the compressed sizes taken out: each chunk
+    /// index's message index offsets relative to the chunk's end.
+    fn summary(bytes: &[u8]) -> String {
+        let s = mcap::Summary::read(bytes).unwrap().expect("a summary");
+        let chunks: Vec<_> = s
+            .chunk_indexes
+            .iter()
+            .map(|c| {
+                let end = c.chunk_start_offset + c.chunk_length;
+                let rel: Vec<_> = c
+                    .message_index_offsets
+                    .iter()
+                    .map(|(ch, o)| (*ch, o - end))
+                    .collect();
+                (
+                    c.message_start_time,
+                    c.message_end_time,
+                    rel,
+                    c.message_index_length,
+                    c.compression.clone(),
+                    c.uncompressed_size,
+                )
+            })
+            .collect();
+        let mut schemas: Vec<_> = s.schemas.values().map(|x| format!("{x:?}")).collect();
+        schemas.sort();
+        let mut channels: Vec<_> = s.channels.iter().map(|(id, x)| format!("{id} {x:?}")).collect();
+        channels.sort();
+        let names = |v: Vec<String>| v.join(",");
+        format!(
+            "{:?}\n{}\n{}\n{chunks:?}\n{:?}\n{:?}",
+            s.stats,
+            names(schemas),
+            names(channels),
+            s.attachment_indexes
+                .iter()
+                .map(|a| (a.length, a.data_size, &a.name, &a.media_type))
+                .collect::<Vec<_>>(),
+            s.metadata_indexes
+                .iter()
+                .map(|m| (m.length, &m.name))
+                .collect::<Vec<_>>(),
+        )
+    }
+
+    /// The CRCs the crate's reader does not check: the data section's (in DataEnd) and the
+    /// summary section's (in the footer); the chunks' and the attachments' through the reader.
+    fn check_crcs(bytes: &[u8]) {
+        let footer = mcap::read::footer(bytes).unwrap();
+        let summary_start = usize::try_from(footer.summary_start).unwrap();
+        // DataEnd: opcode, length 4, the CRC: the 13 bytes before the summary
+        let data_end = summary_start - 13;
+        assert_eq!(bytes[data_end], op::DATA_END);
+        let saved = u32::from_le_bytes(bytes[summary_start - 4..summary_start].try_into().unwrap());
+        assert_eq!(saved, crc32fast::hash(&bytes[..data_end]), "data section CRC");
+        // the footer's CRC is the 4 bytes before the closing magic
+        let crc_at = bytes.len() - 8 - 4;
+        let saved = u32::from_le_bytes(bytes[crc_at..crc_at + 4].try_into().unwrap());
+        assert_eq!(saved, footer.summary_crc);
+        assert_eq!(saved, crc32fast::hash(&bytes[summary_start..crc_at]), "summary CRC");
+        let strict = mcap::read::Options::ValidateChunkCrcs.into();
+        for m in mcap::MessageStream::new_with_options(bytes, strict).unwrap() {
+            m.unwrap();
+        }
+        let s = mcap::Summary::read(bytes).unwrap().unwrap();
+        for a in &s.attachment_indexes {
+            mcap::read::attachment(bytes, a).unwrap();
+        }
+        for m in &s.metadata_indexes {
+            mcap::read::metadata(bytes, m).unwrap();
+        }
+    }
+
+    fn check(plan: &Plan) {
+        let (a, b) = (ours(plan), crates(plan));
+        check_crcs(&a);
+        check_crcs(&b);
+        // (not assert_eq!: a difference would print megabytes)
+        let (ra, rb) = (data_records(&a), data_records(&b));
+        assert_eq!(ra.len(), rb.len());
+        for (x, y) in ra.iter().zip(&rb) {
+            assert_eq!(x.0, y.0);
+            assert!(x.1 == y.1, "the records of {} differ", x.0);
+        }
+        assert_eq!(summary(&a), summary(&b));
+        // the messages through the index, as a reader that seeks finds them
+        let s = mcap::Summary::read(&a).unwrap().unwrap();
+        let mut seen = 0;
+        for c in s.chunk_indexes.iter().filter(|c| !c.message_index_offsets.is_empty()) {
+            for (_, entries) in s.read_message_indexes(&a, c).unwrap() {
+                for e in entries {
+                    let m = s.seek_message(&a, c, &e).unwrap();
+                    let (_, t, data) = &plan.messages[m.sequence as usize];
+                    assert_eq!((m.log_time, &*m.data), (*t, data.as_slice()));
+                    seen += 1;
+                }
+            }
+        }
+        assert_eq!(seen, plan.messages.len());
+        assert_eq!(ours(plan), a, "the same input, the same bytes");
+    }
+
+    /// Several chunks of messages alike enough to compress, metadata before and after, an
+    /// attachment: record for record what the `mcap` crate writes, but for the compressed bytes.
+    #[test]
+    fn a_file_is_the_crates_record_for_record() {
+        let messages = (0..3000u64)
+            .map(|i| {
+                let data: Vec<u8> = (0..(i % 7) * 300).map(|j| (j % 13) as u8).collect();
+                ((i % 3) as usize, i / 2 * 1_000_000, data)
+            })
+            .collect();
+        let plan = Plan {
+            messages,
+            metadata_first: true,
+            attachment: Some(b"{\"a\": 1}".to_vec()),
+        };
+        check(&plan);
+        let chunks = mcap::Summary::read(&ours(&plan)).unwrap().unwrap().chunk_indexes.len();
+        assert!(chunks >= 3, "{chunks} chunks");
+    }
+
+    #[test]
+    fn an_empty_file_has_its_schemas_and_channels_in_one_chunk() {
+        check(&Plan {
+            messages: Vec::new(),
+            metadata_first: false,
+            attachment: None,
+        });
+    }
+
+    #[test]
+    fn an_unknown_channel_or_schema_is_refused_by_id() {
+        let mut f = McapFile::new(Vec::new(), "ros2", "lib", LEVEL).unwrap();
+        let e = f.write_message(1, 7, 0, 0, b"").unwrap_err();
+        assert!(matches!(e, McapError::UnknownChannel(7, 1)), "{e}");
+        let e = f.add_channel(2, "/x", "cdr", &BTreeMap::new()).unwrap_err();
+        assert!(matches!(e, McapError::UnknownSchema(ref t, 2) if t == "/x"), "{e}");
+        assert_eq!(f.add_channel(0, "/x", "cdr", &BTreeMap::new()).unwrap(), 1);
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(16))]
+        /// Any messages (sizes, channels, times out of order): the crate's records, the CRCs
+        /// right, each message found through the index.
+        #[test]
+        fn any_messages_are_the_crates(
+            messages in prop::collection::vec(
+                (0usize..3, 0u64..1 << 40, prop::collection::vec(any::<u8>(), 0..3000)),
+                0..400,
+            ),
+            metadata_first in any::<bool>(),
+            attachment in prop::option::of(prop::collection::vec(any::<u8>(), 0..100)),
+        ) {
+            check(&Plan { messages, metadata_first, attachment });
+        }
+    }
+}

@@ -743,12 +743,6 @@ mod tests {
         }
     }
 
-    impl Seek for Tracked {
-        fn seek(&mut self, pos: std::io::SeekFrom) -> std::io::Result<u64> {
-            self.file.seek(pos)
-        }
-    }
-
     /// The writer streams: while the run goes, the file already holds all but the chunk
     /// being filled (at most 1 MiB of messages before compression); the summary and the
     /// last chunk are what `into_inner` adds.
@@ -768,12 +762,12 @@ mod tests {
         let mut w = McapWriter::new(out, &built, "").unwrap();
         let mut grew_at = Vec::new();
         {
-            struct Watch<'a, W: Write + Seek>(
+            struct Watch<'a, W: Write>(
                 &'a mut McapWriter<W>,
                 &'a Cell<usize>,
                 &'a mut Vec<usize>,
             );
-            impl<W: Write + Seek> Observer for Watch<'_, W> {
+            impl<W: Write> Observer for Watch<'_, W> {
                 fn observe(&mut self, s: &Sample) -> Result<(), SimError> {
                     let before = self.1.get();
                     self.0.observe(s)?;
