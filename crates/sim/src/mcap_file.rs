@@ -42,8 +42,8 @@ use std::io::{Cursor, Write};
 use binrw::BinWrite;
 use mcap::McapError;
 use mcap::records::{
-    AttachmentHeader, AttachmentIndex, Channel, ChunkHeader, ChunkIndex, DataEnd, Header,
-    Metadata, MetadataIndex, SchemaHeader, Statistics, SummaryOffset, op,
+    AttachmentHeader, AttachmentIndex, Channel, ChunkHeader, ChunkIndex, DataEnd, Header, Metadata,
+    MetadataIndex, SchemaHeader, Statistics, SummaryOffset, op,
 };
 
 /// The uncompressed size past which a chunk is closed, bytes (the `mcap` crate's default,
@@ -202,7 +202,12 @@ impl<W: Write> McapFile<W> {
     ///
     /// # Errors
     /// More than 65 535 schemas, or a name or definition too long for MCAP's length fields.
-    pub fn add_schema(&mut self, name: &str, encoding: &str, data: &[u8]) -> Result<u16, McapError> {
+    pub fn add_schema(
+        &mut self,
+        name: &str,
+        encoding: &str,
+        data: &[u8],
+    ) -> Result<u16, McapError> {
         if let Some(i) = self
             .schemas
             .iter()
@@ -274,7 +279,11 @@ impl<W: Write> McapFile<W> {
         }
         let chunk = &mut self.chunk;
         let offset = chunk.records.len() as u64;
-        chunk.index.entry(channel).or_default().push((log_time, offset));
+        chunk
+            .index
+            .entry(channel)
+            .or_default()
+            .push((log_time, offset));
         chunk.bounds = widen(chunk.bounds, log_time);
         let records = &mut chunk.records;
         records.push(op::MESSAGE);
@@ -577,7 +586,11 @@ mod tests {
     }
 
     /// Two schemas (one added twice), three channels.
-    const SCHEMAS: [(&str, &[u8]); 3] = [("a/msg/A", b"float64 x"), ("b/msg/B", b"int32 y"), ("a/msg/A", b"float64 x")];
+    const SCHEMAS: [(&str, &[u8]); 3] = [
+        ("a/msg/A", b"float64 x"),
+        ("b/msg/B", b"int32 y"),
+        ("a/msg/A", b"float64 x"),
+    ];
 
     fn ours(plan: &Plan) -> Vec<u8> {
         let mut f = McapFile::new(Vec::new(), "ros2", "lib", LEVEL).unwrap();
@@ -701,7 +714,11 @@ mod tests {
             .collect();
         let mut schemas: Vec<_> = s.schemas.values().map(|x| format!("{x:?}")).collect();
         schemas.sort();
-        let mut channels: Vec<_> = s.channels.iter().map(|(id, x)| format!("{id} {x:?}")).collect();
+        let mut channels: Vec<_> = s
+            .channels
+            .iter()
+            .map(|(id, x)| format!("{id} {x:?}"))
+            .collect();
         channels.sort();
         let names = |v: Vec<String>| v.join(",");
         format!(
@@ -729,12 +746,20 @@ mod tests {
         let data_end = summary_start - 13;
         assert_eq!(bytes[data_end], op::DATA_END);
         let saved = u32::from_le_bytes(bytes[summary_start - 4..summary_start].try_into().unwrap());
-        assert_eq!(saved, crc32fast::hash(&bytes[..data_end]), "data section CRC");
+        assert_eq!(
+            saved,
+            crc32fast::hash(&bytes[..data_end]),
+            "data section CRC"
+        );
         // the footer's CRC is the 4 bytes before the closing magic
         let crc_at = bytes.len() - 8 - 4;
         let saved = u32::from_le_bytes(bytes[crc_at..crc_at + 4].try_into().unwrap());
         assert_eq!(saved, footer.summary_crc);
-        assert_eq!(saved, crc32fast::hash(&bytes[summary_start..crc_at]), "summary CRC");
+        assert_eq!(
+            saved,
+            crc32fast::hash(&bytes[summary_start..crc_at]),
+            "summary CRC"
+        );
         let strict = mcap::read::Options::ValidateChunkCrcs.into();
         for m in mcap::MessageStream::new_with_options(bytes, strict).unwrap() {
             m.unwrap();
@@ -763,7 +788,11 @@ mod tests {
         // the messages through the index, as a reader that seeks finds them
         let s = mcap::Summary::read(&a).unwrap().unwrap();
         let mut seen = 0;
-        for c in s.chunk_indexes.iter().filter(|c| !c.message_index_offsets.is_empty()) {
+        for c in s
+            .chunk_indexes
+            .iter()
+            .filter(|c| !c.message_index_offsets.is_empty())
+        {
             for (_, entries) in s.read_message_indexes(&a, c).unwrap() {
                 for e in entries {
                     let m = s.seek_message(&a, c, &e).unwrap();
@@ -793,7 +822,11 @@ mod tests {
             attachment: Some(b"{\"a\": 1}".to_vec()),
         };
         check(&plan);
-        let chunks = mcap::Summary::read(&ours(&plan)).unwrap().unwrap().chunk_indexes.len();
+        let chunks = mcap::Summary::read(&ours(&plan))
+            .unwrap()
+            .unwrap()
+            .chunk_indexes
+            .len();
         assert!(chunks >= 3, "{chunks} chunks");
     }
 
@@ -812,7 +845,10 @@ mod tests {
         let e = f.write_message(1, 7, 0, 0, b"").unwrap_err();
         assert!(matches!(e, McapError::UnknownChannel(7, 1)), "{e}");
         let e = f.add_channel(2, "/x", "cdr", &BTreeMap::new()).unwrap_err();
-        assert!(matches!(e, McapError::UnknownSchema(ref t, 2) if t == "/x"), "{e}");
+        assert!(
+            matches!(e, McapError::UnknownSchema(ref t, 2) if t == "/x"),
+            "{e}"
+        );
         assert_eq!(f.add_channel(0, "/x", "cdr", &BTreeMap::new()).unwrap(), 1);
     }
 

@@ -762,11 +762,7 @@ mod tests {
         let mut w = McapWriter::new(out, &built, "").unwrap();
         let mut grew_at = Vec::new();
         {
-            struct Watch<'a, W: Write>(
-                &'a mut McapWriter<W>,
-                &'a Cell<usize>,
-                &'a mut Vec<usize>,
-            );
+            struct Watch<'a, W: Write>(&'a mut McapWriter<W>, &'a Cell<usize>, &'a mut Vec<usize>);
             impl<W: Write> Observer for Watch<'_, W> {
                 fn observe(&mut self, s: &Sample) -> Result<(), SimError> {
                     let before = self.1.get();
