@@ -51,11 +51,13 @@ now() { date +%s.%N; }
 lockstep() {
   rm -rf "$2"
   "$1" node "$node" 2> "$work/node.err" & np=$!
-  t2=$(now); "$1" sim-node "$sc" --out "$2" --lockstep --no-figures > /dev/null 2>&1; t3=$(now)
+  t2=$(now); "$1" sim-node "$sc" --out "$2" --lockstep --no-figures > /dev/null 2> "$work/sim.err"; t3=$(now)
   kill -INT $np; wait $np
   diff -r "$work/a" "$2" > /dev/null && same=identical || same=DIFFERENT
   lat=$(grep -o "median [0-9.]* µs (10–90 %: [0-9.–]* µs)" "$work/node.err" || echo "n/a")
-  echo "$(awk "BEGIN{print $t3-$t2}") s ($same); node latency $lat"
+  # the sim-node split (binaries that print it): start-up, then the other periods
+  split=$(grep -o "first command [0-9.]* s after.*periods in [0-9.]* s" "$work/sim.err" | sed -E "s/first command ([0-9.]*) s after.*periods in ([0-9.]*) s/start-up \1 s, periods \2 s/" || true)
+  echo "$(awk "BEGIN{print $t3-$t2}") s ($same); node latency $lat${split:+; $split}"
 }
 for i in $(seq 1 "$repeats"); do
   rm -rf "$work/a"
@@ -84,6 +86,8 @@ show("ratio lockstep / in-process", [y / x for x, y in zip(a, b)], "×", ".1f")
 periods = int(sys.argv[2]) if sys.argv[2:] and sys.argv[2] else None
 if periods:
     show("lockstep per control period", [y / periods * 1e6 for y in b], "µs", ".0f")
+show("lockstep start-up (participant → first command)", col(r"lockstep [0-9.]+ s \([a-zA-Z]+\);[^;]*; start-up ([0-9.]+) s"), "s")
+show("lockstep periods after the first", col(r"lockstep [0-9.]+ s \([a-zA-Z]+\);[^;]*; start-up [0-9.]+ s, periods ([0-9.]+) s"), "s")
 show("node latency median of medians", col(r"lockstep [0-9.]+ s \([a-zA-Z]+\); node latency median ([0-9.]+) µs"), "µs", ".1f")
 c = col(r"before: lockstep ([0-9.]+)")
 if c:

@@ -19,6 +19,8 @@ use fractrack_ros2::transport::{Network, Profile, RawMessage, Transport, take_al
 use fractrack_ros2msg::geometry_msgs::TwistStamped;
 use fractrack_ros2msg::nav_msgs::{Odometry, Path as PathMsg};
 use fractrack_ros2msg::rosgraph_msgs::Clock;
+use fractrack_ros2msg::sensor_msgs::JointState;
+use fractrack_ros2msg::tf2_msgs::TfMessage;
 use fractrack_ros2msg::{Message, decode_cdr, encode_cdr};
 
 const NETNS: &str = "ip link set lo up && ip link set lo multicast on && \
@@ -430,11 +432,19 @@ fn malformed_stale_vanished(dir: &Path) -> Result<(), String> {
 
 /// A lockstep robot whose controller is killed keeps running and waiting (its `/clock`
 /// stands still); a controller started again lets it finish, and it writes its directory.
+/// A subscriber of `/tf` and `/joint_states` (which the robot writes only while one is
+/// discovered) gets them, stamped with the run's time.
 fn killed_controller(dir: &Path) -> Result<(), String> {
     let (sc, node_cfg) = write_inputs(dir)?;
     let t = Transport::new(0, Network::Loopback).map_err(|e| e.to_string())?;
     let mut clock = t
         .reader("/clock", Clock::TYPE_NAME, Profile::Clock)
+        .map_err(|e| e.to_string())?;
+    let mut tf = t
+        .reader("/tf", TfMessage::TYPE_NAME, Profile::Default)
+        .map_err(|e| e.to_string())?;
+    let mut joints = t
+        .reader("/joint_states", JointState::TYPE_NAME, Profile::Default)
         .map_err(|e| e.to_string())?;
     let mut inbox = Vec::new();
     let mut latest = |inbox: &mut Vec<RawMessage>, last: &mut i64| {
@@ -491,6 +501,31 @@ fn killed_controller(dir: &Path) -> Result<(), String> {
         return Err(format!(
             "sim-node after a restarted controller: {status}: {err}"
         ));
+    }
+    // the last samples of the 0.5 s run (the readers keep the last 10)
+    let mut got = Vec::new();
+    take_all(&mut tf, "/tf", &mut got).map_err(|e| e.to_string())?;
+    let tf_last = got
+        .iter()
+        .filter_map(|m| decode_cdr::<TfMessage>(&m.0).ok())
+        .filter_map(|m| m.transforms.first().map(|t| t.header.stamp.nanoseconds()))
+        .max();
+    got.clear();
+    take_all(&mut joints, "/joint_states", &mut got).map_err(|e| e.to_string())?;
+    let joints_last = got
+        .iter()
+        .filter_map(|m| decode_cdr::<JointState>(&m.0).ok())
+        .map(|m| m.header.stamp.nanoseconds())
+        .max();
+    for (topic, last) in [("/tf", tf_last), ("/joint_states", joints_last)] {
+        match last {
+            Some(ns) if ns > 50_000_000 && ns <= 500_000_000 => {}
+            _ => {
+                return Err(format!(
+                    "{topic}: a subscriber got no sample of the run's end (latest stamp {last:?} ns)"
+                ));
+            }
+        }
     }
     Ok(())
 }

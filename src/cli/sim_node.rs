@@ -59,6 +59,17 @@ pub fn execute(args: SimNodeArgs) -> anyhow::Result<()> {
             "sim-node: {} of {} periods commanded by /cmd_vel",
             policy.commanded, periods
         ));
+        if let Some(t) = policy.timing() {
+            notes(&format!(
+                "sim-node: the first command {:.3} s after the participant was created \
+                 (discovery, matching, the first round trip); the other {} periods in {:.3} s \
+                 ({:.1} µs each)",
+                t.start_up.as_secs_f64(),
+                t.periods.saturating_sub(1),
+                t.rest.as_secs_f64(),
+                t.rest.as_secs_f64() * 1e6 / t.periods.saturating_sub(1).max(1) as f64
+            ));
+        }
         Ok(written)
     })
 }

@@ -6,15 +6,16 @@
 //! measured pose and body twist of P0, frame `odom` → `base_link`) and the exact values of
 //! [`crate::side_channel`], takes the kinematic command `(v_ref, ω_ref)` from `/cmd_vel`, and
 //! runs the scenario's inner loop on it; [`Broadcaster`] publishes `/tf` and `/joint_states`
-//! of each sample. `/plan` (the scenario's trajectory, [`crate::plan::path_of`]) is published
+//! of each sample (while a reader of them is discovered). `/plan` (the scenario's trajectory, [`crate::plan::path_of`]) is published
 //! once, transient local.
 //!
 //! - Lockstep: the plant advances one period only once the command stamped `t_k` has
 //!   arrived; the run is then the in-process run's number for number (the node computes
 //!   the law and the limits on the exact values, the policy the same inner loop on the same
-//!   references). While it waits it sends the period's messages again after
-//!   [`RESEND_FIRST`], then at doubling intervals up to every [`RESEND_EVERY`] (a
-//!   controller that starts later, or a message lost before discovery)
+//!   references). While it waits it sends the period's messages again: every
+//!   [`RESEND_FIRST`] until the run's first command has arrived (the controller's readers are
+//!   being matched), later after [`RESEND_FIRST`] and at doubling intervals up to every
+//!   [`RESEND_EVERY`] (a controller that is restarted, or a message lost)
 //!   and says every [`crate::health::REPORT_EVERY`] that it waits.
 //! - Real time: the period `t_k` starts at `t_k` of the wall clock after the start; the
 //!   policy uses the latest command, or zero when there is none or it is older than
@@ -74,11 +75,17 @@ use crate::transport::{self, Network, Profile, RawMessage, Transport, Writer};
 pub const RESEND_EVERY: Duration = Duration::from_millis(100);
 
 /// The first wait before a lockstep robot sends a period's messages again; each later wait
-/// is twice the one before, up to [`RESEND_EVERY`]. The first `/odom` of a run usually goes
-/// out before the controller's reader is matched and is lost: resent after 10, 30, 70 ms …
-/// instead of after 100 ms, the run starts sooner, while a period whose answer is only late
-/// (a loaded machine: a period rarely takes more than a few ms) is seldom sent twice.
+/// is twice the one before, up to [`RESEND_EVERY`]. Until the run's first command has
+/// arrived the wait stays at this: the first `/odom` of a run usually goes out before the
+/// controller's readers are matched and is lost, and the run starts within 10 ms of their
+/// matching instead of at the next doubled wait. After that a period whose answer is only
+/// late (a loaded machine: a period rarely takes more than a few ms) is seldom sent twice.
 pub const RESEND_FIRST: Duration = Duration::from_millis(10);
+
+/// How often, at most, the robot looks again whether anyone subscribes `/tf` and
+/// `/joint_states` ([`Broadcaster`]): a reader that appears gets them within this much
+/// wall time of its discovery.
+pub const LISTENERS_REFRESH: Duration = Duration::from_millis(50);
 
 /// The wheels' joint names.
 pub const JOINTS: [&str; 2] = ["left_wheel_joint", "right_wheel_joint"];
@@ -175,7 +182,9 @@ pub struct SimOptions<'a> {
 
 /// The robot node's writers.
 pub struct SimIo {
-    _transport: Transport,
+    /// when the participant was asked for (the start of [`SimIo::new`])
+    created: Instant,
+    transport: Transport,
     clock: Writer,
     odom: Writer,
     exact: Writer,
@@ -188,9 +197,11 @@ pub struct SimIo {
 impl SimIo {
     /// The participant and its writers, with the reader of `/cmd_vel` (for the policy).
     pub fn new(domain: u16, network: Network) -> Result<(Self, transport::Reader), Ros2Error> {
+        let created = Instant::now();
         let t = Transport::new(domain, network)?;
         let cmd = t.reader("/cmd_vel", TwistStamped::TYPE_NAME, Profile::Default)?;
         let io = Self {
+            created,
             clock: t.writer("/clock", Clock::TYPE_NAME, Profile::Clock)?,
             odom: t.writer("/odom", Odometry::TYPE_NAME, Profile::Default)?,
             exact: t.writer(
@@ -206,7 +217,7 @@ impl SimIo {
                 Float64MultiArray::TYPE_NAME,
                 Profile::Latched,
             )?,
-            _transport: t,
+            transport: t,
         };
         Ok((io, cmd))
     }
@@ -226,6 +237,18 @@ fn header(ns: i64, frame: &str) -> Header {
         stamp: time_of(ns),
         frame_id: frame.to_owned(),
     }
+}
+
+/// Where a lockstep run's wall time went ([`RemotePolicy::timing`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LockstepTiming {
+    /// from the participant's creation to the first command (discovery, matching, the first
+    /// round trip)
+    pub start_up: Duration,
+    /// the periods commanded
+    pub periods: u64,
+    /// from the first command to the last (`periods − 1` round trips with the plant's steps)
+    pub rest: Duration,
 }
 
 /// The executor's controller in the robot node: publishes the period's measurement, takes the
@@ -248,6 +271,8 @@ pub struct RemotePolicy<'a> {
     pub commanded: u64,
     /// control steps taken (a tracker's period is every `every` of them)
     k: usize,
+    /// when the first and the latest command of a lockstep run arrived
+    answered: Option<(Instant, Instant)>,
     /// a tracker's command, held over its period
     held: Twist,
 }
@@ -319,6 +344,7 @@ impl<'a> RemotePolicy<'a> {
             },
             commanded: 0,
             k: 0,
+            answered: None,
             held: Twist::default(),
         })
     }
@@ -394,8 +420,20 @@ impl<'a> RemotePolicy<'a> {
         let _ = self.poll.poll(&mut self.events, Some(d));
     }
 
+    /// Where the wall time of a lockstep run went: from the participant's creation to the
+    /// first command, and from the first command to the last (`None` before the first).
+    pub fn timing(&self) -> Option<LockstepTiming> {
+        self.answered.map(|(first, last)| LockstepTiming {
+            start_up: first.duration_since(self.io.created),
+            periods: self.commanded,
+            rest: last.duration_since(first),
+        })
+    }
+
     /// Lockstep: the command stamped `ns`, waiting for it (sending the period's messages again
-    /// meanwhile); zero once the stop flag is set.
+    /// meanwhile: every [`RESEND_FIRST`] until the run's first command has arrived, as the
+    /// controller's readers are matched; after that at doubling intervals); zero once the stop
+    /// flag is set.
     fn command_for(&mut self, ns: i64, measured: &Measurement, exact: &Exact) -> Twist {
         let t0 = Instant::now();
         let mut resend_after = RESEND_FIRST;
@@ -405,6 +443,8 @@ impl<'a> RemotePolicy<'a> {
             self.take();
             if let Some(&(_, twist)) = self.received.iter().rev().find(|(s, _)| *s == ns) {
                 self.commanded += 1;
+                let now = Instant::now();
+                self.answered = Some(self.answered.map_or((now, now), |(f, _)| (f, now)));
                 return twist;
             }
             if self.options.stop.load(Ordering::SeqCst) {
@@ -413,7 +453,9 @@ impl<'a> RemotePolicy<'a> {
             let now = Instant::now();
             if now.duration_since(resent) >= resend_after {
                 resent = now;
-                resend_after = (resend_after * 2).min(RESEND_EVERY);
+                if self.answered.is_some() {
+                    resend_after = (resend_after * 2).min(RESEND_EVERY);
+                }
                 self.publish(ns, measured, exact);
             }
             if now.duration_since(said) >= REPORT_EVERY {
@@ -531,13 +573,24 @@ impl ControlPolicy for RemotePolicy<'_> {
 }
 
 /// Publishes `/tf` (`odom` → `base_link`, the measured pose) and `/joint_states` (the wheels'
-/// spin angles, speeds and commanded torques) of every sample it is handed.
+/// spin angles, speeds and commanded torques) of every sample it is handed, while someone
+/// subscribes them.
+///
+/// Both topics are volatile: a reader gets the samples written after it is matched, none
+/// before. So a sample written while discovery knows no reader of the topic reaches no one,
+/// and the broadcaster does not write it: it looks whether a remote reader exists at most
+/// every [`LISTENERS_REFRESH`] of wall time (discovery records a reader before the writer is
+/// matched with it). In a lockstep run with only the controller node, which reads neither, the
+/// robot then writes three messages a period instead of two more for every plant step (at a
+/// tracker's 20 Hz over a 1 ms plant: 100 more), each a wake-up of the DDS event loop.
 pub struct Broadcaster<'a> {
     io: &'a SimIo,
     notes: Notes<'a>,
     buf: Vec<u8>,
     joints: JointState,
     tf: TfMessage,
+    /// whether `/tf` and `/joint_states` have a reader, as of the instant
+    listeners: Option<(Instant, bool, bool)>,
 }
 
 impl<'a> Broadcaster<'a> {
@@ -561,6 +614,22 @@ impl<'a> Broadcaster<'a> {
                     transform: Transform::default(),
                 }],
             },
+            listeners: None,
+        }
+    }
+
+    /// Whether `/tf` and `/joint_states` have a reader now (looked up again after
+    /// [`LISTENERS_REFRESH`]).
+    fn listened(&mut self) -> (bool, bool) {
+        let now = Instant::now();
+        match self.listeners {
+            Some((at, tf, joints)) if now.duration_since(at) < LISTENERS_REFRESH => (tf, joints),
+            _ => {
+                let t = &self.io.transport;
+                let (tf, joints) = (t.has_remote_reader("/tf"), t.has_remote_reader("/joint_states"));
+                self.listeners = Some((now, tf, joints));
+                (tf, joints)
+            }
         }
     }
 }
@@ -569,10 +638,35 @@ impl Observer for Broadcaster<'_> {
     /// The spin angle is the plant's own (unwrapped, 0 at `t = 0`), as the MCAP writer's
     /// `/joint_states` has it; the message's arrays are overwritten in place.
     fn observe(&mut self, sample: &Sample) -> Result<(), SimError> {
+        let (tf, joints) = self.listened();
+        let ns = stamp_ns(sample.t);
+        if joints {
+            self.joint_states(sample, ns);
+        }
+        if tf {
+            let p = sample.measured.pose;
+            for tr in &mut self.tf.transforms {
+                tr.header.stamp = time_of(ns);
+                tr.transform = Transform {
+                    translation: Vector3 {
+                        x: p.x,
+                        y: p.y,
+                        z: 0.0,
+                    },
+                    rotation: Quaternion::from_yaw(p.phi),
+                };
+            }
+            send(&self.io.tf, "/tf", &self.tf, &mut self.buf, self.notes);
+        }
+        Ok(())
+    }
+}
+
+impl Broadcaster<'_> {
+    fn joint_states(&mut self, sample: &Sample, ns: i64) {
         // left, right (JOINTS); the plant's arrays are (right, left)
         let [ar, al] = sample.outputs.wheel_angles;
         let [wr, wl] = sample.outputs.wheel_speeds;
-        let ns = stamp_ns(sample.t);
         self.joints.header.stamp = time_of(ns);
         self.joints.position.clear();
         self.joints.position.extend([al, ar]);
@@ -589,19 +683,5 @@ impl Observer for Broadcaster<'_> {
             &mut self.buf,
             self.notes,
         );
-        let p = sample.measured.pose;
-        for tr in &mut self.tf.transforms {
-            tr.header.stamp = time_of(ns);
-            tr.transform = Transform {
-                translation: Vector3 {
-                    x: p.x,
-                    y: p.y,
-                    z: 0.0,
-                },
-                rotation: Quaternion::from_yaw(p.phi),
-            };
-        }
-        send(&self.io.tf, "/tf", &self.tf, &mut self.buf, self.notes);
-        Ok(())
     }
 }

@@ -278,6 +278,19 @@ impl Transport {
             .map_err(|e| dds(&format!("a writer of {ros_topic}"), e))
     }
 
+    /// Whether discovery knows a reader of `ros_topic` in another participant (any process
+    /// on the domain). Discovery records a remote reader before the writers are matched with
+    /// it, so a writer that sends only while this holds loses nothing a reader could have
+    /// received. It reads a snapshot of the discovery database (it allocates): call it now
+    /// and then, not for every message.
+    pub fn has_remote_reader(&self, ros_topic: &str) -> bool {
+        let name = dds_topic(ros_topic);
+        self.participant
+            .discovered_readers()
+            .iter()
+            .any(|r| r.subscription_topic_data.topic_name() == &name)
+    }
+
     /// A reader of `ros_topic` with messages of `ros_type`.
     pub fn reader(
         &self,
