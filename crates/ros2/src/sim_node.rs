@@ -626,7 +626,10 @@ impl<'a> Broadcaster<'a> {
             Some((at, tf, joints)) if now.duration_since(at) < LISTENERS_REFRESH => (tf, joints),
             _ => {
                 let t = &self.io.transport;
-                let (tf, joints) = (t.has_remote_reader("/tf"), t.has_remote_reader("/joint_states"));
+                let (tf, joints) = (
+                    t.has_remote_reader("/tf"),
+                    t.has_remote_reader("/joint_states"),
+                );
                 self.listeners = Some((now, tf, joints));
                 (tf, joints)
             }
