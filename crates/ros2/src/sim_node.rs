@@ -6,8 +6,8 @@
 //! measured pose and body twist of P0, frame `odom` → `base_link`) and the exact values of
 //! [`crate::side_channel`], takes the kinematic command `(v_ref, ω_ref)` from `/cmd_vel`, and
 //! runs the scenario's inner loop on it; [`Broadcaster`] publishes `/tf` and `/joint_states`
-//! of each sample (while a reader of them is discovered). `/plan` (the scenario's trajectory, [`crate::plan::path_of`]) is published
-//! once, transient local.
+//! of each sample (while a reader of them is discovered). `/plan` (the scenario's trajectory,
+//! [`crate::plan::path_of`]) is published once, transient local.
 //!
 //! - Lockstep: the plant advances one period only once the command stamped `t_k` has
 //!   arrived; the run is then the in-process run's number for number (the node computes
