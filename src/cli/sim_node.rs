@@ -62,6 +62,9 @@ pub fn execute(args: SimNodeArgs) -> anyhow::Result<()> {
             },
         )?;
         notes(&commanded(&policy));
+        if let Some(t) = timing(&policy) {
+            notes(&t);
+        }
         Ok(written)
     };
     let lagged = |built: &TrackerScenario| {
@@ -76,6 +79,9 @@ pub fn execute(args: SimNodeArgs) -> anyhow::Result<()> {
             e => e.into(),
         })?;
         notes(&commanded(robot.policy()));
+        if let Some(t) = timing(robot.policy()) {
+            notes(&t);
+        }
         Ok(out)
     };
     super::run::execute_with(args.run, full, lagged)
@@ -88,4 +94,20 @@ fn commanded(policy: &RemotePolicy) -> String {
         "sim-node: {} of {} periods commanded by /cmd_vel",
         policy.commanded, policy.asked
     )
+}
+
+/// Where a lockstep run's wall time went: the first command after the participant was
+/// created, then the other periods (none outside lockstep).
+fn timing(policy: &RemotePolicy) -> Option<String> {
+    policy.timing().map(|t| {
+        format!(
+            "sim-node: the first command {:.3} s after the participant was created \
+             (discovery, matching, the first round trip); the other {} periods in {:.3} s \
+             ({:.1} µs each)",
+            t.start_up.as_secs_f64(),
+            t.periods.saturating_sub(1),
+            t.rest.as_secs_f64(),
+            t.rest.as_secs_f64() * 1e6 / t.periods.saturating_sub(1).max(1) as f64
+        )
+    })
 }
