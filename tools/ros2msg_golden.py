@@ -86,6 +86,16 @@ def f64s(*v):
     return np.array(v, dtype=np.float64)
 
 
+def key_value(key, value):
+    return m('diagnostic_msgs/msg/KeyValue', key=key, value=value)
+
+
+def status(level):
+    return m('diagnostic_msgs/msg/DiagnosticStatus', level=level, name='fractrack node: mpc',
+             message='the tracker failed', hardware_id='',
+             values=[key_value('t', '0.25'), key_value('status', 'MaxIterations')][:level])
+
+
 MESSAGES = {
     'builtin_interfaces/msg/Time': time(12, 566_000_000),
     'std_msgs/msg/Header': header(1, 2, 'odom'),
@@ -124,6 +134,11 @@ MESSAGES = {
                                     position=f64s(0.5, -0.25), velocity=f64s(4.0, 3.5),
                                     effort=f64s()),
     'rosgraph_msgs/msg/Clock': m('rosgraph_msgs/msg/Clock', clock=time(1, 500_000_000)),
+    'diagnostic_msgs/msg/KeyValue': key_value('t', '0.25'),
+    'diagnostic_msgs/msg/DiagnosticStatus': status(1),
+    'diagnostic_msgs/msg/DiagnosticArray': m('diagnostic_msgs/msg/DiagnosticArray',
+                                             header=header(3, 250_000_000, ''),
+                                             status=[status(2), status(0)]),
 }
 
 
@@ -135,8 +150,9 @@ def plain(value):
     if isinstance(value, list):
         return [plain(v) for v in value]
     if hasattr(value, '__dataclass_fields__'):
+        # the fields only, not the .msg file's constants (upper case: `byte ERROR=2`)
         return {k: plain(getattr(value, k)) for k in value.__dataclass_fields__
-                if k != '__msgtype__'}
+                if k != '__msgtype__' and not k.isupper()}
     if isinstance(value, float):
         return value
     return value

@@ -121,6 +121,22 @@ macro_rules! def_clock {
     };
 }
 
+macro_rules! def_key_value {
+    () => {
+        "string key\nstring value\n"
+    };
+}
+macro_rules! def_diagnostic_status {
+    () => {
+        "byte OK=0\nbyte WARN=1\nbyte ERROR=2\nbyte STALE=3\nbyte level\nstring name\nstring message\nstring hardware_id\ndiagnostic_msgs/KeyValue[] values\n"
+    };
+}
+macro_rules! def_diagnostic_array {
+    () => {
+        "std_msgs/Header header\ndiagnostic_msgs/DiagnosticStatus[] status\n"
+    };
+}
+
 // The dependency chains that several schemas share, written once.
 macro_rules! deps_header {
     () => {

@@ -38,6 +38,7 @@
 //! | `tf2_msgs` | [`TfMessage`](tf2_msgs::TfMessage) (`tf2_msgs/msg/TFMessage`) |
 //! | `sensor_msgs` | [`JointState`](sensor_msgs::JointState) |
 //! | `rosgraph_msgs` | [`Clock`](rosgraph_msgs::Clock) |
+//! | `diagnostic_msgs` | [`DiagnosticArray`](diagnostic_msgs::DiagnosticArray), [`DiagnosticStatus`](diagnostic_msgs::DiagnosticStatus), [`KeyValue`](diagnostic_msgs::KeyValue) |
 //!
 //! # Example
 //! ```
@@ -71,6 +72,7 @@ pub(crate) use message;
 
 pub mod builtin_interfaces;
 pub mod cdr;
+pub mod diagnostic_msgs;
 pub mod error;
 mod fixed_array;
 pub mod geometry_msgs;

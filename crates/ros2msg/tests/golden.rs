@@ -3,6 +3,7 @@
 //! fixture's bytes decode to the fixture's value.
 
 use fractrack_ros2msg::builtin_interfaces::Time;
+use fractrack_ros2msg::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus, KeyValue};
 use fractrack_ros2msg::geometry_msgs::*;
 use fractrack_ros2msg::nav_msgs::{Odometry, Path};
 use fractrack_ros2msg::rosgraph_msgs::Clock;
@@ -83,6 +84,9 @@ fn every_message_matches_rosbags() {
         check::<TfMessage>(&all),
         check::<JointState>(&all),
         check::<Clock>(&all),
+        check::<KeyValue>(&all),
+        check::<DiagnosticStatus>(&all),
+        check::<DiagnosticArray>(&all),
     ];
     // every fixture entry is checked
     let mut names: Vec<&str> = all
