@@ -26,11 +26,15 @@ const NETNS: &str = "ip link set lo up && ip link set lo multicast on && \
 
 type Case = fn(&Path) -> Result<(), String>;
 
-const CASES: [(&str, Case); 4] = [
+const CASES: [(&str, Case); 5] = [
     ("lockstep_run_equals_fractrack_run", lockstep_equals_run),
     (
         "tracker_lockstep_run_equals_fractrack_run",
         tracker_lockstep_equals_run,
+    ),
+    (
+        "tracker_fault_fails_the_lockstep_run_as_fractrack_run",
+        tracker_fault_equals_run,
     ),
     (
         "malformed_stale_and_vanished_peer",
@@ -195,7 +199,7 @@ fn files(dir: &Path) -> Result<Vec<(PathBuf, Vec<u8>)>, String> {
 /// writes: time series, metrics, filled-in scenario and figures.
 fn lockstep_equals_run(dir: &Path) -> Result<(), String> {
     let (sc, node_cfg) = write_inputs(dir)?;
-    lockstep_compare(dir, &sc, &node_cfg, "501 of 501 periods commanded")
+    lockstep_compare(dir, &sc, &node_cfg, "501 of 501 periods commanded", None)
 }
 
 /// A tracker scenario: Regulated Pure Pursuit at 20 Hz over the PID inner loop on the circle,
@@ -215,13 +219,49 @@ fn tracker_lockstep_equals_run(dir: &Path) -> Result<(), String> {
     let node = dir.join("tracker_node.toml");
     std::fs::write(&sc, TRACKER_SCENARIO).map_err(|e| e.to_string())?;
     std::fs::write(&node, TRACKER_NODE).map_err(|e| e.to_string())?;
-    lockstep_compare(dir, &sc, &node, "61 of 61 periods commanded")
+    lockstep_compare(dir, &sc, &node, "61 of 61 periods commanded", None)
+}
+
+/// MPPI whose goal critic's cost overflows once the goal is near: a tracker step that faults
+/// (`the tracker computed a non-finite trajectory cost`), deterministically (seeded noise).
+const FAULT_TRACKER: &str = "[tracker]\nkind = \"mppi\"\nperiod = 0.05\nbatch_size = 64\n\
+time_steps = 20\n[tracker.GoalCritic]\ncost_weight = 1e200\ncost_power = 2\n\
+threshold_to_consider = FAULT_THRESHOLD\n";
+
+/// A tracker fault: `fractrack run` ends the run failed at the faulting step; the two nodes in
+/// lockstep end it the same way, the node reporting the fault on /diagnostics and the robot
+/// taking the report: the same files (written up to the fault, metrics.json marking the run
+/// incomplete), the same exit status and the same words.
+fn tracker_fault_equals_run(dir: &Path) -> Result<(), String> {
+    let tracker = FAULT_TRACKER.replace("FAULT_THRESHOLD", "FAULT_AT");
+    let sc = dir.join("fault.toml");
+    let node = dir.join("fault_node.toml");
+    let scenario = format!(
+        "[trajectory]\nkind = \"line\"\n\n[controller]\nkind = \"pid\"\n\n{tracker}\n\
+         [limits]\nv_max = 0.6\nomega_max = 2.0\na_max = 2.5\nalpha_max = 3.2\n\n\
+         [disturbances]\nseed = 5\n\n\
+         [simulation]\ndt = 0.001\nduration = 3.0\nprotocol = \"duration\"\n"
+    );
+    let node_cfg = format!(
+        "seed = 5\n{tracker}[limits]\nv_max = 0.6\nomega_max = 2.0\na_max = 2.5\nalpha_max = 3.2\n"
+    );
+    std::fs::write(&sc, scenario).map_err(|e| e.to_string())?;
+    std::fs::write(&node, node_cfg).map_err(|e| e.to_string())?;
+    lockstep_compare(dir, &sc, &node, "FAULT_PERIODS", Some("FAULT_WORDS"))
 }
 
 /// Runs `sc` in process and as `sim-node --lockstep` with `node` on `node_cfg`; the two
 /// output directories must hold the same files, byte for byte, and the simulated robot must
-/// say `commanded` (every period's command came from the node).
-fn lockstep_compare(dir: &Path, sc: &Path, node_cfg: &Path, commanded: &str) -> Result<(), String> {
+/// say `commanded` (every period's command came from the node). With `failed`, both runs
+/// must fail with the same exit status, and both say `failed` (the fault and its time); the
+/// node says it too.
+fn lockstep_compare(
+    dir: &Path,
+    sc: &Path,
+    node_cfg: &Path,
+    commanded: &str,
+    failed: Option<&str>,
+) -> Result<(), String> {
     let run = fractrack()
         .args(["run"])
         .arg(sc)
@@ -229,11 +269,16 @@ fn lockstep_compare(dir: &Path, sc: &Path, node_cfg: &Path, commanded: &str) -> 
         .arg(dir.join("run"))
         .output()
         .map_err(|e| e.to_string())?;
-    if !run.status.success() {
-        return Err(format!(
-            "fractrack run: {}",
-            String::from_utf8_lossy(&run.stderr)
-        ));
+    let run_err = String::from_utf8_lossy(&run.stderr).into_owned();
+    match failed {
+        None if !run.status.success() => return Err(format!("fractrack run: {run_err}")),
+        Some(words) if run.status.success() || !run_err.contains(words) => {
+            return Err(format!(
+                "fractrack run was to fail saying {words:?}: {}: {run_err}",
+                run.status
+            ));
+        }
+        _ => {}
     }
     let mut node = spawn(fractrack().arg("node").arg(node_cfg))?;
     let mut sim = spawn(
@@ -248,8 +293,23 @@ fn lockstep_compare(dir: &Path, sc: &Path, node_cfg: &Path, commanded: &str) -> 
     signal(&node, "-INT");
     let (node_status, node_err) = wait(&mut node, Duration::from_secs(30))?;
     let (sim_status, sim_err) = sim_result?;
-    if !sim_status.success() {
-        return Err(format!("sim-node: {sim_status}: {sim_err}"));
+    match failed {
+        None if !sim_status.success() => {
+            return Err(format!("sim-node: {sim_status}: {sim_err}"));
+        }
+        Some(words)
+            if sim_status.code() != run.status.code()
+                || !sim_err.contains(words)
+                || !node_err.contains(words)
+                || !node_err.contains("/diagnostics") =>
+        {
+            return Err(format!(
+                "sim-node and node were to fail as fractrack run ({}) saying {words:?}: \
+                 sim-node {sim_status}: {sim_err}\nnode: {node_err}",
+                run.status
+            ));
+        }
+        _ => {}
     }
     if !node_status.success() {
         return Err(format!("node after SIGINT: {node_status}: {node_err}"));

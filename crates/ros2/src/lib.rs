@@ -36,6 +36,7 @@
 pub mod config;
 pub mod diff_drive;
 pub mod error;
+pub mod fault;
 pub mod health;
 pub mod node;
 pub mod outer;

@@ -24,9 +24,13 @@
 //! `tracker.period`, the limits at that period. In lockstep with fractrack's simulated robot
 //! it takes the path and the goal from [`crate::plan::EXACT_PATH_TOPIC`] and `t_k` from the
 //! exact values, so that it computes the in-process tracker's commands bit for bit. A
-//! tracker's fault (`TrackerFault`) gives a zero command (the tracker back at rest) and is
-//! said on stderr (the first at once, then the count every 10 s while it grows); the node
-//! keeps running.
+//! tracker's fault (`TrackerFault`) gives a zero command (the tracker back at rest), reported
+//! just before it on `/diagnostics` with its time and status ([`crate::fault`]: the words of
+//! the in-process run's failure) and said on stderr (the first at once, then the count every
+//! 10 s while it grows); the node keeps running. fractrack's simulated robot in lockstep
+//! takes the report and ends the run failed, as the in-process run ends.
+//!
+//! Publishes `/diagnostics` (`diagnostic_msgs/msg/DiagnosticArray`) for those reports only.
 //!
 //! # Robustness
 //!
@@ -42,6 +46,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use fractrack_control::{Pose2, Twist};
+use fractrack_ros2msg::diagnostic_msgs::DiagnosticArray;
 use fractrack_ros2msg::geometry_msgs::{self, TwistStamped, Vector3};
 use fractrack_ros2msg::nav_msgs::{Odometry, Path};
 use fractrack_ros2msg::rosgraph_msgs::Clock;
@@ -119,7 +124,9 @@ pub struct Core {
     plan: Option<TimedPath>,
     clock_ns: Option<i64>,
     first_clock_ns: Option<i64>,
-    last: Option<(i64, Twist)>,
+    last: Option<Decision>,
+    /// the fault of the command being decided, if its tracker step failed
+    pending_fault: Option<(f64, TrackerFault)>,
     next_zero_ns: i64,
     next_tick: Option<Instant>,
     /// commands sent, and zero commands among them
@@ -135,6 +142,9 @@ pub struct Decision {
     pub stamp_ns: i64,
     /// the command
     pub twist: Twist,
+    /// the tracker's fault this zero command answers, with its time `t` (s): reported on
+    /// [`crate::fault::TOPIC`] just before the command
+    pub fault: Option<(f64, TrackerFault)>,
 }
 
 impl Core {
@@ -170,6 +180,7 @@ impl Core {
             clock_ns: None,
             first_clock_ns: None,
             last: None,
+            pending_fault: None,
             next_zero_ns: i64::MIN,
             next_tick: None,
             sent: (0, 0),
@@ -265,6 +276,7 @@ impl Core {
                 Err(NoCommand::Fault(f)) => {
                     self.faults.0 += 1;
                     self.faults.1 = Some((t, f));
+                    self.pending_fault = Some((t, f));
                     self.zero()
                 }
             };
@@ -285,12 +297,17 @@ impl Core {
     }
 
     fn decided(&mut self, stamp_ns: i64, twist: Twist) -> Option<Decision> {
-        self.last = Some((stamp_ns, twist));
+        let d = Decision {
+            stamp_ns,
+            twist,
+            fault: self.pending_fault.take(),
+        };
+        self.last = Some(d);
         self.sent.0 += 1;
         if twist == Twist::default() {
             self.sent.1 += 1;
         }
-        Some(Decision { stamp_ns, twist })
+        Some(d)
     }
 
     /// The next command to send, if one is due at `now` (wall clock) and `wall_ns` (ROS time,
@@ -307,11 +324,12 @@ impl Core {
         if let Some(o) = odom {
             let fresh = clock.saturating_sub(o.stamp_ns) <= self.timeout_ns;
             match self.last {
-                Some((s, twist)) if s == o.stamp_ns && self.odom_repeated => {
+                // the same answer again, a fault's report with it
+                Some(d) if d.stamp_ns == o.stamp_ns && self.odom_repeated => {
                     self.odom_repeated = false;
-                    return Some(Decision { stamp_ns: s, twist });
+                    return Some(d);
                 }
-                Some((s, _)) if s >= o.stamp_ns => {}
+                Some(d) if d.stamp_ns >= o.stamp_ns => {}
                 _ if fresh => {
                     let exact = self
                         .exact
@@ -363,6 +381,7 @@ impl Core {
             return Some(Decision {
                 stamp_ns: clock,
                 twist: z,
+                fault: None,
             });
         }
         None
@@ -477,6 +496,15 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
         Profile::Latched,
     )?;
     let cmd_w = t.writer(CMD_VEL, TwistStamped::TYPE_NAME, Profile::Default)?;
+    let diag_w = t.writer(
+        crate::fault::TOPIC,
+        DiagnosticArray::TYPE_NAME,
+        Profile::Default,
+    )?;
+    let writers = Writers {
+        cmd: &cmd_w,
+        diagnostics: &diag_w,
+    };
     let mut poll = Poll::new().map_err(|e| Ros2Error::Dds {
         what: "the event poll".to_owned(),
         message: e.to_string(),
@@ -602,7 +630,7 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
                     core.odom(o, now);
                     // answer every /odom in turn (a burst of them each gets its command)
                     let before = core.sent.0;
-                    send_due(&mut core, now, &cmd_w, &mut msg, &mut out, notes);
+                    send_due(&mut core, now, &writers, &mut msg, &mut out, notes);
                     if core.sent.0 > before && latencies.len() < MAX_LATENCIES {
                         latencies.push(now.elapsed().as_secs_f64() * 1e6);
                     }
@@ -610,14 +638,16 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
                 Err(e) => dropped.count(ODOM, e, notes),
             }
         }
-        send_due(&mut core, now, &cmd_w, &mut msg, &mut out, notes);
+        send_due(&mut core, now, &writers, &mut msg, &mut out, notes);
         if core.faults.0 > faults_said && (faults_said == 0 || now >= next_fault_note) {
             if let Some((t, f)) = core.faults.1 {
                 notes(&format!(
-                    "node: the {} tracker faulted at t = {t} s: {f}; sent a zero command \
-                     ({} faults so far, each answered with zero; the count is said every {} s \
-                     while it grows)",
+                    "node: {} tracker: {}; sent a zero command and the report on {} ({} \
+                     faults so far, each answered so; the count is said every {} s while it \
+                     grows)",
                     core.law_name(),
+                    crate::fault::describe(t, f),
+                    crate::fault::TOPIC,
                     core.faults.0,
                     crate::health::REPORT_EVERY.as_secs()
                 ));
@@ -663,15 +693,38 @@ fn tracker_plan(core: &mut Core, p: TrackerPlan, notes: Notes) {
     }
 }
 
+/// What the node writes: the commands, and the reports of its tracker's faults.
+struct Writers<'a> {
+    cmd: &'a transport::Writer,
+    diagnostics: &'a transport::Writer,
+}
+
 fn send_due(
     core: &mut Core,
     now: Instant,
-    w: &transport::Writer,
+    w: &Writers,
     msg: &mut TwistStamped,
     out: &mut Vec<u8>,
     notes: Notes,
 ) {
     while let Some(d) = core.next(now, wall_ns()) {
+        if let Some((t, fault)) = d.fault {
+            // before the command: a robot that reads /diagnostics first has the report when
+            // the command arrives (crate::fault)
+            let report = crate::fault::report(d.stamp_ns, core.law_name(), t, fault, core.faults.0);
+            match encode_cdr_into(&report, out) {
+                Ok(()) => {
+                    if let Err(e) = transport::write(
+                        w.diagnostics,
+                        crate::fault::TOPIC,
+                        RawMessage(out.clone()),
+                    ) {
+                        notes(&e.to_string());
+                    }
+                }
+                Err(e) => notes(&e.to_string()),
+            }
+        }
         msg.header.stamp = time_of(d.stamp_ns);
         msg.twist.linear = Vector3 {
             x: d.twist.v,
@@ -685,7 +738,7 @@ fn send_due(
         };
         match encode_cdr_into(msg, out) {
             Ok(()) => {
-                if let Err(e) = transport::write(w, CMD_VEL, RawMessage(out.clone())) {
+                if let Err(e) = transport::write(w.cmd, CMD_VEL, RawMessage(out.clone())) {
                     notes(&e.to_string());
                 }
             }
@@ -812,6 +865,58 @@ mod tests {
         c.exact(exact(0.0));
         c.odom(odom(0), now);
         assert_eq!(c.next(now, 0), None); // stale by the clock: no law for it
+    }
+
+    /// A tracker whose step faults (MPPI's goal critic overflowing): the period's command is
+    /// zero and carries the fault with the period's time, which a repeated `/odom` gets again;
+    /// the fault is counted, and the report reads back as the same fault.
+    #[test]
+    fn a_tracker_fault_is_a_zero_command_carrying_the_fault() {
+        let config = NodeConfig::from_toml(
+            "[tracker]\nkind = \"mppi\"\nperiod = 0.05\nbatch_size = 16\ntime_steps = 8\n\
+             [tracker.GoalCritic]\ncost_weight = 1e200\ncost_power = 2\n\
+             threshold_to_consider = 1e6\n",
+            "n.toml",
+            std::path::Path::new("."),
+        )
+        .unwrap();
+        let mut c = Core::new(&config).unwrap();
+        let path = fractrack_trackers::Path::new(vec![
+            Pose2::new(0.0, 0.0, 0.0),
+            Pose2::new(1.0, 0.0, 0.0),
+            Pose2::new(2.0, 0.0, 0.0),
+        ])
+        .unwrap();
+        c.tracker_plan(TrackerPlan {
+            goal: path.last(),
+            path,
+            t0_ns: 0,
+            exact: false,
+        });
+        let now = Instant::now();
+        c.clock(0);
+        c.clock(50_000_000);
+        c.odom(odom(50_000_000), now);
+        let d = c.next(now, 0).unwrap();
+        assert_eq!((d.stamp_ns, d.twist), (50_000_000, Twist::default()));
+        let (t, fault) = d.fault.unwrap();
+        assert_eq!(t, 0.05);
+        assert_eq!(
+            fault,
+            TrackerFault::NonFinite {
+                what: "trajectory cost"
+            }
+        );
+        assert_eq!(c.faults.0, 1);
+        c.odom(odom(50_000_000), now); // sent again: the same answer, the fault with it
+        assert_eq!(c.next(now, 0), Some(d));
+        assert_eq!(c.faults.0, 1);
+        let report = crate::fault::report(d.stamp_ns, c.law_name(), t, fault, c.faults.0);
+        assert_eq!(crate::fault::parse(&report), Ok(Some((50_000_000, fault))));
+        assert_eq!(
+            report.status[0].message,
+            "the tracker failed at t = 0.05 s: the tracker computed a non-finite trajectory cost"
+        );
     }
 
     #[test]

@@ -31,7 +31,11 @@
 //! with its goal; the telemetry is the in-process run's (the path's time-indexed reference,
 //! the error to it, the held command as `v_ref, ω_ref`), so that a lockstep run is `fractrack
 //! run`'s bit for bit. A tracker's fault ends the in-process run failed; across the nodes the
-//! controller node answers it with a zero command and the run goes on.
+//! controller node answers it with a zero command and reports it on `/diagnostics`
+//! ([`crate::fault`]), and in lockstep the policy takes the report stamped as the period's
+//! command and ends the run as the in-process one ends: the command held from before, zero
+//! torque at that step, then the run failed with the fault at that time
+//! ([`ControlPolicy::fault`]). In real time the zero command is used, as a robot would.
 //!
 //! The run's telemetry — the tracking error `(e_x, e_y, e_φ)` — is the geometry of the
 //! measured pose and the reference (docs/control.md §1, eq. 7), which the policy computes as
@@ -41,7 +45,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use fractrack_control::trajectory::{AnyTrajectory, Trajectory};
-use fractrack_control::{ControlOutput, InnerLoop, Pose2, TrackingError, TrackingPoint, Twist};
+use fractrack_control::{
+    ControlOutput, InnerLoop, Pose2, TrackingError, TrackingPoint, Twist, WheelTorques,
+};
+use fractrack_ros2msg::diagnostic_msgs::DiagnosticArray;
 use fractrack_ros2msg::geometry_msgs::{
     Point, Pose, PoseWithCovariance, Quaternion, Transform, TransformStamped, TwistStamped,
     TwistWithCovariance, Vector3,
@@ -57,6 +64,7 @@ use fractrack_sim::observer::Observer;
 use fractrack_sim::run::{Command, ControlPolicy, Measurement, Sample, Telemetry};
 use fractrack_sim::scenario::BuiltScenario;
 use fractrack_trackers::Path as TrackerPath;
+use fractrack_trackers::TrackerFault;
 use fractrack_trackers::lyapunov::trajectory_reference;
 use rustdds::mio1::{Events, Interest, Poll, Token};
 
@@ -79,6 +87,9 @@ pub const RESEND_EVERY: Duration = Duration::from_millis(100);
 /// instead of after 100 ms, the run starts sooner, while a period whose answer is only late
 /// (a loaded machine: a period rarely takes more than a few ms) is seldom sent twice.
 pub const RESEND_FIRST: Duration = Duration::from_millis(10);
+
+/// How many fault reports of the controller node a lockstep robot keeps for their command.
+const REPORTS_KEPT: usize = 16;
 
 /// The wheels' joint names.
 pub const JOINTS: [&str; 2] = ["left_wheel_joint", "right_wheel_joint"];
@@ -234,6 +245,12 @@ pub struct RemotePolicy<'a> {
     robot: SimRobot,
     io: &'a SimIo,
     cmd: transport::Reader,
+    /// the controller node's reports of its tracker's faults ([`crate::fault`])
+    diagnostics: transport::Reader,
+    /// the faults reported (stamp ns, fault), the latest [`REPORTS_KEPT`]
+    reports: Vec<(i64, TrackerFault)>,
+    /// the fault that ended the run (lockstep), with the period's time `t`, s
+    fault: Option<(f64, TrackerFault)>,
     poll: Poll,
     events: Events,
     options: &'a SimOptions<'a>,
@@ -264,12 +281,19 @@ impl<'a> RemotePolicy<'a> {
             what: "the event poll".to_owned(),
             message: e.to_string(),
         })?;
-        poll.registry()
-            .register(&mut cmd, Token(0), Interest::READABLE)
-            .map_err(|e| Ros2Error::Dds {
-                what: "registering /cmd_vel".to_owned(),
-                message: e.to_string(),
-            })?;
+        let mut diagnostics = io._transport.reader(
+            crate::fault::TOPIC,
+            DiagnosticArray::TYPE_NAME,
+            Profile::Default,
+        )?;
+        for (i, r) in [&mut cmd, &mut diagnostics].into_iter().enumerate() {
+            poll.registry()
+                .register(r, Token(i), Interest::READABLE)
+                .map_err(|e| Ros2Error::Dds {
+                    what: "registering a reader".to_owned(),
+                    message: e.to_string(),
+                })?;
+        }
         let mut buf = Vec::new();
         match &robot.outer {
             Outer::Law { trajectory, .. } => send(
@@ -302,13 +326,16 @@ impl<'a> RemotePolicy<'a> {
             robot,
             io,
             cmd,
+            diagnostics,
+            reports: Vec::with_capacity(REPORTS_KEPT),
+            fault: None,
             poll,
             events: Events::with_capacity(4),
             options,
             start: None,
             latest: None,
             received: Vec::new(),
-            dropped: Dropped::new(&["/cmd_vel"]),
+            dropped: Dropped::new(&["/cmd_vel", crate::fault::TOPIC]),
             inbox: Vec::new(),
             buf,
             odom: Odometry {
@@ -366,6 +393,27 @@ impl<'a> RemotePolicy<'a> {
     fn take(&mut self) {
         let notes = self.options.notes;
         self.received.clear();
+        // the reports first: one sent just before its command is then here with it
+        if let Err(e) =
+            transport::take_all(&mut self.diagnostics, crate::fault::TOPIC, &mut self.inbox)
+        {
+            notes(&e.to_string());
+        }
+        for m in self.inbox.drain(..) {
+            match decode_cdr::<DiagnosticArray>(&m.0)
+                .map_err(|e| e.to_string())
+                .and_then(|a| crate::fault::parse(&a))
+            {
+                Ok(Some(r)) => {
+                    if self.reports.len() == REPORTS_KEPT {
+                        self.reports.remove(0);
+                    }
+                    self.reports.push(r);
+                }
+                Ok(None) => {} // someone else's diagnostics
+                Err(e) => self.dropped.count(crate::fault::TOPIC, e, notes),
+            }
+        }
         if let Err(e) = transport::take_all(&mut self.cmd, "/cmd_vel", &mut self.inbox) {
             notes(&e.to_string());
         }
@@ -395,8 +443,14 @@ impl<'a> RemotePolicy<'a> {
     }
 
     /// Lockstep: the command stamped `ns`, waiting for it (sending the period's messages again
-    /// meanwhile); zero once the stop flag is set.
-    fn command_for(&mut self, ns: i64, measured: &Measurement, exact: &Exact) -> Twist {
+    /// meanwhile), with the fault the controller reported for it if any; zero once the stop
+    /// flag is set.
+    fn command_for(
+        &mut self,
+        ns: i64,
+        measured: &Measurement,
+        exact: &Exact,
+    ) -> (Twist, Option<TrackerFault>) {
         let t0 = Instant::now();
         let mut resend_after = RESEND_FIRST;
         let mut resent = t0;
@@ -405,10 +459,11 @@ impl<'a> RemotePolicy<'a> {
             self.take();
             if let Some(&(_, twist)) = self.received.iter().rev().find(|(s, _)| *s == ns) {
                 self.commanded += 1;
-                return twist;
+                let fault = self.reports.iter().rev().find(|(s, _)| *s == ns);
+                return (twist, fault.map(|(_, f)| *f));
             }
             if self.options.stop.load(Ordering::SeqCst) {
-                return Twist::default();
+                return (Twist::default(), None);
             }
             let now = Instant::now();
             if now.duration_since(resent) >= resend_after {
@@ -491,11 +546,16 @@ impl ControlPolicy for RemotePolicy<'_> {
                 reference,
             };
             self.publish(ns, measured, &exact);
-            self.held = if self.options.lockstep {
-                self.command_for(ns, measured, &exact)
+            if self.options.lockstep {
+                match self.command_for(ns, measured, &exact) {
+                    // as the in-process tracker's fault: the command held from before, zero
+                    // torque, and the run ends failed after this sample
+                    (_, Some(f)) => self.fault = Some((t, f)),
+                    (twist, None) => self.held = twist,
+                }
             } else {
-                self.command_at(t, ns)
-            };
+                self.held = self.command_at(t, ns);
+            }
         }
         let commanded = self.held;
         let error = match &self.robot.outer {
@@ -509,7 +569,11 @@ impl ControlPolicy for RemotePolicy<'_> {
         };
         let inner = self.robot.inner.step(&commanded, &measured.twist);
         Command {
-            torques: inner.torques,
+            torques: if self.fault.is_some() {
+                WheelTorques::default()
+            } else {
+                inner.torques
+            },
             telemetry: Some(Telemetry {
                 reference,
                 tracking,
@@ -527,6 +591,12 @@ impl ControlPolicy for RemotePolicy<'_> {
         self.latest = None;
         self.k = 0;
         self.held = Twist::default();
+        self.reports.clear();
+        self.fault = None;
+    }
+
+    fn fault(&self) -> Option<(f64, TrackerFault)> {
+        self.fault
     }
 }
 
