@@ -233,7 +233,8 @@ threshold_to_consider = FAULT_THRESHOLD\n";
 /// taking the report: the same files (written up to the fault, metrics.json marking the run
 /// incomplete), the same exit status and the same words.
 fn tracker_fault_equals_run(dir: &Path) -> Result<(), String> {
-    let tracker = FAULT_TRACKER.replace("FAULT_THRESHOLD", "FAULT_AT");
+    // the goal critic is scored once the local path is at most 1 m long: at t = 1.8 s here
+    let tracker = FAULT_TRACKER.replace("FAULT_THRESHOLD", "1.0");
     let sc = dir.join("fault.toml");
     let node = dir.join("fault_node.toml");
     let scenario = format!(
@@ -247,7 +248,13 @@ fn tracker_fault_equals_run(dir: &Path) -> Result<(), String> {
     );
     std::fs::write(&sc, scenario).map_err(|e| e.to_string())?;
     std::fs::write(&node, node_cfg).map_err(|e| e.to_string())?;
-    lockstep_compare(dir, &sc, &node, "FAULT_PERIODS", Some("FAULT_WORDS"))
+    lockstep_compare(
+        dir,
+        &sc,
+        &node,
+        "37 of 61 periods commanded",
+        Some("the tracker failed at t = 1.8 s: the tracker computed a non-finite trajectory cost"),
+    )
 }
 
 /// Runs `sc` in process and as `sim-node --lockstep` with `node` on `node_cfg`; the two

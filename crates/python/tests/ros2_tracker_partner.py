@@ -141,8 +141,6 @@ def unicycle(x, y, phi, v, w, dt):
 
 
 def follow(robot, kind, limits, bounds, check):
-    from fractrack import trackers
-
     xs, ys, phis = s_path()
     node_phis = robot.plan(xs, ys, phis)
     robot.warm_up(3.0)
@@ -165,6 +163,8 @@ def follow(robot, kind, limits, bounds, check):
           f"the node commands from period {first} on (the plan arrived before the /odom)")
     if first is None:
         return
+    from fractrack import trackers
+
     tr = trackers.Tracker(kind, period=PERIOD_NS * 1e-9, limits=limits)
     tr.path(xs, ys, node_phis)
     worst, same = 0.0, 0
