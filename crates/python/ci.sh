@@ -6,8 +6,10 @@
 # tests: the ANFIS exports against pyfuzzylite (tests/test_anfis.py: a trained model's FLL
 # evaluated by pyfuzzylite equals its prediction to 1e-12), `run.mcap` read by `mcap` with
 # `mcap-ros2-support` and by `rosbags` (tests/test_mcap.py: every value equal to timeseries.csv),
-# and `fractrack node` talking to Cyclone DDS's Python binding (tests/test_ros2_node.py, in a
-# network namespace of its own: `unshare -rn`; skipped, saying so, where that is not permitted).
+# and `fractrack node` talking to Cyclone DDS's Python binding (tests/test_ros2_node.py: the
+# Lyapunov law, a tracker config against the package's own tracker, a fault's /diagnostics
+# report; in a network namespace of its own: `unshare -rn`; skipped, saying so, where that is
+# not permitted).
 #
 #   bash crates/python/ci.sh          # from anywhere; FRACTRACK_VENV=DIR to place the test
 #                                     # venv (cleared first)
