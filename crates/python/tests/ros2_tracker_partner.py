@@ -50,6 +50,15 @@ def yaw_of(q):
     return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
+def unwrap_near(yaw, previous):
+    """`yaw` moved by whole turns to be nearest to `previous`, as the node unwraps the
+    headings of successive /odom messages (its `plan::unwrap_near`; `libm::round` rounds half
+    away from zero)."""
+    d = yaw - previous
+    r = d / math.tau
+    return previous + (d - math.tau * math.copysign(math.floor(abs(r) + 0.5), r))
+
+
 def quaternion(phi):
     return Quaternion(x=0.0, y=0.0, z=math.sin(phi / 2), w=math.cos(phi / 2))
 
@@ -168,8 +177,13 @@ def follow(robot, kind, limits, bounds, check):
     tr = trackers.Tracker(kind, period=PERIOD_NS * 1e-9, limits=limits)
     tr.path(xs, ys, node_phis)
     worst, same = 0.0, 0
-    for ns, x, y, node_phi, v, w, cv, cw in seen[first:]:
-        u = tr.command(ns * 1e-9, (x, y, node_phi), (v, w))
+    heading = None
+    for i, (ns, x, y, yaw, v, w, cv, cw) in enumerate(seen):
+        # the node's heading: the first /odom's yaw, then each unwrapped against the last
+        heading = yaw if heading is None else unwrap_near(yaw, heading)
+        if i < first:
+            continue
+        u = tr.command(ns * 1e-9, (x, y, heading), (v, w))
         worst = max(worst, abs(u[0] - cv), abs(u[1] - cw))
         same += (u[0], u[1]) == (cv, cw)
     n = len(seen) - first
