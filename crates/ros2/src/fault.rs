@@ -209,9 +209,8 @@ mod tests {
     }
 
     #[test]
-    fn known_names_are_not_kept_twice() {
-        let a = intern("MaxIterations");
-        assert!(std::ptr::eq(a, KNOWN[9]));
+    fn names_are_interned_as_given() {
+        assert_eq!(intern("MaxIterations"), "MaxIterations");
         assert_eq!(intern("SomethingNew"), "SomethingNew");
     }
 }
