@@ -32,7 +32,11 @@
 //! with its goal; the telemetry is the in-process run's (the path's time-indexed reference,
 //! the error to it, the held command as `v_ref, ω_ref`), so that a lockstep run is `fractrack
 //! run`'s bit for bit. A tracker's fault ends the in-process run failed; across the nodes the
-//! controller node answers it with a zero command and the run goes on.
+//! controller node answers it with a zero command and reports it on `/diagnostics`
+//! ([`crate::fault`]), and in lockstep the policy takes the report stamped as the period's
+//! command and ends the run as the in-process one ends: the command held from before, zero
+//! torque at that step, then the run failed with the fault at that time
+//! ([`ControlPolicy::fault`]). In real time the zero command is used, as a robot would.
 //!
 //! Under the path protocol (docs/trackers.md §3) the policy runs the protocol itself, the one
 //! definition of it ([`ProtocolRun`], the in-process policy's), on the true pose: it asks for
@@ -65,7 +69,7 @@ use fractrack_control::trajectory::{AnyTrajectory, Trajectory};
 use fractrack_control::{
     ControlOutput, InnerLoop, Pose2, TrackingError, TrackingPoint, Twist, WheelTorques,
 };
-
+use fractrack_ros2msg::diagnostic_msgs::DiagnosticArray;
 use fractrack_ros2msg::geometry_msgs::{
     Point, Pose, PoseWithCovariance, Quaternion, Transform, TransformStamped, TwistStamped,
     TwistWithCovariance, Vector3,
@@ -84,6 +88,7 @@ use fractrack_sim::scenario::{BuiltScenario, TrackerScenario};
 use fractrack_sim::tracking::protocol::Action;
 use fractrack_sim::tracking::{Driver, PathMetrics, ProtocolRun, RemoteDriver};
 use fractrack_trackers::Path as TrackerPath;
+use fractrack_trackers::TrackerFault;
 use fractrack_trackers::lyapunov::trajectory_reference;
 use rustdds::mio1::{Events, Interest, Poll, Token};
 
@@ -112,6 +117,9 @@ pub const RESEND_FIRST: Duration = Duration::from_millis(10);
 /// `/joint_states` ([`Broadcaster`]): a reader that appears gets them within this much
 /// wall time of its discovery.
 pub const LISTENERS_REFRESH: Duration = Duration::from_millis(50);
+
+/// How many fault reports of the controller node a lockstep robot keeps for their command.
+const REPORTS_KEPT: usize = 16;
 
 /// The wheels' joint names.
 pub const JOINTS: [&str; 2] = ["left_wheel_joint", "right_wheel_joint"];
@@ -307,6 +315,12 @@ pub struct RemotePolicy<'a> {
     robot: SimRobot,
     io: &'a SimIo,
     cmd: transport::Reader,
+    /// the controller node's reports of its tracker's faults ([`crate::fault`])
+    diagnostics: transport::Reader,
+    /// the faults reported (stamp ns, fault), the latest [`REPORTS_KEPT`]
+    reports: Vec<(i64, TrackerFault)>,
+    /// the fault that ended the run (lockstep), with the period's time `t`, s
+    fault: Option<(f64, TrackerFault)>,
     poll: Poll,
     events: Events,
     options: &'a SimOptions<'a>,
@@ -342,12 +356,19 @@ impl<'a> RemotePolicy<'a> {
             what: "the event poll".to_owned(),
             message: e.to_string(),
         })?;
-        poll.registry()
-            .register(&mut cmd, Token(0), Interest::READABLE)
-            .map_err(|e| Ros2Error::Dds {
-                what: "registering /cmd_vel".to_owned(),
-                message: e.to_string(),
-            })?;
+        let mut diagnostics = io.transport.reader(
+            crate::fault::TOPIC,
+            DiagnosticArray::TYPE_NAME,
+            Profile::Default,
+        )?;
+        for (i, r) in [&mut cmd, &mut diagnostics].into_iter().enumerate() {
+            poll.registry()
+                .register(r, Token(i), Interest::READABLE)
+                .map_err(|e| Ros2Error::Dds {
+                    what: "registering a reader".to_owned(),
+                    message: e.to_string(),
+                })?;
+        }
         let mut buf = Vec::new();
         match &robot.outer {
             Outer::Law { trajectory, .. } => send(
@@ -380,13 +401,16 @@ impl<'a> RemotePolicy<'a> {
             robot,
             io,
             cmd,
+            diagnostics,
+            reports: Vec::with_capacity(REPORTS_KEPT),
+            fault: None,
             poll,
             events: Events::with_capacity(4),
             options,
             start: None,
             latest: None,
             received: Vec::new(),
-            dropped: Dropped::new(&["/cmd_vel"]),
+            dropped: Dropped::new(&["/cmd_vel", crate::fault::TOPIC]),
             inbox: Vec::new(),
             buf,
             odom: Odometry {
@@ -446,6 +470,27 @@ impl<'a> RemotePolicy<'a> {
     fn take(&mut self) {
         let notes = self.options.notes;
         self.received.clear();
+        // the reports first: one sent just before its command is then here with it
+        if let Err(e) =
+            transport::take_all(&mut self.diagnostics, crate::fault::TOPIC, &mut self.inbox)
+        {
+            notes(&e.to_string());
+        }
+        for m in self.inbox.drain(..) {
+            match decode_cdr::<DiagnosticArray>(&m.0)
+                .map_err(|e| e.to_string())
+                .and_then(|a| crate::fault::parse(&a))
+            {
+                Ok(Some(r)) => {
+                    if self.reports.len() == REPORTS_KEPT {
+                        self.reports.remove(0);
+                    }
+                    self.reports.push(r);
+                }
+                Ok(None) => {} // someone else's diagnostics
+                Err(e) => self.dropped.count(crate::fault::TOPIC, e, notes),
+            }
+        }
         if let Err(e) = transport::take_all(&mut self.cmd, "/cmd_vel", &mut self.inbox) {
             notes(&e.to_string());
         }
@@ -486,9 +531,14 @@ impl<'a> RemotePolicy<'a> {
 
     /// Lockstep: the command stamped `ns`, waiting for it (sending the period's messages again
     /// meanwhile: every [`RESEND_FIRST`] until the run's first command has arrived, as the
-    /// controller's readers are matched; after that at doubling intervals); zero once the stop
-    /// flag is set.
-    fn command_for(&mut self, ns: i64, measured: &Measurement, exact: &Exact) -> Twist {
+    /// controller's readers are matched; after that at doubling intervals), with the fault the
+    /// controller reported for it if any; zero once the stop flag is set.
+    fn command_for(
+        &mut self,
+        ns: i64,
+        measured: &Measurement,
+        exact: &Exact,
+    ) -> (Twist, Option<TrackerFault>) {
         let t0 = Instant::now();
         let mut resend_after = RESEND_FIRST;
         let mut resent = t0;
@@ -499,10 +549,11 @@ impl<'a> RemotePolicy<'a> {
                 self.commanded += 1;
                 let now = Instant::now();
                 self.answered = Some(self.answered.map_or((now, now), |(f, _)| (f, now)));
-                return twist;
+                let fault = self.reports.iter().rev().find(|(s, _)| *s == ns);
+                return (twist, fault.map(|(_, f)| *f));
             }
             if self.options.stop.load(Ordering::SeqCst) {
-                return Twist::default();
+                return (Twist::default(), None);
             }
             let now = Instant::now();
             if now.duration_since(resent) >= resend_after {
@@ -566,14 +617,14 @@ impl<'a> RemotePolicy<'a> {
 impl RemotePolicy<'_> {
     /// The period `t`'s messages, and the node's command for it (waited for in lockstep);
     /// with `ask = false` (a period that takes no command: at the goal, settling) only the
-    /// messages.
+    /// messages. In lockstep the command comes with the fault the node reported for it, if any.
     fn exchange(
         &mut self,
         t: f64,
         measured: &Measurement,
         reference: Reference,
         ask: bool,
-    ) -> Option<Twist> {
+    ) -> Option<(Twist, Option<TrackerFault>)> {
         let ns = stamp_ns(t);
         let exact = Exact {
             t,
@@ -592,7 +643,7 @@ impl RemotePolicy<'_> {
         Some(if self.options.lockstep {
             self.command_for(ns, measured, &exact)
         } else {
-            self.command_at(t, ns)
+            (self.command_at(t, ns), None)
         })
     }
 
@@ -654,15 +705,20 @@ impl ControlPolicy for RemotePolicy<'_> {
                 _ => Action::Track,
             };
             let ask = instant == Action::Track;
-            if let Some(u) = self.exchange(t, measured, reference, ask) {
-                self.held = u;
-                if let (Some(p), Outer::Tracker { path, .. }) =
-                    (self.robot.protocol.as_mut(), &self.robot.outer)
-                {
-                    p.tracked(path, u);
+            match self.exchange(t, measured, reference, ask) {
+                // as the in-process tracker's fault: the command held from before, zero
+                // torque, and the run ends failed after this sample
+                Some((_, Some(f))) => self.fault = Some((t, f)),
+                Some((u, None)) => {
+                    self.held = u;
+                    if let (Some(p), Outer::Tracker { path, .. }) =
+                        (self.robot.protocol.as_mut(), &self.robot.outer)
+                    {
+                        p.tracked(path, u);
+                    }
                 }
-            } else if instant == Action::Stop {
-                self.held = Twist::default();
+                None if instant == Action::Stop => self.held = Twist::default(),
+                None => {}
             }
         }
         let commanded = self.held;
@@ -682,7 +738,11 @@ impl ControlPolicy for RemotePolicy<'_> {
         };
         let inner = inner_loop.step(&commanded, &measured.twist);
         Command {
-            torques: inner.torques,
+            torques: if self.fault.is_some() {
+                WheelTorques::default()
+            } else {
+                inner.torques
+            },
             telemetry: Some(Telemetry {
                 reference,
                 tracking,
@@ -702,10 +762,15 @@ impl ControlPolicy for RemotePolicy<'_> {
             .is_some_and(ProtocolRun::finished)
     }
 
-    /// The path protocol's metrics: a tracker's fault is the node's (a zero command), so the
-    /// run goes on and none is noted here.
+    /// The path protocol's metrics, with the time of the fault the node reported in lockstep
+    /// (the run ends failed there, as in process).
     fn path_metrics(&self) -> Option<PathMetrics> {
-        Some(self.robot.protocol.as_ref()?.metrics(None))
+        Some(
+            self.robot
+                .protocol
+                .as_ref()?
+                .metrics(self.fault.map(|(t, _)| t)),
+        )
     }
 
     fn reset(&mut self) {
@@ -718,6 +783,12 @@ impl ControlPolicy for RemotePolicy<'_> {
         self.latest = None;
         self.k = 0;
         self.held = Twist::default();
+        self.reports.clear();
+        self.fault = None;
+    }
+
+    fn fault(&self) -> Option<(f64, TrackerFault)> {
+        self.fault
     }
 }
 
@@ -764,7 +835,11 @@ impl<'a> LaggedRobot<'a> {
         };
         let reference = self.policy.reference_at(t);
         self.broadcaster.pose(t, &state.pose);
-        self.policy.exchange(t, &measured, reference, ask)
+        // a fault the node reports comes with its zero command, which the plant takes (the
+        // lagged run has no failed end from outside: docs/interop.md §3.1)
+        self.policy
+            .exchange(t, &measured, reference, ask)
+            .map(|(u, _)| u)
     }
 }
 
