@@ -21,10 +21,7 @@
 //! assert!(study_metric::rank_metric("success").is_none());
 //! ```
 
-use crate::metric::{
-    CONTROL_EFFORT, CONVERGENCE_TIME_1CM, CONVERGENCE_TIME_5CM, FINAL_ERROR, HEADING_IAE, IAE, ISE,
-    ITAE, MAX_ERROR, MAX_ERROR_LAST_HALF, METRICS, Metric, PEAK_TORQUE, RISE_TIME, RMSE,
-};
+use crate::metric::{IAE, METRICS, Metric};
 use crate::path_metric::{self as pm, PATH_METRICS, PathMetrics};
 
 /// The path metrics as study columns, in the order of [`PATH_METRICS`].
@@ -41,30 +38,20 @@ pub const PATH_COLUMNS: [Metric; 9] = [
 ];
 
 /// Every metric column a study may have: [`METRICS`], then [`PATH_COLUMNS`].
-pub const STUDY_METRICS: [Metric; 22] = [
-    IAE,
-    ISE,
-    ITAE,
-    RMSE,
-    MAX_ERROR,
-    MAX_ERROR_LAST_HALF,
-    FINAL_ERROR,
-    CONVERGENCE_TIME_5CM,
-    CONVERGENCE_TIME_1CM,
-    RISE_TIME,
-    HEADING_IAE,
-    CONTROL_EFFORT,
-    PEAK_TORQUE,
-    PATH_COLUMNS[0],
-    PATH_COLUMNS[1],
-    PATH_COLUMNS[2],
-    PATH_COLUMNS[3],
-    PATH_COLUMNS[4],
-    PATH_COLUMNS[5],
-    PATH_COLUMNS[6],
-    PATH_COLUMNS[7],
-    PATH_COLUMNS[8],
-];
+pub const STUDY_METRICS: [Metric; 22] = {
+    let mut all = [IAE; 22];
+    let mut i = 0;
+    while i < METRICS.len() {
+        all[i] = METRICS[i];
+        i += 1;
+    }
+    let mut k = 0;
+    while k < PATH_COLUMNS.len() {
+        all[METRICS.len() + k] = PATH_COLUMNS[k];
+        k += 1;
+    }
+    all
+};
 
 /// The `success` column (1 for a run that reached its goal, 0 for one that did not).
 pub const SUCCESS: Metric = PATH_COLUMNS[3];
