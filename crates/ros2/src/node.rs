@@ -52,7 +52,7 @@ use fractrack_ros2msg::nav_msgs::{Odometry, Path};
 use fractrack_ros2msg::rosgraph_msgs::Clock;
 use fractrack_ros2msg::std_msgs::{Float64MultiArray, Header};
 use fractrack_ros2msg::{Message, decode_cdr, encode_cdr_into};
-use rustdds::mio1::{Events, Interest, Poll, Token};
+use rustdds::mio1::Events;
 
 use crate::config::{LawSpec, NodeConfig};
 use crate::error::Ros2Error;
@@ -505,27 +505,13 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
         cmd: &cmd_w,
         diagnostics: &diag_w,
     };
-    let mut poll = Poll::new().map_err(|e| Ros2Error::Dds {
-        what: "the event poll".to_owned(),
-        message: e.to_string(),
-    })?;
-    for (i, r) in [
+    let mut poll = transport::poll_readers([
         &mut odom_r,
         &mut plan_r,
         &mut clock_r,
         &mut exact_r,
         &mut exact_plan_r,
-    ]
-    .into_iter()
-    .enumerate()
-    {
-        poll.registry()
-            .register(r, Token(i), Interest::READABLE)
-            .map_err(|e| Ros2Error::Dds {
-                what: "registering a reader".to_owned(),
-                message: e.to_string(),
-            })?;
-    }
+    ])?;
     notes(&format!(
         "node: the {} law, control period {} s, cmd_vel_timeout {} s, limits {:?}; domain {}, {}",
         core.law_name(),

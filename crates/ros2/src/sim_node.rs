@@ -90,7 +90,7 @@ use fractrack_sim::tracking::{Driver, PathMetrics, ProtocolRun, RemoteDriver};
 use fractrack_trackers::Path as TrackerPath;
 use fractrack_trackers::TrackerFault;
 use fractrack_trackers::lyapunov::trajectory_reference;
-use rustdds::mio1::{Events, Interest, Poll, Token};
+use rustdds::mio1::{Events, Poll};
 
 use crate::error::Ros2Error;
 use crate::health::{Dropped, Notes, REPORT_EVERY};
@@ -352,23 +352,12 @@ impl<'a> RemotePolicy<'a> {
         mut cmd: transport::Reader,
         options: &'a SimOptions<'a>,
     ) -> Result<Self, Ros2Error> {
-        let poll = Poll::new().map_err(|e| Ros2Error::Dds {
-            what: "the event poll".to_owned(),
-            message: e.to_string(),
-        })?;
         let mut diagnostics = io.transport.reader(
             crate::fault::TOPIC,
             DiagnosticArray::TYPE_NAME,
             Profile::Default,
         )?;
-        for (i, r) in [&mut cmd, &mut diagnostics].into_iter().enumerate() {
-            poll.registry()
-                .register(r, Token(i), Interest::READABLE)
-                .map_err(|e| Ros2Error::Dds {
-                    what: "registering a reader".to_owned(),
-                    message: e.to_string(),
-                })?;
-        }
+        let poll = transport::poll_readers([&mut cmd, &mut diagnostics])?;
         let mut buf = Vec::new();
         match &robot.outer {
             Outer::Law { trajectory, .. } => send(

@@ -216,6 +216,29 @@ pub type Reader = DataReader<RawMessage, RawAdapter>;
 /// A writer of one topic.
 pub type Writer = DataWriter<RawMessage, RawAdapter>;
 
+/// An event poll with `readers` registered for readability, the `i`-th under `Token(i)`.
+pub fn poll_readers<'r>(
+    readers: impl IntoIterator<Item = &'r mut Reader>,
+) -> Result<rustdds::mio1::Poll, Ros2Error> {
+    let poll = rustdds::mio1::Poll::new().map_err(|e| Ros2Error::Dds {
+        what: "the event poll".to_owned(),
+        message: e.to_string(),
+    })?;
+    for (i, r) in readers.into_iter().enumerate() {
+        poll.registry()
+            .register(
+                r,
+                rustdds::mio1::Token(i),
+                rustdds::mio1::Interest::READABLE,
+            )
+            .map_err(|e| Ros2Error::Dds {
+                what: "registering a reader".to_owned(),
+                message: e.to_string(),
+            })?;
+    }
+    Ok(poll)
+}
+
 /// A node's DDS participant with one publisher and one subscriber.
 pub struct Transport {
     participant: DomainParticipant,
