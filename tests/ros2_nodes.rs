@@ -223,13 +223,14 @@ const TRACKER_SCENARIO: &str = "[trajectory]\nkind = \"circle\"\n\n[controller]\
 const TRACKER_NODE: &str = "[tracker]\nkind = \"rpp\"\nperiod = 0.05\n\
 [limits]\nv_max = 0.6\nomega_max = 2.0\na_max = 2.5\nalpha_max = 3.2\n";
 
-/// The tracker scenario as two processes writes the bytes `fractrack run` writes.
+/// The tracker scenario as two processes writes the bytes `fractrack run` writes, twice
+/// against one node process (a simulator started again).
 fn tracker_lockstep_equals_run(dir: &Path) -> Result<(), String> {
     let sc = dir.join("tracker.toml");
     let node = dir.join("tracker_node.toml");
     std::fs::write(&sc, TRACKER_SCENARIO).map_err(|e| e.to_string())?;
     std::fs::write(&node, TRACKER_NODE).map_err(|e| e.to_string())?;
-    lockstep_compare(dir, &sc, &node, "61 of 61 periods commanded", None).map(drop)
+    lockstep_compare_runs(dir, &sc, &node, "61 of 61 periods commanded", None, 2).map(drop)
 }
 
 /// A tracker scenario under the path protocol (the default with a tracker): RPP at 20 Hz over
@@ -372,6 +373,20 @@ fn lockstep_compare(
     commanded: &str,
     failed: Option<&str>,
 ) -> Result<String, String> {
+    lockstep_compare_runs(dir, sc, node_cfg, commanded, failed, 1)
+}
+
+/// [`lockstep_compare`] with `runs` sim-node runs one after the other against the same node
+/// process: each must equal `fractrack run` (the node serves a simulator started again as a
+/// fresh node would); returns the last robot's stderr.
+fn lockstep_compare_runs(
+    dir: &Path,
+    sc: &Path,
+    node_cfg: &Path,
+    commanded: &str,
+    failed: Option<&str>,
+    runs: usize,
+) -> Result<String, String> {
     let run = fractrack()
         .args(["run"])
         .arg(sc)
@@ -391,21 +406,45 @@ fn lockstep_compare(
         _ => {}
     }
     let mut node = spawn(fractrack().arg("node").arg(node_cfg))?;
-    let mut sim = spawn(
-        fractrack()
-            .arg("sim-node")
-            .arg(sc)
-            .arg("--out")
-            .arg(dir.join("nodes"))
-            .arg("--lockstep"),
-    )?;
-    let sim_result = wait(&mut sim, Duration::from_secs(240));
+    let mut sim_results = Vec::with_capacity(runs);
+    for k in 0..runs {
+        let mut sim = spawn(
+            fractrack()
+                .arg("sim-node")
+                .arg(sc)
+                .arg("--out")
+                .arg(dir.join(format!("nodes{k}")))
+                .arg("--lockstep"),
+        )?;
+        sim_results.push(wait(&mut sim, Duration::from_secs(240)));
+    }
     signal(&node, "-INT");
     let (node_status, node_err) = wait(&mut node, Duration::from_secs(30))?;
-    let (sim_status, sim_err) = sim_result?;
+    let mut sim_err = String::new();
+    for (k, sim_result) in sim_results.into_iter().enumerate() {
+        sim_err = compare_sim_node(dir, &run, k, sim_result, commanded, failed, &node_err)?;
+    }
+    if !node_status.success() {
+        return Err(format!("node after SIGINT: {node_status}: {node_err}"));
+    }
+    Ok(sim_err)
+}
+
+/// The `k`-th sim-node run against the node, beside `fractrack run`'s (see
+/// [`lockstep_compare_runs`]); returns the robot's stderr.
+fn compare_sim_node(
+    dir: &Path,
+    run: &std::process::Output,
+    k: usize,
+    sim_result: Result<(ExitStatus, String), String>,
+    commanded: &str,
+    failed: Option<&str>,
+    node_err: &str,
+) -> Result<String, String> {
+    let (sim_status, sim_err) = sim_result.map_err(|e| format!("sim-node run {k}: {e}"))?;
     match failed {
         None if !sim_status.success() => {
-            return Err(format!("sim-node: {sim_status}: {sim_err}"));
+            return Err(format!("sim-node run {k}: {sim_status}: {sim_err}"));
         }
         Some(words)
             if sim_status.code() != run.status.code()
@@ -421,20 +460,22 @@ fn lockstep_compare(
         }
         _ => {}
     }
-    if !node_status.success() {
-        return Err(format!("node after SIGINT: {node_status}: {node_err}"));
-    }
     if !sim_err.contains(commanded) {
-        return Err(format!("sim-node did not get every command: {sim_err}"));
+        return Err(format!(
+            "sim-node run {k} did not get every command: {sim_err}"
+        ));
     }
-    let (a, b) = (files(&dir.join("run"))?, files(&dir.join("nodes"))?);
+    let (a, b) = (
+        files(&dir.join("run"))?,
+        files(&dir.join(format!("nodes{k}")))?,
+    );
     let names = |v: &[(PathBuf, Vec<u8>)]| v.iter().map(|(p, _)| p.clone()).collect::<Vec<_>>();
     if names(&a) != names(&b) {
         return Err(format!("files differ: {:?} vs {:?}", names(&a), names(&b)));
     }
     for ((p, x), (_, y)) in a.iter().zip(&b) {
         if x != y {
-            return Err(format!("{} differs", p.display()));
+            return Err(format!("{} of sim-node run {k} differs", p.display()));
         }
     }
     if !a.iter().any(|(p, _)| p.ends_with("timeseries.csv")) {

@@ -15,6 +15,8 @@
 //! limiter. When the simulator also publishes the exact values of
 //! [`crate::side_channel`], the node waits for the ones stamped as the `/odom` and uses
 //! their heading and reference: it then computes exactly what the in-process run computes.
+//! A `/clock` that goes back in time is a simulator started again: the node forgets the
+//! previous run ([`Core::clock`]) and serves the new one as a fresh node would.
 //!
 //! # A tracker
 //!
@@ -234,16 +236,48 @@ impl Core {
         new
     }
 
-    /// A `/clock` arrived.
-    pub fn clock(&mut self, ns: i64) {
-        if self.clock_ns.is_none() {
-            // from the wall clock to the simulated one: the commands sent so far were stamped
-            // with wall time, none answers a simulated /odom
-            self.last = None;
-            self.next_zero_ns = i64::MIN;
-            self.law.stopped();
+    /// A `/clock` arrived; whether it went back in time: a new simulated run (a simulator
+    /// started again), which the node serves as a node started afresh would (see
+    /// [`Core::restart`]).
+    pub fn clock(&mut self, ns: i64) -> bool {
+        match self.clock_ns {
+            None => {
+                // from the wall clock to the simulated one: the commands sent so far were
+                // stamped with wall time, none answers a simulated /odom
+                self.last = None;
+                self.next_zero_ns = i64::MIN;
+                self.law.stopped();
+                self.clock_ns = Some(ns);
+                false
+            }
+            Some(c) if ns < c => {
+                self.restart();
+                self.clock_ns = Some(ns);
+                true
+            }
+            Some(c) => {
+                self.clock_ns = Some(c.max(ns));
+                false
+            }
         }
-        self.clock_ns = Some(self.clock_ns.map_or(ns, |c| c.max(ns)));
+    }
+
+    /// Forgets the previous simulated run (the clock went back, as ROS 2 nodes take a jump
+    /// back in time): its `/odom`, heading, exact values and last command, the law back at
+    /// rest. The plan is kept, as `/plan` is latched and the new run's may already be here,
+    /// but the next plan that arrives replaces it whatever it is.
+    fn restart(&mut self) {
+        self.odom = None;
+        self.odom_repeated = false;
+        self.phi = None;
+        self.exact.clear();
+        self.exact_seen = false;
+        self.first_clock_ns = None;
+        self.last = None;
+        self.pending_fault = None;
+        self.next_zero_ns = i64::MIN;
+        self.law.stopped();
+        self.law.plan_from_earlier_run();
     }
 
     /// The heading of `o`, unwrapped against the last one (the quaternion's yaw).
@@ -554,7 +588,16 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
         transport::take_all(&mut clock_r, CLOCK, &mut inbox)?;
         for m in inbox.drain(..) {
             match decode_cdr::<Clock>(&m.0) {
-                Ok(c) => core.clock(c.clock.nanoseconds()),
+                Ok(c) => {
+                    let ns = c.clock.nanoseconds();
+                    if core.clock(ns) {
+                        notes(&format!(
+                            "node: /clock went back to t = {} s: a new simulated run; the \
+                             previous run's odometry and commands are forgotten",
+                            ns as f64 * 1e-9
+                        ));
+                    }
+                }
                 Err(e) => dropped.count(CLOCK, e.to_string(), notes),
             }
         }
@@ -799,6 +842,40 @@ mod tests {
         assert_eq!(c.next(now, 0), None);
         c.exact(exact(0.01));
         assert_eq!(c.next(now, 0).unwrap().stamp_ns, 10_000_000);
+    }
+
+    /// A simulator started again against the same node: its clock goes back, and its
+    /// periods get the commands a fresh node gives (the first run's are not taken for
+    /// answers, nor its exact values for the new run's).
+    #[test]
+    fn a_clock_gone_back_is_a_new_run_served_afresh() {
+        let mut c = Core::new(&config()).unwrap();
+        let now = Instant::now();
+        assert!(!c.clock(0));
+        c.exact(exact(0.0));
+        c.odom(odom(0), now);
+        let first = c.next(now, 0).unwrap();
+        assert!(!c.clock(10_000_000));
+        c.exact(Exact {
+            phi: 0.3,
+            ..exact(0.01)
+        });
+        c.odom(odom(10_000_000), now);
+        let second = c.next(now, 0).unwrap();
+        assert!(c.clock(0));
+        assert_eq!(c.next(now, 0), None); // nothing to answer yet
+        c.exact(exact(0.0));
+        c.odom(odom(0), now);
+        assert_eq!(c.next(now, 0), Some(first));
+        assert!(!c.clock(10_000_000));
+        c.odom(odom(10_000_000), now);
+        assert_eq!(c.next(now, 0), None); // waits for this run's exact values
+        c.exact(Exact {
+            phi: 0.3,
+            ..exact(0.01)
+        });
+        assert_eq!(c.next(now, 0), Some(second));
+        assert_eq!(c.sent, (4, 0));
     }
 
     #[test]

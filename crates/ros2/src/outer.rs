@@ -118,6 +118,8 @@ pub struct TrackerLaw {
     window: LocalWindow,
     history: CommandHistory,
     held: Twist,
+    /// the plan is an earlier simulated run's: the next one replaces it
+    earlier_run: bool,
 }
 
 impl TrackerLaw {
@@ -131,6 +133,7 @@ impl TrackerLaw {
             window: LocalWindow::new(),
             history,
             held: Twist::default(),
+            earlier_run: false,
         }
     }
 
@@ -139,9 +142,10 @@ impl TrackerLaw {
     /// the local window at its first pose.
     pub fn set_plan(&mut self, plan: TrackerPlan) -> bool {
         let keep = match &self.plan {
-            Some(p) => (p.exact && !plan.exact) || *p == plan,
-            None => false,
+            Some(p) if !self.earlier_run => (p.exact && !plan.exact) || *p == plan,
+            _ => false,
         };
+        self.earlier_run = false;
         if !keep {
             self.plan = Some(plan);
             self.window.reset();
@@ -269,6 +273,14 @@ impl NodeLaw {
         match &mut self.law {
             Law::Tracker(t) => t.set_plan(plan),
             Law::Reference(_) => false,
+        }
+    }
+
+    /// The plan followed is an earlier simulated run's: the next plan replaces it, whatever
+    /// it is (a tracker's; the reference law's timed plan is always replaced).
+    pub fn plan_from_earlier_run(&mut self) {
+        if let Law::Tracker(t) = &mut self.law {
+            t.earlier_run = true;
         }
     }
 
