@@ -7,7 +7,7 @@
 //! sends a zero command for that period (the robot stops) and reports the fault. The report
 //! is a `diagnostic_msgs/msg/DiagnosticArray` on `/diagnostics`, the topic ROS 2's
 //! diagnostic tools (`rqt_robot_monitor`, the diagnostic aggregator) read, stamped as the
-//! zero command it goes with and sent just before it, with one status:
+//! zero command it goes with and sent [`REPORT_LEAD`] before it, with one status:
 //!
 //! | field | value |
 //! |---|---|
@@ -29,6 +29,15 @@ use crate::plan::time_of;
 
 /// The ROS 2 topic.
 pub const TOPIC: &str = "/diagnostics";
+
+/// How long the controller node waits between a report and its command (2 ms), so that the
+/// report's datagram leaves first. RustDDS rings each writer's doorbell on its own; two
+/// doorbells its event loop takes in one wake-up have no promised order, while one rung
+/// 2 ms before the other has been served already. On the loopback the two datagrams then
+/// arrive in that order at the robot's one socket, whose event loop stores the report before
+/// the command; the robot, which takes its commands before its reports, has the report with
+/// its command. Only a fault pays the wait (it ends a lockstep run).
+pub const REPORT_LEAD: std::time::Duration = std::time::Duration::from_millis(2);
 
 /// The start of the name of a status the controller node reports.
 pub const STATUS_PREFIX: &str = "fractrack node: ";

@@ -27,9 +27,9 @@
 //! it takes the path and the goal from [`crate::plan::EXACT_PATH_TOPIC`] and `t_k` from the
 //! exact values, so that it computes the in-process tracker's commands bit for bit. A
 //! tracker's fault (`TrackerFault`) gives a zero command (the tracker back at rest), reported
-//! just before it on `/diagnostics` with its time and status ([`crate::fault`]: the words of
-//! the in-process run's failure) and said on stderr (the first at once, then the count every
-//! 10 s while it grows); the node keeps running. fractrack's simulated robot in lockstep
+//! [`crate::fault::REPORT_LEAD`] before it on `/diagnostics` with its time and status
+//! ([`crate::fault`]: the words of the in-process run's failure) and said on stderr (the
+//! first at once, then the count every 10 s while it grows); the node keeps running. fractrack's simulated robot in lockstep
 //! takes the report and ends the run failed, as the in-process run ends.
 //!
 //! Publishes `/diagnostics` (`diagnostic_msgs/msg/DiagnosticArray`) for those reports only.
@@ -145,7 +145,7 @@ pub struct Decision {
     /// the command
     pub twist: Twist,
     /// the tracker's fault this zero command answers, with its time `t` (s): reported on
-    /// [`crate::fault::TOPIC`] just before the command
+    /// [`crate::fault::TOPIC`] [`crate::fault::REPORT_LEAD`] before the command
     pub fault: Option<(f64, TrackerFault)>,
 }
 
@@ -743,12 +743,14 @@ fn send_due(
             let report = crate::fault::report(d.stamp_ns, core.law_name(), t, fault, core.faults.0);
             match encode_cdr_into(&report, out) {
                 Ok(()) => {
-                    if let Err(e) = transport::write(
+                    match transport::write(
                         w.diagnostics,
                         crate::fault::TOPIC,
                         RawMessage(out.clone()),
                     ) {
-                        notes(&e.to_string());
+                        // the report's datagram out first (crate::fault::REPORT_LEAD)
+                        Ok(()) => std::thread::sleep(crate::fault::REPORT_LEAD),
+                        Err(e) => notes(&e.to_string()),
                     }
                 }
                 Err(e) => notes(&e.to_string()),

@@ -459,27 +459,12 @@ impl<'a> RemotePolicy<'a> {
     fn take(&mut self) {
         let notes = self.options.notes;
         self.received.clear();
-        // the reports first: one sent just before its command is then here with it
-        if let Err(e) =
-            transport::take_all(&mut self.diagnostics, crate::fault::TOPIC, &mut self.inbox)
-        {
-            notes(&e.to_string());
-        }
-        for m in self.inbox.drain(..) {
-            match decode_cdr::<DiagnosticArray>(&m.0)
-                .map_err(|e| e.to_string())
-                .and_then(|a| crate::fault::parse(&a))
-            {
-                Ok(Some(r)) => {
-                    if self.reports.len() == REPORTS_KEPT {
-                        self.reports.remove(0);
-                    }
-                    self.reports.push(r);
-                }
-                Ok(None) => {} // someone else's diagnostics
-                Err(e) => self.dropped.count(crate::fault::TOPIC, e, notes),
-            }
-        }
+        // the commands first, then the reports: the controller node sends a report before
+        // its command (and pauses between the two, crate::fault), the participant's event
+        // loop takes their datagrams from the one socket in order, so a report is in its
+        // reader before its command is in the command reader: taken after the command, it is
+        // here with it (taken before, it could arrive between the two takes and miss its
+        // command)
         if let Err(e) = transport::take_all(&mut self.cmd, "/cmd_vel", &mut self.inbox) {
             notes(&e.to_string());
         }
@@ -499,6 +484,26 @@ impl<'a> RemotePolicy<'a> {
                     }
                 }
                 Err(e) => self.dropped.count("/cmd_vel", e.to_string(), notes),
+            }
+        }
+        if let Err(e) =
+            transport::take_all(&mut self.diagnostics, crate::fault::TOPIC, &mut self.inbox)
+        {
+            notes(&e.to_string());
+        }
+        for m in self.inbox.drain(..) {
+            match decode_cdr::<DiagnosticArray>(&m.0)
+                .map_err(|e| e.to_string())
+                .and_then(|a| crate::fault::parse(&a))
+            {
+                Ok(Some(r)) => {
+                    if self.reports.len() == REPORTS_KEPT {
+                        self.reports.remove(0);
+                    }
+                    self.reports.push(r);
+                }
+                Ok(None) => {} // someone else's diagnostics
+                Err(e) => self.dropped.count(crate::fault::TOPIC, e, notes),
             }
         }
         self.dropped.report(Instant::now(), notes);
