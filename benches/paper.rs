@@ -8,6 +8,12 @@
 //! Baseline: `write_outputs_only`, writing the same number of bytes into the same number of
 //! files as one `fractrack paper` does (the output's I/O floor on this machine), measured in
 //! the same run; the end-to-end time is reported against it.
+//!
+//! The compressor's floor under MCAP: `mcap_chunks_zstd_only` compresses, with the writer's
+//! zstd level and one call per chunk, exactly the chunk records (uncompressed) that one
+//! `fractrack paper --format mcap` writes (taken from its 20 `run.mcap` files once, outside the
+//! timings). It is work the MCAP run cannot avoid, beyond the Parquet run's: whatever else
+//! the writer costs comes on top.
 
 use std::fs;
 use std::path::Path;
@@ -76,4 +82,48 @@ fn write_outputs_only(bencher: Bencher) {
             }
             dir
         });
+}
+
+/// The uncompressed records of every chunk of every `run.mcap` one `fractrack paper --format
+/// mcap` writes (measured once, outside the timings).
+fn mcap_chunk_records() -> Vec<Vec<u8>> {
+    fn walk(dir: &Path, files: &mut Vec<std::path::PathBuf>) {
+        for entry in fs::read_dir(dir).expect("readable output").flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                walk(&path, files);
+            } else if path.extension().is_some_and(|e| e == "mcap") {
+                files.push(path);
+            }
+        }
+    }
+    let dir = tempfile::tempdir().expect("temporary directory");
+    paper(dir.path(), "mcap");
+    let mut files = Vec::new();
+    walk(dir.path(), &mut files);
+    assert_eq!(files.len(), 20, "one run.mcap per run");
+    let mut chunks = Vec::new();
+    for f in files {
+        let bytes = fs::read(&f).expect("readable run.mcap");
+        for record in mcap::read::LinearReader::new(&bytes).expect("an MCAP file") {
+            if let mcap::records::Record::Chunk { header, data } = record.expect("a record") {
+                assert_eq!(header.compression, "zstd");
+                chunks.push(zstd::decode_all(&*data).expect("a zstd frame"));
+            }
+        }
+    }
+    chunks
+}
+
+#[divan::bench(sample_count = 5, sample_size = 1)]
+fn mcap_chunks_zstd_only(bencher: Bencher) {
+    let chunks = mcap_chunk_records();
+    let level = fractrack_sim::mcap_writer::ZSTD_LEVEL;
+    bencher.bench_local(|| {
+        let mut compressor = zstd::bulk::Compressor::new(level).expect("a zstd level");
+        chunks
+            .iter()
+            .map(|c| compressor.compress(c).expect("compressed").len())
+            .sum::<usize>()
+    });
 }
