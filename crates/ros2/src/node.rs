@@ -264,8 +264,10 @@ impl Core {
 
     /// Forgets the previous simulated run (the clock went back, as ROS 2 nodes take a jump
     /// back in time): its `/odom`, heading, exact values and last command, the law back at
-    /// rest. The plan is kept, as `/plan` is latched and the new run's may already be here,
-    /// but the next plan that arrives replaces it whatever it is.
+    /// rest. The plan is kept under the usual rule ([`TrackerLaw::set_plan`]: a new one
+    /// replaces it, an exact one is kept over a `/plan`): the new run's latched plans may
+    /// have arrived before its first `/clock` (the topics' order is not promised), so a plan
+    /// here cannot be told to be the previous run's.
     fn restart(&mut self) {
         self.odom = None;
         self.odom_repeated = false;
@@ -277,7 +279,6 @@ impl Core {
         self.pending_fault = None;
         self.next_zero_ns = i64::MIN;
         self.law.stopped();
-        self.law.plan_from_earlier_run();
     }
 
     /// The heading of `o`, unwrapped against the last one (the quaternion's yaw).

@@ -118,8 +118,6 @@ pub struct TrackerLaw {
     window: LocalWindow,
     history: CommandHistory,
     held: Twist,
-    /// the plan is an earlier simulated run's: the next one replaces it
-    earlier_run: bool,
 }
 
 impl TrackerLaw {
@@ -133,7 +131,6 @@ impl TrackerLaw {
             window: LocalWindow::new(),
             history,
             held: Twist::default(),
-            earlier_run: false,
         }
     }
 
@@ -142,10 +139,9 @@ impl TrackerLaw {
     /// the local window at its first pose.
     pub fn set_plan(&mut self, plan: TrackerPlan) -> bool {
         let keep = match &self.plan {
-            Some(p) if !self.earlier_run => (p.exact && !plan.exact) || *p == plan,
-            _ => false,
+            Some(p) => (p.exact && !plan.exact) || *p == plan,
+            None => false,
         };
-        self.earlier_run = false;
         if !keep {
             self.plan = Some(plan);
             self.window.reset();
@@ -273,14 +269,6 @@ impl NodeLaw {
         match &mut self.law {
             Law::Tracker(t) => t.set_plan(plan),
             Law::Reference(_) => false,
-        }
-    }
-
-    /// The plan followed is an earlier simulated run's: the next plan replaces it, whatever
-    /// it is (a tracker's; the reference law's timed plan is always replaced).
-    pub fn plan_from_earlier_run(&mut self) {
-        if let Law::Tracker(t) = &mut self.law {
-            t.earlier_run = true;
         }
     }
 
