@@ -112,6 +112,18 @@ def read(path: Path, decoder: str | None) -> dict[str, dict[str, list]]:
     return table
 
 
+def read_static(path: Path) -> dict[str, dict[str, list]]:
+    """The file's metadata records and attachments, which Rerun keeps as static rows."""
+    table: dict[str, dict[str, list]] = defaultdict(lambda: defaultdict(list))
+    for decoder in ("metadata", "attachments"):
+        for chunk in rrc.McapReader(path, decoders=[decoder]).stream():
+            batch = chunk.to_record_batch()
+            for name in batch.schema.names:
+                if not name.startswith("rerun."):
+                    table[chunk.entity_path][name].extend(batch.column(name).to_pylist())
+    return table
+
+
 def dig(message: dict, path: tuple) -> float:
     value = message
     for key in path:
@@ -233,9 +245,33 @@ def main() -> int:
         for k, axis in enumerate(("x", "y")):
             check_values(report, f"viewer /reference InstancePoses3D translation.{axis} (f32)",
                          [p[k] for p in poses], csv_col[f"{axis}_d"], f32=True)
+    # the metadata record and the attachment, against the files beside run.mcap
+    extras = read_static(args.mcap)
+    meta_rows = extras.get("/__mcap_metadata", {}).get("fractrack", [])
+    meta = {pair["first"]: pair["second"] for pair in (meta_rows[0][0] if meta_rows else [])}
+    for key, path in (("scenario", args.mcap.parent / "scenario.toml"),):
+        if path.is_file():
+            report.line(meta.get(key) == path.read_text(), f"metadata fractrack.{key} = {path.name}",
+                        f"{len(meta.get(key, ''))} characters")
+    report.line(sorted(meta) == ["scenario", "seed", "version"], "metadata fractrack keys", str(sorted(meta)))
+    attachments = extras.get("/__mcap_attachments", {})
+    metrics = args.mcap.parent / "metrics.json"
+    if attachments and metrics.is_file():
+        data = bytes(attachments["data"][0][0])
+        report.line(data == metrics.read_bytes() and attachments["media_type"][0] == ["application/json"],
+                    "attachment metrics.json = the run's metrics.json", f"{len(data)} bytes")
     plan = messages["/plan"][0]
     report.line(len(plan["poses"]) >= 2, "/plan (reflection only; the viewer draws no nav_msgs/Path)",
                 f"{len(plan['poses'])} poses in frame {plan['header']['frame_id']!r}")
+    if not tracker:
+        # each pose of the full robot's plan is the reference at its stamp (docs/interop.md §1.2)
+        row_of = {ns: i for i, ns in enumerate(stamps)}
+        at = [row_of.get(p["header"]["stamp"]["sec"] * 1_000_000_000 + p["header"]["stamp"]["nanosec"]) for p in plan["poses"]]
+        report.line(None not in at, "/plan stamps are sample times", f"{len(at)} poses")
+        if None not in at:
+            for axis in ("x", "y"):
+                check_values(report, f"/plan pose.position.{axis} = {axis}_d at its stamp",
+                             [p["pose"]["position"][axis] for p in plan["poses"]], [csv_col[f"{axis}_d"][i] for i in at])
     not_drawn = sorted(t for t, cols in semantic.items() if any(n.endswith(":message") for n in cols))
     print(f"kept as reflected messages only (no archetype, nothing drawn): {not_drawn}")
     print(f"{report.failures} failed")
