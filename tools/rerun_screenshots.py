@@ -27,7 +27,8 @@ For each picture it serves the file (`rr.log_file_from_path`: the same importer 
 `rerun run.mcap`) with a blueprint (the layout, the views and what each view draws; the data
 are the file's, nothing is added), opens the web viewer in Chromium, waits `--wait` seconds
 of wall time for the viewer to load and draw everything (software rendering is slow), saves
-the page as PNG, scales it to `--width` pixels and writes `docs/img/rerun-<name>.png`. The
+the page as PNG, scales it to `--width` pixels and writes `OUT/<prefix>-<name>.png` (the
+pictures of docs/interop.md §6: `--time 3`, the defaults otherwise; about 3 minutes). The
 viewer's console messages of level warning and error are printed, so that anything Rerun
 says about the file is seen.
 """
@@ -244,7 +245,8 @@ def main() -> int:
     parser.add_argument("--prefix", default="rerun-circle", help="file name prefix of the PNGs")
     parser.add_argument("--only", nargs="*", default=["default", "3d"],
                         help="pictures to take: default, 3d (a full-robot run), tracker (a tracker run)")
-    parser.add_argument("--wait", type=float, default=60.0, help="seconds to let the viewer load and draw")
+    parser.add_argument("--wait", type=float, default=90.0,
+                        help="seconds to let the viewer load and draw (the circle run needs over 45)")
     parser.add_argument("--width", type=int, default=1280, help="width of the written PNG (px)")
     parser.add_argument("--time", type=float, default=None,
                         help="after loading, move the time cursor to this time of the run (s)")
