@@ -223,14 +223,28 @@ const TRACKER_SCENARIO: &str = "[trajectory]\nkind = \"circle\"\n\n[controller]\
 const TRACKER_NODE: &str = "[tracker]\nkind = \"rpp\"\nperiod = 0.05\n\
 [limits]\nv_max = 0.6\nomega_max = 2.0\na_max = 2.5\nalpha_max = 3.2\n";
 
-/// The tracker scenario as two processes writes the bytes `fractrack run` writes, twice
-/// against one node process (a simulator started again).
+/// The tracker scenario as two processes writes the bytes `fractrack run` writes; then,
+/// against the same node process, a simulator started again on another path (the sinusoid)
+/// writes that scenario's bytes (the node forgets the first path).
 fn tracker_lockstep_equals_run(dir: &Path) -> Result<(), String> {
     let sc = dir.join("tracker.toml");
+    let again = dir.join("tracker-sinusoid.toml");
     let node = dir.join("tracker_node.toml");
     std::fs::write(&sc, TRACKER_SCENARIO).map_err(|e| e.to_string())?;
+    std::fs::write(
+        &again,
+        TRACKER_SCENARIO.replace("kind = \"circle\"", "kind = \"sinusoid\""),
+    )
+    .map_err(|e| e.to_string())?;
     std::fs::write(&node, TRACKER_NODE).map_err(|e| e.to_string())?;
-    lockstep_compare_runs(dir, &sc, &node, "61 of 61 periods commanded", None, 2).map(drop)
+    lockstep_compare_runs(
+        dir,
+        &[&sc, &again],
+        &node,
+        "61 of 61 periods commanded",
+        None,
+    )
+    .map(drop)
 }
 
 /// A tracker scenario under the path protocol (the default with a tracker): RPP at 20 Hz over
@@ -373,41 +387,46 @@ fn lockstep_compare(
     commanded: &str,
     failed: Option<&str>,
 ) -> Result<String, String> {
-    lockstep_compare_runs(dir, sc, node_cfg, commanded, failed, 1)
+    lockstep_compare_runs(dir, &[sc], node_cfg, commanded, failed)
 }
 
-/// [`lockstep_compare`] with `runs` sim-node runs one after the other against the same node
-/// process: each must equal `fractrack run` (the node serves a simulator started again as a
-/// fresh node would); returns the last robot's stderr.
+/// [`lockstep_compare`] with one sim-node run per scenario of `scenarios`, one after the
+/// other, against the same node process: each must equal `fractrack run` of its scenario (the
+/// node serves a simulator started again as a fresh node would, and forgets the previous
+/// one's path); returns the last robot's stderr. The node must say that each run after the
+/// first is a new one.
 fn lockstep_compare_runs(
     dir: &Path,
-    sc: &Path,
+    scenarios: &[&Path],
     node_cfg: &Path,
     commanded: &str,
     failed: Option<&str>,
-    runs: usize,
 ) -> Result<String, String> {
-    let run = fractrack()
-        .args(["run"])
-        .arg(sc)
-        .arg("--out")
-        .arg(dir.join("run"))
-        .output()
-        .map_err(|e| e.to_string())?;
-    let run_err = String::from_utf8_lossy(&run.stderr).into_owned();
-    match failed {
-        None if !run.status.success() => return Err(format!("fractrack run: {run_err}")),
-        Some(words) if run.status.success() || !run_err.contains(words) => {
-            return Err(format!(
-                "fractrack run was to fail saying {words:?}: {}: {run_err}",
-                run.status
-            ));
+    let mut runs = Vec::with_capacity(scenarios.len());
+    for (k, sc) in scenarios.iter().enumerate() {
+        let run = fractrack()
+            .args(["run"])
+            .arg(sc)
+            .arg("--out")
+            .arg(dir.join(in_process_dir(k)))
+            .output()
+            .map_err(|e| e.to_string())?;
+        let run_err = String::from_utf8_lossy(&run.stderr).into_owned();
+        match failed {
+            None if !run.status.success() => return Err(format!("fractrack run: {run_err}")),
+            Some(words) if run.status.success() || !run_err.contains(words) => {
+                return Err(format!(
+                    "fractrack run was to fail saying {words:?}: {}: {run_err}",
+                    run.status
+                ));
+            }
+            _ => {}
         }
-        _ => {}
+        runs.push(run);
     }
     let mut node = spawn(fractrack().arg("node").arg(node_cfg))?;
-    let mut sim_results = Vec::with_capacity(runs);
-    for k in 0..runs {
+    let mut sim_results = Vec::with_capacity(scenarios.len());
+    for (k, sc) in scenarios.iter().enumerate() {
         let mut sim = spawn(
             fractrack()
                 .arg("sim-node")
@@ -421,13 +440,29 @@ fn lockstep_compare_runs(
     signal(&node, "-INT");
     let (node_status, node_err) = wait(&mut node, Duration::from_secs(30))?;
     let mut sim_err = String::new();
-    for (k, sim_result) in sim_results.into_iter().enumerate() {
-        sim_err = compare_sim_node(dir, &run, k, sim_result, commanded, failed, &node_err)?;
+    for (k, (sim_result, run)) in sim_results.into_iter().zip(&runs).enumerate() {
+        sim_err = compare_sim_node(dir, run, k, sim_result, commanded, failed, &node_err)?;
+    }
+    let restarts = node_err.matches("a new simulated run").count();
+    if restarts + 1 != scenarios.len() {
+        return Err(format!(
+            "the node saw {restarts} new runs after the first of {}: {node_err}",
+            scenarios.len()
+        ));
     }
     if !node_status.success() {
         return Err(format!("node after SIGINT: {node_status}: {node_err}"));
     }
     Ok(sim_err)
+}
+
+/// Where `fractrack run` of the `k`-th scenario writes: `run`, then `run1`, `run2`, …
+fn in_process_dir(k: usize) -> String {
+    if k == 0 {
+        "run".to_owned()
+    } else {
+        format!("run{k}")
+    }
 }
 
 /// The `k`-th sim-node run against the node, beside `fractrack run`'s (see
@@ -466,7 +501,7 @@ fn compare_sim_node(
         ));
     }
     let (a, b) = (
-        files(&dir.join("run"))?,
+        files(&dir.join(in_process_dir(k)))?,
         files(&dir.join(format!("nodes{k}")))?,
     );
     let names = |v: &[(PathBuf, Vec<u8>)]| v.iter().map(|(p, _)| p.clone()).collect::<Vec<_>>();

@@ -36,7 +36,8 @@ pub const TOPIC: &str = "/diagnostics";
 /// 2 ms before the other has been served already. On the loopback the two datagrams then
 /// arrive in that order at the robot's one socket, whose event loop stores the report before
 /// the command; the robot, which takes its commands before its reports, has the report with
-/// its command. Only a fault pays the wait (it ends a lockstep run).
+/// its command. Only a fault pays the wait (it ends a lockstep run), and only in simulated
+/// time: on the wall clock the robot takes the zero command as it comes.
 pub const REPORT_LEAD: std::time::Duration = std::time::Duration::from_millis(2);
 
 /// The start of the name of a status the controller node reports.

@@ -15,8 +15,10 @@
 //! limiter. When the simulator also publishes the exact values of
 //! [`crate::side_channel`], the node waits for the ones stamped as the `/odom` and uses
 //! their heading and reference: it then computes exactly what the in-process run computes.
-//! A `/clock` that goes back in time is a simulator started again: the node forgets the
-//! previous run ([`Core::clock`]) and serves the new one as a fresh node would.
+//! A `/clock` that starts over (another participant's at or before the clock followed, or
+//! the same one's more than `cmd_vel_timeout` back) is a new simulated run: the node forgets
+//! the previous run and the plans its participant sent ([`Core::clock_from`]) and serves the
+//! new one as a fresh node would.
 //!
 //! # A tracker
 //!
@@ -62,7 +64,7 @@ use crate::health::{Dropped, Liveness, Notes};
 use crate::outer::{Lyapunov, NoCommand, NodeLaw, TrackerLaw};
 use crate::plan::{EXACT_PATH_TOPIC, TimedPath, TrackerPlan, time_of, unwrap_near, yaw_of};
 use crate::side_channel::{self, Exact};
-use crate::transport::{self, Network, Profile, RawMessage, Transport};
+use crate::transport::{self, Network, Profile, RawMessage, Sender, Transport};
 use fractrack_trackers::TrackerFault;
 
 /// The body frame the commands are in.
@@ -123,8 +125,13 @@ pub struct Core {
     phi: Option<f64>,
     exact: VecDeque<Exact>,
     exact_seen: bool,
-    plan: Option<TimedPath>,
+    plan: Option<(Sender, TimedPath)>,
+    /// the latest tracker plans that arrived, exact (the side channel's) and from `/plan`,
+    /// with their senders: what a new run keeps of them ([`Core::restart`])
+    tracker_plans: [Option<(Sender, TrackerPlan)>; 2],
     clock_ns: Option<i64>,
+    /// the participant whose `/clock` the node follows
+    clock_from: Option<Sender>,
     first_clock_ns: Option<i64>,
     last: Option<Decision>,
     /// the fault of the command being decided, if its tracker step failed
@@ -179,7 +186,9 @@ impl Core {
             exact: VecDeque::with_capacity(EXACT_KEPT),
             exact_seen: false,
             plan: None,
+            tracker_plans: [None, None],
             clock_ns: None,
+            clock_from: None,
             first_clock_ns: None,
             last: None,
             pending_fault: None,
@@ -225,50 +234,65 @@ impl Core {
     }
 
     /// A tracker's plan arrived; whether it is followed from now on.
-    pub fn tracker_plan(&mut self, p: TrackerPlan) -> bool {
+    pub fn tracker_plan(&mut self, from: Sender, p: TrackerPlan) -> bool {
+        self.tracker_plans[usize::from(p.exact)] = Some((from, p.clone()));
         self.law.set_plan(p)
     }
 
-    /// A timed plan arrived (the Lyapunov law's); whether it differs from the one followed.
-    pub fn plan(&mut self, p: TimedPath) -> bool {
-        let new = self.plan.as_ref() != Some(&p);
-        self.plan = Some(p);
+    /// A timed plan arrived (the Lyapunov law's) from `from`; whether it differs from the one
+    /// followed.
+    pub fn plan(&mut self, from: Sender, p: TimedPath) -> bool {
+        let new = self.plan.as_ref().map(|(_, q)| q) != Some(&p);
+        self.plan = Some((from, p));
         new
     }
 
-    /// A `/clock` arrived; whether it went back in time: a new simulated run (a simulator
-    /// started again), which the node serves as a node started afresh would (see
-    /// [`Core::restart`]).
-    pub fn clock(&mut self, ns: i64) -> bool {
-        match self.clock_ns {
-            None => {
-                // from the wall clock to the simulated one: the commands sent so far were
-                // stamped with wall time, none answers a simulated /odom
-                self.last = None;
-                self.next_zero_ns = i64::MIN;
-                self.law.stopped();
-                self.clock_ns = Some(ns);
-                false
-            }
-            Some(c) if ns < c => {
-                self.restart();
-                self.clock_ns = Some(ns);
-                true
-            }
-            Some(c) => {
-                self.clock_ns = Some(c.max(ns));
-                false
-            }
+    /// A `/clock` from `from` arrived; whether it starts a new simulated run, which the node
+    /// then serves as a node started afresh would. A new run is a clock
+    /// from another participant at or before the one followed (a simulator started again:
+    /// its clock starts over), or one from the same participant more than `cmd_vel_timeout`
+    /// back (a recording played again from its start), as ROS 2 nodes take a jump back in
+    /// time. A clock a little back from the same participant (a datagram overtaken by a
+    /// later one) is not: the node keeps the latest.
+    pub fn clock_from(&mut self, from: Sender, ns: i64) -> bool {
+        let Some(c) = self.clock_ns else {
+            // from the wall clock to the simulated one: the commands sent so far were stamped
+            // with wall time, none answers a simulated /odom
+            self.last = None;
+            self.next_zero_ns = i64::MIN;
+            self.law.stopped();
+            self.clock_ns = Some(ns);
+            self.clock_from = Some(from);
+            return false;
+        };
+        let followed = self.clock_from.unwrap_or(from);
+        let new_run = if followed == from {
+            c.saturating_sub(ns) > self.timeout_ns
+        } else {
+            ns <= c
+        };
+        if new_run {
+            self.restart(followed);
+            self.clock_ns = Some(ns);
+        } else {
+            self.clock_ns = Some(c.max(ns));
         }
+        self.clock_from = Some(from);
+        new_run
     }
 
-    /// Forgets the previous simulated run (the clock went back, as ROS 2 nodes take a jump
-    /// back in time): its `/odom`, heading, exact values and last command, the law back at
-    /// rest. The plan is kept under the usual rule ([`TrackerLaw::set_plan`]: a new one
-    /// replaces it, an exact one is kept over a `/plan`): the new run's latched plans may
-    /// have arrived before its first `/clock` (the topics' order is not promised), so a plan
-    /// here cannot be told to be the previous run's.
-    fn restart(&mut self) {
+    /// [`Core::clock_from`] from one participant.
+    #[cfg(test)]
+    fn clock(&mut self, ns: i64) -> bool {
+        self.clock_from(Sender::default(), ns)
+    }
+
+    /// Forgets the previous simulated run, whose clock came from `previous`: its `/odom`,
+    /// heading, exact values and last command, and the plans `previous` sent; the law back at
+    /// rest. Plans from any other participant are kept (the new run's latched plans can
+    /// arrive before its first `/clock`), and the tracker follows the best of them (an exact
+    /// path over a `/plan`), or none until one arrives.
+    fn restart(&mut self, previous: Sender) {
         self.odom = None;
         self.odom_repeated = false;
         self.phi = None;
@@ -279,6 +303,18 @@ impl Core {
         self.pending_fault = None;
         self.next_zero_ns = i64::MIN;
         self.law.stopped();
+        if self.plan.as_ref().is_some_and(|(f, _)| *f == previous) {
+            self.plan = None;
+        }
+        for slot in &mut self.tracker_plans {
+            if slot.as_ref().is_some_and(|(f, _)| *f == previous) {
+                *slot = None;
+            }
+        }
+        self.law.clear_plan();
+        for (_, p) in self.tracker_plans.iter().flatten() {
+            self.law.set_plan(p.clone());
+        }
     }
 
     /// The heading of `o`, unwrapped against the last one (the quaternion's yaw).
@@ -318,7 +354,7 @@ impl Core {
         }
         let reference = match exact {
             Some(e) => Some(e.reference),
-            None => self.plan.as_ref().map(|p| p.sample_ns(at_ns)),
+            None => self.plan.as_ref().map(|(_, p)| p.sample_ns(at_ns)),
         };
         match reference {
             None => self.zero(),
@@ -565,6 +601,7 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
     let mut odom_alive = Liveness::new(ODOM, core.timeout().max(Duration::from_secs(1)));
     let mut events = Events::with_capacity(16);
     let mut inbox = Vec::new();
+    let mut sent_by = Vec::new();
     let mut out = Vec::with_capacity(128);
     let mut msg = TwistStamped {
         header: Header {
@@ -586,15 +623,17 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
             });
         }
         let now = Instant::now();
-        transport::take_all(&mut clock_r, CLOCK, &mut inbox)?;
-        for m in inbox.drain(..) {
+        transport::take_all_from(&mut clock_r, CLOCK, &mut sent_by)?;
+        for (from, m) in sent_by.drain(..) {
             match decode_cdr::<Clock>(&m.0) {
                 Ok(c) => {
                     let ns = c.clock.nanoseconds();
-                    if core.clock(ns) {
+                    if core.clock_from(from, ns) {
+                        // the new run's first fault is said at once
+                        next_fault_note = now;
                         notes(&format!(
-                            "node: /clock went back to t = {} s: a new simulated run; the \
-                             previous run's odometry and commands are forgotten",
+                            "node: /clock started over at t = {} s: a new simulated run; \
+                             the previous run's odometry, commands and plans are forgotten",
                             ns as f64 * 1e-9
                         ));
                     }
@@ -606,12 +645,12 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
             said_sim_time = true;
             notes("node: /clock arrived: following the simulated time (use_sim_time)");
         }
-        transport::take_all(&mut plan_r, PLAN, &mut inbox)?;
-        for m in inbox.drain(..) {
+        transport::take_all_from(&mut plan_r, PLAN, &mut sent_by)?;
+        for (from, m) in sent_by.drain(..) {
             let path = decode_cdr::<Path>(&m.0).map_err(|e| e.to_string());
             if core.is_tracker() {
                 match path.and_then(|p| TrackerPlan::from_message(&p)) {
-                    Ok(p) => tracker_plan(&mut core, p, notes),
+                    Ok(p) => tracker_plan(&mut core, from, p, notes),
                     Err(e) => dropped.count(PLAN, e, notes),
                 }
                 continue;
@@ -619,15 +658,15 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
             match path.and_then(|p| TimedPath::from_message(&p)) {
                 Ok(p) => {
                     let (a, b) = p.span();
-                    if core.plan(p) {
+                    if core.plan(from, p) {
                         notes(&format!("node: a plan from t = {a} s to {b} s"));
                     }
                 }
                 Err(e) => dropped.count(PLAN, e, notes),
             }
         }
-        transport::take_all(&mut exact_plan_r, EXACT_PATH_TOPIC, &mut inbox)?;
-        for m in inbox.drain(..) {
+        transport::take_all_from(&mut exact_plan_r, EXACT_PATH_TOPIC, &mut sent_by)?;
+        for (from, m) in sent_by.drain(..) {
             if !core.is_tracker() {
                 continue; // the Lyapunov law follows a timed reference
             }
@@ -635,7 +674,7 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
                 .map_err(|e| e.to_string())
                 .and_then(|a| TrackerPlan::from_exact(&a))
             {
-                Ok(p) => tracker_plan(&mut core, p, notes),
+                Ok(p) => tracker_plan(&mut core, from, p, notes),
                 Err(e) => dropped.count(EXACT_PATH_TOPIC, e, notes),
             }
         }
@@ -659,9 +698,13 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
                     odom_alive.heard(now, notes);
                     core.odom(o, now);
                     // answer every /odom in turn (a burst of them each gets its command)
-                    let before = core.sent.0;
+                    let (before, faults) = (core.sent.0, core.faults.0);
                     send_due(&mut core, now, &writers, &mut msg, &mut out, notes);
-                    if core.sent.0 > before && latencies.len() < MAX_LATENCIES {
+                    // (a fault's answer waits for its report: not the law's latency)
+                    if core.sent.0 > before
+                        && core.faults.0 == faults
+                        && latencies.len() < MAX_LATENCIES
+                    {
                         latencies.push(now.elapsed().as_secs_f64() * 1e6);
                     }
                 }
@@ -708,10 +751,10 @@ pub fn run(config: &NodeConfig, options: &NodeOptions) -> Result<NodeSummary, Ro
     })
 }
 
-/// Hands a tracker's plan to `core`, saying when it is followed.
-fn tracker_plan(core: &mut Core, p: TrackerPlan, notes: Notes) {
+/// Hands a tracker's plan from `from` to `core`, saying when it is followed.
+fn tracker_plan(core: &mut Core, from: Sender, p: TrackerPlan, notes: Notes) {
     let (n, length, exact) = (p.path.len(), p.path.length(), p.exact);
-    if core.tracker_plan(p) {
+    if core.tracker_plan(from, p) {
         notes(&format!(
             "node: a path of {n} poses, {length} m long{}",
             if exact {
@@ -739,8 +782,7 @@ fn send_due(
 ) {
     while let Some(d) = core.next(now, wall_ns()) {
         if let Some((t, fault)) = d.fault {
-            // before the command: a robot that reads /diagnostics first has the report when
-            // the command arrives (crate::fault)
+            // before the command, the report (crate::fault::REPORT_LEAD)
             let report = crate::fault::report(d.stamp_ns, core.law_name(), t, fault, core.faults.0);
             match encode_cdr_into(&report, out) {
                 Ok(()) => {
@@ -749,8 +791,10 @@ fn send_due(
                         crate::fault::TOPIC,
                         RawMessage(out.clone()),
                     ) {
-                        // the report's datagram out first (crate::fault::REPORT_LEAD)
-                        Ok(()) => std::thread::sleep(crate::fault::REPORT_LEAD),
+                        // the report's datagram out first, for a lockstep robot; a
+                        // robot on the wall clock takes the zero command as it is
+                        Ok(()) if core.sim_time() => std::thread::sleep(crate::fault::REPORT_LEAD),
+                        Ok(()) => {}
                         Err(e) => notes(&e.to_string()),
                     }
                 }
@@ -847,30 +891,43 @@ mod tests {
         assert_eq!(c.next(now, 0).unwrap().stamp_ns, 10_000_000);
     }
 
-    /// A simulator started again against the same node: its clock goes back, and its
-    /// periods get the commands a fresh node gives (the first run's are not taken for
-    /// answers, nor its exact values for the new run's).
+    /// A simulator started again against the same node (another participant, its clock
+    /// starting over): its periods get the commands a fresh node gives (the first run's are
+    /// not taken for answers, nor its exact values for the new run's), with the limiter back
+    /// at rest.
     #[test]
-    fn a_clock_gone_back_is_a_new_run_served_afresh() {
-        let mut c = Core::new(&config()).unwrap();
+    fn a_clock_started_over_is_a_new_run_served_afresh() {
+        let limited = NodeConfig {
+            limits: CommandLimits {
+                a_max: Some(20.0),
+                ..CommandLimits::default()
+            },
+            ..config()
+        };
+        let mut c = Core::new(&limited).unwrap();
+        let (first_robot, second_robot) = (Sender([1; 12]), Sender([2; 12]));
         let now = Instant::now();
-        assert!(!c.clock(0));
+        assert!(!c.clock_from(first_robot, 0));
         c.exact(exact(0.0));
         c.odom(odom(0), now);
         let first = c.next(now, 0).unwrap();
-        assert!(!c.clock(10_000_000));
+        // the limiter: a_max = 20 m/s² over the 10 ms period gives 0.2 m/s, not 2.0
+        assert_eq!(first.twist.v, 0.2);
+        assert!(!c.clock_from(first_robot, 10_000_000));
         c.exact(Exact {
             phi: 0.3,
             ..exact(0.01)
         });
         c.odom(odom(10_000_000), now);
         let second = c.next(now, 0).unwrap();
-        assert!(c.clock(0));
+        assert!(second.twist.v > first.twist.v);
+        // the same clock of t = 0 again: a new run because it comes from another robot
+        assert!(c.clock_from(second_robot, 0));
         assert_eq!(c.next(now, 0), None); // nothing to answer yet
         c.exact(exact(0.0));
         c.odom(odom(0), now);
-        assert_eq!(c.next(now, 0), Some(first));
-        assert!(!c.clock(10_000_000));
+        assert_eq!(c.next(now, 0), Some(first)); // the limiter at rest again
+        assert!(!c.clock_from(second_robot, 10_000_000));
         c.odom(odom(10_000_000), now);
         assert_eq!(c.next(now, 0), None); // waits for this run's exact values
         c.exact(Exact {
@@ -881,6 +938,74 @@ mod tests {
         assert_eq!(c.sent, (4, 0));
     }
 
+    /// The same participant's clock a little back (a datagram overtaken) is not a new run;
+    /// more than `cmd_vel_timeout` back (a recording played again) is.
+    #[test]
+    fn a_clock_back_from_the_same_participant() {
+        let mut c = Core::new(&config()).unwrap();
+        assert!(!c.clock(2_000_000_000));
+        assert!(!c.clock(1_990_000_000));
+        assert_eq!(c.clock_ns, Some(2_000_000_000));
+        assert!(!c.clock(1_500_000_000)); // 0.5 s back: the timeout, not more
+        assert!(c.clock(1_000_000));
+        assert_eq!(c.clock_ns, Some(1_000_000));
+        // another participant ahead of the one followed: followed, not a new run
+        assert!(!c.clock_from(Sender([9; 12]), 5_000_000));
+        assert_eq!(c.clock_ns, Some(5_000_000));
+    }
+
+    /// A tracker's plans at a new run: the previous robot's are forgotten; the new robot's
+    /// that arrived before its first `/clock` are kept, its exact path over its `/plan`.
+    #[test]
+    fn a_new_run_keeps_the_new_robot_s_plans_only() {
+        let config = NodeConfig::from_toml(
+            "[tracker]\nkind = \"pure-pursuit\"\nperiod = 0.05\n",
+            "n.toml",
+            std::path::Path::new("."),
+        )
+        .unwrap();
+        let mut c = Core::new(&config).unwrap();
+        let plan = |x: f64, exact: bool| {
+            let path = fractrack_trackers::Path::new(vec![
+                Pose2::new(0.0, 0.0, 0.0),
+                Pose2::new(x, 0.0, 0.0),
+            ])
+            .unwrap();
+            TrackerPlan {
+                goal: path.last(),
+                path,
+                t0_ns: 0,
+                exact,
+            }
+        };
+        let (old, new) = (Sender([1; 12]), Sender([2; 12]));
+        let followed = |c: &Core| {
+            c.law
+                .tracker_law()
+                .and_then(|l| l.plan())
+                .map(|p| (p.path.length(), p.exact))
+        };
+        c.clock_from(old, 0);
+        assert!(c.tracker_plan(old, plan(1.0, false)));
+        assert!(c.tracker_plan(old, plan(1.0, true)));
+        c.clock_from(old, 3_000_000_000);
+        // the new robot's plans before its clock: its /plan is not followed over the old
+        // exact path, its exact path is
+        assert!(!c.tracker_plan(new, plan(2.0, false)));
+        assert_eq!(followed(&c), Some((1.0, true)));
+        assert!(c.tracker_plan(new, plan(2.0, true)));
+        assert!(c.clock_from(new, 0));
+        assert_eq!(followed(&c), Some((2.0, true)));
+        // a third robot with a /plan only, arrived before its clock
+        let third = Sender([3; 12]);
+        assert!(!c.tracker_plan(third, plan(3.0, false)));
+        assert!(c.clock_from(third, 0));
+        assert_eq!(followed(&c), Some((3.0, false)));
+        // and a fourth whose plan has not arrived: none
+        assert!(c.clock_from(Sender([4; 12]), 0));
+        assert_eq!(followed(&c), None);
+    }
+
     #[test]
     fn stale_odom_gives_zero_commands_every_period() {
         let mut c = Core::new(&config()).unwrap();
@@ -888,6 +1013,7 @@ mod tests {
         c.clock(0);
         c.odom(odom(0), now);
         c.plan(
+            Sender::default(),
             TimedPath::from_message(&crate::plan::path_of(
                 &fractrack_control::trajectory::Circle::default(),
                 5.0,
@@ -953,12 +1079,15 @@ mod tests {
             Pose2::new(2.0, 0.0, 0.0),
         ])
         .unwrap();
-        c.tracker_plan(TrackerPlan {
-            goal: path.last(),
-            path,
-            t0_ns: 0,
-            exact: false,
-        });
+        c.tracker_plan(
+            Sender::default(),
+            TrackerPlan {
+                goal: path.last(),
+                path,
+                t0_ns: 0,
+                exact: false,
+            },
+        );
         let now = Instant::now();
         c.clock(0);
         c.clock(50_000_000);

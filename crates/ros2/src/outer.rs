@@ -149,6 +149,12 @@ impl TrackerLaw {
         !keep
     }
 
+    /// Follows no plan (until [`TrackerLaw::set_plan`]).
+    pub fn clear_plan(&mut self) {
+        self.plan = None;
+        self.window.reset();
+    }
+
     /// The plan followed, if any.
     pub fn plan(&self) -> Option<&TrackerPlan> {
         self.plan.as_ref()
@@ -269,6 +275,13 @@ impl NodeLaw {
         match &mut self.law {
             Law::Tracker(t) => t.set_plan(plan),
             Law::Reference(_) => false,
+        }
+    }
+
+    /// A tracker follows no plan (until [`NodeLaw::set_plan`]).
+    pub fn clear_plan(&mut self) {
+        if let Law::Tracker(t) = &mut self.law {
+            t.clear_plan();
         }
     }
 

@@ -51,11 +51,11 @@
 //! run does ([`PathRun`]), with [`LaggedRobot`] giving the commands
 //! ([`PathRun::run_remote`]): each period it publishes the state (the pose, the measured
 //! velocities the in-process tracker sees, the exact values, `/tf`) and takes the node's
-//! command, which goes into the plant's commands in flight.
+//! command, which goes into the plant's commands in flight. The protocol, rows and metrics
+//! are the run's own, so a lockstep run is `fractrack run`'s bit for bit.
 //!
 //! [`PathRun`]: fractrack_sim::tracking::PathRun
-//! [`PathRun::run_remote`]: fractrack_sim::tracking::PathRun::run_remote The protocol, rows and metrics
-//! are the run's own, so a lockstep run is `fractrack run`'s bit for bit.
+//! [`PathRun::run_remote`]: fractrack_sim::tracking::path_run::PathRun::run_remote
 //!
 //! The run's telemetry — the tracking error `(e_x, e_y, e_φ)` — is the geometry of the
 //! measured pose and the reference (docs/control.md §1, eq. 7), which the policy computes as

@@ -343,6 +343,44 @@ pub fn write(writer: &Writer, topic: &str, message: RawMessage) -> Result<(), Ro
     })
 }
 
+/// The participant a sample came from: its writer's GUID prefix, one per DDS participant (a
+/// process of fractrack's, or of any DDS peer), the same for all the topics it writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Sender(pub [u8; 12]);
+
+impl Sender {
+    fn of(guid: rustdds::GUID) -> Self {
+        let mut bytes = [0; 12];
+        for (b, p) in bytes.iter_mut().zip(guid.prefix.as_ref()) {
+            *b = *p;
+        }
+        Self(bytes)
+    }
+}
+
+/// [`take_all`] with each message's [`Sender`].
+pub fn take_all_from(
+    reader: &mut Reader,
+    topic: &str,
+    out: &mut Vec<(Sender, RawMessage)>,
+) -> Result<(), Ros2Error> {
+    loop {
+        match reader.take_next_sample() {
+            Ok(Some(s)) => {
+                let sender = Sender::of(s.sample_info().writer_guid());
+                out.push((sender, s.into_value()));
+            }
+            Ok(None) => return Ok(()),
+            Err(e) => {
+                return Err(Ros2Error::Dds {
+                    what: format!("reading {topic}"),
+                    message: format!("{e:?}"),
+                });
+            }
+        }
+    }
+}
+
 /// Takes every message waiting on `reader` (oldest first) into `out`; the error names the
 /// topic.
 pub fn take_all(
