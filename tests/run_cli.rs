@@ -685,3 +685,24 @@ fn a_bad_value_is_reported_at_its_line() {
         "{err}"
     );
 }
+
+/// A path tracker is not judged by its error to the time-indexed point: RPP on the circle
+/// under `protocol = "duration"` (the shipped `studies/ros2/rpp-circle.toml`) follows the
+/// path at its own speed and ends 1.38 m from that point, over a quarter of the path's
+/// extent, and no warning calls it off the path or blames the inner loop's gains.
+#[test]
+fn a_path_tracker_is_not_warned_off_the_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/ros2/rpp-circle.toml");
+    let out = dir.path().join("out");
+    let o = run(&sc, &out);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        !err.contains("off the path") && !err.contains("warning"),
+        "{err}"
+    );
+    let json: serde_json::Value = serde_json::from_str(&read(&out.join("metrics.json"))).unwrap();
+    let final_error = json["runs"][0]["metrics"]["final_error"].as_f64().unwrap();
+    assert!(final_error > 0.25 * 8.0_f64.sqrt(), "{final_error}");
+}

@@ -12,7 +12,10 @@
 //! - **Off the path**: the final position error `e(T)` is more than [`OFF_PATH_FRACTION`] of
 //!   the path's extent, the diagonal of the bounding box of the reference positions over the
 //!   run, and more than the initial error `e(0)` (a run still closing an initial offset is
-//!   not judged, nor a path without extent).
+//!   not judged, nor a path without extent). A path tracker's run (pure pursuit, RPP, MPPI
+//!   over the inner loop: [`GainCheck::path_tracker`]) is not judged so either: it follows
+//!   the path at its own speed, and its error to the time-indexed point measures how far it
+//!   is ahead or behind, not how far off the path, nor anything of the inner loop's gains.
 
 use std::fmt;
 
@@ -37,6 +40,10 @@ pub struct GainCheck {
     pub extent: Option<[f64; 4]>,
     /// the position error `e(0)` of the first sample with a reference, m
     pub initial_error: Option<f64>,
+    /// the run's tracker follows its path, not the time-indexed reference
+    /// ([`fractrack_trackers::Tracker::follows_time_reference`]): its final error is not
+    /// judged
+    pub path_tracker: bool,
 }
 
 impl Observer for GainCheck {
@@ -82,7 +89,9 @@ impl GainCheck {
         if fraction > SATURATED_FRACTION {
             out.push(GainWarning::Saturated { fraction });
         }
-        if let (Some(final_error), Some(extent)) = (final_error, self.path_extent()) {
+        if let (Some(final_error), Some(extent), false) =
+            (final_error, self.path_extent(), self.path_tracker)
+        {
             // a NaN error (a run that blew up) is off the path too
             let initial = self.initial_error.unwrap_or(0.0);
             let off = !(final_error <= OFF_PATH_FRACTION * extent || final_error <= initial);
@@ -175,6 +184,7 @@ mod tests {
             saturated,
             extent,
             initial_error: Some(0.1),
+            path_tracker: false,
         };
         let square = Some([0.0, 3.0, 0.0, 4.0]); // extent 5 m
         assert_eq!(check(10, 5, square).warnings(Some(1.25)), []);
@@ -198,6 +208,16 @@ mod tests {
         assert_eq!(closing.warnings(Some(2.1)).len(), 1);
         // no two-loop controller, no path extent
         assert_eq!(check(0, 0, square).warnings(Some(9.0)), []);
+        // a path tracker's final error to the time-indexed point is not judged; its
+        // saturation is
+        let path_tracker = GainCheck {
+            path_tracker: true,
+            ..check(10, 6, square)
+        };
+        assert_eq!(
+            path_tracker.warnings(Some(9.0)),
+            [GainWarning::Saturated { fraction: 0.6 }]
+        );
         assert_eq!(
             check(4, 0, Some([1.0, 1.0, 2.0, 2.0])).warnings(Some(9.0)),
             []

@@ -263,7 +263,12 @@ impl<'a> Run<'a> {
         });
         let mut count = Counter(0);
         let mut activity = SchedulerActivity::default();
-        let mut gain_check = GainCheck::default();
+        let mut gain_check = GainCheck {
+            path_tracker: built
+                .tracker_policy()
+                .is_some_and(|t| !t.follows_time_reference()),
+            ..GainCheck::default()
+        };
         let (mut timeseries, rest) = match files {
             Some(OutputFiles { timeseries, rest }) => {
                 let signals: &'static [Signal] = if built.is_closed_loop() {

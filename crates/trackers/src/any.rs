@@ -144,6 +144,10 @@ impl Tracker for AnyTracker {
         dispatch!(self, t => t.uses_window())
     }
 
+    fn follows_time_reference(&self) -> bool {
+        dispatch!(self, t => t.follows_time_reference())
+    }
+
     fn kind(&self) -> &'static str {
         dispatch!(self, t => t.kind())
     }

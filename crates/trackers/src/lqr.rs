@@ -196,6 +196,10 @@ impl Lqr {
 }
 
 impl Tracker for Lqr {
+    fn follows_time_reference(&self) -> bool {
+        true
+    }
+
     fn command(&mut self, input: &TrackerInput<'_>) -> Result<Twist, TrackerFault> {
         let r = input.path.reference_at(input.t, self.speed);
         if r.v > 0.0 && r.v != self.v_gain {

@@ -140,6 +140,10 @@ impl Tracker for Lyapunov {
         false
     }
 
+    fn follows_time_reference(&self) -> bool {
+        true
+    }
+
     fn kind(&self) -> &'static str {
         "lyapunov"
     }

@@ -286,6 +286,10 @@ impl Mpc {
 }
 
 impl Tracker for Mpc {
+    fn follows_time_reference(&self) -> bool {
+        true
+    }
+
     fn command(&mut self, input: &TrackerInput<'_>) -> Result<Twist, TrackerFault> {
         let r0 = self.prepare(input);
         let first = self.qp.first_input();

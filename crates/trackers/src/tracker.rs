@@ -85,6 +85,15 @@ pub trait Tracker {
         true
     }
 
+    /// Whether the tracker follows the time-indexed reference ([`crate::Path::reference_at`]:
+    /// Lyapunov, LQR, MPC), so that the error to it is what the tracker drives to zero. A
+    /// path tracker (pure pursuit, RPP, MPPI) follows the path at its own speed: the error to
+    /// the time-indexed point grows as it falls behind or runs ahead, with the robot on the
+    /// path. By default `false`.
+    fn follows_time_reference(&self) -> bool {
+        false
+    }
+
     /// The tracker's `kind` as scenario files spell it (`pure-pursuit`, `rpp`, `lqr`, `mpc`,
     /// `mppi`, `lyapunov`).
     fn kind(&self) -> &'static str;

@@ -184,6 +184,12 @@ impl TrackerPolicy {
         self.speed
     }
 
+    /// Whether the tracker follows the time-indexed reference
+    /// ([`fractrack_trackers::Tracker::follows_time_reference`]).
+    pub fn follows_time_reference(&self) -> bool {
+        self.tracker.follows_time_reference()
+    }
+
     /// The inner loop, as built (never stepped).
     pub fn inner(&self) -> &InnerLoop {
         &self.inner
