@@ -358,29 +358,6 @@ impl Sender {
     }
 }
 
-/// [`take_all`] with each message's [`Sender`].
-pub fn take_all_from(
-    reader: &mut Reader,
-    topic: &str,
-    out: &mut Vec<(Sender, RawMessage)>,
-) -> Result<(), Ros2Error> {
-    loop {
-        match reader.take_next_sample() {
-            Ok(Some(s)) => {
-                let sender = Sender::of(s.sample_info().writer_guid());
-                out.push((sender, s.into_value()));
-            }
-            Ok(None) => return Ok(()),
-            Err(e) => {
-                return Err(Ros2Error::Dds {
-                    what: format!("reading {topic}"),
-                    message: format!("{e:?}"),
-                });
-            }
-        }
-    }
-}
-
 /// Takes every message waiting on `reader` (oldest first) into `out`; the error names the
 /// topic.
 pub fn take_all(
@@ -388,9 +365,30 @@ pub fn take_all(
     topic: &str,
     out: &mut Vec<RawMessage>,
 ) -> Result<(), Ros2Error> {
+    take_each(reader, topic, |s| out.push(s.into_value()))
+}
+
+/// [`take_all`] with each message's [`Sender`].
+pub fn take_all_from(
+    reader: &mut Reader,
+    topic: &str,
+    out: &mut Vec<(Sender, RawMessage)>,
+) -> Result<(), Ros2Error> {
+    take_each(reader, topic, |s| {
+        let sender = Sender::of(s.sample_info().writer_guid());
+        out.push((sender, s.into_value()));
+    })
+}
+
+/// Hands every sample waiting on `reader` (oldest first) to `f`; the error names the topic.
+fn take_each(
+    reader: &mut Reader,
+    topic: &str,
+    mut f: impl FnMut(rustdds::no_key::DataSample<RawMessage>),
+) -> Result<(), Ros2Error> {
     loop {
         match reader.take_next_sample() {
-            Ok(Some(s)) => out.push(s.into_value()),
+            Ok(Some(s)) => f(s),
             Ok(None) => return Ok(()),
             Err(e) => {
                 return Err(Ros2Error::Dds {

@@ -129,6 +129,25 @@ where
     Ok(())
 }
 
+/// Appends one record of `op` per item of `items` to `out`, each serialised through `body`.
+fn put_records<'i, T>(
+    out: &mut Vec<u8>,
+    body: &mut Vec<u8>,
+    op: u8,
+    items: impl IntoIterator<Item = &'i T>,
+) -> Result<(), McapError>
+where
+    T: BinWrite + 'i,
+    for<'a> T::Args<'a>: Default,
+{
+    for item in items {
+        body.clear();
+        serialise(item, body)?;
+        put_record(out, op, body);
+    }
+    Ok(())
+}
+
 /// Appends a record: `op`, the length of `body`, `body`.
 fn put_record(buf: &mut Vec<u8>, op: u8, body: &[u8]) {
     buf.push(op);
@@ -472,11 +491,7 @@ impl<W: Write> McapFile<W> {
         }
         group(&mut summary, op::SCHEMA, from);
         let from = summary.len();
-        for channel in &self.channels {
-            self.body.clear();
-            serialise(channel, &mut self.body)?;
-            put_record(&mut summary, op::CHANNEL, &self.body);
-        }
+        put_records(&mut summary, &mut self.body, op::CHANNEL, &self.channels)?;
         group(&mut summary, op::CHANNEL, from);
         let (start, end) = self.bounds.unwrap_or((0, 0));
         let count = |n: usize| length32(n, op::STATISTICS);
@@ -493,37 +508,34 @@ impl<W: Write> McapFile<W> {
             channel_message_counts: std::mem::take(&mut self.message_counts),
         };
         let from = summary.len();
-        self.body.clear();
-        serialise(&statistics, &mut self.body)?;
-        put_record(&mut summary, op::STATISTICS, &self.body);
+        put_records(&mut summary, &mut self.body, op::STATISTICS, [&statistics])?;
         group(&mut summary, op::STATISTICS, from);
         let from = summary.len();
-        for index in &self.chunk_indexes {
-            self.body.clear();
-            serialise(index, &mut self.body)?;
-            put_record(&mut summary, op::CHUNK_INDEX, &self.body);
-        }
+        put_records(
+            &mut summary,
+            &mut self.body,
+            op::CHUNK_INDEX,
+            &self.chunk_indexes,
+        )?;
         group(&mut summary, op::CHUNK_INDEX, from);
         let from = summary.len();
-        for index in &self.attachment_indexes {
-            self.body.clear();
-            serialise(index, &mut self.body)?;
-            put_record(&mut summary, op::ATTACHMENT_INDEX, &self.body);
-        }
+        put_records(
+            &mut summary,
+            &mut self.body,
+            op::ATTACHMENT_INDEX,
+            &self.attachment_indexes,
+        )?;
         group(&mut summary, op::ATTACHMENT_INDEX, from);
         let from = summary.len();
-        for index in &self.metadata_indexes {
-            self.body.clear();
-            serialise(index, &mut self.body)?;
-            put_record(&mut summary, op::METADATA_INDEX, &self.body);
-        }
+        put_records(
+            &mut summary,
+            &mut self.body,
+            op::METADATA_INDEX,
+            &self.metadata_indexes,
+        )?;
         group(&mut summary, op::METADATA_INDEX, from);
         let summary_offset_start = summary_start + summary.len() as u64;
-        for offset in &groups {
-            self.body.clear();
-            serialise(offset, &mut self.body)?;
-            put_record(&mut summary, op::SUMMARY_OFFSET, &self.body);
-        }
+        put_records(&mut summary, &mut self.body, op::SUMMARY_OFFSET, &groups)?;
         // the footer: its CRC covers the summary section and the footer up to the CRC
         summary.push(op::FOOTER);
         summary.extend_from_slice(&(8u64 + 8 + 4).to_le_bytes());
