@@ -39,23 +39,28 @@ fn paper(out: &Path, format: &str) {
     assert!(status.success(), "fractrack paper failed: {status}");
 }
 
-/// Sizes of every file one `fractrack paper` writes (measured once, outside the timings).
-fn output_sizes() -> Vec<u64> {
-    fn walk(dir: &Path, sizes: &mut Vec<u64>) {
-        for entry in fs::read_dir(dir).expect("readable output").flatten() {
-            let path = entry.path();
-            if path.is_dir() {
-                walk(&path, sizes);
-            } else if let Ok(meta) = entry.metadata() {
-                sizes.push(meta.len());
-            }
+/// Every file under `dir`, at any depth.
+fn files_under(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut files = Vec::new();
+    for entry in fs::read_dir(dir).expect("readable output").flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            files.extend(files_under(&path));
+        } else {
+            files.push(path);
         }
     }
+    files
+}
+
+/// Sizes of every file one `fractrack paper` writes (measured once, outside the timings).
+fn output_sizes() -> Vec<u64> {
     let dir = tempfile::tempdir().expect("temporary directory");
     paper(dir.path(), "parquet");
-    let mut sizes = Vec::new();
-    walk(dir.path(), &mut sizes);
-    sizes
+    files_under(dir.path())
+        .iter()
+        .filter_map(|f| fs::metadata(f).ok().map(|m| m.len()))
+        .collect()
 }
 
 #[divan::bench(args = ["parquet", "mcap", "csv"], sample_count = 5, sample_size = 1)]
@@ -87,20 +92,12 @@ fn write_outputs_only(bencher: Bencher) {
 /// The uncompressed records of every chunk of every `run.mcap` one `fractrack paper --format
 /// mcap` writes (measured once, outside the timings).
 fn mcap_chunk_records() -> Vec<Vec<u8>> {
-    fn walk(dir: &Path, files: &mut Vec<std::path::PathBuf>) {
-        for entry in fs::read_dir(dir).expect("readable output").flatten() {
-            let path = entry.path();
-            if path.is_dir() {
-                walk(&path, files);
-            } else if path.extension().is_some_and(|e| e == "mcap") {
-                files.push(path);
-            }
-        }
-    }
     let dir = tempfile::tempdir().expect("temporary directory");
     paper(dir.path(), "mcap");
-    let mut files = Vec::new();
-    walk(dir.path(), &mut files);
+    let files: Vec<_> = files_under(dir.path())
+        .into_iter()
+        .filter(|f| f.extension().is_some_and(|e| e == "mcap"))
+        .collect();
     assert_eq!(files.len(), 20, "one run.mcap per run");
     let mut chunks = Vec::new();
     for f in files {
